@@ -1,6 +1,6 @@
 # bench: the closed-loop runner and the hilbench CLI.
 hilbench_library(bench SOURCES src/smoke.cpp src/scenario.cpp src/runner.cpp src/faults.cpp src/report.cpp
-  src/verdict_table.cpp)
+  src/verdict_table.cpp src/sweep.cpp)
 target_link_libraries(hilbench_bench PUBLIC hilbench::can_transport hilbench::plant_model hilbench::controller_node
   PRIVATE nlohmann_json::nlohmann_json)
 

@@ -1,12 +1,25 @@
 #include "faults.hpp"
 
+#include <time.h>
+
+#include <algorithm>
 #include <limits>
+#include <thread>
 
 namespace hilbench::bench {
+namespace {
+
+std::int64_t realtime_ns() {
+    timespec t{};
+    clock_gettime(CLOCK_REALTIME, &t);
+    return t.tv_sec * 1'000'000'000LL + t.tv_nsec;
+}
+
+}  // namespace
 
 FaultInjector::FaultInjector(can::Transport& inner, const std::vector<CanFault>& faults) : inner_(inner) {
     for (const auto& f : faults) {
-        faults_.push_back({f, plant::Rng(f.seed)});
+        faults_.push_back({f, plant::Rng(f.seed), f.burst_frames});
     }
 }
 
@@ -38,8 +51,8 @@ int FaultInjector::flood_frames() const {
     return n;
 }
 
-bool FaultInjector::mangle(can::Frame& f, bool to_controller, bool& duplicate) {
-    duplicate = false;
+FaultInjector::Verdict FaultInjector::mangle(can::Frame& f, bool to_controller) {
+    Verdict v;
     for (auto& a : faults_) {
         if (!active(a.f, to_controller)) continue;
         // The generator advances for every frame the fault sees, whatever
@@ -49,13 +62,22 @@ bool FaultInjector::mangle(can::Frame& f, bool to_controller, bool& duplicate) {
             case CanFault::Kind::kSilence:
                 if (!to_controller) {
                     ++silenced;
-                    return false;
+                    v.pass = false;
+                    return v;
                 }
                 break;
             case CanFault::Kind::kDrop:
-                if (u < a.f.probability) {
+                if (a.f.burst_frames > 0) {
+                    if (a.burst_left > 0) {
+                        --a.burst_left;
+                        ++dropped;
+                        v.pass = false;
+                        return v;
+                    }
+                } else if (u < a.f.probability) {
                     ++dropped;
-                    return false;
+                    v.pass = false;
+                    return v;
                 }
                 break;
             case CanFault::Kind::kCorrupt:
@@ -69,49 +91,140 @@ bool FaultInjector::mangle(can::Frame& f, bool to_controller, bool& duplicate) {
                 break;
             case CanFault::Kind::kDuplicate:
                 if (u < a.f.probability) {
-                    duplicate = true;
+                    v.duplicate = true;
                     ++duplicated;
                 }
+                break;
+            case CanFault::Kind::kDelay:
+                v.delay_s = std::max(v.delay_s, a.f.delay_s);
+                break;
+            case CanFault::Kind::kReorder:
+                if (u < a.f.probability) v.hold = true;
                 break;
             case CanFault::Kind::kForeignFlood: break;
         }
     }
-    return true;
+    if (v.delay_s > 0) ++delayed;
+    return v;
+}
+
+can::TransportStatus FaultInjector::release_due_tx() {
+    const auto now = Clock::now();
+    while (!tx_delayed_.empty() && tx_delayed_.front().due <= now) {
+        const can::TransportStatus st = inner_.send(tx_delayed_.front().f);
+        tx_delayed_.pop_front();
+        if (st != can::TransportStatus::kOk) return st;
+    }
+    return can::TransportStatus::kOk;
+}
+
+can::TransportStatus FaultInjector::emit(const can::Frame& f, double delay_s) {
+    if (delay_s > 0 || !tx_delayed_.empty()) {
+        // Behind a delayed frame every frame waits its turn: a delay never reorders.
+        const auto due = Clock::now() + std::chrono::nanoseconds(static_cast<long long>(delay_s * 1e9));
+        tx_delayed_.push_back({f, {}, std::max(due, tx_delayed_.empty() ? due : tx_delayed_.back().due)});
+        return release_due_tx();
+    }
+    return inner_.send(f);
 }
 
 can::TransportStatus FaultInjector::send(const can::Frame& in) {
+    if (const auto st = release_due_tx(); st != can::TransportStatus::kOk) return st;
     can::Frame f = in;
-    bool dup = false;
-    if (!mangle(f, true, dup)) {
+    const Verdict v = mangle(f, true);
+    if (!v.pass) {
         return can::TransportStatus::kOk;  // lost on the wire: the sender cannot tell
     }
-    can::TransportStatus st = inner_.send(f);
-    if (st == can::TransportStatus::kOk && dup) {
-        st = inner_.send(f);
+    if (v.hold && !tx_held_) {
+        tx_held_ = f;  // the next frame overtakes it
+        ++reordered;
+        return can::TransportStatus::kOk;
+    }
+    can::TransportStatus st = emit(f, v.delay_s);
+    if (st == can::TransportStatus::kOk && v.duplicate) st = emit(f, v.delay_s);
+    if (st == can::TransportStatus::kOk && tx_held_) {
+        const can::Frame held = *tx_held_;
+        tx_held_.reset();
+        st = emit(held, v.delay_s);
     }
     return st;
 }
 
-can::TransportStatus FaultInjector::receive(can::Frame& f, can::RxMeta& m, std::chrono::microseconds timeout) {
-    if (!pending_.empty()) {
-        f = pending_.front().first;
-        m = pending_.front().second;
-        pending_.pop_front();
-        return can::TransportStatus::kOk;
+can::TransportStatus FaultInjector::flush() {
+    if (tx_held_) {
+        const can::Frame held = *tx_held_;
+        tx_held_.reset();
+        if (const auto st = emit(held, 0); st != can::TransportStatus::kOk) return st;
     }
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (!tx_delayed_.empty()) {
+        std::this_thread::sleep_until(tx_delayed_.front().due);
+        if (const auto st = release_due_tx(); st != can::TransportStatus::kOk) return st;
+    }
+    return can::TransportStatus::kOk;
+}
+
+can::TransportStatus FaultInjector::receive(can::Frame& f, can::RxMeta& m, std::chrono::microseconds timeout) {
+    // The period's frames to the controller are all sent: a held one goes now.
+    if (tx_held_) {
+        const can::Frame held = *tx_held_;
+        tx_held_.reset();
+        if (const auto st = emit(held, 0); st != can::TransportStatus::kOk) return st;
+    }
+    const auto deadline = Clock::now() + timeout;
     for (;;) {
-        const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - std::chrono::steady_clock::now());
+        if (const auto st = release_due_tx(); st != can::TransportStatus::kOk) return st;
+        if (!pending_.empty()) {
+            f = pending_.front().first;
+            m = pending_.front().second;
+            pending_.pop_front();
+            return can::TransportStatus::kOk;
+        }
+        const auto now = Clock::now();
+        if (!rx_delayed_.empty() && rx_delayed_.front().due <= now) {
+            f = rx_delayed_.front().f;
+            m = rx_delayed_.front().m;
+            m.timestamp_ns = realtime_ns();  // it reaches the bench now
+            rx_delayed_.pop_front();
+            return can::TransportStatus::kOk;
+        }
+        // Wait for the bus, but no longer than the next held frame's due time.
+        auto until = deadline;
+        if (!rx_delayed_.empty()) until = std::min(until, rx_delayed_.front().due);
+        if (!tx_delayed_.empty()) until = std::min(until, tx_delayed_.front().due);
+        const auto left = std::chrono::duration_cast<std::chrono::microseconds>(until - now);
         const can::TransportStatus st = inner_.receive(f, m, left.count() > 0 ? left : std::chrono::microseconds(0));
+        if (st == can::TransportStatus::kTimeout) {
+            if (Clock::now() < deadline) continue;  // a held frame fell due
+            if (rx_held_) {
+                // Nothing came to overtake it: deliver it late but whole.
+                f = rx_held_->first;
+                m = rx_held_->second;
+                rx_held_.reset();
+                return can::TransportStatus::kOk;
+            }
+            return st;
+        }
         if (st != can::TransportStatus::kOk) {
             return st;
         }
-        bool dup = false;
-        if (mangle(f, false, dup)) {
-            if (dup) pending_.emplace_back(f, m);
-            return st;
+        const Verdict v = mangle(f, false);
+        if (!v.pass) continue;  // dropped before the bench saw it; keep waiting within the deadline
+        if (v.delay_s > 0 || !rx_delayed_.empty()) {
+            rx_delayed_.push_back({f, m, Clock::now() + std::chrono::nanoseconds(static_cast<long long>(v.delay_s * 1e9))});
+            if (v.duplicate) rx_delayed_.push_back(rx_delayed_.back());
+            continue;
         }
-        // Dropped before the bench saw it; keep waiting within the deadline.
+        if (v.hold && !rx_held_) {
+            rx_held_.emplace(f, m);
+            ++reordered;
+            continue;
+        }
+        if (v.duplicate) pending_.emplace_back(f, m);
+        if (rx_held_) {
+            pending_.push_back(*rx_held_);
+            rx_held_.reset();
+        }
+        return st;
     }
 }
 

@@ -1,8 +1,18 @@
 #pragma once
 // CAN fault injection between the bench and the bus, deterministic in
-// lockstep: each fault has its own seeded generator, and the runner sets the
-// scenario time before each period.
+// lockstep: each fault has its own seeded generator, which advances once for
+// every frame the fault sees, and the runner sets the scenario time before
+// each period.
+//
+// Delay holds a frame for delay_s of wall-clock time before it reaches the
+// wire (to the controller) or the bench (to the bench); a delayed frame to
+// the bench is stamped at its delivery, so latency includes the delay.
+// Reorder holds a frame until the next one in the same direction has passed
+// it (or, to the controller, until the bench starts waiting for answers: the
+// frame then goes last in its period).
+#include <chrono>
 #include <deque>
+#include <optional>
 #include <vector>
 
 #include "hilbench/bench/scenario.hpp"
@@ -23,21 +33,41 @@ public:
     [[nodiscard]] int flood_frames() const;
     [[nodiscard]] bool any_active() const;
     [[nodiscard]] double first_fault_start_s() const;
+    // Sends every frame still held back (delay, reorder); the runner calls
+    // it before it closes the log, so that nothing in flight is lost.
+    can::TransportStatus flush();
 
-    std::uint64_t dropped = 0, duplicated = 0, corrupted = 0, silenced = 0;
+    std::uint64_t dropped = 0, duplicated = 0, corrupted = 0, silenced = 0, delayed = 0, reordered = 0;
 
 private:
+    using Clock = std::chrono::steady_clock;
     struct Active {
         CanFault f;
         plant::Rng rng;
+        int burst_left = 0;
     };
-    bool active(const CanFault& f, bool to_controller) const;
-    // Applies drop/corrupt/duplicate; returns false when the frame is dropped.
-    bool mangle(can::Frame& f, bool to_controller, bool& duplicate);
+    struct Verdict {
+        bool pass = true;       // false: the frame is lost
+        bool duplicate = false;
+        bool hold = false;      // reorder
+        double delay_s = 0;
+    };
+    struct Timed {
+        can::Frame f;
+        can::RxMeta m;
+        Clock::time_point due;
+    };
+    [[nodiscard]] bool active(const CanFault& f, bool to_controller) const;
+    Verdict mangle(can::Frame& f, bool to_controller);
+    can::TransportStatus emit(const can::Frame& f, double delay_s);
+    can::TransportStatus release_due_tx();
     can::Transport& inner_;
     std::vector<Active> faults_;
     double t_s_ = 0;
-    std::deque<std::pair<can::Frame, can::RxMeta>> pending_;  // duplicates to deliver
+    std::deque<std::pair<can::Frame, can::RxMeta>> pending_;  // ready for the bench: duplicates, passed-over frames
+    std::deque<Timed> tx_delayed_, rx_delayed_;
+    std::optional<can::Frame> tx_held_;
+    std::optional<std::pair<can::Frame, can::RxMeta>> rx_held_;
 };
 
 }  // namespace hilbench::bench

@@ -17,6 +17,7 @@
 #include "hilbench/bench/runner.hpp"
 #include "hilbench/bench/scenario.hpp"
 #include "hilbench/bench/smoke.hpp"
+#include "hilbench/bench/sweep.hpp"
 #include "hilbench/plant_model/config_error.hpp"
 #include "hilbench/plant_model/version.hpp"
 
@@ -79,6 +80,19 @@ int main(int argc, char** argv) {
     bool no_plots = false;
     run->add_flag("--no-plots", no_plots, "skip the gnuplot PNGs");
 
+    std::string sweep_path;
+    hilbench::bench::SweepOptions so;
+    std::string sweep_ifaces = "virtual";
+    auto* sweep = app.add_subcommand("sweep",
+        "Run a scenario over a parameter grid or Monte Carlo seeds with parallel workers; writes sweep.csv and sweep_summary.json");
+    sweep->add_option("sweep", sweep_path, "sweep YAML file (scenarios/README.md, Sweeps)")->required();
+    sweep->add_option("--out", so.out_dir, "output directory; default out/NAME-TIME");
+    sweep->add_option("--workers", so.workers, "parallel runs")->check(CLI::Range(1, 64))->capture_default_str();
+    sweep->add_option("--iface", sweep_ifaces,
+        "'virtual', or a comma-separated list of CAN interfaces, one per worker (vcan0,vcan1)")->capture_default_str();
+    bool sweep_quiet = false;
+    sweep->add_flag("--quiet", sweep_quiet, "no progress line");
+
     double kp = 0, delay = 0, beta = 4;
     auto* tune = app.add_subcommand("tune",
         "PID gains from an integrator-plus-delay model G(s) = Kp e^(-ds)/s by the paper's eq. (23); prints JSON");
@@ -125,6 +139,46 @@ int main(int argc, char** argv) {
         const auto r = hilbench::bench::run_scenario(sc, ro, g_stop);
         print_verdict(sc, ro, r);
         return r.exit_code;
+    }
+    if (*sweep) {
+        hilbench::bench::Sweep sw;
+        try {
+            sw = hilbench::bench::load_sweep(sweep_path);
+        } catch (const hilbench::config::ConfigError& e) {
+            std::fprintf(stderr, "hilbench sweep: bad sweep file: %s\n", e.what());
+            return 2;
+        }
+        so.ifaces.clear();
+        for (std::size_t a = 0; a <= sweep_ifaces.size();) {
+            const std::size_t c = std::min(sweep_ifaces.find(',', a), sweep_ifaces.size());
+            if (c > a) so.ifaces.push_back(sweep_ifaces.substr(a, c - a));
+            a = c + 1;
+        }
+        const bool all_virtual = so.ifaces.size() == 1 && so.ifaces[0] == "virtual";
+        if (!all_virtual && static_cast<int>(so.ifaces.size()) < so.workers) {
+            std::fprintf(stderr, "hilbench sweep: %d workers need %d CAN interfaces (one each), got %zu\n", so.workers,
+                         so.workers, so.ifaces.size());
+            return 2;
+        }
+        if (so.out_dir.empty()) {
+            char stamp[32];
+            const std::time_t now = std::time(nullptr);
+            std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::gmtime(&now));
+            so.out_dir = "out/" + sw.name + "-" + stamp;
+        }
+        so.hilbench_exe = self_executable();
+        so.progress = !sweep_quiet;
+        struct sigaction sa {};
+        sa.sa_handler = on_signal;
+        sigemptyset(&sa.sa_mask);
+        sigaction(SIGINT, &sa, nullptr);
+        sigaction(SIGTERM, &sa, nullptr);
+        try {
+            return hilbench::bench::run_sweep(sw, so, g_stop);
+        } catch (const hilbench::config::ConfigError& e) {
+            std::fprintf(stderr, "hilbench sweep: %s\n", e.what());
+            return 2;
+        }
     }
     if (*tune) {
         if (!std::isfinite(kp) || !std::isfinite(delay) || !std::isfinite(beta)) {

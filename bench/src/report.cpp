@@ -290,7 +290,8 @@ void Report::write_summary(const std::string& verdict, int exit_code, const std:
     m["error_frames"] = error_frames;
     m["max_consecutive_lost"] = max_consecutive_lost;
     m["injected"] = {{"dropped", injected.dropped}, {"duplicated", injected.duplicated},
-                     {"corrupted", injected.corrupted}, {"silenced", injected.silenced}};
+                     {"corrupted", injected.corrupted}, {"silenced", injected.silenced},
+                     {"delayed", injected.delayed}, {"reordered", injected.reordered}};
     m["latency_us"] = {{"p50", percentile(latency_us, 0.5)}, {"p99", percentile(latency_us, 0.99)},
                        {"max", latency_us.empty() ? 0 : *std::max_element(latency_us.begin(), latency_us.end())}};
     m["controller_compute_us_max"] = max_compute_us_;
@@ -401,7 +402,7 @@ void Report::finish_incomplete(const RunResult& r) {
         csv_ = nullptr;
     }
     write_summary("incomplete", r.exit_code, r.cause, {});
-    write_junit({}, r.cause.empty() ? "incomplete" : r.cause);
+    write_junit({}, r.cause.empty() ? "incomplete" : "incomplete: " + r.cause);
 }
 
 }  // namespace hilbench::bench

@@ -55,8 +55,8 @@ public:
     double wall_s = 0;
     double fault_start_s = 1e300;
     struct Injected {
-        std::uint64_t dropped, duplicated, corrupted, silenced;
-    } injected{0, 0, 0, 0};
+        std::uint64_t dropped, duplicated, corrupted, silenced, delayed, reordered;
+    } injected{0, 0, 0, 0, 0, 0};
 
 private:
     std::vector<CheckOutcome> evaluate() const;

@@ -249,14 +249,15 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
     double dhat[3] = {0, 0, 0};
     std::uint8_t last_faults = 0;
     std::uint64_t flood_seq = 0;
+    bool interrupted = false;
 
     for (long k = 0; k < n_steps; ++k) {
         if (stop.load()) {
-            res.cause = "interrupted at t = " + std::to_string(static_cast<double>(k) * s.dt_s) + " s";
-            cleanup();
-            report.finish_incomplete(res);
-            res.exit_code = 1;
-            return res;
+            // SIGINT/SIGTERM: stop here, keep everything up to this period,
+            // and mark the run incomplete (below, after the counts).
+            interrupted = true;
+            res.cause = "interrupted (signal) at t = " + std::to_string(static_cast<double>(k) * s.dt_s) + " s";
+            break;
         }
         const double t = static_cast<double>(k) * s.dt_s;
         bus.set_time(t);
@@ -431,13 +432,22 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
                          100.0 * t / s.duration_s, t / (mono_s() - t_wall0));
         }
     }
+    // Frames still held back by a delay or reorder fault go out now, so the
+    // log and the counts hold everything that was sent.
+    bus.flush();
     report.wall_s = mono_s() - t_wall0;
     report.frames_tx = logged.frames_tx();
     report.frames_rx = logged.frames_rx();
     report.fault_start_s = bus.first_fault_start_s();
-    report.injected = {bus.dropped, bus.duplicated, bus.corrupted, bus.silenced};
+    report.injected = {bus.dropped, bus.duplicated, bus.corrupted, bus.silenced, bus.delayed, bus.reordered};
     cleanup();
     log.reset();
+    if (interrupted) {
+        res.exit_code = 1;
+        res.verdict = "incomplete";
+        report.finish_incomplete(res);
+        return res;
+    }
     res = report.finish(res.cause);
     return res;
 }

@@ -186,7 +186,7 @@ void read_can_faults(const YAML::Node& root, const std::string& file, Scenario& 
     if (!list.IsSequence()) throw error_at(list, file, "can_faults", "expected a list");
     for (const auto& f : list) {
         static const char* const keys[] = {"kind", "start_s", "end_s", "probability", "bits", "frames_per_period",
-                                           "direction", "seed", nullptr};
+                                           "direction", "seed", "delay_s", "burst_frames", nullptr};
         reject_unknown_keys(f, keys, file, "a CAN fault");
         CanFault cf{};
         const std::string kind = config::read_string(f, "kind", "", true, file);
@@ -197,6 +197,8 @@ void read_can_faults(const YAML::Node& root, const std::string& file, Scenario& 
         cf.bits = static_cast<int>(read_number(f, NumberSpec{"bits", "bits", 1, 8, false, 1}, file));
         cf.frames_per_period = static_cast<int>(read_number(f, NumberSpec{"frames_per_period", "frames", 0, 64, false, 8}, file));
         cf.seed = static_cast<std::uint64_t>(read_number(f, NumberSpec{"seed", "", 0, 4e9, false, 1}, file));
+        cf.delay_s = read_number(f, NumberSpec{"delay_s", "s", 0, 1, false, 0.001}, file);
+        cf.burst_frames = static_cast<int>(read_number(f, NumberSpec{"burst_frames", "frames", 0, 1e6, false, 0}, file));
         cf.direction = config::read_string(f, "direction", "both", false, file);
         if (cf.direction != "both" && cf.direction != "to_controller" && cf.direction != "to_bench") {
             throw error_at(f["direction"], file, "direction", "expected both, to_controller or to_bench");
@@ -206,7 +208,13 @@ void read_can_faults(const YAML::Node& root, const std::string& file, Scenario& 
         else if (kind == "corrupt") cf.kind = CanFault::Kind::kCorrupt;
         else if (kind == "silence") cf.kind = CanFault::Kind::kSilence;
         else if (kind == "foreign_flood") cf.kind = CanFault::Kind::kForeignFlood;
-        else throw error_at(f["kind"], file, "kind", "expected drop, duplicate, corrupt, silence or foreign_flood");
+        else if (kind == "delay") cf.kind = CanFault::Kind::kDelay;
+        else if (kind == "reorder") cf.kind = CanFault::Kind::kReorder;
+        else throw error_at(f["kind"], file, "kind",
+                            "expected drop, duplicate, corrupt, delay, reorder, silence or foreign_flood");
+        if (cf.burst_frames > 0 && cf.kind != CanFault::Kind::kDrop) {
+            throw error_at(f["burst_frames"], file, "burst_frames", "only a drop fault takes burst_frames");
+        }
         s.can_faults.push_back(cf);
     }
 }

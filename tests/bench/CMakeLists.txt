@@ -19,7 +19,10 @@ set(ACCEPT ${CMAKE_CURRENT_SOURCE_DIR}/acceptance.sh)
 set(SC ${PROJECT_SOURCE_DIR}/scenarios)
 set(ACCEPT_SCENARIOS ${SC}/paper/table1_proposed.yaml ${SC}/paper/table1_pid.yaml ${SC}/paper/attitude_steps.yaml
   ${SC}/checks/every_check_type.yaml ${SC}/faults/drop_10pct.yaml ${SC}/faults/corrupt_bits.yaml
-  ${SC}/faults/duplicate.yaml ${SC}/faults/foreign_flood.yaml ${SC}/faults/controller_silence.yaml)
+  ${SC}/faults/duplicate.yaml ${SC}/faults/foreign_flood.yaml ${SC}/faults/controller_silence.yaml
+  ${SC}/faults/delay_1ms.yaml ${SC}/faults/delay_4ms.yaml ${SC}/faults/reorder.yaml ${SC}/faults/drop_burst_50.yaml
+  ${SC}/gusts/one_cosine_roll.yaml ${SC}/gusts/step_gust_pitch.yaml ${SC}/gusts/sine_yaw.yaml
+  ${SC}/gusts/dryden_strong.yaml ${SC}/gusts/dryden_strong_pid.yaml)
 file(GLOB BAD_SCENARIOS ${SC}/bad/*.yaml)
 add_test(NAME bench_scenarios_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> virtual ${ACCEPT_SCENARIOS})
 add_test(NAME bench_bad_scenarios COMMAND bash ${ACCEPT} bad $<TARGET_FILE:hilbench> ${BAD_SCENARIOS})
@@ -41,3 +44,20 @@ add_test(NAME bench_realtime_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_F
 add_test(NAME bench_realtime_vcan COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan0 ${SC}/realtime/attitude_steps_rt.yaml)
 set_tests_properties(bench_realtime_virtual PROPERTIES TIMEOUT 120 ENVIRONMENT "ACCEPT_RUN_ARGS=--no-plots")
 set_tests_properties(bench_realtime_vcan PROPERTIES LABELS vcan TIMEOUT 300 ENVIRONMENT "ACCEPT_RUN_ARGS=--no-plots")
+
+# SIGINT/SIGTERM stop a run cleanly (incomplete, nothing lost); a SIGKILLed
+# bench leaves whole files and an incomplete summary.
+add_test(NAME bench_sigint_virtual COMMAND bash ${ACCEPT} signal $<TARGET_FILE:hilbench> virtual INT ${SC}/paper/table1_proposed.yaml)
+add_test(NAME bench_sigterm_vcan COMMAND bash ${ACCEPT} signal $<TARGET_FILE:hilbench> vcan0 TERM ${SC}/paper/table1_proposed.yaml)
+add_test(NAME bench_sigkill_bench_vcan COMMAND bash ${ACCEPT} bench-killed $<TARGET_FILE:hilbench> vcan0 ${SC}/paper/table1_proposed.yaml)
+set_tests_properties(bench_sigint_virtual PROPERTIES TIMEOUT 120)
+set_tests_properties(bench_sigterm_vcan bench_sigkill_bench_vcan PROPERTIES LABELS vcan TIMEOUT 300)
+
+# Sweeps: Table 3's K1 grid with two workers, in process and over vcan0 and
+# vcan1 (one worker each); a bad sweep file is refused before anything runs.
+add_test(NAME bench_sweep_virtual COMMAND bash ${ACCEPT} sweep $<TARGET_FILE:hilbench> virtual 2 5 ${SC}/paper/table3_k1_sweep.yaml)
+add_test(NAME bench_sweep_montecarlo_virtual COMMAND bash ${ACCEPT} sweep $<TARGET_FILE:hilbench> virtual 2 20 ${SC}/sweeps/gust_seeds_20.yaml)
+add_test(NAME bench_sweep_vcan COMMAND bash ${ACCEPT} sweep $<TARGET_FILE:hilbench> vcan0,vcan1 2 5 ${SC}/paper/table3_k1_sweep.yaml)
+add_test(NAME bench_sweep_bad COMMAND bash ${ACCEPT} sweep-bad $<TARGET_FILE:hilbench> ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_sweep_target.yaml)
+set_tests_properties(bench_sweep_virtual bench_sweep_montecarlo_virtual bench_sweep_bad PROPERTIES TIMEOUT 300)
+set_tests_properties(bench_sweep_vcan PROPERTIES LABELS vcan TIMEOUT 600)

@@ -4,6 +4,10 @@
 #   acceptance.sh bad HILBENCH SCENARIO...             each bad file: exit 2, file:line:column, nothing written
 #   acceptance.sh rerun HILBENCH IFACE SCENARIO        two lockstep runs: identical signals.csv and bus.log payloads
 #   acceptance.sh killed HILBENCH NODE IFACE SCENARIO GAINS  the controller SIGKILLed mid-run: detected, exit 1, outputs kept
+#   acceptance.sh signal HILBENCH IFACE SIGNAL SCENARIO  the bench gets SIGINT/SIGTERM mid-run: exit 1, incomplete, nothing lost
+#   acceptance.sh bench-killed HILBENCH IFACE SCENARIO   the bench SIGKILLed mid-run: outputs intact to the last period, incomplete
+#   acceptance.sh sweep HILBENCH IFACES WORKERS RUNS SWEEP  a sweep: exit 0, RUNS rows, every run's summary agrees with the CSV
+#   acceptance.sh sweep-bad HILBENCH SWEEP               a bad sweep file: exit 2 with file:line:column, nothing run
 # Every run also checks that nothing was lost: bus.log holds exactly
 # frames_tx + frames_rx lines, and summary.json's verdict matches the exit code.
 set -u
@@ -105,6 +109,109 @@ killed)
     fi
     nothing_lost "$work/k" killed
     proof BenchControllerKilled.detected "$iface"
+    ;;
+signal)
+    exe=$1 iface=$2 sig=$3 sc=$4
+    out=$work/sig
+    "$exe" run "$sc" --iface "$iface" --out "$out" --quiet --no-plots >"$work/sig.txt" 2>&1 &
+    pid=$!
+    for _ in $(seq 600); do
+        n=$( { wc -l <"$out/signals.csv"; } 2>/dev/null || echo 0)
+        ((n > 100)) && break
+        sleep 0.1
+    done
+    kill "-$sig" "$pid"
+    wait "$pid"
+    rc=$?
+    verdict=$(json "$out/summary.json" "d['verdict']" 2>/dev/null)
+    cause=$(json "$out/summary.json" "d['cause']" 2>/dev/null)
+    if [[ $rc == 1 && $verdict == incomplete && $cause == interrupted* ]]; then
+        ok "SIG$sig: exit 1, verdict incomplete, '$cause'"
+    else
+        bad "SIG$sig: exit $rc, verdict '$verdict', cause '$cause'"; cat "$work/sig.txt"
+    fi
+    grep -q 'status="incomplete"\|incomplete' "$out/junit.xml" && ok "junit.xml marks the run incomplete" \
+        || bad "junit.xml does not say incomplete"
+    nothing_lost "$out" "SIG$sig"
+    [[ $iface != virtual ]] && proof "BenchSignal.$sig" "$iface"
+    ;;
+bench-killed)
+    exe=$1 iface=$2 sc=$3
+    out=$work/bk
+    "$exe" run "$sc" --iface "$iface" --out "$out" --quiet --no-plots >"$work/bk.txt" 2>&1 &
+    pid=$!
+    for _ in $(seq 600); do
+        n=$( { wc -l <"$out/signals.csv"; } 2>/dev/null || echo 0)
+        ((n > 300)) && break
+        sleep 0.1
+    done
+    kill -KILL "$pid"
+    wait "$pid" 2>/dev/null
+    verdict=$(json "$out/summary.json" "d['verdict']" 2>/dev/null)
+    [[ $verdict == incomplete ]] && ok "bench SIGKILLed: summary.json reads incomplete" \
+        || bad "bench SIGKILLed: summary.json verdict '$verdict'"
+    # Every line of both files is whole: the CSV rows have the header's
+    # field count, and python-can parses every bus.log line.
+    if "$py" - "$out" <<'PY'
+import sys, csv, can
+out = sys.argv[1]
+rows = list(csv.reader(open(out + "/signals.csv")))
+assert len(rows) > 300, len(rows)
+bad = [i for i, r in enumerate(rows) if len(r) != len(rows[0])]
+assert not bad, f"rows with the wrong field count: {bad[:5]}"
+n = sum(1 for _ in can.CanutilsLogReader(out + "/bus.log"))
+lines = sum(1 for _ in open(out + "/bus.log"))
+assert n == lines, (n, lines)
+# Lockstep: at least the sensor set of every logged period is in bus.log.
+assert n >= 4 * (len(rows) - 1), (n, len(rows))
+print(f"{len(rows) - 1} whole rows, {n} whole frames")
+PY
+    then ok "bench SIGKILLed: signals.csv and bus.log whole up to the last flushed period"
+    else bad "bench SIGKILLed: outputs damaged"; fi
+    [[ $iface != virtual ]] && proof BenchKilled.intact "$iface"
+    ;;
+sweep)
+    exe=$1 ifaces=$2 workers=$3 runs=$4 sw=$5
+    out=$work/sweep
+    "$exe" sweep "$sw" --iface "$ifaces" --workers "$workers" --out "$out" --quiet >"$work/sweep.txt" 2>&1
+    rc=$?
+    cat "$work/sweep.txt"
+    [[ $rc == 0 ]] && ok "sweep exit 0" || bad "sweep exit $rc"
+    if "$py" - "$out" "$runs" "$workers" "$ifaces" <<'PY'
+import sys, csv, json
+out, runs, workers, ifaces = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
+rows = list(csv.DictReader(open(out + "/sweep.csv")))
+assert len(rows) == runs, f"{len(rows)} rows, want {runs}"
+s = json.load(open(out + "/sweep_summary.json"))
+assert s["runs"] == runs and s["passed"] + s["failed"] == runs, s
+assert abs(s["pass_rate"] - s["passed"] / runs) < 1e-12
+worst = max(rows, key=lambda r: float(r["mse_attitude_deg2"]))
+assert int(worst["run"]) == s["worst"]["run"], (worst["run"], s["worst"])
+for r in rows:
+    d = json.load(open(f"{out}/runs/{int(r['run']):04d}/summary.json"))
+    assert d["verdict"] == r["verdict"], (r["run"], d["verdict"], r["verdict"])
+    assert abs(d["metrics"]["mse_deg2"]["attitude"] - float(r["mse_attitude_deg2"])) < 1e-6 * (1 + abs(d["metrics"]["mse_deg2"]["attitude"]))
+    assert d["interface"] == r["iface"], (d["interface"], r["iface"])
+if ifaces != "virtual":
+    used = {r["iface"] for r in rows}
+    assert used == set(ifaces.split(",")[:workers]), f"interfaces used: {used}"
+for name, per in s["per_parameter"].items():
+    assert sum(p["runs"] for p in per) == runs, (name, per)
+print(f"{runs} rows agree with their runs' summaries; worst run {s['worst']['run']}")
+PY
+    then ok "sweep.csv, sweep_summary.json and the runs agree"
+    else bad "sweep outputs disagree"; fi
+    if [[ $ifaces != virtual ]]; then for i in ${ifaces//,/ }; do proof "BenchSweep.$i" "$i"; done; fi
+    ;;
+sweep-bad)
+    exe=$1 sw=$2
+    msg=$("$exe" sweep "$sw" --out "$work/sb" --quiet 2>&1)
+    rc=$?
+    if [[ $rc == 2 && $msg =~ \.yaml:[0-9]+:[0-9]+:\ key\ \' && ! -e $work/sb/sweep.csv ]]; then
+        ok "bad sweep: exit 2: $msg"
+    else
+        bad "bad sweep: exit $rc: $msg"
+    fi
     ;;
 *) echo "unknown subcommand $cmd"; exit 2 ;;
 esac

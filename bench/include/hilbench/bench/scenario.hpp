@@ -29,10 +29,12 @@ struct PlantFault {
 };
 
 struct CanFault {
-    enum class Kind { kDrop, kDuplicate, kCorrupt, kSilence, kForeignFlood } kind;
+    enum class Kind { kDrop, kDuplicate, kCorrupt, kDelay, kReorder, kSilence, kForeignFlood } kind;
     double start_s = 0;
     double end_s = 0;
-    double probability = 1;   // per frame (drop, duplicate, corrupt)
+    double probability = 1;   // per frame (drop, duplicate, corrupt, reorder)
+    double delay_s = 0.001;   // delay: every frame held this long (wall clock) before delivery
+    int burst_frames = 0;     // drop: when > 0, exactly this many consecutive frames from start_s are lost
     int bits = 1;             // corrupt: bits flipped per frame
     int frames_per_period = 0;  // foreign flood
     std::string direction = "both";  // to_controller | to_bench | both
