@@ -9,6 +9,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "hilbench/controller/autotune.hpp"
+
 extern char** environ;
 
 namespace hilbench::bench {
@@ -57,7 +59,8 @@ Report::Report(const Scenario& s, const RunOptions& o) : s_(s), o_(o) {
                      "t_s,roll_ref_deg,roll_deg,pitch_ref_deg,pitch_deg,yaw_rate_ref_dps,yaw_rate_dps,yaw_deg,"
                      "p_dps,q_dps,r_dps,motor1_esc,motor2_esc,motor3_esc,motor4_esc,motor5_esc,motor6_esc,"
                      "rotor1_radps,rotor2_radps,rotor3_radps,rotor4_radps,rotor5_radps,rotor6_radps,"
-                     "dist_x_Nm,dist_y_Nm,dist_z_Nm,dhat_x_Nm,dhat_y_Nm,dhat_z_Nm,answered,status_faults\n");
+                     "dist_x_Nm,dist_y_Nm,dist_z_Nm,dhat_x_Nm,dhat_y_Nm,dhat_z_Nm,answered,status_faults,"
+                     "roll_rate_ref_dps,pitch_rate_ref_dps\n");
         std::fflush(csv_);
     }
 }
@@ -76,7 +79,7 @@ void Report::add_row(const Row& r) {
     for (double w : r.rotor_radps) std::fprintf(csv_, ",%.9g", w);
     for (double d : r.dist_Nm) std::fprintf(csv_, ",%.9g", d);
     for (double d : r.dhat_Nm) std::fprintf(csv_, ",%.9g", d);
-    std::fprintf(csv_, ",%d,%u\n", r.answered ? 1 : 0, r.faults);
+    std::fprintf(csv_, ",%d,%u,%.9g,%.9g\n", r.answered ? 1 : 0, r.faults, r.rate_ref_dps[0], r.rate_ref_dps[1]);
     std::fflush(csv_);  // flushed every period: a killed run keeps what it had
 }
 
@@ -93,15 +96,20 @@ std::vector<CheckOutcome> Report::evaluate() const {
         o.limit = c.limit;
         // Error series of the check's axis inside its window.
         auto in_window = [&](const Row& r) { return r.t_s >= c.window_start_s && r.t_s <= c.window_end_s; };
-        auto err = [&](const Row& r, int axis) {
-            return axis == 2 ? r.rate_dps[2] - r.ref_deg[2] : r.euler_deg[axis] - r.ref_deg[axis];
+        // Axes: 0 roll, 1 pitch (deg); 2 yaw rate, 3 roll rate, 4 pitch rate (deg/s).
+        auto ref = [](const Row& r, int axis) { return axis < 3 ? r.ref_deg[axis] : r.rate_ref_dps[axis - 3]; };
+        auto resp = [](const Row& r, int axis) {
+            return axis < 2 ? r.euler_deg[axis] : axis == 2 ? r.rate_dps[2] : r.rate_dps[axis - 3];
         };
+        auto err = [&](const Row& r, int axis) { return resp(r, axis) - ref(r, axis); };
         std::vector<int> axes;
         if (c.axis == "roll") axes = {0};
         if (c.axis == "pitch") axes = {1};
         if (c.axis == "yaw_rate") axes = {2};
+        if (c.axis == "roll_rate") axes = {3};
+        if (c.axis == "pitch_rate") axes = {4};
         if (c.axis == "attitude") axes = {0, 1};
-        const std::string angle_unit = c.axis == "yaw_rate" ? "deg/s" : "deg";
+        const std::string angle_unit = axes.front() >= 2 ? "deg/s" : "deg";
         switch (c.kind) {
             case Check::Kind::kMotorLimit: {
                 double m = 0;
@@ -150,17 +158,17 @@ std::vector<CheckOutcome> Report::evaluate() const {
                 bool found = false;
                 for (std::size_t i = 1; i < rows_.size(); ++i) {
                     if (!in_window(rows_[i])) continue;
-                    if (rows_[i].ref_deg[a] != rows_[i - 1].ref_deg[a]) {
+                    if (ref(rows_[i], a) != ref(rows_[i - 1], a)) {
                         i0 = i;
-                        before = rows_[i - 1].ref_deg[a];
-                        after = rows_[i].ref_deg[a];
+                        before = ref(rows_[i - 1], a);
+                        after = ref(rows_[i], a);
                         found = true;
                         break;
                     }
                 }
                 std::size_t i1 = rows_.size();
                 for (std::size_t i = i0 + 1; found && i < rows_.size(); ++i) {
-                    if (!in_window(rows_[i]) || rows_[i].ref_deg[a] != after) {
+                    if (!in_window(rows_[i]) || ref(rows_[i], a) != after) {
                         i1 = i;
                         break;
                     }
@@ -172,7 +180,7 @@ std::vector<CheckOutcome> Report::evaluate() const {
                     break;
                 }
                 const double step = after - before;
-                auto y = [&](std::size_t i) { return a == 2 ? rows_[i].rate_dps[2] : rows_[i].euler_deg[a]; };
+                auto y = [&](std::size_t i) { return resp(rows_[i], a); };
                 if (c.kind == Check::Kind::kOvershoot) {
                     double peak = 0;
                     for (std::size_t i = i0; i < i1; ++i) peak = std::max(peak, (y(i) - after) * (step > 0 ? 1 : -1));
@@ -236,6 +244,18 @@ std::vector<CheckOutcome> Report::evaluate() const {
                 o.passed = o.detail.empty() && o.value <= c.limit;
                 break;
             }
+            case Check::Kind::kAutotuneCompleted:
+                o.unit = "s";
+                if (autotune_.done_at_s >= 0) {
+                    o.value = autotune_.done_at_s;
+                } else {
+                    o.value = rows_.empty() ? 0 : rows_.back().t_s;
+                    o.detail = autotune_.frames == 0          ? "the controller sent no CTRL_AUTOTUNE frame"
+                               : autotune_.failed_at_s >= 0 ? "the controller reported a failed identification"
+                                                            : "the identification did not finish";
+                }
+                o.passed = o.detail.empty() && o.value <= c.limit;
+                break;
         }
         o.as_expected = o.passed == (c.expect == "pass");
         out.push_back(o);
@@ -255,6 +275,20 @@ void Report::write_summary(const std::string& verdict, int exit_code, const std:
     j["mode"] = s_.mode;
     j["interface"] = o_.iface;
     j["controller"] = {{"kind", s_.controller_kind}, {"gains", s_.gains_path}, {"process", o_.controller}};
+    // What the scenario injected, so that the verdict names the fault.
+    j["injected_faults"] = json::array();
+    static const char* const plant_kinds[] = {"rotor_efficiency", "rotor_failure", "payload", "sensor_bias",
+                                              "sensor_nan", "sensor_freeze"};
+    static const char* const can_kinds[] = {"drop", "duplicate", "corrupt", "delay", "reorder", "silence", "foreign_flood"};
+    for (const auto& f : s_.plant_faults) {
+        json e = {{"kind", plant_kinds[static_cast<int>(f.kind)]}, {"start_s", f.at_s}};
+        if (f.duration_s < 1e299) e["end_s"] = f.at_s + f.duration_s;
+        j["injected_faults"].push_back(e);
+    }
+    for (const auto& f : s_.can_faults) {
+        j["injected_faults"].push_back({{"kind", std::string("can_") + can_kinds[static_cast<int>(f.kind)]},
+                                        {"start_s", f.start_s}, {"end_s", f.end_s}, {"direction", f.direction}});
+    }
     j["checks"] = json::array();
     for (const auto& c : checks) {
         j["checks"].push_back({{"name", c.name}, {"passed", c.passed}, {"as_expected", c.as_expected},
@@ -295,12 +329,66 @@ void Report::write_summary(const std::string& verdict, int exit_code, const std:
     m["latency_us"] = {{"p50", percentile(latency_us, 0.5)}, {"p99", percentile(latency_us, 0.99)},
                        {"max", latency_us.empty() ? 0 : *std::max_element(latency_us.begin(), latency_us.end())}};
     m["controller_compute_us_max"] = max_compute_us_;
+    m["unencodable_frames"] = unencodable_frames;
+    if (unencodable_frames > 0) m["first_unencodable_s"] = first_unencodable_s;
+    {
+        double e[3] = {0, 0, 0};
+        for (const auto& r : rows_) {
+            const double d[3] = {r.rate_dps[0] - r.rate_ref_dps[0], r.rate_dps[1] - r.rate_ref_dps[1],
+                                 r.rate_dps[2] - r.ref_deg[2]};
+            for (int a = 0; a < 3; ++a) e[a] += d[a] * d[a];
+        }
+        const double nr = rows_.empty() ? 1.0 : static_cast<double>(rows_.size());
+        m["mse_rate_dps2"] = {{"roll_rate", e[0] / nr}, {"pitch_rate", e[1] / nr}, {"yaw_rate", e[2] / nr}};
+    }
+    if (autotune_.frames > 0) {
+        m["autotune"] = {{"state", autotune_.state == 1 ? "done" : autotune_.state == 2 ? "failed" : "running"},
+                         {"Kp", autotune_.Kp}, {"delay_s", autotune_.delay_s}, {"period_s", autotune_.period_s},
+                         {"done_at_s", autotune_.done_at_s}};
+    }
     m["sim_s"] = sim_s;
     m["wall_s"] = wall_s;
     m["realtime_factor"] = wall_s > 0 ? sim_s / wall_s : 0;
     j["metrics"] = m;
     if (!plots_note_.empty()) j["plots_note"] = plots_note_;
     write_file(o_.out_dir + "/summary.json", j.dump(2) + "\n");
+}
+
+void Report::on_unencodable(double t_s, int, can::CodecStatus) {
+    if (unencodable_frames++ == 0) first_unencodable_s = t_s;
+}
+
+void Report::on_autotune(double t_s, int state, double Kp, double delay_s, double period_s) {
+    ++autotune_.frames;
+    autotune_.state = state;
+    if (state == 1 && autotune_.done_at_s < 0) {
+        autotune_.done_at_s = t_s;
+        autotune_.Kp = Kp;
+        autotune_.delay_s = delay_s;
+        autotune_.period_s = period_s;
+    }
+    if (state == 2 && autotune_.failed_at_s < 0) autotune_.failed_at_s = t_s;
+}
+
+void Report::write_autotune() const {
+    if (autotune_.frames == 0) return;
+    using nlohmann::json;
+    json j;
+    j["scenario"] = s_.name;
+    j["state"] = autotune_.done_at_s >= 0 ? "done" : autotune_.failed_at_s >= 0 ? "failed" : "running";
+    if (autotune_.done_at_s >= 0) {
+        // The controller identified G(s) = Kp e^(-ds)/s (eqs. 19-22); the gains
+        // follow from eq. (23) with the scenario's beta, as section 3.2 does.
+        const auto g = controller::tune_from_ipd(controller::IpdModel{autotune_.Kp, autotune_.delay_s}, s_.autotune_beta);
+        j["done_at_s"] = autotune_.done_at_s;
+        j["model"] = {{"Kp", autotune_.Kp}, {"delay_s", autotune_.delay_s}, {"period_s", autotune_.period_s},
+                      {"omega1_radps", autotune_.period_s > 0 ? 2 * 3.141592653589793 / autotune_.period_s : 0.0}};
+        j["beta"] = s_.autotune_beta;
+        j["gains_eq23"] = {{"Kc", g.Kc}, {"tauI_s", g.tauI_s}, {"tauD_s", g.tauD_s}};
+        j["paper"] = {{"Kp", 0.9675}, {"delay_s", 0.108}, {"Kc", 3.61}, {"tauI_s", 0.2}, {"tauD_s", 0.0019},
+                      {"note", "Table 2 / section 4.2; its tauI and tauD are not eq. (23)'s, see docs/controller.md"}};
+    }
+    write_file(o_.out_dir + "/autotune.json", j.dump(2) + "\n");
 }
 
 void Report::write_summary_incomplete() { write_summary("incomplete", -1, "run in progress or killed", {}); }
@@ -349,6 +437,9 @@ void Report::write_plots() {
        << "plot '" << dir << "/signals.csv' every ::1 using 1:4 with lines title 'reference', '' every ::1 using 1:5 with lines title 'pitch'\n"
        << "set output '" << dir << "/plots/yaw_rate.png'\nset ylabel 'yaw rate [deg/s]'\n"
        << "plot '" << dir << "/signals.csv' every ::1 using 1:6 with lines title 'reference', '' every ::1 using 1:7 with lines title 'yaw rate'\n"
+       << "set output '" << dir << "/plots/rates.png'\nset ylabel 'body rate [deg/s]'\n"
+       << "plot '" << dir << "/signals.csv' every ::1 using 1:32 with lines title 'p* (rate mode)', '' every ::1 using 1:9 with lines title 'p', "
+       << "'' every ::1 using 1:33 with lines title 'q* (rate mode)', '' every ::1 using 1:10 with lines title 'q'\n"
        << "set output '" << dir << "/plots/motors.png'\nset ylabel 'ESC command'\nset yrange [-0.05:1.05]\n"
        << "plot for [i=12:17] '" << dir << "/signals.csv' every ::1 using 1:i with lines title sprintf('motor %d', i-11), "
        << "1.0 with lines dt 2 lc 'black' title 'limit', 0.0 with lines dt 2 lc 'black' notitle\n"
@@ -391,6 +482,7 @@ RunResult Report::finish(const std::string& early_stop_cause) {
         }
     }
     write_plots();
+    write_autotune();
     write_junit(checks, early_stop_cause);
     write_summary(r.verdict, r.exit_code, r.cause, checks);
     return r;

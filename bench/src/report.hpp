@@ -9,12 +9,14 @@
 
 #include "hilbench/bench/runner.hpp"
 #include "hilbench/bench/scenario.hpp"
+#include "hilbench/can_protocol/codec.hpp"
 
 namespace hilbench::bench {
 
 struct Row {
     double t_s = 0;
     double ref_deg[3] = {0, 0, 0};    // roll, pitch (deg), yaw rate (deg/s)
+    double rate_ref_dps[2] = {0, 0};  // p*, q* (deg/s), control: rate only
     double euler_deg[3] = {0, 0, 0};
     double rate_dps[3] = {0, 0, 0};
     double motor[6] = {0, 0, 0, 0, 0, 0};
@@ -42,6 +44,10 @@ public:
     void write_summary_incomplete();
     void add_row(const Row& r);
     void on_status(double t_s, std::uint8_t faults, std::uint16_t compute_us);
+    // A sensor-set frame the encoder refused (e.g. a NaN sensor value): not sent.
+    void on_unencodable(double t_s, int frame_index, can::CodecStatus why);
+    // A CTRL_AUTOTUNE frame: state 0 running, 1 done, 2 failed.
+    void on_autotune(double t_s, int state, double Kp, double delay_s, double period_s);
     RunResult finish(const std::string& early_stop_cause);
     void finish_incomplete(const RunResult& r);
 
@@ -58,8 +64,17 @@ public:
         std::uint64_t dropped, duplicated, corrupted, silenced, delayed, reordered;
     } injected{0, 0, 0, 0, 0, 0};
 
+    std::uint64_t unencodable_frames = 0;
+    double first_unencodable_s = -1;
+
 private:
     std::vector<CheckOutcome> evaluate() const;
+    void write_autotune() const;
+    struct Autotune {
+        int state = -1;  // none seen
+        double Kp = 0, delay_s = 0, period_s = 0, done_at_s = -1, failed_at_s = -1;
+        std::uint64_t frames = 0;
+    } autotune_;
     void write_summary(const std::string& verdict, int exit_code, const std::string& cause,
                        const std::vector<CheckOutcome>& checks) const;
     void write_junit(const std::vector<CheckOutcome>& checks, const std::string& cause) const;

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -152,14 +153,14 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
     const std::string iface_name = o.iface == "virtual" ? "vbus0" : o.iface;
     if (o.iface == "virtual") {
         vbus = can::VirtualBus::create("vbus0");
-        raw = vbus->attach({{0x110, 0x7FC}});
-        node_port = vbus->attach({{0x100, 0x7FC}});
+        raw = vbus->attach({{can::kControllerIdBase, can::kIdGroupMask}});
+        node_port = vbus->attach({{can::kBenchIdBase, can::kIdGroupMask}});
         inproc = std::make_unique<node::ControllerNode>(gains);
         node_thread = std::thread([&] { inproc->run_lockstep(*node_port, node_stop); });
     } else {
         can::SocketCanOptions so;
         so.interface_name = o.iface;
-        so.filters = {{0x110, 0x7FC}};  // the controller's frames only; all else is dropped by the kernel
+        so.filters = {{can::kControllerIdBase, can::kIdGroupMask}};  // the controller's frames only; all else is dropped by the kernel
         can::TransportStatus st{};
         auto sock = can::SocketCan::open(so, st, err);
         if (!sock) {
@@ -235,7 +236,8 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
     plant::Inputs in;
     in.esc_cmd = plant::RotorVec::Constant(hover_cmd);
 
-    const int expected_frames = gains.kind == node::ControllerKind::kSmcDobPid ? 4 : 3;
+    const int expected_frames = (gains.kind == node::ControllerKind::kSmcDobPid ? 4 : 3) +
+                                (s.control == "relay_autotune" ? 1 : 0);
     const long n_steps = std::lround(s.duration_s / s.dt_s);
     const double t_wall0 = mono_s();
     // Realtime: each period ends at an absolute CLOCK_MONOTONIC deadline
@@ -250,6 +252,11 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
     std::uint8_t last_faults = 0;
     std::uint64_t flood_seq = 0;
     bool interrupted = false;
+    plant::Measurement frozen;
+    bool frozen_valid = false;
+    const can::Mode run_mode = s.control == "rate"             ? can::Mode::kRate
+                               : s.control == "relay_autotune" ? can::Mode::kRelayAutotune
+                                                               : can::Mode::kRun;
 
     for (long k = 0; k < n_steps; ++k) {
         if (stop.load()) {
@@ -282,14 +289,36 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
                     sensors.set_parameters(sp);
                     break;
                 }
+                case PlantFault::Kind::kSensorNan:
+                case PlantFault::Kind::kSensorFreeze: break;  // applied to each measurement below
             }
             plant.model().set_health(health);
         }
-        const plant::Measurement meas = sensors.measure(plant.state());
+        plant::Measurement meas = sensors.measure(plant.state());
+        // Sensor faults act on what the controller is sent, not on the plant.
+        for (std::size_t i = 0; i < s.plant_faults.size(); ++i) {
+            const auto& pf = s.plant_faults[i];
+            const bool on = t >= pf.at_s && t < pf.at_s + pf.duration_s;
+            if (pf.kind == PlantFault::Kind::kSensorFreeze) {
+                if (!on) {
+                    frozen_valid = false;
+                } else if (!frozen_valid) {
+                    frozen = meas;  // the value at the fault's start is held
+                    frozen_valid = true;
+                } else {
+                    meas = frozen;
+                }
+            } else if (pf.kind == PlantFault::Kind::kSensorNan && on) {
+                (pf.signal < 3 ? meas.euler_rad(pf.signal) : meas.omega_B_radps(pf.signal - 3)) =
+                    std::numeric_limits<double>::quiet_NaN();
+            }
+        }
         const double lim = s.reference_limit_rad;
         const double roll_ref = std::clamp(reference_at(s.roll_ref, t), -lim, lim);
         const double pitch_ref = std::clamp(reference_at(s.pitch_ref, t), -lim, lim);
         const double yaw_rate_ref = std::clamp(reference_at(s.yaw_rate_ref, t), -10.0, 10.0);
+        const double roll_rate_ref = std::clamp(reference_at(s.roll_rate_ref, t), -10.0, 10.0);
+        const double pitch_rate_ref = std::clamp(reference_at(s.pitch_rate_ref, t), -10.0, 10.0);
         const double throttle = s.throttle_hover ? hover_cmd : reference_at(s.throttle_ref, t);
         in.disturbance_torque_B_Nm = dist.sample(t);
 
@@ -298,15 +327,27 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
         const auto step = static_cast<std::uint32_t>(k);
         const std::uint8_t ctr = can::counter_for_step(step);
         can::Frame frames[4];
+        can::CodecStatus enc[4];
+        // std::clamp keeps a NaN a NaN: a non-finite sensor value is refused
+        // by the encoder (kNonFinite) and that frame is not sent.
         auto clip = [](double v, double a) { return std::clamp(v, -a, a); };
-        can::encode(can::Attitude{clip(meas.euler_rad(0), 3.1416), clip(meas.euler_rad(1), 1.5708),
-                                  clip(wrap_pi(meas.euler_rad(2)), 3.1416)}, ctr, frames[0]);
-        can::encode(can::Rates{clip(meas.omega_B_radps(0), 30), clip(meas.omega_B_radps(1), 30),
-                               clip(meas.omega_B_radps(2), 30)}, ctr, frames[1]);
-        can::encode(can::Setpoint{roll_ref, pitch_ref, yaw_rate_ref}, ctr, frames[2]);
-        can::encode(can::BenchSync{step, can::Mode::kRun, std::clamp(throttle, 0.0, 1.0)}, frames[3]);
+        enc[0] = can::encode(can::Attitude{clip(meas.euler_rad(0), 3.1416), clip(meas.euler_rad(1), 1.5708),
+                                           clip(wrap_pi(meas.euler_rad(2)), 3.1416)}, ctr, frames[0]);
+        enc[1] = can::encode(can::Rates{clip(meas.omega_B_radps(0), 30), clip(meas.omega_B_radps(1), 30),
+                                        clip(meas.omega_B_radps(2), 30)}, ctr, frames[1]);
+        if (run_mode == can::Mode::kRate) {
+            enc[2] = can::encode(can::RateSetpoint{roll_rate_ref, pitch_rate_ref, yaw_rate_ref}, ctr, frames[2]);
+        } else {
+            enc[2] = can::encode(can::Setpoint{roll_ref, pitch_ref, yaw_rate_ref}, ctr, frames[2]);
+        }
+        enc[3] = can::encode(can::BenchSync{step, run_mode, std::clamp(throttle, 0.0, 1.0)}, frames[3]);
         const std::int64_t t_send = realtime_ns();
-        for (const auto& f : frames) {
+        for (int fi = 0; fi < 4; ++fi) {
+            const auto& f = frames[fi];
+            if (enc[fi] != can::CodecStatus::kOk) {
+                report.on_unencodable(t, fi, enc[fi]);
+                continue;
+            }
             if (bus.send(f) != can::TransportStatus::kOk) {
                 return infra("send failed on " + iface_name + ": " + bus.last_error() + " at t = " + std::to_string(t) + " s");
             }
@@ -381,6 +422,9 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
             } else if (&def == &can::message(can::Msg::kCtrlDob)) {
                 for (int i = 0; i < 3; ++i) dhat[i] = d.values[i];
                 ++got;
+            } else if (&def == &can::message(can::Msg::kCtrlAutotune)) {
+                report.on_autotune(t, static_cast<int>(d.values[0]), d.values[1], d.values[2], d.values[3]);
+                ++got;
             }
         }
         const bool answered = got_a && got_b;
@@ -405,6 +449,8 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
         row.ref_deg[0] = roll_ref * kRad2Deg;
         row.ref_deg[1] = pitch_ref * kRad2Deg;
         row.ref_deg[2] = yaw_rate_ref * kRad2Deg;
+        row.rate_ref_dps[0] = roll_rate_ref * kRad2Deg;
+        row.rate_ref_dps[1] = pitch_rate_ref * kRad2Deg;
         for (int i = 0; i < 3; ++i) {
             row.euler_deg[i] = r.state.euler_rad(i) * kRad2Deg;
             row.rate_dps[i] = r.state.omega_B_radps(i) * kRad2Deg;
@@ -439,6 +485,11 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
     report.frames_tx = logged.frames_tx();
     report.frames_rx = logged.frames_rx();
     report.fault_start_s = bus.first_fault_start_s();
+    for (const auto& pf : s.plant_faults) {
+        if (pf.kind == PlantFault::Kind::kSensorNan || pf.kind == PlantFault::Kind::kSensorFreeze) {
+            report.fault_start_s = std::min(report.fault_start_s, pf.at_s);
+        }
+    }
     report.injected = {bus.dropped, bus.duplicated, bus.corrupted, bus.silenced, bus.delayed, bus.reordered};
     cleanup();
     log.reset();

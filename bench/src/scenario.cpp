@@ -154,7 +154,7 @@ void read_faults(const YAML::Node& root, const std::string& file, Scenario& s) {
     if (!list.IsSequence()) throw error_at(list, file, "faults", "expected a list");
     for (const auto& f : list) {
         static const char* const keys[] = {"kind", "at_s", "rotor", "efficiency", "mass_kg", "offset_m",
-                                           "angle_bias_deg", "rate_bias_dps", nullptr};
+                                           "angle_bias_deg", "rate_bias_dps", "duration_s", "signal", nullptr};
         reject_unknown_keys(f, keys, file, "a fault");
         PlantFault pf{};
         const std::string kind = config::read_string(f, "kind", "", true, file);
@@ -173,8 +173,26 @@ void read_faults(const YAML::Node& root, const std::string& file, Scenario& s) {
             pf.kind = PlantFault::Kind::kSensorBias;
             pf.angle_bias_rad = read_vec3(f, "angle_bias_deg", -90, 90, kDeg, file);
             pf.rate_bias_radps = read_vec3(f, "rate_bias_dps", -1000, 1000, kDeg, file);
+        } else if (kind == "sensor_nan" || kind == "sensor_freeze") {
+            pf.kind = kind == "sensor_nan" ? PlantFault::Kind::kSensorNan : PlantFault::Kind::kSensorFreeze;
+            pf.duration_s = read_number(f, NumberSpec{"duration_s", "s", 1e-6, 1e6, false, 1e6}, file);
+            if (pf.kind == PlantFault::Kind::kSensorNan) {
+                static const char* const names[] = {"roll", "pitch", "yaw", "p", "q", "r"};
+                const std::string sig = config::read_string(f, "signal", "", true, file);
+                pf.signal = -1;
+                for (int i = 0; i < 6; ++i) {
+                    if (sig == names[i]) pf.signal = i;
+                }
+                if (pf.signal < 0) throw error_at(f["signal"], file, "signal", "expected roll, pitch, yaw, p, q or r");
+            }
         } else {
-            throw error_at(f["kind"], file, "kind", "expected rotor_efficiency, rotor_failure, payload or sensor_bias");
+            throw error_at(f["kind"], file, "kind",
+                           "expected rotor_efficiency, rotor_failure, payload, sensor_bias, sensor_nan or sensor_freeze");
+        }
+        if ((f["duration_s"] || f["signal"]) && pf.kind != PlantFault::Kind::kSensorNan &&
+            pf.kind != PlantFault::Kind::kSensorFreeze) {
+            throw error_at(f["duration_s"] ? f["duration_s"] : f["signal"], file, f["duration_s"] ? "duration_s" : "signal",
+                           "only sensor_nan and sensor_freeze faults take this key");
         }
         s.plant_faults.push_back(pf);
     }
@@ -232,8 +250,9 @@ void read_checks(const YAML::Node& root, const std::string& file, Scenario& s) {
         const std::string kind = config::read_string(c, "kind", "", true, file);
         ch.name = config::read_string(c, "name", kind, false, file);
         ch.axis = config::read_string(c, "axis", "attitude", false, file);
-        if (ch.axis != "roll" && ch.axis != "pitch" && ch.axis != "yaw_rate" && ch.axis != "attitude") {
-            throw error_at(c["axis"], file, "axis", "expected roll, pitch, yaw_rate or attitude");
+        if (ch.axis != "roll" && ch.axis != "pitch" && ch.axis != "yaw_rate" && ch.axis != "attitude" &&
+            ch.axis != "roll_rate" && ch.axis != "pitch_rate") {
+            throw error_at(c["axis"], file, "axis", "expected roll, pitch, yaw_rate, attitude, roll_rate or pitch_rate");
         }
         ch.expect = config::read_string(c, "expect", "pass", false, file);
         if (ch.expect != "pass" && ch.expect != "fail") {
@@ -256,6 +275,7 @@ void read_checks(const YAML::Node& root, const std::string& file, Scenario& s) {
             {"consecutive_lost", Check::Kind::kConsecutiveLost, "periods", 1e9},
             {"latency_p99", Check::Kind::kLatencyP99, "us", 1e9},
             {"fault_detected", Check::Kind::kFaultDetected, "periods", 1e6},
+            {"autotune_completed", Check::Kind::kAutotuneCompleted, "s", 1e6},
         };
         bool found = false;
         for (const auto& k : kinds) {
@@ -268,7 +288,7 @@ void read_checks(const YAML::Node& root, const std::string& file, Scenario& s) {
         if (!found) {
             throw error_at(c["kind"], file, "kind",
                            "expected motor_limit, mse, max_abs_error, overshoot, settling_time, steady_state_error, "
-                           "deadline_misses, consecutive_lost, latency_p99 or fault_detected");
+                           "deadline_misses, consecutive_lost, latency_p99, fault_detected or autotune_completed");
         }
         if (const YAML::Node w = c["window_s"]) {
             if (!w.IsSequence() || w.size() != 2) throw error_at(w, file, "window_s", "expected [start_s, end_s]");
@@ -303,7 +323,8 @@ Scenario load_scenario(const std::string& path) {
     if (!root.IsMap()) throw error_at(root, path, "", "expected a mapping at the top level");
     static const char* const keys[] = {"name", "description", "expect", "vehicle", "controller", "mode", "duration_s",
                                        "control_period_s", "answer_timeout_s", "silence_limit_periods", "references",
-                                       "disturbances", "faults", "sensors", "can_faults", "checks", nullptr};
+                                       "disturbances", "faults", "sensors", "can_faults", "checks", "control",
+                                       "autotune", nullptr};
     reject_unknown_keys(root, keys, path, "the scenario");
     Scenario s;
     s.path = path;
@@ -325,6 +346,15 @@ Scenario load_scenario(const std::string& path) {
     s.gains_path = resolve_file(ctrl, "gains", path);
     s.mode = config::read_string(root, "mode", "lockstep", false, path);
     if (s.mode != "lockstep" && s.mode != "realtime") throw error_at(root["mode"], path, "mode", "expected lockstep or realtime");
+    s.control = config::read_string(root, "control", "attitude", false, path);
+    if (s.control != "attitude" && s.control != "rate" && s.control != "relay_autotune") {
+        throw error_at(root["control"], path, "control", "expected attitude, rate or relay_autotune");
+    }
+    if (const YAML::Node at = root["autotune"]) {
+        static const char* const akeys[] = {"beta", nullptr};
+        reject_unknown_keys(at, akeys, path, "autotune");
+        s.autotune_beta = read_number(at, NumberSpec{"beta", "1", 0.01, 100, false, 4}, path);
+    }
     s.duration_s = read_number(root, NumberSpec{"duration_s", "s", 0.01, 86400, true, 0}, path);
     s.dt_s = read_number(root, NumberSpec{"control_period_s", "s", 1e-4, 0.1, false, 0.008}, path);
     s.answer_timeout_s = read_number(root, NumberSpec{"answer_timeout_s", "s", 1e-3, 60, false, 0.5}, path);
@@ -333,11 +363,25 @@ Scenario load_scenario(const std::string& path) {
 
     const YAML::Node refs = root["references"];
     if (refs) {
-        static const char* const rkeys[] = {"roll_deg", "pitch_deg", "yaw_rate_dps", "throttle", "limit_deg", nullptr};
+        static const char* const rkeys[] = {"roll_deg", "pitch_deg", "yaw_rate_dps", "throttle", "limit_deg",
+                                            "roll_rate_dps", "pitch_rate_dps", nullptr};
         reject_unknown_keys(refs, rkeys, path, "references");
         s.roll_ref = read_steps(refs, "roll_deg", kDeg, -90, 90, "deg", path);
         s.pitch_ref = read_steps(refs, "pitch_deg", kDeg, -90, 90, "deg", path);
         s.yaw_rate_ref = read_steps(refs, "yaw_rate_dps", kDeg, -500, 500, "deg/s", path);
+        // Rate references: within the DBC's +-10 rad/s; the controller limits them further.
+        s.roll_rate_ref = read_steps(refs, "roll_rate_dps", kDeg, -570, 570, "deg/s", path);
+        s.pitch_rate_ref = read_steps(refs, "pitch_rate_dps", kDeg, -570, 570, "deg/s", path);
+        const bool has_att = refs["roll_deg"] || refs["pitch_deg"];
+        const bool has_rate = refs["roll_rate_dps"] || refs["pitch_rate_dps"];
+        if (has_rate && s.control != "rate") {
+            throw error_at(refs[refs["roll_rate_dps"] ? "roll_rate_dps" : "pitch_rate_dps"], path, "roll_rate_dps",
+                           "rate references need control: rate");
+        }
+        if (has_att && s.control == "rate") {
+            throw error_at(refs[refs["roll_deg"] ? "roll_deg" : "pitch_deg"], path, "roll_deg",
+                           "control: rate takes roll_rate_dps and pitch_rate_dps, not attitude references");
+        }
         const YAML::Node thr = refs["throttle"];
         if (thr && thr.IsScalar() && thr.Scalar() == "hover") {
             s.throttle_hover = true;

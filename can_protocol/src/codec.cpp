@@ -193,6 +193,37 @@ CodecStatus encode(const DobEstimate& v, std::uint8_t counter, Frame& out) noexc
     return encode(message(Msg::kCtrlDob), v.d_Nm, 3, counter, out);
 }
 
+CodecStatus encode(const RateSetpoint& v, std::uint8_t counter, Frame& out) noexcept {
+    const double vals[] = {v.p_ref_radps, v.q_ref_radps, v.r_ref_radps};
+    return encode(message(Msg::kBenchRateSetpoint), vals, 3, counter, out);
+}
+CodecStatus encode(const AutotuneReport& v, std::uint8_t counter, Frame& out) noexcept {
+    const double vals[] = {static_cast<double>(static_cast<std::uint8_t>(v.state)), v.Kp, v.delay_s, v.period_s};
+    return encode(message(Msg::kCtrlAutotune), vals, 4, counter, out);
+}
+
+CodecStatus decode(const Frame& f, RateSetpoint& v, std::uint8_t& counter) noexcept {
+    Decoded d;
+    const CodecStatus st = decode_as(f, Msg::kBenchRateSetpoint, d);
+    if (st == CodecStatus::kOk) {
+        v = RateSetpoint{d.values[0], d.values[1], d.values[2]};
+        counter = d.counter;
+    }
+    return st;
+}
+CodecStatus decode(const Frame& f, AutotuneReport& v, std::uint8_t& counter) noexcept {
+    Decoded d;
+    const CodecStatus st = decode_as(f, Msg::kCtrlAutotune, d);
+    if (st == CodecStatus::kOk) {
+        v.state = static_cast<AutotuneState>(static_cast<std::uint8_t>(d.values[0]));
+        v.Kp = d.values[1];
+        v.delay_s = d.values[2];
+        v.period_s = d.values[3];
+        counter = d.counter;
+    }
+    return st;
+}
+
 CodecStatus decode(const Frame& f, BenchSync& v, std::uint8_t& counter) noexcept {
     Decoded d;
     const CodecStatus st = decode_as(f, Msg::kBenchSync, d);

@@ -11,7 +11,7 @@ constexpr double kEsc = 2e-5;  // ESC command LSB: 50000 counts = full scale
 constexpr SignalDef kSync[] = {
     {"SYNC_CRC", 0, 8, false, 1, 0, 0, 255, ""},
     {"SYNC_Counter", 8, 4, false, 1, 0, 0, 15, ""},
-    {"SYNC_Mode", 12, 4, false, 1, 0, 0, 3, ""},
+    {"SYNC_Mode", 12, 4, false, 1, 0, 0, 4, ""},
     {"SYNC_StepIndex", 16, 32, false, 1, 0, 0, 4294967295.0, ""},
     {"SYNC_Throttle", 48, 16, false, kEsc, 0, 0, 1, "1"},
 };
@@ -36,6 +36,13 @@ constexpr SignalDef kSetpoint[] = {
     {"SP_PitchRef", 32, 16, true, 1e-4, 0, -0.5236, 0.5236, "rad"},
     {"SP_YawRateRef", 48, 16, true, 1e-3, 0, -10, 10, "rad/s"},
 };
+constexpr SignalDef kRateSetpoint[] = {
+    {"RSP_CRC", 0, 8, false, 1, 0, 0, 255, ""},
+    {"RSP_Counter", 8, 4, false, 1, 0, 0, 15, ""},
+    {"RSP_P", 16, 16, true, 1e-3, 0, -10, 10, "rad/s"},
+    {"RSP_Q", 32, 16, true, 1e-3, 0, -10, 10, "rad/s"},
+    {"RSP_R", 48, 16, true, 1e-3, 0, -10, 10, "rad/s"},
+};
 constexpr SignalDef kMotorsA[] = {
     {"MA_CRC", 0, 8, false, 1, 0, 0, 255, ""},
     {"MA_Counter", 8, 4, false, 1, 0, 0, 15, ""},
@@ -53,7 +60,7 @@ constexpr SignalDef kMotorsB[] = {
 constexpr SignalDef kStatus[] = {
     {"ST_CRC", 0, 8, false, 1, 0, 0, 255, ""},
     {"ST_Counter", 8, 4, false, 1, 0, 0, 15, ""},
-    {"ST_Mode", 12, 4, false, 1, 0, 0, 3, ""},
+    {"ST_Mode", 12, 4, false, 1, 0, 0, 4, ""},
     {"ST_Faults", 16, 8, false, 1, 0, 0, 255, ""},
     {"ST_StepEcho", 24, 24, false, 1, 0, 0, 16777215, ""},
     {"ST_ComputeTime", 48, 16, false, 1, 0, 0, 65535, "us"},
@@ -64,6 +71,14 @@ constexpr SignalDef kDob[] = {
     {"DOB_X", 16, 16, true, 1e-4, 0, -3, 3, "N.m"},
     {"DOB_Y", 32, 16, true, 1e-4, 0, -3, 3, "N.m"},
     {"DOB_Z", 48, 16, true, 1e-4, 0, -3, 3, "N.m"},
+};
+constexpr SignalDef kAutotune[] = {
+    {"AT_CRC", 0, 8, false, 1, 0, 0, 255, ""},
+    {"AT_Counter", 8, 4, false, 1, 0, 0, 15, ""},
+    {"AT_State", 12, 2, false, 1, 0, 0, 2, ""},
+    {"AT_Kp", 16, 16, false, 1e-4, 0, 0, 6.5535, "1"},
+    {"AT_Delay", 32, 16, false, 1e-5, 0, 0, 0.65535, "s"},
+    {"AT_Period", 48, 16, false, 1e-4, 0, 0, 6.5535, "s"},
 };
 
 template <std::size_t N>
@@ -76,10 +91,12 @@ constexpr MessageDef kMessages[kMessageCount] = {
     {"BENCH_ATTITUDE", 0x101, 8, 0xB101, 8, Node::kBench, kAttitude, count(kAttitude)},
     {"BENCH_RATES", 0x102, 8, 0xB102, 8, Node::kBench, kRates, count(kRates)},
     {"BENCH_SETPOINT", 0x103, 8, 0xB103, 8, Node::kBench, kSetpoint, count(kSetpoint)},
+    {"BENCH_RATE_SETPOINT", 0x104, 8, 0xB104, 8, Node::kBench, kRateSetpoint, count(kRateSetpoint)},
     {"CTRL_MOTORS_A", 0x110, 8, 0xB110, 8, Node::kController, kMotorsA, count(kMotorsA)},
     {"CTRL_MOTORS_B", 0x111, 8, 0xB111, 8, Node::kController, kMotorsB, count(kMotorsB)},
     {"CTRL_STATUS", 0x112, 8, 0xB112, 8, Node::kController, kStatus, count(kStatus)},
     {"CTRL_DOB", 0x113, 8, 0xB113, 8, Node::kController, kDob, count(kDob)},
+    {"CTRL_AUTOTUNE", 0x114, 8, 0xB114, 8, Node::kController, kAutotune, count(kAutotune)},
 };
 
 }  // namespace

@@ -102,6 +102,46 @@ TEST(CodecGolden, Dob) {
     expect_bytes(f, {0xEF, 0x07, 0x64, 0x00, 0x38, 0xFF, 0x88, 0x13});
 }
 
+TEST(CodecGolden, RateSetpoint) {
+    Frame f;
+    // 1.5 rad/s -> 1500 = 0x05DC; -2.0 -> -2000 = 0xF830; 0.25 -> 250 = 0x00FA; counter 6.
+    ASSERT_EQ(encode(RateSetpoint{1.5, -2.0, 0.25}, 6, f), CodecStatus::kOk);
+    EXPECT_EQ(f.id, 0x104u);
+    expect_bytes(f, {0x8C, 0x06, 0xDC, 0x05, 0x30, 0xF8, 0xFA, 0x00});
+}
+
+TEST(CodecGolden, SyncInRateMode) {
+    Frame f;
+    // As CodecGolden.BenchSync with mode rate (4) in bits 12..15 -> byte 1 = 0x45.
+    ASSERT_EQ(encode(BenchSync{0x12345, Mode::kRate, 0.5}, f), CodecStatus::kOk);
+    expect_bytes(f, {0x5D, 0x45, 0x45, 0x23, 0x01, 0x00, 0xA8, 0x61});
+}
+
+TEST(CodecGolden, Autotune) {
+    Frame f;
+    // counter 10 in bits 8..11, state done (1) in bits 12..13 -> byte 1 = 0x1A;
+    // Kp 0.961 / 1e-4 = 9610 = 0x258A; d 0.041 s / 1e-5 = 4100 = 0x1004;
+    // period 2.33 s / 1e-4 = 23300 = 0x5B04.
+    ASSERT_EQ(encode(AutotuneReport{AutotuneState::kDone, 0.961, 0.041, 2.33}, 10, f), CodecStatus::kOk);
+    EXPECT_EQ(f.id, 0x114u);
+    expect_bytes(f, {0x3D, 0x1A, 0x8A, 0x25, 0x04, 0x10, 0x04, 0x5B});
+    // Bits 14..15 are reserved: setting one is an error, not a state 4..7.
+    Frame bad = frame_of(0x114, {0x3D, 0x5A, 0x8A, 0x25, 0x04, 0x10, 0x04, 0x5B});
+    AutotuneReport r;
+    std::uint8_t ctr = 0;
+    EXPECT_NE(decode(bad, r, ctr), CodecStatus::kOk);
+    ASSERT_EQ(decode(f, r, ctr), CodecStatus::kOk);
+    EXPECT_EQ(r.state, AutotuneState::kDone);
+    EXPECT_NEAR(r.Kp, 0.961, 1e-12);
+    EXPECT_NEAR(r.delay_s, 0.041, 1e-12);
+    EXPECT_NEAR(r.period_s, 2.33, 1e-12);
+    EXPECT_EQ(ctr, 10);
+    // All or nothing: a Kp beyond the field's range is refused whole.
+    Frame untouched = f;
+    EXPECT_EQ(encode(AutotuneReport{AutotuneState::kDone, 7.0, 0.041, 2.33}, 10, untouched), CodecStatus::kValueOutOfRange);
+    expect_bytes(untouched, {0x3D, 0x1A, 0x8A, 0x25, 0x04, 0x10, 0x04, 0x5B});
+}
+
 TEST(CodecGolden, DecodeHandMadeFrames) {
     std::uint8_t ctr = 0;
     Attitude a;
@@ -172,7 +212,7 @@ TEST(CodecErrors, MasqueradeFailsCrc) {
 }
 
 TEST(CodecErrors, EverySingleBitFlipOfEveryGoldenFrameIsDetected) {
-    std::vector<Frame> golden(7);
+    std::vector<Frame> golden(9);
     ASSERT_EQ(encode(BenchSync{0x12345, Mode::kRun, 0.5}, golden[0]), CodecStatus::kOk);
     ASSERT_EQ(encode(Attitude{0.1, -0.2, 3.0}, 5, golden[1]), CodecStatus::kOk);
     ASSERT_EQ(encode(Rates{1.5, -0.25, 0.0}, 15, golden[2]), CodecStatus::kOk);
@@ -180,6 +220,8 @@ TEST(CodecErrors, EverySingleBitFlipOfEveryGoldenFrameIsDetected) {
     ASSERT_EQ(encode_motors(Motors{{0.25, 0.5, 1.0}}, false, 9, golden[4]), CodecStatus::kOk);
     ASSERT_EQ(encode(Status{Mode::kRun, 0x28, 0xABCDEF, 1234}, 3, golden[5]), CodecStatus::kOk);
     ASSERT_EQ(encode(DobEstimate{{0.01, -0.02, 0.5}}, 7, golden[6]), CodecStatus::kOk);
+    ASSERT_EQ(encode(RateSetpoint{1.5, -2.0, 0.25}, 6, golden[7]), CodecStatus::kOk);
+    ASSERT_EQ(encode(AutotuneReport{AutotuneState::kDone, 0.961, 0.041, 2.33}, 10, golden[8]), CodecStatus::kOk);
     int flips = 0;
     for (const Frame& g : golden) {
         Decoded d;
@@ -197,7 +239,7 @@ TEST(CodecErrors, EverySingleBitFlipOfEveryGoldenFrameIsDetected) {
             EXPECT_NE(decode(f, d), CodecStatus::kOk) << "id " << g.id << " id bit " << bit;
         }
     }
-    EXPECT_EQ(flips, 7 * 64);
+    EXPECT_EQ(flips, 9 * 64);
 }
 
 TEST(CodecErrors, DecodedValueOutOfRange) {

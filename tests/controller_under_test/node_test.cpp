@@ -130,8 +130,8 @@ protected:
     void start(const std::string& gains_file) {
         gains_ = node::load_gains(std::string(HILBENCH_GAINS_DIR) + "/" + gains_file);
         bus_ = can::VirtualBus::create();
-        node_port_ = bus_->attach({{0x100, 0x7FC}});
-        bench_ = bus_->attach({{0x110, 0x7FC}});
+        node_port_ = bus_->attach({{can::kBenchIdBase, can::kIdGroupMask}});
+        bench_ = bus_->attach({{can::kControllerIdBase, can::kIdGroupMask}});
         node_ = std::make_unique<node::ControllerNode>(gains_);
         thread_ = std::thread([this] { rc_ = node_->run_lockstep(*node_port_, stop_); });
     }
@@ -221,7 +221,7 @@ TEST_F(NodeOnVirtualBus, DuplicatesAndCorruptionAreCountedNotUsed) {
 TEST(NodeFreeRunning, AnswersOnItsOwnTimerAndGoesStaleWithoutSensors) {
     auto gains = node::load_gains(std::string(HILBENCH_GAINS_DIR) + "/paper_smc_dob_pid.yaml");
     auto bus = can::VirtualBus::create();
-    auto node_port = bus->attach({{0x100, 0x7FC}});
+    auto node_port = bus->attach({{can::kBenchIdBase, can::kIdGroupMask}});
     auto bench = bus->attach({{0x112, 0x7FF}});  // STATUS only
     node::ControllerNode n(gains);
     std::atomic<bool> stop{false};

@@ -59,7 +59,7 @@ TEST(NodeProcessVcan, AnswersInLockstepReportsStatusAndStopsOnSigterm) {
     HILBENCH_REQUIRE_CAN_INTERFACE(iface);
     can::SocketCanOptions o;
     o.interface_name = iface;
-    o.filters = {{0x110, 0x7FC}};
+    o.filters = {{can::kControllerIdBase, can::kIdGroupMask}};
     can::TransportStatus st{};
     std::string err;
     auto bench = can::SocketCan::open(o, st, err);

@@ -3,20 +3,25 @@
 namespace hilbench::controller {
 namespace {
 
+// rate_override: nullptr, or n_override given rate references that replace
+// the outer loop's output: 1 = p* only (relay autotune), 3 = p*, q*, r*
+// (rate mode). An overridden outer PID is not updated, so it cannot wind up.
 void outer_loop(VelocityPid (&outer)[2], const CommonConfig& c, const Measurement& m, const Setpoint& sp,
-                const int (&sat)[3], const Scalar* p_ref_override, Command& out) {
+                const int (&sat)[3], const Scalar* rate_override, int n_override, Command& out) {
     const Scalar lim = c.attitude_ref_limit_rad;
     const Scalar ref[2] = {clamp(sp.roll_rad, -lim, lim), clamp(sp.pitch_rad, -lim, lim)};
     const Scalar meas[2] = {m.roll_rad, m.pitch_rad};
+    const int n = rate_override != nullptr ? n_override : 0;
     for (int a = 0; a < 2; ++a) {
+        if (a < n) {
+            out.rate_ref_radps[a] = clamp(rate_override[a], -c.rate_ref_limit_radps, c.rate_ref_limit_radps);
+            continue;
+        }
         // The inner loop's torque limit on this axis from the last sample.
         outer[a].set_downstream_saturation(sat[a]);
         out.rate_ref_radps[a] = clamp(outer[a].update(ref[a] - meas[a]), -c.rate_ref_limit_radps, c.rate_ref_limit_radps);
     }
-    if (p_ref_override != nullptr) {
-        out.rate_ref_radps[0] = clamp(*p_ref_override, -c.rate_ref_limit_radps, c.rate_ref_limit_radps);
-    }
-    out.rate_ref_radps[2] = clamp(sp.yaw_rate_radps, -Scalar(10), Scalar(10));
+    out.rate_ref_radps[2] = clamp(n >= 3 ? rate_override[2] : sp.yaw_rate_radps, -Scalar(10), Scalar(10));
 }
 
 void finish(const Mixer& mixer, const Setpoint& sp, Command& out, int (&sat)[3]) {
@@ -62,15 +67,19 @@ void SmcDobPidController::reset(const Measurement& m) {
     }
 }
 
-Command SmcDobPidController::update(const Measurement& m, const Setpoint& sp) { return step(m, sp, nullptr); }
+Command SmcDobPidController::update(const Measurement& m, const Setpoint& sp) { return step(m, sp, nullptr, 0); }
 
 Command SmcDobPidController::update_with_roll_rate_ref(const Measurement& m, const Setpoint& sp, Scalar p_ref) {
-    return step(m, sp, &p_ref);
+    return step(m, sp, &p_ref, 1);
 }
 
-Command SmcDobPidController::step(const Measurement& m, const Setpoint& sp, const Scalar* p_ref_override) {
+Command SmcDobPidController::update_with_rate_ref(const Measurement& m, const Setpoint& sp, const Scalar (&rate_ref_radps)[3]) {
+    return step(m, sp, rate_ref_radps, 3);
+}
+
+Command SmcDobPidController::step(const Measurement& m, const Setpoint& sp, const Scalar* rate_override, int n_override) {
     Command out;
-    outer_loop(outer_, c_.common, m, sp, sat_, p_ref_override, out);
+    outer_loop(outer_, c_.common, m, sp, sat_, rate_override, n_override, out);
     const Scalar rates[3] = {m.p_radps, m.q_radps, m.r_radps};
     for (int a = 0; a < 3; ++a) {
         const SmcDobOutput o = inner_[a].update(rates[a], out.rate_ref_radps[a]);
@@ -108,15 +117,19 @@ void CascadePidController::reset(const Measurement&) {
     }
 }
 
-Command CascadePidController::update(const Measurement& m, const Setpoint& sp) { return step(m, sp, nullptr); }
+Command CascadePidController::update(const Measurement& m, const Setpoint& sp) { return step(m, sp, nullptr, 0); }
 
 Command CascadePidController::update_with_roll_rate_ref(const Measurement& m, const Setpoint& sp, Scalar p_ref) {
-    return step(m, sp, &p_ref);
+    return step(m, sp, &p_ref, 1);
 }
 
-Command CascadePidController::step(const Measurement& m, const Setpoint& sp, const Scalar* p_ref_override) {
+Command CascadePidController::update_with_rate_ref(const Measurement& m, const Setpoint& sp, const Scalar (&rate_ref_radps)[3]) {
+    return step(m, sp, rate_ref_radps, 3);
+}
+
+Command CascadePidController::step(const Measurement& m, const Setpoint& sp, const Scalar* rate_override, int n_override) {
     Command out;
-    outer_loop(outer_, c_.common, m, sp, sat_, p_ref_override, out);
+    outer_loop(outer_, c_.common, m, sp, sat_, rate_override, n_override, out);
     const Scalar rates[3] = {m.p_radps, m.q_radps, m.r_radps};
     for (int a = 0; a < 3; ++a) {
         inner_[a].set_downstream_saturation(sat_[a]);

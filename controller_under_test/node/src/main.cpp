@@ -12,6 +12,7 @@
 #include "hilbench/plant_model/config_error.hpp"
 
 namespace {
+namespace can = hilbench::can;
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop.store(true); }
 }  // namespace
@@ -44,7 +45,7 @@ int main(int argc, char** argv) {
 
     hilbench::can::SocketCanOptions o;
     o.interface_name = iface;
-    o.filters = {{0x100, 0x7FC}};  // 0x100-0x103: the bench's frames only
+    o.filters = {{can::kBenchIdBase, can::kIdGroupMask}};  // 0x100-0x107: the bench's frames only
     hilbench::can::TransportStatus st{};
     std::string err;
     auto sock = hilbench::can::SocketCan::open(o, st, err);

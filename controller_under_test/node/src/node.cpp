@@ -58,6 +58,7 @@ bool ControllerNode::on_frame(const Frame& f, std::int64_t now_ns) {
     if (d.def == &can::message(can::Msg::kBenchAttitude)) slot = 1;
     if (d.def == &can::message(can::Msg::kBenchRates)) slot = 2;
     if (d.def == &can::message(can::Msg::kBenchSetpoint)) slot = 3;
+    if (d.def == &can::message(can::Msg::kBenchRateSetpoint)) slot = 4;
     if (slot < 0) {
         return false;  // a controller frame (another node, or our own echo)
     }
@@ -88,10 +89,16 @@ bool ControllerNode::on_frame(const Frame& f, std::int64_t now_ns) {
             break;
         case 1: can::decode(f, att_, ctr); break;
         case 2: can::decode(f, rates_, ctr); break;
-        default: can::decode(f, sp_, ctr); break;
+        case 3: can::decode(f, sp_, ctr); break;
+        default: can::decode(f, rate_sp_, ctr); break;
     }
     counters_[slot] = ctr;
     return slot == 0;
+}
+
+bool ControllerNode::set_complete() const {
+    const int sp_slot = sync_.mode == can::Mode::kRate ? 4 : 3;
+    return counters_[1] == counters_[0] && counters_[2] == counters_[0] && counters_[sp_slot] == counters_[0];
 }
 
 controller::Command ControllerNode::compute(bool fresh, std::uint8_t& flags) {
@@ -132,6 +139,11 @@ controller::Command ControllerNode::compute(bool fresh, std::uint8_t& flags) {
         return g_.kind == ControllerKind::kSmcDobPid ? smc_.update_with_roll_rate_ref(m, sp, p_ref)
                                                       : pid_.update_with_roll_rate_ref(m, sp, p_ref);
     }
+    if (mode_ == can::Mode::kRate) {
+        const controller::Scalar rr[3] = {rate_sp_.p_ref_radps, rate_sp_.q_ref_radps, rate_sp_.r_ref_radps};
+        return g_.kind == ControllerKind::kSmcDobPid ? fs_smc_.update(smc_, m, sp, fresh, flags, &rr)
+                                                      : fs_pid_.update(pid_, m, sp, fresh, flags, &rr);
+    }
     return g_.kind == ControllerKind::kSmcDobPid ? fs_smc_.update(smc_, m, sp, fresh, flags)
                                                   : fs_pid_.update(pid_, m, sp, fresh, flags);
 }
@@ -149,7 +161,7 @@ bool ControllerNode::answer(can::Transport& bus, bool fresh) {
         e2e_fault_ = false;
     }
     const std::uint8_t counter = can::counter_for_step(sync_.step_index);
-    Frame out[4];
+    Frame out[5];
     int n = 0;
     can::Motors a{{cmd.motor[0], cmd.motor[1], cmd.motor[2]}};
     can::Motors b{{cmd.motor[3], cmd.motor[4], cmd.motor[5]}};
@@ -172,6 +184,27 @@ bool ControllerNode::answer(can::Transport& bus, bool fresh) {
         if (can::encode(dob, counter, out[n]) == CodecStatus::kOk) {
             ++n;
         }
+    }
+    if (mode_ == can::Mode::kRelayAutotune) {
+        // The identified model (eqs. 19-22) travels back every period; the
+        // bench derives the gains by eq. (23). Values beyond the frame's
+        // ranges are reported as a failed identification, never clipped.
+        can::AutotuneReport at;
+        const auto st = tuner_.state();
+        const auto& r = tuner_.result();
+        at.state = st == controller::AutotuneState::kDone     ? can::AutotuneState::kDone
+                   : st == controller::AutotuneState::kFailed ? can::AutotuneState::kFailed
+                                                              : can::AutotuneState::kRunning;
+        if (at.state == can::AutotuneState::kDone) {
+            at.Kp = r.model.Kp;
+            at.delay_s = r.model.delay_s;
+            at.period_s = r.period_s;
+        }
+        if (can::encode(at, counter, out[n]) != CodecStatus::kOk) {
+            at = can::AutotuneReport{can::AutotuneState::kFailed, 0, 0, 0};
+            ok = can::encode(at, counter, out[n]) == CodecStatus::kOk && ok;
+        }
+        ++n;
     }
     if (!ok) {
         error_ = "internal: a reply frame failed to encode";
@@ -204,8 +237,7 @@ int ControllerNode::run_lockstep(can::Transport& bus, const std::atomic<bool>& s
         }
         if (on_frame(f, mono_ns())) {
             // A complete set: every part carries the SYNC's counter.
-            const bool fresh = counters_[1] == counters_[0] && counters_[2] == counters_[0] &&
-                               counters_[3] == counters_[0];
+            const bool fresh = set_complete();
             if (!answer(bus, fresh)) {
                 return 3;
             }

@@ -18,8 +18,10 @@ struct StepPoint {
 };
 
 struct PlantFault {
-    enum class Kind { kRotorEfficiency, kRotorFailure, kPayload, kSensorBias } kind;
+    enum class Kind { kRotorEfficiency, kRotorFailure, kPayload, kSensorBias, kSensorNan, kSensorFreeze } kind;
     double at_s = 0;
+    double duration_s = 1e300;  // sensor_nan, sensor_freeze: how long (default: to the end)
+    int signal = 0;             // sensor_nan: 0..5 = roll, pitch, yaw, p, q, r
     int rotor = 0;  // 0-based
     double efficiency = 1;
     double mass_kg = 0;
@@ -53,9 +55,10 @@ struct Check {
         kConsecutiveLost, // most consecutive steps without an answer
         kLatencyP99,      // sensor-to-command latency, us
         kFaultDetected,   // the controller raised a status fault within N periods of a CAN fault
+        kAutotuneCompleted,  // the controller reported a finished relay identification within `limit` s
     } kind;
     std::string name;
-    std::string axis = "attitude";  // roll | pitch | yaw_rate | attitude (roll and pitch together)
+    std::string axis = "attitude";  // roll | pitch | yaw_rate | attitude (roll and pitch together) | roll_rate | pitch_rate
     double limit = 0;               // in the check's unit
     double window_start_s = 0;
     double window_end_s = 1e18;
@@ -71,11 +74,17 @@ struct Scenario {
     std::string controller_kind;  // smc_dob_pid | cascade_pid
     std::string gains_path;
     std::string mode = "lockstep";
+    // What the controller is asked to do: attitude (outer + inner loop),
+    // rate (inner loop alone on roll_rate/pitch_rate/yaw_rate references),
+    // relay_autotune (the relay test of section 3.2 on roll).
+    std::string control = "attitude";
+    double autotune_beta = 4;  // eq. (23) performance parameter for the gains the bench derives
     double duration_s = 10;
     double dt_s = 0.008;
     double answer_timeout_s = 0.5;  // lockstep: per-step wait for the motor frames
     int silence_limit_periods = 50;  // consecutive unanswered steps that end the run
     std::vector<StepPoint> roll_ref, pitch_ref, yaw_rate_ref, throttle_ref;
+    std::vector<StepPoint> roll_rate_ref, pitch_rate_ref;  // rad/s, control: rate
     bool throttle_hover = true;  // throttle from the vehicle's hover speed
     double reference_limit_rad = 0.2617993877991494;
     std::vector<std::pair<int, plant::DisturbanceComponent>> disturbances;  // axis, component

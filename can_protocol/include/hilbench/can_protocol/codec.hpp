@@ -65,12 +65,20 @@ enum class Msg : std::uint8_t {
     kBenchAttitude,
     kBenchRates,
     kBenchSetpoint,
+    kBenchRateSetpoint,
     kCtrlMotorsA,
     kCtrlMotorsB,
     kCtrlStatus,
     kCtrlDob,
+    kCtrlAutotune,
 };
-inline constexpr std::size_t kMessageCount = 8;
+inline constexpr std::size_t kMessageCount = 10;
+
+// ID groups: the bench sends 0x100-0x107, the controller 0x110-0x117. One
+// kernel filter (id, mask) per side selects the other side's group.
+inline constexpr std::uint32_t kBenchIdBase = 0x100;
+inline constexpr std::uint32_t kControllerIdBase = 0x110;
+inline constexpr std::uint32_t kIdGroupMask = 0x7F8;
 inline constexpr std::size_t kMaxAppSignals = 4;
 
 const MessageDef& message(Msg m) noexcept;
@@ -98,7 +106,9 @@ CodecStatus decode(const Frame& frame, Decoded& out) noexcept;
 std::uint8_t e2e_crc(const MessageDef& def, const std::uint8_t* payload8) noexcept;
 
 // ---- typed views ------------------------------------------------------------
-enum class Mode : std::uint8_t { kIdle = 0, kRun = 1, kRelayAutotune = 2, kDisarm = 3 };
+// kRate: the inner loop alone tracks BENCH_RATE_SETPOINT (paper Figs. 3-5).
+enum class Mode : std::uint8_t { kIdle = 0, kRun = 1, kRelayAutotune = 2, kDisarm = 3, kRate = 4 };
+enum class AutotuneState : std::uint8_t { kRunning = 0, kDone = 1, kFailed = 2 };
 
 enum FaultFlag : std::uint8_t {
     kFaultInputNonFinite = 1u << 0,
@@ -124,6 +134,9 @@ struct Rates {
 struct Setpoint {
     double roll_ref_rad = 0, pitch_ref_rad = 0, yaw_rate_ref_radps = 0;
 };
+struct RateSetpoint {
+    double p_ref_radps = 0, q_ref_radps = 0, r_ref_radps = 0;
+};
 struct Motors {
     double cmd[3] = {0, 0, 0};  // ESC units (fraction); A: motors 1-3, B: 4-6
 };
@@ -136,6 +149,12 @@ struct Status {
 struct DobEstimate {
     double d_Nm[3] = {0, 0, 0};
 };
+struct AutotuneReport {
+    AutotuneState state = AutotuneState::kRunning;
+    double Kp = 0;        // dimensionless, eq. (21)
+    double delay_s = 0;   // eq. (22)
+    double period_s = 0;  // 2 pi / w1
+};
 
 // The alive counter all frames of step k carry.
 constexpr std::uint8_t counter_for_step(std::uint32_t step) noexcept { return static_cast<std::uint8_t>(step & 0x0Fu); }
@@ -147,6 +166,8 @@ CodecStatus encode(const Setpoint& v, std::uint8_t counter, Frame& out) noexcept
 CodecStatus encode_motors(const Motors& v, bool second_half, std::uint8_t counter, Frame& out) noexcept;
 CodecStatus encode(const Status& v, std::uint8_t counter, Frame& out) noexcept;
 CodecStatus encode(const DobEstimate& v, std::uint8_t counter, Frame& out) noexcept;
+CodecStatus encode(const RateSetpoint& v, std::uint8_t counter, Frame& out) noexcept;
+CodecStatus encode(const AutotuneReport& v, std::uint8_t counter, Frame& out) noexcept;
 
 // Typed decoders: kWrongMessage when the frame is another protocol message.
 CodecStatus decode(const Frame& f, BenchSync& v, std::uint8_t& counter) noexcept;
@@ -156,5 +177,7 @@ CodecStatus decode(const Frame& f, Setpoint& v, std::uint8_t& counter) noexcept;
 CodecStatus decode_motors(const Frame& f, Motors& v, bool& second_half, std::uint8_t& counter) noexcept;
 CodecStatus decode(const Frame& f, Status& v, std::uint8_t& counter) noexcept;
 CodecStatus decode(const Frame& f, DobEstimate& v, std::uint8_t& counter) noexcept;
+CodecStatus decode(const Frame& f, RateSetpoint& v, std::uint8_t& counter) noexcept;
+CodecStatus decode(const Frame& f, AutotuneReport& v, std::uint8_t& counter) noexcept;
 
 }  // namespace hilbench::can

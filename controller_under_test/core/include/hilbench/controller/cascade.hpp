@@ -75,10 +75,13 @@ public:
     // As update(), with the roll outer loop replaced by a given rate
     // reference (the relay autotuner's output, section 3.2).
     Command update_with_roll_rate_ref(const Measurement& m, const Setpoint& sp, Scalar p_ref_radps);
+    // The inner loop alone on given p*, q*, r* (rate mode; paper Figs. 3-5).
+    // sp.roll_rad, pitch_rad and yaw_rate_radps are ignored; sp.throttle is used.
+    Command update_with_rate_ref(const Measurement& m, const Setpoint& sp, const Scalar (&rate_ref_radps)[3]);
     [[nodiscard]] const SmcDobPidConfig& config() const { return c_; }
 
 private:
-    Command step(const Measurement& m, const Setpoint& sp, const Scalar* p_ref_override);
+    Command step(const Measurement& m, const Setpoint& sp, const Scalar* rate_override, int n_override);
     SmcDobPidConfig c_;
     VelocityPid outer_[2];
     SmcDob inner_[3];
@@ -92,10 +95,11 @@ public:
     void reset(const Measurement& m);
     Command update(const Measurement& m, const Setpoint& sp);
     Command update_with_roll_rate_ref(const Measurement& m, const Setpoint& sp, Scalar p_ref_radps);
+    Command update_with_rate_ref(const Measurement& m, const Setpoint& sp, const Scalar (&rate_ref_radps)[3]);
     [[nodiscard]] const CascadePidConfig& config() const { return c_; }
 
 private:
-    Command step(const Measurement& m, const Setpoint& sp, const Scalar* p_ref_override);
+    Command step(const Measurement& m, const Setpoint& sp, const Scalar* rate_override, int n_override);
     CascadePidConfig c_;
     VelocityPid outer_[2];
     VelocityPid inner_[3];

@@ -34,8 +34,10 @@ template <typename Controller>
 class Failsafe {
 public:
     void configure(const FailsafeConfig& c) { c_ = c; }
-    // `fresh` is false when the node saw no new sensor set in time.
-    Command update(Controller& ctrl, const Measurement& m, const Setpoint& sp, bool fresh, std::uint8_t& flags) {
+    // `fresh` is false when the node saw no new sensor set in time. With
+    // rate_ref (rate mode), the inner loop alone tracks p*, q*, r*.
+    Command update(Controller& ctrl, const Measurement& m, const Setpoint& sp, bool fresh, std::uint8_t& flags,
+                   const Scalar (*rate_ref_radps)[3] = nullptr) {
         flags = check_inputs(m, sp, c_);
         if (!fresh) {
             flags |= kFlagInputStale;
@@ -46,7 +48,7 @@ public:
                 idle_ = false;
             }
             bad_ = 0;
-            last_ = ctrl.update(m, sp);
+            last_ = rate_ref_radps != nullptr ? ctrl.update_with_rate_ref(m, sp, *rate_ref_radps) : ctrl.update(m, sp);
             has_last_ = true;
             if (last_.saturated) {
                 flags |= kFlagOutputSaturated;

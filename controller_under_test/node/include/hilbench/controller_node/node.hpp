@@ -54,6 +54,9 @@ public:
 
 private:
     controller::Command compute(bool fresh, std::uint8_t& flags);
+    // A complete sensor set for the SYNC's step: every part carries its
+    // counter; the setpoint part is RATE_SETPOINT in rate mode.
+    [[nodiscard]] bool set_complete() const;
 
     GainsFile g_;
     controller::SmcDobPidController smc_;
@@ -61,14 +64,15 @@ private:
     controller::Failsafe<controller::SmcDobPidController> fs_smc_;
     controller::Failsafe<controller::CascadePidController> fs_pid_;
     controller::RelayAutotuner tuner_;
-    can::E2EReceiver rx_[4];  // SYNC, ATTITUDE, RATES, SETPOINT
+    can::E2EReceiver rx_[5];  // SYNC, ATTITUDE, RATES, SETPOINT, RATE_SETPOINT
 
     // The latest accepted bench frames and their counters.
     can::BenchSync sync_;
     can::Attitude att_;
     can::Rates rates_;
     can::Setpoint sp_;
-    int counters_[4] = {-1, -1, -1, -1};
+    can::RateSetpoint rate_sp_;
+    int counters_[5] = {-1, -1, -1, -1, -1};
     std::int64_t last_sync_ns_ = 0;
     bool e2e_fault_ = false;
     can::Mode mode_ = can::Mode::kIdle;
