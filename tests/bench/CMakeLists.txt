@@ -22,7 +22,9 @@ set(ACCEPT_SCENARIOS ${SC}/paper/table1_proposed.yaml ${SC}/paper/table1_pid.yam
   ${SC}/faults/duplicate.yaml ${SC}/faults/foreign_flood.yaml ${SC}/faults/controller_silence.yaml
   ${SC}/faults/delay_1ms.yaml ${SC}/faults/delay_4ms.yaml ${SC}/faults/reorder.yaml ${SC}/faults/drop_burst_50.yaml
   ${SC}/gusts/one_cosine_roll.yaml ${SC}/gusts/step_gust_pitch.yaml ${SC}/gusts/sine_yaw.yaml
-  ${SC}/gusts/dryden_strong.yaml ${SC}/gusts/dryden_strong_pid.yaml)
+  ${SC}/gusts/dryden_strong.yaml ${SC}/gusts/dryden_strong_pid.yaml
+  ${SC}/paper/rate_steps.yaml ${SC}/paper/relay_autotune.yaml
+  ${SC}/faults/sensor_nan.yaml ${SC}/faults/sensor_frozen.yaml)
 file(GLOB BAD_SCENARIOS ${SC}/bad/*.yaml)
 add_test(NAME bench_scenarios_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> virtual ${ACCEPT_SCENARIOS})
 add_test(NAME bench_bad_scenarios COMMAND bash ${ACCEPT} bad $<TARGET_FILE:hilbench> ${BAD_SCENARIOS})

@@ -56,6 +56,10 @@ scenarios)
             bad "$name on $iface: exit $rc verdict '$verdict', expected $expect"; sed 's/^/     /' "$work/$name.txt"
         fi
         nothing_lost "$out" "$name"
+        if grep -q '^control: *relay_autotune' "$sc"; then
+            model=$(json "$out/autotune.json" "'Kp %.4f d %.4f s -> Kc %.3f tauI %.4f s tauD %.5f s' % (d['model']['Kp'], d['model']['delay_s'], d['gains_eq23']['Kc'], d['gains_eq23']['tauI_s'], d['gains_eq23']['tauD_s'])" 2>/dev/null)
+            [[ -n $model ]] && ok "$name: autotune.json: $model" || bad "$name: no identified model in autotune.json"
+        fi
         [[ $iface != virtual ]] && proof "BenchScenario.$name" "$iface"
     done
     ;;

@@ -252,3 +252,72 @@ TEST(NodeFreeRunning, AnswersOnItsOwnTimerAndGoesStaleWithoutSensors) {
     // 29 intervals of 8 ms: paced by the node's timer, not by the bench.
     EXPECT_GE(last_ns - first_ns, 29LL * 8'000'000 * 9 / 10);
 }
+
+namespace {
+
+// A rate-mode sensor set: ATTITUDE, RATES, RATE_SETPOINT (not SETPOINT), SYNC.
+void send_rate_set(can::Transport& bus, std::uint32_t step, double p, double p_ref, bool with_rate_sp = true) {
+    const std::uint8_t c = can::counter_for_step(step);
+    can::Frame f;
+    ASSERT_EQ(can::encode(can::Attitude{0.0, 0.0, 0.0}, c, f), can::CodecStatus::kOk);
+    ASSERT_EQ(bus.send(f), can::TransportStatus::kOk);
+    ASSERT_EQ(can::encode(can::Rates{p, 0.0, 0.0}, c, f), can::CodecStatus::kOk);
+    ASSERT_EQ(bus.send(f), can::TransportStatus::kOk);
+    if (with_rate_sp) {
+        ASSERT_EQ(can::encode(can::RateSetpoint{p_ref, 0.0, 0.0}, c, f), can::CodecStatus::kOk);
+    } else {
+        ASSERT_EQ(can::encode(can::Setpoint{0.0, 0.0, 0.0}, c, f), can::CodecStatus::kOk);
+    }
+    ASSERT_EQ(bus.send(f), can::TransportStatus::kOk);
+    ASSERT_EQ(can::encode(can::BenchSync{step, can::Mode::kRate, 0.55}, f), can::CodecStatus::kOk);
+    ASSERT_EQ(bus.send(f), can::TransportStatus::kOk);
+}
+
+// A quantity proportional to the roll torque the commands ask for: rotors 2
+// and 3 sit at azimuth 240 and 300 deg (y < 0), rotors 5 and 6 at 60 and 120
+// deg (y > 0), rotors 1 and 4 on the x axis. Only its sign is used.
+double roll_command(const Reply& r) { return (r.a.cmd[1] + r.a.cmd[2]) - (r.b.cmd[1] + r.b.cmd[2]); }
+
+}  // namespace
+
+TEST_F(NodeOnVirtualBus, RateModeTracksTheRateSetpointAndNeedsIt) {
+    start("paper_smc_dob_pid.yaml");
+    // p* = +1 rad/s with p = 0: a positive roll torque is requested.
+    send_rate_set(*bench_, 0, 0.0, 1.0);
+    Reply up = collect(*bench_, true);
+    ASSERT_TRUE(up.got_status);
+    EXPECT_EQ(up.status.mode, can::Mode::kRate);
+    EXPECT_EQ(up.status.faults & controller::kFlagInputStale, 0);
+    send_rate_set(*bench_, 1, 0.0, -1.0);
+    Reply down = collect(*bench_, true);
+    ASSERT_TRUE(down.got_status);
+    EXPECT_NE(roll_command(up), roll_command(down));
+    EXPECT_LT(roll_command(up) * roll_command(down), 0.0) << "opposite rate references give opposite roll torques";
+    // In rate mode BENCH_SETPOINT does not complete a set: stale, failsafe.
+    send_rate_set(*bench_, 2, 0.0, 1.0, false);
+    const Reply stale = collect(*bench_, true);
+    ASSERT_TRUE(stale.got_status);
+    EXPECT_TRUE(stale.status.faults & controller::kFlagInputStale);
+}
+
+TEST_F(NodeOnVirtualBus, RelayAutotuneSendsItsStateEveryPeriod) {
+    start("paper_smc_dob_pid.yaml");
+    for (std::uint32_t step = 0; step < 5; ++step) {
+        send_set(*bench_, step, can::Mode::kRelayAutotune, 0.0, 0.0);
+        bool got_autotune = false;
+        can::Frame f;
+        can::RxMeta m;
+        for (int i = 0; i < 5; ++i) {  // MOTORS_A, MOTORS_B, STATUS, DOB, AUTOTUNE
+            ASSERT_EQ(bench_->receive(f, m, 2s), can::TransportStatus::kOk) << "frame " << i << " of step " << step;
+            can::AutotuneReport at;
+            std::uint8_t c = 0;
+            if (can::decode(f, at, c) == can::CodecStatus::kOk) {
+                got_autotune = true;
+                EXPECT_EQ(c, can::counter_for_step(step));
+                EXPECT_EQ(at.state, can::AutotuneState::kRunning) << "five samples cannot finish a relay test";
+                EXPECT_EQ(at.Kp, 0.0);
+            }
+        }
+        EXPECT_TRUE(got_autotune) << "step " << step;
+    }
+}
