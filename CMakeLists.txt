@@ -13,6 +13,7 @@ option(HILBENCH_WERROR "Treat warnings as errors" OFF)
 option(HILBENCH_BUILD_TESTS "Build the googletest suites" ON)
 option(HILBENCH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 set(HILBENCH_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list, e.g. address,undefined")
+option(HILBENCH_FUZZ "Build the libFuzzer harnesses (clang only; instruments every target for coverage)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(HilbenchTargets)

@@ -7,6 +7,14 @@ target_compile_options(hilbench_warnings INTERFACE
   -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough
   $<$<BOOL:${HILBENCH_WERROR}>:-Werror>)
 
+if(HILBENCH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HILBENCH_FUZZ needs clang (libFuzzer); use the 'asan' preset, which sets clang-14")
+  endif()
+  # Coverage feedback for libFuzzer inside the libraries under test.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 if(HILBENCH_SANITIZE)
   add_compile_options(-fsanitize=${HILBENCH_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${HILBENCH_SANITIZE})

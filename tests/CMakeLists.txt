@@ -8,6 +8,9 @@ add_subdirectory(can_protocol)
 add_subdirectory(plant_model)
 add_subdirectory(controller_under_test)
 add_subdirectory(bench)
+if(HILBENCH_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # vcan_setup's failure paths: clear errors, no hangs.
 add_test(NAME vcan_setup_error_paths COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vcan_setup/with_vcan_errors_test.sh)
@@ -16,3 +19,5 @@ set_tests_properties(vcan_setup_error_paths PROPERTIES LABELS setup TIMEOUT 300)
 # netem acts on vcan0 only when vcan was loaded with echo=1 (vcan_setup does).
 add_test(NAME vcan_netem_echo COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vcan_setup/netem_vcan_test.sh $<TARGET_FILE:hilbench>)
 set_tests_properties(vcan_netem_echo PROPERTIES LABELS vcan TIMEOUT 120 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+
+set_tests_properties(vcan_netem_echo PROPERTIES RESOURCE_LOCK vcan0)

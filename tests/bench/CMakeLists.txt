@@ -17,49 +17,71 @@ set_tests_properties(bench_tune_rejects_bad_input PROPERTIES WILL_FAIL TRUE)
 # controller is detected. In process (virtual bus) and over vcan0.
 set(ACCEPT ${CMAKE_CURRENT_SOURCE_DIR}/acceptance.sh)
 set(SC ${PROJECT_SOURCE_DIR}/scenarios)
-set(ACCEPT_SCENARIOS ${SC}/paper/table1_proposed.yaml ${SC}/paper/table1_pid.yaml ${SC}/paper/attitude_steps.yaml
+# Over CAN the suite is split in two halves, one on vcan0 and one on vcan1,
+# so that ctest -j2 in the VM runs them side by side. Every vcan test holds a
+# RESOURCE_LOCK on the interfaces it uses (two runs on one interface would
+# see each other's frames); realtime tests lock both, to run alone.
+set(ACCEPT_SCENARIOS_A ${SC}/paper/table1_proposed.yaml ${SC}/paper/attitude_steps.yaml
   ${SC}/checks/every_check_type.yaml ${SC}/faults/drop_10pct.yaml ${SC}/faults/corrupt_bits.yaml
   ${SC}/faults/duplicate.yaml ${SC}/faults/foreign_flood.yaml ${SC}/faults/controller_silence.yaml
-  ${SC}/faults/delay_1ms.yaml ${SC}/faults/delay_4ms.yaml ${SC}/faults/reorder.yaml ${SC}/faults/drop_burst_50.yaml
+  ${SC}/faults/delay_1ms.yaml ${SC}/faults/delay_4ms.yaml)
+set(ACCEPT_SCENARIOS_B ${SC}/paper/table1_pid.yaml ${SC}/paper/relay_autotune.yaml ${SC}/paper/rate_steps.yaml
+  ${SC}/faults/reorder.yaml ${SC}/faults/drop_burst_50.yaml
   ${SC}/gusts/one_cosine_roll.yaml ${SC}/gusts/step_gust_pitch.yaml ${SC}/gusts/sine_yaw.yaml
   ${SC}/gusts/dryden_strong.yaml ${SC}/gusts/dryden_strong_pid.yaml
-  ${SC}/paper/rate_steps.yaml ${SC}/paper/relay_autotune.yaml
   ${SC}/faults/sensor_nan.yaml ${SC}/faults/sensor_frozen.yaml)
 file(GLOB BAD_SCENARIOS ${SC}/bad/*.yaml)
-add_test(NAME bench_scenarios_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> virtual ${ACCEPT_SCENARIOS})
+add_test(NAME bench_scenarios_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> virtual
+  ${ACCEPT_SCENARIOS_A} ${ACCEPT_SCENARIOS_B})
 add_test(NAME bench_bad_scenarios COMMAND bash ${ACCEPT} bad $<TARGET_FILE:hilbench> ${BAD_SCENARIOS})
 add_test(NAME bench_rerun_identical_virtual COMMAND bash ${ACCEPT} rerun $<TARGET_FILE:hilbench> virtual ${SC}/paper/attitude_steps.yaml)
-add_test(NAME bench_scenarios_vcan COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan0 ${ACCEPT_SCENARIOS})
+add_test(NAME bench_scenarios_vcan0 COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan0 ${ACCEPT_SCENARIOS_A})
+add_test(NAME bench_scenarios_vcan1 COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan1 ${ACCEPT_SCENARIOS_B})
 add_test(NAME bench_rerun_identical_vcan COMMAND bash ${ACCEPT} rerun $<TARGET_FILE:hilbench> vcan0 ${SC}/paper/attitude_steps.yaml)
 add_test(NAME bench_controller_killed_vcan COMMAND bash ${ACCEPT} killed $<TARGET_FILE:hilbench>
-  $<TARGET_FILE:hilbench_controller_node> vcan0 ${SC}/paper/table1_proposed.yaml
+  $<TARGET_FILE:hilbench_controller_node> vcan1 ${SC}/paper/table1_proposed.yaml
   ${PROJECT_SOURCE_DIR}/controller_under_test/gains/paper_smc_dob_pid.yaml)
-set_tests_properties(bench_scenarios_vcan bench_rerun_identical_vcan bench_controller_killed_vcan PROPERTIES
-  LABELS vcan TIMEOUT 900)
+set_tests_properties(bench_scenarios_vcan0 bench_scenarios_vcan1 bench_rerun_identical_vcan bench_controller_killed_vcan
+  PROPERTIES LABELS vcan TIMEOUT 900)
+set_tests_properties(bench_scenarios_vcan0 bench_rerun_identical_vcan PROPERTIES RESOURCE_LOCK vcan0)
+set_tests_properties(bench_scenarios_vcan1 bench_controller_killed_vcan PROPERTIES RESOURCE_LOCK vcan1)
 # Plots are made by the in-process run of the same scenarios; over vcan (in
 # the emulated VM) gnuplot would only add minutes.
-set_tests_properties(bench_scenarios_vcan PROPERTIES ENVIRONMENT "ACCEPT_RUN_ARGS=--no-plots")
+set_tests_properties(bench_scenarios_vcan0 bench_scenarios_vcan1 PROPERTIES ENVIRONMENT "ACCEPT_RUN_ARGS=--no-plots")
 set_tests_properties(bench_scenarios_virtual bench_bad_scenarios bench_rerun_identical_virtual PROPERTIES TIMEOUT 300)
 
 # Real-time mode over the in-process bus and over vcan0.
 add_test(NAME bench_realtime_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> virtual ${SC}/realtime/attitude_steps_rt.yaml)
 add_test(NAME bench_realtime_vcan COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan0 ${SC}/realtime/attitude_steps_rt.yaml)
 set_tests_properties(bench_realtime_virtual PROPERTIES TIMEOUT 120 ENVIRONMENT "ACCEPT_RUN_ARGS=--no-plots")
-set_tests_properties(bench_realtime_vcan PROPERTIES LABELS vcan TIMEOUT 300 ENVIRONMENT "ACCEPT_RUN_ARGS=--no-plots")
+set_tests_properties(bench_realtime_vcan PROPERTIES LABELS vcan TIMEOUT 300 ENVIRONMENT "ACCEPT_RUN_ARGS=--no-plots"
+  RESOURCE_LOCK "vcan0;vcan1")
 
 # SIGINT/SIGTERM stop a run cleanly (incomplete, nothing lost); a SIGKILLed
 # bench leaves whole files and an incomplete summary.
 add_test(NAME bench_sigint_virtual COMMAND bash ${ACCEPT} signal $<TARGET_FILE:hilbench> virtual INT ${SC}/paper/table1_proposed.yaml)
 add_test(NAME bench_sigterm_vcan COMMAND bash ${ACCEPT} signal $<TARGET_FILE:hilbench> vcan0 TERM ${SC}/paper/table1_proposed.yaml)
-add_test(NAME bench_sigkill_bench_vcan COMMAND bash ${ACCEPT} bench-killed $<TARGET_FILE:hilbench> vcan0 ${SC}/paper/table1_proposed.yaml)
+add_test(NAME bench_sigkill_bench_vcan COMMAND bash ${ACCEPT} bench-killed $<TARGET_FILE:hilbench> vcan1 ${SC}/paper/table1_proposed.yaml)
 set_tests_properties(bench_sigint_virtual PROPERTIES TIMEOUT 120)
 set_tests_properties(bench_sigterm_vcan bench_sigkill_bench_vcan PROPERTIES LABELS vcan TIMEOUT 300)
+set_tests_properties(bench_sigterm_vcan PROPERTIES RESOURCE_LOCK vcan0)
+set_tests_properties(bench_sigkill_bench_vcan PROPERTIES RESOURCE_LOCK vcan1)
 
 # Sweeps: Table 3's K1 grid with two workers, in process and over vcan0 and
 # vcan1 (one worker each); a bad sweep file is refused before anything runs.
 add_test(NAME bench_sweep_virtual COMMAND bash ${ACCEPT} sweep $<TARGET_FILE:hilbench> virtual 2 5 ${SC}/paper/table3_k1_sweep.yaml)
 add_test(NAME bench_sweep_montecarlo_virtual COMMAND bash ${ACCEPT} sweep $<TARGET_FILE:hilbench> virtual 2 20 ${SC}/sweeps/gust_seeds_20.yaml)
-add_test(NAME bench_sweep_vcan COMMAND bash ${ACCEPT} sweep $<TARGET_FILE:hilbench> vcan0,vcan1 2 5 ${SC}/paper/table3_k1_sweep.yaml)
+add_test(NAME bench_sweep_vcan COMMAND bash ${ACCEPT} sweep $<TARGET_FILE:hilbench> vcan0,vcan1 2 4
+  ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_two_interfaces.yaml)
 add_test(NAME bench_sweep_bad COMMAND bash ${ACCEPT} sweep-bad $<TARGET_FILE:hilbench> ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_sweep_target.yaml)
 set_tests_properties(bench_sweep_virtual bench_sweep_montecarlo_virtual bench_sweep_bad PROPERTIES TIMEOUT 300)
-set_tests_properties(bench_sweep_vcan PROPERTIES LABELS vcan TIMEOUT 600)
+set_tests_properties(bench_sweep_vcan PROPERTIES LABELS vcan TIMEOUT 600 RESOURCE_LOCK "vcan0;vcan1")
+
+# Realtime over vcan0 with a netem qdisc delaying every frame by 2 ms.
+add_test(NAME bench_realtime_netem_vcan COMMAND bash ${ACCEPT} netem $<TARGET_FILE:hilbench> vcan0 2ms ${SC}/realtime/netem_delay_rt.yaml)
+set_tests_properties(bench_realtime_netem_vcan PROPERTIES LABELS vcan TIMEOUT 300 RESOURCE_LOCK "vcan0;vcan1")
+
+# Label "threads": exercised threads (virtual bus, node thread); ./hil test
+# runs these under ThreadSanitizer (preset tsan).
+set_property(TEST bench_scenarios_virtual bench_rerun_identical_virtual bench_sigint_virtual APPEND PROPERTY LABELS threads)
+set_tests_properties(bench_smoke_vcan_tests PROPERTIES RESOURCE_LOCK vcan0)

@@ -8,6 +8,7 @@
 #   acceptance.sh bench-killed HILBENCH IFACE SCENARIO   the bench SIGKILLed mid-run: outputs intact to the last period, incomplete
 #   acceptance.sh sweep HILBENCH IFACES WORKERS RUNS SWEEP  a sweep: exit 0, RUNS rows, every run's summary agrees with the CSV
 #   acceptance.sh sweep-bad HILBENCH SWEEP               a bad sweep file: exit 2 with file:line:column, nothing run
+#   acceptance.sh netem HILBENCH IFACE DELAY SCENARIO    a realtime scenario under `tc ... netem delay DELAY` on IFACE
 # Every run also checks that nothing was lost: bus.log holds exactly
 # frames_tx + frames_rx lines, and summary.json's verdict matches the exit code.
 set -u
@@ -216,6 +217,21 @@ sweep-bad)
     else
         bad "bad sweep: exit $rc: $msg"
     fi
+    ;;
+netem)
+    exe=$1 iface=$2 delay=$3 sc=$4
+    command -v tc >/dev/null || { bad "tc (iproute2) not found"; exit 1; }
+    if ! tc qdisc add dev "$iface" root netem delay "$delay"; then
+        bad "tc qdisc add netem on $iface failed (needs CAP_NET_ADMIN and sch_netem)"; exit 1
+    fi
+    trap 'tc qdisc del dev "$iface" root 2>/dev/null; rm -rf "$work"' EXIT
+    "$exe" run "$sc" --iface "$iface" --out "$work/netem" --quiet --no-plots >"$work/netem.txt" 2>&1
+    rc=$?
+    p50=$(json "$work/netem/summary.json" "d['metrics']['latency_us']['p50']" 2>/dev/null)
+    if [[ $rc == 0 ]]; then ok "realtime under netem delay $delay: exit 0, latency p50 ${p50} us"
+    else bad "realtime under netem delay $delay: exit $rc"; cat "$work/netem.txt"; fi
+    nothing_lost "$work/netem" netem
+    proof BenchRealtimeNetem.delay "$iface"
     ;;
 *) echo "unknown subcommand $cmd"; exit 2 ;;
 esac

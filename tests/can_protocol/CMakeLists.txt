@@ -16,3 +16,8 @@ set_tests_properties(can_protocol_dbc_npm_crosscheck PROPERTIES LABELS npm TIMEO
 
 add_test(NAME can_protocol_doc_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/doc_table_test.sh
   $<TARGET_FILE:hilbench_protocol_table> ${PROJECT_SOURCE_DIR}/docs/protocol.md)
+
+# Label "threads": exercised threads (virtual bus, node thread); ./hil test
+# runs these under ThreadSanitizer (preset tsan).
+set_property(TEST can_transport_tests APPEND PROPERTY LABELS threads)
+set_tests_properties(can_transport_vcan_tests PROPERTIES RESOURCE_LOCK vcan0)

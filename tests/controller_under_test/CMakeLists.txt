@@ -8,3 +8,8 @@ hilbench_gtest(controller_node_vcan_tests SOURCES node_vcan_test.cpp
   LIBS hilbench::controller_node hilbench::can_transport hilbench_test_support LABELS vcan)
 target_compile_definitions(controller_node_vcan_tests PRIVATE HILBENCH_NODE_EXE="$<TARGET_FILE:hilbench_controller_node>")
 add_dependencies(controller_node_vcan_tests hilbench_controller_node)
+
+# Label "threads": exercised threads (virtual bus, node thread); ./hil test
+# runs these under ThreadSanitizer (preset tsan).
+set_property(TEST controller_node_tests APPEND PROPERTY LABELS threads)
+set_tests_properties(controller_node_vcan_tests PROPERTIES RESOURCE_LOCK vcan0)

@@ -1,0 +1,28 @@
+# The proposed controller with the outer PID that eq. (23) gives for the paper's
+# own identified model; Table 2 prints tauI 0.2 and tauD 0.0019 instead
+# (docs/controller.md). Otherwise identical to paper_smc_dob_pid.yaml:
+# inner SMC with disturbance observer (eqs. 8-18), outer autotuned PID.
+# All values SI; the vehicle model is the controller's own (F550 class),
+# separate from the plant's true parameters.
+controller: smc_dob_pid
+description: outer PID from eq. (23) with the paper's identified model (Kp 0.9675, d 0.108 s, beta 4)
+dt_s: 0.008                     # paper section 4
+attitude_ref_limit_rad: 0.2618  # +-15 deg, paper section 4.3
+rate_ref_limit_radps: 3.0
+model:
+  Ixx_kgm2: 0.0227
+  Iyy_kgm2: 0.0227
+  Izz_kgm2: 0.0443
+  arm_length_m: 0.275
+  yaw_moment_arm_m: 0.0166      # d = k_m / k_f
+  thrust_per_esc_N: 10.34       # dT/d(cmd) at hover: 2 k_f w0 * 800 rad/s per unit
+  u_max_N: 3.0                  # per-rotor thrust deviation limit
+  esc_min: 0.0
+  esc_max: 1.0
+smc:
+  dob_variant: consistent       # or paper_eq17 (docs/controller.md)
+  roll:  {K1: 0.5, K2: 0.2}
+  pitch: {K1: 0.5, K2: 0.2}
+  yaw:   {K1: 2.44, K2: 0.92}
+outer_pid: {Kc: 3.608, tauI_s: 0.9912, tauD_s: 0.0185, deriv_filter_N: 10}
+failsafe: {hold_periods: 3, stale_periods: 3}

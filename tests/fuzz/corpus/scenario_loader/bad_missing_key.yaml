@@ -1,0 +1,5 @@
+name: bad_missing_key
+vehicle: ../../plant_model/vehicles/f550.yaml
+controller: {kind: smc_dob_pid, gains: ../../controller_under_test/gains/paper_smc_dob_pid.yaml}
+checks:
+  - {kind: motor_limit, max: 1.0}

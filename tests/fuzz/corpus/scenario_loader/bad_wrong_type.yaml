@@ -1,0 +1,6 @@
+name: bad_wrong_type
+vehicle: ../../plant_model/vehicles/f550.yaml
+controller: {kind: smc_dob_pid, gains: ../../controller_under_test/gains/paper_smc_dob_pid.yaml}
+duration_s: [1, 2]
+checks:
+  - {kind: motor_limit, max: 1.0}
