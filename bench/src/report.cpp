@@ -350,6 +350,7 @@ void Report::write_summary(const std::string& verdict, int exit_code, const std:
     m["wall_s"] = wall_s;
     m["realtime_factor"] = wall_s > 0 ? sim_s / wall_s : 0;
     j["metrics"] = m;
+    if (!warnings.empty()) j["warnings"] = warnings;
     if (!plots_note_.empty()) j["plots_note"] = plots_note_;
     write_file(o_.out_dir + "/summary.json", j.dump(2) + "\n");
 }

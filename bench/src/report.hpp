@@ -65,6 +65,7 @@ public:
     } injected{0, 0, 0, 0, 0, 0};
 
     std::uint64_t unencodable_frames = 0;
+    std::vector<std::string> warnings;  // in summary.json and the verdict table
     double first_unencodable_s = -1;
 
 private:

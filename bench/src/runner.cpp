@@ -142,7 +142,14 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
             child = -1;
         }
     };
+    can::LoggedTransport* logged_ptr = nullptr;  // set once the log is open
     auto infra = [&](const std::string& why) {
+        if (logged_ptr != nullptr) {
+            // What was sent and received up to the failure is in bus.log; the
+            // summary's counts must match it.
+            report.frames_tx = logged_ptr->frames_tx();
+            report.frames_rx = logged_ptr->frames_rx();
+        }
         cleanup();
         res.exit_code = 3;
         res.verdict = "incomplete";
@@ -168,7 +175,8 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
         }
         raw = std::move(sock);
         if (o.controller == "spawn") {
-            std::vector<std::string> args{o.node_exe, "--iface", o.iface, "--gains", s.gains_path, "--mode", "lockstep"};
+            std::vector<std::string> args{o.node_exe, "--iface", o.iface, "--gains", s.gains_path, "--mode", "lockstep",
+                                          "--exit-with-parent", std::to_string(::getpid())};
             std::vector<char*> argv;
             for (auto& a : args) argv.push_back(a.data());
             argv.push_back(nullptr);
@@ -220,6 +228,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
         return infra(err);
     }
     can::LoggedTransport logged(*raw, *log);
+    logged_ptr = &logged;
     FaultInjector bus(logged, s.can_faults);
 
     // --- plant ----------------------------------------------------------
@@ -489,6 +498,13 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
         if (pf.kind == PlantFault::Kind::kSensorNan || pf.kind == PlantFault::Kind::kSensorFreeze) {
             report.fault_start_s = std::min(report.fault_start_s, pf.at_s);
         }
+    }
+    if (report.duplicates > bus.duplicated) {
+        // Two answers to one step that the bench did not duplicate itself:
+        // a second controller (or an orphaned node) is answering on this bus.
+        report.warnings.push_back(std::to_string(report.duplicates - bus.duplicated) +
+                                  " duplicate motor frames that no fault injected: is a second controller answering on " +
+                                  iface_name + "?");
     }
     report.injected = {bus.dropped, bus.duplicated, bus.corrupted, bus.silenced, bus.delayed, bus.reordered};
     cleanup();

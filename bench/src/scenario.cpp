@@ -198,6 +198,16 @@ void read_faults(const YAML::Node& root, const std::string& file, Scenario& s) {
     }
 }
 
+bool safe_name(const std::string& n) {
+    if (n.empty() || n.size() > 64 || n[0] == '.') return false;
+    for (char c : n) {
+        const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+                        c == '-' || c == '.';
+        if (!ok) return false;
+    }
+    return true;
+}
+
 void read_can_faults(const YAML::Node& root, const std::string& file, Scenario& s) {
     const YAML::Node list = root["can_faults"];
     if (!list) return;
@@ -318,6 +328,8 @@ double reference_at(const std::vector<StepPoint>& seq, double t) {
     return v;
 }
 
+bool is_safe_run_name(const std::string& name) { return safe_name(name); }
+
 Scenario load_scenario(const std::string& path) {
     const YAML::Node root = config::load_yaml_file(path);
     if (!root.IsMap()) throw error_at(root, path, "", "expected a mapping at the top level");
@@ -329,6 +341,11 @@ Scenario load_scenario(const std::string& path) {
     Scenario s;
     s.path = path;
     s.name = config::read_string(root, "name", "", true, path);
+    // The name becomes part of the default output path: no separators, no
+    // leading dot, so a scenario cannot steer where the bench writes.
+    if (!safe_name(s.name)) {
+        throw error_at(root["name"], path, "name", "expected 1-64 characters from A-Z a-z 0-9 _ - . , not starting with '.'");
+    }
     s.description = config::read_string(root, "description", "", false, path);
     s.expected_verdict = config::read_string(root, "expect", "pass", false, path);
     if (s.expected_verdict != "pass" && s.expected_verdict != "fail") {

@@ -122,6 +122,9 @@ Sweep load_sweep(const std::string& path) {
     Sweep sw;
     sw.path = path;
     sw.name = config::read_string(root, "sweep", "", true, path);
+    if (!is_safe_run_name(sw.name)) {
+        throw error_at(root["sweep"], path, "sweep", "expected 1-64 characters from A-Z a-z 0-9 _ - . , not starting with '.'");
+    }
     sw.description = config::read_string(root, "description", "", false, path);
     const std::string base = config::read_string(root, "scenario", "", true, path);
     const fs::path resolved = fs::path(base).is_absolute() ? fs::path(base) : fs::path(path).parent_path() / base;

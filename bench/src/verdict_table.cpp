@@ -46,6 +46,9 @@ void print_verdict(const Scenario& s, const RunOptions& o, const RunResult& r) {
                     m["latency_us"].value("p99", 0.0), m["latency_us"].value("max", 0.0), m.value("sim_s", 0.0),
                     m.value("wall_s", 0.0), m.value("realtime_factor", 0.0));
     }
+    if (j.contains("warnings")) {
+        for (const auto& w : j["warnings"]) std::printf("  WARNING: %s\n", w.get<std::string>().c_str());
+    }
     std::printf("  verdict: %s (exit %d)%s%s\n", r.verdict.c_str(), r.exit_code, r.cause.empty() ? "" : " - ",
                 r.cause.c_str());
     std::printf("  outputs: %s/{summary.json,junit.xml,signals.csv,bus.log,plots/}\n", o.out_dir.c_str());

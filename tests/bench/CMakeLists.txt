@@ -24,12 +24,13 @@ set(SC ${PROJECT_SOURCE_DIR}/scenarios)
 set(ACCEPT_SCENARIOS_A ${SC}/paper/table1_proposed.yaml ${SC}/paper/attitude_steps.yaml
   ${SC}/checks/every_check_type.yaml ${SC}/faults/drop_10pct.yaml ${SC}/faults/corrupt_bits.yaml
   ${SC}/faults/duplicate.yaml ${SC}/faults/foreign_flood.yaml ${SC}/faults/controller_silence.yaml
-  ${SC}/faults/delay_1ms.yaml ${SC}/faults/delay_4ms.yaml)
+  ${SC}/faults/delay_1ms.yaml ${SC}/faults/delay_4ms.yaml ${SC}/faults/drop_1pct.yaml)
 set(ACCEPT_SCENARIOS_B ${SC}/paper/table1_pid.yaml ${SC}/paper/relay_autotune.yaml ${SC}/paper/rate_steps.yaml
   ${SC}/faults/reorder.yaml ${SC}/faults/drop_burst_50.yaml
   ${SC}/gusts/one_cosine_roll.yaml ${SC}/gusts/step_gust_pitch.yaml ${SC}/gusts/sine_yaw.yaml
   ${SC}/gusts/dryden_strong.yaml ${SC}/gusts/dryden_strong_pid.yaml
-  ${SC}/faults/sensor_nan.yaml ${SC}/faults/sensor_frozen.yaml)
+  ${SC}/faults/sensor_nan.yaml ${SC}/faults/sensor_frozen.yaml
+  ${SC}/faults/corrupt_multibit.yaml ${SC}/faults/foreign_flood_full_rate.yaml)
 file(GLOB BAD_SCENARIOS ${SC}/bad/*.yaml)
 add_test(NAME bench_scenarios_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> virtual
   ${ACCEPT_SCENARIOS_A} ${ACCEPT_SCENARIOS_B})
@@ -85,3 +86,22 @@ set_tests_properties(bench_realtime_netem_vcan PROPERTIES LABELS vcan TIMEOUT 30
 # runs these under ThreadSanitizer (preset tsan).
 set_property(TEST bench_scenarios_virtual bench_rerun_identical_virtual bench_sigint_virtual APPEND PROPERTY LABELS threads)
 set_tests_properties(bench_smoke_vcan_tests PROPERTIES RESOURCE_LOCK vcan0)
+
+# Controller and interface faults over CAN (the fault-acceptance table,
+# docs/reliability.md): the node SIGSTOPped for 0.5 s, the node killed and
+# restarted, the interface taken down mid-run.
+set(NODE_GAINS ${PROJECT_SOURCE_DIR}/controller_under_test/gains/paper_smc_dob_pid.yaml)
+add_test(NAME bench_node_stopped_vcan COMMAND bash ${ACCEPT} node-stop $<TARGET_FILE:hilbench>
+  $<TARGET_FILE:hilbench_controller_node> vcan1 ${CMAKE_CURRENT_SOURCE_DIR}/data/node_stopped.yaml ${NODE_GAINS})
+add_test(NAME bench_node_restarted_vcan COMMAND bash ${ACCEPT} node-restart $<TARGET_FILE:hilbench>
+  $<TARGET_FILE:hilbench_controller_node> vcan1 ${CMAKE_CURRENT_SOURCE_DIR}/data/node_restarted.yaml ${NODE_GAINS})
+add_test(NAME bench_iface_down_vcan COMMAND bash ${ACCEPT} iface-down $<TARGET_FILE:hilbench> vcan1 ${SC}/paper/table1_proposed.yaml)
+set_tests_properties(bench_node_stopped_vcan bench_node_restarted_vcan bench_iface_down_vcan PROPERTIES
+  LABELS vcan TIMEOUT 300 RESOURCE_LOCK vcan1)
+
+# No privilege at run time: a run as user nobody with every capability
+# dropped, in process and over vcan0 (the VM runs as root, so it can drop).
+add_test(NAME bench_unprivileged_virtual COMMAND bash ${ACCEPT} unprivileged $<TARGET_FILE:hilbench> virtual ${SC}/faults/delay_1ms.yaml)
+add_test(NAME bench_unprivileged_vcan COMMAND bash ${ACCEPT} unprivileged $<TARGET_FILE:hilbench> vcan0 ${SC}/faults/delay_1ms.yaml)
+set_tests_properties(bench_unprivileged_virtual PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+set_tests_properties(bench_unprivileged_vcan PROPERTIES LABELS vcan TIMEOUT 300 RESOURCE_LOCK vcan0)

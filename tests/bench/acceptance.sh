@@ -9,6 +9,10 @@
 #   acceptance.sh sweep HILBENCH IFACES WORKERS RUNS SWEEP  a sweep: exit 0, RUNS rows, every run's summary agrees with the CSV
 #   acceptance.sh sweep-bad HILBENCH SWEEP               a bad sweep file: exit 2 with file:line:column, nothing run
 #   acceptance.sh netem HILBENCH IFACE DELAY SCENARIO    a realtime scenario under `tc ... netem delay DELAY` on IFACE
+#   acceptance.sh node-stop HILBENCH NODE IFACE SCENARIO GAINS     the node SIGSTOPped for 0.5 s mid-run, then SIGCONT
+#   acceptance.sh node-restart HILBENCH NODE IFACE SCENARIO GAINS  the node SIGKILLed mid-run and started again
+#   acceptance.sh iface-down HILBENCH IFACE SCENARIO     the interface taken down mid-run: exit 3, cause named, outputs kept
+#   acceptance.sh unprivileged HILBENCH IFACE SCENARIO   a run as user nobody with every capability dropped: passes
 # Every run also checks that nothing was lost: bus.log holds exactly
 # frames_tx + frames_rx lines, and summary.json's verdict matches the exit code.
 set -u
@@ -155,6 +159,17 @@ bench-killed)
     verdict=$(json "$out/summary.json" "d['verdict']" 2>/dev/null)
     [[ $verdict == incomplete ]] && ok "bench SIGKILLed: summary.json reads incomplete" \
         || bad "bench SIGKILLed: summary.json verdict '$verdict'"
+    # The node the bench spawned must not outlive it: an orphan would keep
+    # answering on the bus and corrupt the next run there.
+    if [[ $iface != virtual ]]; then
+        gone=0
+        for _ in $(seq 50); do
+            pgrep -f "hilbench_controller_node --iface $iface " >/dev/null || { gone=1; break; }
+            sleep 0.1
+        done
+        if ((gone)); then ok "bench SIGKILLed: its controller node exited too (PR_SET_PDEATHSIG)"
+        else bad "bench SIGKILLed: its controller node is still running"; pkill -KILL -f "hilbench_controller_node --iface $iface "; fi
+    fi
     # Every line of both files is whole: the CSV rows have the header's
     # field count, and python-can parses every bus.log line.
     if "$py" - "$out" <<'PY'
@@ -232,6 +247,92 @@ netem)
     else bad "realtime under netem delay $delay: exit $rc"; cat "$work/netem.txt"; fi
     nothing_lost "$work/netem" netem
     proof BenchRealtimeNetem.delay "$iface"
+    ;;
+node-stop|node-restart)
+    exe=$1 node=$2 iface=$3 sc=$4 gains=$5
+    out=$work/n
+    "$node" --iface "$iface" --gains "$gains" >"$work/node1.txt" 2>&1 &
+    node_pid=$!
+    ( for _ in $(seq 600); do
+          n=$( { wc -l <"$out/signals.csv"; } 2>/dev/null || echo 0)
+          ((n > 200)) && break
+          sleep 0.1
+      done
+      if [[ $cmd == node-stop ]]; then
+          kill -STOP "$node_pid"; sleep 0.5; kill -CONT "$node_pid"
+      else
+          kill -KILL "$node_pid"; sleep 0.2
+          exec "$node" --iface "$iface" --gains "$gains" >"$work/node2.txt" 2>&1
+      fi ) &
+    helper=$!
+    "$exe" run "$sc" --iface "$iface" --controller external --out "$out" --quiet --no-plots >"$work/n.txt" 2>&1
+    rc=$?
+    [[ $cmd == node-restart ]] && pkill -TERM -f "hilbench_controller_node --iface $iface --gains $gains" 2>/dev/null
+    kill -TERM "$node_pid" 2>/dev/null
+    wait 2>/dev/null
+    lost=$(json "$out/summary.json" "d['metrics']['max_consecutive_lost']" 2>/dev/null)
+    late=$(json "$out/summary.json" "d['metrics']['late_frames']" 2>/dev/null)
+    if [[ $rc == 0 && ${lost:-0} -gt 0 ]]; then
+        ok "$cmd: exit 0, the outage seen as $lost consecutive unanswered steps, $late late frames counted, loop recovered"
+    else
+        bad "$cmd: exit $rc, max_consecutive_lost '$lost'"; cat "$work/n.txt"
+    fi
+    nothing_lost "$out" "$cmd"
+    [[ $iface != virtual ]] && proof "BenchController.$cmd" "$iface"
+    ;;
+iface-down)
+    exe=$1 iface=$2 sc=$3
+    out=$work/down
+    "$exe" run "$sc" --iface "$iface" --out "$out" --quiet --no-plots >"$work/down.txt" 2>&1 &
+    pid=$!
+    for _ in $(seq 600); do
+        n=$( { wc -l <"$out/signals.csv"; } 2>/dev/null || echo 0)
+        ((n > 200)) && break
+        sleep 0.1
+    done
+    ip link set "$iface" down
+    wait "$pid"
+    rc=$?
+    ip link set "$iface" up
+    verdict=$(json "$out/summary.json" "d['verdict']" 2>/dev/null)
+    cause=$(json "$out/summary.json" "d['cause']" 2>/dev/null)
+    if [[ $rc == 3 && $verdict == incomplete && $cause == *"down"* ]]; then
+        ok "$iface down mid-run: exit 3, incomplete, '$cause'"
+    else
+        bad "$iface down mid-run: exit $rc, verdict '$verdict', cause '$cause'"; cat "$work/down.txt"
+    fi
+    nothing_lost "$out" iface-down
+    proof BenchInterfaceDown.detected "$iface"
+    ;;
+unprivileged)
+    exe=$1 iface=$2 sc=$3
+    command -v setpriv >/dev/null || { bad "setpriv (util-linux) not found"; exit 1; }
+    if [[ $(id -u) != 0 ]]; then
+        echo "SKIPPED: this test drops root to nobody, so it must start as root (CI and the VM do)"
+        exit 77
+    fi
+    chmod 0777 "$work"
+    # The checkout may sit where nobody cannot read (e.g. under /root): run
+    # copies of the programs and of the files the scenario names.
+    node=$(dirname "$exe")/../controller_under_test/hilbench_controller_node
+    src=$(cd "$(dirname "$sc")/../.." && pwd)
+    mkdir -p "$work/tree/bin" "$work/tree/scenarios" "$work/tree/plant_model" "$work/tree/controller_under_test"
+    cp "$exe" "$node" "$work/tree/bin/"
+    cp -r "$src/plant_model/vehicles" "$work/tree/plant_model/"
+    cp -r "$src/controller_under_test/gains" "$work/tree/controller_under_test/"
+    cp -r "$(dirname "$sc")" "$work/tree/scenarios/"
+    chmod -R a+rX "$work/tree"
+    sc=$work/tree/scenarios/$(basename "$(dirname "$sc")")/$(basename "$sc")
+    # No user, group or capability the run could lean on: uid/gid nobody,
+    # no supplementary groups, empty inheritable, ambient and bounding sets.
+    setpriv --reuid=nobody --regid=nogroup --clear-groups --inh-caps=-all --ambient-caps=-all --bounding-set=-all \
+        "$work/tree/bin/hilbench" run "$sc" --iface "$iface" --out "$work/unpriv" --quiet --no-plots \
+        --node-exe "$work/tree/bin/hilbench_controller_node" >"$work/unpriv.txt" 2>&1
+    rc=$?
+    owner=$(stat -c %U "$work/unpriv/summary.json" 2>/dev/null)
+    if [[ $rc == 0 && $owner == nobody ]]; then ok "run as nobody without capabilities on $iface: exit 0, outputs owned by $owner"
+    else bad "run as nobody on $iface: exit $rc, summary owner '$owner'"; cat "$work/unpriv.txt"; fi
+    [[ $iface != virtual ]] && proof BenchUnprivileged.run "$iface"
     ;;
 *) echo "unknown subcommand $cmd"; exit 2 ;;
 esac

@@ -350,3 +350,36 @@ TEST(BusLoad, ClassicFrameBits) {
     // An FD frame of 64 bytes at 1M/4M takes less than 8 classic frames at 1M.
     EXPECT_LT(fd_frame_seconds(64, 1e6, 4e6), 8 * 135 / 1e6);
 }
+
+// Hamming distance of the protocol CRC on a whole frame (CRC byte included):
+// every 1- and 2-bit error is detected; 3-bit errors mostly, not always.
+// The residual figure is quoted in docs/reliability.md and in
+// scenarios/faults/corrupt_multibit.yaml.
+TEST(CodecErrors, EveryTwoBitFlipIsDetectedAndThreeBitResidualIsKnown) {
+    Frame g;
+    ASSERT_EQ(encode(Attitude{0.1, -0.2, 3.0}, 5, g), CodecStatus::kOk);
+    Decoded d;
+    int undetected2 = 0, undetected3 = 0, total3 = 0;
+    auto flip = [](Frame& f, int bit) { f.data[static_cast<std::size_t>(bit / 8)] ^= static_cast<std::uint8_t>(1u << (bit % 8)); };
+    for (int a = 0; a < 64; ++a) {
+        for (int b = a + 1; b < 64; ++b) {
+            Frame f = g;
+            flip(f, a);
+            flip(f, b);
+            if (decode(f, d) != CodecStatus::kBadCrc) ++undetected2;
+            for (int c = b + 1; c < 64; ++c) {
+                Frame h = f;
+                flip(h, c);
+                ++total3;
+                // Count CRC passes: what the CRC alone lets through.
+                if (e2e_crc(message(Msg::kBenchAttitude), h.data.data()) == h.data[0]) ++undetected3;
+            }
+        }
+    }
+    EXPECT_EQ(undetected2, 0);
+    EXPECT_EQ(total3, 41664);
+    // Measured: 198 (0.48 %). The CRC is linear, so this holds for every
+    // 8-byte frame, whatever its content; the test guards the documented figure.
+    EXPECT_EQ(undetected3, 198);
+    RecordProperty("three_bit_patterns_passing_crc", undetected3);
+}

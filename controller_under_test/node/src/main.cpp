@@ -2,6 +2,8 @@
 // CAN interface. Exit codes: 0 clean stop (SIGINT/SIGTERM or --max-steps),
 // 2 bad arguments or gains file, 3 interface or transport failure.
 #include <signal.h>
+#include <sys/prctl.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <atomic>
@@ -29,6 +31,9 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"lockstep", "free"}))
         ->capture_default_str();
     app.add_option("--max-steps", max_steps, "stop after this many replies (default: run until signalled)");
+    pid_t parent = 0;
+    app.add_option("--exit-with-parent", parent,
+                   "stop when process PID (the bench that spawned this node) dies, even by SIGKILL");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -56,6 +61,20 @@ int main(int argc, char** argv) {
 
     struct sigaction sa {};
     sa.sa_handler = on_signal;
+    if (parent > 0) {
+        // A bench killed with SIGKILL cannot stop its node; an orphaned node
+        // would keep answering on the bus and corrupt the next run there.
+        // The kernel sends us SIGTERM when the parent dies; the getppid()
+        // check closes the race where it died before the prctl.
+        if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0) {
+            std::perror("hilbench_controller_node: prctl(PR_SET_PDEATHSIG)");
+            return 3;
+        }
+        if (getppid() != parent) {
+            std::fprintf(stderr, "hilbench_controller_node: parent %d is gone; not starting\n", static_cast<int>(parent));
+            return 3;
+        }
+    }
     sigemptyset(&sa.sa_mask);
     sa.sa_flags = 0;  // no SA_RESTART: blocking calls return EINTR and the loop sees the flag
     sigaction(SIGINT, &sa, nullptr);
