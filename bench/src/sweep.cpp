@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -408,7 +409,7 @@ int run_sweep(const Sweep& sw, const SweepOptions& o, const std::atomic<bool>& s
         const auto& p = sw.parameters[pi];
         nlohmann::json rows = nlohmann::json::array();
         for (double v : p.values) {
-            double sum = 0, lo = INFINITY, hi = -INFINITY;
+            double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
             int n = 0, np = 0;
             for (const auto& r : runs) {
                 if (r.values.size() <= pi || r.values[pi] != v || r.exit_code < 0) continue;

@@ -16,20 +16,26 @@
 #include <filesystem>
 #include <string>
 
-#include "hilbench/bench/scenario.hpp"
-#include "hilbench/controller_node/gains.hpp"
 #include "hilbench/plant_model/config_error.hpp"
-#include "hilbench/plant_model/vehicle.hpp"
 
 #ifndef HILBENCH_FUZZ_TARGET
 #error "define HILBENCH_FUZZ_TARGET"
+#endif
+// Each harness links only the library it fuzzes.
+#if HILBENCH_FUZZ_TARGET == 1
+#include "hilbench/plant_model/vehicle.hpp"
+#elif HILBENCH_FUZZ_TARGET == 2
+#include "hilbench/controller_node/gains.hpp"
+#else
+#include "hilbench/bench/scenario.hpp"
 #endif
 
 namespace {
 
 namespace fs = std::filesystem;
 
-[[maybe_unused]] std::string scenario_path() {
+#if HILBENCH_FUZZ_TARGET == 3
+std::string scenario_path() {
     static const std::string path = [] {
         const fs::path work = fs::temp_directory_path() / ("hilbench-fuzz-" + std::to_string(::getpid()));
         fs::create_directories(work / "a" / "b");
@@ -41,6 +47,7 @@ namespace fs = std::filesystem;
     }();
     return path;
 }
+#endif
 
 void check_error(const hilbench::config::ConfigError& e) {
     if (e.line() < 0 || e.column() < 0) __builtin_trap();
