@@ -1,6 +1,6 @@
 # bench: the closed-loop runner and the hilbench CLI.
 hilbench_library(bench SOURCES src/smoke.cpp src/scenario.cpp src/runner.cpp src/faults.cpp src/report.cpp
-  src/verdict_table.cpp src/sweep.cpp)
+  src/verdict_table.cpp src/sweep.cpp src/perf.cpp)
 target_link_libraries(hilbench_bench PUBLIC hilbench::can_transport hilbench::plant_model hilbench::controller_node
   PRIVATE nlohmann_json::nlohmann_json)
 
@@ -8,10 +8,14 @@ add_executable(hilbench src/main.cpp)
 target_link_libraries(hilbench PRIVATE hilbench::bench hilbench::plant_model hilbench::controller_under_test
   CLI11::CLI11 nlohmann_json::nlohmann_json hilbench_warnings)
 target_compile_definitions(hilbench PRIVATE HILBENCH_VERSION="${PROJECT_VERSION}"
-  HILBENCH_NODE_EXE_DEFAULT="$<TARGET_FILE:hilbench_controller_node>")
+  HILBENCH_NODE_EXE_DEFAULT="$<TARGET_FILE:hilbench_controller_node>" HILBENCH_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
 add_dependencies(hilbench hilbench_controller_node)
 
 if(HILBENCH_BUILD_BENCHMARKS)
   add_executable(hilbench_plant_benchmark benchmarks/plant_benchmark.cpp)
   target_link_libraries(hilbench_plant_benchmark PRIVATE hilbench::plant_model benchmark::benchmark hilbench_warnings)
+  add_executable(hilbench_loop_parts_benchmark benchmarks/loop_parts_benchmark.cpp)
+  target_link_libraries(hilbench_loop_parts_benchmark PRIVATE hilbench::bench hilbench::controller_node
+    benchmark::benchmark hilbench_warnings)
+  target_compile_definitions(hilbench_loop_parts_benchmark PRIVATE HILBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -14,6 +14,7 @@
 #include <atomic>
 #include <ctime>
 
+#include "hilbench/bench/perf.hpp"
 #include "hilbench/bench/runner.hpp"
 #include "hilbench/bench/scenario.hpp"
 #include "hilbench/bench/smoke.hpp"
@@ -79,6 +80,10 @@ int main(int argc, char** argv) {
     run->add_flag("--quiet", quiet, "no progress line");
     bool no_plots = false;
     run->add_flag("--no-plots", no_plots, "skip the gnuplot PNGs");
+    run->add_option("--rt-priority", ro.rt_priority, "realtime: run the bench under SCHED_FIFO at this priority (needs CAP_SYS_NICE)")
+        ->check(CLI::Range(1, 99));
+    run->add_flag("--mlockall", ro.mlock, "realtime: lock the bench's memory (mlockall)");
+    run->add_option("--cpu", ro.cpu, "realtime: pin the bench to this CPU")->check(CLI::Range(0, 1023));
 
     std::string sweep_path;
     hilbench::bench::SweepOptions so;
@@ -92,6 +97,31 @@ int main(int argc, char** argv) {
         "'virtual', or a comma-separated list of CAN interfaces, one per worker (vcan0,vcan1)")->capture_default_str();
     bool sweep_quiet = false;
     sweep->add_flag("--quiet", sweep_quiet, "no progress line");
+
+    hilbench::bench::PerfOptions po;
+    po.source_dir = HILBENCH_SOURCE_DIR_DEFAULT;
+    po.node_exe = HILBENCH_NODE_EXE_DEFAULT;
+    auto* perf = app.add_subcommand("perf",
+        "Measure the loop against the transport floor, throughput, realtime latency, bus load and sweep scaling; "
+        "writes perf.json and perf.md");
+    perf->add_option("--iface", po.iface, "CAN interface (vcan0 in the VM, or a real adapter)")->capture_default_str();
+    perf->add_option("--out", po.out_dir, "output directory; default out/perf-TIME");
+    perf->add_option("--realtime-s", po.realtime_s, "length of each realtime run, s")->check(CLI::Range(1.0, 3600.0))->capture_default_str();
+    perf->add_option("--floor-periods", po.floor_periods, "ping-pong periods for the transport floor")
+        ->check(CLI::Range(100, 1000000))->capture_default_str();
+    perf->add_option("--source-dir", po.source_dir, "the hilbench checkout (for scenarios/perf)")->capture_default_str();
+    bool perf_no_sweeps = false;
+    perf->add_flag("--no-sweeps", perf_no_sweeps, "skip the sweep-scaling measurement");
+    perf->add_option("--rt-priority", po.rt_priority, "realtime runs under SCHED_FIFO at this priority")->check(CLI::Range(1, 99));
+    perf->add_flag("--mlockall", po.mlock, "realtime runs with mlockall");
+    perf->add_option("--cpu", po.cpu, "realtime runs pinned to this CPU")->check(CLI::Range(0, 1023));
+
+    std::string pp_iface = "vcan0";
+    int pp_idle = 3000, pp_parent = 0;
+    auto* perf_peer = app.add_subcommand("perf-peer", "The peer side of 'perf' (started by it)");
+    perf_peer->add_option("--iface", pp_iface, "CAN interface");
+    perf_peer->add_option("--idle-timeout-ms", pp_idle, "exit after this long without a SYNC")->check(CLI::Range(1, 600000));
+    perf_peer->add_option("--parent", pp_parent, "exit when this process dies");
 
     double kp = 0, delay = 0, beta = 4;
     auto* tune = app.add_subcommand("tune",
@@ -179,6 +209,25 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "hilbench sweep: %s\n", e.what());
             return 2;
         }
+    }
+    if (*perf_peer) {
+        return hilbench::bench::perf_peer(pp_iface, pp_idle, pp_parent);
+    }
+    if (*perf) {
+        if (po.out_dir.empty()) {
+            char stamp[32];
+            const std::time_t now = std::time(nullptr);
+            std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::gmtime(&now));
+            po.out_dir = std::string("out/perf-") + stamp;
+        }
+        po.self_exe = self_executable();
+        po.sweeps = !perf_no_sweeps;
+        struct sigaction sa {};
+        sa.sa_handler = on_signal;
+        sigemptyset(&sa.sa_mask);
+        sigaction(SIGINT, &sa, nullptr);
+        sigaction(SIGTERM, &sa, nullptr);
+        return hilbench::bench::run_perf(po, g_stop);
     }
     if (*tune) {
         if (!std::isfinite(kp) || !std::isfinite(delay) || !std::isfinite(beta)) {

@@ -326,8 +326,35 @@ void Report::write_summary(const std::string& verdict, int exit_code, const std:
     m["injected"] = {{"dropped", injected.dropped}, {"duplicated", injected.duplicated},
                      {"corrupted", injected.corrupted}, {"silenced", injected.silenced},
                      {"delayed", injected.delayed}, {"reordered", injected.reordered}};
+    if (!period_lateness_us.empty()) {
+        m["period_lateness_us"] = {{"p50", percentile(period_lateness_us, 0.5)},
+                                   {"p99", percentile(period_lateness_us, 0.99)},
+                                   {"p999", percentile(period_lateness_us, 0.999)},
+                                   {"max", *std::max_element(period_lateness_us.begin(), period_lateness_us.end())}};
+    }
+    if (!realtime_options.empty()) {
+        json ro = json::object();
+        for (const auto& [k, v] : realtime_options) ro[k] = v;
+        m["realtime_options"] = ro;
+    }
     m["latency_us"] = {{"p50", percentile(latency_us, 0.5)}, {"p99", percentile(latency_us, 0.99)},
+                       {"p999", percentile(latency_us, 0.999)},
                        {"max", latency_us.empty() ? 0 : *std::max_element(latency_us.begin(), latency_us.end())}};
+    {
+        // Sensor-to-command latency histogram, bin upper edges in us.
+        static const double edges[] = {50, 100, 200, 500, 1000, 2000, 5000, 10000, 20000, 1e300};
+        json h = json::array();
+        std::size_t counts[std::size(edges)] = {};
+        for (double v : latency_us) {
+            std::size_t b = 0;
+            while (v > edges[b]) ++b;
+            ++counts[b];
+        }
+        for (std::size_t b = 0; b < std::size(edges); ++b) {
+            h.push_back({{"le_us", edges[b] > 1e299 ? json("inf") : json(edges[b])}, {"count", counts[b]}});
+        }
+        m["latency_histogram"] = h;
+    }
     m["controller_compute_us_max"] = max_compute_us_;
     m["unencodable_frames"] = unencodable_frames;
     if (unencodable_frames > 0) m["first_unencodable_s"] = first_unencodable_s;

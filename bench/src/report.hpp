@@ -66,6 +66,8 @@ public:
 
     std::uint64_t unencodable_frames = 0;
     std::vector<std::string> warnings;  // in summary.json and the verdict table
+    std::vector<double> period_lateness_us;  // realtime: start of each period after its deadline
+    std::vector<std::pair<std::string, std::string>> realtime_options;
     double first_unencodable_s = -1;
 
 private:

@@ -1,7 +1,9 @@
 #include "hilbench/bench/runner.hpp"
 
+#include <sched.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -80,6 +82,38 @@ bool prepare_out_dir(const std::string& dir, std::string& error) {
         return false;
     }
     return true;
+}
+
+// SCHED_FIFO, mlockall and CPU affinity for realtime runs, each only when
+// asked for; the result of each (used, or why not) goes into the summary.
+std::vector<std::pair<std::string, std::string>> apply_realtime_options(const RunOptions& o) {
+    std::vector<std::pair<std::string, std::string>> r;
+    if (o.rt_priority > 0) {
+        sched_param sp{};
+        sp.sched_priority = o.rt_priority;
+        r.emplace_back("sched_fifo", sched_setscheduler(0, SCHED_FIFO, &sp) == 0
+                                         ? "used, priority " + std::to_string(o.rt_priority)
+                                         : std::string("not permitted: ") + std::strerror(errno));
+    } else {
+        r.emplace_back("sched_fifo", "not requested (--rt-priority)");
+    }
+    if (o.mlock) {
+        r.emplace_back("mlockall", mlockall(MCL_CURRENT | MCL_FUTURE) == 0 ? "used"
+                                                                           : std::string("not permitted: ") + std::strerror(errno));
+    } else {
+        r.emplace_back("mlockall", "not requested (--mlockall)");
+    }
+    if (o.cpu >= 0) {
+        cpu_set_t set;
+        CPU_ZERO(&set);
+        CPU_SET(static_cast<std::size_t>(o.cpu), &set);
+        r.emplace_back("cpu_affinity", sched_setaffinity(0, sizeof set, &set) == 0
+                                           ? "used, CPU " + std::to_string(o.cpu)
+                                           : std::string("not permitted: ") + std::strerror(errno));
+    } else {
+        r.emplace_back("cpu_affinity", "not requested (--cpu)");
+    }
+    return r;
 }
 
 // Wraps a signed angle into [-pi, pi] for the ATTITUDE frame's yaw.
@@ -254,6 +288,9 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
     // when its answer is in, or at answer_timeout_s.
     const bool realtime = s.mode == "realtime";
     const auto period = std::chrono::nanoseconds(static_cast<long long>(s.dt_s * 1e9));
+    if (realtime) {
+        report.realtime_options = apply_realtime_options(o);
+    }
     auto period_end = std::chrono::steady_clock::now();
     double next_progress = t_wall0 + 2.0;
     int consecutive = 0;
@@ -279,7 +316,12 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
         bus.set_time(t);
         if (realtime) {
             period_end += period;
-            if (std::chrono::steady_clock::now() > period_end) {
+            const auto now = std::chrono::steady_clock::now();
+            // How late this period started against its CLOCK_MONOTONIC
+            // deadline: the bench's own period jitter.
+            report.period_lateness_us.push_back(
+                std::chrono::duration<double, std::micro>(now - (period_end - period)).count());
+            if (now > period_end) {
                 report.deadline_misses++;  // the bench itself overran this period
             }
         }
@@ -403,7 +445,12 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
                 continue;
             }
             const auto& def = *d.def;
-            if (d.counter != ctr) {
+            // The 4-bit counter repeats every 16 steps: a backlog of answers
+            // (a controller that was stopped, then resumed) can carry this
+            // step's counter. A frame stamped before this step's sensor set
+            // was sent cannot answer it.
+            const bool before_send = m.timestamp_ns > 0 && m.timestamp_ns < t_send;
+            if (d.counter != ctr || before_send) {
                 report.late_frames++;  // an answer to an earlier step
                 // Realtime applies the latest commands whatever step they answer (ZOH).
                 if (realtime && (&def == &can::message(can::Msg::kCtrlMotorsA) || &def == &can::message(can::Msg::kCtrlMotorsB))) {
@@ -425,6 +472,16 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
                 t_answer = std::max(t_answer, m.timestamp_ns > 0 ? m.timestamp_ns : realtime_ns());
                 ++got;
             } else if (&def == &can::message(can::Msg::kCtrlStatus)) {
+                if (static_cast<std::uint32_t>(d.values[2]) != (step & 0xFFFFFFu)) {
+                    // The status echoes the step it answers: this whole answer
+                    // (and the motor frames before it) is for an older step.
+                    report.late_frames += 1u + (got_a ? 1u : 0u) + (got_b ? 1u : 0u);
+                    got_a = got_b = false;
+                    got = 0;
+                    for (int i = 0; i < 6; ++i) motors[i] = in.esc_cmd(i);
+                    t_answer = 0;
+                    continue;
+                }
                 last_faults = static_cast<std::uint8_t>(d.values[1]);
                 report.on_status(t, last_faults, static_cast<std::uint16_t>(d.values[3]));
                 ++got;

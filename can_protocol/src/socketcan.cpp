@@ -257,12 +257,37 @@ TransportStatus SocketCan::receive(Frame& f, RxMeta& meta, std::chrono::microsec
     timespec now{};
     clock_gettime(CLOCK_MONOTONIC, &now);
     const std::int64_t deadline_ns = now.tv_sec * 1'000'000'000LL + now.tv_nsec + timeout.count() * 1000LL;
+    // Read first and wait only when nothing is queued: a period's answers
+    // arrive together, so most frames cost one recvmsg and no ppoll
+    // (docs/performance.md, syscalls per frame).
+    canfd_frame in{};
+    iovec iov{&in, sizeof in};
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec) * 3) + CMSG_SPACE(sizeof(timespec))];
+    msghdr msg{};
+    ssize_t n = -1;
     for (;;) {
+        msg = msghdr{};
+        msg.msg_iov = &iov;
+        msg.msg_iovlen = 1;
+        msg.msg_control = control;
+        msg.msg_controllen = sizeof control;
+        n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
+        if (n >= 0) {
+            break;
+        }
+        if (errno == EINTR) {
+            continue;
+        }
+        if (errno != EAGAIN && errno != EWOULDBLOCK) {
+            return fail("recvmsg", errno);
+        }
         clock_gettime(CLOCK_MONOTONIC, &now);
         const std::int64_t left_ns = deadline_ns - (now.tv_sec * 1'000'000'000LL + now.tv_nsec);
+        if (left_ns <= 0) {
+            return TransportStatus::kTimeout;
+        }
         pollfd pfd{fd_, POLLIN, 0};
-        const timespec ts{static_cast<time_t>(left_ns > 0 ? left_ns / 1'000'000'000LL : 0),
-                          static_cast<long>(left_ns > 0 ? left_ns % 1'000'000'000LL : 0)};
+        const timespec ts{static_cast<time_t>(left_ns / 1'000'000'000LL), static_cast<long>(left_ns % 1'000'000'000LL)};
         const int pr = ppoll(&pfd, 1, &ts, nullptr);
         if (pr < 0) {
             if (errno == EINTR) {
@@ -276,25 +301,13 @@ TransportStatus SocketCan::receive(Frame& f, RxMeta& meta, std::chrono::microsec
         if ((pfd.revents & POLLERR) != 0 && (pfd.revents & POLLIN) == 0) {
             int soerr = 0;
             socklen_t len = sizeof soerr;
-            getsockopt(fd_, SOL_SOCKET, SO_ERROR, &soerr, &len);
+            if (getsockopt(fd_, SOL_SOCKET, SO_ERROR, &soerr, &len) != 0) {
+                soerr = errno;
+            }
             return fail("ppoll(POLLERR)", soerr != 0 ? soerr : EIO);
         }
-
-        canfd_frame in{};
-        iovec iov{&in, sizeof in};
-        alignas(cmsghdr) char control[CMSG_SPACE(sizeof(timespec) * 3) + CMSG_SPACE(sizeof(timespec))];
-        msghdr msg{};
-        msg.msg_iov = &iov;
-        msg.msg_iovlen = 1;
-        msg.msg_control = control;
-        msg.msg_controllen = sizeof control;
-        const ssize_t n = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
-        if (n < 0) {
-            if (errno == EINTR || errno == EAGAIN) {
-                continue;
-            }
-            return fail("recvmsg", errno);
-        }
+    }
+    {
         if (n != static_cast<ssize_t>(CAN_MTU) && n != static_cast<ssize_t>(CANFD_MTU)) {
             last_error_ = "recvmsg on " + name_ + " returned " + std::to_string(n) + " bytes, not a whole frame";
             return TransportStatus::kShortRead;

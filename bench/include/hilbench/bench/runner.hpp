@@ -16,6 +16,10 @@ struct RunOptions {
     double ready_timeout_s = 20;       // how long to wait for the controller's first answer
     bool progress = true;
     bool plots = true;                 // gnuplot PNGs (when gnuplot is installed)
+    // Realtime only; each is reported in summary.json as used or not.
+    int rt_priority = 0;               // > 0: SCHED_FIFO at this priority
+    bool mlock = false;                // mlockall(MCL_CURRENT | MCL_FUTURE)
+    int cpu = -1;                      // >= 0: pin the bench to this CPU
 };
 
 // Exit codes: 0 all checks as expected, 1 a check failed (or the run ended

@@ -1,0 +1,15 @@
+# hilbench perf: 60 s in real time at 1khz over the interface under test:
+# latency histogram, deadline misses, period jitter. docs/performance.md.
+name: perf_realtime_1khz
+vehicle: ../../plant_model/vehicles/f550.yaml
+controller: {kind: smc_dob_pid, gains: ../../controller_under_test/gains/paper_smc_dob_pid_1khz.yaml}
+mode: realtime
+duration_s: 60
+control_period_s: 0.001
+references:
+  roll_deg:  [[0, 0], [5, 5], [20, 0], [35, -5], [50, 0]]
+disturbances:
+  - {axis: roll, kind: dryden, sigma_Nm: 0.02, length_scale_m: 2.0, airspeed_mps: 6.0, form: transverse, seed: 32}
+checks:
+  - {kind: deadline_misses, name: "bench deadline misses (target: 0 at 125 Hz)", max: 0}
+  - {kind: motor_limit, name: motor commands within ESC range, max: 1.0}
