@@ -232,6 +232,20 @@ int run_perf(const PerfOptions& o, const std::atomic<bool>& stop) {
         std::vector<double> floor;
         std::string err;
         json row = {{"rate", rate}, {"dt_s", dt}};
+        const bool inprocess_only = o.iface == "virtual";
+        if (inprocess_only) {
+            // No kernel transport to measure a floor on: only the in-process loop.
+            progress(std::string("lockstep loop at ") + rate + " in process");
+            const std::string name = std::string(rate == std::string("125 Hz") ? "125hz" : "1khz");
+            const json li = run_one(o, sc + file, "virtual", o.out_dir + "/lockstep_" + name + "_virtual", 0, stop);
+            const double cycles = li.contains("metrics") ? li["metrics"].value("cycles", 0.0) : 0.0;
+            row["realtime_factor_inprocess"] = li.contains("metrics") ? li["metrics"].value("realtime_factor", 0.0) : 0.0;
+            row["inprocess_period_us"] = cycles > 0 ? li["metrics"].value("wall_s", 0.0) / cycles * 1e6 : 0.0;
+            row["verdicts"] = {{"inprocess", li.value("verdict", "error")}};
+            if (li.contains("error")) rc = 3;
+            loops.push_back(row);
+            continue;
+        }
         if (!measure_floor(o, o.floor_periods, floor, err)) {
             row["error"] = err;
             rc = 3;
@@ -356,6 +370,11 @@ int run_perf(const PerfOptions& o, const std::atomic<bool>& stop) {
     md += "| loop | floor per period (mean / p50 / p99) | lockstep loop per period | ratio (target <= 1.3) | realtime factor over " +
           o.iface + " | in process (target >= 1000x) |\n|---|---|---|---|---|---|\n";
     for (const auto& r : loops) {
+        if (!r.contains("floor_period_us") && r.contains("inprocess_period_us")) {
+            md += "| " + r["rate"].get<std::string>() + " | (in process: no transport) | | | | " +
+                  fmt(r["realtime_factor_inprocess"]) + "x (" + fmt(r["inprocess_period_us"]) + " us per period) |\n";
+            continue;
+        }
         if (r.contains("error")) {
             md += "| " + r["rate"].get<std::string>() + " | error: " + r["error"].get<std::string>() + " | | | | |\n";
             continue;

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -72,14 +73,31 @@ Report::~Report() {
 void Report::add_row(const Row& r) {
     rows_.push_back(r);
     if (csv_ == nullptr) return;
-    std::fprintf(csv_, "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g", r.t_s, r.ref_deg[0], r.euler_deg[0],
-                 r.ref_deg[1], r.euler_deg[1], r.ref_deg[2], r.rate_dps[2], r.euler_deg[2], r.rate_dps[0], r.rate_dps[1],
-                 r.rate_dps[2]);
-    for (double m : r.motor) std::fprintf(csv_, ",%.9g", m);
-    for (double w : r.rotor_radps) std::fprintf(csv_, ",%.9g", w);
-    for (double d : r.dist_Nm) std::fprintf(csv_, ",%.9g", d);
-    for (double d : r.dhat_Nm) std::fprintf(csv_, ",%.9g", d);
-    std::fprintf(csv_, ",%d,%u,%.9g,%.9g\n", r.answered ? 1 : 0, r.faults, r.rate_ref_dps[0], r.rate_ref_dps[1]);
+    // One row of 33 columns, formatted with std::to_chars (%.9g semantics,
+    // about 3x cheaper than fprintf; docs/performance.md) and written at once.
+    char buf[1024];
+    char* p = buf;
+    char* const end = buf + sizeof buf;
+    auto num = [&](double v) {
+        *p++ = ',';
+        p = std::to_chars(p, end - 1, v, std::chars_format::general, 9).ptr;
+    };
+    p = std::to_chars(p, end, r.t_s, std::chars_format::fixed, 6).ptr;
+    const double head[] = {r.ref_deg[0], r.euler_deg[0], r.ref_deg[1], r.euler_deg[1], r.ref_deg[2],
+                           r.rate_dps[2], r.euler_deg[2], r.rate_dps[0], r.rate_dps[1], r.rate_dps[2]};
+    for (double v : head) num(v);
+    for (double m : r.motor) num(m);
+    for (double w : r.rotor_radps) num(w);
+    for (double d : r.dist_Nm) num(d);
+    for (double d : r.dhat_Nm) num(d);
+    *p++ = ',';
+    *p++ = r.answered ? '1' : '0';
+    *p++ = ',';
+    p = std::to_chars(p, end, static_cast<unsigned>(r.faults)).ptr;
+    num(r.rate_ref_dps[0]);
+    num(r.rate_ref_dps[1]);
+    *p++ = '\n';
+    std::fwrite(buf, 1, static_cast<std::size_t>(p - buf), csv_);
     std::fflush(csv_);  // flushed every period: a killed run keeps what it had
 }
 

@@ -4,6 +4,9 @@ name: perf_realtime_125hz
 vehicle: ../../plant_model/vehicles/f550.yaml
 controller: {kind: smc_dob_pid, gains: ../../controller_under_test/gains/paper_smc_dob_pid.yaml}
 mode: realtime
+# A start-up hiccup must not end the run: 1 s of silence (1000 periods at
+# 1 kHz, 125 at 125 Hz) before the bench calls the controller silent.
+silence_limit_periods: 125
 duration_s: 60
 control_period_s: 0.008
 references:
