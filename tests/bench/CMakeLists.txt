@@ -105,3 +105,10 @@ add_test(NAME bench_unprivileged_virtual COMMAND bash ${ACCEPT} unprivileged $<T
 add_test(NAME bench_unprivileged_vcan COMMAND bash ${ACCEPT} unprivileged $<TARGET_FILE:hilbench> vcan0 ${SC}/faults/delay_1ms.yaml)
 set_tests_properties(bench_unprivileged_virtual PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
 set_tests_properties(bench_unprivileged_vcan PROPERTIES LABELS vcan TIMEOUT 300 RESOURCE_LOCK vcan0)
+
+# hilbench perf runs end to end (short durations; the real figures come from
+# ./hil perf, docs/performance.md).
+add_test(NAME bench_perf_smoke_virtual COMMAND bash ${ACCEPT} perf $<TARGET_FILE:hilbench> virtual)
+add_test(NAME bench_perf_smoke_vcan COMMAND bash ${ACCEPT} perf $<TARGET_FILE:hilbench> vcan0)
+set_tests_properties(bench_perf_smoke_virtual PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(bench_perf_smoke_vcan PROPERTIES LABELS vcan TIMEOUT 600 RESOURCE_LOCK "vcan0;vcan1")

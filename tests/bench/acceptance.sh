@@ -13,6 +13,7 @@
 #   acceptance.sh node-restart HILBENCH NODE IFACE SCENARIO GAINS  the node SIGKILLed mid-run and started again
 #   acceptance.sh iface-down HILBENCH IFACE SCENARIO     the interface taken down mid-run: exit 3, cause named, outputs kept
 #   acceptance.sh unprivileged HILBENCH IFACE SCENARIO   a run as user nobody with every capability dropped: passes
+#   acceptance.sh perf HILBENCH IFACE                    a short hilbench perf: every section measured, perf.md written
 # Every run also checks that nothing was lost: bus.log holds exactly
 # frames_tx + frames_rx lines, and summary.json's verdict matches the exit code.
 set -u
@@ -333,6 +334,35 @@ unprivileged)
     if [[ $rc == 0 && $owner == nobody ]]; then ok "run as nobody without capabilities on $iface: exit 0, outputs owned by $owner"
     else bad "run as nobody on $iface: exit $rc, summary owner '$owner'"; cat "$work/unpriv.txt"; fi
     [[ $iface != virtual ]] && proof BenchUnprivileged.run "$iface"
+    ;;
+perf)
+    exe=$1 iface=$2
+    extra=(--no-sweeps)
+    [[ $iface == virtual ]] && extra=()
+    "$exe" perf --iface "$iface" --out "$work/perf" --realtime-s 2 --floor-periods 200 "${extra[@]}" >"$work/perf.txt" 2>&1
+    rc=$?
+    if [[ $rc == 0 ]] && "$py" - "$work/perf/perf.json" "$iface" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+iface = sys.argv[2]
+loops = d["floor_vs_loop"]
+assert [r["rate"] for r in loops] == ["125 Hz", "1 kHz"], loops
+for r in loops:
+    assert r["inprocess_period_us"] > 0 and r["realtime_factor_inprocess"] > 0, r
+    if iface != "virtual":
+        assert r["floor_period_us"]["periods"] == 200 and r["floor_period_us"]["mean"] > 0, r
+        assert r["loop_period_us"] > 0 and r["ratio_loop_to_floor"] > 0, r
+for r in d["realtime"]:
+    assert r["cycles"] > 0 and "p999" in r["latency_us"] and r["latency_histogram"], r
+    assert set(r["realtime_options"]) == {"sched_fifo", "mlockall", "cpu_affinity"}, r
+assert len(d["bus_load"]["rows"]) == 8 and d["bus_load"]["can_fd"]["frames_per_period"] == 2
+if iface == "virtual":
+    assert d["sweep_scaling"]["speedup"] > 0, d["sweep_scaling"]
+print("perf.json complete: " + ", ".join(f"{r['rate']} ratio {r.get('ratio_loop_to_floor', 0):.2f}, in process {r['realtime_factor_inprocess']:.0f}x" for r in loops))
+PY
+    then ok "hilbench perf on $iface: every section measured; perf.md has $(wc -l <"$work/perf/perf.md") lines"
+    else bad "hilbench perf on $iface: exit $rc"; cat "$work/perf.txt"; fi
+    [[ $iface != virtual ]] && proof BenchPerf.runs "$iface"
     ;;
 *) echo "unknown subcommand $cmd"; exit 2 ;;
 esac
