@@ -121,7 +121,14 @@ void reject_unknown_keys(const YAML::Node& map, const char* const* allowed, cons
         throw error_at(map, file, context, "expected a mapping of keys to values");
     }
     for (auto it = map.begin(); it != map.end(); ++it) {
-        const std::string k = it->first.as<std::string>();
+        // A complex key ("? {a: 1}: ..." or "[a]: ...") is valid YAML but no
+        // key of ours; as<std::string>() would throw a bare YAML exception
+        // (found by the fuzzers, tests/fuzz/regressions/).
+        if (!it->first.IsScalar()) {
+            throw error_at(it->first, file, "(key)", "expected a plain key name in " + context + ", not a " +
+                                                          (it->first.IsMap() ? "mapping" : it->first.IsSequence() ? "list" : "null"));
+        }
+        const std::string k = it->first.Scalar();
         bool ok = false;
         std::string list;
         for (const char* const* a = allowed; *a != nullptr; ++a) {

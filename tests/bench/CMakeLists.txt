@@ -84,7 +84,13 @@ set_tests_properties(bench_realtime_netem_vcan PROPERTIES LABELS vcan TIMEOUT 30
 
 # Label "threads": exercised threads (virtual bus, node thread); ./hil test
 # runs these under ThreadSanitizer (preset tsan).
-set_property(TEST bench_scenarios_virtual bench_rerun_identical_virtual bench_sigint_virtual APPEND PROPERTY LABELS threads)
+# Under TSan a shorter list: the threaded paths (bench thread, node thread,
+# virtual bus, fault injector) are the same in every scenario.
+add_test(NAME bench_scenarios_threads_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> virtual
+  ${SC}/paper/attitude_steps.yaml ${SC}/faults/duplicate.yaml ${SC}/faults/reorder.yaml ${SC}/faults/delay_1ms.yaml
+  ${SC}/faults/controller_silence.yaml ${SC}/paper/relay_autotune.yaml)
+set_tests_properties(bench_scenarios_threads_virtual PROPERTIES TIMEOUT 300 ENVIRONMENT "ACCEPT_RUN_ARGS=--no-plots")
+set_property(TEST bench_scenarios_threads_virtual bench_rerun_identical_virtual bench_sigint_virtual APPEND PROPERTY LABELS threads)
 set_tests_properties(bench_smoke_vcan_tests PROPERTIES RESOURCE_LOCK vcan0)
 
 # Controller and interface faults over CAN (the fault-acceptance table,

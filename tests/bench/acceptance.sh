@@ -339,7 +339,7 @@ perf)
     exe=$1 iface=$2
     extra=(--no-sweeps)
     [[ $iface == virtual ]] && extra=()
-    "$exe" perf --iface "$iface" --out "$work/perf" --realtime-s 2 --floor-periods 200 "${extra[@]}" >"$work/perf.txt" 2>&1
+    "$exe" perf --iface "$iface" --out "$work/perf" --realtime-s 1 --floor-periods 200 "${extra[@]}" >"$work/perf.txt" 2>&1
     rc=$?
     if [[ $rc == 0 ]] && "$py" - "$work/perf/perf.json" "$iface" <<'PY'
 import json, sys

@@ -13,7 +13,7 @@ secs=${2:-60}
 par=${3:-2}
 report=${4:?report dir}
 here=$(cd "$(dirname "$0")" && pwd)
-harnesses=(frame_decoder candump_reader vehicle_loader gains_loader scenario_loader)
+harnesses=(${HIL_FUZZ_ONLY:-frame_decoder candump_reader vehicle_loader gains_loader scenario_loader})
 mkdir -p "$report"
 
 run_one() {

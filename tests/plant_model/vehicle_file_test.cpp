@@ -115,3 +115,10 @@ TEST(VehicleFile, SyntaxErrorHasPosition) {
 TEST(VehicleFile, MissingFileIsAClearError) {
     EXPECT_THROW(load_vehicle("/nonexistent/vehicle.yaml"), ConfigError);
 }
+
+// Found by the gains and scenario fuzzers (tests/fuzz/regressions/): a
+// complex key is valid YAML, and used to escape as a bare YAML exception.
+TEST(VehicleFile, ComplexKeyIsAnErrorNotACrash) {
+    expect_rejected(kGood + "? {a: 1}\n: 2\n", 12, "(key)", "plain key");
+    expect_rejected(kGood + "[a, b]: 2\n", 12, "(key)", "plain key");
+}
