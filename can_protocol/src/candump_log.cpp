@@ -79,11 +79,17 @@ bool parse_candump_line(const std::string& line, LogEntry& out, std::string& err
     std::int64_t sec = 0;
     std::int64_t usec = 0;
     for (std::size_t i = 1; i < dot; ++i) {
-        if (line[i] < '0' || line[i] > '9' || sec > 1'000'000'000'000LL) {
+        if (line[i] < '0' || line[i] > '9') {
             error = "expected digits in the timestamp's seconds";
             return false;
         }
         sec = sec * 10 + (line[i] - '0');
+        // At most 12 digits (31,000 years), so that sec * 1e6 + usec fits in
+        // 64 bits (the fuzzer found the overflow; tests/fuzz/regressions/).
+        if (sec > 999'999'999'999LL) {
+            error = "timestamp seconds out of range (at most 12 digits)";
+            return false;
+        }
     }
     for (std::size_t i = dot + 1; i < close; ++i) {
         if (line[i] < '0' || line[i] > '9') {
