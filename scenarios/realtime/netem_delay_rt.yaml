@@ -12,6 +12,8 @@ description: realtime loop under netem delay 2 ms on vcan0
 vehicle: ../../plant_model/vehicles/f550.yaml
 controller: {kind: smc_dob_pid, gains: ../../controller_under_test/gains/paper_smc_dob_pid.yaml}
 mode: realtime
+# A scheduling hiccup of the emulated VM must not end the run early.
+silence_limit_periods: 250
 duration_s: 5
 references:
   roll_deg: [[0, 0], [1, 10], [3, 0]]
