@@ -32,6 +32,7 @@ if(HILBENCH_BUILD_BENCHMARKS)
   find_package(benchmark 1.7 REQUIRED CONFIG)
 endif()
 
+add_subdirectory(common)
 add_subdirectory(can_protocol)
 add_subdirectory(plant_model)
 add_subdirectory(controller_under_test)

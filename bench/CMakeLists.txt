@@ -1,12 +1,18 @@
 # bench: the closed-loop runner and the hilbench CLI.
-hilbench_library(bench SOURCES src/smoke.cpp src/scenario.cpp src/runner.cpp src/faults.cpp src/report.cpp
-  src/verdict_table.cpp src/sweep.cpp src/perf.cpp)
+# One control period flows runner.cpp -> run_loop.cpp (faults.cpp,
+# exchange.cpp, controller_host.cpp) -> report.cpp (checks.cpp and the
+# writers: signals_csv.cpp, summary.cpp, junit.cpp, plots.cpp); docs/bench.md.
+hilbench_library(bench SOURCES src/smoke.cpp src/scenario.cpp
+  src/runner.cpp src/run_loop.cpp src/controller_host.cpp src/exchange.cpp src/faults.cpp
+  src/checks.cpp src/report.cpp src/signals_csv.cpp src/summary.cpp src/junit.cpp src/plots.cpp
+  src/verdict_table.cpp src/sweep_file.cpp src/sweep_plan.cpp src/sweep.cpp src/perf.cpp)
 target_link_libraries(hilbench_bench PUBLIC hilbench::can_transport hilbench::plant_model hilbench::controller_node
-  PRIVATE nlohmann_json::nlohmann_json)
+  hilbench::common PRIVATE nlohmann_json::nlohmann_json)
+target_include_directories(hilbench_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 add_executable(hilbench src/main.cpp)
 target_link_libraries(hilbench PRIVATE hilbench::bench hilbench::plant_model hilbench::controller_under_test
-  CLI11::CLI11 nlohmann_json::nlohmann_json hilbench_warnings)
+  CLI11::CLI11 nlohmann_json::nlohmann_json hilbench::common hilbench_warnings)
 target_compile_definitions(hilbench PRIVATE HILBENCH_VERSION="${PROJECT_VERSION}"
   HILBENCH_NODE_EXE_DEFAULT="$<TARGET_FILE:hilbench_controller_node>" HILBENCH_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
 add_dependencies(hilbench hilbench_controller_node)

@@ -13,7 +13,7 @@ add_library(hilbench_controller_node_lib node/src/gains.cpp node/src/node.cpp)
 add_library(hilbench::controller_node ALIAS hilbench_controller_node_lib)
 target_include_directories(hilbench_controller_node_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node/include)
 target_link_libraries(hilbench_controller_node_lib PUBLIC hilbench::controller_under_test hilbench::can_protocol
-  hilbench::config PRIVATE hilbench_warnings)
+  hilbench::config PRIVATE hilbench::common hilbench_warnings)
 target_compile_definitions(hilbench_controller_node_lib PUBLIC
   HILBENCH_GAINS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gains")
 

@@ -1,10 +1,5 @@
 # plant_model: the nonlinear hexacopter attitude plant (pure library: no CAN,
 # no I/O beyond loading its parameter file).
-# YAML validation helpers (file:line:column errors), shared with the
-# scenario and gains loaders.
-hilbench_library(config SOURCES src/config_error.cpp)
-target_link_libraries(hilbench_config PUBLIC yaml-cpp)
-
 hilbench_library(plant_model SOURCES
   src/version.cpp src/hexacopter.cpp src/plant.cpp
   src/vehicle.cpp src/disturbances.cpp src/sensors.cpp)

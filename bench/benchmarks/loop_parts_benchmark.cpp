@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <string>
 
-#include "../src/report.hpp"
+#include "../src/signals_csv.hpp"
 #include "hilbench/can_protocol/candump_log.hpp"
 #include "hilbench/can_protocol/codec.hpp"
 #include "hilbench/can_protocol/e2e.hpp"
@@ -151,12 +151,8 @@ BENCHMARK(BM_CandumpWriterPeriod);
 // signals.csv per period: one row of 33 columns, flushed.
 void BM_SignalsCsvRowPeriod(benchmark::State& st) {
     const std::string dir = temp_dir();
-    bench::Scenario s;
-    s.name = "bm";
-    bench::RunOptions o;
-    o.out_dir = dir;
     {
-        bench::Report r(s, o);
+        bench::SignalsCsv r(dir + "/signals.csv");
         bench::Row row;
         for (int i = 0; i < 3; ++i) {
             row.euler_deg[i] = 1.234567 * (i + 1);
@@ -171,7 +167,7 @@ void BM_SignalsCsvRowPeriod(benchmark::State& st) {
         double t = 0;
         for (auto _ : st) {
             row.t_s = t += 0.008;
-            r.add_row(row);
+            r.write(row);
         }
     }
     std::remove((dir + "/signals.csv").c_str());

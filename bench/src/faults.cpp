@@ -1,19 +1,16 @@
 #include "faults.hpp"
 
-#include <time.h>
-
 #include <algorithm>
 #include <limits>
 #include <thread>
 
+#include "hilbench/common/clock.hpp"
+
 namespace hilbench::bench {
 namespace {
 
-std::int64_t realtime_ns() {
-    timespec t{};
-    clock_gettime(CLOCK_REALTIME, &t);
-    return t.tv_sec * 1'000'000'000LL + t.tv_nsec;
-}
+// A delayed frame is stamped as the kernel would stamp its receive.
+std::int64_t realtime_ns() { return clock::realtime_ns(); }
 
 }  // namespace
 
@@ -27,7 +24,8 @@ bool FaultInjector::active(const CanFault& f, bool to_controller) const {
     if (t_s_ < f.start_s || t_s_ >= f.end_s) {
         return false;
     }
-    return f.direction == "both" || (to_controller ? f.direction == "to_controller" : f.direction == "to_bench");
+    return f.direction == CanFault::Direction::kBoth ||
+           f.direction == (to_controller ? CanFault::Direction::kToController : CanFault::Direction::kToBench);
 }
 
 bool FaultInjector::any_active() const {
@@ -226,6 +224,63 @@ can::TransportStatus FaultInjector::receive(can::Frame& f, can::RxMeta& m, std::
         }
         return st;
     }
+}
+
+void PlantFaultSchedule::apply_due(double t, plant::Plant& plant, plant::SensorModel& sensors) {
+    for (std::size_t i = 0; i < faults_.size(); ++i) {
+        const auto& pf = faults_[i];
+        if (applied_[i] || t < pf.at_s) continue;
+        applied_[i] = true;
+        switch (pf.kind) {
+            case PlantFault::Kind::kRotorEfficiency: health_.efficiency[static_cast<std::size_t>(pf.rotor)] = pf.efficiency; break;
+            case PlantFault::Kind::kRotorFailure: health_.failed[static_cast<std::size_t>(pf.rotor)] = true; break;
+            case PlantFault::Kind::kPayload: plant.model().set_payload(plant::Payload{pf.mass_kg, pf.offset_m}); break;
+            case PlantFault::Kind::kSensorBias: {
+                auto sp = sensors.parameters();
+                sp.angle_bias_rad = pf.angle_bias_rad;
+                sp.rate_bias_radps = pf.rate_bias_radps;
+                sensors.set_parameters(sp);
+                break;
+            }
+            case PlantFault::Kind::kSensorNan:
+            case PlantFault::Kind::kSensorFreeze: break;  // SensorFaults applies these to each measurement
+        }
+        plant.model().set_health(health_);
+    }
+}
+
+void SensorFaults::apply(double t, plant::Measurement& meas) {
+    for (const auto& pf : faults_) {
+        const bool on = t >= pf.at_s && t < pf.at_s + pf.duration_s;
+        if (pf.kind == PlantFault::Kind::kSensorFreeze) {
+            if (!on) {
+                frozen_valid_ = false;
+            } else if (!frozen_valid_) {
+                frozen_ = meas;  // the value at the fault's start is held
+                frozen_valid_ = true;
+            } else {
+                meas = frozen_;
+            }
+        } else if (pf.kind == PlantFault::Kind::kSensorNan && on) {
+            (pf.signal < 3 ? meas.euler_rad(pf.signal) : meas.omega_B_radps(pf.signal - 3)) =
+                std::numeric_limits<double>::quiet_NaN();
+        }
+    }
+}
+
+double SensorFaults::first_start_s() const {
+    double t = std::numeric_limits<double>::infinity();
+    for (const auto& pf : faults_) {
+        if (pf.kind == PlantFault::Kind::kSensorNan || pf.kind == PlantFault::Kind::kSensorFreeze) t = std::min(t, pf.at_s);
+    }
+    return t;
+}
+
+can::Frame FloodSource::next() {
+    can::Frame ff;
+    ff.id = 0x7E0 + static_cast<std::uint32_t>(seq_++ % 16);  // foreign IDs
+    ff.len = 8;
+    return ff;
 }
 
 }  // namespace hilbench::bench

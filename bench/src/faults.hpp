@@ -17,7 +17,10 @@
 
 #include "hilbench/bench/scenario.hpp"
 #include "hilbench/can_protocol/transport.hpp"
+#include "hilbench/plant_model/plant.hpp"
 #include "hilbench/plant_model/random.hpp"
+#include "hilbench/plant_model/sensors.hpp"
+#include "run_record.hpp"
 
 namespace hilbench::bench {
 
@@ -38,6 +41,7 @@ public:
     can::TransportStatus flush();
 
     std::uint64_t dropped = 0, duplicated = 0, corrupted = 0, silenced = 0, delayed = 0, reordered = 0;
+    [[nodiscard]] InjectedCounts counts() const { return {dropped, duplicated, corrupted, silenced, delayed, reordered}; }
 
 private:
     using Clock = std::chrono::steady_clock;
@@ -68,6 +72,44 @@ private:
     std::deque<Timed> tx_delayed_, rx_delayed_;
     std::optional<can::Frame> tx_held_;
     std::optional<std::pair<can::Frame, can::RxMeta>> rx_held_;
+};
+
+// Plant faults (rotor efficiency and failure, payload, sensor bias), each
+// applied once when its time comes; they change the plant or the sensor
+// model from then on.
+class PlantFaultSchedule {
+public:
+    explicit PlantFaultSchedule(const std::vector<PlantFault>& faults) : faults_(faults), applied_(faults.size(), false) {}
+    void apply_due(double t_s, plant::Plant& plant, plant::SensorModel& sensors);
+
+private:
+    const std::vector<PlantFault>& faults_;
+    std::vector<bool> applied_;
+    plant::RotorHealth health_;
+};
+
+// Sensor faults (NaN, freeze) act on what the controller is sent, not on the
+// plant: signals.csv keeps the true values.
+class SensorFaults {
+public:
+    explicit SensorFaults(const std::vector<PlantFault>& faults) : faults_(faults) {}
+    void apply(double t_s, plant::Measurement& m);
+    // Earliest start of a sensor fault (infinity without one).
+    [[nodiscard]] double first_start_s() const;
+
+private:
+    const std::vector<PlantFault>& faults_;
+    plant::Measurement frozen_;
+    bool frozen_valid_ = false;
+};
+
+// Foreign-ID frames for a foreign_flood fault (IDs 0x7E0-0x7EF, round robin).
+class FloodSource {
+public:
+    [[nodiscard]] can::Frame next();
+
+private:
+    std::uint64_t seq_ = 0;
 };
 
 }  // namespace hilbench::bench

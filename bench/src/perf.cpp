@@ -23,7 +23,7 @@
 #include "hilbench/can_protocol/bus_load.hpp"
 #include "hilbench/can_protocol/codec.hpp"
 #include "hilbench/can_protocol/socketcan.hpp"
-#include "hilbench/plant_model/config_error.hpp"
+#include "hilbench/config/config_error.hpp"
 
 extern char** environ;
 

@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "hilbench/controller_node/gains.hpp"
-#include "hilbench/plant_model/config_error.hpp"
+#include "hilbench/config/config_error.hpp"
 #include "hilbench/plant_model/vehicle.hpp"
 
 namespace hilbench::bench {
@@ -198,6 +198,13 @@ void read_faults(const YAML::Node& root, const std::string& file, Scenario& s) {
     }
 }
 
+// expect: pass | fail (default pass).
+bool read_pass_fail(const YAML::Node& map, const std::string& file) {
+    const std::string e = config::read_string(map, "expect", "pass", false, file);
+    if (e != "pass" && e != "fail") throw error_at(map["expect"], file, "expect", "expected pass or fail");
+    return e == "pass";
+}
+
 bool safe_name(const std::string& n) {
     if (n.empty() || n.size() > 64 || n[0] == '.') return false;
     for (char c : n) {
@@ -227,10 +234,11 @@ void read_can_faults(const YAML::Node& root, const std::string& file, Scenario& 
         cf.seed = static_cast<std::uint64_t>(read_number(f, NumberSpec{"seed", "", 0, 4e9, false, 1}, file));
         cf.delay_s = read_number(f, NumberSpec{"delay_s", "s", 0, 1, false, 0.001}, file);
         cf.burst_frames = static_cast<int>(read_number(f, NumberSpec{"burst_frames", "frames", 0, 1e6, false, 0}, file));
-        cf.direction = config::read_string(f, "direction", "both", false, file);
-        if (cf.direction != "both" && cf.direction != "to_controller" && cf.direction != "to_bench") {
-            throw error_at(f["direction"], file, "direction", "expected both, to_controller or to_bench");
-        }
+        const std::string dir = config::read_string(f, "direction", "both", false, file);
+        if (dir == "both") cf.direction = CanFault::Direction::kBoth;
+        else if (dir == "to_controller") cf.direction = CanFault::Direction::kToController;
+        else if (dir == "to_bench") cf.direction = CanFault::Direction::kToBench;
+        else throw error_at(f["direction"], file, "direction", "expected both, to_controller or to_bench");
         if (kind == "drop") cf.kind = CanFault::Kind::kDrop;
         else if (kind == "duplicate") cf.kind = CanFault::Kind::kDuplicate;
         else if (kind == "corrupt") cf.kind = CanFault::Kind::kCorrupt;
@@ -259,15 +267,19 @@ void read_checks(const YAML::Node& root, const std::string& file, Scenario& s) {
         Check ch{};
         const std::string kind = config::read_string(c, "kind", "", true, file);
         ch.name = config::read_string(c, "name", kind, false, file);
-        ch.axis = config::read_string(c, "axis", "attitude", false, file);
-        if (ch.axis != "roll" && ch.axis != "pitch" && ch.axis != "yaw_rate" && ch.axis != "attitude" &&
-            ch.axis != "roll_rate" && ch.axis != "pitch_rate") {
+        const std::string axis = config::read_string(c, "axis", "attitude", false, file);
+        bool axis_known = false;
+        for (const auto a : {Check::Axis::kRoll, Check::Axis::kPitch, Check::Axis::kYawRate, Check::Axis::kRollRate,
+                             Check::Axis::kPitchRate, Check::Axis::kAttitude}) {
+            if (axis == to_string(a)) {
+                ch.axis = a;
+                axis_known = true;
+            }
+        }
+        if (!axis_known) {
             throw error_at(c["axis"], file, "axis", "expected roll, pitch, yaw_rate, attitude, roll_rate or pitch_rate");
         }
-        ch.expect = config::read_string(c, "expect", "pass", false, file);
-        if (ch.expect != "pass" && ch.expect != "fail") {
-            throw error_at(c["expect"], file, "expect", "expected pass or fail");
-        }
+        ch.expect_pass = read_pass_fail(c, file);
         struct K {
             const char* name;
             Check::Kind kind;
@@ -316,6 +328,44 @@ void read_checks(const YAML::Node& root, const std::string& file, Scenario& s) {
 
 }  // namespace
 
+const char* to_string(Scenario::Mode m) { return m == Scenario::Mode::kRealtime ? "realtime" : "lockstep"; }
+const char* to_string(Scenario::Control c) {
+    switch (c) {
+        case Scenario::Control::kAttitude: return "attitude";
+        case Scenario::Control::kRate: return "rate";
+        case Scenario::Control::kRelayAutotune: return "relay_autotune";
+    }
+    return "?";
+}
+const char* to_string(Check::Axis a) {
+    switch (a) {
+        case Check::Axis::kRoll: return "roll";
+        case Check::Axis::kPitch: return "pitch";
+        case Check::Axis::kYawRate: return "yaw_rate";
+        case Check::Axis::kRollRate: return "roll_rate";
+        case Check::Axis::kPitchRate: return "pitch_rate";
+        case Check::Axis::kAttitude: return "attitude";
+    }
+    return "?";
+}
+const char* to_string(CanFault::Direction d) {
+    switch (d) {
+        case CanFault::Direction::kBoth: return "both";
+        case CanFault::Direction::kToController: return "to_controller";
+        case CanFault::Direction::kToBench: return "to_bench";
+    }
+    return "?";
+}
+const char* to_string(CanFault::Kind k) {
+    static const char* const names[] = {"drop", "duplicate", "corrupt", "delay", "reorder", "silence", "foreign_flood"};
+    return names[static_cast<int>(k)];
+}
+const char* to_string(PlantFault::Kind k) {
+    static const char* const names[] = {"rotor_efficiency", "rotor_failure", "payload", "sensor_bias", "sensor_nan",
+                                        "sensor_freeze"};
+    return names[static_cast<int>(k)];
+}
+
 double reference_at(const std::vector<StepPoint>& seq, double t) {
     double v = 0;
     for (const auto& p : seq) {
@@ -347,10 +397,7 @@ Scenario load_scenario(const std::string& path) {
         throw error_at(root["name"], path, "name", "expected 1-64 characters from A-Z a-z 0-9 _ - . , not starting with '.'");
     }
     s.description = config::read_string(root, "description", "", false, path);
-    s.expected_verdict = config::read_string(root, "expect", "pass", false, path);
-    if (s.expected_verdict != "pass" && s.expected_verdict != "fail") {
-        throw error_at(root["expect"], path, "expect", "expected pass or fail");
-    }
+    s.expect_pass = read_pass_fail(root, path);
     s.vehicle_path = resolve_file(root, "vehicle", path);
     const YAML::Node ctrl = root["controller"];
     if (!ctrl || !ctrl.IsMap()) throw error_at(ctrl ? ctrl : root, path, "controller", "expected {kind, gains}");
@@ -361,12 +408,15 @@ Scenario load_scenario(const std::string& path) {
         throw error_at(ctrl["kind"], path, "kind", "expected smc_dob_pid or cascade_pid");
     }
     s.gains_path = resolve_file(ctrl, "gains", path);
-    s.mode = config::read_string(root, "mode", "lockstep", false, path);
-    if (s.mode != "lockstep" && s.mode != "realtime") throw error_at(root["mode"], path, "mode", "expected lockstep or realtime");
-    s.control = config::read_string(root, "control", "attitude", false, path);
-    if (s.control != "attitude" && s.control != "rate" && s.control != "relay_autotune") {
-        throw error_at(root["control"], path, "control", "expected attitude, rate or relay_autotune");
-    }
+    const std::string mode = config::read_string(root, "mode", "lockstep", false, path);
+    if (mode == "lockstep") s.mode = Scenario::Mode::kLockstep;
+    else if (mode == "realtime") s.mode = Scenario::Mode::kRealtime;
+    else throw error_at(root["mode"], path, "mode", "expected lockstep or realtime");
+    const std::string control = config::read_string(root, "control", "attitude", false, path);
+    if (control == "attitude") s.control = Scenario::Control::kAttitude;
+    else if (control == "rate") s.control = Scenario::Control::kRate;
+    else if (control == "relay_autotune") s.control = Scenario::Control::kRelayAutotune;
+    else throw error_at(root["control"], path, "control", "expected attitude, rate or relay_autotune");
     if (const YAML::Node at = root["autotune"]) {
         static const char* const akeys[] = {"beta", nullptr};
         reject_unknown_keys(at, akeys, path, "autotune");
@@ -391,11 +441,11 @@ Scenario load_scenario(const std::string& path) {
         s.pitch_rate_ref = read_steps(refs, "pitch_rate_dps", kDeg, -570, 570, "deg/s", path);
         const bool has_att = refs["roll_deg"] || refs["pitch_deg"];
         const bool has_rate = refs["roll_rate_dps"] || refs["pitch_rate_dps"];
-        if (has_rate && s.control != "rate") {
+        if (has_rate && s.control != Scenario::Control::kRate) {
             throw error_at(refs[refs["roll_rate_dps"] ? "roll_rate_dps" : "pitch_rate_dps"], path, "roll_rate_dps",
                            "rate references need control: rate");
         }
-        if (has_att && s.control == "rate") {
+        if (has_att && s.control == Scenario::Control::kRate) {
             throw error_at(refs[refs["roll_deg"] ? "roll_deg" : "pitch_deg"], path, "roll_deg",
                            "control: rate takes roll_rate_dps and pitch_rate_dps, not attitude references");
         }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "hilbench/can_protocol/crc8.hpp"
+#include "hilbench/common/clock.hpp"
 #include "hilbench/can_protocol/socketcan.hpp"
 
 extern char** environ;
@@ -31,11 +32,7 @@ using namespace std::chrono_literals;
 constexpr std::uint8_t kReadyTag = 0x01;
 constexpr std::uint8_t kDoneTag = 0x02;
 
-std::int64_t now_ns() {
-    timespec t{};
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec * 1'000'000'000LL + t.tv_nsec;
-}
+std::int64_t now_ns() { return hilbench::clock::monotonic_ns(); }
 
 std::unique_ptr<SocketCan> open_or_explain(const std::string& iface, std::uint32_t rx_id_lo, std::uint32_t rx_id_hi,
                                            std::string& error) {

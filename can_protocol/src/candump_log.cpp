@@ -8,6 +8,8 @@
 #include <cstring>
 #include <fstream>
 
+#include "hilbench/common/clock.hpp"
+
 namespace hilbench::can {
 namespace {
 
@@ -27,11 +29,7 @@ bool valid_fd_len(std::size_t n) {
 
 }  // namespace
 
-std::int64_t realtime_us() {
-    timespec t{};
-    clock_gettime(CLOCK_REALTIME, &t);
-    return t.tv_sec * 1'000'000LL + t.tv_nsec / 1000;
-}
+std::int64_t realtime_us() { return clock::realtime_ns() / 1000; }
 
 std::string format_candump_line(const LogEntry& e) {
     char head[64];

@@ -151,155 +151,218 @@ CodecStatus decode(const Frame& frame, Decoded& out) noexcept {
 }
 
 // ---- typed views ------------------------------------------------------------
+// One table: for each typed struct, its message and how its fields map to
+// the message's application signals, in DBC order. encode/decode below are
+// written once over it.
 namespace {
 
-CodecStatus decode_as(const Frame& f, Msg expected, Decoded& d) {
+template <class T>
+struct Fields;
+
+template <>
+struct Fields<BenchSync> {
+    static constexpr std::size_t n = 3;
+    static void get(const BenchSync& v, double* o) {
+        o[0] = static_cast<double>(static_cast<std::uint8_t>(v.mode));
+        o[1] = static_cast<double>(v.step_index);
+        o[2] = v.throttle;
+    }
+    static void set(BenchSync& v, const double* i) {
+        v.mode = static_cast<Mode>(static_cast<std::uint8_t>(i[0]));
+        v.step_index = static_cast<std::uint32_t>(i[1]);
+        v.throttle = i[2];
+    }
+};
+template <>
+struct Fields<Attitude> {
+    static constexpr std::size_t n = 3;
+    static void get(const Attitude& v, double* o) {
+        o[0] = v.roll_rad;
+        o[1] = v.pitch_rad;
+        o[2] = v.yaw_rad;
+    }
+    static void set(Attitude& v, const double* i) { v = Attitude{i[0], i[1], i[2]}; }
+};
+template <>
+struct Fields<Rates> {
+    static constexpr std::size_t n = 3;
+    static void get(const Rates& v, double* o) {
+        o[0] = v.p_radps;
+        o[1] = v.q_radps;
+        o[2] = v.r_radps;
+    }
+    static void set(Rates& v, const double* i) { v = Rates{i[0], i[1], i[2]}; }
+};
+template <>
+struct Fields<Setpoint> {
+    static constexpr std::size_t n = 3;
+    static void get(const Setpoint& v, double* o) {
+        o[0] = v.roll_ref_rad;
+        o[1] = v.pitch_ref_rad;
+        o[2] = v.yaw_rate_ref_radps;
+    }
+    static void set(Setpoint& v, const double* i) { v = Setpoint{i[0], i[1], i[2]}; }
+};
+template <>
+struct Fields<RateSetpoint> {
+    static constexpr std::size_t n = 3;
+    static void get(const RateSetpoint& v, double* o) {
+        o[0] = v.p_ref_radps;
+        o[1] = v.q_ref_radps;
+        o[2] = v.r_ref_radps;
+    }
+    static void set(RateSetpoint& v, const double* i) { v = RateSetpoint{i[0], i[1], i[2]}; }
+};
+template <>
+struct Fields<Motors> {
+    static constexpr std::size_t n = 3;
+    static void get(const Motors& v, double* o) {
+        for (std::size_t k = 0; k < 3; ++k) o[k] = v.cmd[k];
+    }
+    static void set(Motors& v, const double* i) {
+        for (std::size_t k = 0; k < 3; ++k) v.cmd[k] = i[k];
+    }
+};
+template <>
+struct Fields<Status> {
+    static constexpr std::size_t n = 4;
+    static void get(const Status& v, double* o) {
+        o[0] = static_cast<double>(static_cast<std::uint8_t>(v.mode));
+        o[1] = static_cast<double>(v.faults);
+        o[2] = static_cast<double>(v.step_echo & 0xFFFFFFu);
+        o[3] = static_cast<double>(v.compute_time_us);
+    }
+    static void set(Status& v, const double* i) {
+        v.mode = static_cast<Mode>(static_cast<std::uint8_t>(i[0]));
+        v.faults = static_cast<std::uint8_t>(i[1]);
+        v.step_echo = static_cast<std::uint32_t>(i[2]);
+        v.compute_time_us = static_cast<std::uint16_t>(i[3]);
+    }
+};
+template <>
+struct Fields<DobEstimate> {
+    static constexpr std::size_t n = 3;
+    static void get(const DobEstimate& v, double* o) {
+        for (std::size_t k = 0; k < 3; ++k) o[k] = v.d_Nm[k];
+    }
+    static void set(DobEstimate& v, const double* i) {
+        for (std::size_t k = 0; k < 3; ++k) v.d_Nm[k] = i[k];
+    }
+};
+template <>
+struct Fields<AutotuneReport> {
+    static constexpr std::size_t n = 4;
+    static void get(const AutotuneReport& v, double* o) {
+        o[0] = static_cast<double>(static_cast<std::uint8_t>(v.state));
+        o[1] = v.Kp;
+        o[2] = v.delay_s;
+        o[3] = v.period_s;
+    }
+    static void set(AutotuneReport& v, const double* i) {
+        v.state = static_cast<AutotuneState>(static_cast<std::uint8_t>(i[0]));
+        v.Kp = i[1];
+        v.delay_s = i[2];
+        v.period_s = i[3];
+    }
+};
+
+template <class T>
+CodecStatus encode_typed(Msg m, const T& v, std::uint8_t counter, Frame& out) {
+    double vals[kMaxAppSignals] = {};
+    Fields<T>::get(v, vals);
+    return encode(message(m), vals, Fields<T>::n, counter, out);
+}
+
+// Decodes a frame that must be one of the messages [first, last] (MOTORS_A
+// and MOTORS_B share a struct); `which` says which one it was.
+template <class T>
+CodecStatus decode_typed(const Frame& f, Msg first, Msg last, T& v, std::uint8_t& counter, Msg* which = nullptr) {
+    Decoded d;
     const CodecStatus st = decode(f, d);
     if (st != CodecStatus::kOk) {
         return st;
     }
-    return d.def == &message(expected) ? CodecStatus::kOk : CodecStatus::kWrongMessage;
+    for (auto k = static_cast<std::uint8_t>(first); k <= static_cast<std::uint8_t>(last); ++k) {
+        if (d.def == &message(static_cast<Msg>(k))) {
+            Fields<T>::set(v, d.values);
+            counter = d.counter;
+            if (which != nullptr) *which = static_cast<Msg>(k);
+            return CodecStatus::kOk;
+        }
+    }
+    return CodecStatus::kWrongMessage;
 }
 
-std::uint8_t mode_value(Mode m) { return static_cast<std::uint8_t>(m); }
+template <class T>
+CodecStatus decode_typed(const Frame& f, Msg m, T& v, std::uint8_t& counter) {
+    return decode_typed(f, m, m, v, counter);
+}
 
 }  // namespace
 
-CodecStatus encode(const BenchSync& v, Frame& out) noexcept {
-    const double vals[] = {static_cast<double>(mode_value(v.mode)), static_cast<double>(v.step_index), v.throttle};
-    return encode(message(Msg::kBenchSync), vals, 3, counter_for_step(v.step_index), out);
-}
-CodecStatus encode(const Attitude& v, std::uint8_t counter, Frame& out) noexcept {
-    const double vals[] = {v.roll_rad, v.pitch_rad, v.yaw_rad};
-    return encode(message(Msg::kBenchAttitude), vals, 3, counter, out);
-}
-CodecStatus encode(const Rates& v, std::uint8_t counter, Frame& out) noexcept {
-    const double vals[] = {v.p_radps, v.q_radps, v.r_radps};
-    return encode(message(Msg::kBenchRates), vals, 3, counter, out);
-}
-CodecStatus encode(const Setpoint& v, std::uint8_t counter, Frame& out) noexcept {
-    const double vals[] = {v.roll_ref_rad, v.pitch_ref_rad, v.yaw_rate_ref_radps};
-    return encode(message(Msg::kBenchSetpoint), vals, 3, counter, out);
-}
-CodecStatus encode_motors(const Motors& v, bool second_half, std::uint8_t counter, Frame& out) noexcept {
-    return encode(message(second_half ? Msg::kCtrlMotorsB : Msg::kCtrlMotorsA), v.cmd, 3, counter, out);
-}
-CodecStatus encode(const Status& v, std::uint8_t counter, Frame& out) noexcept {
-    const double vals[] = {static_cast<double>(mode_value(v.mode)), static_cast<double>(v.faults),
-                           static_cast<double>(v.step_echo & 0xFFFFFFu), static_cast<double>(v.compute_time_us)};
-    return encode(message(Msg::kCtrlStatus), vals, 4, counter, out);
-}
-CodecStatus encode(const DobEstimate& v, std::uint8_t counter, Frame& out) noexcept {
-    return encode(message(Msg::kCtrlDob), v.d_Nm, 3, counter, out);
-}
-
-CodecStatus encode(const RateSetpoint& v, std::uint8_t counter, Frame& out) noexcept {
-    const double vals[] = {v.p_ref_radps, v.q_ref_radps, v.r_ref_radps};
-    return encode(message(Msg::kBenchRateSetpoint), vals, 3, counter, out);
-}
-CodecStatus encode(const AutotuneReport& v, std::uint8_t counter, Frame& out) noexcept {
-    const double vals[] = {static_cast<double>(static_cast<std::uint8_t>(v.state)), v.Kp, v.delay_s, v.period_s};
-    return encode(message(Msg::kCtrlAutotune), vals, 4, counter, out);
-}
-
-CodecStatus decode(const Frame& f, RateSetpoint& v, std::uint8_t& counter) noexcept {
+CodecStatus decode(const Frame& frame, Message& out) noexcept {
     Decoded d;
-    const CodecStatus st = decode_as(f, Msg::kBenchRateSetpoint, d);
-    if (st == CodecStatus::kOk) {
-        v = RateSetpoint{d.values[0], d.values[1], d.values[2]};
-        counter = d.counter;
-    }
-    return st;
-}
-CodecStatus decode(const Frame& f, AutotuneReport& v, std::uint8_t& counter) noexcept {
-    Decoded d;
-    const CodecStatus st = decode_as(f, Msg::kCtrlAutotune, d);
-    if (st == CodecStatus::kOk) {
-        v.state = static_cast<AutotuneState>(static_cast<std::uint8_t>(d.values[0]));
-        v.Kp = d.values[1];
-        v.delay_s = d.values[2];
-        v.period_s = d.values[3];
-        counter = d.counter;
-    }
-    return st;
-}
-
-CodecStatus decode(const Frame& f, BenchSync& v, std::uint8_t& counter) noexcept {
-    Decoded d;
-    const CodecStatus st = decode_as(f, Msg::kBenchSync, d);
-    if (st == CodecStatus::kOk) {
-        v.mode = static_cast<Mode>(static_cast<std::uint8_t>(d.values[0]));
-        v.step_index = static_cast<std::uint32_t>(d.values[1]);
-        v.throttle = d.values[2];
-        counter = d.counter;
-    }
-    return st;
-}
-CodecStatus decode(const Frame& f, Attitude& v, std::uint8_t& counter) noexcept {
-    Decoded d;
-    const CodecStatus st = decode_as(f, Msg::kBenchAttitude, d);
-    if (st == CodecStatus::kOk) {
-        v = Attitude{d.values[0], d.values[1], d.values[2]};
-        counter = d.counter;
-    }
-    return st;
-}
-CodecStatus decode(const Frame& f, Rates& v, std::uint8_t& counter) noexcept {
-    Decoded d;
-    const CodecStatus st = decode_as(f, Msg::kBenchRates, d);
-    if (st == CodecStatus::kOk) {
-        v = Rates{d.values[0], d.values[1], d.values[2]};
-        counter = d.counter;
-    }
-    return st;
-}
-CodecStatus decode(const Frame& f, Setpoint& v, std::uint8_t& counter) noexcept {
-    Decoded d;
-    const CodecStatus st = decode_as(f, Msg::kBenchSetpoint, d);
-    if (st == CodecStatus::kOk) {
-        v = Setpoint{d.values[0], d.values[1], d.values[2]};
-        counter = d.counter;
-    }
-    return st;
-}
-CodecStatus decode_motors(const Frame& f, Motors& v, bool& second_half, std::uint8_t& counter) noexcept {
-    Decoded d;
-    CodecStatus st = decode(f, d);
+    const CodecStatus st = decode(frame, d);
     if (st != CodecStatus::kOk) {
         return st;
     }
-    if (d.def != &message(Msg::kCtrlMotorsA) && d.def != &message(Msg::kCtrlMotorsB)) {
-        return CodecStatus::kWrongMessage;
+    Message m;
+    m.counter = d.counter;
+    m.msg = static_cast<Msg>(d.def - messages());
+    switch (m.msg) {
+        case Msg::kBenchSync: Fields<BenchSync>::set(m.sync, d.values); break;
+        case Msg::kBenchAttitude: m.attitude = Attitude{}; Fields<Attitude>::set(m.attitude, d.values); break;
+        case Msg::kBenchRates: m.rates = Rates{}; Fields<Rates>::set(m.rates, d.values); break;
+        case Msg::kBenchSetpoint: m.setpoint = Setpoint{}; Fields<Setpoint>::set(m.setpoint, d.values); break;
+        case Msg::kBenchRateSetpoint:
+            m.rate_setpoint = RateSetpoint{};
+            Fields<RateSetpoint>::set(m.rate_setpoint, d.values);
+            break;
+        case Msg::kCtrlMotorsA:
+        case Msg::kCtrlMotorsB: m.motors = Motors{}; Fields<Motors>::set(m.motors, d.values); break;
+        case Msg::kCtrlStatus: m.status = Status{}; Fields<Status>::set(m.status, d.values); break;
+        case Msg::kCtrlDob: m.dob = DobEstimate{}; Fields<DobEstimate>::set(m.dob, d.values); break;
+        case Msg::kCtrlAutotune: m.autotune = AutotuneReport{}; Fields<AutotuneReport>::set(m.autotune, d.values); break;
     }
-    second_half = d.def == &message(Msg::kCtrlMotorsB);
-    for (int i = 0; i < 3; ++i) {
-        v.cmd[i] = d.values[i];
-    }
-    counter = d.counter;
+    out = m;
     return CodecStatus::kOk;
 }
-CodecStatus decode(const Frame& f, Status& v, std::uint8_t& counter) noexcept {
-    Decoded d;
-    const CodecStatus st = decode_as(f, Msg::kCtrlStatus, d);
-    if (st == CodecStatus::kOk) {
-        v.mode = static_cast<Mode>(static_cast<std::uint8_t>(d.values[0]));
-        v.faults = static_cast<std::uint8_t>(d.values[1]);
-        v.step_echo = static_cast<std::uint32_t>(d.values[2]);
-        v.compute_time_us = static_cast<std::uint16_t>(d.values[3]);
-        counter = d.counter;
-    }
+
+CodecStatus encode(const BenchSync& v, Frame& out) noexcept {
+    return encode_typed(Msg::kBenchSync, v, counter_for_step(v.step_index), out);
+}
+CodecStatus encode(const Attitude& v, std::uint8_t c, Frame& out) noexcept { return encode_typed(Msg::kBenchAttitude, v, c, out); }
+CodecStatus encode(const Rates& v, std::uint8_t c, Frame& out) noexcept { return encode_typed(Msg::kBenchRates, v, c, out); }
+CodecStatus encode(const Setpoint& v, std::uint8_t c, Frame& out) noexcept { return encode_typed(Msg::kBenchSetpoint, v, c, out); }
+CodecStatus encode(const RateSetpoint& v, std::uint8_t c, Frame& out) noexcept {
+    return encode_typed(Msg::kBenchRateSetpoint, v, c, out);
+}
+CodecStatus encode_motors(const Motors& v, bool second_half, std::uint8_t c, Frame& out) noexcept {
+    return encode_typed(second_half ? Msg::kCtrlMotorsB : Msg::kCtrlMotorsA, v, c, out);
+}
+CodecStatus encode(const Status& v, std::uint8_t c, Frame& out) noexcept { return encode_typed(Msg::kCtrlStatus, v, c, out); }
+CodecStatus encode(const DobEstimate& v, std::uint8_t c, Frame& out) noexcept { return encode_typed(Msg::kCtrlDob, v, c, out); }
+CodecStatus encode(const AutotuneReport& v, std::uint8_t c, Frame& out) noexcept {
+    return encode_typed(Msg::kCtrlAutotune, v, c, out);
+}
+
+CodecStatus decode(const Frame& f, BenchSync& v, std::uint8_t& c) noexcept { return decode_typed(f, Msg::kBenchSync, v, c); }
+CodecStatus decode(const Frame& f, Attitude& v, std::uint8_t& c) noexcept { return decode_typed(f, Msg::kBenchAttitude, v, c); }
+CodecStatus decode(const Frame& f, Rates& v, std::uint8_t& c) noexcept { return decode_typed(f, Msg::kBenchRates, v, c); }
+CodecStatus decode(const Frame& f, Setpoint& v, std::uint8_t& c) noexcept { return decode_typed(f, Msg::kBenchSetpoint, v, c); }
+CodecStatus decode(const Frame& f, RateSetpoint& v, std::uint8_t& c) noexcept {
+    return decode_typed(f, Msg::kBenchRateSetpoint, v, c);
+}
+CodecStatus decode_motors(const Frame& f, Motors& v, bool& second_half, std::uint8_t& c) noexcept {
+    Msg which = Msg::kCtrlMotorsA;
+    const CodecStatus st = decode_typed(f, Msg::kCtrlMotorsA, Msg::kCtrlMotorsB, v, c, &which);
+    if (st == CodecStatus::kOk) second_half = which == Msg::kCtrlMotorsB;
     return st;
 }
-CodecStatus decode(const Frame& f, DobEstimate& v, std::uint8_t& counter) noexcept {
-    Decoded d;
-    const CodecStatus st = decode_as(f, Msg::kCtrlDob, d);
-    if (st == CodecStatus::kOk) {
-        for (int i = 0; i < 3; ++i) {
-            v.d_Nm[i] = d.values[i];
-        }
-        counter = d.counter;
-    }
-    return st;
+CodecStatus decode(const Frame& f, Status& v, std::uint8_t& c) noexcept { return decode_typed(f, Msg::kCtrlStatus, v, c); }
+CodecStatus decode(const Frame& f, DobEstimate& v, std::uint8_t& c) noexcept { return decode_typed(f, Msg::kCtrlDob, v, c); }
+CodecStatus decode(const Frame& f, AutotuneReport& v, std::uint8_t& c) noexcept {
+    return decode_typed(f, Msg::kCtrlAutotune, v, c);
 }
 
 }  // namespace hilbench::can

@@ -1,16 +1,13 @@
 #include "hilbench/can_protocol/virtual_bus.hpp"
 
-#include <time.h>
-
 #include <algorithm>
+
+#include "hilbench/common/clock.hpp"
 
 namespace hilbench::can {
 namespace {
-std::int64_t realtime_ns() {
-    timespec t{};
-    clock_gettime(CLOCK_REALTIME, &t);
-    return t.tv_sec * 1'000'000'000LL + t.tv_nsec;
-}
+// Stamped like a SocketCAN receive (SO_TIMESTAMPNS, CLOCK_REALTIME).
+std::int64_t realtime_ns() { return clock::realtime_ns(); }
 }  // namespace
 
 std::shared_ptr<VirtualBus> VirtualBus::create(std::string name, std::size_t queue_capacity) {

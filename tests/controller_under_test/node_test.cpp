@@ -9,7 +9,7 @@
 #include "hilbench/can_protocol/virtual_bus.hpp"
 #include "hilbench/controller_node/gains.hpp"
 #include "hilbench/controller_node/node.hpp"
-#include "hilbench/plant_model/config_error.hpp"
+#include "hilbench/config/config_error.hpp"
 
 using namespace hilbench;
 using namespace std::chrono_literals;

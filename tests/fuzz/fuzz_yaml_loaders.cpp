@@ -16,7 +16,7 @@
 #include <filesystem>
 #include <string>
 
-#include "hilbench/plant_model/config_error.hpp"
+#include "hilbench/config/config_error.hpp"
 
 #ifndef HILBENCH_FUZZ_TARGET
 #error "define HILBENCH_FUZZ_TARGET"

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "hilbench/plant_model/config_error.hpp"
+#include "hilbench/config/config_error.hpp"
 
 namespace hilbench::node {
 namespace {

@@ -11,7 +11,7 @@
 
 #include "hilbench/can_protocol/socketcan.hpp"
 #include "hilbench/controller_node/node.hpp"
-#include "hilbench/plant_model/config_error.hpp"
+#include "hilbench/config/config_error.hpp"
 
 namespace {
 namespace can = hilbench::can;

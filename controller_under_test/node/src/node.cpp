@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "hilbench/common/clock.hpp"
+
 namespace hilbench::node {
 
 // The core's failsafe flags are the status frame's fault bits (DBC value
@@ -23,11 +25,7 @@ using can::Frame;
 using can::TransportStatus;
 using namespace std::chrono_literals;
 
-std::int64_t mono_ns() {
-    timespec t{};
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec * 1'000'000'000LL + t.tv_nsec;
-}
+std::int64_t mono_ns() { return clock::monotonic_ns(); }
 
 }  // namespace
 
@@ -42,8 +40,8 @@ ControllerNode::ControllerNode(const GainsFile& gains) : g_(gains) {
 }
 
 bool ControllerNode::on_frame(const Frame& f, std::int64_t now_ns) {
-    can::Decoded d;
-    const CodecStatus st = can::decode(f, d);
+    can::Message msg;
+    const CodecStatus st = can::decode(f, msg);
     if (st == CodecStatus::kNotOurFrame) {
         ++stats_.foreign;
         return false;
@@ -53,16 +51,11 @@ bool ControllerNode::on_frame(const Frame& f, std::int64_t now_ns) {
         e2e_fault_ = true;
         return false;
     }
-    int slot = -1;
-    if (d.def == &can::message(can::Msg::kBenchSync)) slot = 0;
-    if (d.def == &can::message(can::Msg::kBenchAttitude)) slot = 1;
-    if (d.def == &can::message(can::Msg::kBenchRates)) slot = 2;
-    if (d.def == &can::message(can::Msg::kBenchSetpoint)) slot = 3;
-    if (d.def == &can::message(can::Msg::kBenchRateSetpoint)) slot = 4;
-    if (slot < 0) {
+    const Slot slot = slot_of(msg.msg);
+    if (slot == Slot::kNone) {
         return false;  // a controller frame (another node, or our own echo)
     }
-    if (slot == 0 && d.values[1] == 0.0 && static_cast<can::Mode>(static_cast<int>(d.values[0])) != sync_.mode) {
+    if (slot == Slot::kSync && msg.sync.step_index == 0 && msg.sync.mode != sync_.mode) {
         // StepIndex 0 in a new mode starts a run (the bench probes readiness
         // with idle SYNCs first): every bench stream re-synchronises on it. A
         // duplicate of that SYNC has the same mode and stays a repeat.
@@ -70,7 +63,8 @@ bool ControllerNode::on_frame(const Frame& f, std::int64_t now_ns) {
             r.reset();
         }
     }
-    const can::E2EResult e = rx_[slot].check(d.counter, now_ns);
+    const auto i = static_cast<std::size_t>(slot);
+    const can::E2EResult e = rx_[i].check(msg.counter, now_ns);
     if (e.status == CodecStatus::kCounterRepeat) {
         ++stats_.errors[static_cast<int>(e.status)];
         e2e_fault_ = true;
@@ -81,24 +75,37 @@ bool ControllerNode::on_frame(const Frame& f, std::int64_t now_ns) {
         e2e_fault_ = true;  // used, but reported
     }
     ++stats_.frames_rx;
-    std::uint8_t ctr = 0;
     switch (slot) {
-        case 0:
-            can::decode(f, sync_, ctr);
+        case Slot::kSync:
+            sync_ = msg.sync;
             last_sync_ns_ = now_ns;
             break;
-        case 1: can::decode(f, att_, ctr); break;
-        case 2: can::decode(f, rates_, ctr); break;
-        case 3: can::decode(f, sp_, ctr); break;
-        default: can::decode(f, rate_sp_, ctr); break;
+        case Slot::kAttitude: att_ = msg.attitude; break;
+        case Slot::kRates: rates_ = msg.rates; break;
+        case Slot::kSetpoint: sp_ = msg.setpoint; break;
+        case Slot::kRateSetpoint: rate_sp_ = msg.rate_setpoint; break;
+        case Slot::kNone: break;
     }
-    counters_[slot] = ctr;
-    return slot == 0;
+    counters_[i] = msg.counter;
+    return slot == Slot::kSync;
+}
+
+ControllerNode::Slot ControllerNode::slot_of(can::Msg m) {
+    switch (m) {
+        case can::Msg::kBenchSync: return Slot::kSync;
+        case can::Msg::kBenchAttitude: return Slot::kAttitude;
+        case can::Msg::kBenchRates: return Slot::kRates;
+        case can::Msg::kBenchSetpoint: return Slot::kSetpoint;
+        case can::Msg::kBenchRateSetpoint: return Slot::kRateSetpoint;
+        default: return Slot::kNone;
+    }
 }
 
 bool ControllerNode::set_complete() const {
-    const int sp_slot = sync_.mode == can::Mode::kRate ? 4 : 3;
-    return counters_[1] == counters_[0] && counters_[2] == counters_[0] && counters_[sp_slot] == counters_[0];
+    const Slot sp = sync_.mode == can::Mode::kRate ? Slot::kRateSetpoint : Slot::kSetpoint;
+    const int step = counters_[static_cast<std::size_t>(Slot::kSync)];
+    return counters_[static_cast<std::size_t>(Slot::kAttitude)] == step &&
+           counters_[static_cast<std::size_t>(Slot::kRates)] == step && counters_[static_cast<std::size_t>(sp)] == step;
 }
 
 controller::Command ControllerNode::compute(bool fresh, std::uint8_t& flags) {

@@ -39,7 +39,7 @@ struct CanFault {
     int burst_frames = 0;     // drop: when > 0, exactly this many consecutive frames from start_s are lost
     int bits = 1;             // corrupt: bits flipped per frame
     int frames_per_period = 0;  // foreign flood
-    std::string direction = "both";  // to_controller | to_bench | both
+    enum class Direction { kBoth, kToController, kToBench } direction = Direction::kBoth;
     std::uint64_t seed = 1;
 };
 
@@ -58,12 +58,13 @@ struct Check {
         kAutotuneCompleted,  // the controller reported a finished relay identification within `limit` s
     } kind;
     std::string name;
-    std::string axis = "attitude";  // roll | pitch | yaw_rate | attitude (roll and pitch together) | roll_rate | pitch_rate
+    // The signal a check reads. kAttitude is roll and pitch together.
+    enum class Axis { kRoll, kPitch, kYawRate, kRollRate, kPitchRate, kAttitude } axis = Axis::kAttitude;
     double limit = 0;               // in the check's unit
     double window_start_s = 0;
     double window_end_s = 1e18;
     double band_fraction = 0.05;    // settling band
-    std::string expect = "pass";    // pass | fail: what the scenario expects of this check
+    bool expect_pass = true;        // expect: pass | fail, what the scenario expects of this check
 };
 
 struct Scenario {
@@ -71,13 +72,13 @@ struct Scenario {
     std::string name;
     std::string description;
     std::string vehicle_path;
-    std::string controller_kind;  // smc_dob_pid | cascade_pid
+    std::string controller_kind;  // smc_dob_pid | cascade_pid (node::kind_name of the gains file's kind)
     std::string gains_path;
-    std::string mode = "lockstep";
+    enum class Mode { kLockstep, kRealtime } mode = Mode::kLockstep;
     // What the controller is asked to do: attitude (outer + inner loop),
     // rate (inner loop alone on roll_rate/pitch_rate/yaw_rate references),
     // relay_autotune (the relay test of section 3.2 on roll).
-    std::string control = "attitude";
+    enum class Control { kAttitude, kRate, kRelayAutotune } control = Control::kAttitude;
     double autotune_beta = 4;  // eq. (23) performance parameter for the gains the bench derives
     double duration_s = 10;
     double dt_s = 0.008;
@@ -92,8 +93,16 @@ struct Scenario {
     std::vector<PlantFault> plant_faults;
     std::vector<CanFault> can_faults;
     std::vector<Check> checks;
-    std::string expected_verdict = "pass";  // pass | fail
+    bool expect_pass = true;  // expect: pass | fail
 };
+
+// The scenario-file spellings, for outputs and messages.
+const char* to_string(Scenario::Mode m);
+const char* to_string(Scenario::Control c);
+const char* to_string(Check::Axis a);
+const char* to_string(CanFault::Direction d);
+const char* to_string(CanFault::Kind k);
+const char* to_string(PlantFault::Kind k);
 
 // Loads and fully validates; throws config::ConfigError (file:line:column,
 // key, expectation). Relative paths resolve against the scenario's folder;

@@ -159,6 +159,32 @@ struct AutotuneReport {
 // The alive counter all frames of step k carry.
 constexpr std::uint8_t counter_for_step(std::uint32_t step) noexcept { return static_cast<std::uint8_t>(step & 0x0Fu); }
 
+// One decoded protocol frame, read once: which message it is, its alive
+// counter, and its fields by name. `msg` says which member of the union is
+// the live one (kCtrlMotorsA and kCtrlMotorsB both use `motors`).
+struct Message {
+    Msg msg;
+    std::uint8_t counter;
+    union {
+        BenchSync sync;
+        Attitude attitude;
+        Rates rates;
+        Setpoint setpoint;
+        RateSetpoint rate_setpoint;
+        Motors motors;
+        Status status;
+        DobEstimate dob;
+        AutotuneReport autotune;
+    };
+    Message() noexcept : msg(Msg::kBenchSync), counter(0), sync() {}
+};
+
+// Decodes any protocol frame into its typed fields (ID, length, CRC,
+// reserved bits and ranges checked as by the generic decode).
+CodecStatus decode(const Frame& frame, Message& out) noexcept;
+
+// Typed encoders (all-or-nothing, as the generic encode). Every one comes
+// from one field table in codec.cpp.
 CodecStatus encode(const BenchSync& v, Frame& out) noexcept;  // counter from step_index
 CodecStatus encode(const Attitude& v, std::uint8_t counter, Frame& out) noexcept;
 CodecStatus encode(const Rates& v, std::uint8_t counter, Frame& out) noexcept;
@@ -169,7 +195,8 @@ CodecStatus encode(const DobEstimate& v, std::uint8_t counter, Frame& out) noexc
 CodecStatus encode(const RateSetpoint& v, std::uint8_t counter, Frame& out) noexcept;
 CodecStatus encode(const AutotuneReport& v, std::uint8_t counter, Frame& out) noexcept;
 
-// Typed decoders: kWrongMessage when the frame is another protocol message.
+// Typed decoders of one expected message: kWrongMessage when the frame is
+// another protocol message.
 CodecStatus decode(const Frame& f, BenchSync& v, std::uint8_t& counter) noexcept;
 CodecStatus decode(const Frame& f, Attitude& v, std::uint8_t& counter) noexcept;
 CodecStatus decode(const Frame& f, Rates& v, std::uint8_t& counter) noexcept;

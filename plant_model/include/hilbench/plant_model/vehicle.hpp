@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "hilbench/plant_model/config_error.hpp"
+#include "hilbench/config/config_error.hpp"
 #include "hilbench/plant_model/hexacopter.hpp"
 
 namespace hilbench::plant {

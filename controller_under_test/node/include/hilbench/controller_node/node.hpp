@@ -64,7 +64,10 @@ private:
     controller::Failsafe<controller::SmcDobPidController> fs_smc_;
     controller::Failsafe<controller::CascadePidController> fs_pid_;
     controller::RelayAutotuner tuner_;
-    can::E2EReceiver rx_[5];  // SYNC, ATTITUDE, RATES, SETPOINT, RATE_SETPOINT
+    // The bench streams the node receives, each with its own E2E receiver.
+    enum class Slot : std::uint8_t { kSync, kAttitude, kRates, kSetpoint, kRateSetpoint, kNone };
+    static Slot slot_of(can::Msg m);
+    can::E2EReceiver rx_[5];  // indexed by Slot
 
     // The latest accepted bench frames and their counters.
     can::BenchSync sync_;
@@ -72,7 +75,7 @@ private:
     can::Rates rates_;
     can::Setpoint sp_;
     can::RateSetpoint rate_sp_;
-    int counters_[5] = {-1, -1, -1, -1, -1};
+    int counters_[5] = {-1, -1, -1, -1, -1};  // indexed by Slot
     std::int64_t last_sync_ns_ = 0;
     bool e2e_fault_ = false;
     can::Mode mode_ = can::Mode::kIdle;

@@ -1,4 +1,4 @@
-#include "hilbench/plant_model/config_error.hpp"
+#include "hilbench/config/config_error.hpp"
 
 #include <yaml-cpp/yaml.h>
 

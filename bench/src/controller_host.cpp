@@ -1,0 +1,84 @@
+#include "controller_host.hpp"
+
+#include <cstring>
+
+#include "hilbench/can_protocol/codec.hpp"
+#include "hilbench/can_protocol/socketcan.hpp"
+#include "hilbench/common/clock.hpp"
+#include "hilbench/common/process.hpp"
+
+namespace hilbench::bench {
+
+using namespace std::chrono_literals;
+
+std::unique_ptr<ControllerHost> ControllerHost::open(const HostConfig& c, std::string& error) {
+    std::unique_ptr<ControllerHost> h(new ControllerHost());
+    if (c.iface == "virtual") {
+        h->bus_name_ = "vbus0";
+        h->vbus_ = can::VirtualBus::create("vbus0");
+        h->bus_ = h->vbus_->attach({{can::kControllerIdBase, can::kIdGroupMask}});
+        h->node_port_ = h->vbus_->attach({{can::kBenchIdBase, can::kIdGroupMask}});
+        h->inproc_ = std::make_unique<node::ControllerNode>(*c.gains);
+        ControllerHost* self = h.get();
+        h->node_thread_ = std::thread([self] { self->inproc_->run_lockstep(*self->node_port_, self->node_stop_); });
+        return h;
+    }
+    h->bus_name_ = c.iface;
+    can::SocketCanOptions so;
+    so.interface_name = c.iface;
+    so.filters = {{can::kControllerIdBase, can::kIdGroupMask}};  // the controller's frames only; the kernel drops the rest
+    can::TransportStatus st{};
+    auto sock = can::SocketCan::open(so, st, error);
+    if (!sock) return nullptr;
+    h->bus_ = std::move(sock);
+    if (!c.spawn_args.empty()) {
+        const auto r = process::spawn(c.spawn_args);
+        if (r.pid <= 0) {
+            error = "cannot start " + c.spawn_args[0] + ": " + std::strerror(r.error);
+            return nullptr;
+        }
+        h->child_ = r.pid;
+    }
+    return h;
+}
+
+ControllerHost::~ControllerHost() { stop(); }
+
+void ControllerHost::stop() {
+    node_stop_ = true;
+    if (node_thread_.joinable()) node_thread_.join();
+    if (child_ > 0) process::stop(child_, 2.0);
+    child_ = -1;
+}
+
+std::string ControllerHost::wait_ready(double timeout_s, double drain_s, const std::atomic<bool>& stop_flag) {
+    const double until = clock::monotonic_s() + timeout_s;
+    bool up = false;
+    can::Frame f;
+    can::RxMeta m;
+    for (std::uint32_t probe = 0; !up && clock::monotonic_s() < until && !stop_flag.load(); ++probe) {
+        can::encode(can::BenchSync{probe, can::Mode::kIdle, 0.0}, f);
+        bus_->send(f);
+        const double wait_until = clock::monotonic_s() + 0.1;
+        while (clock::monotonic_s() < wait_until) {
+            if (bus_->receive(f, m, 20ms) == can::TransportStatus::kOk) up = true;
+        }
+        int st = 0;
+        if (process::exited(child_, st)) {
+            child_ = -1;
+            return "the controller node exited during start-up (status " + std::to_string(st) + ")";
+        }
+    }
+    if (!up) {
+        return stop_flag.load() ? "interrupted before the controller came up"
+                                : "the controller did not answer within " + std::to_string(timeout_s) + " s on " + bus_name_;
+    }
+    // The answers to the last probes arrive before the log opens: a run's
+    // bus.log must start at step 0 to be reproducible.
+    const auto drain = std::chrono::microseconds(static_cast<long>(drain_s * 1e6));
+    while (bus_->receive(f, m, drain) == can::TransportStatus::kOk) {
+    }
+    return "";
+}
+
+}  // namespace hilbench::bench

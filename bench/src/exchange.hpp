@@ -1,0 +1,95 @@
+#pragma once
+// One step's wait for the controller's answer (MOTORS_A, MOTORS_B, STATUS,
+// and DOB / AUTOTUNE when the controller sends them), under one of two
+// policies:
+//   lockstep  wait until every expected frame of this step is in, or until
+//             answer_timeout_s of wall time has passed;
+//   realtime  read until the period's CLOCK_MONOTONIC deadline, whatever
+//             arrives, and apply the latest motor commands even when they
+//             answer an earlier step (zero-order hold).
+// Frames are decoded once, into can::Message, and read by field name.
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+#include "hilbench/can_protocol/codec.hpp"
+#include "hilbench/can_protocol/transport.hpp"
+#include "hilbench/plant_model/hexacopter.hpp"
+#include "run_record.hpp"
+
+namespace hilbench::bench {
+
+using SteadyClock = std::chrono::steady_clock;
+
+class ExchangePolicy {
+public:
+    virtual ~ExchangePolicy() = default;
+    // When to stop waiting for this step's answer.
+    [[nodiscard]] virtual SteadyClock::time_point deadline(SteadyClock::time_point period_end) const = 0;
+    // Whether the wait ends as soon as every expected frame is in.
+    [[nodiscard]] virtual bool ends_when_answered() const = 0;
+    // Whether late motor frames (answers to an earlier step) are applied.
+    [[nodiscard]] virtual bool applies_late_commands() const = 0;
+};
+
+class LockstepPolicy final : public ExchangePolicy {
+public:
+    explicit LockstepPolicy(double answer_timeout_s)
+        : timeout_(std::chrono::microseconds(static_cast<long>(answer_timeout_s * 1e6))) {}
+    [[nodiscard]] SteadyClock::time_point deadline(SteadyClock::time_point) const override {
+        return SteadyClock::now() + timeout_;
+    }
+    [[nodiscard]] bool ends_when_answered() const override { return true; }
+    [[nodiscard]] bool applies_late_commands() const override { return false; }
+
+private:
+    std::chrono::microseconds timeout_;
+};
+
+class RealtimePolicy final : public ExchangePolicy {
+public:
+    [[nodiscard]] SteadyClock::time_point deadline(SteadyClock::time_point period_end) const override { return period_end; }
+    [[nodiscard]] bool ends_when_answered() const override { return false; }
+    [[nodiscard]] bool applies_late_commands() const override { return true; }
+};
+
+// What this step is waiting for.
+struct StepRequest {
+    double t_s = 0;
+    std::uint32_t step = 0;
+    std::uint8_t counter = 0;
+    std::int64_t t_send_ns = 0;  // CLOCK_REALTIME, comparable with receive timestamps
+    int expected_frames = 3;
+    SteadyClock::time_point period_end;
+};
+
+// What came back for it.
+struct StepAnswer {
+    bool got_a = false, got_b = false;
+    int got = 0;                  // expected frames received
+    std::int64_t t_answer_ns = 0;  // the later motor frame's receive time
+    double motors[6] = {0, 0, 0, 0, 0, 0};
+    double dhat_Nm[3] = {0, 0, 0};
+    bool dob_seen = false;
+    std::uint8_t faults = 0;
+    bool status_seen = false;
+    [[nodiscard]] bool answered() const { return got_a && got_b; }
+};
+
+class AnswerCollector {
+public:
+    AnswerCollector(const ExchangePolicy& policy, can::Transport& bus, RunRecord& rec) : p_(policy), bus_(bus), rec_(rec) {}
+    // Waits for req's answer. esc_cmd holds the commands applied now; under
+    // the realtime policy late commands are written into it at once. False
+    // with `error` set when the transport fails.
+    bool collect(const StepRequest& req, plant::RotorVec& esc_cmd, StepAnswer& a, std::string& error);
+
+private:
+    void on_message(const StepRequest& req, const can::Message& msg, const can::RxMeta& m, plant::RotorVec& esc_cmd,
+                    StepAnswer& a);
+    const ExchangePolicy& p_;
+    can::Transport& bus_;
+    RunRecord& rec_;
+};
+
+}  // namespace hilbench::bench

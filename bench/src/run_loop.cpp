@@ -1,0 +1,241 @@
+#include "run_loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "hilbench/common/clock.hpp"
+
+namespace hilbench::bench {
+namespace {
+
+constexpr double kRad2Deg = 180.0 / std::numbers::pi;
+
+std::unique_ptr<ExchangePolicy> make_policy(const Scenario& s) {
+    if (s.mode == Scenario::Mode::kRealtime) return std::make_unique<RealtimePolicy>();
+    return std::make_unique<LockstepPolicy>(s.answer_timeout_s);
+}
+
+can::Mode mode_for(Scenario::Control c) {
+    switch (c) {
+        case Scenario::Control::kRate: return can::Mode::kRate;
+        case Scenario::Control::kRelayAutotune: return can::Mode::kRelayAutotune;
+        case Scenario::Control::kAttitude: break;
+    }
+    return can::Mode::kRun;
+}
+
+}  // namespace
+
+double wrap_pi(double a) { return std::remainder(a, 2 * std::numbers::pi); }
+
+RunLoop::RunLoop(const Scenario& s, const plant::VehicleParameters& vp, const node::GainsFile& gains,
+                 can::Transport& raw, can::CandumpWriter& log, Report& report, const RunOptions& o)
+    : s_(s),
+      o_(o),
+      report_(report),
+      rec_(report.record()),
+      log_(log),
+      logged_(raw, log),
+      bus_(logged_, s.can_faults),
+      policy_(make_policy(s)),
+      collector_(*policy_, bus_, report.record()),
+      plant_(vp),
+      dist_(s.dt_s),
+      sensors_(s.sensors),
+      plant_faults_(s.plant_faults),
+      sensor_faults_(s.plant_faults) {
+    plant::State x0;
+    x0.rotor_speed_radps = plant::RotorVec::Constant(vp.hover_speed_radps());
+    plant_.reset(x0);
+    for (const auto& [axis, c] : s.disturbances) dist_.add(axis, c);
+    hover_cmd_ = vp.hover_speed_radps() / vp.rotor_speed_per_cmd_radps;
+    in_.esc_cmd = plant::RotorVec::Constant(hover_cmd_);
+    // MOTORS_A, MOTORS_B and STATUS always; DOB from the SMC-DOB controller;
+    // AUTOTUNE during the relay test.
+    expected_frames_ = (gains.kind == node::ControllerKind::kSmcDobPid ? 4 : 3) +
+                       (s.control == Scenario::Control::kRelayAutotune ? 1 : 0);
+    n_steps_ = std::lround(s.duration_s / s.dt_s);
+    realtime_ = s.mode == Scenario::Mode::kRealtime;
+    period_ = std::chrono::nanoseconds(static_cast<long long>(s.dt_s * 1e9));
+    run_mode_ = mode_for(s.control);
+}
+
+void RunLoop::prepare() {
+    t_wall0_ = clock::monotonic_s();
+    next_progress_ = t_wall0_ + 2.0;
+    period_end_ = SteadyClock::now();
+}
+
+void RunLoop::realtime_tick() {
+    // Each period ends at an absolute CLOCK_MONOTONIC deadline (steady_clock),
+    // whatever the controller does.
+    period_end_ += period_;
+    const auto now = SteadyClock::now();
+    // How late this period started against its deadline: the bench's own jitter.
+    rec_.period_lateness_us.push_back(std::chrono::duration<double, std::micro>(now - (period_end_ - period_)).count());
+    if (now > period_end_) rec_.deadline_misses++;  // the bench itself overran this period
+}
+
+plant::Measurement RunLoop::sense(double t) {
+    plant_faults_.apply_due(t, plant_, sensors_);
+    plant::Measurement meas = sensors_.measure(plant_.state());
+    sensor_faults_.apply(t, meas);
+    return meas;
+}
+
+RunLoop::References RunLoop::references(double t) const {
+    const double lim = s_.reference_limit_rad;
+    References r;
+    r.roll = std::clamp(reference_at(s_.roll_ref, t), -lim, lim);
+    r.pitch = std::clamp(reference_at(s_.pitch_ref, t), -lim, lim);
+    r.yaw_rate = std::clamp(reference_at(s_.yaw_rate_ref, t), -10.0, 10.0);
+    r.roll_rate = std::clamp(reference_at(s_.roll_rate_ref, t), -10.0, 10.0);
+    r.pitch_rate = std::clamp(reference_at(s_.pitch_rate_ref, t), -10.0, 10.0);
+    r.throttle = s_.throttle_hover ? hover_cmd_ : reference_at(s_.throttle_ref, t);
+    return r;
+}
+
+// Sensor set for the step; values beyond the DBC ranges are clipped to them
+// (the plant's true values stay in signals.csv). std::clamp keeps a NaN a
+// NaN: the encoder refuses a non-finite value (kNonFinite) and that frame is
+// not sent.
+bool RunLoop::send_sensor_set(StepRequest& req, const plant::Measurement& meas, const References& ref) {
+    auto clip = [](double v, double a) { return std::clamp(v, -a, a); };
+    const std::uint8_t ctr = req.counter;
+    can::Frame frames[4];
+    can::CodecStatus enc[4];
+    enc[0] = can::encode(can::Attitude{clip(meas.euler_rad(0), 3.1416), clip(meas.euler_rad(1), 1.5708),
+                                       clip(wrap_pi(meas.euler_rad(2)), 3.1416)},
+                         ctr, frames[0]);
+    enc[1] = can::encode(can::Rates{clip(meas.omega_B_radps(0), 30), clip(meas.omega_B_radps(1), 30),
+                                    clip(meas.omega_B_radps(2), 30)},
+                         ctr, frames[1]);
+    if (run_mode_ == can::Mode::kRate) {
+        enc[2] = can::encode(can::RateSetpoint{ref.roll_rate, ref.pitch_rate, ref.yaw_rate}, ctr, frames[2]);
+    } else {
+        enc[2] = can::encode(can::Setpoint{ref.roll, ref.pitch, ref.yaw_rate}, ctr, frames[2]);
+    }
+    enc[3] = can::encode(can::BenchSync{req.step, run_mode_, std::clamp(ref.throttle, 0.0, 1.0)}, frames[3]);
+    req.t_send_ns = clock::realtime_ns();  // latency is measured from here
+    for (int i = 0; i < 4; ++i) {
+        if (enc[i] != can::CodecStatus::kOk) {
+            rec_.on_unencodable(req.t_s);
+            continue;
+        }
+        if (bus_.send(frames[i]) != can::TransportStatus::kOk) {
+            cause_ = "send failed on " + bus_.name() + ": " + bus_.last_error() + " at t = " + std::to_string(req.t_s) + " s";
+            return false;
+        }
+    }
+    return true;
+}
+
+void RunLoop::send_flood() {
+    // Straight onto the bus (logged), past the fault injector: the flood is
+    // the fault.
+    for (int j = 0; j < bus_.flood_frames(); ++j) {
+        logged_.send(flood_.next());
+        rec_.foreign_sent++;
+    }
+}
+
+void RunLoop::settle(const StepAnswer& a, double t) {
+    if (a.status_seen) last_faults_ = a.faults;
+    if (a.dob_seen) std::copy(a.dhat_Nm, a.dhat_Nm + 3, dhat_);
+    if (a.answered()) {
+        for (int i = 0; i < 6; ++i) in_.esc_cmd(i) = a.motors[i];
+        consecutive_ = 0;
+        return;
+    }
+    // Zero-order hold: the previous (or, in realtime, the latest late)
+    // commands stay applied.
+    rec_.missing_answers++;
+    if (!realtime_) rec_.deadline_misses++;
+    rec_.max_consecutive_lost = std::max(rec_.max_consecutive_lost, ++consecutive_);
+    if (consecutive_ >= s_.silence_limit_periods) {
+        cause_ = "controller silent: no answer for " + std::to_string(consecutive_) + " periods, since t = " +
+                 std::to_string(t - (consecutive_ - 1) * s_.dt_s) + " s";
+    }
+}
+
+void RunLoop::record(double t, const References& ref, const plant::StepResult& r, bool answered) {
+    Row row;
+    row.t_s = t + s_.dt_s;
+    row.ref_deg[0] = ref.roll * kRad2Deg;
+    row.ref_deg[1] = ref.pitch * kRad2Deg;
+    row.ref_deg[2] = ref.yaw_rate * kRad2Deg;
+    row.rate_ref_dps[0] = ref.roll_rate * kRad2Deg;
+    row.rate_ref_dps[1] = ref.pitch_rate * kRad2Deg;
+    for (int i = 0; i < 3; ++i) {
+        row.euler_deg[i] = r.state.euler_rad(i) * kRad2Deg;
+        row.rate_dps[i] = r.state.omega_B_radps(i) * kRad2Deg;
+        row.dist_Nm[i] = in_.disturbance_torque_B_Nm(i);
+        row.dhat_Nm[i] = dhat_[i];
+    }
+    for (int i = 0; i < 6; ++i) {
+        row.motor[i] = in_.esc_cmd(i);
+        row.rotor_radps[i] = r.state.rotor_speed_radps(i);
+    }
+    row.answered = answered;
+    row.faults = last_faults_;
+    report_.add_row(row);
+    log_.flush();  // a killed bench loses at most this period
+}
+
+RunLoop::Outcome RunLoop::step(long k) {
+    const double t = static_cast<double>(k) * s_.dt_s;
+    bus_.set_time(t);
+    if (realtime_) realtime_tick();
+    const plant::Measurement meas = sense(t);
+    const References ref = references(t);
+    in_.disturbance_torque_B_Nm = dist_.sample(t);
+
+    StepRequest req;
+    req.t_s = t;
+    req.step = static_cast<std::uint32_t>(k);
+    req.counter = can::counter_for_step(req.step);
+    req.expected_frames = expected_frames_;
+    req.period_end = period_end_;
+    if (!send_sensor_set(req, meas, ref)) return Outcome::kInfrastructure;
+    send_flood();
+
+    StepAnswer a;
+    if (!collector_.collect(req, in_.esc_cmd, a, cause_)) return Outcome::kInfrastructure;
+    if (a.answered()) rec_.latency_us.push_back(static_cast<double>(a.t_answer_ns - req.t_send_ns) / 1e3);
+    settle(a, t);
+
+    const plant::StepResult r = plant_.step(s_.dt_s, in_);
+    record(t, ref, r, a.answered());
+    if (r.status == plant::StepStatus::kSingularityApproach) {
+        cause_ = "the plant reached the pitch singularity bound at t = " + std::to_string(r.t_s) + " s";
+    }
+    if (!cause_.empty()) return Outcome::kStop;
+    if (o_.progress && clock::monotonic_s() > next_progress_) {
+        next_progress_ = clock::monotonic_s() + 2.0;
+        std::fprintf(stderr, "[hilbench] t = %.1f / %.1f s (%.0f %%), %.0fx real time\n", t, s_.duration_s,
+                     100.0 * t / s_.duration_s, t / (clock::monotonic_s() - t_wall0_));
+    }
+    return Outcome::kContinue;
+}
+
+void RunLoop::finish() {
+    // Frames still held back by a delay or reorder fault go out now, so the
+    // log and the counts hold everything that was sent.
+    bus_.flush();
+    rec_.wall_s = clock::monotonic_s() - t_wall0_;
+    rec_.frames_tx = logged_.frames_tx();
+    rec_.frames_rx = logged_.frames_rx();
+    rec_.fault_start_s = std::min(bus_.first_fault_start_s(), sensor_faults_.first_start_s());
+    if (rec_.duplicates > bus_.duplicated) {
+        // Two answers to one step that the bench did not duplicate itself:
+        // a second controller (or an orphaned node) is answering on this bus.
+        rec_.warnings.push_back(std::to_string(rec_.duplicates - bus_.duplicated) +
+                                " duplicate motor frames that no fault injected: is a second controller answering on " +
+                                bus_.name() + "?");
+    }
+    rec_.injected = bus_.counts();
+}
+
+}  // namespace hilbench::bench

@@ -1,0 +1,89 @@
+#pragma once
+// One scenario's control periods. prepare() once, step(k) for each period,
+// finish() once; step(k) is the list of what one period does:
+//   faults due at t -> sense -> references -> send the sensor set (through
+//   the CAN fault injector) -> foreign flood -> collect the answer (lockstep
+//   or realtime policy) -> apply it or hold -> integrate the plant -> record.
+#include <chrono>
+#include <memory>
+#include <string>
+
+#include "exchange.hpp"
+#include "faults.hpp"
+#include "hilbench/bench/runner.hpp"
+#include "hilbench/bench/scenario.hpp"
+#include "hilbench/can_protocol/candump_log.hpp"
+#include "hilbench/controller_node/gains.hpp"
+#include "hilbench/plant_model/disturbances.hpp"
+#include "hilbench/plant_model/plant.hpp"
+#include "hilbench/plant_model/sensors.hpp"
+#include "hilbench/plant_model/vehicle.hpp"
+#include "report.hpp"
+
+namespace hilbench::bench {
+
+class RunLoop {
+public:
+    enum class Outcome { kContinue, kStop, kInfrastructure };
+
+    RunLoop(const Scenario& s, const plant::VehicleParameters& vp, const node::GainsFile& gains, can::Transport& raw,
+            can::CandumpWriter& log, Report& report, const RunOptions& o);
+    void prepare();
+    // kStop: the run ends early for a reason the verdict reports (cause());
+    // kInfrastructure: the bus failed (cause()).
+    Outcome step(long k);
+    // Sends what a fault still holds back and settles the counters.
+    void finish();
+    [[nodiscard]] const std::string& cause() const { return cause_; }
+    [[nodiscard]] long steps() const { return n_steps_; }
+    [[nodiscard]] std::uint64_t frames_tx() const { return logged_.frames_tx(); }
+    [[nodiscard]] std::uint64_t frames_rx() const { return logged_.frames_rx(); }
+
+private:
+    struct References {
+        double roll = 0, pitch = 0, yaw_rate = 0, roll_rate = 0, pitch_rate = 0, throttle = 0;  // rad, rad/s, ESC
+    };
+    void realtime_tick();
+    plant::Measurement sense(double t);
+    [[nodiscard]] References references(double t) const;
+    bool send_sensor_set(StepRequest& req, const plant::Measurement& meas, const References& ref);
+    void send_flood();
+    void settle(const StepAnswer& a, double t);
+    void record(double t, const References& ref, const plant::StepResult& r, bool answered);
+
+    const Scenario& s_;
+    const RunOptions& o_;
+    Report& report_;
+    RunRecord& rec_;
+    can::CandumpWriter& log_;
+    can::LoggedTransport logged_;
+    FaultInjector bus_;
+    std::unique_ptr<ExchangePolicy> policy_;
+    AnswerCollector collector_;
+
+    plant::Plant plant_;
+    plant::DisturbanceGenerator dist_;
+    plant::SensorModel sensors_;
+    PlantFaultSchedule plant_faults_;
+    SensorFaults sensor_faults_;
+    FloodSource flood_;
+    plant::Inputs in_;
+    double hover_cmd_ = 0;
+
+    can::Mode run_mode_ = can::Mode::kRun;
+    int expected_frames_ = 3;
+    long n_steps_ = 0;
+    bool realtime_ = false;
+    std::chrono::nanoseconds period_{0};
+    SteadyClock::time_point period_end_;
+    double t_wall0_ = 0, next_progress_ = 0;
+    int consecutive_ = 0;
+    double dhat_[3] = {0, 0, 0};
+    std::uint8_t last_faults_ = 0;
+    std::string cause_;
+};
+
+// Wraps a signed angle into [-pi, pi] for the ATTITUDE frame's yaw.
+double wrap_pi(double a);
+
+}  // namespace hilbench::bench

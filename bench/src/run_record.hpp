@@ -1,0 +1,107 @@
+#pragma once
+// What one run measured: a row per control period and the counters the
+// loop kept. The checks (checks.hpp) and the writers (summary.hpp,
+// signals_csv.hpp, junit.hpp) read it; nothing in here does I/O.
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "hilbench/can_protocol/codec.hpp"
+
+namespace hilbench::bench {
+
+// One control period as signals.csv records it. Degrees here: this is the
+// report surface.
+struct Row {
+    double t_s = 0;
+    double ref_deg[3] = {0, 0, 0};    // roll, pitch (deg), yaw rate (deg/s)
+    double rate_ref_dps[2] = {0, 0};  // p*, q* (deg/s), control: rate only
+    double euler_deg[3] = {0, 0, 0};
+    double rate_dps[3] = {0, 0, 0};
+    double motor[6] = {0, 0, 0, 0, 0, 0};
+    double rotor_radps[6] = {0, 0, 0, 0, 0, 0};
+    double dist_Nm[3] = {0, 0, 0};
+    double dhat_Nm[3] = {0, 0, 0};
+    bool answered = false;
+    std::uint8_t faults = 0;
+};
+
+// Frames the receive path rejected, by the codec's stable error code.
+inline constexpr std::size_t kCodecStatusCount = 11;
+struct CodecErrorCounts {
+    std::array<std::uint64_t, kCodecStatusCount> by_code{};
+    void count(can::CodecStatus s) { ++by_code[static_cast<std::size_t>(s)]; }
+    [[nodiscard]] std::uint64_t of(can::CodecStatus s) const { return by_code[static_cast<std::size_t>(s)]; }
+};
+
+// What the fault injector did to the bus.
+struct InjectedCounts {
+    std::uint64_t dropped = 0, duplicated = 0, corrupted = 0, silenced = 0, delayed = 0, reordered = 0;
+};
+
+// The relay identification as the controller reported it (CTRL_AUTOTUNE).
+struct AutotuneRecord {
+    int state = -1;  // -1 none seen; then can::AutotuneState
+    double Kp = 0, delay_s = 0, period_s = 0, done_at_s = -1, failed_at_s = -1;
+    std::uint64_t frames = 0;
+    void on_report(double t_s, const can::AutotuneReport& r);
+};
+
+struct RunRecord {
+    std::vector<Row> rows;
+
+    // Loop counters.
+    std::uint64_t frames_tx = 0, frames_rx = 0;
+    std::uint64_t deadline_misses = 0;  // lockstep: unanswered steps; realtime: bench overruns
+    std::uint64_t missing_answers = 0;  // steps without both motor frames
+    std::uint64_t late_frames = 0;      // answers to an earlier step
+    std::uint64_t duplicates = 0;       // a second answer to one step
+    std::uint64_t foreign_rx = 0, foreign_sent = 0, error_frames = 0;
+    std::uint64_t unencodable_frames = 0;
+    double first_unencodable_s = -1;
+    CodecErrorCounts codec_errors;
+    InjectedCounts injected;
+    int max_consecutive_lost = 0;
+
+    std::vector<double> latency_us;          // sensor set sent to last motor frame, per answered step
+    std::vector<double> period_lateness_us;  // realtime: start of each period after its deadline
+
+    // STATUS frames: the largest reported compute time, and when a
+    // detection flag was up.
+    std::uint16_t max_compute_us = 0;
+    std::vector<double> fault_status_times_s;
+    AutotuneRecord autotune;
+
+    double fault_start_s = std::numeric_limits<double>::infinity();  // first injected CAN or sensor fault
+    double wall_s = 0;
+    std::vector<std::string> warnings;
+    std::vector<std::pair<std::string, std::string>> realtime_options;  // what was asked, and what happened
+
+    // Only STATUS flags that signal a detected problem (not output saturation).
+    static constexpr std::uint8_t kDetectionFlags = 0x3F;
+    void on_status(double t_s, const can::Status& s) {
+        max_compute_us = std::max(max_compute_us, s.compute_time_us);
+        if ((s.faults & kDetectionFlags) != 0) fault_status_times_s.push_back(t_s);
+    }
+    void on_unencodable(double t_s) {
+        if (unencodable_frames++ == 0) first_unencodable_s = t_s;
+    }
+};
+
+inline void AutotuneRecord::on_report(double t_s, const can::AutotuneReport& r) {
+    ++frames;
+    state = static_cast<int>(r.state);
+    if (r.state == can::AutotuneState::kDone && done_at_s < 0) {
+        done_at_s = t_s;
+        Kp = r.Kp;
+        delay_s = r.delay_s;
+        period_s = r.period_s;
+    }
+    if (r.state == can::AutotuneState::kFailed && failed_at_s < 0) failed_at_s = t_s;
+}
+
+}  // namespace hilbench::bench

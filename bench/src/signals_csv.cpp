@@ -1,0 +1,60 @@
+#include "signals_csv.hpp"
+
+#include <charconv>
+
+namespace hilbench::bench {
+
+SignalsCsv::SignalsCsv(const std::string& path) : f_(std::fopen(path.c_str(), "w")) {
+    if (f_ == nullptr) return;
+    std::fprintf(f_,
+                 "t_s,roll_ref_deg,roll_deg,pitch_ref_deg,pitch_deg,yaw_rate_ref_dps,yaw_rate_dps,yaw_deg,"
+                 "p_dps,q_dps,r_dps,motor1_esc,motor2_esc,motor3_esc,motor4_esc,motor5_esc,motor6_esc,"
+                 "rotor1_radps,rotor2_radps,rotor3_radps,rotor4_radps,rotor5_radps,rotor6_radps,"
+                 "dist_x_Nm,dist_y_Nm,dist_z_Nm,dhat_x_Nm,dhat_y_Nm,dhat_z_Nm,answered,status_faults,"
+                 "roll_rate_ref_dps,pitch_rate_ref_dps\n");
+    std::fflush(f_);
+}
+
+SignalsCsv::~SignalsCsv() { close(); }
+
+void SignalsCsv::close() {
+    if (f_ != nullptr) std::fclose(f_);
+    f_ = nullptr;
+}
+
+std::size_t format_row(const Row& r, char* buf, std::size_t size) {
+    // std::to_chars (%.9g semantics) is about 3x cheaper than fprintf
+    // (docs/performance.md). A row is at most 33 * 17 characters.
+    char* p = buf;
+    char* const end = buf + size;
+    auto num = [&](double v) {
+        *p++ = ',';
+        p = std::to_chars(p, end - 1, v, std::chars_format::general, 9).ptr;
+    };
+    p = std::to_chars(p, end, r.t_s, std::chars_format::fixed, 6).ptr;
+    const double head[] = {r.ref_deg[0], r.euler_deg[0], r.ref_deg[1], r.euler_deg[1], r.ref_deg[2],
+                           r.rate_dps[2], r.euler_deg[2], r.rate_dps[0], r.rate_dps[1], r.rate_dps[2]};
+    for (double v : head) num(v);
+    for (double m : r.motor) num(m);
+    for (double w : r.rotor_radps) num(w);
+    for (double d : r.dist_Nm) num(d);
+    for (double d : r.dhat_Nm) num(d);
+    *p++ = ',';
+    *p++ = r.answered ? '1' : '0';
+    *p++ = ',';
+    p = std::to_chars(p, end, static_cast<unsigned>(r.faults)).ptr;
+    num(r.rate_ref_dps[0]);
+    num(r.rate_ref_dps[1]);
+    *p++ = '\n';
+    return static_cast<std::size_t>(p - buf);
+}
+
+void SignalsCsv::write(const Row& r) {
+    if (f_ == nullptr) return;
+    char buf[1024];
+    const std::size_t n = format_row(r, buf, sizeof buf);
+    std::fwrite(buf, 1, n, f_);
+    std::fflush(f_);  // flushed every period: a killed run keeps what it had
+}
+
+}  // namespace hilbench::bench

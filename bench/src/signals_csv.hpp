@@ -1,0 +1,27 @@
+#pragma once
+// signals.csv: one row per control period, written and flushed as the run
+// goes, so a killed bench keeps every period it finished.
+#include <cstdio>
+#include <string>
+
+#include "run_record.hpp"
+
+namespace hilbench::bench {
+
+class SignalsCsv {
+public:
+    explicit SignalsCsv(const std::string& path);  // writes the header
+    ~SignalsCsv();
+    SignalsCsv(const SignalsCsv&) = delete;
+    SignalsCsv& operator=(const SignalsCsv&) = delete;
+    void write(const Row& r);
+    void close();
+
+private:
+    std::FILE* f_ = nullptr;
+};
+
+// Formats one row (33 columns, with the newline) into buf; returns its length.
+std::size_t format_row(const Row& r, char* buf, std::size_t size);
+
+}  // namespace hilbench::bench

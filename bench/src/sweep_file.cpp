@@ -1,0 +1,145 @@
+// Sweep files: the grid and Monte Carlo parts, validated against the base
+// scenario and its gains file (every target must name a scalar key there).
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "hilbench/bench/scenario.hpp"
+#include "hilbench/bench/sweep.hpp"
+#include "hilbench/config/config_error.hpp"
+#include "sweep_plan.hpp"
+
+namespace hilbench::bench {
+namespace {
+
+namespace fs = std::filesystem;
+using config::error_at;
+
+SweepTarget parse_target(const YAML::Node& n, const std::string& file) {
+    if (!n.IsScalar()) throw error_at(n, file, "set", "expected a string like gains:smc.roll.K1 or scenario:sensors.seed");
+    const auto text = n.as<std::string>();
+    SweepTarget t;
+    std::string rest;
+    if (text.rfind("gains:", 0) == 0) {
+        t.in_gains = true;
+        rest = text.substr(6);
+    } else if (text.rfind("scenario:", 0) == 0) {
+        rest = text.substr(9);
+    } else {
+        throw error_at(n, file, "set", "expected a target starting with gains: or scenario:, got '" + text + "'");
+    }
+    std::size_t start = 0;
+    while (start <= rest.size()) {
+        const std::size_t dot = rest.find('.', start);
+        const std::string part = rest.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        if (part.empty()) throw error_at(n, file, "set", "empty part in key path '" + text + "'");
+        t.path.push_back(part);
+        if (dot == std::string::npos) break;
+        start = dot + 1;
+    }
+    // The file names, and the run's identity, are the sweep's to set.
+    if (!t.in_gains && (t.path[0] == "vehicle" || t.path[0] == "controller" || t.path[0] == "name")) {
+        throw error_at(n, file, "set", "'" + t.path[0] + "' cannot be swept");
+    }
+    return t;
+}
+
+struct Bases {
+    const std::string& file;
+    const std::string& scenario_path;
+    const std::string& gains_path;
+    YAML::Node scenario, gains;
+    void check(const YAML::Node& where, const SweepTarget& t) const {
+        YAML::Node n;
+        if (!walk(t.in_gains ? gains : scenario, t.path, n)) {
+            throw error_at(where, file, "set", "'" + target_text(t) + "' is not a scalar key of " +
+                                                   (t.in_gains ? gains_path : scenario_path));
+        }
+    }
+};
+
+SweepParameter read_parameter(const YAML::Node& p, const Bases& b) {
+    const std::string& path = b.file;
+    static const char* const pkeys[] = {"name", "set", "values", nullptr};
+    config::reject_unknown_keys(p, pkeys, path, "a sweep parameter");
+    SweepParameter sp;
+    sp.name = config::read_string(p, "name", "", true, path);
+    const YAML::Node set = p["set"];
+    if (!set || !set.IsSequence() || set.size() == 0) throw error_at(set ? set : p, path, "set", "expected a non-empty list of targets");
+    for (const auto& t : set) {
+        sp.set.push_back(parse_target(t, path));
+        b.check(t, sp.set.back());
+    }
+    const YAML::Node vals = p["values"];
+    if (!vals || !vals.IsSequence() || vals.size() == 0) throw error_at(vals ? vals : p, path, "values", "expected a non-empty list of numbers");
+    for (const auto& v : vals) {
+        double x = 0;
+        try {
+            x = v.as<double>();
+        } catch (const YAML::Exception&) {
+            throw error_at(v, path, "values", "expected a number");
+        }
+        if (!std::isfinite(x)) throw error_at(v, path, "values", "expected a finite number");
+        sp.values.push_back(x);
+    }
+    return sp;
+}
+
+void read_monte_carlo(const YAML::Node& mc, const Bases& b, Sweep& sw) {
+    const std::string& path = b.file;
+    static const char* const mkeys[] = {"runs", "first_seed", "seeds", nullptr};
+    config::reject_unknown_keys(mc, mkeys, path, "monte_carlo");
+    sw.mc_runs = static_cast<int>(config::read_number(mc, {"runs", "runs", 1, 10000, true, 0}, path));
+    sw.mc_first_seed = static_cast<long long>(config::read_number(mc, {"first_seed", "", 0, 1e9, false, 1}, path));
+    const YAML::Node seeds = mc["seeds"];
+    if (!seeds || !seeds.IsSequence() || seeds.size() == 0) throw error_at(seeds ? seeds : mc, path, "seeds", "expected a non-empty list of seed targets");
+    for (const auto& t : seeds) {
+        sw.mc_seeds.push_back(parse_target(t, path));
+        b.check(t, sw.mc_seeds.back());
+    }
+}
+
+}  // namespace
+
+Sweep load_sweep(const std::string& path) {
+    const YAML::Node root = config::load_yaml_file(path);
+    if (!root.IsMap()) throw error_at(root, path, "(top level)", "expected a mapping with sweep:, scenario: ...");
+    static const char* const keys[] = {"sweep", "description", "scenario", "parameters", "monte_carlo", nullptr};
+    config::reject_unknown_keys(root, keys, path, "a sweep file");
+    Sweep sw;
+    sw.path = path;
+    sw.name = config::read_string(root, "sweep", "", true, path);
+    if (!is_safe_run_name(sw.name)) {
+        throw error_at(root["sweep"], path, "sweep", "expected 1-64 characters from A-Z a-z 0-9 _ - . , not starting with '.'");
+    }
+    sw.description = config::read_string(root, "description", "", false, path);
+    const std::string base = config::read_string(root, "scenario", "", true, path);
+    const fs::path resolved = fs::path(base).is_absolute() ? fs::path(base) : fs::path(path).parent_path() / base;
+    std::error_code ec;
+    if (!fs::is_regular_file(resolved, ec)) {
+        throw error_at(root["scenario"], path, "scenario", "expected an existing scenario file; " + resolved.string() + " is not one");
+    }
+    sw.scenario_path = resolved.lexically_normal().string();
+    // The base must be a valid scenario in its own right.
+    const Scenario s = load_scenario(sw.scenario_path);
+    const Bases bases{path, sw.scenario_path, s.gains_path, config::load_yaml_file(sw.scenario_path),
+                      config::load_yaml_file(s.gains_path)};
+    long long total = 1;
+    if (const YAML::Node ps = root["parameters"]) {
+        if (!ps.IsSequence()) throw error_at(ps, path, "parameters", "expected a list of {name, set, values}");
+        for (const auto& p : ps) {
+            sw.parameters.push_back(read_parameter(p, bases));
+            total *= static_cast<long long>(sw.parameters.back().values.size());
+        }
+    }
+    if (const YAML::Node mc = root["monte_carlo"]) {
+        read_monte_carlo(mc, bases, sw);
+        total *= sw.mc_runs;
+    }
+    if (sw.parameters.empty() && sw.mc_runs == 0) throw error_at(root, path, "parameters", "a sweep needs parameters, monte_carlo or both");
+    if (total > 10000) throw error_at(root, path, "parameters", "the grid has " + std::to_string(total) + " runs; at most 10000");
+    return sw;
+}
+
+}  // namespace hilbench::bench

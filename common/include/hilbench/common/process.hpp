@@ -1,0 +1,28 @@
+#pragma once
+// Child processes: spawn with an argument list (no shell), and stop them.
+#include <sys/types.h>
+
+#include <string>
+#include <vector>
+
+namespace hilbench::process {
+
+struct SpawnResult {
+    pid_t pid = -1;
+    int error = 0;  // errno-style code from posix_spawn; 0 on success
+};
+
+// Starts args[0] with args (no PATH search, no shell). With stdout_file set,
+// the child's stdout and stderr go to that file (created or truncated).
+SpawnResult spawn(const std::vector<std::string>& args, const std::string& stdout_file = {});
+
+// Non-blocking: true and the wait status when the child has exited.
+bool exited(pid_t pid, int& status);
+
+// Waits for the child and returns its wait status.
+int wait_for(pid_t pid);
+
+// SIGTERM, up to grace_s for the child to exit, then SIGKILL; always reaps.
+void stop(pid_t pid, double grace_s = 2.0);
+
+}  // namespace hilbench::process

@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# Golden outputs: a refactor of the bench must not change what a run produces.
+#
+#   golden.sh record HILBENCH DIR     run every shipped scenario in lockstep, in
+#                                     process (--iface virtual), and keep its
+#                                     normalised outputs in DIR
+#   golden.sh compare HILBENCH DIR    run them again with HILBENCH and compare
+#                                     with DIR: exit 0 only if all are equal
+#   golden.sh rev REV [HILBENCH]      build REV (git worktree, build/golden-REV),
+#                                     record with it, then compare HILBENCH
+#                                     (default build/default/bench/hilbench)
+#
+# Compared per scenario: signals.csv byte for byte; bus.log without its
+# timestamp column (candump -L "(sec.usec) iface id#data": the payloads, in
+# order); summary.json with the fields that measure the machine rather than
+# the run removed (wall time, realtime factor, latency, period lateness,
+# realtime options, the values of latency checks); junit.xml without its
+# time attribute and latency figures; the exit code.
+# Realtime scenarios are run with --mode lockstep: their lockstep outputs
+# are as deterministic as any other's.
+set -euo pipefail
+here=$(cd "$(dirname "$(readlink -f "$0")")" && pwd)
+root=$(cd "$here/../.." && pwd)
+
+scenarios() {
+    # Every shipped scenario but the malformed ones (bad/), and sweep files.
+    find "$root/scenarios" -name '*.yaml' ! -path '*/bad/*' -print0 | sort -z | while IFS= read -r -d '' f; do
+        grep -q '^sweep:' "$f" || printf '%s\n' "$f"
+    done
+}
+
+normalise_summary() {  # summary.json -> stdout
+    python3 - "$1" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+m = d.get("metrics", {})
+for k in ("wall_s", "realtime_factor", "latency_us", "latency_histogram", "period_lateness_us",
+          "realtime_options", "controller_compute_us_max"):
+    m.pop(k, None)
+d.pop("scenario_file", None)  # absolute path of the checkout
+import re
+d["cause"] = re.sub(r"[0-9.]+ us vs limit", "(latency) us vs limit", d.get("cause", ""))
+for c in d.get("checks", []):
+    if c.get("unit") == "us":  # latency checks measure the machine: keep the verdict, not the value
+        c.pop("value", None)
+print(json.dumps(d, indent=1, sort_keys=True))
+PY
+}
+
+record() {  # hilbench dir
+    local exe=$1 dir=$2 sc name out rc n=0
+    mkdir -p "$dir"
+    while IFS= read -r sc; do
+        name=$(realpath --relative-to="$root/scenarios" "$sc" | tr '/' '_')
+        name=${name%.yaml}
+        out=$(mktemp -d /tmp/hil-golden.XXXXXX)
+        rc=0
+        "$exe" run "$sc" --iface virtual --mode lockstep --out "$out/run" --quiet --no-plots >"$out/console.txt" 2>&1 || rc=$?
+        mkdir -p "$dir/$name"
+        echo "$rc" >"$dir/$name/exit_code"
+        if [[ -f $out/run/signals.csv ]]; then cp "$out/run/signals.csv" "$dir/$name/signals.csv"; fi
+        if [[ -f $out/run/bus.log ]]; then cut -d' ' -f2- "$out/run/bus.log" >"$dir/$name/bus_payloads.txt"; fi
+        if [[ -f $out/run/summary.json ]]; then normalise_summary "$out/run/summary.json" >"$dir/$name/summary.json"; fi
+        if [[ -f $out/run/junit.xml ]]; then sed -e 's/ time="[^"]*"//' -e 's/value [0-9.]* us/value (latency) us/' "$out/run/junit.xml" >"$dir/$name/junit.xml"; fi
+        if [[ -f $out/run/autotune.json ]]; then cp "$out/run/autotune.json" "$dir/$name/autotune.json"; fi
+        rm -rf "$out"
+        n=$((n + 1))
+        printf '  %-40s exit %s\n' "$name" "$rc"
+    done < <(scenarios)
+    echo "recorded $n scenarios in $dir"
+}
+
+compare() {  # hilbench dir
+    local exe=$1 want=$2 got diffs=0 name
+    got=$(mktemp -d /tmp/hil-golden-new.XXXXXX)
+    record "$exe" "$got" >/dev/null
+    for d in "$want"/*/; do
+        name=$(basename "$d")
+        if [[ ! -d $got/$name ]]; then echo "MISSING $name (no longer run)"; diffs=$((diffs + 1)); continue; fi
+        if diff -r -q "$d" "$got/$name" >/dev/null; then
+            echo "same    $name"
+        else
+            echo "DIFFERS $name"
+            diff -r "$d" "$got/$name" | head -n 12 | sed 's/^/        /'
+            diffs=$((diffs + 1))
+        fi
+    done
+    for d in "$got"/*/; do
+        [[ -d $want/$(basename "$d") ]] || { echo "NEW     $(basename "$d") (not in the golden set)"; diffs=$((diffs + 1)); }
+    done
+    rm -rf "$got"
+    if ((diffs == 0)); then echo "golden: all scenarios identical"; else echo "golden: $diffs scenario(s) differ"; fi
+    ((diffs == 0))
+}
+
+cmd=${1:-}
+case $cmd in
+record) record "$2" "$3" ;;
+compare) compare "$2" "$3" ;;
+rev)
+    rev=$2
+    exe=${3:-$root/build/default/bench/hilbench}
+    sha=$(git -C "$root" rev-parse --short "$rev")
+    tree=$root/build/golden-src-$sha
+    bdir=$root/build/golden-$sha
+    [[ -d $tree ]] || git -C "$root" worktree add --detach "$tree" "$sha" >/dev/null
+    if [[ ! -x $bdir/bench/hilbench ]]; then
+        cmake -S "$tree" -B "$bdir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHILBENCH_BUILD_TESTS=OFF \
+            -DHILBENCH_BUILD_BENCHMARKS=OFF >/dev/null
+        cmake --build "$bdir" -j"$(nproc)" --target hilbench >/dev/null
+    fi
+    [[ -d $bdir/golden ]] || record "$bdir/bench/hilbench" "$bdir/golden"
+    compare "$exe" "$bdir/golden"
+    ;;
+*) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 2 ;;
+esac
