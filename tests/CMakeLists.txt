@@ -21,3 +21,6 @@ add_test(NAME vcan_netem_echo COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vcan_setu
 set_tests_properties(vcan_netem_echo PROPERTIES LABELS vcan TIMEOUT 120 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 
 set_tests_properties(vcan_netem_echo PROPERTIES RESOURCE_LOCK vcan0)
+
+# Structure: function length and include cycles in bench/src and can_protocol/src.
+add_test(NAME style_function_length COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/style/style_test.sh)

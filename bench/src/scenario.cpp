@@ -326,6 +326,53 @@ void read_checks(const YAML::Node& root, const std::string& file, Scenario& s) {
     }
 }
 
+void read_references(const YAML::Node& root, const std::string& path, Scenario& s) {
+    const YAML::Node refs = root["references"];
+    if (!refs) return;
+    {
+        static const char* const rkeys[] = {"roll_deg", "pitch_deg", "yaw_rate_dps", "throttle", "limit_deg",
+                                            "roll_rate_dps", "pitch_rate_dps", nullptr};
+        reject_unknown_keys(refs, rkeys, path, "references");
+        s.roll_ref = read_steps(refs, "roll_deg", kDeg, -90, 90, "deg", path);
+        s.pitch_ref = read_steps(refs, "pitch_deg", kDeg, -90, 90, "deg", path);
+        s.yaw_rate_ref = read_steps(refs, "yaw_rate_dps", kDeg, -500, 500, "deg/s", path);
+        // Rate references: within the DBC's +-10 rad/s; the controller limits them further.
+        s.roll_rate_ref = read_steps(refs, "roll_rate_dps", kDeg, -570, 570, "deg/s", path);
+        s.pitch_rate_ref = read_steps(refs, "pitch_rate_dps", kDeg, -570, 570, "deg/s", path);
+        const bool has_att = refs["roll_deg"] || refs["pitch_deg"];
+        const bool has_rate = refs["roll_rate_dps"] || refs["pitch_rate_dps"];
+        if (has_rate && s.control != Scenario::Control::kRate) {
+            throw error_at(refs[refs["roll_rate_dps"] ? "roll_rate_dps" : "pitch_rate_dps"], path, "roll_rate_dps",
+                           "rate references need control: rate");
+        }
+        if (has_att && s.control == Scenario::Control::kRate) {
+            throw error_at(refs[refs["roll_deg"] ? "roll_deg" : "pitch_deg"], path, "roll_deg",
+                           "control: rate takes roll_rate_dps and pitch_rate_dps, not attitude references");
+        }
+        const YAML::Node thr = refs["throttle"];
+        if (thr && thr.IsScalar() && thr.Scalar() == "hover") {
+            s.throttle_hover = true;
+        } else if (thr) {
+            s.throttle_hover = false;
+            s.throttle_ref = read_steps(refs, "throttle", 1.0, 0, 1, "ESC units", path);
+        }
+        s.reference_limit_rad = read_number(refs, NumberSpec{"limit_deg", "deg", 0, 30, false, 15}, path) * kDeg;
+    }
+}
+
+void read_sensors(const YAML::Node& root, const std::string& path, Scenario& s) {
+    if (const YAML::Node sn = root["sensors"]) {
+        static const char* const skeys[] = {"angle_noise_deg", "rate_noise_dps", "angle_lsb_deg", "rate_lsb_dps",
+                                            "seed", nullptr};
+        reject_unknown_keys(sn, skeys, path, "sensors");
+        s.sensors.angle_noise_std_rad = read_number(sn, NumberSpec{"angle_noise_deg", "deg", 0, 30, false, 0}, path) * kDeg;
+        s.sensors.rate_noise_std_radps = read_number(sn, NumberSpec{"rate_noise_dps", "deg/s", 0, 300, false, 0}, path) * kDeg;
+        s.sensors.angle_lsb_rad = read_number(sn, NumberSpec{"angle_lsb_deg", "deg", 0, 10, false, 0}, path) * kDeg;
+        s.sensors.rate_lsb_radps = read_number(sn, NumberSpec{"rate_lsb_dps", "deg/s", 0, 100, false, 0}, path) * kDeg;
+        s.sensors.seed = static_cast<std::uint64_t>(read_number(sn, NumberSpec{"seed", "", 0, 4e9, false, 1}, path));
+    }
+}
+
 }  // namespace
 
 const char* to_string(Scenario::Mode m) { return m == Scenario::Mode::kRealtime ? "realtime" : "lockstep"; }
@@ -428,46 +475,8 @@ Scenario load_scenario(const std::string& path) {
     s.silence_limit_periods =
         static_cast<int>(read_number(root, NumberSpec{"silence_limit_periods", "periods", 1, 1e6, false, 50}, path));
 
-    const YAML::Node refs = root["references"];
-    if (refs) {
-        static const char* const rkeys[] = {"roll_deg", "pitch_deg", "yaw_rate_dps", "throttle", "limit_deg",
-                                            "roll_rate_dps", "pitch_rate_dps", nullptr};
-        reject_unknown_keys(refs, rkeys, path, "references");
-        s.roll_ref = read_steps(refs, "roll_deg", kDeg, -90, 90, "deg", path);
-        s.pitch_ref = read_steps(refs, "pitch_deg", kDeg, -90, 90, "deg", path);
-        s.yaw_rate_ref = read_steps(refs, "yaw_rate_dps", kDeg, -500, 500, "deg/s", path);
-        // Rate references: within the DBC's +-10 rad/s; the controller limits them further.
-        s.roll_rate_ref = read_steps(refs, "roll_rate_dps", kDeg, -570, 570, "deg/s", path);
-        s.pitch_rate_ref = read_steps(refs, "pitch_rate_dps", kDeg, -570, 570, "deg/s", path);
-        const bool has_att = refs["roll_deg"] || refs["pitch_deg"];
-        const bool has_rate = refs["roll_rate_dps"] || refs["pitch_rate_dps"];
-        if (has_rate && s.control != Scenario::Control::kRate) {
-            throw error_at(refs[refs["roll_rate_dps"] ? "roll_rate_dps" : "pitch_rate_dps"], path, "roll_rate_dps",
-                           "rate references need control: rate");
-        }
-        if (has_att && s.control == Scenario::Control::kRate) {
-            throw error_at(refs[refs["roll_deg"] ? "roll_deg" : "pitch_deg"], path, "roll_deg",
-                           "control: rate takes roll_rate_dps and pitch_rate_dps, not attitude references");
-        }
-        const YAML::Node thr = refs["throttle"];
-        if (thr && thr.IsScalar() && thr.Scalar() == "hover") {
-            s.throttle_hover = true;
-        } else if (thr) {
-            s.throttle_hover = false;
-            s.throttle_ref = read_steps(refs, "throttle", 1.0, 0, 1, "ESC units", path);
-        }
-        s.reference_limit_rad = read_number(refs, NumberSpec{"limit_deg", "deg", 0, 30, false, 15}, path) * kDeg;
-    }
-    if (const YAML::Node sn = root["sensors"]) {
-        static const char* const skeys[] = {"angle_noise_deg", "rate_noise_dps", "angle_lsb_deg", "rate_lsb_dps",
-                                            "seed", nullptr};
-        reject_unknown_keys(sn, skeys, path, "sensors");
-        s.sensors.angle_noise_std_rad = read_number(sn, NumberSpec{"angle_noise_deg", "deg", 0, 30, false, 0}, path) * kDeg;
-        s.sensors.rate_noise_std_radps = read_number(sn, NumberSpec{"rate_noise_dps", "deg/s", 0, 300, false, 0}, path) * kDeg;
-        s.sensors.angle_lsb_rad = read_number(sn, NumberSpec{"angle_lsb_deg", "deg", 0, 10, false, 0}, path) * kDeg;
-        s.sensors.rate_lsb_radps = read_number(sn, NumberSpec{"rate_lsb_dps", "deg/s", 0, 100, false, 0}, path) * kDeg;
-        s.sensors.seed = static_cast<std::uint64_t>(read_number(sn, NumberSpec{"seed", "", 0, 4e9, false, 1}, path));
-    }
+    read_references(root, path, s);
+    read_sensors(root, path, s);
     // The files the scenario names are validated too, before anything starts;
     // their own errors name their own file and line.
     (void)plant::load_vehicle(s.vehicle_path);

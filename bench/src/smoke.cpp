@@ -1,7 +1,6 @@
 #include "hilbench/bench/smoke.hpp"
 
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -15,9 +14,9 @@
 
 #include "hilbench/can_protocol/crc8.hpp"
 #include "hilbench/common/clock.hpp"
+#include "hilbench/common/process.hpp"
 #include "hilbench/can_protocol/socketcan.hpp"
 
-extern char** environ;
 
 namespace hilbench::bench {
 namespace {
@@ -85,108 +84,76 @@ void smoke_reply_payload(const std::uint8_t request[8], std::uint8_t out[8]) {
     out[7] = hilbench::can::crc8_j1850(out, 7);
 }
 
-SmokeResult run_smoke(const std::string& iface, std::uint32_t frames, const std::string& peer_executable) {
-    SmokeResult r;
-    if (frames == 0 || frames > 65535) {
-        r.error = "frame count must be in [1, 65535]";
-        return r;
-    }
-    std::string err;
-    auto sock = open_or_explain(iface, kSmokeReplyId, kSmokeDoneId, err);
-    if (!sock) {
-        r.error = err;
-        return r;
-    }
+namespace {
 
-    const std::string frames_s = std::to_string(frames);
-    std::vector<std::string> args{peer_executable, "smoke-peer", "--iface", iface, "--frames", frames_s};
-    std::vector<char*> argv;
-    for (auto& a : args) {
-        argv.push_back(a.data());
-    }
-    argv.push_back(nullptr);
-    pid_t pid = -1;
-    if (const int rc = posix_spawn(&pid, peer_executable.c_str(), nullptr, nullptr, argv.data(), environ); rc != 0) {
-        r.error = "cannot start peer '" + peer_executable + "': " + std::strerror(rc);
-        return r;
-    }
-
-    auto fail = [&](std::string msg) {
-        r.error = std::move(msg);
-        kill(pid, SIGTERM);
-        r.peer_exit = reap(pid, 2000ms);
-        return r;
-    };
-
+// The peer announces that its socket is bound; until then a request could
+// be sent before anyone listens. "" when it did.
+std::string wait_peer_ready(SocketCan& sock) {
     Frame f;
     RxMeta meta;
-    // The peer announces that its socket is bound; until then a request could
-    // be sent before anyone listens.
     for (;;) {
-        const auto st = sock->receive(f, meta, 10s);
+        const auto st = sock.receive(f, meta, 10s);
+        if (st == TransportStatus::kTimeout) return "peer did not report ready within 10 s";
+        if (st != TransportStatus::kOk) return std::string("receive failed: ") + sock.last_error();
+        if (f.id == kSmokeDoneId && f.len == 1 && f.data[0] == kReadyTag) return "";
+    }
+}
+
+// One request and its reply; the round trip in us, or a negative value with
+// `error` set.
+double exchange_one(SocketCan& sock, std::uint32_t seq, SmokeResult& r, std::string& error) {
+    Frame req;
+    req.id = kSmokeRequestId;
+    req.len = 8;
+    smoke_request_payload(static_cast<std::uint16_t>(seq), req.data.data());
+    const std::int64_t t0 = now_ns();
+    if (sock.send(req) != TransportStatus::kOk) {
+        error = "send failed: " + sock.last_error();
+        return -1;
+    }
+    ++r.sent;
+    std::uint8_t expect[8];
+    smoke_reply_payload(req.data.data(), expect);
+    Frame f;
+    RxMeta meta;
+    for (;;) {
+        const auto st = sock.receive(f, meta, 1s);
         if (st == TransportStatus::kTimeout) {
-            return fail("peer did not report ready within 10 s");
+            error = "no reply to request " + std::to_string(seq) + " within 1 s";
+            return -1;
         }
         if (st != TransportStatus::kOk) {
-            return fail(std::string("receive failed: ") + sock->last_error());
+            error = std::string("receive failed: ") + hilbench::can::to_string(st) + ": " + sock.last_error();
+            return -1;
         }
-        if (f.id == kSmokeDoneId && f.len == 1 && f.data[0] == kReadyTag) {
-            break;
-        }
+        if (f.id == kSmokeReplyId) break;
+        ++r.bad_id;  // the kernel filter should have made this impossible
     }
-
-    std::vector<double> rtt_us;
-    rtt_us.reserve(frames);
-    for (std::uint32_t seq = 0; seq < frames; ++seq) {
-        Frame req;
-        req.id = kSmokeRequestId;
-        req.len = 8;
-        smoke_request_payload(static_cast<std::uint16_t>(seq), req.data.data());
-        const std::int64_t t0 = now_ns();
-        if (const auto st = sock->send(req); st != TransportStatus::kOk) {
-            return fail("send failed: " + sock->last_error());
-        }
-        ++r.sent;
-        std::uint8_t expect[8];
-        smoke_reply_payload(req.data.data(), expect);
-        for (;;) {
-            const auto st = sock->receive(f, meta, 1s);
-            if (st == TransportStatus::kTimeout) {
-                return fail("no reply to request " + std::to_string(seq) + " within 1 s");
-            }
-            if (st != TransportStatus::kOk) {
-                return fail(std::string("receive failed: ") + hilbench::can::to_string(st) + ": " +
-                            sock->last_error());
-            }
-            if (f.id != kSmokeReplyId) {
-                ++r.bad_id;  // the kernel filter should have made this impossible
-                continue;
-            }
-            break;
-        }
-        rtt_us.push_back(static_cast<double>(now_ns() - t0) / 1e3);
-        if (f.len != 8 || std::memcmp(f.data.data(), expect, 8) != 0) {
-            ++r.bad_payload;
-            continue;
-        }
+    const double rtt = static_cast<double>(now_ns() - t0) / 1e3;
+    if (f.len != 8 || std::memcmp(f.data.data(), expect, 8) != 0) {
+        ++r.bad_payload;
+    } else {
         ++r.received;
     }
+    return rtt;
+}
 
+// The peer's final count of requests it saw; false when it never came.
+bool read_peer_count(SocketCan& sock, SmokeResult& r) {
+    Frame f;
+    RxMeta meta;
     for (;;) {
-        const auto st = sock->receive(f, meta, 5s);
-        if (st != TransportStatus::kOk) {
-            return fail("peer did not send its final count");
-        }
+        if (sock.receive(f, meta, 5s) != TransportStatus::kOk) return false;
         if (f.id == kSmokeDoneId && f.len == 5 && f.data[0] == kDoneTag) {
             r.peer_count = static_cast<std::uint32_t>(f.data[1]) | (static_cast<std::uint32_t>(f.data[2]) << 8) |
-                           (static_cast<std::uint32_t>(f.data[3]) << 16) |
-                           (static_cast<std::uint32_t>(f.data[4]) << 24);
-            break;
+                           (static_cast<std::uint32_t>(f.data[3]) << 16) | (static_cast<std::uint32_t>(f.data[4]) << 24);
+            return true;
         }
         ++r.bad_id;
     }
-    r.peer_exit = reap(pid, 5000ms);
+}
 
+void conclude(SmokeResult& r, std::vector<double>& rtt_us, std::uint32_t frames) {
     std::sort(rtt_us.begin(), rtt_us.end());
     if (!rtt_us.empty()) {
         r.rtt_us_min = rtt_us.front();
@@ -201,6 +168,45 @@ SmokeResult run_smoke(const std::string& iface, std::uint32_t frames, const std:
                       r.sent, r.received, r.bad_id, r.bad_payload, r.peer_count, r.peer_exit);
         r.error = buf;
     }
+}
+
+}  // namespace
+
+SmokeResult run_smoke(const std::string& iface, std::uint32_t frames, const std::string& peer_executable) {
+    SmokeResult r;
+    if (frames == 0 || frames > 65535) {
+        r.error = "frame count must be in [1, 65535]";
+        return r;
+    }
+    std::string err;
+    auto sock = open_or_explain(iface, kSmokeReplyId, kSmokeDoneId, err);
+    if (!sock) {
+        r.error = err;
+        return r;
+    }
+    const auto child = hilbench::process::spawn({peer_executable, "smoke-peer", "--iface", iface, "--frames", std::to_string(frames)});
+    if (child.pid <= 0) {
+        r.error = "cannot start peer '" + peer_executable + "': " + std::strerror(child.error);
+        return r;
+    }
+    const pid_t pid = child.pid;
+    auto fail = [&](std::string msg) {
+        r.error = std::move(msg);
+        kill(pid, SIGTERM);
+        r.peer_exit = reap(pid, 2000ms);
+        return r;
+    };
+    if (err = wait_peer_ready(*sock); !err.empty()) return fail(err);
+    std::vector<double> rtt_us;
+    rtt_us.reserve(frames);
+    for (std::uint32_t seq = 0; seq < frames; ++seq) {
+        const double rtt = exchange_one(*sock, seq, r, err);
+        if (rtt < 0) return fail(err);
+        rtt_us.push_back(rtt);
+    }
+    if (!read_peer_count(*sock, r)) return fail("peer did not send its final count");
+    r.peer_exit = reap(pid, 5000ms);
+    conclude(r, rtt_us, frames);
     return r;
 }
 

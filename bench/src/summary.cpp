@@ -27,12 +27,11 @@ Percentiles percentiles(const std::vector<double>& v) {
     return p;
 }
 
-json to_json(const Percentiles& p) { return {{"p50", p.p50}, {"p99", p.p99}, {"p999", p.p999}, {"max", p.max}}; }
 Percentiles percentiles_from(const json& j) {
     return {j.value("p50", 0.0), j.value("p99", 0.0), j.value("p999", 0.0), j.value("max", 0.0)};
 }
 
-json to_json(const InjectedCounts& c) {
+json injected_json(const InjectedCounts& c) {
     return {{"dropped", c.dropped},     {"duplicated", c.duplicated}, {"corrupted", c.corrupted},
             {"silenced", c.silenced},   {"delayed", c.delayed},       {"reordered", c.reordered}};
 }
@@ -47,13 +46,6 @@ InjectedCounts injected_from(const json& j) {
     return c;
 }
 
-json latency_json(const Metrics& m) {
-    json h = json::array();
-    for (const auto& b : m.latency_histogram) {
-        h.push_back({{"le_us", std::isinf(b.le_us) ? json("inf") : json(b.le_us)}, {"count", b.count}});
-    }
-    return h;
-}
 
 json metrics_json(const Metrics& m) {
     json j;
@@ -76,15 +68,11 @@ json metrics_json(const Metrics& m) {
     j["foreign_frames_rx"] = m.foreign_frames_rx;
     j["error_frames"] = m.error_frames;
     j["max_consecutive_lost"] = m.max_consecutive_lost;
-    j["injected"] = to_json(m.injected);
+    j["injected"] = injected_json(m.injected);
     if (m.period_lateness_us) j["period_lateness_us"] = to_json(*m.period_lateness_us);
-    if (!m.realtime_options.empty()) {
-        json ro = json::object();
-        for (const auto& [k, v] : m.realtime_options) ro[k] = v;
-        j["realtime_options"] = ro;
-    }
+    if (!m.realtime_options.empty()) j["realtime_options"] = to_json(m.realtime_options);
     j["latency_us"] = to_json(m.latency_us);
-    j["latency_histogram"] = latency_json(m);
+    j["latency_histogram"] = to_json(m.latency_histogram);
     j["controller_compute_us_max"] = m.controller_compute_us_max;
     j["unencodable_frames"] = m.unencodable_frames;
     if (m.first_unencodable_s) j["first_unencodable_s"] = *m.first_unencodable_s;
@@ -214,6 +202,20 @@ Summary summary_from(const json& j) {
 }
 
 }  // namespace
+
+json to_json(const Percentiles& p) { return {{"p50", p.p50}, {"p99", p.p99}, {"p999", p.p999}, {"max", p.max}}; }
+
+json to_json(const std::vector<HistogramBin>& hist) {
+    json h = json::array();
+    for (const auto& b : hist) h.push_back({{"le_us", std::isinf(b.le_us) ? json("inf") : json(b.le_us)}, {"count", b.count}});
+    return h;
+}
+
+json to_json(const std::vector<std::pair<std::string, std::string>>& options) {
+    json ro = json::object();
+    for (const auto& [k, v] : options) ro[k] = v;
+    return ro;
+}
 
 Metrics summarise(const RunRecord& r) {
     Metrics m;

@@ -4,6 +4,7 @@
 // perf read it back through read_summary, never by string keys of their own.
 #include <array>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <utility>
@@ -82,6 +83,11 @@ Metrics summarise(const RunRecord& r);
 bool write_summary(const std::string& path, const Summary& s);
 // nullopt when the file is missing or is not a summary.
 std::optional<Summary> read_summary(const std::string& path);
+
+// The JSON forms summary.json uses, for reports built from a summary (perf).
+nlohmann::json to_json(const Percentiles& p);
+nlohmann::json to_json(const std::vector<HistogramBin>& h);
+nlohmann::json to_json(const std::vector<std::pair<std::string, std::string>>& options);
 
 // Writes text to path through path.tmp and rename (atomic replace).
 bool write_file_atomic(const std::string& path, const std::string& text);

@@ -125,25 +125,97 @@ TransportStatus SocketCan::fail(const char* call, int err) {
     return status_from_errno(err);
 }
 
-std::unique_ptr<SocketCan> SocketCan::open(const SocketCanOptions& o, TransportStatus& status, std::string& error) {
-    const std::string& iface = o.interface_name;
+namespace {
+
+// Checks that iface names an existing CAN interface; its index, or 0 with
+// status and error set.
+unsigned check_interface(const std::string& iface, TransportStatus& status, std::string& error) {
     if (!valid_ifname(iface)) {
         status = TransportStatus::kBadInterfaceName;
         error = "bad CAN interface name '" + iface + "': expected 1-15 characters from [A-Za-z0-9_.-]";
-        return nullptr;
+        return 0;
     }
     const unsigned ifindex = if_nametoindex(iface.c_str());
     if (ifindex == 0) {
         status = TransportStatus::kNoSuchInterface;
         error = "CAN interface '" + iface + "' does not exist (create it with vcan_setup/vcan up, or run under " +
                 "vcan_setup/with-vcan)";
-        return nullptr;
+        return 0;
     }
     if (!is_can_interface(iface)) {
         status = TransportStatus::kNotCan;
         error = "interface '" + iface + "' exists but is not a CAN device";
-        return nullptr;
+        return 0;
     }
+    return ifindex;
+}
+
+// A failed call: status and a message that names it.
+struct CallCheck {
+    const std::string& iface;
+    TransportStatus& status;
+    std::string& error;
+    bool operator()(int rc, const char* call) const {
+        if (rc == 0) return true;
+        const int err = errno;
+        status = status_from_errno(err);
+        error = describe(call, iface, err);
+        return false;
+    }
+};
+
+// Kernel filters (only the protocol's IDs reach this socket), error frames,
+// own frames and receive timestamps; every setsockopt checked.
+bool set_options(int fd, const SocketCanOptions& o, const CallCheck& check) {
+    std::vector<can_filter> filters;
+    filters.reserve(o.filters.size());
+    for (const auto& f : o.filters) {
+        filters.push_back(can_filter{f.id, (f.mask & CAN_EFF_MASK) | CAN_EFF_FLAG | CAN_RTR_FLAG});
+    }
+    const void* fptr = filters.empty() ? nullptr : filters.data();
+    const auto flen = static_cast<socklen_t>(filters.size() * sizeof(can_filter));
+    if (!check(setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, fptr, flen), "setsockopt(CAN_RAW_FILTER)")) return false;
+    const can_err_mask_t err_mask = o.receive_error_frames ? CAN_ERR_MASK : 0;
+    if (!check(setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask), "setsockopt(CAN_RAW_ERR_FILTER)")) {
+        return false;
+    }
+    const int own = o.receive_own_frames ? 1 : 0;
+    if (!check(setsockopt(fd, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, &own, sizeof own), "setsockopt(CAN_RAW_RECV_OWN_MSGS)")) {
+        return false;
+    }
+    const int one = 1;
+    if (!check(setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one), "setsockopt(SO_TIMESTAMPNS)")) return false;
+    // Hardware timestamps where the adapter offers them; vcan does not, and
+    // the option failing is not an error (software stamps remain).
+    const int ts_flags = SOF_TIMESTAMPING_RX_HARDWARE | SOF_TIMESTAMPING_RAW_HARDWARE;
+    (void)setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPING, &ts_flags, sizeof ts_flags);
+    return true;
+}
+
+// CAN FD frames on this socket: the interface must have the FD MTU.
+bool enable_fd_frames(int fd, const std::string& iface, const CallCheck& check) {
+    ifreq ifr{};
+    std::memcpy(ifr.ifr_name, iface.c_str(), iface.size() + 1);
+    if (ioctl(fd, SIOCGIFMTU, &ifr) < 0) {
+        check(-1, "ioctl(SIOCGIFMTU)");
+        return false;
+    }
+    if (ifr.ifr_mtu != CANFD_MTU) {
+        check.status = TransportStatus::kFrameTooLong;
+        check.error = "CAN FD requested but " + iface + " has MTU " + std::to_string(ifr.ifr_mtu) + " (needs " +
+                      std::to_string(CANFD_MTU) + "; 'ip link set " + iface + " mtu 72')";
+        return false;
+    }
+    const int one = 1;
+    return check(setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &one, sizeof one), "setsockopt(CAN_RAW_FD_FRAMES)");
+}
+
+}  // namespace
+
+std::unique_ptr<SocketCan> SocketCan::open(const SocketCanOptions& o, TransportStatus& status, std::string& error) {
+    const std::string& iface = o.interface_name;
+    const unsigned ifindex = check_interface(iface, status, error);
+    if (ifindex == 0) return nullptr;
     const int fd = ::socket(PF_CAN, SOCK_RAW | SOCK_CLOEXEC, CAN_RAW);
     if (fd < 0) {
         const int err = errno;
@@ -152,73 +224,16 @@ std::unique_ptr<SocketCan> SocketCan::open(const SocketCanOptions& o, TransportS
         return nullptr;
     }
     auto sock = std::unique_ptr<SocketCan>(new SocketCan(fd, iface, false));
-
-    auto check = [&](int rc, const char* call) {
-        if (rc == 0) {
-            return true;
-        }
-        const int err = errno;
-        status = status_from_errno(err);
-        error = describe(call, iface, err);
-        return false;
-    };
-
-    // Kernel filters: only the protocol's IDs reach this socket.
-    std::vector<can_filter> filters;
-    filters.reserve(o.filters.size());
-    for (const auto& f : o.filters) {
-        filters.push_back(can_filter{f.id, (f.mask & CAN_EFF_MASK) | CAN_EFF_FLAG | CAN_RTR_FLAG});
-    }
-    const void* fptr = filters.empty() ? nullptr : filters.data();
-    const auto flen = static_cast<socklen_t>(filters.size() * sizeof(can_filter));
-    if (!check(setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FILTER, fptr, flen), "setsockopt(CAN_RAW_FILTER)")) {
-        return nullptr;
-    }
-    const can_err_mask_t err_mask = o.receive_error_frames ? CAN_ERR_MASK : 0;
-    if (!check(setsockopt(fd, SOL_CAN_RAW, CAN_RAW_ERR_FILTER, &err_mask, sizeof err_mask),
-               "setsockopt(CAN_RAW_ERR_FILTER)")) {
-        return nullptr;
-    }
-    const int own = o.receive_own_frames ? 1 : 0;
-    if (!check(setsockopt(fd, SOL_CAN_RAW, CAN_RAW_RECV_OWN_MSGS, &own, sizeof own),
-               "setsockopt(CAN_RAW_RECV_OWN_MSGS)")) {
-        return nullptr;
-    }
-    const int one = 1;
-    if (!check(setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPNS, &one, sizeof one), "setsockopt(SO_TIMESTAMPNS)")) {
-        return nullptr;
-    }
-    // Hardware timestamps where the adapter offers them; vcan does not, and
-    // the option failing is not an error (software stamps remain).
-    const int ts_flags = SOF_TIMESTAMPING_RX_HARDWARE | SOF_TIMESTAMPING_RAW_HARDWARE;
-    (void)setsockopt(fd, SOL_SOCKET, SO_TIMESTAMPING, &ts_flags, sizeof ts_flags);
-
+    const CallCheck check{iface, status, error};
+    if (!set_options(fd, o, check)) return nullptr;
     if (o.enable_fd) {
-        ifreq ifr{};
-        std::memcpy(ifr.ifr_name, iface.c_str(), iface.size() + 1);
-        if (ioctl(fd, SIOCGIFMTU, &ifr) < 0) {
-            check(-1, "ioctl(SIOCGIFMTU)");
-            return nullptr;
-        }
-        if (ifr.ifr_mtu != CANFD_MTU) {
-            status = TransportStatus::kFrameTooLong;
-            error = "CAN FD requested but " + iface + " has MTU " + std::to_string(ifr.ifr_mtu) +
-                    " (needs " + std::to_string(CANFD_MTU) + "; 'ip link set " + iface + " mtu 72')";
-            return nullptr;
-        }
-        if (!check(setsockopt(fd, SOL_CAN_RAW, CAN_RAW_FD_FRAMES, &one, sizeof one),
-                   "setsockopt(CAN_RAW_FD_FRAMES)")) {
-            return nullptr;
-        }
+        if (!enable_fd_frames(fd, iface, check)) return nullptr;
         sock->fd_enabled_ = true;
     }
-
     sockaddr_can addr{};
     addr.can_family = AF_CAN;
     addr.can_ifindex = static_cast<int>(ifindex);
-    if (!check(bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), "bind")) {
-        return nullptr;
-    }
+    if (!check(bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr), "bind")) return nullptr;
     status = TransportStatus::kOk;
     error.clear();
     return sock;

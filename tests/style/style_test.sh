@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The structure rules of issue #12, kept: no function in bench/src or
+# can_protocol/src longer than 80 lines, no include cycle inside a folder.
+# First the checker is shown to fail on a tree that breaks each rule.
+set -u
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+mkdir -p "$tmp/long" "$tmp/cycle"
+{ echo "int f(int x) {"; for i in $(seq 90); do echo "    x += $i;"; done; echo "    return x;"; echo "}"; } >"$tmp/long/a.cpp"
+printf '#include "b.hpp"\n' >"$tmp/cycle/a.hpp"
+printf '#include "a.hpp"\n' >"$tmp/cycle/b.hpp"
+fails=0
+if python3 "$here/function_length.py" 80 "$tmp/long" >/dev/null; then echo "FAIL checker accepted a 92-line function"; fails=1
+else echo "ok   checker refuses a 92-line function"; fi
+if python3 "$here/function_length.py" 80 "$tmp/cycle" >/dev/null; then echo "FAIL checker accepted an include cycle"; fails=1
+else echo "ok   checker refuses an include cycle"; fi
+python3 "$here/function_length.py" 80 "$root/bench/src" "$root/can_protocol/src" || fails=1
+exit $fails
