@@ -118,3 +118,10 @@ add_test(NAME bench_perf_smoke_virtual COMMAND bash ${ACCEPT} perf $<TARGET_FILE
 add_test(NAME bench_perf_smoke_vcan COMMAND bash ${ACCEPT} perf $<TARGET_FILE:hilbench> vcan0)
 set_tests_properties(bench_perf_smoke_virtual PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 set_tests_properties(bench_perf_smoke_vcan PROPERTIES LABELS vcan TIMEOUT 600 RESOURCE_LOCK "vcan0;vcan1")
+
+# Unit tests of the bench's parts (checks and verdicts, the fault injector,
+# plant and sensor faults, sweep expansion, the typed summary), fed
+# synthetic input; they link only the bench library.
+hilbench_gtest(bench_unit_tests SOURCES unit/checks_test.cpp unit/faults_test.cpp unit/sweep_plan_test.cpp
+  unit/summary_test.cpp LIBS hilbench::bench)
+target_include_directories(bench_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench/src)

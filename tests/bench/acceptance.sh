@@ -34,6 +34,16 @@ proof() {  # test-name iface: record that this ran on a kernel CAN interface
     fi
 }
 
+wait_rows() {  # dir n: until dir/signals.csv has more than n lines (at most 60 s)
+    local dir=$1 want=$2 n
+    for _ in $(seq 600); do
+        n=$( { wc -l <"$dir/signals.csv"; } 2>/dev/null || echo 0)
+        ((n > want)) && return 0
+        sleep 0.1
+    done
+    return 1
+}
+
 nothing_lost() {  # out_dir name
     local out=$1 name=$2 lines tx rx
     lines=$(wc -l <"$out/bus.log")
@@ -101,12 +111,7 @@ killed)
     node_pid=$!
     # Kill the node once the run is under way (200 periods in), not on a
     # fixed timer: start-up time differs between machines and the VM.
-    ( for _ in $(seq 600); do
-          n=$(wc -l <"$work/k/signals.csv" 2>/dev/null || echo 0)
-          ((n > 200)) && break
-          sleep 0.1
-      done
-      kill -KILL "$node_pid" ) &
+    ( wait_rows "$work/k" 200; kill -KILL "$node_pid" ) &
     "$exe" run "$sc" --iface "$iface" --controller external --out "$work/k" --quiet >"$work/k.txt" 2>&1
     rc=$?
     wait
@@ -125,11 +130,7 @@ signal)
     out=$work/sig
     "$exe" run "$sc" --iface "$iface" --out "$out" --quiet --no-plots >"$work/sig.txt" 2>&1 &
     pid=$!
-    for _ in $(seq 600); do
-        n=$( { wc -l <"$out/signals.csv"; } 2>/dev/null || echo 0)
-        ((n > 100)) && break
-        sleep 0.1
-    done
+    wait_rows "$out" 100
     kill "-$sig" "$pid"
     wait "$pid"
     rc=$?
@@ -150,11 +151,7 @@ bench-killed)
     out=$work/bk
     "$exe" run "$sc" --iface "$iface" --out "$out" --quiet --no-plots >"$work/bk.txt" 2>&1 &
     pid=$!
-    for _ in $(seq 600); do
-        n=$( { wc -l <"$out/signals.csv"; } 2>/dev/null || echo 0)
-        ((n > 300)) && break
-        sleep 0.1
-    done
+    wait_rows "$out" 300
     kill -KILL "$pid"
     wait "$pid" 2>/dev/null
     verdict=$(json "$out/summary.json" "d['verdict']" 2>/dev/null)
@@ -254,11 +251,7 @@ node-stop|node-restart)
     out=$work/n
     "$node" --iface "$iface" --gains "$gains" >"$work/node1.txt" 2>&1 &
     node_pid=$!
-    ( for _ in $(seq 600); do
-          n=$( { wc -l <"$out/signals.csv"; } 2>/dev/null || echo 0)
-          ((n > 200)) && break
-          sleep 0.1
-      done
+    ( wait_rows "$out" 200
       if [[ $cmd == node-stop ]]; then
           kill -STOP "$node_pid"; sleep 0.5; kill -CONT "$node_pid"
       else
@@ -286,11 +279,7 @@ iface-down)
     out=$work/down
     "$exe" run "$sc" --iface "$iface" --out "$out" --quiet --no-plots >"$work/down.txt" 2>&1 &
     pid=$!
-    for _ in $(seq 600); do
-        n=$( { wc -l <"$out/signals.csv"; } 2>/dev/null || echo 0)
-        ((n > 200)) && break
-        sleep 0.1
-    done
+    wait_rows "$out" 200
     ip link set "$iface" down
     wait "$pid"
     rc=$?

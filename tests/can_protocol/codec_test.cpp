@@ -159,6 +159,87 @@ TEST(CodecGolden, DecodeHandMadeFrames) {
     EXPECT_EQ(ctr, 3);
 }
 
+// The one-pass decode: the same hand-made frames read into can::Message,
+// which names the message and its fields.
+TEST(CodecMessage, DecodesHandMadeFramesByName) {
+    Message m;
+    ASSERT_EQ(decode(frame_of(0x101, {0x0E, 0x05, 0xE8, 0x03, 0x30, 0xF8, 0x30, 0x75}), m), CodecStatus::kOk);
+    EXPECT_EQ(m.msg, Msg::kBenchAttitude);
+    EXPECT_EQ(m.counter, 5);
+    EXPECT_NEAR(m.attitude.roll_rad, 0.1, 1e-12);
+    EXPECT_NEAR(m.attitude.yaw_rad, 3.0, 1e-12);
+    ASSERT_EQ(decode(frame_of(0x112, {0x65, 0x13, 0x28, 0xEF, 0xCD, 0xAB, 0xD2, 0x04}), m), CodecStatus::kOk);
+    EXPECT_EQ(m.msg, Msg::kCtrlStatus);
+    EXPECT_EQ(m.status.mode, Mode::kRun);
+    EXPECT_EQ(m.status.faults, 0x28);
+    EXPECT_EQ(m.status.step_echo, 0xABCDEFu);
+    EXPECT_EQ(m.status.compute_time_us, 1234);
+    EXPECT_EQ(m.counter, 3);
+    ASSERT_EQ(decode(frame_of(0x100, {0x3A, 0x15, 0x45, 0x23, 0x01, 0x00, 0xA8, 0x61}), m), CodecStatus::kOk);
+    EXPECT_EQ(m.msg, Msg::kBenchSync);
+    EXPECT_EQ(m.sync.step_index, 0x12345u);
+    EXPECT_EQ(m.sync.mode, Mode::kRun);
+    EXPECT_NEAR(m.sync.throttle, 0.5, 1e-12);
+}
+
+TEST(CodecMessage, EveryMessageRoundTripsThroughItsTypedEncoder) {
+    Frame f[10];
+    ASSERT_EQ(encode(BenchSync{33, Mode::kRate, 0.25}, f[0]), CodecStatus::kOk);
+    ASSERT_EQ(encode(Attitude{0.01, 0.02, -0.03}, 1, f[1]), CodecStatus::kOk);
+    ASSERT_EQ(encode(Rates{0.4, -0.5, 0.6}, 1, f[2]), CodecStatus::kOk);
+    ASSERT_EQ(encode(Setpoint{0.1, -0.1, 0.2}, 1, f[3]), CodecStatus::kOk);
+    ASSERT_EQ(encode(RateSetpoint{1.0, -1.0, 0.5}, 1, f[4]), CodecStatus::kOk);
+    ASSERT_EQ(encode_motors(Motors{{0.1, 0.2, 0.3}}, false, 1, f[5]), CodecStatus::kOk);
+    ASSERT_EQ(encode_motors(Motors{{0.4, 0.5, 0.6}}, true, 1, f[6]), CodecStatus::kOk);
+    ASSERT_EQ(encode(Status{Mode::kRun, 0x41, 77, 12}, 1, f[7]), CodecStatus::kOk);
+    ASSERT_EQ(encode(DobEstimate{{0.01, -0.02, 0.03}}, 1, f[8]), CodecStatus::kOk);
+    ASSERT_EQ(encode(AutotuneReport{AutotuneState::kDone, 0.9675, 0.108, 2.26}, 1, f[9]), CodecStatus::kOk);
+    const Msg want[10] = {Msg::kBenchSync, Msg::kBenchAttitude, Msg::kBenchRates, Msg::kBenchSetpoint,
+                          Msg::kBenchRateSetpoint, Msg::kCtrlMotorsA, Msg::kCtrlMotorsB, Msg::kCtrlStatus,
+                          Msg::kCtrlDob, Msg::kCtrlAutotune};
+    for (int i = 0; i < 10; ++i) {
+        Message m;
+        ASSERT_EQ(decode(f[i], m), CodecStatus::kOk) << i;
+        EXPECT_EQ(m.msg, want[i]) << i;
+    }
+    Message m;
+    decode(f[0], m);
+    EXPECT_EQ(m.sync.mode, Mode::kRate);
+    EXPECT_EQ(m.counter, 33 & 15);
+    decode(f[6], m);
+    EXPECT_NEAR(m.motors.cmd[2], 0.6, 1e-4);
+    decode(f[7], m);
+    EXPECT_EQ(m.status.step_echo, 77u);
+    EXPECT_EQ(m.status.faults, 0x41);
+    decode(f[9], m);
+    EXPECT_EQ(m.autotune.state, AutotuneState::kDone);
+    EXPECT_NEAR(m.autotune.delay_s, 0.108, 1e-3);
+    // The typed single-message decoders refuse another message.
+    Rates r;
+    std::uint8_t c = 0;
+    EXPECT_EQ(decode(f[1], r, c), CodecStatus::kWrongMessage);
+    Motors mo;
+    bool second = false;
+    ASSERT_EQ(decode_motors(f[6], mo, second, c), CodecStatus::kOk);
+    EXPECT_TRUE(second);
+    EXPECT_EQ(decode_motors(f[7], mo, second, c), CodecStatus::kWrongMessage);
+}
+
+TEST(CodecMessage, ErrorsLeaveTheMessageUntouched) {
+    Message m;
+    m.msg = Msg::kCtrlDob;
+    m.counter = 9;
+    Frame foreign = frame_of(0x7E0, {0, 0, 0, 0, 0, 0, 0, 0});
+    EXPECT_EQ(decode(foreign, m), CodecStatus::kNotOurFrame);
+    Frame bad_crc = frame_of(0x101, {0x0F, 0x05, 0xE8, 0x03, 0x30, 0xF8, 0x30, 0x75});
+    EXPECT_EQ(decode(bad_crc, m), CodecStatus::kBadCrc);
+    Frame short_frame = frame_of(0x101, {0x0E, 0x05, 0xE8, 0x03, 0x30, 0xF8, 0x30, 0x75});
+    short_frame.len = 7;
+    EXPECT_EQ(decode(short_frame, m), CodecStatus::kWrongLength);
+    EXPECT_EQ(m.msg, Msg::kCtrlDob);
+    EXPECT_EQ(m.counter, 9);
+}
+
 TEST(CodecIds, TableIdsAndBitFields) {
     // 11-bit IDs, bench messages 0x100-0x103, controller 0x110-0x113; the
     // data ID is 0xB000 | ID so that every message has its own.

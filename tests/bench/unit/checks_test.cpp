@@ -1,0 +1,210 @@
+// Checks and verdicts on synthetic rows: every figure here is worked out by
+// hand from the rows, independently of checks.cpp.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "checks.hpp"
+
+using namespace hilbench::bench;
+
+namespace {
+
+constexpr double kTol = 1e-9;
+
+// Rows every 0.1 s from 0.1 to n*0.1 s, all zero.
+RunRecord rows(int n) {
+    RunRecord r;
+    for (int i = 1; i <= n; ++i) {
+        Row row;
+        row.t_s = 0.1 * i;
+        r.rows.push_back(row);
+    }
+    return r;
+}
+
+Check check(Check::Kind k, double limit, Check::Axis axis = Check::Axis::kRoll) {
+    Check c{};
+    c.kind = k;
+    c.name = "c";
+    c.axis = axis;
+    c.limit = limit;
+    return c;
+}
+
+CheckOutcome one(const Check& c, const RunRecord& r, double dt_s = 0.1) {
+    Scenario s;
+    s.dt_s = dt_s;
+    s.checks = {c};
+    return evaluate(s, r).at(0);
+}
+
+}  // namespace
+
+TEST(Checks, MseOverWindowAndAttitudeAveragesRollAndPitch) {
+    RunRecord r = rows(10);
+    for (auto& row : r.rows) {
+        row.euler_deg[0] = 2.0;   // roll error 2 -> 4 deg^2
+        row.euler_deg[1] = -4.0;  // pitch error 4 -> 16 deg^2
+    }
+    r.rows[9].euler_deg[0] = 100.0;  // t = 1.0 s, outside the window below
+    Check c = check(Check::Kind::kMse, 5.0);
+    c.window_start_s = 0.05;
+    c.window_end_s = 0.95;
+    auto o = one(c, r);
+    EXPECT_NEAR(o.value, 4.0, kTol);
+    EXPECT_TRUE(o.passed);
+    EXPECT_EQ(o.unit, "deg^2");
+    c.axis = Check::Axis::kAttitude;
+    o = one(c, r);
+    EXPECT_NEAR(o.value, (4.0 + 16.0) / 2, kTol);
+    EXPECT_FALSE(o.passed);
+}
+
+TEST(Checks, MseWithNoSamplesFailsAndSaysSo) {
+    Check c = check(Check::Kind::kMse, 1e6);
+    c.window_start_s = 50;
+    c.window_end_s = 60;
+    const auto o = one(c, rows(10));
+    EXPECT_FALSE(o.passed);
+    EXPECT_EQ(o.detail, "no samples in the window");
+}
+
+TEST(Checks, RateAxesReadRatesAgainstRateReferences) {
+    RunRecord r = rows(4);
+    for (auto& row : r.rows) {
+        row.rate_ref_dps[0] = 30;
+        row.rate_dps[0] = 27;  // p error -3
+        row.ref_deg[2] = 10;
+        row.rate_dps[2] = 15;  // r error +5 against the yaw-rate reference
+    }
+    auto o = one(check(Check::Kind::kMaxAbsError, 4, Check::Axis::kRollRate), r);
+    EXPECT_NEAR(o.value, 3, kTol);
+    EXPECT_EQ(o.unit, "deg/s");
+    EXPECT_TRUE(o.passed);
+    o = one(check(Check::Kind::kMse, 30, Check::Axis::kYawRate), r);
+    EXPECT_NEAR(o.value, 25, kTol);
+    EXPECT_EQ(o.unit, "deg/s^2");
+}
+
+TEST(Checks, MotorLimitIsTheLargestCommand) {
+    RunRecord r = rows(3);
+    r.rows[1].motor[4] = 0.91;
+    auto o = one(check(Check::Kind::kMotorLimit, 0.9), r);
+    EXPECT_NEAR(o.value, 0.91, kTol);
+    EXPECT_FALSE(o.passed);
+    EXPECT_TRUE(one(check(Check::Kind::kMotorLimit, 0.91), r).passed);
+}
+
+// A 10 deg roll step at t = 1.0 s; the response rises to 12 at 1.2 s, then
+// 10.3 from 1.5 s on.
+RunRecord step_rows() {
+    RunRecord r = rows(30);
+    for (auto& row : r.rows) {
+        const double t = row.t_s + 1e-9;
+        row.ref_deg[0] = t >= 1.0 ? 10.0 : 0.0;
+        row.euler_deg[0] = t < 1.0 ? 0.0 : t < 1.2 ? 5.0 : t < 1.3 ? 12.0 : t < 1.5 ? 11.0 : 10.3;
+    }
+    return r;
+}
+
+TEST(Checks, OvershootIsPercentOfTheStep) {
+    const auto o = one(check(Check::Kind::kOvershoot, 25), step_rows());
+    EXPECT_NEAR(o.value, 20.0, 1e-6);  // (12 - 10) / 10
+    EXPECT_EQ(o.unit, "%");
+    EXPECT_TRUE(o.passed);
+}
+
+TEST(Checks, SettlingTimeIsTheFirstSampleAfterTheLastExcursion) {
+    Check c = check(Check::Kind::kSettlingTime, 1.0);
+    c.band_fraction = 0.05;  // +-0.5 deg: 11 at 1.4 s is the last sample outside
+    const auto o = one(c, step_rows());
+    EXPECT_NEAR(o.value, 1.5 - 1.0, 1e-9);
+    EXPECT_TRUE(o.passed);
+    c.band_fraction = 0.01;  // +-0.1 deg: 10.3 never settles
+    const auto never = one(c, step_rows());
+    EXPECT_EQ(never.detail, "never settled inside the window");
+    EXPECT_FALSE(never.passed);
+}
+
+TEST(Checks, SteadyStateErrorIsTheMeanOverTheLastHalfSecond) {
+    const auto o = one(check(Check::Kind::kSteadyStateError, 0.5), step_rows());
+    EXPECT_NEAR(o.value, 0.3, 1e-9);
+    EXPECT_TRUE(o.passed);
+}
+
+TEST(Checks, StepChecksWithoutAStepFail) {
+    const auto o = one(check(Check::Kind::kOvershoot, 1e4), rows(10));
+    EXPECT_EQ(o.detail, "no reference step in the window");
+    EXPECT_FALSE(o.passed);
+}
+
+TEST(Checks, CountersAndLatencyPercentile) {
+    RunRecord r = rows(2);
+    r.deadline_misses = 3;
+    r.max_consecutive_lost = 2;
+    for (int i = 1; i <= 100; ++i) r.latency_us.push_back(i);
+    EXPECT_NEAR(one(check(Check::Kind::kDeadlineMisses, 3), r).value, 3, kTol);
+    EXPECT_TRUE(one(check(Check::Kind::kDeadlineMisses, 3), r).passed);
+    EXPECT_FALSE(one(check(Check::Kind::kConsecutiveLost, 1), r).passed);
+    const auto p = one(check(Check::Kind::kLatencyP99, 99), r);
+    EXPECT_NEAR(p.value, 99, kTol);  // nearest rank: the 99th of 100
+    EXPECT_TRUE(p.passed);
+    r.latency_us.clear();
+    EXPECT_FALSE(one(check(Check::Kind::kLatencyP99, 1e9), r).passed);  // no answers: no latency to pass
+}
+
+TEST(Checks, FaultDetectedCountsPeriodsFromTheFirstFault) {
+    RunRecord r = rows(2);
+    r.fault_start_s = 1.0;
+    r.fault_status_times_s = {0.5, 1.024};  // 0.5 s is before the fault: ignored
+    auto o = one(check(Check::Kind::kFaultDetected, 3), r, 0.008);
+    EXPECT_NEAR(o.value, 3, kTol);
+    EXPECT_TRUE(o.passed);
+    r.fault_status_times_s = {0.5};
+    o = one(check(Check::Kind::kFaultDetected, 3), r, 0.008);
+    EXPECT_EQ(o.detail, "the controller never reported a fault");
+    r.fault_start_s = std::numeric_limits<double>::infinity();
+    o = one(check(Check::Kind::kFaultDetected, 3), r, 0.008);
+    EXPECT_EQ(o.detail, "the scenario injects no CAN fault");
+    EXPECT_FALSE(o.passed);
+}
+
+TEST(Checks, AutotuneCompleted) {
+    RunRecord r = rows(5);
+    auto o = one(check(Check::Kind::kAutotuneCompleted, 10), r);
+    EXPECT_EQ(o.detail, "the controller sent no CTRL_AUTOTUNE frame");
+    r.autotune.on_report(2.5, hilbench::can::AutotuneReport{hilbench::can::AutotuneState::kRunning, 0, 0, 0});
+    r.autotune.on_report(3.0, hilbench::can::AutotuneReport{hilbench::can::AutotuneState::kDone, 0.97, 0.1, 2.2});
+    o = one(check(Check::Kind::kAutotuneCompleted, 10), r);
+    EXPECT_NEAR(o.value, 3.0, kTol);
+    EXPECT_TRUE(o.passed);
+    EXPECT_NEAR(r.autotune.Kp, 0.97, kTol);
+}
+
+TEST(Checks, ExpectFailFlipsAsExpected) {
+    Check c = check(Check::Kind::kMotorLimit, 0.1);
+    RunRecord r = rows(1);
+    r.rows[0].motor[0] = 0.5;
+    c.expect_pass = false;
+    const auto o = one(c, r);
+    EXPECT_FALSE(o.passed);
+    EXPECT_TRUE(o.as_expected);
+}
+
+TEST(Verdict, PassOnlyWhenEveryCheckIsAsExpectedAndTheRunFinished) {
+    CheckOutcome good{"a", true, true, 1, 2, "deg", ""};
+    CheckOutcome bad{"b", false, false, 3, 2, "deg", ""};
+    auto v = decide({good}, "");
+    EXPECT_EQ(v.verdict, "pass");
+    EXPECT_EQ(v.exit_code, 0);
+    v = decide({good, bad}, "");
+    EXPECT_EQ(v.verdict, "fail");
+    EXPECT_EQ(v.exit_code, 1);
+    EXPECT_EQ(v.cause, "check 'b' failed: 3.000000 deg vs limit 2.000000");
+    v = decide({good}, "controller silent: no answer for 50 periods");
+    EXPECT_EQ(v.verdict, "fail");
+    EXPECT_EQ(v.cause, "controller silent: no answer for 50 periods");
+    CheckOutcome unexpected_pass{"c", true, false, 1, 2, "deg", ""};
+    EXPECT_EQ(decide({unexpected_pass}, "").cause, "check 'c' passed but was expected to fail: 1.000000 deg vs limit 2.000000");
+}
