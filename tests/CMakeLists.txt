@@ -4,6 +4,7 @@
 add_library(hilbench_test_support INTERFACE)
 target_include_directories(hilbench_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support/include)
 
+add_subdirectory(common)
 add_subdirectory(can_protocol)
 add_subdirectory(plant_model)
 add_subdirectory(controller_under_test)

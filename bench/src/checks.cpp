@@ -27,7 +27,11 @@ double ref(const Row& r, int sig) { return sig < 3 ? r.ref_deg[sig] : r.rate_ref
 double resp(const Row& r, int sig) {
     return sig < 2 ? r.euler_deg[sig] : sig == kYawRateSig ? r.rate_dps[2] : r.rate_dps[sig - 3];
 }
-double err(const Row& r, int sig) { return resp(r, sig) - ref(r, sig); }
+// Attitude errors wrapped to +-180 deg; rate errors as they are.
+double err(const Row& r, int sig) {
+    const double e = resp(r, sig) - ref(r, sig);
+    return sig < 2 ? wrap_error_deg(e) : e;
+}
 
 struct Ctx {
     const Check& c;
@@ -42,7 +46,6 @@ void motor_limit(const Ctx& x, CheckOutcome& o) {
     for (const auto& r : x.rows) for (double v : r.motor) m = std::max(m, v);
     o.value = m;
     o.unit = "ESC units";
-    o.passed = m <= x.c.limit;
 }
 
 // Eq. (24): mean of (response - reference)^2; "attitude" averages roll and pitch.
@@ -59,7 +62,6 @@ void mse(const Ctx& x, CheckOutcome& o) {
     }
     o.value = n > 0 ? sum / static_cast<double>(n) : 0;
     o.unit = x.angle_unit + "^2";
-    o.passed = n > 0 && o.value <= x.c.limit;
     if (n == 0) o.detail = "no samples in the window";
 }
 
@@ -71,7 +73,6 @@ void max_abs_error(const Ctx& x, CheckOutcome& o) {
     }
     o.value = m;
     o.unit = x.angle_unit;
-    o.passed = m <= x.c.limit;
 }
 
 // The first reference step inside the window, on the check's first signal:
@@ -109,20 +110,23 @@ void step_response(const Ctx& x, CheckOutcome& o) {
     if (!sp.found || sp.i1 <= sp.i0 + 1) {
         o.detail = "no reference step in the window";
         o.unit = kind == Check::Kind::kSettlingTime ? "s" : (kind == Check::Kind::kOvershoot ? "%" : x.angle_unit);
-        o.passed = false;
         return;
     }
     const double step = sp.after - sp.before;
-    auto y = [&](std::size_t i) { return resp(x.rows[i], a); };
+    // Deviation from the new reference (attitude wrapped to +-180 deg).
+    auto dev = [&](std::size_t i) {
+        const double d = resp(x.rows[i], a) - sp.after;
+        return a < 2 ? wrap_error_deg(d) : d;
+    };
     if (kind == Check::Kind::kOvershoot) {
         double peak = 0;
-        for (std::size_t i = sp.i0; i < sp.i1; ++i) peak = std::max(peak, (y(i) - sp.after) * (step > 0 ? 1 : -1));
+        for (std::size_t i = sp.i0; i < sp.i1; ++i) peak = std::max(peak, dev(i) * (step > 0 ? 1 : -1));
         o.value = std::abs(step) > 0 ? 100.0 * peak / std::abs(step) : 0;
         o.unit = "%";
     } else if (kind == Check::Kind::kSettlingTime) {
         const double band = x.c.band_fraction * std::abs(step);
         std::size_t last_out = sp.i0;
-        for (std::size_t i = sp.i0; i < sp.i1; ++i) if (std::abs(y(i) - sp.after) > band) last_out = i;
+        for (std::size_t i = sp.i0; i < sp.i1; ++i) if (std::abs(dev(i)) > band) last_out = i;
         o.value = x.rows[std::min(last_out + 1, sp.i1 - 1)].t_s - x.rows[sp.i0].t_s;
         o.unit = "s";
         if (last_out + 1 >= sp.i1) o.detail = "never settled inside the window";
@@ -132,17 +136,16 @@ void step_response(const Ctx& x, CheckOutcome& o) {
         long n = 0;
         for (std::size_t i = sp.i0; i < sp.i1; ++i) {
             if (x.rows[i].t_s >= x.rows[sp.i1 - 1].t_s - 0.5) {
-                sum += std::abs(y(i) - sp.after);
+                sum += std::abs(dev(i));
                 ++n;
             }
         }
         o.value = n > 0 ? sum / static_cast<double>(n) : 0;
         o.unit = x.angle_unit;
     }
-    o.passed = o.value <= x.c.limit && o.detail.empty();
 }
 
-void fault_detected(const Scenario& s, const RunRecord& r, const Check& c, CheckOutcome& o) {
+void fault_detected(const Scenario& s, const RunRecord& r, CheckOutcome& o) {
     o.unit = "periods";
     double first = -1;
     for (double t : r.fault_status_times_s) {
@@ -159,10 +162,9 @@ void fault_detected(const Scenario& s, const RunRecord& r, const Check& c, Check
     } else {
         o.value = std::round((first - r.fault_start_s) / s.dt_s);
     }
-    o.passed = o.detail.empty() && o.value <= c.limit;
 }
 
-void autotune_completed(const RunRecord& r, const Check& c, CheckOutcome& o) {
+void autotune_completed(const RunRecord& r, CheckOutcome& o) {
     const auto& at = r.autotune;
     o.unit = "s";
     if (at.done_at_s >= 0) {
@@ -173,13 +175,11 @@ void autotune_completed(const RunRecord& r, const Check& c, CheckOutcome& o) {
                    : at.failed_at_s >= 0 ? "the controller reported a failed identification"
                                          : "the identification did not finish";
     }
-    o.passed = o.detail.empty() && o.value <= c.limit;
 }
 
-void counter_check(double value, const char* unit, double limit, CheckOutcome& o) {
+void counter_check(double value, const char* unit, CheckOutcome& o) {
     o.value = value;
     o.unit = unit;
-    o.passed = o.value <= limit;
 }
 
 CheckOutcome evaluate_one(const Scenario& s, const RunRecord& r, const Check& c) {
@@ -194,16 +194,20 @@ CheckOutcome evaluate_one(const Scenario& s, const RunRecord& r, const Check& c)
         case Check::Kind::kOvershoot:
         case Check::Kind::kSettlingTime:
         case Check::Kind::kSteadyStateError: step_response(x, o); break;
-        case Check::Kind::kDeadlineMisses: counter_check(static_cast<double>(r.deadline_misses), "periods", c.limit, o); break;
-        case Check::Kind::kConsecutiveLost: counter_check(r.max_consecutive_lost, "periods", c.limit, o); break;
+        case Check::Kind::kDeadlineMisses: counter_check(static_cast<double>(r.deadline_misses), "periods", o); break;
+        case Check::Kind::kConsecutiveLost: counter_check(r.max_consecutive_lost, "periods", o); break;
+        case Check::Kind::kLatencyP50:
         case Check::Kind::kLatencyP99:
-            o.value = stats::percentile(r.latency_us, 0.99);
+            o.value = stats::percentile(r.latency_us, c.kind == Check::Kind::kLatencyP50 ? 0.5 : 0.99);
             o.unit = "us";
-            o.passed = !r.latency_us.empty() && o.value <= c.limit;
+            if (r.latency_us.empty()) o.detail = "no step was answered: no latency measured";
             break;
-        case Check::Kind::kFaultDetected: fault_detected(s, r, c, o); break;
-        case Check::Kind::kAutotuneCompleted: autotune_completed(r, c, o); break;
+        case Check::Kind::kFaultDetected: fault_detected(s, r, o); break;
+        case Check::Kind::kAutotuneCompleted: autotune_completed(r, o); break;
     }
+    // A check passes when it could be evaluated (no detail) and its value is
+    // within its bound: at most `max`, or at least `min`.
+    o.passed = o.detail.empty() && (c.lower_bound ? o.value >= c.limit : o.value <= c.limit);
     o.as_expected = o.passed == c.expect_pass;
     return o;
 }

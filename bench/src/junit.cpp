@@ -10,7 +10,11 @@ std::string xml_escape(const std::string& s) {
             case '<': o += "&lt;"; break;
             case '>': o += "&gt;"; break;
             case '"': o += "&quot;"; break;
-            default: o += c;
+            default:
+                // XML 1.0 has no escape for control characters: the loaders
+                // refuse them in names, and anything else that carries one
+                // (a cause quoting a file) gets '?' instead.
+                o += (static_cast<unsigned char>(c) < 0x20 && c != '\n' && c != '\t') || c == 0x7F ? '?' : c;
         }
     }
     return o;

@@ -44,13 +44,13 @@ struct RunArgs {
     std::string scenario;
     bench::RunOptions ro;
     std::string mode_override;
-    bool quiet = false, no_plots = false;
+    bool quiet = false, no_plots = false, validate_only = false;
 };
 struct SweepArgs {
     std::string file;
     bench::SweepOptions so;
     std::string ifaces = "virtual";
-    bool quiet = false;
+    bool quiet = false, validate_only = false;
 };
 struct PerfArgs {
     bench::PerfOptions po;
@@ -65,12 +65,21 @@ struct TuneArgs {
 };
 
 int cmd_run(RunArgs& a) {
+    if (a.ro.iface == "virtual" && a.ro.controller == "external") {
+        // The virtual bus lives in this process: nothing external can be on it.
+        std::fprintf(stderr, "hilbench run: --controller external needs a CAN interface; --iface virtual runs the node in process\n");
+        return 2;
+    }
     bench::Scenario sc;
     try {
         sc = bench::load_scenario(a.scenario);
     } catch (const config::ConfigError& e) {
         std::fprintf(stderr, "hilbench run: bad scenario: %s\n", e.what());
         return 2;
+    }
+    if (a.validate_only) {
+        std::printf("hilbench run: %s is a valid scenario\n", a.scenario.c_str());
+        return 0;
     }
     if (!a.mode_override.empty()) {
         sc.mode = a.mode_override == "realtime" ? bench::Scenario::Mode::kRealtime : bench::Scenario::Mode::kLockstep;
@@ -100,6 +109,16 @@ int cmd_sweep(SweepArgs& a) {
     } catch (const config::ConfigError& e) {
         std::fprintf(stderr, "hilbench sweep: bad sweep file: %s\n", e.what());
         return 2;
+    }
+    if (a.validate_only) {
+        try {
+            bench::validate_sweep_runs(sw);
+        } catch (const config::ConfigError& e) {
+            std::fprintf(stderr, "hilbench sweep: %s\n", e.what());
+            return 2;
+        }
+        std::printf("hilbench sweep: %s and its runs are valid\n", a.file.c_str());
+        return 0;
     }
     a.so.ifaces = split_commas(a.ifaces);
     const bool all_virtual = a.so.ifaces.size() == 1 && a.so.ifaces[0] == "virtual";
@@ -170,6 +189,7 @@ CLI::App* add_run(CLI::App& app, RunArgs& a) {
         ->capture_default_str();
     run->add_flag("--quiet", a.quiet, "no progress line");
     run->add_flag("--no-plots", a.no_plots, "skip the gnuplot PNGs");
+    run->add_flag("--validate-only", a.validate_only, "only load and check the scenario and its files (exit 0 or 2); run nothing");
     run->add_option("--rt-priority", a.ro.rt_priority, "realtime: run the bench under SCHED_FIFO at this priority (needs CAP_SYS_NICE)")
         ->check(CLI::Range(1, 99));
     run->add_flag("--mlockall", a.ro.mlock, "realtime: lock the bench's memory (mlockall)");
@@ -186,6 +206,7 @@ CLI::App* add_sweep(CLI::App& app, SweepArgs& a) {
     sweep->add_option("--iface", a.ifaces,
         "'virtual', or a comma-separated list of CAN interfaces, one per worker (vcan0,vcan1)")->capture_default_str();
     sweep->add_flag("--quiet", a.quiet, "no progress line");
+    sweep->add_flag("--validate-only", a.validate_only, "only check the sweep file and every run it generates (exit 0 or 2)");
     return sweep;
 }
 

@@ -4,6 +4,7 @@
 // signals_csv.hpp, junit.hpp) read it; nothing in here does I/O.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -29,6 +30,10 @@ struct Row {
     bool answered = false;
     std::uint8_t faults = 0;
 };
+
+// An attitude error wrapped into [-180, 180] deg before any metric: a vehicle
+// that tumbled once is 360 deg from where it started, not 360 deg wrong.
+inline double wrap_error_deg(double e) { return std::remainder(e, 360.0); }
 
 // Frames the receive path rejected, by the codec's stable error code.
 inline constexpr std::size_t kCodecStatusCount = 11;

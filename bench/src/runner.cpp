@@ -25,12 +25,12 @@ namespace {
 // summary.json or signals.csv in a folder: it holds a run, never overwritten.
 constexpr const char* kRunMarkers[] = {"summary.json", "signals.csv", nullptr};
 
-bool prepare_out_dir(const std::string& dir, std::string& error) {
+bool out_dir_free(const std::string& dir, std::string& error) {
     if (run_dir::holds_run(dir, kRunMarkers)) {
         error = "output directory " + dir + " already holds a run; choose another --out";
         return false;
     }
-    return run_dir::create(dir, error) && run_dir::create(dir, error, "plots");
+    return true;
 }
 
 // SCHED_FIFO, mlockall and CPU affinity for realtime runs, each only when
@@ -100,12 +100,26 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
     RunResult res;
     Inputs in;
     std::string err = load_inputs(s, in);
-    if (err.empty()) prepare_out_dir(o.out_dir, err);
+    if (err.empty()) out_dir_free(o.out_dir, err);
     if (!err.empty()) {
         res.exit_code = 2;
         res.cause = err;
         return res;
     }
+    // The interface is opened (and the node started) before anything is
+    // written: a missing interface leaves --out untouched.
+    auto host = ControllerHost::open(host_config(s, o, in), err);
+    if (!host) {
+        res.exit_code = 3;
+        res.cause = err;
+        return res;
+    }
+    if (!run_dir::create(o.out_dir, err) || !run_dir::create(o.out_dir, err, "plots")) {
+        res.exit_code = 2;
+        res.cause = err;
+        return res;
+    }
+    res.wrote_outputs = true;
     Report report(s, OutputContext{o.out_dir, o.iface, o.controller, o.plots});
     report.write_incomplete_summary();
     // Infrastructure failures: exit 3, outputs kept and marked incomplete.
@@ -116,9 +130,6 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
         report.finish_incomplete(res.exit_code, res.cause);
         return res;
     };
-
-    auto host = ControllerHost::open(host_config(s, o, in), err);
-    if (!host) return infra(err);
     if (err = host->wait_ready(o.ready_timeout_s, 0.3, stop); !err.empty()) {
         host->stop();
         return infra(err);
@@ -159,6 +170,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
         return res;
     }
     const Verdict v = report.finish(loop.cause());
+    res.wrote_outputs = true;
     res.exit_code = v.exit_code;
     res.verdict = v.verdict;
     res.cause = v.cause;

@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -15,6 +16,7 @@ namespace {
 
 using config::error_at;
 using config::NumberSpec;
+using config::read_integer;
 using config::read_number;
 using config::reject_unknown_keys;
 
@@ -52,19 +54,24 @@ std::vector<StepPoint> read_steps(const YAML::Node& map, const char* key, double
         throw error_at(n, file, key, std::string("expected a list of [time_s, value_") + unit + "] pairs");
     }
     double last_t = -1;
-    for (std::size_t i = 0; i < n.size(); ++i) {
-        const YAML::Node e = n[i];
+    std::size_t i = 0;
+    std::string tname, vname;
+    out.reserve(n.size());
+    // Iterators, not n[i] and n.size() per element: those walk the sequence
+    // in yaml-cpp, which made loading quadratic in the number of points.
+    for (auto it = n.begin(); it != n.end(); ++it, ++i) {
+        const YAML::Node e = *it;
         if (!e.IsSequence() || e.size() != 2 || !e[0].IsScalar() || !e[1].IsScalar()) {
             throw error_at(e, file, key, std::string("expected a pair [time_s, value_") + unit + "]");
         }
-        // Named after the list and the position, e.g. roll_deg[2].time_s.
-        const std::string tname = std::string(key) + "[" + std::to_string(i) + "].time_s";
-        const std::string vname = std::string(key) + "[" + std::to_string(i) + "].value";
-        YAML::Node pair(YAML::NodeType::Map);
-        pair[tname] = e[0];
-        pair[vname] = e[1];
-        const double t = read_number(pair, NumberSpec{tname.c_str(), "s", 0, 1e6, true, 0}, file);
-        const double v = read_number(pair, NumberSpec{vname.c_str(), unit, lo, hi, true, 0}, file);
+        // Named after the list and the position, e.g. roll_deg[2].time_s
+        // (the names are built once, reused). The elements are read where
+        // they are: copying them into a new map would merge yaml-cpp's node
+        // memory each time (quadratic).
+        tname.assign(key).append("[").append(std::to_string(i)).append("].time_s");
+        vname.assign(key).append("[").append(std::to_string(i)).append("].value");
+        const double t = config::number_value(e[0], NumberSpec{tname.c_str(), "s", 0, 1e6, true, 0}, file);
+        const double v = config::number_value(e[1], NumberSpec{vname.c_str(), unit, lo, hi, true, 0}, file);
         if (t <= last_t) {
             throw error_at(e, file, key, "times must increase");
         }
@@ -93,9 +100,7 @@ plant::Vec3 read_vec3(const YAML::Node& map, const char* key, double lo, double 
     }
     plant::Vec3 v;
     for (int i = 0; i < 3; ++i) {
-        YAML::Node m(YAML::NodeType::Map);
-        m[key] = n[i];
-        v(i) = read_number(m, NumberSpec{key, "", lo, hi, true, 0}, file) * scale;
+        v(i) = config::number_value(n[i], NumberSpec{key, "", lo, hi, true, 0}, file) * scale;
     }
     return v;
 }
@@ -140,7 +145,7 @@ void read_disturbances(const YAML::Node& root, const std::string& file, Scenario
                 throw error_at(d["form"], file, "form", "expected longitudinal or transverse");
             }
             c.form = form == "transverse" ? plant::DrydenForm::kTransverse : plant::DrydenForm::kLongitudinal;
-            c.seed = static_cast<std::uint64_t>(read_number(d, NumberSpec{"seed", "", 0, 4e9, false, 1}, file));
+            c.seed = static_cast<std::uint64_t>(read_integer(d, NumberSpec{"seed", "", 0, 4e9, false, 1}, file));
         } else {
             throw error_at(d["kind"], file, "kind", "expected step, ramp, sine, one_minus_cosine or dryden");
         }
@@ -159,9 +164,13 @@ void read_faults(const YAML::Node& root, const std::string& file, Scenario& s) {
         PlantFault pf{};
         const std::string kind = config::read_string(f, "kind", "", true, file);
         pf.at_s = read_number(f, NumberSpec{"at_s", "s", 0, 1e6, true, 0}, file);
+        if (pf.at_s >= s.duration_s) {
+            throw error_at(f["at_s"], file, "at_s", "the fault would start at or after the end of the run (duration_s " +
+                                                        config::number_text(s.duration_s) + " s)");
+        }
         if (kind == "rotor_efficiency" || kind == "rotor_failure") {
             pf.kind = kind == "rotor_failure" ? PlantFault::Kind::kRotorFailure : PlantFault::Kind::kRotorEfficiency;
-            pf.rotor = static_cast<int>(read_number(f, NumberSpec{"rotor", "1..6", 1, 6, true, 0}, file)) - 1;
+            pf.rotor = static_cast<int>(read_integer(f, NumberSpec{"rotor", "1..6", 1, 6, true, 0}, file)) - 1;
             if (kind == "rotor_efficiency") {
                 pf.efficiency = read_number(f, NumberSpec{"efficiency", "1", 0, 1, true, 0}, file);
             }
@@ -228,12 +237,16 @@ void read_can_faults(const YAML::Node& root, const std::string& file, Scenario& 
         cf.start_s = read_number(f, NumberSpec{"start_s", "s", 0, 1e6, true, 0}, file);
         cf.end_s = read_number(f, NumberSpec{"end_s", "s", 0, 1e6, true, 0}, file);
         if (cf.end_s < cf.start_s) throw error_at(f, file, "end_s", "must be >= start_s");
+        if (cf.start_s >= s.duration_s) {
+            throw error_at(f["start_s"], file, "start_s", "the fault would start at or after the end of the run (duration_s " +
+                                                              config::number_text(s.duration_s) + " s)");
+        }
         cf.probability = read_number(f, NumberSpec{"probability", "1", 0, 1, false, 1}, file);
-        cf.bits = static_cast<int>(read_number(f, NumberSpec{"bits", "bits", 1, 8, false, 1}, file));
-        cf.frames_per_period = static_cast<int>(read_number(f, NumberSpec{"frames_per_period", "frames", 0, 64, false, 8}, file));
-        cf.seed = static_cast<std::uint64_t>(read_number(f, NumberSpec{"seed", "", 0, 4e9, false, 1}, file));
+        cf.bits = static_cast<int>(read_integer(f, NumberSpec{"bits", "bits", 1, 8, false, 1}, file));
+        cf.frames_per_period = static_cast<int>(read_integer(f, NumberSpec{"frames_per_period", "frames", 0, 64, false, 8}, file));
+        cf.seed = static_cast<std::uint64_t>(read_integer(f, NumberSpec{"seed", "", 0, 4e9, false, 1}, file));
         cf.delay_s = read_number(f, NumberSpec{"delay_s", "s", 0, 1, false, 0.001}, file);
-        cf.burst_frames = static_cast<int>(read_number(f, NumberSpec{"burst_frames", "frames", 0, 1e6, false, 0}, file));
+        cf.burst_frames = static_cast<int>(read_integer(f, NumberSpec{"burst_frames", "frames", 0, 1e6, false, 0}, file));
         const std::string dir = config::read_string(f, "direction", "both", false, file);
         if (dir == "both") cf.direction = CanFault::Direction::kBoth;
         else if (dir == "to_controller") cf.direction = CanFault::Direction::kToController;
@@ -255,72 +268,84 @@ void read_can_faults(const YAML::Node& root, const std::string& file, Scenario& 
     }
 }
 
+Check::Axis read_axis(const YAML::Node& c, const std::string& file) {
+    const std::string axis = config::read_string(c, "axis", "attitude", false, file);
+    for (const auto a : {Check::Axis::kRoll, Check::Axis::kPitch, Check::Axis::kYawRate, Check::Axis::kRollRate,
+                         Check::Axis::kPitchRate, Check::Axis::kAttitude}) {
+        if (axis == to_string(a)) return a;
+    }
+    throw error_at(c["axis"], file, "axis", "expected roll, pitch, yaw_rate, attitude, roll_rate or pitch_rate");
+}
+
+// The check's kind and its one bound: max (at most) or min (at least).
+void read_kind_and_bound(const YAML::Node& c, const std::string& file, Check& ch) {
+    struct K {
+        const char* name;
+        Check::Kind kind;
+        const char* unit;
+        double hi;
+    };
+    static const K kinds[] = {
+        {"motor_limit", Check::Kind::kMotorLimit, "ESC units", 1},
+        {"mse", Check::Kind::kMse, "deg^2", 1e6},
+        {"max_abs_error", Check::Kind::kMaxAbsError, "deg or deg/s", 1e4},
+        {"overshoot", Check::Kind::kOvershoot, "percent", 1e4},
+        {"settling_time", Check::Kind::kSettlingTime, "s", 1e4},
+        {"steady_state_error", Check::Kind::kSteadyStateError, "deg or deg/s", 1e4},
+        {"deadline_misses", Check::Kind::kDeadlineMisses, "periods", 1e9},
+        {"consecutive_lost", Check::Kind::kConsecutiveLost, "periods", 1e9},
+        {"latency_p99", Check::Kind::kLatencyP99, "us", 1e9},
+        {"latency_p50", Check::Kind::kLatencyP50, "us", 1e9},
+        {"fault_detected", Check::Kind::kFaultDetected, "periods", 1e6},
+        {"autotune_completed", Check::Kind::kAutotuneCompleted, "s", 1e6},
+    };
+    const std::string kind = config::read_string(c, "kind", "", true, file);
+    for (const auto& k : kinds) {
+        if (kind != k.name) continue;
+        ch.kind = k.kind;
+        if (c["max"] && c["min"]) throw error_at(c["min"], file, "min", "give max or min, not both");
+        ch.lower_bound = static_cast<bool>(c["min"]);
+        ch.limit = read_number(c, NumberSpec{ch.lower_bound ? "min" : "max", k.unit, 0, k.hi, true, 0}, file);
+        return;
+    }
+    throw error_at(c["kind"], file, "kind",
+                   "expected motor_limit, mse, max_abs_error, overshoot, settling_time, steady_state_error, "
+                   "deadline_misses, consecutive_lost, latency_p99, latency_p50, fault_detected or autotune_completed");
+}
+
+void read_window(const YAML::Node& w, const std::string& file, const Scenario& s, Check& ch) {
+    if (!w.IsSequence() || w.size() != 2) throw error_at(w, file, "window_s", "expected [start_s, end_s]");
+    ch.window_start_s = config::number_value(w[0], NumberSpec{"window_s[0]", "s", 0, 1e6, true, 0}, file);
+    ch.window_end_s = config::number_value(w[1], NumberSpec{"window_s[1]", "s", 0, 1e6, true, 0}, file);
+    if (ch.window_end_s <= ch.window_start_s) throw error_at(w, file, "window_s", "end must follow start");
+    // A window that opens after the run has ended would hold no sample, and
+    // some checks would pass on nothing.
+    if (ch.window_start_s >= s.duration_s) {
+        throw error_at(w, file, "window_s", "starts at " + config::number_text(ch.window_start_s) +
+                                                " s, at or after the end of the run (duration_s " +
+                                                config::number_text(s.duration_s) + " s)");
+    }
+}
+
 void read_checks(const YAML::Node& root, const std::string& file, Scenario& s) {
     const YAML::Node list = root["checks"];
     if (!list || !list.IsSequence() || list.size() == 0) {
         throw error_at(list ? list : root, file, "checks", "expected a non-empty list of checks");
     }
     for (const auto& c : list) {
-        static const char* const keys[] = {"kind", "name", "axis", "max", "window_s", "band_percent", "expect",
+        static const char* const keys[] = {"kind", "name", "axis", "max", "min", "window_s", "band_percent", "expect",
                                            nullptr};
         reject_unknown_keys(c, keys, file, "a check");
         Check ch{};
-        const std::string kind = config::read_string(c, "kind", "", true, file);
-        ch.name = config::read_string(c, "name", kind, false, file);
-        const std::string axis = config::read_string(c, "axis", "attitude", false, file);
-        bool axis_known = false;
-        for (const auto a : {Check::Axis::kRoll, Check::Axis::kPitch, Check::Axis::kYawRate, Check::Axis::kRollRate,
-                             Check::Axis::kPitchRate, Check::Axis::kAttitude}) {
-            if (axis == to_string(a)) {
-                ch.axis = a;
-                axis_known = true;
-            }
+        read_kind_and_bound(c, file, ch);
+        ch.name = config::read_string(c, "name", config::read_string(c, "kind", "", true, file), false, file);
+        // Check names go into junit.xml and the verdict table as they are.
+        if (const std::string p = config::printable_text_problem(ch.name); !p.empty()) {
+            throw error_at(c["name"], file, "name", "a check name must be printable text: " + p);
         }
-        if (!axis_known) {
-            throw error_at(c["axis"], file, "axis", "expected roll, pitch, yaw_rate, attitude, roll_rate or pitch_rate");
-        }
+        ch.axis = read_axis(c, file);
         ch.expect_pass = read_pass_fail(c, file);
-        struct K {
-            const char* name;
-            Check::Kind kind;
-            const char* unit;
-            double hi;
-        };
-        static const K kinds[] = {
-            {"motor_limit", Check::Kind::kMotorLimit, "ESC units", 1},
-            {"mse", Check::Kind::kMse, "deg^2", 1e6},
-            {"max_abs_error", Check::Kind::kMaxAbsError, "deg or deg/s", 1e4},
-            {"overshoot", Check::Kind::kOvershoot, "percent", 1e4},
-            {"settling_time", Check::Kind::kSettlingTime, "s", 1e4},
-            {"steady_state_error", Check::Kind::kSteadyStateError, "deg or deg/s", 1e4},
-            {"deadline_misses", Check::Kind::kDeadlineMisses, "periods", 1e9},
-            {"consecutive_lost", Check::Kind::kConsecutiveLost, "periods", 1e9},
-            {"latency_p99", Check::Kind::kLatencyP99, "us", 1e9},
-            {"fault_detected", Check::Kind::kFaultDetected, "periods", 1e6},
-            {"autotune_completed", Check::Kind::kAutotuneCompleted, "s", 1e6},
-        };
-        bool found = false;
-        for (const auto& k : kinds) {
-            if (kind == k.name) {
-                ch.kind = k.kind;
-                ch.limit = read_number(c, NumberSpec{"max", k.unit, 0, k.hi, true, 0}, file);
-                found = true;
-            }
-        }
-        if (!found) {
-            throw error_at(c["kind"], file, "kind",
-                           "expected motor_limit, mse, max_abs_error, overshoot, settling_time, steady_state_error, "
-                           "deadline_misses, consecutive_lost, latency_p99, fault_detected or autotune_completed");
-        }
-        if (const YAML::Node w = c["window_s"]) {
-            if (!w.IsSequence() || w.size() != 2) throw error_at(w, file, "window_s", "expected [start_s, end_s]");
-            YAML::Node m(YAML::NodeType::Map);
-            m["a"] = w[0];
-            m["b"] = w[1];
-            ch.window_start_s = read_number(m, NumberSpec{"a", "s", 0, 1e6, true, 0}, file);
-            ch.window_end_s = read_number(m, NumberSpec{"b", "s", 0, 1e6, true, 0}, file);
-            if (ch.window_end_s <= ch.window_start_s) throw error_at(w, file, "window_s", "end must follow start");
-        }
+        if (const YAML::Node w = c["window_s"]) read_window(w, file, s, ch);
         ch.band_fraction = read_number(c, NumberSpec{"band_percent", "percent", 0.1, 100, false, 5}, file) / 100.0;
         s.checks.push_back(ch);
     }
@@ -369,7 +394,7 @@ void read_sensors(const YAML::Node& root, const std::string& path, Scenario& s) 
         s.sensors.rate_noise_std_radps = read_number(sn, NumberSpec{"rate_noise_dps", "deg/s", 0, 300, false, 0}, path) * kDeg;
         s.sensors.angle_lsb_rad = read_number(sn, NumberSpec{"angle_lsb_deg", "deg", 0, 10, false, 0}, path) * kDeg;
         s.sensors.rate_lsb_radps = read_number(sn, NumberSpec{"rate_lsb_dps", "deg/s", 0, 100, false, 0}, path) * kDeg;
-        s.sensors.seed = static_cast<std::uint64_t>(read_number(sn, NumberSpec{"seed", "", 0, 4e9, false, 1}, path));
+        s.sensors.seed = static_cast<std::uint64_t>(read_integer(sn, NumberSpec{"seed", "", 0, 4e9, false, 1}, path));
     }
 }
 
@@ -414,15 +439,12 @@ const char* to_string(PlantFault::Kind k) {
 }
 
 double reference_at(const std::vector<StepPoint>& seq, double t) {
-    double v = 0;
-    for (const auto& p : seq) {
-        if (p.t_s <= t + 1e-12) {
-            v = p.value;
-        } else {
-            break;
-        }
-    }
-    return v;
+    // Times increase strictly (the loader checks): the last point at or
+    // before t, by binary search, so a long recorded reference costs log n
+    // per period.
+    const auto it = std::upper_bound(seq.begin(), seq.end(), t + 1e-12,
+                                     [](double x, const StepPoint& p) { return x < p.t_s; });
+    return it == seq.begin() ? 0.0 : std::prev(it)->value;
 }
 
 bool is_safe_run_name(const std::string& name) { return safe_name(name); }
@@ -473,7 +495,7 @@ Scenario load_scenario(const std::string& path) {
     s.dt_s = read_number(root, NumberSpec{"control_period_s", "s", 1e-4, 0.1, false, 0.008}, path);
     s.answer_timeout_s = read_number(root, NumberSpec{"answer_timeout_s", "s", 1e-3, 60, false, 0.5}, path);
     s.silence_limit_periods =
-        static_cast<int>(read_number(root, NumberSpec{"silence_limit_periods", "periods", 1, 1e6, false, 50}, path));
+        static_cast<int>(read_integer(root, NumberSpec{"silence_limit_periods", "periods", 1, 1e6, false, 50}, path));
 
     read_references(root, path, s);
     read_sensors(root, path, s);

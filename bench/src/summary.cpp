@@ -222,7 +222,10 @@ Metrics summarise(const RunRecord& r) {
     double mse[2] = {0, 0};
     double rate[3] = {0, 0, 0};
     for (const auto& row : r.rows) {
-        for (int a = 0; a < 2; ++a) mse[a] += (row.euler_deg[a] - row.ref_deg[a]) * (row.euler_deg[a] - row.ref_deg[a]);
+        for (int a = 0; a < 2; ++a) {
+            const double e = wrap_error_deg(row.euler_deg[a] - row.ref_deg[a]);
+            mse[a] += e * e;
+        }
         for (double v : row.motor) m.max_motor_cmd = std::max(m.max_motor_cmd, v);
         const double d[3] = {row.rate_dps[0] - row.rate_ref_dps[0], row.rate_dps[1] - row.rate_ref_dps[1],
                              row.rate_dps[2] - row.ref_deg[2]};

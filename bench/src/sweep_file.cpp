@@ -82,6 +82,7 @@ SweepParameter read_parameter(const YAML::Node& p, const Bases& b) {
         }
         if (!std::isfinite(x)) throw error_at(v, path, "values", "expected a finite number");
         sp.values.push_back(x);
+        sp.value_marks.push_back({v.Mark().line + 1, v.Mark().column + 1});
     }
     return sp;
 }
@@ -90,8 +91,8 @@ void read_monte_carlo(const YAML::Node& mc, const Bases& b, Sweep& sw) {
     const std::string& path = b.file;
     static const char* const mkeys[] = {"runs", "first_seed", "seeds", nullptr};
     config::reject_unknown_keys(mc, mkeys, path, "monte_carlo");
-    sw.mc_runs = static_cast<int>(config::read_number(mc, {"runs", "runs", 1, 10000, true, 0}, path));
-    sw.mc_first_seed = static_cast<long long>(config::read_number(mc, {"first_seed", "", 0, 1e9, false, 1}, path));
+    sw.mc_runs = static_cast<int>(config::read_integer(mc, {"runs", "runs", 1, 10000, true, 0}, path));
+    sw.mc_first_seed = static_cast<long long>(config::read_integer(mc, {"first_seed", "", 0, 1e9, false, 1}, path));
     const YAML::Node seeds = mc["seeds"];
     if (!seeds || !seeds.IsSequence() || seeds.size() == 0) throw error_at(seeds ? seeds : mc, path, "seeds", "expected a non-empty list of seed targets");
     for (const auto& t : seeds) {
@@ -135,6 +136,7 @@ Sweep load_sweep(const std::string& path) {
     }
     if (const YAML::Node mc = root["monte_carlo"]) {
         read_monte_carlo(mc, bases, sw);
+        sw.mc_mark = {mc.Mark().line + 1, mc.Mark().column + 1};
         total *= sw.mc_runs;
     }
     if (sw.parameters.empty() && sw.mc_runs == 0) throw error_at(root, path, "parameters", "a sweep needs parameters, monte_carlo or both");

@@ -8,7 +8,9 @@
 namespace hilbench::bench {
 
 void print_verdict(const Scenario& s, const RunOptions& o, const RunResult& r) {
-    const auto sum = read_summary(o.out_dir + "/summary.json");
+    // A refused run wrote nothing: what is in --out (another run's outputs,
+    // say) is not this run's and is not shown.
+    const auto sum = r.wrote_outputs ? read_summary(o.out_dir + "/summary.json") : std::nullopt;
     if (!sum) {
         std::printf("\nscenario %s: %s (exit %d), no outputs written\n", s.name.c_str(), r.cause.c_str(), r.exit_code);
         return;

@@ -52,8 +52,10 @@ set_tests_properties(bench_scenarios_vcan0 bench_scenarios_vcan1 PROPERTIES ENVI
 set_tests_properties(bench_scenarios_virtual bench_bad_scenarios bench_rerun_identical_virtual PROPERTIES TIMEOUT 300)
 
 # Real-time mode over the in-process bus and over vcan0.
-add_test(NAME bench_realtime_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> virtual ${SC}/realtime/attitude_steps_rt.yaml)
-add_test(NAME bench_realtime_vcan COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan0 ${SC}/realtime/attitude_steps_rt.yaml)
+# The gate asserts mechanism (what the bench measured and reported adds up),
+# not the speed of a shared, emulated machine: budgets live in ./hil perf.
+add_test(NAME bench_realtime_virtual COMMAND bash ${ACCEPT} realtime $<TARGET_FILE:hilbench> virtual ${SC}/realtime/attitude_steps_rt.yaml)
+add_test(NAME bench_realtime_vcan COMMAND bash ${ACCEPT} realtime $<TARGET_FILE:hilbench> vcan0 ${SC}/realtime/attitude_steps_rt.yaml)
 set_tests_properties(bench_realtime_virtual PROPERTIES TIMEOUT 120 ENVIRONMENT "ACCEPT_RUN_ARGS=--no-plots")
 set_tests_properties(bench_realtime_vcan PROPERTIES LABELS vcan TIMEOUT 300 ENVIRONMENT "ACCEPT_RUN_ARGS=--no-plots"
   RESOURCE_LOCK "vcan0;vcan1")
@@ -74,7 +76,12 @@ add_test(NAME bench_sweep_virtual COMMAND bash ${ACCEPT} sweep $<TARGET_FILE:hil
 add_test(NAME bench_sweep_montecarlo_virtual COMMAND bash ${ACCEPT} sweep $<TARGET_FILE:hilbench> virtual 2 20 ${SC}/sweeps/gust_seeds_20.yaml)
 add_test(NAME bench_sweep_vcan COMMAND bash ${ACCEPT} sweep $<TARGET_FILE:hilbench> vcan0,vcan1 2 4
   ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_two_interfaces.yaml)
-add_test(NAME bench_sweep_bad COMMAND bash ${ACCEPT} sweep-bad $<TARGET_FILE:hilbench> ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_sweep_target.yaml)
+add_test(NAME bench_sweep_bad COMMAND bash ${ACCEPT} sweep-bad $<TARGET_FILE:hilbench> ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_sweep_target.yaml
+  ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_sweep_run.yaml)
+# Inputs nobody shipped (directories, FIFOs, oversized files, contradicting
+# options, a missing interface, a refused --out, a long recorded reference).
+add_test(NAME bench_bad_inputs COMMAND bash ${ACCEPT} inputs $<TARGET_FILE:hilbench> ${SC}/paper/attitude_steps.yaml)
+set_tests_properties(bench_bad_inputs PROPERTIES TIMEOUT 120)
 set_tests_properties(bench_sweep_virtual bench_sweep_montecarlo_virtual bench_sweep_bad PROPERTIES TIMEOUT 300)
 set_tests_properties(bench_sweep_vcan PROPERTIES LABELS vcan TIMEOUT 600 RESOURCE_LOCK "vcan0;vcan1")
 

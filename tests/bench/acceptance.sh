@@ -14,6 +14,9 @@
 #   acceptance.sh iface-down HILBENCH IFACE SCENARIO     the interface taken down mid-run: exit 3, cause named, outputs kept
 #   acceptance.sh unprivileged HILBENCH IFACE SCENARIO   a run as user nobody with every capability dropped: passes
 #   acceptance.sh perf HILBENCH IFACE                    a short hilbench perf: every section measured, perf.md written
+#   acceptance.sh inputs HILBENCH SCENARIO               inputs nobody shipped: each refused with exit 2 (3 for a missing
+#                                                        interface), a clear message, nothing written, no hang
+#   acceptance.sh realtime HILBENCH IFACE SCENARIO       a realtime run: the counts it reports are consistent (mechanism)
 # Every run also checks that nothing was lost: bus.log holds exactly
 # frames_tx + frames_rx lines, and summary.json's verdict matches the exit code.
 set -u
@@ -222,14 +225,103 @@ PY
     if [[ $ifaces != virtual ]]; then for i in ${ifaces//,/ }; do proof "BenchSweep.$i" "$i"; done; fi
     ;;
 sweep-bad)
-    exe=$1 sw=$2
-    msg=$("$exe" sweep "$sw" --out "$work/sb" --quiet 2>&1)
+    exe=$1
+    shift
+    for sw in "$@"; do
+        rm -rf "$work/sb"
+        msg=$("$exe" sweep "$sw" --out "$work/sb" --quiet 2>&1)
+        rc=$?
+        # The message is located in the sweep file itself, and nothing at all
+        # is written (no runs/NNNN left behind).
+        if [[ $rc == 2 && $msg =~ $(basename "$sw"):[0-9]+:[0-9]+:\ key\ \' && ! -e $work/sb ]]; then
+            ok "bad sweep $(basename "$sw"): exit 2, nothing written: $msg"
+        else
+            bad "bad sweep $(basename "$sw"): exit $rc, $(ls "$work/sb" 2>/dev/null | tr '\n' ' '): $msg"
+        fi
+        msg=$("$exe" sweep "$sw" --validate-only 2>&1)
+        [[ $? == 2 ]] && ok "bad sweep $(basename "$sw"): --validate-only exit 2" || bad "bad sweep $(basename "$sw"): --validate-only did not refuse it"
+    done
+    ;;
+inputs)
+    exe=$1 sc=$2
+    # refuse NAME WANT_RC PATTERN -- ARGS...: exit WANT_RC within 10 s, the
+    # message matches PATTERN, and $work/o was not created.
+    refuse() {
+        local name=$1 want=$2 pat=$3 msg rc
+        shift 4
+        rm -rf "$work/o"
+        msg=$(timeout 10 "$exe" "$@" 2>&1)
+        rc=$?
+        if [[ $rc == "$want" && $msg =~ $pat && ! -e $work/o ]]; then ok "$name: exit $rc: $(tail -n 1 <<<"$msg" | head -c 150)"
+        else bad "$name: exit $rc (want $want, /$pat/, nothing written): $msg"; fi
+    }
+    mkdir -p "$work/adir"
+    refuse "scenario path is a directory" 2 "is a directory" -- run "$work/adir" --iface virtual --out "$work/o"
+    mkfifo "$work/fifo"
+    refuse "scenario path is a FIFO (no hang)" 2 "is a FIFO" -- run "$work/fifo" --iface virtual --out "$work/o"
+    refuse "sweep path is a FIFO (no hang)" 2 "is a FIFO" -- sweep "$work/fifo" --out "$work/o"
+    head -c 17000000 /dev/zero | tr '\0' '#' >"$work/huge.yaml"
+    refuse "a 17 MB scenario" 2 "at most 16777216 bytes" -- run "$work/huge.yaml" --iface virtual --out "$work/o"
+    refuse "--controller external on the in-process bus" 2 "needs a CAN interface" -- run "$sc" --iface virtual --controller external --out "$work/o"
+    refuse "a missing interface" 3 "does not exist" -- run "$sc" --iface nosuchcan0 --out "$work/o" --quiet
+    # A refused --out shows nothing of the run already there.
+    "$exe" run "$sc" --iface virtual --out "$work/first" --quiet --no-plots >/dev/null 2>&1
+    first=$(json "$work/first/summary.json" "d['scenario']")
+    msg=$("$exe" run "$sc" --iface virtual --out "$work/first" --quiet --no-plots 2>&1)
     rc=$?
-    if [[ $rc == 2 && $msg =~ \.yaml:[0-9]+:[0-9]+:\ key\ \' && ! -e $work/sb/sweep.csv ]]; then
-        ok "bad sweep: exit 2: $msg"
-    else
-        bad "bad sweep: exit $rc: $msg"
-    fi
+    if [[ $rc == 2 && $msg == *"already holds a run"* && $msg != *"check "* && $msg != *"MSE"* ]]; then
+        ok "a refused --out prints nothing of the run there ($first): $(grep -o 'already holds a run.*' <<<"$msg" | head -c 80)"
+    else bad "refused --out: exit $rc: $msg"; fi
+    # 100 000 recorded reference points load (linear time; figures in docs/reliability.md).
+    src=$(cd "$(dirname "$sc")/../.." && pwd)
+    "$py" - "$src" "$work/long.yaml" <<'PY'
+import sys
+src, dst = sys.argv[1], sys.argv[2]
+pts = "\n".join(f"    - [{i * 0.001:.3f}, {(i % 10) * 0.5}]" for i in range(100000))
+open(dst, "w").write(f"""name: long_reference
+vehicle: {src}/plant_model/vehicles/f550.yaml
+controller: {{kind: smc_dob_pid, gains: {src}/controller_under_test/gains/paper_smc_dob_pid.yaml}}
+duration_s: 100
+references:
+  roll_deg:
+{pts}
+checks:
+  - {{kind: motor_limit, max: 1.0}}
+""")
+PY
+    if "$exe" run "$work/long.yaml" --validate-only >/dev/null 2>&1; then ok "a recorded reference of 100 000 points loads ($(wc -c <"$work/long.yaml") bytes)"
+    else bad "the 100 000-point scenario was refused: $("$exe" run "$work/long.yaml" --validate-only 2>&1)"; fi
+    ;;
+realtime)
+    exe=$1 iface=$2 sc=$3
+    out=$work/rt
+    "$exe" run "$sc" --iface "$iface" --out "$out" --quiet --no-plots >"$work/rt.txt" 2>&1
+    rc=$?
+    [[ $rc == 0 ]] && ok "realtime on $iface: exit 0" || { bad "realtime on $iface: exit $rc"; cat "$work/rt.txt"; }
+    # What the bench measured is reported and adds up, whatever the machine's speed.
+    if "$py" - "$out/summary.json" "$sc" <<'PY'
+import json, sys, re
+d = json.load(open(sys.argv[1]))
+m = d["metrics"]
+text = open(sys.argv[2]).read()
+dur = float(re.search(r"(?m)^duration_s: *([0-9.]+)", text).group(1))
+dt = float((re.search(r"(?m)^control_period_s: *([0-9.]+)", text) or [0, 0.008])[1])
+periods = round(dur / dt)
+assert m["cycles"] == periods, (m["cycles"], periods)
+answered = m["cycles"] - m["missing_answers"]
+assert sum(b["count"] for b in m["latency_histogram"]) == answered, (m["latency_histogram"], answered)
+assert m["deadline_misses"] <= m["cycles"]
+pl = m["period_lateness_us"]
+assert pl["p50"] <= pl["p99"] <= pl["max"], pl
+assert set(m["realtime_options"]) == {"sched_fifo", "mlockall", "cpu_affinity"}, m["realtime_options"]
+assert answered > 0 and m["latency_us"]["p50"] > 0
+print(f"{periods} periods recorded, {answered} answered (histogram agrees), {m['deadline_misses']} overruns counted, "
+      f"latency p50 {m['latency_us']['p50']:.0f} us, lateness p99 {pl['p99']:.0f} us")
+PY
+    then ok "realtime on $iface: every period recorded; latency, lateness and overruns reported and consistent"
+    else bad "realtime on $iface: the reported counts do not add up"; fi
+    nothing_lost "$out" realtime
+    [[ $iface != virtual ]] && proof BenchRealtime.mechanism "$iface"
     ;;
 netem)
     exe=$1 iface=$2 delay=$3 sc=$4

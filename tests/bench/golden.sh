@@ -81,7 +81,7 @@ compare() {  # hilbench dir
             echo "same    $name"
         else
             echo "DIFFERS $name"
-            diff -r "$d" "$got/$name" | head -n 12 | sed 's/^/        /'
+            { diff -r "$d" "$got/$name" || true; } | head -n 12 | sed 's/^/        /' || true
             diffs=$((diffs + 1))
         fi
     done

@@ -1,30 +1,53 @@
 #!/usr/bin/env bash
-# Bounded libFuzzer runs of every harness (./hil test runs this in CI).
-#   run-fuzzers.sh BUILD_DIR SECONDS_EACH PARALLEL REPORT_DIR
-# Each harness fuzzes for SECONDS_EACH from a copy of its seed corpus (the
-# repository's corpus is never modified), PARALLEL at a time. The report
+# Bounded libFuzzer runs of every harness.
+#   run-fuzzers.sh BUILD_DIR BUDGET PARALLEL REPORT_DIR
+# BUDGET is either "seed:S" -- the reproducible campaign ./hil test runs in
+# CI: libFuzzer's -seed=S and a fixed number of executions per harness
+# (-runs, the table below), so a CI verdict depends only on the code under
+# test, never on how fast the machine was -- or a number of seconds per
+# harness with a fresh random seed (./hil fuzz SECONDS, open-ended).
+# Each harness starts from a copy of its seed corpus (the repository's
+# corpus is never modified), PARALLEL at a time. The report
 # (REPORT_DIR/fuzz-report.md and .json) lists executions, corpus growth and
 # findings per harness. A crash, leak or timeout fails the run; its input is
 # kept in REPORT_DIR/<harness>/ to be added to tests/fuzz/regressions/<harness>/
 # with the fix.
 set -u
 build=${1:?usage: run-fuzzers.sh BUILD_DIR SECONDS PARALLEL REPORT_DIR}
-secs=${2:-60}
+budget=${2:-seed:1}
 par=${3:-2}
 report=${4:?report dir}
 here=$(cd "$(dirname "$0")" && pwd)
 harnesses=(${HIL_FUZZ_ONLY:-frame_decoder candump_reader vehicle_loader gains_loader scenario_loader})
 mkdir -p "$report"
 
+# Executions per harness for the reproducible campaign: about 20-40 s each
+# under ASan on a 2-core machine (docs/reliability.md).
+declare -A ci_runs=([frame_decoder]=400000 [candump_reader]=60000 [vehicle_loader]=40000 [gains_loader]=40000
+                    [scenario_loader]=15000)
+if [[ $budget == seed:* ]]; then
+    seed=${budget#seed:}
+    secs=reproducible
+else
+    secs=$budget
+fi
+
 run_one() {
-    local name=$1 exe=$build/tests/fuzz/fuzz_$1 dir=$report/$1
+    local name=$1 exe=$build/tests/fuzz/fuzz_$1 dir=$report/$1 limit
     mkdir -p "$dir/corpus" "$dir/artifacts"
     cp -r "$here/corpus/$name/." "$dir/corpus/"
     local seeds
     seeds=$(find "$dir/corpus" -type f | wc -l)
+    if [[ $secs == reproducible ]]; then
+        # One process, a fixed seed and a fixed count: the same inputs in the
+        # same order on every machine. -max_total_time is only a backstop.
+        limit=(-seed="$seed" -runs="${ci_runs[$name]}" -max_total_time=600)
+    else
+        limit=(-max_total_time="$secs")
+    fi
     # -timeout: one input taking > 10 s is a hang; -rss_limit_mb: a blow-up.
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-        "$exe" "$dir/corpus" -max_total_time="$secs" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
+        "$exe" "$dir/corpus" "${limit[@]}" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
         -print_final_stats=1 -artifact_prefix="$dir/artifacts/" >"$dir/log.txt" 2>&1
     local rc=$? execs findings
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$dir/log.txt" | grep -o '[0-9]*$' | tail -n 1)
@@ -43,7 +66,7 @@ wait
 
 fail=0
 {
-    echo "| harness | seconds | executions | seed inputs | corpus after | findings | result |"
+    echo "| harness | budget | executions | seed inputs | corpus after | findings | result |"
     echo "|---|---|---|---|---|---|---|"
 } >"$report/fuzz-report.md"
 echo "[" >"$report/fuzz-report.json"
@@ -55,11 +78,13 @@ for h in "${harnesses[@]}"; do
         verdict="FAILED (exit $rc; see $report/$h/log.txt)"
         fail=1
     fi
-    echo "| $name | $secs | $execs | $seeds | $after | $findings | $verdict |" >>"$report/fuzz-report.md"
+    b=$secs
+    [[ $secs == reproducible ]] && b="seed $seed, ${ci_runs[$name]} runs"
+    echo "| $name | $b | $execs | $seeds | $after | $findings | $verdict |" >>"$report/fuzz-report.md"
     ((first)) || echo "," >>"$report/fuzz-report.json"
     first=0
-    printf '{"harness":"%s","seconds":%s,"executions":%s,"seed_inputs":%s,"corpus_after":%s,"findings":%s,"exit":%s}' \
-        "$name" "$secs" "$execs" "$seeds" "$after" "$findings" "$rc" >>"$report/fuzz-report.json"
+    printf '{"harness":"%s","budget":"%s","executions":%s,"seed_inputs":%s,"corpus_after":%s,"findings":%s,"exit":%s}' \
+        "$name" "$b" "$execs" "$seeds" "$after" "$findings" "$rc" >>"$report/fuzz-report.json"
 done
 echo "]" >>"$report/fuzz-report.json"
 cat "$report/fuzz-report.md"

@@ -27,8 +27,8 @@ pid: {roll: {Kc: 3.6}}
 
 TEST(SweepPlan, GridVariesTheFirstParameterFastestThenSeeds) {
     Sweep sw;
-    sw.parameters = {{"K1", {target(true, {"smc", "roll", "K1"}), target(true, {"smc", "pitch", "K1"})}, {0.2, 0.4, 0.8}},
-                     {"Kc", {target(true, {"pid", "roll", "Kc"})}, {1.5, 3}}};
+    sw.parameters = {{"K1", {target(true, {"smc", "roll", "K1"}), target(true, {"smc", "pitch", "K1"})}, {0.2, 0.4, 0.8}, {}},
+                     {"Kc", {target(true, {"pid", "roll", "Kc"})}, {1.5, 3}, {}}};
     sw.mc_runs = 2;
     sw.mc_first_seed = 100;
     sw.mc_seeds = {target(false, {"disturbances", "1", "seed"}), target(false, {"sensors", "seed"})};
@@ -55,7 +55,7 @@ TEST(SweepPlan, GridVariesTheFirstParameterFastestThenSeeds) {
 
 TEST(SweepPlan, RunsAreIndependentCopiesOfTheBase) {
     Sweep sw;
-    sw.parameters = {{"K1", {target(true, {"smc", "roll", "K1"})}, {1, 2}}};
+    sw.parameters = {{"K1", {target(true, {"smc", "roll", "K1"})}, {1, 2}, {}}};
     const YAML::Node base_gains = YAML::Load(kGains);
     const auto runs = plan_runs(sw, YAML::Load(kScenario), base_gains);
     ASSERT_EQ(runs.size(), 2u);

@@ -28,6 +28,7 @@ struct RunResult {
     int exit_code = 3;
     std::string verdict = "incomplete";  // pass | fail | incomplete
     std::string cause;                   // why it failed or stopped, with the time
+    bool wrote_outputs = false;          // false: refused before anything was written
 };
 
 RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic<bool>& stop);

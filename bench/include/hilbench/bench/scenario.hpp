@@ -54,13 +54,15 @@ struct Check {
         kDeadlineMisses,  // lockstep: steps without an answer in time
         kConsecutiveLost, // most consecutive steps without an answer
         kLatencyP99,      // sensor-to-command latency, us
+        kLatencyP50,      // its median, us (e.g. `min:` to see an injected delay)
         kFaultDetected,   // the controller raised a status fault within N periods of a CAN fault
         kAutotuneCompleted,  // the controller reported a finished relay identification within `limit` s
     } kind;
     std::string name;
     // The signal a check reads. kAttitude is roll and pitch together.
     enum class Axis { kRoll, kPitch, kYawRate, kRollRate, kPitchRate, kAttitude } axis = Axis::kAttitude;
-    double limit = 0;               // in the check's unit
+    double limit = 0;               // in the check's unit: `max` (or `min` when lower_bound)
+    bool lower_bound = false;       // min: the value must be at least `limit`
     double window_start_s = 0;
     double window_end_s = 1e18;
     double band_fraction = 0.05;    // settling band

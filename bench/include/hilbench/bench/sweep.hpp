@@ -24,10 +24,17 @@ struct SweepTarget {
     std::vector<std::string> path;  // key path
 };
 
+// Where something is in the sweep file (1-based), for messages about the
+// runs it generates.
+struct FileMark {
+    int line = 0, column = 0;
+};
+
 struct SweepParameter {
     std::string name;
     std::vector<SweepTarget> set;
     std::vector<double> values;
+    std::vector<FileMark> value_marks;  // one per value
 };
 
 struct Sweep {
@@ -39,6 +46,7 @@ struct Sweep {
     int mc_runs = 0;
     long long mc_first_seed = 1;
     std::vector<SweepTarget> mc_seeds;
+    FileMark mc_mark;  // the monte_carlo mapping
 };
 
 // Throws config::ConfigError (file:line:column, key, expectation).
@@ -54,5 +62,11 @@ struct SweepOptions {
 
 // Exit code: 0 every run as expected, 1 a run failed, 2 bad input, 3 infrastructure.
 int run_sweep(const Sweep& sw, const SweepOptions& o, const std::atomic<bool>& stop);
+
+// Generates every run's scenario and gains in a scratch folder and loads
+// each with the scenario loader; nothing is written anywhere else. Throws
+// config::ConfigError located in the sweep file (the value or the
+// monte_carlo entry that made the run), quoting the run's own error.
+void validate_sweep_runs(const Sweep& sw);
 
 }  // namespace hilbench::bench

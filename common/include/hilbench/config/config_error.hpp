@@ -39,16 +39,41 @@ struct NumberSpec {
 // Reads `spec.key` from mapping `map`: must be a finite number within
 // [min, max]. Absent optional keys give the default.
 double read_number(const YAML::Node& map, const NumberSpec& spec, const std::string& file);
+// The value node itself (a list element, say): the same checks as
+// read_number, with spec.key naming it in messages.
+double number_value(const YAML::Node& value, const NumberSpec& spec, const std::string& file);
+// As read_number, and the value must be a whole number written as one
+// ("2", not "2.5" or "2e0"): counts, indices, seeds.
+long long read_integer(const YAML::Node& map, const NumberSpec& spec, const std::string& file);
 bool read_bool(const YAML::Node& map, const char* key, bool default_value, const std::string& file);
 std::string read_string(const YAML::Node& map, const char* key, const std::string& default_value, bool required,
                         const std::string& file);
+
+// A number as messages print it (%g).
+std::string number_text(double v);
+
+// "" when text is printable UTF-8 (no control characters, no invalid byte
+// sequences), so that it can go into XML and terminals as it is; else what
+// is wrong with it.
+std::string printable_text_problem(const std::string& text);
 
 // Rejects any key of `map` that is not in `allowed` (nullptr-terminated).
 void reject_unknown_keys(const YAML::Node& map, const char* const* allowed, const std::string& file,
                          const std::string& context);
 
-// Loads a YAML file; syntax errors become ConfigError with the parser's mark.
+// The largest configuration file the loaders accept, bytes. A scenario with
+// a recorded reference of 100 000 points is about 2.5 MB.
+inline constexpr long long kMaxConfigFileBytes = 16LL * 1024 * 1024;
+
+// Loads a YAML file: it must be a regular file (not a directory, FIFO or
+// device) of at most kMaxConfigFileBytes, and no mapping in it may hold a key
+// twice (the error names both lines). Syntax errors become ConfigError with
+// the parser's mark.
 YAML::Node load_yaml_file(const std::string& path);
+
+// The regular-file check alone, for paths a file names: "" when usable,
+// else what it is instead ("a directory", "a FIFO", "missing").
+std::string regular_file_problem(const std::string& path);
 
 // ConfigError located at a node's mark.
 ConfigError error_at(const YAML::Node& node, const std::string& file, const std::string& key,

@@ -1,0 +1,1 @@
+hilbench_gtest(common_tests SOURCES config_test.cpp plumbing_test.cpp LIBS hilbench::config hilbench::common)

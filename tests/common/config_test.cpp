@@ -1,0 +1,94 @@
+// The YAML loading rules every loader shares: regular files only, a size
+// limit, no duplicate keys, integers where integers are meant.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+
+#include "hilbench/config/config_error.hpp"
+
+using namespace hilbench::config;
+
+namespace {
+
+struct TempDir {
+    std::string path;
+    TempDir() {
+        char t[] = "/tmp/hil-config.XXXXXX";
+        path = ::mkdtemp(t);
+    }
+    ~TempDir() { std::system(("rm -rf " + path).c_str()); }
+    std::string file(const std::string& name, const std::string& text) const {
+        const std::string p = path + "/" + name;
+        std::ofstream(p) << text;
+        return p;
+    }
+};
+
+}  // namespace
+
+TEST(ConfigLoad, DuplicateKeysNameBothLines) {
+    TempDir d;
+    const auto p = d.file("a.yaml", "a: 1\nb:\n  x: 1\n  y: 2\n  x: 3\n");
+    try {
+        load_yaml_file(p);
+        FAIL() << "accepted a duplicate key";
+    } catch (const ConfigError& e) {
+        EXPECT_EQ(e.line(), 5);
+        EXPECT_EQ(e.key(), "x");
+        EXPECT_NE(std::string(e.what()).find("already given on line 3"), std::string::npos) << e.what();
+    }
+    // Inside lists too.
+    EXPECT_THROW(load_yaml_file(d.file("b.yaml", "l:\n  - {k: 1, k: 2}\n")), ConfigError);
+    EXPECT_NO_THROW(load_yaml_file(d.file("c.yaml", "l:\n  - {k: 1}\n  - {k: 2}\n")));
+}
+
+TEST(ConfigLoad, OnlyRegularFilesOfBoundedSize) {
+    TempDir d;
+    EXPECT_NE(regular_file_problem(d.path).find("directory"), std::string::npos);
+    const std::string fifo = d.path + "/fifo";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    EXPECT_NE(regular_file_problem(fifo).find("FIFO"), std::string::npos);
+    EXPECT_THROW(load_yaml_file(fifo), ConfigError);  // and returns: no blocking open
+    EXPECT_NE(regular_file_problem(d.path + "/none").find("cannot open"), std::string::npos);
+    std::string big(static_cast<std::size_t>(kMaxConfigFileBytes) + 1, '#');
+    try {
+        load_yaml_file(d.file("big.yaml", big));
+        FAIL() << "accepted an oversized file";
+    } catch (const ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find("at most"), std::string::npos);
+    }
+    EXPECT_EQ(regular_file_problem(d.file("ok.yaml", "a: 1\n")), "");
+}
+
+TEST(ConfigRead, IntegersRefuseFractionsAndExponents) {
+    const YAML::Node n = YAML::Load("a: 2\nb: 2.5\nc: 2.0\nd: 2e0\ne: -3\nf: 7\n");
+    const NumberSpec spec{"a", "", -10, 10, true, 0};
+    EXPECT_EQ(read_integer(n, spec, "f.yaml"), 2);
+    for (const char* k : {"b", "c", "d"}) {
+        NumberSpec s = spec;
+        s.key = k;
+        EXPECT_THROW(read_integer(n, s, "f.yaml"), ConfigError) << k;
+    }
+    NumberSpec e = spec;
+    e.key = "e";
+    EXPECT_EQ(read_integer(n, e, "f.yaml"), -3);
+    NumberSpec f = spec;
+    f.key = "f";
+    f.max = 5;
+    EXPECT_THROW(read_integer(n, f, "f.yaml"), ConfigError);  // the range still applies
+    NumberSpec missing{"zz", "", 0, 10, false, 4};
+    EXPECT_EQ(read_integer(n, missing, "f.yaml"), 4);
+}
+
+TEST(ConfigText, PrintableUtf8Only) {
+    EXPECT_EQ(printable_text_problem("roll error bound"), "");
+    EXPECT_EQ(printable_text_problem("Regelfehler \xc2\xb0"), "");  // a degree sign
+    EXPECT_NE(printable_text_problem("a\x01" "b").find("control character 0x01 at position 1"), std::string::npos);
+    EXPECT_NE(printable_text_problem("tab\there").find("control character"), std::string::npos);
+    EXPECT_NE(printable_text_problem("bad \xc3").find("invalid UTF-8"), std::string::npos);  // truncated
+    EXPECT_NE(printable_text_problem("bad \xff").find("invalid UTF-8"), std::string::npos);
+    EXPECT_NE(printable_text_problem("over \xc0\xaf").find("invalid UTF-8"), std::string::npos);  // overlong
+}

@@ -1,0 +1,73 @@
+// Clocks, child processes, output folders and percentiles.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fstream>
+
+#include "hilbench/common/clock.hpp"
+#include "hilbench/common/process.hpp"
+#include "hilbench/common/run_dir.hpp"
+#include "hilbench/common/stats.hpp"
+
+using namespace hilbench;
+
+TEST(Stats, NearestRankPercentile) {
+    std::vector<double> v;
+    for (int i = 100; i >= 1; --i) v.push_back(i);  // unsorted on purpose
+    EXPECT_DOUBLE_EQ(stats::percentile(v, 0.5), 50);
+    EXPECT_DOUBLE_EQ(stats::percentile(v, 0.99), 99);
+    EXPECT_DOUBLE_EQ(stats::percentile(v, 1.0), 100);
+    EXPECT_DOUBLE_EQ(stats::percentile({7}, 0.999), 7);
+    EXPECT_DOUBLE_EQ(stats::percentile({}, 0.5), 0);
+}
+
+TEST(Clock, MonotonicDoesNotGoBack) {
+    const auto a = clock::monotonic_ns();
+    const auto b = clock::monotonic_ns();
+    EXPECT_LE(a, b);
+    EXPECT_GT(clock::realtime_ns(), 1'600'000'000LL * 1'000'000'000LL);  // after 2020: the wall clock
+}
+
+TEST(Process, SpawnExitStatusAndOutputFile) {
+    char t[] = "/tmp/hil-proc.XXXXXX";
+    const std::string dir = ::mkdtemp(t);
+    const auto r = process::spawn({"/bin/sh", "-c", "echo out; echo err >&2; exit 3"}, dir + "/log.txt");
+    ASSERT_GT(r.pid, 0);
+    const int st = process::wait_for(r.pid);
+    EXPECT_TRUE(WIFEXITED(st));
+    EXPECT_EQ(WEXITSTATUS(st), 3);
+    std::ifstream in(dir + "/log.txt");
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(text, "out\nerr\n");
+    const auto missing = process::spawn({"/nonexistent/program"});
+    EXPECT_EQ(missing.pid, -1);
+    EXPECT_NE(missing.error, 0);
+    std::system(("rm -rf " + dir).c_str());
+}
+
+TEST(Process, StopEndsAChildThatIgnoresSigterm) {
+    const auto r = process::spawn({"/bin/sh", "-c", "trap '' TERM; sleep 30"});
+    ASSERT_GT(r.pid, 0);
+    process::stop(r.pid, 0.2);  // SIGTERM ignored: SIGKILL after the grace time, and reaped
+    int st = 0;
+    EXPECT_FALSE(process::exited(r.pid, st));  // already reaped: nothing left to wait for
+}
+
+TEST(RunDir, HoldsRunAndCreate) {
+    char t[] = "/tmp/hil-rundir.XXXXXX";
+    const std::string dir = ::mkdtemp(t);
+    const char* markers[] = {"summary.json", "signals.csv", nullptr};
+    EXPECT_FALSE(run_dir::holds_run(dir, markers));
+    std::ofstream(dir + "/signals.csv") << "t_s\n";
+    EXPECT_TRUE(run_dir::holds_run(dir, markers));
+    std::string err;
+    EXPECT_TRUE(run_dir::create(dir + "/a/b", err, "plots")) << err;
+    EXPECT_EQ(::access((dir + "/a/b/plots").c_str(), F_OK), 0);
+    EXPECT_FALSE(run_dir::create(dir + "/signals.csv", err));
+    EXPECT_NE(err.find("not a directory"), std::string::npos);
+    const std::string name = run_dir::default_name("demo");
+    EXPECT_EQ(name.rfind("out/demo-", 0), 0u);
+    EXPECT_EQ(name.size(), std::string("out/demo-20261215-001500").size());
+    std::system(("rm -rf " + dir).c_str());
+}
