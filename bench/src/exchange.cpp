@@ -6,16 +6,58 @@
 
 namespace hilbench::bench {
 
+namespace {
+
+constexpr std::uint32_t bit(can::Msg m) { return 1u << static_cast<unsigned>(m); }
+
+}  // namespace
+
+bool AnswerCollector::complete(const StepRequest& req, const StepAnswer& a) {
+    const auto has = [&](can::Msg m, bool seen) { return seen || (a.lost_mask & bit(m)) != 0; };
+    return has(can::Msg::kCtrlMotorsA, a.got_a) && has(can::Msg::kCtrlMotorsB, a.got_b) &&
+           has(can::Msg::kCtrlStatus, a.status_seen) && (!req.expects_dob || has(can::Msg::kCtrlDob, a.dob_seen)) &&
+           (!req.expects_autotune || has(can::Msg::kCtrlAutotune, a.autotune_seen));
+}
+
+void AnswerCollector::absorb_losses(const StepRequest& req, StepAnswer& a) {
+    for (const auto& l : bus_.take_rx_losses()) {
+        if (l.counter == req.counter) a.lost_mask |= bit(l.msg);
+    }
+}
+
 bool AnswerCollector::collect(const StepRequest& req, plant::RotorVec& esc_cmd, StepAnswer& a, std::string& error) {
     for (int i = 0; i < 6; ++i) a.motors[i] = esc_cmd(i);
+    const bool pure = p_.pure_lockstep();
+    if (pure && bus_.take_sync_lost()) {
+        // The injector destroyed this step's SYNC: the controller will not
+        // answer, and the bench knows it at once.
+        a.sync_lost = true;
+        return true;
+    }
     const auto deadline = p_.deadline(req.period_end);
-    while (!p_.ends_when_answered() || a.got < req.expected_frames) {
+    // Pure lockstep reads in short slices so that a frame the injector holds
+    // back (reorder) is released, and losses are seen, without waiting for
+    // the give-up deadline.
+    const auto slice = std::chrono::microseconds(pure ? 10'000 : 1'000'000'000);
+    for (;;) {
+        if (pure) {
+            absorb_losses(req, a);
+            if (complete(req, a)) break;
+        } else if (p_.ends_when_answered() && a.got >= req.expected_frames) {
+            break;
+        }
         const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - SteadyClock::now());
-        if (left.count() <= 0) break;
+        if (left.count() <= 0) {
+            a.gave_up = pure;
+            break;
+        }
         can::Frame f;
         can::RxMeta m;
-        const can::TransportStatus st = bus_.receive(f, m, left);
-        if (st == can::TransportStatus::kTimeout) break;
+        const can::TransportStatus st = bus_.receive(f, m, std::min(left, slice));
+        if (st == can::TransportStatus::kTimeout) {
+            if (!pure) break;
+            continue;
+        }
         if (st == can::TransportStatus::kErrorFrame) {
             rec_.error_frames++;
             continue;
@@ -93,6 +135,7 @@ void AnswerCollector::on_message(const StepRequest& req, const can::Message& msg
             break;
         case can::Msg::kCtrlAutotune:
             rec_.autotune.on_report(req.t_s, msg.autotune);
+            a.autotune_seen = true;
             ++a.got;
             break;
         default: break;  // a bench message (our own echo): not an answer

@@ -1,9 +1,15 @@
 #pragma once
 // One step's wait for the controller's answer (MOTORS_A, MOTORS_B, STATUS,
-// and DOB / AUTOTUNE when the controller sends them), under one of two
+// and DOB / AUTOTUNE when the controller sends them), under one of three
 // policies:
-//   lockstep  wait until every expected frame of this step is in, or until
-//             answer_timeout_s of wall time has passed;
+//   lockstep (wait, the default)  the plant never advances without this
+//             step's answer: wait until every expected frame is in or known
+//             lost (the bench's own fault injector destroyed it, so it
+//             cannot come). Wall time only decides when to give up:
+//             after silence_timeout_s the run ends as "controller silent".
+//   lockstep (hold)  on_missing_answer: hold, for modelling a lossy
+//             free-running link: wait at most answer_timeout_s of wall time,
+//             then hold the last commands and advance.
 //   realtime  read until the period's CLOCK_MONOTONIC deadline, whatever
 //             arrives, and apply the latest motor commands even when they
 //             answer an earlier step (zero-order hold).
@@ -14,6 +20,7 @@
 
 #include "hilbench/can_protocol/codec.hpp"
 #include "hilbench/can_protocol/transport.hpp"
+#include "faults.hpp"
 #include "hilbench/plant_model/hexacopter.hpp"
 #include "run_record.hpp"
 
@@ -30,6 +37,25 @@ public:
     [[nodiscard]] virtual bool ends_when_answered() const = 0;
     // Whether late motor frames (answers to an earlier step) are applied.
     [[nodiscard]] virtual bool applies_late_commands() const = 0;
+    // Whether frames the fault injector destroyed count as accounted for
+    // (the step does not wait for them), and reaching the deadline means the
+    // controller went silent.
+    [[nodiscard]] virtual bool pure_lockstep() const { return false; }
+};
+
+class LockstepWaitPolicy final : public ExchangePolicy {
+public:
+    explicit LockstepWaitPolicy(double silence_timeout_s)
+        : timeout_(std::chrono::microseconds(static_cast<long>(silence_timeout_s * 1e6))) {}
+    [[nodiscard]] SteadyClock::time_point deadline(SteadyClock::time_point) const override {
+        return SteadyClock::now() + timeout_;
+    }
+    [[nodiscard]] bool ends_when_answered() const override { return true; }
+    [[nodiscard]] bool applies_late_commands() const override { return false; }
+    [[nodiscard]] bool pure_lockstep() const override { return true; }
+
+private:
+    std::chrono::microseconds timeout_;
 };
 
 class LockstepPolicy final : public ExchangePolicy {
@@ -60,6 +86,7 @@ struct StepRequest {
     std::uint8_t counter = 0;
     std::int64_t t_send_ns = 0;  // CLOCK_REALTIME, comparable with receive timestamps
     int expected_frames = 3;
+    bool expects_dob = false, expects_autotune = false;  // which frames expected_frames counts
     SteadyClock::time_point period_end;
 };
 
@@ -73,12 +100,18 @@ struct StepAnswer {
     bool dob_seen = false;
     std::uint8_t faults = 0;
     bool status_seen = false;
+    bool autotune_seen = false;
+    // Pure lockstep: frames of this step known lost (bit per can::Msg), the
+    // step's SYNC known lost (no answer will come), and the wall-clock give-up.
+    std::uint32_t lost_mask = 0;
+    bool sync_lost = false;
+    bool gave_up = false;
     [[nodiscard]] bool answered() const { return got_a && got_b; }
 };
 
 class AnswerCollector {
 public:
-    AnswerCollector(const ExchangePolicy& policy, can::Transport& bus, RunRecord& rec) : p_(policy), bus_(bus), rec_(rec) {}
+    AnswerCollector(const ExchangePolicy& policy, FaultInjector& bus, RunRecord& rec) : p_(policy), bus_(bus), rec_(rec) {}
     // Waits for req's answer. esc_cmd holds the commands applied now; under
     // the realtime policy late commands are written into it at once. False
     // with `error` set when the transport fails.
@@ -87,8 +120,12 @@ public:
 private:
     void on_message(const StepRequest& req, const can::Message& msg, const can::RxMeta& m, plant::RotorVec& esc_cmd,
                     StepAnswer& a);
+    // Pure lockstep: records the injector's losses of this step's frames.
+    void absorb_losses(const StepRequest& req, StepAnswer& a);
+    // Every expected frame of the step received or known lost.
+    [[nodiscard]] static bool complete(const StepRequest& req, const StepAnswer& a);
     const ExchangePolicy& p_;
-    can::Transport& bus_;
+    FaultInjector& bus_;
     RunRecord& rec_;
 };
 

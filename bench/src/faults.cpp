@@ -126,12 +126,41 @@ can::TransportStatus FaultInjector::emit(const can::Frame& f, double delay_s) {
     return inner_.send(f);
 }
 
+std::vector<FaultInjector::Loss> FaultInjector::take_rx_losses() {
+    std::vector<Loss> out;
+    out.swap(rx_losses_);
+    return out;
+}
+
+bool FaultInjector::take_sync_lost() {
+    const bool l = sync_lost_;
+    sync_lost_ = false;
+    return l;
+}
+
+void FaultInjector::note_loss(const can::Frame& original, bool to_controller, bool still_decodes) {
+    if (still_decodes) return;  // a corruption the CRC missed: the frame still arrives as a (wrong) message
+    can::Message m;
+    if (can::decode(original, m) != can::CodecStatus::kOk) return;  // not a protocol frame: nothing waits for it
+    if (to_controller) {
+        if (m.msg == can::Msg::kBenchSync) sync_lost_ = true;
+    } else {
+        rx_losses_.push_back({m.msg, m.counter});
+    }
+}
+
 can::TransportStatus FaultInjector::send(const can::Frame& in) {
     if (const auto st = release_due_tx(); st != can::TransportStatus::kOk) return st;
     can::Frame f = in;
+    const std::uint64_t corrupted_before = corrupted;
     const Verdict v = mangle(f, true);
     if (!v.pass) {
+        note_loss(in, true, false);
         return can::TransportStatus::kOk;  // lost on the wire: the sender cannot tell
+    }
+    if (corrupted != corrupted_before) {
+        can::Message m;
+        note_loss(in, true, can::decode(f, m) == can::CodecStatus::kOk);
     }
     if (v.hold && !tx_held_) {
         tx_held_ = f;  // the next frame overtakes it
@@ -205,8 +234,17 @@ can::TransportStatus FaultInjector::receive(can::Frame& f, can::RxMeta& m, std::
         if (st != can::TransportStatus::kOk) {
             return st;
         }
+        const can::Frame original = f;
+        const std::uint64_t corrupted_before = corrupted;
         const Verdict v = mangle(f, false);
-        if (!v.pass) continue;  // dropped before the bench saw it; keep waiting within the deadline
+        if (!v.pass) {
+            note_loss(original, false, false);
+            continue;  // dropped before the bench saw it; keep waiting within the deadline
+        }
+        if (corrupted != corrupted_before) {
+            can::Message seen;
+            note_loss(original, false, can::decode(f, seen) == can::CodecStatus::kOk);
+        }
         if (v.delay_s > 0 || !rx_delayed_.empty()) {
             rx_delayed_.push_back({f, m, Clock::now() + std::chrono::nanoseconds(static_cast<long long>(v.delay_s * 1e9))});
             if (v.duplicate) rx_delayed_.push_back(rx_delayed_.back());

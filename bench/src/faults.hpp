@@ -43,6 +43,21 @@ public:
     std::uint64_t dropped = 0, duplicated = 0, corrupted = 0, silenced = 0, delayed = 0, reordered = 0;
     [[nodiscard]] InjectedCounts counts() const { return {dropped, duplicated, corrupted, silenced, delayed, reordered}; }
 
+    // What the injector itself destroyed, so that a lockstep step never waits
+    // for a frame the bench knows will not come. A protocol frame the
+    // injector dropped, silenced or corrupted beyond recognition, by message
+    // and alive counter, in order.
+    struct Loss {
+        can::Msg msg;
+        std::uint8_t counter;
+    };
+    // Losses towards the bench since the last call.
+    std::vector<Loss> take_rx_losses();
+    // True when a BENCH_SYNC sent since the last call was lost on its way to
+    // the controller (dropped, or corrupted so that it no longer decodes):
+    // that step will not be answered.
+    bool take_sync_lost();
+
 private:
     using Clock = std::chrono::steady_clock;
     struct Active {
@@ -72,6 +87,9 @@ private:
     std::deque<Timed> tx_delayed_, rx_delayed_;
     std::optional<can::Frame> tx_held_;
     std::optional<std::pair<can::Frame, can::RxMeta>> rx_held_;
+    std::vector<Loss> rx_losses_;
+    bool sync_lost_ = false;
+    void note_loss(const can::Frame& original, bool to_controller, bool still_decodes);
 };
 
 // Plant faults (rotor efficiency and failure, payload, sensor bias), each

@@ -14,7 +14,8 @@ constexpr double kRad2Deg = 180.0 / std::numbers::pi;
 
 std::unique_ptr<ExchangePolicy> make_policy(const Scenario& s) {
     if (s.mode == Scenario::Mode::kRealtime) return std::make_unique<RealtimePolicy>();
-    return std::make_unique<LockstepPolicy>(s.answer_timeout_s);
+    if (s.on_missing_answer == Scenario::OnMissingAnswer::kHold) return std::make_unique<LockstepPolicy>(s.answer_timeout_s);
+    return std::make_unique<LockstepWaitPolicy>(s.silence_timeout_s);
 }
 
 can::Mode mode_for(Scenario::Control c) {
@@ -54,8 +55,8 @@ RunLoop::RunLoop(const Scenario& s, const plant::VehicleParameters& vp, const no
     in_.esc_cmd = plant::RotorVec::Constant(hover_cmd_);
     // MOTORS_A, MOTORS_B and STATUS always; DOB from the SMC-DOB controller;
     // AUTOTUNE during the relay test.
-    expected_frames_ = (gains.kind == node::ControllerKind::kSmcDobPid ? 4 : 3) +
-                       (s.control == Scenario::Control::kRelayAutotune ? 1 : 0);
+    expects_dob_ = gains.kind == node::ControllerKind::kSmcDobPid;
+    expected_frames_ = (expects_dob_ ? 4 : 3) + (s.control == Scenario::Control::kRelayAutotune ? 1 : 0);
     n_steps_ = std::lround(s.duration_s / s.dt_s);
     realtime_ = s.mode == Scenario::Mode::kRealtime;
     period_ = std::chrono::nanoseconds(static_cast<long long>(s.dt_s * 1e9));
@@ -142,6 +143,13 @@ void RunLoop::send_flood() {
 }
 
 void RunLoop::settle(const StepAnswer& a, double t) {
+    if (a.gave_up) {
+        // Pure lockstep: the plant does not advance without the answer; after
+        // silence_timeout_s of wall time the run ends here.
+        cause_ = "controller silent: no answer to step " + std::to_string(std::lround(t / s_.dt_s)) + " (t = " +
+                 std::to_string(t) + " s) within " + std::to_string(s_.silence_timeout_s) + " s of wall time";
+        return;
+    }
     if (a.status_seen) last_faults_ = a.faults;
     if (a.dob_seen) std::copy(a.dhat_Nm, a.dhat_Nm + 3, dhat_);
     if (a.answered()) {
@@ -197,6 +205,8 @@ RunLoop::Outcome RunLoop::step(long k) {
     req.step = static_cast<std::uint32_t>(k);
     req.counter = can::counter_for_step(req.step);
     req.expected_frames = expected_frames_;
+    req.expects_dob = expects_dob_;
+    req.expects_autotune = s_.control == Scenario::Control::kRelayAutotune;
     req.period_end = period_end_;
     if (!send_sensor_set(req, meas, ref)) return Outcome::kInfrastructure;
     send_flood();
@@ -205,6 +215,7 @@ RunLoop::Outcome RunLoop::step(long k) {
     if (!collector_.collect(req, in_.esc_cmd, a, cause_)) return Outcome::kInfrastructure;
     if (a.answered()) rec_.latency_us.push_back(static_cast<double>(a.t_answer_ns - req.t_send_ns) / 1e3);
     settle(a, t);
+    if (a.gave_up) return Outcome::kStop;  // the plant stays at t: nothing is recorded for this step
 
     const plant::StepResult r = plant_.step(s_.dt_s, in_);
     record(t, ref, r, a.answered());

@@ -72,6 +72,7 @@ private:
 
     can::Mode run_mode_ = can::Mode::kRun;
     int expected_frames_ = 3;
+    bool expects_dob_ = false;
     long n_steps_ = 0;
     bool realtime_ = false;
     std::chrono::nanoseconds period_{0};

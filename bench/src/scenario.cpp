@@ -351,6 +351,25 @@ void read_checks(const YAML::Node& root, const std::string& file, Scenario& s) {
     }
 }
 
+void read_lockstep_policy(const YAML::Node& root, const std::string& path, Scenario& s) {
+    const std::string m = config::read_string(root, "on_missing_answer", "wait", false, path);
+    if (m == "wait") s.on_missing_answer = Scenario::OnMissingAnswer::kWait;
+    else if (m == "hold") s.on_missing_answer = Scenario::OnMissingAnswer::kHold;
+    else throw error_at(root["on_missing_answer"], path, "on_missing_answer", "expected wait or hold");
+    const bool hold = s.on_missing_answer == Scenario::OnMissingAnswer::kHold;
+    // Each timeout belongs to one policy: giving the other is a contradiction
+    // the file should not carry silently.
+    if (root["answer_timeout_s"] && !hold) {
+        throw error_at(root["answer_timeout_s"], path, "answer_timeout_s",
+                       "applies only with on_missing_answer: hold (a lockstep step waits for its answer by default)");
+    }
+    if (root["silence_timeout_s"] && hold) {
+        throw error_at(root["silence_timeout_s"], path, "silence_timeout_s", "applies only with on_missing_answer: wait");
+    }
+    s.answer_timeout_s = read_number(root, NumberSpec{"answer_timeout_s", "s", 1e-3, 60, false, 0.5}, path);
+    s.silence_timeout_s = read_number(root, NumberSpec{"silence_timeout_s", "s", 0.1, 3600, false, 10}, path);
+}
+
 void read_references(const YAML::Node& root, const std::string& path, Scenario& s) {
     const YAML::Node refs = root["references"];
     if (!refs) return;
@@ -455,7 +474,7 @@ Scenario load_scenario(const std::string& path) {
     static const char* const keys[] = {"name", "description", "expect", "vehicle", "controller", "mode", "duration_s",
                                        "control_period_s", "answer_timeout_s", "silence_limit_periods", "references",
                                        "disturbances", "faults", "sensors", "can_faults", "checks", "control",
-                                       "autotune", nullptr};
+                                       "autotune", "on_missing_answer", "silence_timeout_s", nullptr};
     reject_unknown_keys(root, keys, path, "the scenario");
     Scenario s;
     s.path = path;
@@ -493,7 +512,7 @@ Scenario load_scenario(const std::string& path) {
     }
     s.duration_s = read_number(root, NumberSpec{"duration_s", "s", 0.01, 86400, true, 0}, path);
     s.dt_s = read_number(root, NumberSpec{"control_period_s", "s", 1e-4, 0.1, false, 0.008}, path);
-    s.answer_timeout_s = read_number(root, NumberSpec{"answer_timeout_s", "s", 1e-3, 60, false, 0.5}, path);
+    read_lockstep_policy(root, path, s);
     s.silence_limit_periods =
         static_cast<int>(read_integer(root, NumberSpec{"silence_limit_periods", "periods", 1, 1e6, false, 50}, path));
 

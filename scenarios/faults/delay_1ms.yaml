@@ -5,7 +5,6 @@ expect: pass
 vehicle: ../../plant_model/vehicles/f550.yaml
 controller: {kind: smc_dob_pid, gains: ../../controller_under_test/gains/paper_smc_dob_pid.yaml}
 duration_s: 3
-answer_timeout_s: 0.05
 references:
   roll_deg: [[0, 0], [1, 5]]
 can_faults:

@@ -5,6 +5,12 @@ name: node_restarted
 vehicle: ../../../plant_model/vehicles/f550.yaml
 controller: {kind: smc_dob_pid, gains: ../../../controller_under_test/gains/paper_smc_dob_pid.yaml}
 duration_s: 12
+# A restarted node has not seen the step its predecessor was answering, so a
+# waiting lockstep would wait for ever: this test models the lossy link
+# (on_missing_answer: hold) and asserts detection and recovery. A restart
+# that leaves the run identical needs the bench to replay the history to the
+# new node (open: docs/reliability.md).
+on_missing_answer: hold
 answer_timeout_s: 0.02
 silence_limit_periods: 1500
 references:

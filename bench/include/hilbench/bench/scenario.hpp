@@ -84,7 +84,14 @@ struct Scenario {
     double autotune_beta = 4;  // eq. (23) performance parameter for the gains the bench derives
     double duration_s = 10;
     double dt_s = 0.008;
-    double answer_timeout_s = 0.5;  // lockstep: per-step wait for the motor frames
+    // Lockstep: what a step does when the controller's answer is missing.
+    // kWait (default): the plant never advances without the answer; steps go
+    // unanswered only through the scenario's own can_faults, which the bench
+    // knows at once. kHold: wait at most answer_timeout_s of wall time, then
+    // hold the last commands and advance (a lossy free-running link).
+    enum class OnMissingAnswer { kWait, kHold } on_missing_answer = OnMissingAnswer::kWait;
+    double silence_timeout_s = 10;   // lockstep wait: wall time without the answer that ends the run
+    double answer_timeout_s = 0.5;   // lockstep hold: per-step wait for the motor frames
     int silence_limit_periods = 50;  // consecutive unanswered steps that end the run
     std::vector<StepPoint> roll_ref, pitch_ref, yaw_rate_ref, throttle_ref;
     std::vector<StepPoint> roll_rate_ref, pitch_rate_ref;  // rad/s, control: rate
