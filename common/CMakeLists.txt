@@ -7,4 +7,4 @@
 hilbench_library(config SOURCES src/config_error.cpp)
 target_link_libraries(hilbench_config PUBLIC yaml-cpp)
 
-hilbench_library(common SOURCES src/process.cpp src/stop_signal.cpp src/run_dir.cpp src/stats.cpp)
+hilbench_library(common SOURCES src/process.cpp src/stop_signal.cpp src/run_dir.cpp src/stats.cpp src/quantiles.cpp)

@@ -1,6 +1,9 @@
 #pragma once
-// A scenario's checks against what a run recorded, and the verdict. Pure
-// functions of (scenario, record): no I/O, no clock.
+// A scenario's checks against what a run recorded, and the verdict. The
+// checks see the rows as they stream (CheckSet::add, once per period, in
+// memory bounded by the checks' own windows, not by the run's length) and
+// the counters at the end (CheckSet::finish). No I/O, no clock.
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -19,7 +22,35 @@ struct CheckOutcome {
     std::string detail;
 };
 
-std::vector<CheckOutcome> evaluate(const Scenario& s, const RunRecord& r);
+// The running state of one row-based check.
+struct CheckState {
+    // mse, max_abs_error, motor_limit
+    double sum = 0, max = 0;
+    long n = 0;
+    // overshoot, settling_time, steady_state_error: the first reference step
+    // in the window, and the span of rows that hold its new reference.
+    bool have_prev = false, found = false, closed = false;
+    double prev_ref = 0, before = 0, after = 0, t0 = 0, t_last = 0;
+    long span_rows = 0;
+    double peak = 0;
+    bool pending_next = false;  // the latest span row was outside the band
+    double t_after_out = 0;     // time of the row after the last one outside
+    std::deque<std::pair<double, double>> tail;  // (t, |deviation|) over the last 0.5 s of the span
+};
+
+class CheckSet {
+public:
+    explicit CheckSet(const Scenario& s);
+    void add(const Row& r);
+    [[nodiscard]] std::vector<CheckOutcome> finish(const RunRecord& r) const;
+
+private:
+    const Scenario& s_;
+    std::vector<CheckState> st_;
+};
+
+// All rows at once (tests, and anything that holds rows anyway).
+std::vector<CheckOutcome> evaluate(const Scenario& s, const std::vector<Row>& rows, const RunRecord& r);
 
 struct Verdict {
     std::string verdict;  // pass | fail

@@ -1,5 +1,7 @@
 #include "report.hpp"
 
+#include <sys/resource.h>
+
 #include <nlohmann/json.hpp>
 #include <numbers>
 
@@ -9,12 +11,25 @@
 
 namespace hilbench::bench {
 
-Report::Report(const Scenario& s, OutputContext o) : s_(s), o_(std::move(o)), csv_(o_.out_dir + "/signals.csv") {}
+Report::Report(const Scenario& s, OutputContext o)
+    : s_(s), o_(std::move(o)), csv_(o_.out_dir + "/signals.csv"), checks_(s) {}
 
+// The row is written and folded into the checks and the whole-run figures;
+// it is not kept (memory does not grow with the run's length).
 void Report::add_row(const Row& r) {
-    rec_.rows.push_back(r);
+    rec_.rows.add(r);
+    checks_.add(r);
     csv_.write(r);
 }
+
+namespace {
+
+std::int64_t max_rss_kB() {
+    rusage u{};
+    return getrusage(RUSAGE_SELF, &u) == 0 ? static_cast<std::int64_t>(u.ru_maxrss) : 0;
+}
+
+}  // namespace
 
 Summary Report::base_summary() const {
     Summary j;
@@ -72,7 +87,8 @@ void Report::write_autotune() const {
 
 Verdict Report::finish(const std::string& early_stop_cause) {
     csv_.close();
-    const auto checks = evaluate(s_, rec_);
+    rec_.max_rss_kB = max_rss_kB();
+    const auto checks = checks_.finish(rec_);
     const Verdict v = decide(checks, early_stop_cause);
     const std::string plots_note = write_plots(o_.out_dir, o_.plots);
     write_autotune();

@@ -41,6 +41,7 @@ private:
     OutputContext o_;
     RunRecord rec_;
     SignalsCsv csv_;
+    CheckSet checks_;
 };
 
 }  // namespace hilbench::bench

@@ -61,6 +61,9 @@ RunLoop::RunLoop(const Scenario& s, const plant::VehicleParameters& vp, const no
     realtime_ = s.mode == Scenario::Mode::kRealtime;
     period_ = std::chrono::nanoseconds(static_cast<long long>(s.dt_s * 1e9));
     run_mode_ = mode_for(s.control);
+    // Known before the first period, so that fault detection is measured as
+    // the statuses stream.
+    rec_.fault_start_s = std::min(bus_.first_fault_start_s(), sensor_faults_.first_start_s());
 }
 
 void RunLoop::prepare() {
@@ -75,7 +78,7 @@ void RunLoop::realtime_tick() {
     period_end_ += period_;
     const auto now = SteadyClock::now();
     // How late this period started against its deadline: the bench's own jitter.
-    rec_.period_lateness_us.push_back(std::chrono::duration<double, std::micro>(now - (period_end_ - period_)).count());
+    rec_.period_lateness_us.add(std::chrono::duration<double, std::micro>(now - (period_end_ - period_)).count());
     if (now > period_end_) rec_.deadline_misses++;  // the bench itself overran this period
 }
 
@@ -213,7 +216,7 @@ RunLoop::Outcome RunLoop::step(long k) {
 
     StepAnswer a;
     if (!collector_.collect(req, in_.esc_cmd, a, cause_)) return Outcome::kInfrastructure;
-    if (a.answered()) rec_.latency_us.push_back(static_cast<double>(a.t_answer_ns - req.t_send_ns) / 1e3);
+    if (a.answered()) rec_.add_latency(static_cast<double>(a.t_answer_ns - req.t_send_ns) / 1e3);
     settle(a, t);
     if (a.gave_up) return Outcome::kStop;  // the plant stays at t: nothing is recorded for this step
 

@@ -6,12 +6,14 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "hilbench/can_protocol/codec.hpp"
+#include "hilbench/common/quantiles.hpp"
 
 namespace hilbench::bench {
 
@@ -56,8 +58,36 @@ struct AutotuneRecord {
     void on_report(double t_s, const can::AutotuneReport& r);
 };
 
+// Whole-run figures of the rows, accumulated as they stream (signals.csv
+// holds the rows themselves; nothing keeps them in memory).
+struct RowStats {
+    std::uint64_t cycles = 0;
+    double last_t_s = 0;
+    double sq_err_deg2[2] = {0, 0};    // roll, pitch (wrapped to +-180 deg)
+    double sq_err_dps2[3] = {0, 0, 0};  // p, q against p*, q*; r against the yaw-rate reference
+    double max_motor = 0;
+    void add(const Row& r) {
+        ++cycles;
+        last_t_s = r.t_s;
+        for (int a = 0; a < 2; ++a) {
+            const double e = wrap_error_deg(r.euler_deg[a] - r.ref_deg[a]);
+            sq_err_deg2[a] += e * e;
+        }
+        const double d[3] = {r.rate_dps[0] - r.rate_ref_dps[0], r.rate_dps[1] - r.rate_ref_dps[1],
+                             r.rate_dps[2] - r.ref_deg[2]};
+        for (int a = 0; a < 3; ++a) sq_err_dps2[a] += d[a] * d[a];
+        for (double m : r.motor) max_motor = std::max(max_motor, m);
+    }
+};
+
+// Sensor-to-command latency histogram of the summary: bin upper edges, us.
+inline constexpr double kLatencyEdgesUs[] = {50, 100, 200, 500, 1000, 2000, 5000, 10000, 20000,
+                                             std::numeric_limits<double>::infinity()};
+inline constexpr std::size_t kLatencyBins = std::size(kLatencyEdgesUs);
+
+// What one run measured, in memory that does not grow with its length.
 struct RunRecord {
-    std::vector<Row> rows;
+    RowStats rows;
 
     // Loop counters.
     std::uint64_t frames_tx = 0, frames_rx = 0;
@@ -72,17 +102,29 @@ struct RunRecord {
     InjectedCounts injected;
     int max_consecutive_lost = 0;
 
-    std::vector<double> latency_us;          // sensor set sent to last motor frame, per answered step
-    std::vector<double> period_lateness_us;  // realtime: start of each period after its deadline
+    // Sensor set sent to last motor frame, per answered step: percentiles to
+    // 1 % (stats::StreamingQuantiles) and the exact coarse histogram.
+    stats::StreamingQuantiles latency_us;
+    std::array<std::uint64_t, kLatencyBins> latency_bins{};
+    stats::StreamingQuantiles period_lateness_us;  // realtime: start of each period after its deadline
+    void add_latency(double us) {
+        latency_us.add(us);
+        std::size_t b = 0;
+        while (us > kLatencyEdgesUs[b]) ++b;
+        ++latency_bins[b];
+    }
 
-    // STATUS frames: the largest reported compute time, and when a
-    // detection flag was up.
+    // STATUS frames: the largest reported compute time, and the first time
+    // a detection flag was up at or after the first injected fault.
     std::uint16_t max_compute_us = 0;
-    std::vector<double> fault_status_times_s;
+    double first_fault_status_s = -1;
     AutotuneRecord autotune;
 
-    double fault_start_s = std::numeric_limits<double>::infinity();  // first injected CAN or sensor fault
+    // First injected CAN or sensor fault: known from the scenario before the
+    // run starts (infinity without one).
+    double fault_start_s = std::numeric_limits<double>::infinity();
     double wall_s = 0;
+    std::int64_t max_rss_kB = 0;  // peak RSS of the bench process at the end (getrusage)
     std::vector<std::string> warnings;
     std::vector<std::pair<std::string, std::string>> realtime_options;  // what was asked, and what happened
 
@@ -90,7 +132,9 @@ struct RunRecord {
     static constexpr std::uint8_t kDetectionFlags = 0x3F;
     void on_status(double t_s, const can::Status& s) {
         max_compute_us = std::max(max_compute_us, s.compute_time_us);
-        if ((s.faults & kDetectionFlags) != 0) fault_status_times_s.push_back(t_s);
+        if ((s.faults & kDetectionFlags) != 0 && first_fault_status_s < 0 && t_s + 1e-9 >= fault_start_s) {
+            first_fault_status_s = t_s;
+        }
     }
     void on_unencodable(double t_s) {
         if (unencodable_frames++ == 0) first_unencodable_s = t_s;

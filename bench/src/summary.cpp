@@ -14,17 +14,8 @@ namespace {
 
 using nlohmann::json;
 
-// Sensor-to-command latency histogram, bin upper edges in us.
-constexpr double kLatencyEdgesUs[] = {50, 100, 200, 500, 1000, 2000, 5000, 10000, 20000,
-                                      std::numeric_limits<double>::infinity()};
-
-Percentiles percentiles(const std::vector<double>& v) {
-    Percentiles p;
-    p.p50 = stats::percentile(v, 0.5);
-    p.p99 = stats::percentile(v, 0.99);
-    p.p999 = stats::percentile(v, 0.999);
-    p.max = v.empty() ? 0 : *std::max_element(v.begin(), v.end());
-    return p;
+Percentiles percentiles(const stats::StreamingQuantiles& q) {
+    return {q.percentile(0.5), q.percentile(0.99), q.percentile(0.999), q.max()};
 }
 
 Percentiles percentiles_from(const json& j) {
@@ -84,6 +75,7 @@ json metrics_json(const Metrics& m) {
     j["sim_s"] = m.sim_s;
     j["wall_s"] = m.wall_s;
     j["realtime_factor"] = m.realtime_factor;
+    j["max_rss_kB"] = m.max_rss_kB;
     return j;
 }
 
@@ -140,6 +132,7 @@ Metrics metrics_from(const json& j) {
     m.sim_s = j.value("sim_s", 0.0);
     m.wall_s = j.value("wall_s", 0.0);
     m.realtime_factor = j.value("realtime_factor", 0.0);
+    m.max_rss_kB = j.value("max_rss_kB", std::int64_t{0});
     return m;
 }
 
@@ -219,26 +212,16 @@ json to_json(const std::vector<std::pair<std::string, std::string>>& options) {
 
 Metrics summarise(const RunRecord& r) {
     Metrics m;
-    double mse[2] = {0, 0};
-    double rate[3] = {0, 0, 0};
-    for (const auto& row : r.rows) {
-        for (int a = 0; a < 2; ++a) {
-            const double e = wrap_error_deg(row.euler_deg[a] - row.ref_deg[a]);
-            mse[a] += e * e;
-        }
-        for (double v : row.motor) m.max_motor_cmd = std::max(m.max_motor_cmd, v);
-        const double d[3] = {row.rate_dps[0] - row.rate_ref_dps[0], row.rate_dps[1] - row.rate_ref_dps[1],
-                             row.rate_dps[2] - row.ref_deg[2]};
-        for (int a = 0; a < 3; ++a) rate[a] += d[a] * d[a];
-    }
-    const double n = r.rows.empty() ? 1.0 : static_cast<double>(r.rows.size());
-    m.mse_roll_deg2 = mse[0] / n;
-    m.mse_pitch_deg2 = mse[1] / n;
-    m.mse_attitude_deg2 = (mse[0] + mse[1]) / (2.0 * n);
-    m.mse_roll_rate_dps2 = rate[0] / n;
-    m.mse_pitch_rate_dps2 = rate[1] / n;
-    m.mse_yaw_rate_dps2 = rate[2] / n;
-    m.cycles = r.rows.size();
+    const RowStats& rs = r.rows;
+    const double n = rs.cycles == 0 ? 1.0 : static_cast<double>(rs.cycles);
+    m.mse_roll_deg2 = rs.sq_err_deg2[0] / n;
+    m.mse_pitch_deg2 = rs.sq_err_deg2[1] / n;
+    m.mse_attitude_deg2 = (rs.sq_err_deg2[0] + rs.sq_err_deg2[1]) / (2.0 * n);
+    m.mse_roll_rate_dps2 = rs.sq_err_dps2[0] / n;
+    m.mse_pitch_rate_dps2 = rs.sq_err_dps2[1] / n;
+    m.mse_yaw_rate_dps2 = rs.sq_err_dps2[2] / n;
+    m.max_motor_cmd = rs.max_motor;
+    m.cycles = rs.cycles;
     m.deadline_misses = r.deadline_misses;
     m.missing_answers = r.missing_answers;
     m.frames_tx = r.frames_tx;
@@ -255,12 +238,7 @@ Metrics summarise(const RunRecord& r) {
     if (!r.period_lateness_us.empty()) m.period_lateness_us = percentiles(r.period_lateness_us);
     m.realtime_options = r.realtime_options;
     m.latency_us = percentiles(r.latency_us);
-    for (double edge : kLatencyEdgesUs) m.latency_histogram.push_back({edge, 0});
-    for (double v : r.latency_us) {
-        std::size_t b = 0;
-        while (v > kLatencyEdgesUs[b]) ++b;
-        ++m.latency_histogram[b].count;
-    }
+    for (std::size_t b = 0; b < kLatencyBins; ++b) m.latency_histogram.push_back({kLatencyEdgesUs[b], r.latency_bins[b]});
     m.controller_compute_us_max = r.max_compute_us;
     m.unencodable_frames = r.unencodable_frames;
     if (r.unencodable_frames > 0) m.first_unencodable_s = r.first_unencodable_s;
@@ -269,9 +247,10 @@ Metrics summarise(const RunRecord& r) {
         m.autotune = AutotuneSummary{a.state == 1 ? "done" : a.state == 2 ? "failed" : "running", a.Kp, a.delay_s,
                                      a.period_s, a.done_at_s};
     }
-    m.sim_s = r.rows.empty() ? 0 : r.rows.back().t_s;
+    m.sim_s = rs.last_t_s;
     m.wall_s = r.wall_s;
     m.realtime_factor = r.wall_s > 0 ? m.sim_s / r.wall_s : 0;
+    m.max_rss_kB = r.max_rss_kB;
     return m;
 }
 

@@ -58,6 +58,7 @@ struct Metrics {
     std::optional<double> first_unencodable_s;
     std::optional<AutotuneSummary> autotune;
     double sim_s = 0, wall_s = 0, realtime_factor = 0;
+    std::int64_t max_rss_kB = 0;  // the bench process's peak resident memory (getrusage), kB
 };
 
 struct Summary {

@@ -34,7 +34,7 @@ normalise_summary() {  # summary.json -> stdout
 import json, sys
 d = json.load(open(sys.argv[1]))
 m = d.get("metrics", {})
-for k in ("wall_s", "realtime_factor", "latency_us", "latency_histogram", "period_lateness_us",
+for k in ("wall_s", "realtime_factor", "max_rss_kB", "latency_us", "latency_histogram", "period_lateness_us",
           "realtime_options", "controller_compute_us_max"):
     m.pop(k, None)
 d.pop("scenario_file", None)  # absolute path of the checkout

@@ -12,13 +12,20 @@ namespace {
 
 constexpr double kTol = 1e-9;
 
+// A run's rows (fed to the streaming checks) and its counters.
+struct SyntheticRun {
+    std::vector<Row> rows;
+    RunRecord rec;
+};
+
 // Rows every 0.1 s from 0.1 to n*0.1 s, all zero.
-RunRecord rows(int n) {
-    RunRecord r;
+SyntheticRun rows(int n) {
+    SyntheticRun r;
     for (int i = 1; i <= n; ++i) {
         Row row;
         row.t_s = 0.1 * i;
         r.rows.push_back(row);
+        r.rec.rows.add(row);
     }
     return r;
 }
@@ -32,17 +39,17 @@ Check check(Check::Kind k, double limit, Check::Axis axis = Check::Axis::kRoll) 
     return c;
 }
 
-CheckOutcome one(const Check& c, const RunRecord& r, double dt_s = 0.1) {
+CheckOutcome one(const Check& c, const SyntheticRun& r, double dt_s = 0.1) {
     Scenario s;
     s.dt_s = dt_s;
     s.checks = {c};
-    return evaluate(s, r).at(0);
+    return evaluate(s, r.rows, r.rec).at(0);
 }
 
 }  // namespace
 
 TEST(Checks, MseOverWindowAndAttitudeAveragesRollAndPitch) {
-    RunRecord r = rows(10);
+    SyntheticRun r = rows(10);
     for (auto& row : r.rows) {
         row.euler_deg[0] = 2.0;   // roll error 2 -> 4 deg^2
         row.euler_deg[1] = -4.0;  // pitch error 4 -> 16 deg^2
@@ -71,7 +78,7 @@ TEST(Checks, MseWithNoSamplesFailsAndSaysSo) {
 }
 
 TEST(Checks, RateAxesReadRatesAgainstRateReferences) {
-    RunRecord r = rows(4);
+    SyntheticRun r = rows(4);
     for (auto& row : r.rows) {
         row.rate_ref_dps[0] = 30;
         row.rate_dps[0] = 27;  // p error -3
@@ -88,7 +95,7 @@ TEST(Checks, RateAxesReadRatesAgainstRateReferences) {
 }
 
 TEST(Checks, MotorLimitIsTheLargestCommand) {
-    RunRecord r = rows(3);
+    SyntheticRun r = rows(3);
     r.rows[1].motor[4] = 0.91;
     auto o = one(check(Check::Kind::kMotorLimit, 0.9), r);
     EXPECT_NEAR(o.value, 0.91, kTol);
@@ -98,8 +105,8 @@ TEST(Checks, MotorLimitIsTheLargestCommand) {
 
 // A 10 deg roll step at t = 1.0 s; the response rises to 12 at 1.2 s, then
 // 10.3 from 1.5 s on.
-RunRecord step_rows() {
-    RunRecord r = rows(30);
+SyntheticRun step_rows() {
+    SyntheticRun r = rows(30);
     for (auto& row : r.rows) {
         const double t = row.t_s + 1e-9;
         row.ref_deg[0] = t >= 1.0 ? 10.0 : 0.0;
@@ -140,51 +147,63 @@ TEST(Checks, StepChecksWithoutAStepFail) {
 }
 
 TEST(Checks, CountersAndLatencyPercentile) {
-    RunRecord r = rows(2);
-    r.deadline_misses = 3;
-    r.max_consecutive_lost = 2;
-    for (int i = 1; i <= 100; ++i) r.latency_us.push_back(i);
+    SyntheticRun r = rows(2);
+    r.rec.deadline_misses = 3;
+    r.rec.max_consecutive_lost = 2;
+    for (int i = 1; i <= 100; ++i) r.rec.add_latency(i);
     EXPECT_NEAR(one(check(Check::Kind::kDeadlineMisses, 3), r).value, 3, kTol);
     EXPECT_TRUE(one(check(Check::Kind::kDeadlineMisses, 3), r).passed);
     EXPECT_FALSE(one(check(Check::Kind::kConsecutiveLost, 1), r).passed);
-    const auto p = one(check(Check::Kind::kLatencyP99, 99), r);
-    EXPECT_NEAR(p.value, 99, kTol);  // nearest rank: the 99th of 100
+    const auto p = one(check(Check::Kind::kLatencyP99, 100), r);
+    EXPECT_NEAR(p.value, 99, 0.99);  // nearest rank, the 99th of 100, to the streaming histogram's 1 %
     EXPECT_TRUE(p.passed);
-    r.latency_us.clear();
+    Check lo = check(Check::Kind::kLatencyP50, 40);
+    lo.lower_bound = true;
+    EXPECT_TRUE(one(lo, r).passed);  // median 50 us is at least 40
+    lo.limit = 60;
+    EXPECT_FALSE(one(lo, r).passed);
+    r.rec.latency_us = hilbench::stats::StreamingQuantiles();
     EXPECT_FALSE(one(check(Check::Kind::kLatencyP99, 1e9), r).passed);  // no answers: no latency to pass
 }
 
 TEST(Checks, FaultDetectedCountsPeriodsFromTheFirstFault) {
-    RunRecord r = rows(2);
-    r.fault_start_s = 1.0;
-    r.fault_status_times_s = {0.5, 1.024};  // 0.5 s is before the fault: ignored
+    SyntheticRun r = rows(2);
+    r.rec.fault_start_s = 1.0;
+    hilbench::can::Status flagged;
+    flagged.faults = hilbench::can::kFaultE2E;
+    r.rec.on_status(0.5, flagged);  // before the fault: ignored
+    r.rec.on_status(1.024, flagged);
+    r.rec.on_status(1.5, flagged);
     auto o = one(check(Check::Kind::kFaultDetected, 3), r, 0.008);
     EXPECT_NEAR(o.value, 3, kTol);
     EXPECT_TRUE(o.passed);
-    r.fault_status_times_s = {0.5};
+    r.rec.first_fault_status_s = -1;
+    hilbench::can::Status saturated;
+    saturated.faults = hilbench::can::kFaultOutputSaturated;  // not a detection flag
+    r.rec.on_status(2.0, saturated);
     o = one(check(Check::Kind::kFaultDetected, 3), r, 0.008);
     EXPECT_EQ(o.detail, "the controller never reported a fault");
-    r.fault_start_s = std::numeric_limits<double>::infinity();
+    r.rec.fault_start_s = std::numeric_limits<double>::infinity();
     o = one(check(Check::Kind::kFaultDetected, 3), r, 0.008);
     EXPECT_EQ(o.detail, "the scenario injects no CAN fault");
     EXPECT_FALSE(o.passed);
 }
 
 TEST(Checks, AutotuneCompleted) {
-    RunRecord r = rows(5);
+    SyntheticRun r = rows(5);
     auto o = one(check(Check::Kind::kAutotuneCompleted, 10), r);
     EXPECT_EQ(o.detail, "the controller sent no CTRL_AUTOTUNE frame");
-    r.autotune.on_report(2.5, hilbench::can::AutotuneReport{hilbench::can::AutotuneState::kRunning, 0, 0, 0});
-    r.autotune.on_report(3.0, hilbench::can::AutotuneReport{hilbench::can::AutotuneState::kDone, 0.97, 0.1, 2.2});
+    r.rec.autotune.on_report(2.5, hilbench::can::AutotuneReport{hilbench::can::AutotuneState::kRunning, 0, 0, 0});
+    r.rec.autotune.on_report(3.0, hilbench::can::AutotuneReport{hilbench::can::AutotuneState::kDone, 0.97, 0.1, 2.2});
     o = one(check(Check::Kind::kAutotuneCompleted, 10), r);
     EXPECT_NEAR(o.value, 3.0, kTol);
     EXPECT_TRUE(o.passed);
-    EXPECT_NEAR(r.autotune.Kp, 0.97, kTol);
+    EXPECT_NEAR(r.rec.autotune.Kp, 0.97, kTol);
 }
 
 TEST(Checks, ExpectFailFlipsAsExpected) {
     Check c = check(Check::Kind::kMotorLimit, 0.1);
-    RunRecord r = rows(1);
+    SyntheticRun r = rows(1);
     r.rows[0].motor[0] = 0.5;
     c.expect_pass = false;
     const auto o = one(c, r);

@@ -18,9 +18,9 @@ TEST(Summary, MetricsFromARecord) {
         row.euler_deg[0] = 2;   // roll error 2
         row.euler_deg[1] = 1;   // pitch error 1
         row.motor[3] = 0.1 * i;
-        r.rows.push_back(row);
+        r.rows.add(row);
     }
-    r.latency_us = {40, 60, 150, 1e6};
+    for (double us : {40.0, 60.0, 150.0, 1e6}) r.add_latency(us);
     r.wall_s = 0.5;
     const Metrics m = summarise(r);
     EXPECT_DOUBLE_EQ(m.mse_roll_deg2, 4);
