@@ -46,10 +46,16 @@ bool AnswerCollector::collect(const StepRequest& req, plant::RotorVec& esc_cmd, 
         } else if (p_.ends_when_answered() && a.got >= req.expected_frames) {
             break;
         }
-        const auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - SteadyClock::now());
+        auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - SteadyClock::now());
         if (left.count() <= 0) {
-            a.gave_up = pure;
-            break;
+            if (!p_.applies_late_commands()) {
+                a.gave_up = pure;
+                break;
+            }
+            // Realtime and already behind this period's deadline: still read
+            // what has arrived (without waiting), or a bench that fell behind
+            // once would never read an answer again and end as "silent".
+            left = std::chrono::microseconds(0);
         }
         can::Frame f;
         can::RxMeta m;

@@ -111,6 +111,10 @@ add_test(NAME bench_node_restarted_vcan COMMAND bash ${ACCEPT} node-restart $<TA
 add_test(NAME bench_iface_down_vcan COMMAND bash ${ACCEPT} iface-down $<TARGET_FILE:hilbench> vcan1 ${SC}/paper/table1_proposed.yaml)
 set_tests_properties(bench_node_stopped_vcan bench_node_restarted_vcan bench_iface_down_vcan PROPERTIES
   LABELS vcan TIMEOUT 300 RESOURCE_LOCK vcan1)
+# Real time: a stopped controller is counted as missing answers (mechanism).
+add_test(NAME bench_realtime_node_stopped_vcan COMMAND bash ${ACCEPT} realtime-stop $<TARGET_FILE:hilbench>
+  $<TARGET_FILE:hilbench_controller_node> vcan1 ${CMAKE_CURRENT_SOURCE_DIR}/data/node_stopped_rt.yaml ${NODE_GAINS})
+set_tests_properties(bench_realtime_node_stopped_vcan PROPERTIES LABELS vcan TIMEOUT 300 RESOURCE_LOCK "vcan0;vcan1")
 
 # No privilege at run time: a run as user nobody with every capability
 # dropped, in process and over vcan0 (the VM runs as root, so it can drop).

@@ -17,6 +17,7 @@
 #   acceptance.sh inputs HILBENCH SCENARIO               inputs nobody shipped: each refused with exit 2 (3 for a missing
 #                                                        interface), a clear message, nothing written, no hang
 #   acceptance.sh realtime HILBENCH IFACE SCENARIO       a realtime run: the counts it reports are consistent (mechanism)
+#   acceptance.sh realtime-stop HILBENCH NODE IFACE SCENARIO GAINS  the node SIGSTOPped 0.5 s in real time: counted as missing answers
 # Every run also checks that nothing was lost: bus.log holds exactly
 # frames_tx + frames_rx lines, and summary.json's verdict matches the exit code.
 set -u
@@ -381,6 +382,28 @@ node-stop|node-restart)
     fi
     nothing_lost "$out" "$cmd"
     [[ $iface != virtual ]] && proof "BenchController.$cmd" "$iface"
+    ;;
+realtime-stop)
+    exe=$1 node=$2 iface=$3 sc=$4 gains=$5
+    out=$work/rs
+    "$node" --iface "$iface" --gains "$gains" >"$work/node.txt" 2>&1 &
+    node_pid=$!
+    ( wait_rows "$out" 200; kill -STOP "$node_pid"; sleep 0.5; kill -CONT "$node_pid" ) &
+    "$exe" run "$sc" --iface "$iface" --controller external --out "$out" --quiet --no-plots >"$work/rs.txt" 2>&1
+    rc=$?
+    kill -TERM "$node_pid" 2>/dev/null
+    wait 2>/dev/null
+    missing=$(json "$out/summary.json" "d['metrics']['missing_answers']" 2>/dev/null)
+    run=$(json "$out/summary.json" "d['metrics']['max_consecutive_lost']" 2>/dev/null)
+    # 0.5 s at 8 ms is 62 periods; at least half of them must be counted (the
+    # stop's edges fall inside periods, and a loaded machine stretches it).
+    if [[ $rc == 0 && ${missing:-0} -ge 31 && ${run:-0} -ge 31 ]]; then
+        ok "realtime, node stopped 0.5 s: exit 0, $missing missing answers counted, $run in a row"
+    else
+        bad "realtime, node stopped 0.5 s: exit $rc, missing_answers '$missing', longest run '$run' (want >= 31)"; cat "$work/rs.txt" "$work/node.txt"
+    fi
+    nothing_lost "$out" realtime-stop
+    proof BenchRealtime.stopped "$iface"
     ;;
 iface-down)
     exe=$1 iface=$2 sc=$3

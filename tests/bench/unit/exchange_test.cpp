@@ -174,3 +174,22 @@ TEST(HoldLockstep, TheOldPolicyGivesUpAfterItsAnswerTimeoutAndHolds) {
     EXPECT_FALSE(a.gave_up);  // not silence: the step holds and the run goes on
     EXPECT_FALSE(a.answered());
 }
+
+TEST(Realtime, ABenchBehindItsDeadlineStillReadsWhatArrived) {
+    FakeBus bus;
+    const std::vector<CanFault> none;
+    FaultInjector inj(bus, none);
+    RunRecord rec;
+    const RealtimePolicy policy;
+    AnswerCollector c(policy, inj, rec);
+    answer(bus, 4, 0.66);
+    plant::RotorVec esc = plant::RotorVec::Constant(0.4);
+    StepAnswer a;
+    std::string err;
+    StepRequest req = request(4);
+    req.period_end = SteadyClock::now() - std::chrono::milliseconds(300);  // 300 ms late already
+    ASSERT_TRUE(c.collect(req, esc, a, err));
+    EXPECT_TRUE(a.answered());
+    EXPECT_DOUBLE_EQ(a.motors[0], 0.66);
+    EXPECT_TRUE(bus.inbox.empty());  // everything that had arrived was read
+}
