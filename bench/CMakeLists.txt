@@ -3,7 +3,7 @@
 # exchange.cpp, controller_host.cpp) -> report.cpp (checks.cpp and the
 # writers: signals_csv.cpp, summary.cpp, junit.cpp, plots.cpp); docs/bench.md.
 hilbench_library(bench SOURCES src/smoke.cpp src/scenario.cpp
-  src/runner.cpp src/run_loop.cpp src/controller_host.cpp src/exchange.cpp src/faults.cpp
+  src/runner.cpp src/run_loop.cpp src/controller_host.cpp src/exchange.cpp src/replay.cpp src/faults.cpp
   src/checks.cpp src/report.cpp src/signals_csv.cpp src/summary.cpp src/junit.cpp src/plots.cpp
   src/verdict_table.cpp src/sweep_file.cpp src/sweep_plan.cpp src/sweep.cpp src/perf.cpp)
 target_link_libraries(hilbench_bench PUBLIC hilbench::can_transport hilbench::plant_model hilbench::controller_node

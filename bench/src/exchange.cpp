@@ -26,7 +26,9 @@ void AnswerCollector::absorb_losses(const StepRequest& req, StepAnswer& a) {
 }
 
 bool AnswerCollector::collect(const StepRequest& req, plant::RotorVec& esc_cmd, StepAnswer& a, std::string& error) {
-    for (int i = 0; i < 6; ++i) a.motors[i] = esc_cmd(i);
+    if (!a.got_a && !a.got_b) {
+        for (int i = 0; i < 6; ++i) a.motors[i] = esc_cmd(i);
+    }
     const bool pure = p_.pure_lockstep();
     if (pure && bus_.take_sync_lost()) {
         // The injector destroyed this step's SYNC: the controller will not
@@ -83,12 +85,21 @@ bool AnswerCollector::collect(const StepRequest& req, plant::RotorVec& esc_cmd, 
             continue;
         }
         on_message(req, msg, m, esc_cmd, a);
+        if (a.restarted) break;
     }
     return true;
 }
 
 void AnswerCollector::on_message(const StepRequest& req, const can::Message& msg, const can::RxMeta& m,
                                  plant::RotorVec& esc_cmd, StepAnswer& a) {
+    if (msg.msg == can::Msg::kCtrlStatus && can::is_boot_announcement(msg.status)) {
+        // A fresh controller, without its predecessor's state. Pure lockstep
+        // rebuilds that state (replay.hpp); the other policies go on, and
+        // the run reports the restart.
+        rec_.controller_restarts++;
+        a.restarted = p_.pure_lockstep();
+        return;
+    }
     const bool motors = msg.msg == can::Msg::kCtrlMotorsA || msg.msg == can::Msg::kCtrlMotorsB;
     const int base = msg.msg == can::Msg::kCtrlMotorsA ? 0 : 3;
     // The 4-bit counter repeats every 16 steps: a backlog of answers (a

@@ -106,6 +106,9 @@ struct StepAnswer {
     std::uint32_t lost_mask = 0;
     bool sync_lost = false;
     bool gave_up = false;
+    // A controller announced its boot (can::kStepEchoBoot) while this step
+    // waited: pure lockstep replays the history to it, then collects again.
+    bool restarted = false;
     [[nodiscard]] bool answered() const { return got_a && got_b; }
 };
 
@@ -114,7 +117,9 @@ public:
     AnswerCollector(const ExchangePolicy& policy, FaultInjector& bus, RunRecord& rec) : p_(policy), bus_(bus), rec_(rec) {}
     // Waits for req's answer. esc_cmd holds the commands applied now; under
     // the realtime policy late commands are written into it at once. False
-    // with `error` set when the transport fails.
+    // with `error` set when the transport fails. Returns early with
+    // a.restarted set when pure lockstep sees a boot announcement; a second
+    // call with the same `a` resumes the wait, keeping what had arrived.
     bool collect(const StepRequest& req, plant::RotorVec& esc_cmd, StepAnswer& a, std::string& error);
 
 private:

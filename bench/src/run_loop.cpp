@@ -6,11 +6,13 @@
 #include <numbers>
 
 #include "hilbench/common/clock.hpp"
+#include "replay.hpp"
 
 namespace hilbench::bench {
 namespace {
 
 constexpr double kRad2Deg = 180.0 / std::numbers::pi;
+constexpr int kMaxReplays = 16;  // boots of the controller within one step before the run gives up
 
 std::unique_ptr<ExchangePolicy> make_policy(const Scenario& s) {
     if (s.mode == Scenario::Mode::kRealtime) return std::make_unique<RealtimePolicy>();
@@ -38,6 +40,7 @@ RunLoop::RunLoop(const Scenario& s, const plant::VehicleParameters& vp, const no
       report_(report),
       rec_(report.record()),
       log_(log),
+      raw_(raw),
       logged_(raw, log),
       bus_(logged_, s.can_faults),
       policy_(make_policy(s)),
@@ -145,7 +148,48 @@ void RunLoop::send_flood() {
     }
 }
 
+bool RunLoop::collect(const StepRequest& req, StepAnswer& a) {
+    // Bounded: a controller that reboots for ever ends as silent.
+    for (int restarts = 0;; ++restarts) {
+        if (!collector_.collect(req, in_.esc_cmd, a, cause_)) return false;
+        if (!a.restarted) return true;
+        a.restarted = false;
+        if (restarts == kMaxReplays || !replay_to_restarted(req, a)) {
+            if (cause_.empty()) cause_ = "the controller restarted " + std::to_string(restarts + 1) + " times at one step";
+            a.gave_up = true;
+            return true;
+        }
+    }
+}
+
+bool RunLoop::replay_to_restarted(const StepRequest& req, StepAnswer& a) {
+    if (!log_.flush()) {
+        cause_ = "cannot flush bus.log before replaying it to the restarted controller";
+        return false;
+    }
+    const auto timeout = std::chrono::microseconds(static_cast<long>(s_.silence_timeout_s * 1e6));
+    const ReplayResult r = replay_history(o_.out_dir + "/bus.log", raw_, timeout);
+    rec_.replayed_frames += r.frames_sent;
+    rec_.replay_mismatches += r.answers_differed;
+    if (r.rebooted) {
+        a.restarted = true;  // another boot during the replay: collect() starts it again
+        return true;
+    }
+    if (!r.error.empty()) {
+        cause_ = "replaying the history to the restarted controller at step " + std::to_string(req.step) + ": " + r.error;
+        return false;
+    }
+    if (r.silent) {
+        cause_ = "controller silent: it restarted at step " + std::to_string(req.step) + " (t = " + std::to_string(req.t_s) +
+                 " s) and did not answer the replay of the run's history within " + std::to_string(s_.silence_timeout_s) +
+                 " s of wall time";
+        return false;
+    }
+    return true;
+}
+
 void RunLoop::settle(const StepAnswer& a, double t) {
+    if (a.gave_up && !cause_.empty()) return;  // the replay to a restarted controller failed (cause set)
     if (a.gave_up) {
         // Pure lockstep: the plant does not advance without the answer; after
         // silence_timeout_s of wall time the run ends here.
@@ -215,7 +259,7 @@ RunLoop::Outcome RunLoop::step(long k) {
     send_flood();
 
     StepAnswer a;
-    if (!collector_.collect(req, in_.esc_cmd, a, cause_)) return Outcome::kInfrastructure;
+    if (!collect(req, a)) return Outcome::kInfrastructure;
     if (a.answered()) rec_.add_latency(static_cast<double>(a.t_answer_ns - req.t_send_ns) / 1e3);
     settle(a, t);
     if (a.gave_up) return Outcome::kStop;  // the plant stays at t: nothing is recorded for this step
@@ -250,6 +294,20 @@ void RunLoop::finish() {
                                 bus_.name() + "?");
     }
     rec_.injected = bus_.counts();
+    if (rec_.controller_restarts > 0) {
+        std::string w = "the controller restarted " + std::to_string(rec_.controller_restarts) + " time(s)";
+        if (policy_->pure_lockstep()) {
+            w += "; " + std::to_string(rec_.replayed_frames) + " bench frames of the run's history were replayed to it";
+            if (rec_.replay_mismatches > 0) {
+                w += ", and " + std::to_string(rec_.replay_mismatches) +
+                     " of its answers differed from its predecessor's: the controller is not deterministic, so the "
+                     "run after the restart is not what an undisturbed run gives";
+            }
+        } else {
+            w += "; with on_missing_answer: hold (or realtime) its lost state is not rebuilt";
+        }
+        rec_.warnings.push_back(w);
+    }
 }
 
 }  // namespace hilbench::bench

@@ -48,6 +48,10 @@ private:
     [[nodiscard]] References references(double t) const;
     bool send_sensor_set(StepRequest& req, const plant::Measurement& meas, const References& ref);
     void send_flood();
+    // Collects the step's answer; replays the history to a controller that
+    // restarted meanwhile (pure lockstep, replay.hpp). False: the transport failed.
+    bool collect(const StepRequest& req, StepAnswer& a);
+    bool replay_to_restarted(const StepRequest& req, StepAnswer& a);
     void settle(const StepAnswer& a, double t);
     void record(double t, const References& ref, const plant::StepResult& r, bool answered);
 
@@ -56,6 +60,7 @@ private:
     Report& report_;
     RunRecord& rec_;
     can::CandumpWriter& log_;
+    can::Transport& raw_;
     can::LoggedTransport logged_;
     FaultInjector bus_;
     std::unique_ptr<ExchangePolicy> policy_;

@@ -95,6 +95,9 @@ struct RunRecord {
     std::uint64_t missing_answers = 0;  // steps without both motor frames
     std::uint64_t late_frames = 0;      // answers to an earlier step
     std::uint64_t duplicates = 0;       // a second answer to one step
+    std::uint64_t controller_restarts = 0;  // boot announcements seen during the run
+    std::uint64_t replayed_frames = 0;      // pure lockstep: bench frames sent again to a restarted controller
+    std::uint64_t replay_mismatches = 0;    // its answers that differed from the logged ones
     std::uint64_t foreign_rx = 0, foreign_sent = 0, error_frames = 0;
     std::uint64_t unencodable_frames = 0;
     double first_unencodable_s = -1;

@@ -55,6 +55,9 @@ json metrics_json(const Metrics& m) {
     j["lost_frames"] = m.lost_frames;
     j["late_frames"] = m.late_frames;
     j["duplicate_frames"] = m.duplicate_frames;
+    j["controller_restarts"] = m.controller_restarts;
+    j["replayed_frames"] = m.replayed_frames;
+    j["replay_mismatches"] = m.replay_mismatches;
     j["foreign_frames_sent"] = m.foreign_frames_sent;
     j["foreign_frames_rx"] = m.foreign_frames_rx;
     j["error_frames"] = m.error_frames;
@@ -115,6 +118,9 @@ Metrics metrics_from(const json& j) {
     m.lost_frames = u64("lost_frames");
     m.late_frames = u64("late_frames");
     m.duplicate_frames = u64("duplicate_frames");
+    m.controller_restarts = u64("controller_restarts");
+    m.replayed_frames = u64("replayed_frames");
+    m.replay_mismatches = u64("replay_mismatches");
     m.foreign_frames_sent = u64("foreign_frames_sent");
     m.foreign_frames_rx = u64("foreign_frames_rx");
     m.error_frames = u64("error_frames");
@@ -230,6 +236,9 @@ Metrics summarise(const RunRecord& r) {
     m.lost_frames = r.injected.dropped + r.injected.silenced;
     m.late_frames = r.late_frames;
     m.duplicate_frames = r.duplicates;
+    m.controller_restarts = r.controller_restarts;
+    m.replayed_frames = r.replayed_frames;
+    m.replay_mismatches = r.replay_mismatches;
     m.foreign_frames_sent = r.foreign_sent;
     m.foreign_frames_rx = r.foreign_rx;
     m.error_frames = r.error_frames;

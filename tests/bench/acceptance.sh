@@ -357,28 +357,32 @@ node-stop|node-restart)
     [[ $cmd == node-restart ]] && pkill -TERM -f "hilbench_controller_node --iface $iface --gains $gains" 2>/dev/null
     kill -TERM "$node_pid" 2>/dev/null
     wait 2>/dev/null
-    lost=$(json "$out/summary.json" "d['metrics']['max_consecutive_lost']" 2>/dev/null)
-    late=$(json "$out/summary.json" "d['metrics']['late_frames']" 2>/dev/null)
-    if [[ $cmd == node-stop ]]; then
-        # Pure lockstep: the stopped controller only delays the run. The same
-        # scenario, undisturbed, must give the same signals.csv byte for byte.
-        "$node" --iface "$iface" --gains "$gains" >"$work/node0.txt" 2>&1 &
-        ref_pid=$!
-        "$exe" run "$sc" --iface "$iface" --controller external --out "$work/ref" --quiet --no-plots >"$work/ref.txt" 2>&1
-        kill -TERM "$ref_pid" 2>/dev/null
-        wait "$ref_pid" 2>/dev/null
-        wall=$(json "$out/summary.json" "d['metrics']['wall_s']" 2>/dev/null)
-        wall0=$(json "$work/ref/summary.json" "d['metrics']['wall_s']" 2>/dev/null)
-        if [[ $rc == 0 ]] && cmp -s "$out/signals.csv" "$work/ref/signals.csv"; then
-            ok "node-stop: exit 0, signals.csv identical to the undisturbed run ($(wc -l <"$out/signals.csv") lines; wall $wall s against $wall0 s)"
-        else
-            bad "node-stop: exit $rc, signals.csv differs from the undisturbed run"; cat "$work/n.txt"
-            diff <(head -c 2000 "$out/signals.csv") <(head -c 2000 "$work/ref/signals.csv") | head -5
-        fi
-    elif [[ $rc == 0 && ${lost:-0} -gt 0 ]]; then
-        ok "$cmd: exit 0, the outage seen as $lost consecutive unanswered steps, $late late frames counted, loop recovered"
+    restarts=$(json "$out/summary.json" "d['metrics']['controller_restarts']" 2>/dev/null)
+    replayed=$(json "$out/summary.json" "d['metrics']['replayed_frames']" 2>/dev/null)
+    differed=$(json "$out/summary.json" "d['metrics']['replay_mismatches']" 2>/dev/null)
+    # Pure lockstep: the stopped controller only delays the run, and the
+    # restarted one is given the run's history, so it holds the same state.
+    # The same scenario, undisturbed, must give the same signals.csv byte for
+    # byte.
+    "$node" --iface "$iface" --gains "$gains" >"$work/node0.txt" 2>&1 &
+    ref_pid=$!
+    "$exe" run "$sc" --iface "$iface" --controller external --out "$work/ref" --quiet --no-plots >"$work/ref.txt" 2>&1
+    kill -TERM "$ref_pid" 2>/dev/null
+    wait "$ref_pid" 2>/dev/null
+    wall=$(json "$out/summary.json" "d['metrics']['wall_s']" 2>/dev/null)
+    wall0=$(json "$work/ref/summary.json" "d['metrics']['wall_s']" 2>/dev/null)
+    if [[ $rc == 0 ]] && cmp -s "$out/signals.csv" "$work/ref/signals.csv"; then
+        ok "$cmd: exit 0, signals.csv identical to the undisturbed run ($(wc -l <"$out/signals.csv") lines; wall $wall s against $wall0 s)"
     else
-        bad "$cmd: exit $rc, max_consecutive_lost '$lost'"; cat "$work/n.txt"
+        bad "$cmd: exit $rc, signals.csv differs from the undisturbed run"; cat "$work/n.txt"
+        diff <(head -c 2000 "$out/signals.csv") <(head -c 2000 "$work/ref/signals.csv") | head -5
+    fi
+    if [[ $cmd == node-stop && ${restarts:-x} == 0 && ${replayed:-x} == 0 ]]; then
+        ok "node-stop: no restart seen, nothing replayed (a stopped node keeps its state)"
+    elif [[ $cmd == node-restart && ${restarts:-x} == 1 && ${replayed:-0} -gt 0 && ${differed:-x} == 0 ]]; then
+        ok "node-restart: 1 restart seen, $replayed bench frames replayed to the new node, every answer equal to its predecessor's"
+    else
+        bad "$cmd: controller_restarts '$restarts', replayed_frames '$replayed', replay_mismatches '$differed'"
     fi
     nothing_lost "$out" "$cmd"
     [[ $iface != virtual ]] && proof "BenchController.$cmd" "$iface"

@@ -64,6 +64,12 @@ Reply collect(can::Transport& bus, bool expect_dob) {
     return r;
 }
 
+bool is_boot_frame(const can::Frame& f) {
+    can::Status st;
+    std::uint8_t c = 0xFF;
+    return can::decode(f, st, c) == can::CodecStatus::kOk && can::is_boot_announcement(st) && c == 0;
+}
+
 }  // namespace
 
 TEST(GainsFile, ShippedFilesLoad) {
@@ -134,6 +140,11 @@ protected:
         bench_ = bus_->attach({{can::kControllerIdBase, can::kIdGroupMask}});
         node_ = std::make_unique<node::ControllerNode>(gains_);
         thread_ = std::thread([this] { rc_ = node_->run_lockstep(*node_port_, stop_); });
+        // Before anything else, the node announces its boot.
+        can::Frame f;
+        can::RxMeta m;
+        ASSERT_EQ(bench_->receive(f, m, 2s), can::TransportStatus::kOk) << "no boot announcement";
+        ASSERT_TRUE(is_boot_frame(f)) << "the first frame is not the boot announcement";
     }
     // Joins the node thread: its statistics may be read only afterwards.
     void stop() {
@@ -167,6 +178,24 @@ TEST_F(NodeOnVirtualBus, AnswersEachSetInLockstepAndReportsStatus) {
     }
     stop();
     EXPECT_EQ(node_->stats().steps, 40u);
+}
+
+TEST(BootAnnouncement, IsAnIdleStatusNoRunAnswerCanLookLike) {
+    // Golden bytes by hand: ID 0x112; byte 1 = counter 0 | mode idle (0) << 4;
+    // byte 2 = faults 0; bytes 3..5 = 0xFFFFFF (step echo, little-endian);
+    // bytes 6..7 = compute time 0. Byte 0 is the CRC, checked by decode.
+    can::Status s;
+    s.mode = can::Mode::kIdle;
+    s.step_echo = can::kStepEchoBoot;
+    can::Frame f;
+    ASSERT_EQ(can::encode(s, 0, f), can::CodecStatus::kOk);
+    EXPECT_EQ(f.id, 0x112u);
+    const std::uint8_t want[7] = {0x00, 0x00, 0xFF, 0xFF, 0xFF, 0x00, 0x00};
+    for (std::size_t i = 0; i < 7; ++i) EXPECT_EQ(f.data[i + 1], want[i]) << "byte " << i + 1;
+    EXPECT_TRUE(is_boot_frame(f));
+    // The same echo in a run mode is an answer (step 2^24 - 1), not a boot.
+    s.mode = can::Mode::kRun;
+    EXPECT_FALSE(can::is_boot_announcement(s));
 }
 
 TEST_F(NodeOnVirtualBus, IncompleteSetIsStaleAndRaisesTheFailsafe) {
@@ -228,6 +257,12 @@ TEST(NodeFreeRunning, AnswersOnItsOwnTimerAndGoesStaleWithoutSensors) {
     int rc = -1;
     send_set(*bench, 7, can::Mode::kRun, 0.0, 0.0);
     std::thread t([&] { rc = n.run_free(*node_port, stop, 30); });
+    {
+        can::Frame boot;
+        can::RxMeta bm;
+        ASSERT_EQ(bench->receive(boot, bm, 1s), can::TransportStatus::kOk);
+        EXPECT_TRUE(is_boot_frame(boot)) << "the free-running node announces its boot too";
+    }
     // 30 periods of 8 ms on the node's own clock, with no further sensor sets.
     int replies = 0, fresh = 0, stale = 0;
     can::Frame f;

@@ -230,7 +230,28 @@ bool ControllerNode::answer(can::Transport& bus, bool fresh) {
     return true;
 }
 
+bool ControllerNode::announce_boot(can::Transport& bus) {
+    can::Status s;
+    s.mode = can::Mode::kIdle;
+    s.step_echo = can::kStepEchoBoot;
+    Frame f;
+    if (can::encode(s, 0, f) != CodecStatus::kOk) {
+        error_ = "internal: the boot announcement failed to encode";
+        return false;
+    }
+    if (bus.send(f) != TransportStatus::kOk) {
+        ++stats_.send_failures;
+        error_ = "send failed";
+        return false;
+    }
+    ++stats_.frames_tx;
+    return true;
+}
+
 int ControllerNode::run_lockstep(can::Transport& bus, const std::atomic<bool>& stop, long max_steps) {
+    if (!announce_boot(bus)) {
+        return 3;
+    }
     Frame f;
     can::RxMeta meta;
     while (!stop.load() && (max_steps < 0 || static_cast<long>(stats_.steps) < max_steps)) {
@@ -255,6 +276,9 @@ int ControllerNode::run_lockstep(can::Transport& bus, const std::atomic<bool>& s
 
 int ControllerNode::run_free(can::Transport& bus, const std::atomic<bool>& stop, long max_steps) {
     report_compute_time_ = true;
+    if (!announce_boot(bus)) {
+        return 3;
+    }
     const auto period_ns = static_cast<std::int64_t>(g_.common().dt_s * 1e9);
     timespec next{};
     clock_gettime(CLOCK_MONOTONIC, &next);

@@ -8,31 +8,14 @@
 #include <deque>
 
 #include "exchange.hpp"
+#include "hilbench/testing/fake_bus.hpp"
 
 using namespace hilbench;
 using namespace hilbench::bench;
 
 namespace {
 
-class FakeBus final : public can::Transport {
-public:
-    can::TransportStatus send(const can::Frame& f) override {
-        sent.push_back(f);
-        return can::TransportStatus::kOk;
-    }
-    can::TransportStatus receive(can::Frame& f, can::RxMeta& m, std::chrono::microseconds) override {
-        if (inbox.empty()) return can::TransportStatus::kTimeout;
-        f = inbox.front();
-        m = can::RxMeta{};
-        inbox.pop_front();
-        return can::TransportStatus::kOk;
-    }
-    [[nodiscard]] const std::string& last_error() const override { return err; }
-    [[nodiscard]] const std::string& name() const override { return nm; }
-    std::vector<can::Frame> sent;
-    std::deque<can::Frame> inbox;
-    std::string err, nm = "fake0";
-};
+using FakeBus = hilbench::testing::RecordingBus;
 
 // The node's four answer frames for a step.
 void answer(FakeBus& bus, std::uint32_t step, double m0) {
@@ -192,4 +175,65 @@ TEST(Realtime, ABenchBehindItsDeadlineStillReadsWhatArrived) {
     EXPECT_TRUE(a.answered());
     EXPECT_DOUBLE_EQ(a.motors[0], 0.66);
     EXPECT_TRUE(bus.inbox.empty());  // everything that had arrived was read
+}
+
+namespace {
+
+can::Frame boot_frame() {
+    can::Status s;
+    s.mode = can::Mode::kIdle;
+    s.step_echo = can::kStepEchoBoot;
+    can::Frame f;
+    can::encode(s, 0, f);
+    return f;
+}
+
+}  // namespace
+
+TEST(PureLockstep, ABootAnnouncementEndsTheWaitForAReplayAndTheWaitResumes) {
+    FakeBus bus;
+    const std::vector<CanFault> none;
+    FaultInjector inj(bus, none);
+    RunRecord rec;
+    const LockstepWaitPolicy policy(3600);
+    AnswerCollector c(policy, inj, rec);
+    // The old controller got MOTORS_A of step 4 out before it died.
+    answer(bus, 4, 0.66);
+    bus.inbox.resize(1);
+    bus.inbox.push_back(boot_frame());
+    plant::RotorVec esc = plant::RotorVec::Constant(0.4);
+    StepAnswer a;
+    std::string err;
+    ASSERT_TRUE(c.collect(request(4), esc, a, err));
+    EXPECT_TRUE(a.restarted);
+    EXPECT_TRUE(a.got_a);
+    EXPECT_FALSE(a.gave_up);
+    EXPECT_EQ(rec.controller_restarts, 1u);
+    EXPECT_EQ(rec.late_frames, 0u) << "the boot announcement is not an answer to an earlier step";
+    // The new controller, after the replay, answers the rest of the step.
+    a.restarted = false;
+    answer(bus, 4, 0.66);
+    bus.inbox.pop_front();  // its MOTORS_A went to the replay, which compared it with the logged one
+    ASSERT_TRUE(c.collect(request(4), esc, a, err));
+    EXPECT_TRUE(a.answered());
+    EXPECT_DOUBLE_EQ(a.motors[0], 0.66) << "what had arrived before the restart is kept";
+    EXPECT_EQ(rec.duplicates, 0u);
+}
+
+TEST(HoldLockstep, ABootAnnouncementIsCountedButNotReplayed) {
+    FakeBus bus;
+    const std::vector<CanFault> none;
+    FaultInjector inj(bus, none);
+    RunRecord rec;
+    const LockstepPolicy policy(0.001);
+    AnswerCollector c(policy, inj, rec);
+    bus.inbox.push_back(boot_frame());
+    answer(bus, 2, 0.5);
+    plant::RotorVec esc = plant::RotorVec::Constant(0.4);
+    StepAnswer a;
+    std::string err;
+    ASSERT_TRUE(c.collect(request(2), esc, a, err));
+    EXPECT_FALSE(a.restarted);
+    EXPECT_TRUE(a.answered());
+    EXPECT_EQ(rec.controller_restarts, 1u);
 }

@@ -7,6 +7,7 @@
 #include <deque>
 
 #include "faults.hpp"
+#include "hilbench/testing/fake_bus.hpp"
 #include "hilbench/plant_model/vehicle.hpp"
 
 using namespace hilbench;
@@ -15,25 +16,7 @@ using namespace std::chrono_literals;
 
 namespace {
 
-class RecordingBus final : public can::Transport {
-public:
-    can::TransportStatus send(const can::Frame& f) override {
-        sent.push_back(f);
-        return can::TransportStatus::kOk;
-    }
-    can::TransportStatus receive(can::Frame& f, can::RxMeta& m, std::chrono::microseconds) override {
-        if (inbox.empty()) return can::TransportStatus::kTimeout;
-        f = inbox.front();
-        m = can::RxMeta{};
-        inbox.pop_front();
-        return can::TransportStatus::kOk;
-    }
-    [[nodiscard]] const std::string& last_error() const override { return err; }
-    [[nodiscard]] const std::string& name() const override { return nm; }
-    std::vector<can::Frame> sent;
-    std::deque<can::Frame> inbox;
-    std::string err, nm = "fake0";
-};
+using hilbench::testing::RecordingBus;
 
 can::Frame frame(std::uint32_t id, std::uint8_t fill) {
     can::Frame f;

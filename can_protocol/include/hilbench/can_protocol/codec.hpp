@@ -146,6 +146,15 @@ struct Status {
     std::uint32_t step_echo = 0;  // low 24 bits of the step answered
     std::uint16_t compute_time_us = 0;
 };
+// Boot-up announcement: a controller that starts sends one STATUS with
+// ST_Mode idle and ST_StepEcho 0xFFFFFF (the DBC's value "boot") before it
+// answers anything. A lockstep bench can then tell a restarted controller,
+// which has lost its state, from a slow one. A run never sends idle SYNCs,
+// so no answer inside a run has this form.
+inline constexpr std::uint32_t kStepEchoBoot = 0xFFFFFFu;
+constexpr bool is_boot_announcement(const Status& s) noexcept {
+    return s.mode == Mode::kIdle && s.step_echo == kStepEchoBoot;
+}
 struct DobEstimate {
     double d_Nm[3] = {0, 0, 0};
 };

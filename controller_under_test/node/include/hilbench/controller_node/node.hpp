@@ -48,6 +48,10 @@ public:
     bool on_frame(const can::Frame& f, std::int64_t now_ns);
     // Computes and sends the answer for the current sensor set.
     bool answer(can::Transport& bus, bool fresh);
+    // The boot-up announcement (can::kStepEchoBoot), sent once when a run
+    // loop starts: a lockstep bench that sees it mid-run replays the run's
+    // history to this fresh node instead of taking its stateless answer.
+    bool announce_boot(can::Transport& bus);
     // Lockstep runs must be reproducible to the byte, so the measured compute
     // time is reported only in free-running mode (0 in lockstep).
     void report_compute_time(bool on) { report_compute_time_ = on; }
