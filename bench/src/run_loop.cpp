@@ -47,14 +47,16 @@ RunLoop::RunLoop(const Scenario& s, const plant::VehicleParameters& vp, const no
       collector_(*policy_, bus_, report.record()),
       plant_(vp),
       dist_(s.dt_s),
+      path_(vp, s.sensors.seed),
       sensors_(s.sensors),
       plant_faults_(s.plant_faults),
       sensor_faults_(s.plant_faults) {
     plant::State x0;
     x0.rotor_speed_radps = plant::RotorVec::Constant(vp.hover_speed_radps());
     plant_.reset(x0);
+    path_.reset(x0, 0.0);
     for (const auto& [axis, c] : s.disturbances) dist_.add(axis, c);
-    hover_cmd_ = vp.hover_speed_radps() / vp.rotor_speed_per_cmd_radps;
+    hover_cmd_ = plant_.model().cmd_for_speed(vp.hover_speed_radps());
     in_.esc_cmd = plant::RotorVec::Constant(hover_cmd_);
     // MOTORS_A, MOTORS_B and STATUS always; DOB from the SMC-DOB controller;
     // AUTOTUNE during the relay test.
@@ -87,7 +89,11 @@ void RunLoop::realtime_tick() {
 
 plant::Measurement RunLoop::sense(double t) {
     plant_faults_.apply_due(t, plant_, sensors_);
-    plant::Measurement meas = sensors_.measure(plant_.state());
+    // The sensor path's output (filtered, delayed) gets the scenario's noise,
+    // bias and quantisation; the true values stay the plant's.
+    plant::Measurement meas = sensors_.measure(path_.output(plant_.state()));
+    meas.true_euler_rad = plant_.state().euler_rad;
+    meas.true_omega_B_radps = plant_.state().omega_B_radps;
     sensor_faults_.apply(t, meas);
     return meas;
 }
@@ -264,7 +270,8 @@ RunLoop::Outcome RunLoop::step(long k) {
     settle(a, t);
     if (a.gave_up) return Outcome::kStop;  // the plant stays at t: nothing is recorded for this step
 
-    const plant::StepResult r = plant_.step(s_.dt_s, in_);
+    path_.set_commands(in_.esc_cmd, s_.dt_s);
+    const plant::StepResult r = plant_.step(s_.dt_s, in_, path_.enabled() ? &path_ : nullptr);
     record(t, ref, r, a.answered());
     if (r.status == plant::StepStatus::kSingularityApproach) {
         cause_ = "the plant reached the pitch singularity bound at t = " + std::to_string(r.t_s) + " s";

@@ -16,6 +16,7 @@
 #include "hilbench/controller_node/gains.hpp"
 #include "hilbench/plant_model/disturbances.hpp"
 #include "hilbench/plant_model/plant.hpp"
+#include "hilbench/plant_model/sensor_path.hpp"
 #include "hilbench/plant_model/sensors.hpp"
 #include "hilbench/plant_model/vehicle.hpp"
 #include "report.hpp"
@@ -68,6 +69,7 @@ private:
 
     plant::Plant plant_;
     plant::DisturbanceGenerator dist_;
+    plant::SensorPath path_;  // the vehicle's IMU, filters, estimator and transport delay
     plant::SensorModel sensors_;
     PlantFaultSchedule plant_faults_;
     SensorFaults sensor_faults_;

@@ -65,11 +65,36 @@ RotorVec HexacopterModel::apply_esc(const RotorVec& cmd, const RotorVec& previou
 }
 
 RotorVec HexacopterModel::target_speed_radps(const RotorVec& applied_cmd) const {
-    RotorVec t = applied_cmd * p_.rotor_speed_per_cmd_radps;
+    const double f = p_.thrust_curve_quadratic_fraction;
+    // The pack sags with the load it carries: the mean command stands for
+    // the current drawn (a resistance in series with the cells).
+    const double sag = 1.0 - p_.battery_sag_at_full_cmd * std::clamp(applied_cmd.mean(), 0.0, 1.0);
+    RotorVec t;
     for (int i = 0; i < kRotors; ++i) {
-        t(i) = std::clamp(t(i), 0.0, p_.rotor_speed_limit_radps);
+        const double u = std::max(applied_cmd(i), 0.0);
+        // Thrust ~ w^2, so w/w_max = sqrt(relative thrust); f = 1 gives
+        // exactly w = k u, the earlier plant, without a square root's rounding.
+        const double rel_speed = f == 1.0 ? u : std::sqrt(std::max((1.0 - f) * u + f * u * u, 0.0));
+        t(i) = std::clamp(rel_speed * p_.rotor_speed_per_cmd_radps * sag, 0.0, p_.rotor_speed_limit_radps);
     }
     return t;
+}
+
+double HexacopterModel::cmd_for_speed(double w_radps) const {
+    const double f = p_.thrust_curve_quadratic_fraction;
+    // The inverse of the thrust curve: f u^2 + (1 - f) u - r^2 = 0, u >= 0.
+    const auto invert = [f](double r) {
+        if (f == 1.0) return r;
+        if (f == 0.0) return r * r;
+        return (-(1.0 - f) + std::sqrt((1.0 - f) * (1.0 - f) + 4.0 * f * r * r)) / (2.0 * f);
+    };
+    // With sag the speed depends on the (common) command itself: a fixed
+    // point, contracting because the sag is a small fraction.
+    double u = invert(w_radps / p_.rotor_speed_per_cmd_radps);
+    for (int it = 0; it < 30 && p_.battery_sag_at_full_cmd > 0.0; ++it) {
+        u = invert(w_radps / (p_.rotor_speed_per_cmd_radps * (1.0 - p_.battery_sag_at_full_cmd * std::clamp(u, 0.0, 1.0))));
+    }
+    return u;
 }
 
 Vec3 HexacopterModel::rotor_torque_B_Nm(const RotorVec& w) const {
@@ -129,9 +154,14 @@ void HexacopterModel::derivative(const double* x, const RotorVec& target, const 
     }
     // First-order motor lag toward the ESC's target, which the speed limit
     // caps (target_speed_radps clamps it), so w never exceeds the limit.
-    const double inv_tau = 1.0 / p_.motor_time_constant_s;
+    // Spin-down may be slower than spin-up (an ESC without active braking):
+    // within one held command the speed approaches its target from one side
+    // only, so the choice does not switch inside an integration segment.
+    const double inv_up = 1.0 / p_.motor_time_constant_s;
+    const double inv_down = p_.motor_time_constant_down_s > 0.0 ? 1.0 / p_.motor_time_constant_down_s : inv_up;
     for (int i = 0; i < kRotors; ++i) {
-        xdot[6 + i] = (target(i) - w(i)) * inv_tau;
+        const double e = target(i) - w(i);
+        xdot[6 + i] = e * (e >= 0.0 ? inv_up : inv_down);
     }
 }
 

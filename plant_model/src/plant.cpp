@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace hilbench::plant {
 
@@ -131,11 +132,13 @@ void Plant::reset(const State& initial, double t0_s) {
     state_ = initial;
     t_s_ = t0_s;
     applied_cmd_ = RotorVec::Zero();
+    // The ESC starts out holding the speeds it was given.
+    for (int i = 0; i < kRotors; ++i) esc_output_cmd_(i) = model_.cmd_for_speed(initial.rotor_speed_radps(i));
     total_ = SolverStats{};
     initialised_ = true;
 }
 
-StepResult Plant::step(double dt_s, const Inputs& in) {
+StepResult Plant::step(double dt_s, const Inputs& in, SampleSink* sink) {
     if (!initialised_) {
         reset(State{});
     }
@@ -151,53 +154,84 @@ StepResult Plant::step(double dt_s, const Inputs& in) {
     }
     // Zero-order hold: ESC stage evaluated once for the whole period.
     applied_cmd_ = model_.apply_esc(in.esc_cmd, applied_cmd_, dt_s);
-    target_speed_ = model_.target_speed_radps(applied_cmd_);
     disturbance_ = in.disturbance_torque_B_Nm.allFinite() ? in.disturbance_torque_B_Nm : Vec3::Zero();
-
-    void* mem = cvode_->mem.get();
-    N_Vector y = cvode_->y.get();
-    pack(state_, N_VGetArrayPointer(y));
-    // The inputs changed, so the multistep history is invalid: re-initialise.
-    check(CVodeReInit(mem, t_s_, y), "CVodeReInit", cvode_->last_message);
     const double t_end = t_s_ + dt_s;
-    check(CVodeSetStopTime(mem, t_end), "CVodeSetStopTime", cvode_->last_message);
-    realtype t_reached = t_s_;
-    const int rc = CVode(mem, t_end, y, &t_reached, CV_NORMAL);
-    check(rc, "CVode", cvode_->last_message);
+    const double esc_delay_s = model_.params().esc_delay_s;
+    if (esc_delay_s > 0.0 && !(esc_delay_s < dt_s)) {
+        throw std::invalid_argument("Plant::step: esc_delay_s (" + std::to_string(esc_delay_s) +
+                                    " s) must be shorter than the control period (" + std::to_string(dt_s) + " s)");
+    }
+    if (esc_delay_s > 0.0) {
+        // The ESC still outputs the previous command until the delay is over.
+        target_speed_ = model_.target_speed_radps(esc_output_cmd_);
+        if (!integrate_to(t_s_ + esc_delay_s, sink, result)) return result;
+    }
+    esc_output_cmd_ = applied_cmd_;
+    target_speed_ = model_.target_speed_radps(applied_cmd_);
+    integrate_to(t_end, sink, result);
+    return result;
+}
 
-    long v = 0;
-    check(CVodeGetNumSteps(mem, &v), "CVodeGetNumSteps", "");
-    result.stats.steps = v;
-    check(CVodeGetNumRhsEvals(mem, &v), "CVodeGetNumRhsEvals", "");
-    result.stats.rhs_evals = v;
-    check(CVodeGetNumErrTestFails(mem, &v), "CVodeGetNumErrTestFails", "");
-    result.stats.error_test_failures = v;
-    check(CVodeGetNumNonlinSolvConvFails(mem, &v), "CVodeGetNumNonlinSolvConvFails", "");
-    result.stats.nonlinear_convergence_failures = v;
-    total_.steps += result.stats.steps;
-    total_.rhs_evals += result.stats.rhs_evals;
-    total_.error_test_failures += result.stats.error_test_failures;
-    total_.nonlinear_convergence_failures += result.stats.nonlinear_convergence_failures;
-
-    State next = unpack(N_VGetArrayPointer(y));
+State Plant::clean(const double* x, double t_s) const {
+    State next = unpack(x);
     // The lag converges monotonically toward a target within [0, limit]; clip
     // the integrator's tiny overshoots so the limit holds exactly.
     for (int i = 0; i < kRotors; ++i) {
         next.rotor_speed_radps(i) = std::clamp(next.rotor_speed_radps(i), 0.0, model_.params().rotor_speed_limit_radps);
     }
-    double x[State::kSize];
-    pack(next, x);
-    for (double xi : x) {
+    double xs[State::kSize];
+    pack(next, xs);
+    for (double xi : xs) {
         if (!std::isfinite(xi)) {
-            throw SundialsError("CVode", 0, "state became non-finite at t = " + std::to_string(t_reached));
+            throw SundialsError("CVode", 0, "state became non-finite at t = " + std::to_string(t_s));
         }
     }
-    state_ = next;
+    return next;
+}
+
+bool Plant::integrate_to(double t_b_s, SampleSink* sink, StepResult& result) {
+    void* mem = cvode_->mem.get();
+    N_Vector y = cvode_->y.get();
+    pack(state_, N_VGetArrayPointer(y));
+    // The inputs changed, so the multistep history is invalid: re-initialise.
+    check(CVodeReInit(mem, t_s_, y), "CVodeReInit", cvode_->last_message);
+    check(CVodeSetStopTime(mem, t_b_s), "CVodeSetStopTime", cvode_->last_message);
+    realtype t_reached = t_s_;
+    int rc = CV_SUCCESS;
+    // Sample times within (t, t_b] are output points of the same segment:
+    // CVODE interpolates them without restarting.
+    constexpr double kSameTime_s = 1e-12;
+    for (;;) {
+        const double next = sink != nullptr ? sink->next_sample_s() : std::numeric_limits<double>::infinity();
+        const bool sample = next <= t_b_s + kSameTime_s;
+        const double tout = sample ? std::min(next, t_b_s) : t_b_s;
+        rc = CVode(mem, tout, y, &t_reached, CV_NORMAL);
+        check(rc, "CVode", cvode_->last_message);
+        if (rc == CV_ROOT_RETURN) break;
+        if (sample) sink->on_sample(next, clean(N_VGetArrayPointer(y), t_reached));
+        if (tout >= t_b_s) break;
+    }
+
+    long v = 0;
+    check(CVodeGetNumSteps(mem, &v), "CVodeGetNumSteps", "");
+    result.stats.steps += v;
+    total_.steps += v;
+    check(CVodeGetNumRhsEvals(mem, &v), "CVodeGetNumRhsEvals", "");
+    result.stats.rhs_evals += v;
+    total_.rhs_evals += v;
+    check(CVodeGetNumErrTestFails(mem, &v), "CVodeGetNumErrTestFails", "");
+    result.stats.error_test_failures += v;
+    total_.error_test_failures += v;
+    check(CVodeGetNumNonlinSolvConvFails(mem, &v), "CVodeGetNumNonlinSolvConvFails", "");
+    result.stats.nonlinear_convergence_failures += v;
+    total_.nonlinear_convergence_failures += v;
+
+    state_ = clean(N_VGetArrayPointer(y), t_reached);
     t_s_ = t_reached;
     result.status = rc == CV_ROOT_RETURN ? StepStatus::kSingularityApproach : StepStatus::kOk;
     result.t_s = t_s_;
     result.state = state_;
-    return result;
+    return rc != CV_ROOT_RETURN;
 }
 
 }  // namespace hilbench::plant

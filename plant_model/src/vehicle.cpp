@@ -39,13 +39,46 @@ const std::vector<Field>& fields() {
          &VehicleParameters::rotor_speed_per_cmd_radps},
         {{"rotor_speed_limit_radps", "rad/s", 10.0, 1e5, true, 0}, &VehicleParameters::rotor_speed_limit_radps},
         {{"gravity_mps2", "m/s^2", 1.0, 30.0, false, kDefaults.gravity_mps2}, &VehicleParameters::gravity_mps2},
+        {{"motor_time_constant_down_s", "s", 0.0, 1.0, false, 0.0}, &VehicleParameters::motor_time_constant_down_s},
+        {{"esc_delay_s", "s", 0.0, 0.1, false, 0.0}, &VehicleParameters::esc_delay_s},
+        {{"thrust_curve_quadratic_fraction", "", 0.0, 1.0, false, 1.0},
+         &VehicleParameters::thrust_curve_quadratic_fraction},
+        {{"battery_sag_at_full_cmd", "", 0.0, 0.5, false, 0.0}, &VehicleParameters::battery_sag_at_full_cmd},
+        {{"imu_rate_hz", "Hz", 0.0, 100000.0, false, 0.0}, &VehicleParameters::imu_rate_hz},
+        {{"gyro_lpf_cutoff_hz", "Hz", 0.0, 10000.0, false, 0.0}, &VehicleParameters::gyro_lpf_cutoff_hz},
+        {{"attitude_lpf_cutoff_hz", "Hz", 0.0, 10000.0, false, 0.0}, &VehicleParameters::attitude_lpf_cutoff_hz},
+        {{"attitude_estimator_lag_s", "s", 0.0, 1.0, false, 0.0}, &VehicleParameters::attitude_estimator_lag_s},
+        {{"vibration_gyro_radps", "rad/s", 0.0, 10.0, false, 0.0}, &VehicleParameters::vibration_gyro_radps},
+        {{"vibration_ripple_radps_per_cmd", "rad/s per ESC unit", 0.0, 100.0, false, 0.0},
+         &VehicleParameters::vibration_ripple_radps_per_cmd},
     };
     return f;
 }
 
+struct IntField {
+    config::NumberSpec spec;
+    int VehicleParameters::*member;
+};
+
+const std::vector<IntField>& int_fields() {
+    static const std::vector<IntField> f = {
+        {{"gyro_lpf_order", "", 1, 2, false, 2}, &VehicleParameters::gyro_lpf_order},
+        {{"attitude_lpf_order", "", 1, 2, false, 1}, &VehicleParameters::attitude_lpf_order},
+        {{"sensor_delay_samples", "IMU samples", 0, 64, false, 0}, &VehicleParameters::sensor_delay_samples},
+    };
+    return f;
+}
+
+// Keys of the sensor path that mean nothing without an IMU rate.
+constexpr const char* kNeedImu[] = {"gyro_lpf_cutoff_hz", "attitude_lpf_cutoff_hz", "attitude_estimator_lag_s",
+                                    "sensor_delay_samples", "vibration_gyro_radps", "vibration_ripple_radps_per_cmd"};
+
 VehicleParameters parse(const YAML::Node& root, const std::string& file) {
     std::vector<const char*> allowed{"name", "source"};
     for (const auto& f : fields()) {
+        allowed.push_back(f.spec.key);
+    }
+    for (const auto& f : int_fields()) {
         allowed.push_back(f.spec.key);
     }
     allowed.push_back(nullptr);
@@ -57,6 +90,23 @@ VehicleParameters parse(const YAML::Node& root, const std::string& file) {
     }
     for (const auto& f : fields()) {
         p.*(f.member) = config::read_number(root, f.spec, file);
+    }
+    for (const auto& f : int_fields()) {
+        p.*(f.member) = static_cast<int>(config::read_integer(root, f.spec, file));
+    }
+    if (p.imu_rate_hz == 0.0) {
+        for (const char* k : kNeedImu) {
+            if (root[k] && root[k].IsScalar() && root[k].as<double>() != 0.0) {
+                throw config::error_at(root[k], file, k, "needs imu_rate_hz > 0 (the sensor path runs at the IMU rate)");
+            }
+        }
+    }
+    // A filter's cutoff must lie below the IMU's Nyquist frequency.
+    for (const auto& [key, hz] : {std::pair{"gyro_lpf_cutoff_hz", p.gyro_lpf_cutoff_hz},
+                                  std::pair{"attitude_lpf_cutoff_hz", p.attitude_lpf_cutoff_hz}}) {
+        if (hz > 0.0 && !(hz < 0.5 * p.imu_rate_hz)) {
+            throw config::error_at(root[key], file, key, "must be below half of imu_rate_hz (the Nyquist frequency)");
+        }
     }
     // Cross-field rules.
     if (p.esc_cmd_min >= p.esc_cmd_max) {
@@ -84,6 +134,9 @@ const std::vector<config::NumberSpec>& vehicle_schema() {
     static const std::vector<config::NumberSpec> s = [] {
         std::vector<config::NumberSpec> v;
         for (const auto& f : fields()) {
+            v.push_back(f.spec);
+        }
+        for (const auto& f : int_fields()) {
             v.push_back(f.spec);
         }
         return v;

@@ -41,13 +41,37 @@ struct VehicleParameters {
     double Iyz_kgm2 = 0.0;
     double thrust_coeff_N_per_radps2 = 1.42e-5;      // k_f: T_i = k_f * w_i^2
     double torque_coeff_Nm_per_radps2 = 2.36e-7;     // k_m: Q_i = k_m * w_i^2
-    double motor_time_constant_s = 0.04;             // tau_m, first-order motor lag
+    double motor_time_constant_s = 0.04;             // tau_m, first-order motor lag (spin-up; also spin-down unless set below)
     double esc_cmd_min = 0.0;                        // ESC command range, ESC units
     double esc_cmd_max = 1.0;                        //   (dimensionless throttle fraction)
     double esc_slew_per_s = 0.0;                     // max |d cmd/dt|, ESC units/s; 0 = off
     double rotor_speed_per_cmd_radps = 800.0;        // target speed = this * cmd (linear ESC)
     double rotor_speed_limit_radps = 820.0;          // hard rotor speed limit
     double gravity_mps2 = 9.80665;
+
+    // Motor and ESC realism (issue #14). Each default gives the plant as it
+    // was before (a symmetric lag, no delay, rotor speed linear in the
+    // command, a stiff battery); vehicle files set measured or sourced
+    // values (docs/plant_model.md).
+    double motor_time_constant_down_s = 0.0;  // spin-down lag, s; 0 = motor_time_constant_s
+    double esc_delay_s = 0.0;                 // command received to ESC output, s; shorter than the control period
+    // f of relative thrust = (1 - f) u + f u^2 for command u in [0, 1] (the
+    // form of PX4's THR_MDL_FAC). 1: rotor speed linear in u (thrust ~ u^2).
+    double thrust_curve_quadratic_fraction = 1.0;
+    double battery_sag_at_full_cmd = 0.0;  // fraction of rotor speed lost at mean command 1 (pack resistance); 0 = none
+
+    // Sensor path (issue #14): what the flight controller hands the attitude
+    // controller. imu_rate_hz = 0 turns the whole path off: the controller
+    // then sees the state at the control instant, as before.
+    double imu_rate_hz = 0.0;                  // IMU sample rate, Hz
+    double gyro_lpf_cutoff_hz = 0.0;           // gyro low-pass (Butterworth) cutoff, Hz; 0 = none
+    int gyro_lpf_order = 2;                    // 1 or 2
+    double attitude_lpf_cutoff_hz = 0.0;       // attitude low-pass (Butterworth) cutoff, Hz; 0 = none
+    int attitude_lpf_order = 1;                // 1 or 2
+    double attitude_estimator_lag_s = 0.0;     // first-order lag of the attitude estimate, s; 0 = none
+    int sensor_delay_samples = 0;              // IMU samples between a sample and its frame (transport)
+    double vibration_gyro_radps = 0.0;         // rotor-synchronous gyro vibration per rotor at hover speed, rad/s
+    double vibration_ripple_radps_per_cmd = 0.0;  // added per rotor per ESC unit of mean |d cmd| per period, rad/s
 
     [[nodiscard]] Mat3 inertia_kgm2() const;
     // Drag-to-thrust ratio d = k_m / k_f of eq. (1), in metres.
@@ -113,8 +137,12 @@ public:
     // ESC stage, steps 1-2: clip to [min, max], then the optional slew limit
     // against the previously applied command over dt_s. Failed rotors give 0.
     [[nodiscard]] RotorVec apply_esc(const RotorVec& cmd, const RotorVec& previous_applied, double dt_s) const;
-    // Step 3 target: rotor speed the motor lag drives toward.
+    // Step 3 target: rotor speed the motor lag drives toward (thrust curve,
+    // battery sag, then the speed limit).
     [[nodiscard]] RotorVec target_speed_radps(const RotorVec& applied_cmd) const;
+    // Command that holds rotor speed w in steady state, without sag (the
+    // inverse of the thrust curve): the hover command.
+    [[nodiscard]] double cmd_for_speed(double w_radps) const;
 
     // x' = f(x). Layout of x as in State.
     void derivative(const double* x, const RotorVec& target_speed_radps, const Vec3& disturbance_B_Nm,

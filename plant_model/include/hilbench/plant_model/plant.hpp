@@ -55,6 +55,17 @@ struct StepResult {
     SolverStats stats;    // this period only
 };
 
+// Something that samples the state inside a control period (the IMU of the
+// sensor path): the plant integrates to each of its sample times in turn and
+// hands it the state there.
+class SampleSink {
+public:
+    virtual ~SampleSink() = default;
+    // The next sample time, s (infinity: none).
+    [[nodiscard]] virtual double next_sample_s() const = 0;
+    virtual void on_sample(double t_s, const State& s) = 0;
+};
+
 class Plant {
 public:
     Plant(const VehicleParameters& params, const SolverOptions& options = {});
@@ -63,9 +74,11 @@ public:
     Plant& operator=(const Plant&) = delete;
 
     void reset(const State& initial, double t0_s = 0.0);
-    // Advances by dt_s with `in` held constant. Throws SundialsError when the
-    // integrator fails; never returns non-finite state.
-    StepResult step(double dt_s, const Inputs& in);
+    // Advances by dt_s with `in` held constant (after the ESC delay, if the
+    // vehicle has one: until then the previous command holds). Samples for
+    // `sink` on the way. Throws SundialsError when the integrator fails;
+    // never returns non-finite state.
+    StepResult step(double dt_s, const Inputs& in, SampleSink* sink = nullptr);
 
     HexacopterModel& model() { return model_; }
     [[nodiscard]] const HexacopterModel& model() const { return model_; }
@@ -79,11 +92,16 @@ public:
     struct Callbacks;
 
 private:
+    // Integrates from t_s_ to t_b_s with the current target held, sampling
+    // for `sink`; false when the pitch root stopped it.
+    bool integrate_to(double t_b_s, SampleSink* sink, StepResult& result);
+    [[nodiscard]] State clean(const double* x, double t_s) const;
     HexacopterModel model_;
     SolverOptions options_;
     State state_;
     double t_s_ = 0.0;
     RotorVec applied_cmd_ = RotorVec::Zero();
+    RotorVec esc_output_cmd_ = RotorVec::Zero();  // what the ESC outputs now (lags applied_cmd_ by esc_delay_s)
     RotorVec target_speed_ = RotorVec::Zero();
     Vec3 disturbance_ = Vec3::Zero();
     SolverStats total_;
