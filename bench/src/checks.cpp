@@ -113,6 +113,38 @@ void fault_detected(const Scenario& s, const RunRecord& r, CheckOutcome& o) {
     }
 }
 
+void autotune_value(const Check& c, const RunRecord& r, CheckOutcome& o) {
+    const auto& at = r.autotune;
+    o.unit = c.kind == Check::Kind::kAutotuneKp ? "" : "s";
+    if (at.done_at_s < 0) {
+        o.detail = at.frames == 0 ? "the controller sent no CTRL_AUTOTUNE frame" : "the identification did not finish";
+        return;
+    }
+    o.value = c.kind == Check::Kind::kAutotuneKp ? at.Kp : at.delay_s;
+}
+
+// One row into motor_ripple / motor_band_edge_fraction.
+void add_motor_row(const Check& c, CheckState& x, const Row& r) {
+    if (!in_window(c, r)) {
+        x.have_motor = false;  // a change is counted only between two rows inside the window
+        return;
+    }
+    for (int i = 0; i < 6; ++i) {
+        if (c.kind == Check::Kind::kMotorRipple) {
+            if (x.have_motor) {
+                const double d = r.motor[i] - x.prev_motor[i];
+                x.sum += d * d;
+                ++x.n;
+            }
+        } else {
+            x.sum += at_band_edge(r.motor[i], r) ? 1.0 : 0.0;
+            ++x.n;
+        }
+        x.prev_motor[i] = r.motor[i];
+    }
+    x.have_motor = true;
+}
+
 void autotune_completed(const RunRecord& r, CheckOutcome& o) {
     const auto& at = r.autotune;
     o.unit = "s";
@@ -148,6 +180,8 @@ void CheckSet::add(const Row& r) {
                     ++x.n;
                 }
                 break;
+            case Check::Kind::kMotorRipple:
+            case Check::Kind::kMotorBandEdge: add_motor_row(c, x, r); break;
             default:
                 if (is_step_check(c.kind)) add_step_row(c, x, r);
                 break;
@@ -198,6 +232,15 @@ std::vector<CheckOutcome> CheckSet::finish(const RunRecord& r) const {
                 break;
             case Check::Kind::kFaultDetected: fault_detected(s_, r, o); break;
             case Check::Kind::kAutotuneCompleted: autotune_completed(r, o); break;
+            case Check::Kind::kAutotuneKp:
+            case Check::Kind::kAutotuneDelay: autotune_value(c, r, o); break;
+            case Check::Kind::kMotorRipple:
+            case Check::Kind::kMotorBandEdge:
+                o.value = x.n == 0 ? 0 : c.kind == Check::Kind::kMotorRipple ? std::sqrt(x.sum / static_cast<double>(x.n))
+                                                                            : x.sum / static_cast<double>(x.n);
+                o.unit = c.kind == Check::Kind::kMotorRipple ? "ESC units" : "fraction";
+                if (x.n == 0) o.detail = "no samples in the window";
+                break;
         }
         // A check passes when it could be evaluated (no detail) and its value
         // is within its bound: at most `max`, or at least `min`.

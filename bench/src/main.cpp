@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "hilbench/bench/calibrate.hpp"
 #include "hilbench/bench/perf.hpp"
 #include "hilbench/bench/runner.hpp"
 #include "hilbench/bench/scenario.hpp"
@@ -62,6 +63,12 @@ struct PerfPeerArgs {
 };
 struct TuneArgs {
     double kp = 0, delay = 0, beta = 4;
+};
+struct CalibrateArgs {
+    bench::CalibrateOptions co;
+    double re = -0.1029, im = -0.3324;
+    std::vector<std::string> fit;
+    bool quiet = false;
 };
 
 int cmd_run(RunArgs& a) {
@@ -154,6 +161,39 @@ int cmd_tune(const TuneArgs& a) {
     const nlohmann::json out = {{"Kc", g.Kc}, {"tauI_s", g.tauI_s}, {"tauD_s", g.tauD_s}};
     std::printf("%s\n", out.dump().c_str());
     return 0;
+}
+
+int cmd_calibrate(CalibrateArgs& a) {
+    a.co.target_G = {a.re, a.im};
+    a.co.progress = !a.quiet;
+    for (const auto& f : a.fit) {
+        bench::FitParameter p;
+        std::string err;
+        if (!bench::parse_fit_parameter(f, p, err)) {
+            std::fprintf(stderr, "hilbench calibrate: --fit %s\n", err.c_str());
+            return 2;
+        }
+        a.co.params.push_back(p);
+    }
+    if (a.co.work_dir.empty()) a.co.work_dir = run_dir::default_name("calibrate");
+    return bench::run_calibrate(a.co, stop_signal::install());
+}
+
+CLI::App* add_calibrate(CLI::App& app, CalibrateArgs& a) {
+    auto* c = app.add_subcommand("calibrate",
+        "Fit vehicle parameters so the scenario's relay test identifies a target G(jw1) and period; writes a vehicle file");
+    c->add_option("scenario", a.co.scenario, "a scenario with control: relay_autotune; its vehicle is the base")->required();
+    c->add_option("--out", a.co.out_vehicle, "vehicle file to write")->required();
+    c->add_option("--vehicle", a.co.base_vehicle, "base vehicle file (default: the scenario's)");
+    c->add_option("--target-re", a.re, "Re G(jw1) (default: the paper's, section 4.2)")->capture_default_str();
+    c->add_option("--target-im", a.im, "Im G(jw1)")->capture_default_str();
+    c->add_option("--target-period", a.co.target_period_s, "oscillation period, s")->capture_default_str()->check(CLI::Range(1e-3, 1e3));
+    c->add_option("--fit", a.fit, "key=lo:hi, repeatable (default: attitude_estimator_lag_s, gyro_lpf_cutoff_hz, motor_time_constant_s)");
+    c->add_option("--grid", a.co.grid_points, "coarse grid points per parameter")->check(CLI::Range(2, 20))->capture_default_str();
+    c->add_option("--max-evaluations", a.co.max_evaluations, "runs at most")->check(CLI::Range(1, 100000))->capture_default_str();
+    c->add_option("--work-dir", a.co.work_dir, "scratch directory for the runs and calibration.json (must not exist); default out/calibrate-TIME");
+    c->add_flag("--quiet", a.quiet, "no line per evaluation");
+    return c;
 }
 
 int cmd_smoke(const SmokeArgs& a) {
@@ -270,6 +310,8 @@ int main(int argc, char** argv) {
     auto* run = add_run(app, ra);
     auto* sweep = add_sweep(app, sa);
     auto* perf = add_perf(app, pa);
+    CalibrateArgs ca;
+    auto* calibrate = add_calibrate(app, ca);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -285,6 +327,7 @@ int main(int argc, char** argv) {
     if (*perf_peer) return bench::perf_peer(pp.iface, pp.idle_ms, pp.parent);
     if (*perf) return cmd_perf(pa);
     if (*tune) return cmd_tune(tu);
+    if (*calibrate) return cmd_calibrate(ca);
     if (*peer) return bench::smoke_peer(pe.iface, pe.frames, pe.idle_ms);
     if (*smoke) return cmd_smoke(sm);
     return 2;

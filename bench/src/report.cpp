@@ -12,7 +12,10 @@
 namespace hilbench::bench {
 
 Report::Report(const Scenario& s, OutputContext o)
-    : s_(s), o_(std::move(o)), csv_(o_.out_dir + "/signals.csv"), checks_(s) {}
+    : s_(s), o_(std::move(o)), csv_(o_.out_dir + "/signals.csv"), checks_(s) {
+    rec_.rows.mse_t0_s = s.metrics_window_start_s;
+    rec_.rows.mse_t1_s = s.metrics_window_end_s;
+}
 
 // The row is written and folded into the checks and the whole-run figures;
 // it is not kept (memory does not grow with the run's length).

@@ -60,6 +60,11 @@ RunLoop::RunLoop(const Scenario& s, const plant::VehicleParameters& vp, const no
     in_.esc_cmd = plant::RotorVec::Constant(hover_cmd_);
     // MOTORS_A, MOTORS_B and STATUS always; DOB from the SMC-DOB controller;
     // AUTOTUNE during the relay test.
+    // The mixer's box |u_bar| <= u_max around the base throttle (mixer.hpp).
+    const auto& mix = gains.common().model.mixer;
+    band_half_ = mix.u_max_N / mix.thrust_per_esc_N;
+    esc_lo_ = mix.esc_min;
+    esc_hi_ = mix.esc_max;
     expects_dob_ = gains.kind == node::ControllerKind::kSmcDobPid;
     expected_frames_ = (expects_dob_ ? 4 : 3) + (s.control == Scenario::Control::kRelayAutotune ? 1 : 0);
     n_steps_ = std::lround(s.duration_s / s.dt_s);
@@ -241,6 +246,8 @@ void RunLoop::record(double t, const References& ref, const plant::StepResult& r
     }
     row.answered = answered;
     row.faults = last_faults_;
+    row.band_lo = std::clamp(ref.throttle - band_half_, esc_lo_, esc_hi_);
+    row.band_hi = std::clamp(ref.throttle + band_half_, esc_lo_, esc_hi_);
     report_.add_row(row);
     log_.flush();  // a killed bench loses at most this period
 }
@@ -272,7 +279,9 @@ RunLoop::Outcome RunLoop::step(long k) {
 
     path_.set_commands(in_.esc_cmd, s_.dt_s);
     const plant::StepResult r = plant_.step(s_.dt_s, in_, path_.enabled() ? &path_ : nullptr);
-    record(t, ref, r, a.answered());
+    // The row holds the response at t + dt; its reference is taken at the
+    // same instant, so that an error compares samples of one time.
+    record(t, references(t + s_.dt_s), r, a.answered());
     if (r.status == plant::StepStatus::kSingularityApproach) {
         cause_ = "the plant reached the pitch singularity bound at t = " + std::to_string(r.t_s) + " s";
     }

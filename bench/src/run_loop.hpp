@@ -76,6 +76,7 @@ private:
     FloodSource flood_;
     plant::Inputs in_;
     double hover_cmd_ = 0;
+    double band_half_ = 1, esc_lo_ = 0, esc_hi_ = 1;  // the controller's mixer band around the throttle, ESC units
 
     can::Mode run_mode_ = can::Mode::kRun;
     int expected_frames_ = 3;

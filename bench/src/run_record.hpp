@@ -31,7 +31,16 @@ struct Row {
     double dhat_Nm[3] = {0, 0, 0};
     bool answered = false;
     std::uint8_t faults = 0;
+    // The mixer's working band this period (ESC units): base throttle -+
+    // u_max / thrust_per_esc, within the ESC range. Not in signals.csv.
+    double band_lo = 0, band_hi = 1;
 };
+
+// A motor command at the mixer's band edge: within this of lo or hi.
+inline constexpr double kBandEdgeTolerance = 1e-3;  // ESC units; the frames resolve 2e-5
+inline bool at_band_edge(double cmd, const Row& r) {
+    return std::abs(cmd - r.band_lo) <= kBandEdgeTolerance || std::abs(cmd - r.band_hi) <= kBandEdgeTolerance;
+}
 
 // An attitude error wrapped into [-180, 180] deg before any metric: a vehicle
 // that tumbled once is 360 deg from where it started, not 360 deg wrong.
@@ -63,12 +72,34 @@ struct AutotuneRecord {
 struct RowStats {
     std::uint64_t cycles = 0;
     double last_t_s = 0;
+    // The tracking MSEs cover rows with t in [mse_t0_s, mse_t1_s] (the
+    // scenario's metrics_window_s; the whole run by default).
+    double mse_t0_s = 0, mse_t1_s = 1e300;
+    std::uint64_t mse_rows = 0;
     double sq_err_deg2[2] = {0, 0};    // roll, pitch (wrapped to +-180 deg)
     double sq_err_dps2[3] = {0, 0, 0};  // p, q against p*, q*; r against the yaw-rate reference
     double max_motor = 0;
+    // Motor chatter: period-to-period command changes and band-edge samples.
+    double sq_dcmd[6] = {0, 0, 0, 0, 0, 0};
+    std::uint64_t dcmd_n = 0, edge_samples = 0;
+    double prev_motor[6] = {0, 0, 0, 0, 0, 0};
+    double band_lo = 0, band_hi = 1;  // of the latest row
     void add(const Row& r) {
+        if (cycles > 0) {
+            for (int i = 0; i < 6; ++i) sq_dcmd[i] += (r.motor[i] - prev_motor[i]) * (r.motor[i] - prev_motor[i]);
+            ++dcmd_n;
+        }
+        for (int i = 0; i < 6; ++i) {
+            prev_motor[i] = r.motor[i];
+            if (at_band_edge(r.motor[i], r)) ++edge_samples;
+        }
+        band_lo = r.band_lo;
+        band_hi = r.band_hi;
         ++cycles;
         last_t_s = r.t_s;
+        for (double m : r.motor) max_motor = std::max(max_motor, m);
+        if (r.t_s < mse_t0_s || r.t_s > mse_t1_s) return;
+        ++mse_rows;
         for (int a = 0; a < 2; ++a) {
             const double e = wrap_error_deg(r.euler_deg[a] - r.ref_deg[a]);
             sq_err_deg2[a] += e * e;
@@ -76,7 +107,6 @@ struct RowStats {
         const double d[3] = {r.rate_dps[0] - r.rate_ref_dps[0], r.rate_dps[1] - r.rate_ref_dps[1],
                              r.rate_dps[2] - r.ref_deg[2]};
         for (int a = 0; a < 3; ++a) sq_err_dps2[a] += d[a] * d[a];
-        for (double m : r.motor) max_motor = std::max(max_motor, m);
     }
 };
 

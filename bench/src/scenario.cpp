@@ -298,6 +298,10 @@ void read_kind_and_bound(const YAML::Node& c, const std::string& file, Check& ch
         {"latency_p50", Check::Kind::kLatencyP50, "us", 1e9},
         {"fault_detected", Check::Kind::kFaultDetected, "periods", 1e6},
         {"autotune_completed", Check::Kind::kAutotuneCompleted, "s", 1e6},
+        {"autotune_kp", Check::Kind::kAutotuneKp, "", 100},
+        {"autotune_delay", Check::Kind::kAutotuneDelay, "s", 10},
+        {"motor_ripple", Check::Kind::kMotorRipple, "ESC units", 1},
+        {"motor_band_edge_fraction", Check::Kind::kMotorBandEdge, "", 1},
     };
     const std::string kind = config::read_string(c, "kind", "", true, file);
     for (const auto& k : kinds) {
@@ -310,7 +314,8 @@ void read_kind_and_bound(const YAML::Node& c, const std::string& file, Check& ch
     }
     throw error_at(c["kind"], file, "kind",
                    "expected motor_limit, mse, max_abs_error, overshoot, settling_time, steady_state_error, "
-                   "deadline_misses, consecutive_lost, latency_p99, latency_p50, fault_detected or autotune_completed");
+                   "deadline_misses, consecutive_lost, latency_p99, latency_p50, fault_detected, autotune_completed, "
+                   "autotune_kp, autotune_delay, motor_ripple or motor_band_edge_fraction");
 }
 
 void read_window(const YAML::Node& w, const std::string& file, const Scenario& s, Check& ch) {
@@ -474,7 +479,8 @@ Scenario load_scenario(const std::string& path) {
     static const char* const keys[] = {"name", "description", "expect", "vehicle", "controller", "mode", "duration_s",
                                        "control_period_s", "answer_timeout_s", "silence_limit_periods", "references",
                                        "disturbances", "faults", "sensors", "can_faults", "checks", "control",
-                                       "autotune", "on_missing_answer", "silence_timeout_s", nullptr};
+                                       "autotune", "on_missing_answer", "silence_timeout_s", "metrics_window_s",
+                                       nullptr};
     reject_unknown_keys(root, keys, path, "the scenario");
     Scenario s;
     s.path = path;
@@ -534,6 +540,13 @@ Scenario load_scenario(const std::string& path) {
     read_faults(root, path, s);
     read_can_faults(root, path, s);
     read_checks(root, path, s);
+    if (const YAML::Node w = root["metrics_window_s"]) {
+        // The same rules as a check's window.
+        Check probe{};
+        read_window(w, path, s, probe);
+        s.metrics_window_start_s = probe.window_start_s;
+        s.metrics_window_end_s = probe.window_end_s;
+    }
     return s;
 }
 

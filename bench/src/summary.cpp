@@ -45,6 +45,10 @@ json metrics_json(const Metrics& m) {
                           {"yaw_rate", m.mse_yaw_rate_dps2}};
     j["max_motor_cmd"] = m.max_motor_cmd;
     j["motor_cmd_limit"] = m.motor_cmd_limit;
+    j["motor_ripple_rms"] = m.motor_ripple_rms;
+    j["motor_ripple_rms_per_motor"] = m.motor_ripple_rms_per_motor;
+    j["motor_band_edge_fraction"] = m.motor_band_edge_fraction;
+    j["motor_band"] = {m.motor_band_lo, m.motor_band_hi};
     j["cycles"] = m.cycles;
     j["deadline_misses"] = m.deadline_misses;
     j["missing_answers"] = m.missing_answers;
@@ -107,6 +111,13 @@ Metrics metrics_from(const json& j) {
     m.mse_yaw_rate_dps2 = rmse.value("yaw_rate", 0.0);
     m.max_motor_cmd = j.value("max_motor_cmd", 0.0);
     m.motor_cmd_limit = j.value("motor_cmd_limit", 1.0);
+    m.motor_ripple_rms = j.value("motor_ripple_rms", 0.0);
+    if (j.contains("motor_ripple_rms_per_motor")) m.motor_ripple_rms_per_motor = j["motor_ripple_rms_per_motor"].get<std::array<double, 6>>();
+    m.motor_band_edge_fraction = j.value("motor_band_edge_fraction", 0.0);
+    if (j.contains("motor_band") && j["motor_band"].size() == 2) {
+        m.motor_band_lo = j["motor_band"][0].get<double>();
+        m.motor_band_hi = j["motor_band"][1].get<double>();
+    }
     auto u64 = [&](const char* k) { return j.value(k, std::uint64_t{0}); };
     m.cycles = u64("cycles");
     m.deadline_misses = u64("deadline_misses");
@@ -219,7 +230,7 @@ json to_json(const std::vector<std::pair<std::string, std::string>>& options) {
 Metrics summarise(const RunRecord& r) {
     Metrics m;
     const RowStats& rs = r.rows;
-    const double n = rs.cycles == 0 ? 1.0 : static_cast<double>(rs.cycles);
+    const double n = rs.mse_rows == 0 ? 1.0 : static_cast<double>(rs.mse_rows);
     m.mse_roll_deg2 = rs.sq_err_deg2[0] / n;
     m.mse_pitch_deg2 = rs.sq_err_deg2[1] / n;
     m.mse_attitude_deg2 = (rs.sq_err_deg2[0] + rs.sq_err_deg2[1]) / (2.0 * n);
@@ -227,6 +238,16 @@ Metrics summarise(const RunRecord& r) {
     m.mse_pitch_rate_dps2 = rs.sq_err_dps2[1] / n;
     m.mse_yaw_rate_dps2 = rs.sq_err_dps2[2] / n;
     m.max_motor_cmd = rs.max_motor;
+    double all = 0;
+    for (int i = 0; i < 6; ++i) {
+        all += rs.sq_dcmd[i];
+        m.motor_ripple_rms_per_motor[static_cast<std::size_t>(i)] =
+            rs.dcmd_n > 0 ? std::sqrt(rs.sq_dcmd[i] / static_cast<double>(rs.dcmd_n)) : 0.0;
+    }
+    m.motor_ripple_rms = rs.dcmd_n > 0 ? std::sqrt(all / (6.0 * static_cast<double>(rs.dcmd_n))) : 0.0;
+    m.motor_band_edge_fraction = rs.cycles > 0 ? static_cast<double>(rs.edge_samples) / (6.0 * static_cast<double>(rs.cycles)) : 0.0;
+    m.motor_band_lo = rs.band_lo;
+    m.motor_band_hi = rs.band_hi;
     m.cycles = rs.cycles;
     m.deadline_misses = r.deadline_misses;
     m.missing_answers = r.missing_answers;

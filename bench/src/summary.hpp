@@ -41,6 +41,13 @@ struct Metrics {
     double mse_roll_rate_dps2 = 0, mse_pitch_rate_dps2 = 0, mse_yaw_rate_dps2 = 0;
     double max_motor_cmd = 0;
     double motor_cmd_limit = 1.0;
+    // Motor chatter (issue #14): RMS of the period-to-period command change,
+    // all motors and per motor (ESC units), and the fraction of motor samples
+    // at the mixer's band edges.
+    double motor_ripple_rms = 0;
+    std::array<double, 6> motor_ripple_rms_per_motor{};
+    double motor_band_edge_fraction = 0;
+    double motor_band_lo = 0, motor_band_hi = 1;
     std::uint64_t cycles = 0;
     std::uint64_t deadline_misses = 0, missing_answers = 0;
     std::uint64_t frames_tx = 0, frames_rx = 0;

@@ -101,7 +101,7 @@ public:
         std::fprintf(f_, "run");
         for (const auto& p : sw.parameters) std::fprintf(f_, ",%s", p.name.c_str());
         std::fprintf(f_, ",seed,iface,exit_code,verdict,mse_roll_deg2,mse_pitch_deg2,mse_attitude_deg2,max_motor_cmd,"
-                         "deadline_misses,lost_frames,cycles,wall_s,cause\n");
+                         "motor_ripple_rms,motor_band_edge_fraction,deadline_misses,lost_frames,cycles,wall_s,cause\n");
         std::fflush(f_);
     }
     ~SweepCsv() {
@@ -125,9 +125,10 @@ void SweepCsv::row(const RunSpec& r) {
     std::replace(cause.begin(), cause.end(), '\n', ' ');
     std::fprintf(f_, "%d", r.index);
     for (double v : r.values) std::fprintf(f_, ",%s", sweep_number(v).c_str());
-    std::fprintf(f_, ",%s,%s,%d,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", r.seed >= 0 ? std::to_string(r.seed).c_str() : "",
+    std::fprintf(f_, ",%s,%s,%d,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", r.seed >= 0 ? std::to_string(r.seed).c_str() : "",
                  r.iface.c_str(), r.exit_code, r.verdict().c_str(), num(x.mse_roll_deg2).c_str(),
                  num(x.mse_pitch_deg2).c_str(), num(x.mse_attitude_deg2).c_str(), num(x.max_motor_cmd).c_str(),
+                 num(x.motor_ripple_rms).c_str(), num(x.motor_band_edge_fraction).c_str(),
                  num(static_cast<double>(x.deadline_misses)).c_str(), num(static_cast<double>(x.lost_frames)).c_str(),
                  num(static_cast<double>(x.cycles)).c_str(), num(x.wall_s).c_str(), cause.c_str());
     std::fflush(f_);
@@ -203,7 +204,7 @@ json per_parameter(const Sweep& sw, const std::vector<RunSpec>& runs) {
         const auto& p = sw.parameters[pi];
         json rows = json::array();
         for (double v : p.values) {
-            double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
+            double sum = 0, sum2 = 0, ripple = 0, edge = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
             int n = 0, np = 0;
             for (const auto& r : runs) {
                 if (r.values.size() <= pi || r.values[pi] != v || r.exit_code < 0) continue;
@@ -211,12 +212,22 @@ json per_parameter(const Sweep& sw, const std::vector<RunSpec>& runs) {
                 if (r.exit_code == 0) ++np;
                 if (!std::isfinite(x)) continue;
                 sum += x;
+                sum2 += x * x;
+                if (r.summary && r.summary->has_metrics) {
+                    ripple += r.summary->metrics.motor_ripple_rms;
+                    edge += r.summary->metrics.motor_band_edge_fraction;
+                }
                 lo = std::min(lo, x);
                 hi = std::max(hi, x);
                 ++n;
             }
+            // Sample standard deviation over the runs (seeds) of this value.
+            const double sd = n > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1))) : 0.0;
             rows.push_back({{"value", v}, {"runs", n}, {"passed", np},
                             {"mse_attitude_deg2_mean", n ? json(sum / n) : json()},
+                            {"mse_attitude_deg2_sd", n > 1 ? json(sd) : json()},
+                            {"motor_ripple_rms_mean", n ? json(ripple / n) : json()},
+                            {"motor_band_edge_fraction_mean", n ? json(edge / n) : json()},
                             {"mse_attitude_deg2_min", n ? json(lo) : json()},
                             {"mse_attitude_deg2_max", n ? json(hi) : json()}});
         }

@@ -57,6 +57,10 @@ struct Check {
         kLatencyP50,      // its median, us (e.g. `min:` to see an injected delay)
         kFaultDetected,   // the controller raised a status fault within N periods of a CAN fault
         kAutotuneCompleted,  // the controller reported a finished relay identification within `limit` s
+        kAutotuneKp,         // the identified Kp (eq. 22), dimensionless
+        kAutotuneDelay,      // the identified delay d (eq. 22), s
+        kMotorRipple,        // RMS of the period-to-period motor command change over the window, ESC units
+        kMotorBandEdge,      // fraction of motor samples at the mixer's band edges over the window
     } kind;
     std::string name;
     // The signal a check reads. kAttitude is roll and pitch together.
@@ -74,6 +78,9 @@ struct Scenario {
     std::string name;
     std::string description;
     std::string vehicle_path;
+    // metrics_window_s: the window of summary.json's tracking MSEs (and so
+    // of a sweep's), s; the whole run by default.
+    double metrics_window_start_s = 0, metrics_window_end_s = 1e300;
     std::string controller_kind;  // smc_dob_pid | cascade_pid (node::kind_name of the gains file's kind)
     std::string gains_path;
     enum class Mode { kLockstep, kRealtime } mode = Mode::kLockstep;
