@@ -12,6 +12,7 @@ controller:
 mode: lockstep
 duration_s: 30
 control_period_s: 0.008
+metrics_window_s: [1, 30]         # summary.json's MSEs over t = 1-30 s, the window the docs state
 references:
   throttle: hover
   limit_deg: 15                  # paper section 4.3: references limited to 15 deg

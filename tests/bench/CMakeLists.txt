@@ -32,8 +32,11 @@ set(ACCEPT_SCENARIOS_B ${SC}/paper/table1_pid.yaml ${SC}/paper/relay_autotune.ya
   ${SC}/faults/sensor_nan.yaml ${SC}/faults/sensor_frozen.yaml
   ${SC}/faults/corrupt_multibit.yaml ${SC}/faults/foreign_flood_full_rate.yaml)
 file(GLOB BAD_SCENARIOS ${SC}/bad/*.yaml)
+# In process only: the interface adds nothing to what these assert (the
+# calibrated relay test's fit to the paper's Kp and d).
+set(ACCEPT_SCENARIOS_VIRTUAL ${SC}/paper/relay_autotune_calibrated.yaml)
 add_test(NAME bench_scenarios_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> virtual
-  ${ACCEPT_SCENARIOS_A} ${ACCEPT_SCENARIOS_B})
+  ${ACCEPT_SCENARIOS_A} ${ACCEPT_SCENARIOS_B} ${ACCEPT_SCENARIOS_VIRTUAL})
 add_test(NAME bench_bad_scenarios COMMAND bash ${ACCEPT} bad $<TARGET_FILE:hilbench> ${BAD_SCENARIOS})
 add_test(NAME bench_rerun_identical_virtual COMMAND bash ${ACCEPT} rerun $<TARGET_FILE:hilbench> virtual ${SC}/paper/attitude_steps.yaml)
 add_test(NAME bench_scenarios_vcan0 COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan0 ${ACCEPT_SCENARIOS_A})
