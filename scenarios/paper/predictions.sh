@@ -36,6 +36,7 @@ def ms(xs):
     xs = [float(x) for x in xs]
     return (st.mean(xs), st.stdev(xs) if len(xs) > 1 else 0.0, len(xs))
 def fmt(m): return f"{m[0]:.2f} ± {m[1]:.2f}"
+def fmt3(m): return f"{m[0]:.4f} ± {m[1]:.4f}"
 def mse(name): return ms(r["mse_attitude_deg2"] for r in runs(name))
 def col(name, key): return ms(r[key] for r in runs(name))
 # Limit cycle of the rate steps: half the peak-to-peak roll rate over the
@@ -66,9 +67,9 @@ for k in sorted(kc):
     print(f"| Table 3 MSE at K1 = {k} (deg²) | {paper_k1[k]} | {fmt(kb[k])} | {fmt(kc[k])} |")
 print(f"| Table 3 minimum at K1 | 0.5 | {argmin(kb)} | {argmin(kc)} |")
 print(f"| Figs. 3–5 roll-rate limit cycle, half peak-to-peak (deg/s) | \"perfectly tracking\" | {lc_before[0]:.1f} (deterministic, 1 run) | {fmt(lc_cal)} |")
-print(f"| motor ripple RMS, proposed (ESC units per period) | – | {fmt(col('before_table1_proposed_seeds','motor_ripple_rms'))} | {fmt(col('calibrated_table1_proposed_seeds','motor_ripple_rms'))} |")
-print(f"| motor samples at the band's edges, proposed | – | {fmt(col('before_table1_proposed_seeds','motor_band_edge_fraction'))} | {fmt(col('calibrated_table1_proposed_seeds','motor_band_edge_fraction'))} |")
-print(f"| motor ripple RMS, PID | – | {fmt(col('before_table1_pid_seeds','motor_ripple_rms'))} | {fmt(col('calibrated_table1_pid_seeds','motor_ripple_rms'))} |")
+print(f"| motor ripple RMS, proposed (ESC units per period) | – | {fmt3(col('before_table1_proposed_seeds','motor_ripple_rms'))} | {fmt3(col('calibrated_table1_proposed_seeds','motor_ripple_rms'))} |")
+print(f"| motor samples at the band's edges, proposed | – | {fmt3(col('before_table1_proposed_seeds','motor_band_edge_fraction'))} | {fmt3(col('calibrated_table1_proposed_seeds','motor_band_edge_fraction'))} |")
+print(f"| motor ripple RMS, PID | – | {fmt3(col('before_table1_pid_seeds','motor_ripple_rms'))} | {fmt3(col('calibrated_table1_pid_seeds','motor_ripple_rms'))} |")
 print("")
 print("Stage 2 (turbulence sigma on roll and pitch against Table 1's proposed MSE, 8 seeds each):")
 t = {}

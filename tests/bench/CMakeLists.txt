@@ -32,6 +32,12 @@ set(ACCEPT_SCENARIOS_B ${SC}/paper/table1_pid.yaml ${SC}/paper/relay_autotune.ya
   ${SC}/faults/sensor_nan.yaml ${SC}/faults/sensor_frozen.yaml
   ${SC}/faults/corrupt_multibit.yaml ${SC}/faults/foreign_flood_full_rate.yaml)
 file(GLOB BAD_SCENARIOS ${SC}/bad/*.yaml)
+# The paper's Table 1 ordering (proposed below PID), on the vehicle before
+# calibration and on the calibrated one.
+add_test(NAME bench_table1_ordering_virtual COMMAND bash ${ACCEPT} order $<TARGET_FILE:hilbench>
+  ${SC}/paper/table1_proposed.yaml ${SC}/paper/table1_pid.yaml)
+add_test(NAME bench_table1_ordering_calibrated_virtual COMMAND bash ${ACCEPT} order $<TARGET_FILE:hilbench>
+  ${SC}/paper/calibrated/table1_proposed.yaml ${SC}/paper/calibrated/table1_pid.yaml)
 # In process only: the interface adds nothing to what these assert (the
 # calibrated relay test's fit to the paper's Kp and d).
 set(ACCEPT_SCENARIOS_VIRTUAL ${SC}/paper/relay_autotune_calibrated.yaml)

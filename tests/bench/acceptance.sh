@@ -18,6 +18,8 @@
 #                                                        interface), a clear message, nothing written, no hang
 #   acceptance.sh realtime HILBENCH IFACE SCENARIO       a realtime run: the counts it reports are consistent (mechanism)
 #   acceptance.sh realtime-stop HILBENCH NODE IFACE SCENARIO GAINS  the node SIGSTOPped 0.5 s in real time: counted as missing answers
+#   acceptance.sh order HILBENCH BETTER WORSE           two scenarios in process: BETTER's attitude MSE below WORSE's
+#                                                        (the paper's Table 1 ordering)
 # Every run also checks that nothing was lost: bus.log holds exactly
 # frames_tx + frames_rx lines, and summary.json's verdict matches the exit code.
 set -u
@@ -386,6 +388,19 @@ node-stop|node-restart)
     fi
     nothing_lost "$out" "$cmd"
     [[ $iface != virtual ]] && proof "BenchController.$cmd" "$iface"
+    ;;
+order)
+    exe=$1 better=$2 worse=$3
+    for sc in "$better" "$worse"; do
+        "$exe" run "$sc" --iface virtual --out "$work/$(basename "$sc" .yaml)" --quiet --no-plots >"$work/$(basename "$sc" .yaml).txt" 2>&1
+    done
+    a=$(json "$work/$(basename "$better" .yaml)/summary.json" "d['metrics']['mse_deg2']['attitude']" 2>/dev/null)
+    b=$(json "$work/$(basename "$worse" .yaml)/summary.json" "d['metrics']['mse_deg2']['attitude']" 2>/dev/null)
+    if [[ -n $a && -n $b ]] && awk -v a="$a" -v b="$b" 'BEGIN{exit !(a < b)}'; then
+        ok "order: $(basename "$better" .yaml) attitude MSE $a deg^2 < $(basename "$worse" .yaml) $b deg^2 (Table 1: 9.17 < 21.42)"
+    else
+        bad "order: $(basename "$better" .yaml) MSE '$a' is not below $(basename "$worse" .yaml) '$b'"
+    fi
     ;;
 realtime-stop)
     exe=$1 node=$2 iface=$3 sc=$4 gains=$5

@@ -149,13 +149,14 @@ TEST(ClosedLoop, RelayAutotuneOnTheFullPlantGivesSensibleGains) {
                 "Kp = %.4f, d = %.4f s -> Kc = %.3f, tauI = %.3f s, tauD = %.4f s\n",
                 k * kDt, res.period_s, res.T.re, res.T.im, res.G.re, res.G.im, res.model.Kp, res.model.delay_s,
                 res.gains.Kc, res.gains.tauI_s, res.gains.tauD_s);
-    // "Sensible": the inner loop tracks, so Kp is near 1; the delay is a few
-    // samples to a few hundred ms; the gains are finite and positive.
-    EXPECT_GT(res.model.Kp, 0.3);
-    EXPECT_LT(res.model.Kp, 3.0);
-    EXPECT_GT(res.model.delay_s, 0.004);
-    EXPECT_LT(res.model.delay_s, 0.5);
-    EXPECT_GT(res.gains.Kc, 0.0);
+    // The figures docs/controller.md (item 9) and docs/paper_reproduction.md
+    // quote for this run: period 2.33 s, Kp 0.961, d 0.041 s, Kc 9.49. The
+    // run is deterministic (no noise), so the bounds are the docs' rounding;
+    // a change that moves them must update the docs.
+    EXPECT_NEAR(res.period_s, 2.33, 0.005);
+    EXPECT_NEAR(res.model.Kp, 0.961, 0.0005);
+    EXPECT_NEAR(res.model.delay_s, 0.041, 0.0005);
+    EXPECT_NEAR(res.gains.Kc, 9.49, 0.005);
     EXPECT_TRUE(std::isfinite(res.gains.Kc) && std::isfinite(res.gains.tauI_s) && std::isfinite(res.gains.tauD_s));
 }
 
@@ -212,11 +213,14 @@ TEST(ClosedLoop, Eq17VariantsCompared) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "consistent %.4f / paper %.4f", mse_deg2[0], mse_deg2[1]);
     RecordProperty("mse_deg2", buf);
-    // The consistent observer estimates the injected torque once settled
-    // (within 20 %: the plant's rotor torques are not the controller's
-    // linear model). Both variants agree at rest, where y* = 0.
+    // Both readouts estimate the injected torque once settled, within 20 %
+    // (the plant's rotor torques are not the controller's linear model):
+    // measured 0.1074 (consistent) and 0.0976 N*m (eq. 17 as printed). They
+    // differ by -K2 y* (SmcDob.PaperEq17ReadoutDiffersByK2TimesTheReference),
+    // and y* is not zero while the outer loop holds the attitude against the
+    // torque, so they do not agree at rest: by 9 % here.
     EXPECT_NEAR(dhat_late[0], 0.1, 0.02);
-    EXPECT_NEAR(dhat_late[1], dhat_late[0], 0.01);
+    EXPECT_NEAR(dhat_late[1], 0.1, 0.02);
     EXPECT_LT(mse_deg2[0], 10.0);
     EXPECT_LT(mse_deg2[1], 10.0);
 }

@@ -2,6 +2,7 @@
 // references. Tolerances are named with their reasons.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -194,6 +195,81 @@ TEST(Mixer, SaturatedRequestsRespectTauMax) {
     }
 }
 
+TEST(Mixer, TorqueLimitsAreTheReachableBounds) {
+    // Pinned by hand for l = 0.275 m, d = 0.0166 m, u = 3 N: 2 sqrt(3) l u =
+    // 2.857884..., 4 l u = 3.3, 6 d u = 0.2988 N*m (the plant test
+    // TorqueLimitsOfEquation5UnderPairConstraint finds the same from the
+    // plant's own torque model).
+    Mixer m;
+    m.set_model(mixer_model());
+    ASSERT_EQ(m.model().arm_length_m, 0.275);
+    ASSERT_EQ(m.model().yaw_moment_arm_m, 0.0166);
+    double tau_max[3];
+    m.torque_limits(3.0, tau_max);
+    EXPECT_NEAR(tau_max[0], 2.8578838324886475, 1e-12);
+    EXPECT_NEAR(tau_max[1], 3.3, 1e-12);
+    EXPECT_NEAR(tau_max[2], 0.2988, 1e-12);
+    // A pure request far beyond them: roll and yaw are cut to exactly their
+    // bounds (pure torques at vertices of the box). Pitch's 4 l u comes only
+    // with 2 d u of yaw (vertex (-u, -u, +u)); a pure pitch torque reaches
+    // 3 l u = 2.475 N*m (|u_bar_1| = 2 tau / (6 l) hits u first), and the
+    // mixer's step 3 scales the request to it.
+    const double want[3] = {2.8578838324886475, 2.475, 0.2988};
+    for (int a = 0; a < 3; ++a) {
+        double tau[3] = {0, 0, 0};
+        tau[a] = 100.0;
+        const MixResult r = m.mix(tau, 0.55);
+        EXPECT_NEAR(r.tau_Nm[a], want[a], 1e-9) << "axis " << a;
+        EXPECT_EQ(r.saturation[a], 1) << "axis " << a;
+    }
+}
+
+TEST(SmcDob, PaperEq17ReadoutDiffersByK2TimesTheReference) {
+    // From the same state, eq. (17) as printed reads d_hat = z_hat + K2 (y -
+    // y*), the consistent inverse of eq. (15) z_hat + K2 y: they differ by
+    // exactly -K2 y*; with y* = 0 throughout they are the same observer.
+    SmcDobGains g;
+    SmcDob cons, paper;
+    cons.set_gains(g);
+    g.variant = DobVariant::kPaperEq17;
+    paper.set_gains(g);
+    cons.reset(0.1);
+    paper.reset(0.1);
+    const double y = 0.3, y_ref = 0.5;
+    const SmcDobOutput a = cons.update(y, y_ref), b = paper.update(y, y_ref);
+    EXPECT_NEAR(b.d_hat - a.d_hat, -g.K2 * y_ref, 1e-15);
+    SmcDob c2, p2;
+    c2.set_gains(SmcDobGains{});
+    p2.set_gains(g);
+    c2.reset(0.0);
+    p2.reset(0.0);
+    for (int k = 0; k < 200; ++k) {
+        const double yk = 0.2 * std::sin(0.1 * k);
+        const SmcDobOutput x = c2.update(yk, 0.0), z = p2.update(yk, 0.0);
+        ASSERT_EQ(x.d_hat, z.d_hat) << "step " << k;
+        ASSERT_EQ(x.u, z.u) << "step " << k;
+    }
+}
+
+TEST(SmcDob, BoundaryLayerIsLinearInsideAndTheSignOutside) {
+    // u + d_hat = -K1 sat(e / Phi): the boundary layer (gains file
+    // boundary_layer_radps) in place of eq. (18)'s sign(e); Phi = 0 is the
+    // paper's law.
+    for (const double phi : {0.0, 1.0}) {
+        SmcDobGains g;
+        g.K1 = 0.5;
+        g.boundary_layer = phi;
+        for (const double e : {-3.0, -0.2, 0.0, 0.5, 0.999, 3.0}) {
+            SmcDob s;
+            s.set_gains(g);
+            s.reset(0.0);
+            const SmcDobOutput o = s.update(e, 0.0);
+            const double sat = phi > 0 ? std::clamp(e / phi, -1.0, 1.0) : (e > 0 ? 1.0 : e < 0 ? -1.0 : 0.0);
+            EXPECT_NEAR(o.u + o.d_hat, -0.5 * sat, 1e-15) << "Phi " << phi << ", e " << e;
+        }
+    }
+}
+
 TEST(Mixer, EscRangeNeverExceededOverRandomInputs) {
     Mixer m;
     m.set_model(mixer_model());
@@ -221,12 +297,27 @@ TEST(Tune, PaperWorkedCheck) {
     EXPECT_NEAR(t.tauD_s, 0.01850, 0.00005);  // paper prints 0.0019
 }
 
-TEST(Tune, PaperFrequencyResponsesDoNotSatisfyEq20) {
-    // T(e^jw1) = -0.1029 - 0.3324i (paper); eq. (20) with Kt = 1 gives
-    // G = T/(1 - T) = -0.1688 - 0.2505i, not the printed 0.0198 - 0.3631i.
-    const Complex G = open_loop_from_closed(Complex{-0.1029, -0.3324}, 1.0);
-    EXPECT_NEAR(G.re, -0.16880, 1e-4);
-    EXPECT_NEAR(G.im, -0.25051, 1e-4);
+TEST(Tune, PaperFrequencyResponsesHaveTheirLabelsSwapped) {
+    // The paper prints T = -0.1029 - 0.3324i and G = 0.0198 - 0.3631i. Read
+    // the other way round, eq. (19) holds: G = -0.1029 - 0.3324i gives
+    // T = G / (1 + G) = 0.0199 - 0.3632i, the printed "G" to within its
+    // 4-digit rounding, and eq. (20) takes that T back to G.
+    constexpr double kPrintTol = 2e-4;  // the paper prints 4 decimals
+    const Complex printed_T_is_G{-0.1029, -0.3324};
+    const double den = (1 + printed_T_is_G.re) * (1 + printed_T_is_G.re) + printed_T_is_G.im * printed_T_is_G.im;
+    const double t_re = (printed_T_is_G.re * (1 + printed_T_is_G.re) + printed_T_is_G.im * printed_T_is_G.im) / den;
+    const double t_im = printed_T_is_G.im / den;
+    EXPECT_NEAR(t_re, 0.0198, kPrintTol);
+    EXPECT_NEAR(t_im, -0.3631, kPrintTol);
+    const Complex G = open_loop_from_closed(Complex{0.0198, -0.3631}, 1.0);
+    EXPECT_NEAR(G.re, -0.1029, 3 * kPrintTol);  // rounding of T grows through 1/(1 - T)
+    EXPECT_NEAR(G.im, -0.3324, 3 * kPrintTol);
+    // Through eqs. (21)-(22) that G gives the paper's model at one period,
+    // 2.26 s: Kp = 0.9675 needs w = 2.7805 rad/s, d = 0.108 s needs
+    // w = 2.7797 rad/s.
+    const IpdModel m = ipd_from_response(printed_T_is_G, 2.0 * 3.14159265358979 / 2.26);
+    EXPECT_NEAR(m.Kp, 0.9675, 0.9675 * 0.01);    // 1 %
+    EXPECT_NEAR(m.delay_s, 0.108, 0.108 * 0.01);  // 1 %
 }
 
 TEST(Autotuner, RecoversIntegratorPlusDelayWithin5Percent) {

@@ -2,6 +2,8 @@
 // that do not share its code. Each tolerance is named with its reason.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <cstdio>
@@ -129,25 +131,30 @@ TEST(HexacopterModel, SmallSignalTorqueMapIsPhiTimesLinearisationFactor) {
 }
 
 TEST(HexacopterModel, TorqueLimitsOfEquation5UnderPairConstraint) {
-    // With |u_bar_i| <= u_max and the pair constraint (4), eq. (5) maps the
-    // cube of (u_bar1, u_bar2, u_bar3) to torques; enumerate its vertices.
-    const double l = 0.275;
-    const double d = 0.0166;
-    const double u = 1.0;
-    double tx = 0, ty = 0, tz = 0;
+    // The plant's own torque model (rotor_torque_B_Nm: thrust moments and
+    // reaction torques, nothing of eq. 5) over the vertices of the box
+    // |u_bar_i| <= u around hover with the pair constraint (4): u_bar_{i+3}
+    // = -u_bar_i. The largest torques are the reachable bounds the mixer's
+    // torque_limits uses (controller test Mixer.TorqueLimitsAreTheReachableBounds).
+    const VehicleParameters p;
+    const HexacopterModel m(p);
+    const double T0 = p.mass_kg * p.gravity_mps2 / kRotors;  // hover thrust per rotor, N
+    const double u = 1.0;                                    // N
+    Vec3 best = Vec3::Zero();
     for (int v = 0; v < 8; ++v) {
-        const double u1 = (v & 1) ? u : -u;
-        const double u2 = (v & 2) ? u : -u;
-        const double u3 = (v & 4) ? u : -u;
-        tx = std::max(tx, std::sqrt(3.0) * l * (u2 + u3));
-        ty = std::max(ty, -2 * l * u1 - l * u2 + l * u3);
-        tz = std::max(tz, 2 * d * (u1 - u2 + u3));
+        const double ub[3] = {(v & 1) ? u : -u, (v & 2) ? u : -u, (v & 4) ? u : -u};
+        RotorVec w;
+        for (int i = 0; i < 3; ++i) {
+            w(i) = std::sqrt((T0 + ub[i]) / p.thrust_coeff_N_per_radps2);
+            w(i + 3) = std::sqrt((T0 - ub[i]) / p.thrust_coeff_N_per_radps2);
+        }
+        best = best.cwiseMax(m.rotor_torque_B_Nm(w));
     }
-    EXPECT_NEAR(tx, 2 * std::sqrt(3.0) * l * u, 1e-12);  // paper: 2 sqrt(3) l u_max -- agrees
-    EXPECT_NEAR(ty, 4 * l * u, 1e-12);                   // paper: -2 l u_max -- sign and factor differ
-    EXPECT_NEAR(tz, 6 * d * u, 1e-12);                   // paper: 2 d u_max -- per-column bound only
-    // The paper's tau_y^max = -2 l u_max is the u_bar1 column alone, and negative.
-    EXPECT_LT(-2 * l * u, 0.0);
+    const double l = p.arm_length_m, d = p.yaw_moment_arm_m();
+    constexpr double kTorqueTol = 1e-12;  // N*m, rounding of sqrt then square
+    EXPECT_NEAR(best(0), 2 * std::sqrt(3.0) * l * u, kTorqueTol);  // paper: 2 sqrt(3) l u_max -- agrees
+    EXPECT_NEAR(best(1), 4 * l * u, kTorqueTol);                   // paper: -2 l u_max -- the u_bar1 column alone
+    EXPECT_NEAR(best(2), 6 * d * u, kTorqueTol);                   // paper: 2 d u_max -- one column only
 }
 
 TEST(HexacopterModel, EscSaturationBoundsRotorSpeed) {
@@ -337,4 +344,71 @@ TEST(HexacopterModel, QuaternionIntegrationAgreesWithEulerAngles) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.3e", worst);
     RecordProperty("worst_angle_error_rad", buf);
+}
+
+namespace {
+
+VehicleParameters full_tensor() {
+    VehicleParameters p = asymmetric();
+    p.Ixy_kgm2 = 0.002;
+    p.Ixz_kgm2 = -0.001;
+    p.Iyz_kgm2 = 0.0015;
+    return p;
+}
+
+}  // namespace
+
+TEST(HexacopterModel, FullInertiaTensorMatchesEulersEquationsInPrincipalAxes) {
+    // Independent reference: diagonalise J = V L V^T (V a rotation), write
+    // Euler's equations in the principal frame, where they are three scalar
+    // equations, and rotate the result back.
+    const VehicleParameters p = full_tensor();
+    const HexacopterModel m(p);
+    const Mat3 J = p.inertia_kgm2();
+    ASSERT_NE(J(0, 1), 0.0);
+    Eigen::SelfAdjointEigenSolver<Mat3> es(J);
+    Mat3 V = es.eigenvectors();
+    if (V.determinant() < 0) V.col(0) = -V.col(0);
+    const Vec3 L = es.eigenvalues();
+    const Vec3 w(0.7, -0.4, 1.1);
+    const Vec3 tau_dist(0.05, -0.02, 0.01);
+    State s;
+    s.omega_B_radps = w;
+    s.rotor_speed_radps = hover_speeds(p);  // balanced rotors: the torque is the disturbance alone
+    double x[State::kSize], xd[State::kSize];
+    pack(s, x);
+    m.derivative(x, s.rotor_speed_radps, tau_dist, xd);
+    const Vec3 tau = tau_dist + m.rotor_torque_B_Nm(s.rotor_speed_radps);
+    const Vec3 wp = V.transpose() * w, tp = V.transpose() * tau;
+    const Vec3 wdot_p((tp(0) - (L(2) - L(1)) * wp(1) * wp(2)) / L(0), (tp(1) - (L(0) - L(2)) * wp(2) * wp(0)) / L(1),
+                      (tp(2) - (L(1) - L(0)) * wp(0) * wp(1)) / L(2));
+    const Vec3 ref = V * wdot_p;
+    constexpr double kRhsTol = 1e-10;  // rad/s^2: rounding of an eigendecomposition
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(xd[3 + k], ref(k), kRhsTol) << "axis " << k;
+}
+
+TEST(HexacopterModel, FullInertiaTensorConservesEnergyAndMomentumTorqueFree) {
+    const VehicleParameters p = full_tensor();
+    SolverOptions o;
+    o.rtol = 1e-12;
+    o.atol = 1e-14;
+    o.max_abs_pitch_rad = 89.0 * std::numbers::pi / 180.0;
+    Plant plant(p, o);
+    State s;
+    s.omega_B_radps = Vec3(0.3, 0.2, 1.0);
+    s.rotor_speed_radps = hover_speeds(p);
+    plant.reset(s);
+    const Mat3 J = p.inertia_kgm2();
+    const double e0 = 0.5 * s.omega_B_radps.dot(J * s.omega_B_radps);
+    const double h0 = (J * s.omega_B_radps).norm();
+    const Inputs in = hold(p, s.rotor_speed_radps);
+    double worst = 0;
+    for (int k = 0; k < 2500; ++k) {  // 20 s
+        const auto r = plant.step(0.008, in);
+        ASSERT_EQ(r.status, StepStatus::kOk);
+        const Vec3& w = r.state.omega_B_radps;
+        worst = std::max({worst, std::abs(0.5 * w.dot(J * w) / e0 - 1), std::abs((J * w).norm() / h0 - 1)});
+    }
+    constexpr double kConservationRelTol = 1e-9;
+    EXPECT_LT(worst, kConservationRelTol);
 }
