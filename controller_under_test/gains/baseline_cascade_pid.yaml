@@ -3,6 +3,8 @@
 # gives no separate yaw values).
 controller: cascade_pid
 description: paper baseline gains, Table 2
+gain_units: si                  # Table 2 read in SI (N*m, kg*m^2/s); the paper gives no units.
+                                # The other reading: baseline_cascade_pid_normalised.yaml (docs/controller.md)
 dt_s: 0.008
 attitude_ref_limit_rad: 0.2618
 rate_ref_limit_radps: 3.0

@@ -4,6 +4,8 @@
 # separate from the plant's true parameters.
 controller: smc_dob_pid
 description: paper gains, Table 2 / section 4.1
+gain_units: si                  # Table 2 read in SI (N*m, kg*m^2/s); the paper gives no units.
+                                # The other reading: paper_smc_dob_pid_normalised.yaml (docs/controller.md)
 dt_s: 0.008                     # paper section 4
 attitude_ref_limit_rad: 0.2618  # +-15 deg, paper section 4.3
 rate_ref_limit_radps: 3.0

@@ -16,7 +16,9 @@ out=${2:-$(mktemp -d /tmp/hil-predictions.XXXXXX)}
 mkdir -p "$out"
 sweeps=(before/table1_proposed_seeds before/table1_pid_seeds before/table3_k1_sweep
         calibrated/table1_proposed_seeds calibrated/table1_pid_seeds calibrated/table3_k1_sweep
-        calibrated/rate_steps_seeds calibrated/table1_turbulence_fit)
+        calibrated/rate_steps_seeds calibrated/table1_turbulence_fit
+        before/table1_proposed_seeds_normalised before/table1_pid_seeds_normalised
+        calibrated/table1_proposed_seeds_normalised calibrated/table1_pid_seeds_normalised)
 for s in "${sweeps[@]}"; do
     d=$out/${s//\//_}
     [[ -f $d/sweep_summary.json ]] && continue
@@ -75,6 +77,22 @@ print("Stage 2 (turbulence sigma on roll and pitch against Table 1's proposed MS
 t = {}
 for r in runs("calibrated_table1_turbulence_fit"): t.setdefault(float(r["sigma_Nm"]), []).append(r["mse_attitude_deg2"])
 for s_, v in sorted(t.items()): print(f"- sigma {s_} N·m: {fmt(ms(v))} deg²")
+print("")
+print("Both readings of Table 2's gains (gain_units: si | normalised), Table 1 over 8 seeds:")
+print("")
+print("| | paper | before, SI | before, normalised | calibrated, SI | calibrated, normalised |")
+print("|---|---|---|---|---|---|")
+pbn, qbn = mse("before_table1_proposed_seeds_normalised"), mse("before_table1_pid_seeds_normalised")
+pcn, qcn = mse("calibrated_table1_proposed_seeds_normalised"), mse("calibrated_table1_pid_seeds_normalised")
+print(f"| proposed MSE (deg²) | 9.17 | {fmt(pb)} | {fmt(pbn)} | {fmt(pc)} | {fmt(pcn)} |")
+print(f"| PID MSE (deg²) | 21.42 | {fmt(qb)} | {fmt(qbn)} | {fmt(qc)} | {fmt(qcn)} |")
+print(f"| ratio PID / proposed | 2.34 | {qb[0]/pb[0]:.2f} | {qbn[0]/pbn[0]:.2f} | {qc[0]/pc[0]:.2f} | {qcn[0]/pcn[0]:.2f} |")
+rip = lambda n: fmt3(col(n, 'motor_ripple_rms'))
+edge = lambda n: fmt3(col(n, 'motor_band_edge_fraction'))
+print(f"| proposed motor ripple RMS (ESC units) | – | {rip('before_table1_proposed_seeds')} | {rip('before_table1_proposed_seeds_normalised')} | {rip('calibrated_table1_proposed_seeds')} | {rip('calibrated_table1_proposed_seeds_normalised')} |")
+print(f"| proposed samples at the band's edges | – | {edge('before_table1_proposed_seeds')} | {edge('before_table1_proposed_seeds_normalised')} | {edge('calibrated_table1_proposed_seeds')} | {edge('calibrated_table1_proposed_seeds_normalised')} |")
+print(f"| PID motor ripple RMS (ESC units) | – | {rip('before_table1_pid_seeds')} | {rip('before_table1_pid_seeds_normalised')} | {rip('calibrated_table1_pid_seeds')} | {rip('calibrated_table1_pid_seeds_normalised')} |")
+print(f"| PID samples at the band's edges | – | {edge('before_table1_pid_seeds')} | {edge('before_table1_pid_seeds_normalised')} | {edge('calibrated_table1_pid_seeds')} | {edge('calibrated_table1_pid_seeds_normalised')} |")
 # K1 plot with +-sd bars, both vehicles and the paper.
 with open(f"{out}/k1.dat", "w") as f:
     for k in sorted(kc): f.write(f"{k} {paper_k1[k]} {kb[k][0]} {kb[k][1]} {kc[k][0]} {kc[k][1]}\n")

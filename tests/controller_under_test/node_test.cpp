@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <fstream>
+#include <iterator>
 #include <chrono>
 #include <thread>
 
@@ -128,6 +130,37 @@ TEST(GainsFile, BadFilesNameLineAndKey) {
         ADD_FAILURE();
     } catch (const config::ConfigError& e) {
         EXPECT_EQ(e.line(), 5) << e.what();
+    }
+}
+
+TEST(GainsFile, NormalisedReadingScalesTheInnerGainsByTheReachableTorque) {
+    const auto si = node::load_gains(std::string(HILBENCH_GAINS_DIR) + "/paper_smc_dob_pid.yaml");
+    const auto nm = node::load_gains(std::string(HILBENCH_GAINS_DIR) + "/paper_smc_dob_pid_normalised.yaml");
+    EXPECT_EQ(si.gain_units, "si");
+    EXPECT_EQ(nm.gain_units, "normalised");
+    // By hand, l = 0.275 m, d = 0.0166 m, u_max = 3 N: 2 sqrt(3) l u, 4 l u, 6 d u.
+    const double tau[3] = {2.8578838324886475, 3.3, 0.2988};
+    const controller::SmcDobGains* a[3] = {&si.smc.roll, &si.smc.pitch, &si.smc.yaw};
+    const controller::SmcDobGains* b[3] = {&nm.smc.roll, &nm.smc.pitch, &nm.smc.yaw};
+    for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(b[k]->K1, a[k]->K1 * tau[k], 1e-12) << "axis " << k;
+        EXPECT_NEAR(b[k]->K2, a[k]->K2 * tau[k], 1e-12) << "axis " << k;
+    }
+    EXPECT_EQ(nm.smc.outer.Kc, si.smc.outer.Kc) << "the outer loop's gains have units either way";
+    const auto psi = node::load_gains(std::string(HILBENCH_GAINS_DIR) + "/baseline_cascade_pid.yaml");
+    const auto pnm = node::load_gains(std::string(HILBENCH_GAINS_DIR) + "/baseline_cascade_pid_normalised.yaml");
+    EXPECT_NEAR(pnm.pid.inner.Kc, psi.pid.inner.Kc * tau[0], 1e-12);
+    EXPECT_NEAR(pnm.pid.yaw.Kc, psi.pid.yaw.Kc * tau[2], 1e-12);
+    std::ifstream in(std::string(HILBENCH_GAINS_DIR) + "/baseline_cascade_pid.yaml");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto at = text.find("gain_units: si");
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, 14, "gain_units: furlongs");
+    try {
+        node::load_gains_from_string(text, "g.yaml");
+        ADD_FAILURE() << "an unknown gain_units was accepted";
+    } catch (const config::ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find("gain_units"), std::string::npos) << e.what();
     }
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "hilbench/config/config_error.hpp"
+#include "hilbench/controller/mixer.hpp"
 
 namespace hilbench::node {
 namespace {
@@ -78,6 +79,31 @@ controller::SmcDobGains read_smc(const YAML::Node& parent, const char* key, cons
     return g;
 }
 
+// gain_units: normalised (issue #14). The paper gives its gains without
+// units; this reading takes the inner loop's torque gains as fractions of the
+// axis's reachable torque (Mixer::torque_limits at u_max: 2 sqrt(3) l u,
+// 4 l u, 6 d u) and converts them to SI here, so that everything past the
+// loader stays SI. K1 is a torque, and K2 b (the observer's bandwidth, 1/s)
+// is kept, so both scale by the same factor. The cascade's inner PID has one
+// gain set for roll and pitch; it takes roll's reach (pitch's is 15 % more).
+// Outer-loop gains (rate reference per attitude error) have units either way.
+void apply_normalised_reading(GainsFile& g) {
+    controller::Mixer m;
+    m.set_model(g.common().model.mixer);
+    Scalar tau_max[3];
+    m.torque_limits(g.common().model.mixer.u_max_N, tau_max);
+    if (g.kind == ControllerKind::kSmcDobPid) {
+        controller::SmcDobGains* axes[3] = {&g.smc.roll, &g.smc.pitch, &g.smc.yaw};
+        for (int a = 0; a < 3; ++a) {
+            axes[a]->K1 *= tau_max[a];
+            axes[a]->K2 *= tau_max[a];
+        }
+    } else {
+        g.pid.inner.Kc *= tau_max[0];
+        g.pid.yaw.Kc *= tau_max[2];
+    }
+}
+
 GainsFile parse(const YAML::Node& root, const std::string& file) {
     if (!root.IsMap()) {
         throw config::error_at(root, file, "", "expected a mapping at the top level");
@@ -87,7 +113,8 @@ GainsFile parse(const YAML::Node& root, const std::string& file) {
     if (kind == "smc_dob_pid") {
         g.kind = ControllerKind::kSmcDobPid;
         static const char* const keys[] = {"controller", "description", "dt_s", "attitude_ref_limit_rad",
-                                           "rate_ref_limit_radps", "model", "smc", "outer_pid", "failsafe", nullptr};
+                                           "rate_ref_limit_radps", "model", "smc", "outer_pid", "failsafe",
+                                           "gain_units", nullptr};
         reject_unknown_keys(root, keys, file, "the gains file");
         read_common(root, file, g.smc.common);
         const YAML::Node smc = require_map(root, "smc", file);
@@ -108,7 +135,7 @@ GainsFile parse(const YAML::Node& root, const std::string& file) {
         g.kind = ControllerKind::kCascadePid;
         static const char* const keys[] = {"controller", "description", "dt_s", "attitude_ref_limit_rad",
                                            "rate_ref_limit_radps", "model", "inner_pid", "yaw_pid", "outer_pid",
-                                           "failsafe", nullptr};
+                                           "failsafe", "gain_units", nullptr};
         reject_unknown_keys(root, keys, file, "the gains file");
         read_common(root, file, g.pid.common);
         g.pid.inner = read_pid(root, "inner_pid", file, 10, "N*m");
@@ -130,6 +157,14 @@ GainsFile parse(const YAML::Node& root, const std::string& file) {
         g.stale_periods = static_cast<int>(stale);
     }
     g.failsafe.idle_esc = g.common().model.mixer.esc_min;
+    const std::string units = config::read_string(root, "gain_units", "si", false, file);
+    if (units == "normalised") {
+        apply_normalised_reading(g);
+    } else if (units != "si") {
+        throw config::error_at(root["gain_units"], file, "gain_units",
+                               "expected si or normalised (inner-loop gains as fractions of the reachable torque)");
+    }
+    g.gain_units = units;
     return g;
 }
 

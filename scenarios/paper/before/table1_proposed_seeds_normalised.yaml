@@ -1,0 +1,11 @@
+# Held-out prediction (issue #14): Table 1, proposed controller, on the
+# vehicle before calibration (f550.yaml), over 8 turbulence and sensor seeds. Nothing here is
+# fitted. scenarios/paper/predictions.sh runs it.
+sweep: table1_proposed_seeds_before_normalised
+description: Table 1 proposed MSE over seeds, vehicle before calibration (f550.yaml), gains read normalised
+scenario: table1_proposed_normalised.yaml
+parameters: []
+monte_carlo:
+  runs: 8
+  first_seed: 1350
+  seeds: [scenario:disturbances.0.seed, scenario:disturbances.1.seed, scenario:disturbances.2.seed, scenario:sensors.seed]

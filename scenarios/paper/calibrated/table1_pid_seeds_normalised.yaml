@@ -1,0 +1,11 @@
+# Held-out prediction (issue #14): Table 1, traditional cascade PID, on the
+# calibrated vehicle, over 8 turbulence and sensor seeds. Nothing here is
+# fitted. scenarios/paper/predictions.sh runs it.
+sweep: table1_pid_seeds_normalised
+description: Table 1 PID MSE over seeds, calibrated vehicle, gains read normalised
+scenario: table1_pid_normalised.yaml
+parameters: []
+monte_carlo:
+  runs: 8
+  first_seed: 1350
+  seeds: [scenario:disturbances.0.seed, scenario:disturbances.1.seed, scenario:disturbances.2.seed, scenario:sensors.seed]

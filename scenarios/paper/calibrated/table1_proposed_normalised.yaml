@@ -1,0 +1,36 @@
+# calibrated/table1_proposed.yaml with Table 2's gains read as normalised (gain_units: normalised): issue #14.
+# Calibrated vehicle (plant_model/vehicles/paper_calibrated.yaml); a held-out
+# prediction: docs/paper_reproduction.md. The paper's figure is a check that
+# is expected to fail, because that is what the bench predicts.
+# Paper Table 1, "Proposed Method": programmed roll, pitch and yaw steps
+# under turbulence, with the SMC-DOB inner loop and the PID outer loop.
+# The paper's turbulence came from a floor fan at 1350 RPM; here seeded
+# Dryden torque turbulence on roll and pitch stands in for it (same seeds in
+# table1_pid.yaml, so both controllers meet the same wind).
+name: table1_proposed_calibrated_normalised
+description: Table 1 comparison run, proposed SMC-DOB/PID cascade
+vehicle: ../../../plant_model/vehicles/paper_calibrated.yaml
+controller:
+  kind: smc_dob_pid
+  gains: ../../../controller_under_test/gains/paper_smc_dob_pid_normalised.yaml
+mode: lockstep
+duration_s: 30
+control_period_s: 0.008
+metrics_window_s: [1, 30]         # the MSE window the docs state (t = 1-30 s)
+references:
+  throttle: hover
+  limit_deg: 15                  # paper section 4.3: references limited to 15 deg
+  roll_deg:  [[0, 0], [2, 10], [6, -10], [10, 0], [20, 5], [24, 0]]
+  pitch_deg: [[0, 0], [12, 10], [16, -10], [20, 0], [26, -5], [28, 0]]
+  yaw_rate_dps: [[0, 0], [4, 20], [8, 0], [22, -20], [25, 0]]
+disturbances:
+  - {axis: roll,  kind: dryden, sigma_Nm: 0.04, length_scale_m: 2.0, airspeed_mps: 6.0, form: transverse, seed: 1350}
+  - {axis: pitch, kind: dryden, sigma_Nm: 0.04, length_scale_m: 2.0, airspeed_mps: 6.0, form: transverse, seed: 1351}
+  - {axis: yaw,   kind: dryden, sigma_Nm: 0.005, length_scale_m: 2.0, airspeed_mps: 6.0, seed: 1352}
+sensors: {angle_noise_deg: 0.05, rate_noise_dps: 0.3, seed: 11}
+checks:
+  - {kind: motor_limit, name: motor commands within ESC range, max: 1.0}
+  - {kind: mse, name: attitude MSE below 60 deg^2 (a guard against a broken run), axis: attitude, max: 60, window_s: [1, 30]}
+  - {kind: motor_ripple, name: motor ripple below 0.3 ESC units per period (guard), max: 0.3}
+  - {kind: deadline_misses, name: every step answered, max: 0}
+  - {kind: consecutive_lost, name: no lost answers, max: 0}
