@@ -1,5 +1,7 @@
 #include "hilbench/bench/scenario.hpp"
 
+#include "run_name.hpp"
+
 #include <sys/stat.h>
 #include <yaml-cpp/yaml.h>
 
@@ -471,7 +473,15 @@ double reference_at(const std::vector<StepPoint>& seq, double t) {
     return it == seq.begin() ? 0.0 : std::prev(it)->value;
 }
 
-bool is_safe_run_name(const std::string& name) { return safe_name(name); }
+std::string read_run_name(const YAML::Node& map, const char* key, const std::string& file) {
+    const std::string name = config::read_string(map, key, "", true, file);
+    // The name becomes part of the default output path: no separators, no
+    // leading dot, so a file cannot steer where the bench writes.
+    if (!safe_name(name)) {
+        throw error_at(map[key], file, key, "expected 1-64 characters from A-Z a-z 0-9 _ - . , not starting with '.'");
+    }
+    return name;
+}
 
 Scenario load_scenario(const std::string& path) {
     const YAML::Node root = config::load_yaml_file(path);
@@ -484,12 +494,7 @@ Scenario load_scenario(const std::string& path) {
     reject_unknown_keys(root, keys, path, "the scenario");
     Scenario s;
     s.path = path;
-    s.name = config::read_string(root, "name", "", true, path);
-    // The name becomes part of the default output path: no separators, no
-    // leading dot, so a scenario cannot steer where the bench writes.
-    if (!safe_name(s.name)) {
-        throw error_at(root["name"], path, "name", "expected 1-64 characters from A-Z a-z 0-9 _ - . , not starting with '.'");
-    }
+    s.name = read_run_name(root, "name", path);
     s.description = config::read_string(root, "description", "", false, path);
     s.expect_pass = read_pass_fail(root, path);
     s.vehicle_path = resolve_file(root, "vehicle", path);

@@ -7,6 +7,7 @@
 
 #include "hilbench/bench/scenario.hpp"
 #include "hilbench/bench/sweep.hpp"
+#include "run_name.hpp"
 #include "hilbench/config/config_error.hpp"
 #include "sweep_plan.hpp"
 
@@ -110,10 +111,7 @@ Sweep load_sweep(const std::string& path) {
     config::reject_unknown_keys(root, keys, path, "a sweep file");
     Sweep sw;
     sw.path = path;
-    sw.name = config::read_string(root, "sweep", "", true, path);
-    if (!is_safe_run_name(sw.name)) {
-        throw error_at(root["sweep"], path, "sweep", "expected 1-64 characters from A-Z a-z 0-9 _ - . , not starting with '.'");
-    }
+    sw.name = read_run_name(root, "sweep", path);
     sw.description = config::read_string(root, "description", "", false, path);
     const std::string base = config::read_string(root, "scenario", "", true, path);
     const fs::path resolved = fs::path(base).is_absolute() ? fs::path(base) : fs::path(path).parent_path() / base;

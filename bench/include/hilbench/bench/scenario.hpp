@@ -125,10 +125,6 @@ const char* to_string(PlantFault::Kind k);
 // they must name existing regular files.
 Scenario load_scenario(const std::string& path);
 
-// A scenario or sweep name is used in output paths: 1-64 characters from
-// [A-Za-z0-9_.-], not starting with '.'.
-bool is_safe_run_name(const std::string& name);
-
 // The reference value at time t of a step sequence (held from each point on).
 double reference_at(const std::vector<StepPoint>& seq, double t_s);
 
