@@ -242,6 +242,12 @@ bool parse_fit_parameter(const std::string& text, FitParameter& out, std::string
         error = "'" + text + "': lo and hi must be numbers with lo < hi";
         return false;
     }
+    for (const char* k : {"gyro_lpf_order", "attitude_lpf_order", "sensor_delay_samples"}) {
+        if (out.key == k) {
+            error = "'" + text + "': " + out.key + " is a whole number; calibrate fits continuous parameters";
+            return false;
+        }
+    }
     for (const auto& spec : plant::vehicle_schema()) {
         if (out.key != spec.key) continue;
         if (out.lo < spec.min || out.hi > spec.max) {

@@ -18,6 +18,8 @@
 #                                                        interface), a clear message, nothing written, no hang
 #   acceptance.sh realtime HILBENCH IFACE SCENARIO       a realtime run: the counts it reports are consistent (mechanism)
 #   acceptance.sh realtime-stop HILBENCH NODE IFACE SCENARIO GAINS  the node SIGSTOPped 0.5 s in real time: counted as missing answers
+#   acceptance.sh calibrate HILBENCH RELAY_SCENARIO VEHICLE  a small calibration: a vehicle that loads, with its
+#                                                        residuals; bad inputs exit 2 before any run
 #   acceptance.sh order HILBENCH BETTER WORSE           two scenarios in process: BETTER's attitude MSE below WORSE's
 #                                                        (the paper's Table 1 ordering)
 # Every run also checks that nothing was lost: bus.log holds exactly
@@ -388,6 +390,39 @@ node-stop|node-restart)
     fi
     nothing_lost "$out" "$cmd"
     [[ $iface != virtual ]] && proof "BenchController.$cmd" "$iface"
+    ;;
+calibrate)
+    exe=$1 sc=$2 vehicle=$3
+    # Three runs of the relay test: a 2-point grid over one parameter, then
+    # one pattern step. What is asserted is the mechanism: the runs happen,
+    # the best is written as a vehicle file that loads, with the target, the
+    # fit and the residuals in its comment, and a trace of every run.
+    "$exe" calibrate "$sc" --vehicle "$vehicle" --fit attitude_estimator_lag_s=0.05:0.1 --grid 2 \
+        --max-evaluations 3 --out "$work/v.yaml" --work-dir "$work/cal" --quiet >"$work/cal.txt" 2>&1
+    rc=$?
+    evals=$(json "$work/cal/calibration.json" "len(d['evaluations'])" 2>/dev/null)
+    done_n=$(json "$work/cal/calibration.json" "sum(1 for e in d['evaluations'] if e['done'])" 2>/dev/null)
+    if [[ $rc == 0 && ${evals:-0} == 3 && ${done_n:-0} -ge 1 ]] && grep -q '^# residuals: |G - G_target| / |G_target| = ' "$work/v.yaml" \
+        && grep -q '^attitude_estimator_lag_s: ' "$work/v.yaml" && grep -q '^# target: G(jw1) = -0.1029 - 0.3324i at period 2.26 s' "$work/v.yaml"; then
+        ok "calibrate: exit 0, $evals runs ($done_n completed the relay test), $(grep '^# fitted' "$work/v.yaml")"
+    else
+        bad "calibrate: exit $rc, evaluations '$evals', completed '$done_n'"; cat "$work/cal.txt"; tail -8 "$work/v.yaml" 2>/dev/null
+    fi
+    # The written vehicle must load: a run of the relay scenario validates it.
+    sed "s|^vehicle: .*|vehicle: $work/v.yaml|" "$sc" >"$work/sc.yaml"
+    sed -i "s|gains: \.\./\.\./|gains: $(cd "$(dirname "$sc")/../.." && pwd)/|" "$work/sc.yaml"
+    if "$exe" run "$work/sc.yaml" --validate-only >"$work/val.txt" 2>&1; then ok "calibrate: the written vehicle loads"
+    else bad "calibrate: the written vehicle does not load"; cat "$work/val.txt"; fi
+    for bad_args in "--fit mass_kg" "--fit sensor_delay_samples=0:4" "--fit nonsense_key=0:1" "--fit attitude_estimator_lag_s=0.2:0.1" "--fit gyro_lpf_cutoff_hz=0:1e9"; do
+        "$exe" calibrate "$sc" $bad_args --out "$work/x.yaml" --work-dir "$work/x" --quiet >"$work/b.txt" 2>&1
+        rc=$?
+        if [[ $rc == 2 && ! -e $work/x && ! -e $work/x.yaml ]]; then ok "calibrate $bad_args: exit 2 before any run ($(head -c 120 "$work/b.txt"))"
+        else bad "calibrate $bad_args: exit $rc"; cat "$work/b.txt"; fi
+    done
+    "$exe" calibrate "$(dirname "$sc")/table1_proposed.yaml" --out "$work/x.yaml" --work-dir "$work/x" --quiet >"$work/b.txt" 2>&1
+    rc=$?
+    if [[ $rc == 2 && ! -e $work/x ]] && grep -q relay_autotune "$work/b.txt"; then ok "calibrate on a scenario without the relay test: exit 2"
+    else bad "calibrate on a non-relay scenario: exit $rc"; cat "$work/b.txt"; fi
     ;;
 order)
     exe=$1 better=$2 worse=$3
