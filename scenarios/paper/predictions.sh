@@ -18,7 +18,8 @@ sweeps=(before/table1_proposed_seeds before/table1_pid_seeds before/table3_k1_sw
         calibrated/table1_proposed_seeds calibrated/table1_pid_seeds calibrated/table3_k1_sweep
         calibrated/rate_steps_seeds calibrated/table1_turbulence_fit
         before/table1_proposed_seeds_normalised before/table1_pid_seeds_normalised
-        calibrated/table1_proposed_seeds_normalised calibrated/table1_pid_seeds_normalised)
+        calibrated/table1_proposed_seeds_normalised calibrated/table1_pid_seeds_normalised
+        calibrated/relay_seeds)
 for s in "${sweeps[@]}"; do
     d=$out/${s//\//_}
     [[ -f $d/sweep_summary.json ]] && continue
@@ -77,6 +78,15 @@ print("Stage 2 (turbulence sigma on roll and pitch against Table 1's proposed MS
 t = {}
 for r in runs("calibrated_table1_turbulence_fit"): t.setdefault(float(r["sigma_Nm"]), []).append(r["mse_attitude_deg2"])
 for s_, v in sorted(t.items()): print(f"- sigma {s_} N·m: {fmt(ms(v))} deg²")
+print("")
+rel = []
+for d in sorted(os.listdir(f"{out}/calibrated_relay_seeds/runs")):
+    a = json.load(open(f"{out}/calibrated_relay_seeds/runs/{d}/summary.json"))["metrics"].get("autotune", {})
+    if a.get("state") == "done": rel.append((a["Kp"], a["delay_s"], a["period_s"]))
+kp, dl, pr = ms(r[0] for r in rel), ms(r[1] for r in rel), ms(r[2] for r in rel)
+inside = sum(1 for r in rel if abs(r[0] / 0.9675 - 1) <= 0.05 and abs(r[1] / 0.108 - 1) <= 0.15)
+print(f"The fitted relay test over {len(rel)} vibration seeds (the fit used seed 1): Kp {kp[0]:.4f} ± {kp[1]:.4f}, "
+      f"d {dl[0]:.4f} ± {dl[1]:.4f} s, period {pr[0]:.3f} ± {pr[1]:.3f} s; {inside} of {len(rel)} within 5 % / 15 % of the paper's.")
 print("")
 print("Both readings of Table 2's gains (gain_units: si | normalised), Table 1 over 8 seeds:")
 print("")

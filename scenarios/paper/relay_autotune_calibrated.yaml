@@ -11,6 +11,9 @@ controller: {kind: smc_dob_pid, gains: ../../controller_under_test/gains/paper_s
 control: relay_autotune
 autotune: {beta: 4}
 duration_s: 30
+# No sensor noise; the seed sets the rotors' vibration phases (the sweep
+# calibrated/relay_seeds.yaml varies it: how far the fit holds across them).
+sensors: {seed: 1}
 checks:
   - {kind: autotune_completed, name: the relay identification finishes within 25 s, max: 25}
   - {kind: autotune_kp, name: Kp at least 0.9191 (paper 0.9675 - 5 %), min: 0.9191}
