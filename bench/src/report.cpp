@@ -93,7 +93,13 @@ Verdict Report::finish(const std::string& early_stop_cause) {
     rec_.max_rss_kB = max_rss_kB();
     const auto checks = checks_.finish(rec_);
     const Verdict v = decide(checks, early_stop_cause);
-    const std::string plots_note = write_plots(o_.out_dir, o_.plots);
+    PlotContext pc;
+    pc.scenario = s_.name;
+    pc.controller = s_.controller_kind + " (" + s_.gains_path.substr(s_.gains_path.find_last_of('/') + 1) + ")";
+    pc.dt_s = s_.dt_s;
+    pc.band_lo = rec_.rows.band_lo;
+    pc.band_hi = rec_.rows.band_hi;
+    const std::string plots_note = write_plots(o_.out_dir, pc, o_.plots);
     write_autotune();
     write_file_atomic(o_.out_dir + "/junit.xml", junit_xml(s_.name, checks, early_stop_cause, rec_.wall_s));
     Summary j = base_summary();

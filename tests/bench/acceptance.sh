@@ -80,6 +80,14 @@ scenarios)
             bad "$name on $iface: exit $rc verdict '$verdict', expected $expect"; sed 's/^/     /' "$work/$name.txt"
         fi
         nothing_lost "$out" "$name"
+        if [[ ${ACCEPT_RUN_ARGS:-} != *--no-plots* && -x /usr/bin/gnuplot ]]; then
+            note=$(json "$out/summary.json" "d.get('plots_note', '')" 2>/dev/null)
+            missing=""
+            for png in roll pitch yaw_rate rates motors disturbance; do [[ -s $out/plots/$png.png ]] || missing+=" $png"; done
+            scn=$(json "$out/summary.json" "d['scenario']" 2>/dev/null)
+            if [[ -z $note && -z $missing ]] && grep -qF "set title 'roll: $scn - " "$out/plots/plots.gp"; then :
+            else bad "$name: plots: note '$note', missing:${missing:- none}"; fi
+        fi
         if grep -q '^control: *relay_autotune' "$sc"; then
             model=$(json "$out/autotune.json" "'Kp %.4f d %.4f s -> Kc %.3f tauI %.4f s tauD %.5f s' % (d['model']['Kp'], d['model']['delay_s'], d['gains_eq23']['Kc'], d['gains_eq23']['tauI_s'], d['gains_eq23']['tauD_s'])" 2>/dev/null)
             [[ -n $model ]] && ok "$name: autotune.json: $model" || bad "$name: no identified model in autotune.json"
