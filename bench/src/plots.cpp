@@ -108,7 +108,7 @@ bool write_motor_windows(const std::string& signals_csv, const std::string& out_
     while (std::getline(in, line)) {
         std::istringstream ss(line);
         std::string cell;
-        double m[6];
+        double m[6] = {0, 0, 0, 0, 0, 0};
         for (int col = 1; std::getline(ss, cell, ','); ++col) {
             if (col == 1) t = std::strtod(cell.c_str(), nullptr);
             if (col >= kMotorCol && col < kMotorCol + 6) m[col - kMotorCol] = std::strtod(cell.c_str(), nullptr);
