@@ -97,22 +97,30 @@ public:
         ::mkdir(dir.c_str(), 0755);
         const std::string vehicle = dir + "/vehicle.yaml";
         std::ofstream(vehicle) << vehicle_text(base_, values(x), "", "");
-        Scenario s = s_;
-        s.vehicle_path = vehicle;
-        RunOptions ro;
-        ro.iface = "virtual";
-        ro.out_dir = dir + "/run";
-        ro.progress = false;
-        ro.plots = false;
-        const RunResult r = run_scenario(s, ro, stop_);
-        const auto sum = read_summary(ro.out_dir + "/summary.json");
-        if (r.wrote_outputs && sum && sum->metrics.autotune && sum->metrics.autotune->state == "done") {
+        const int n = std::max(o_.seeds, 1);
+        int done = 0;
+        for (int k = 0; k < n && !stop_.load(); ++k) {
+            Scenario s = s_;
+            s.vehicle_path = vehicle;
+            s.sensors.seed = s_.sensors.seed + static_cast<std::uint64_t>(k);
+            RunOptions ro;
+            ro.iface = "virtual";
+            ro.out_dir = dir + "/run" + (n > 1 ? "_" + std::to_string(k) : "");
+            ro.progress = false;
+            ro.plots = false;
+            const RunResult r = run_scenario(s, ro, stop_);
+            const auto sum = read_summary(ro.out_dir + "/summary.json");
+            if (!r.wrote_outputs || !sum || !sum->metrics.autotune || sum->metrics.autotune->state != "done") break;
             const auto& a = *sum->metrics.autotune;
+            e.Kp += a.Kp / n;
+            e.delay_s += a.delay_s / n;
+            e.period_s += a.period_s / n;
+            e.G += ipd_response(a.Kp, a.delay_s, 2.0 * std::numbers::pi / a.period_s) / static_cast<double>(n);
+            ++done;
+        }
+        // Every seed must complete the relay test, or the point is not a candidate.
+        if (done == n) {
             e.done = true;
-            e.Kp = a.Kp;
-            e.delay_s = a.delay_s;
-            e.period_s = a.period_s;
-            e.G = ipd_response(a.Kp, a.delay_s, 2.0 * std::numbers::pi / a.period_s);
             e.cost = std::norm(e.G - o_.target_G) / std::norm(o_.target_G) +
                      std::pow(e.period_s / o_.target_period_s - 1.0, 2);
         }
@@ -189,7 +197,8 @@ private:
 std::string header(const CalibrateOptions& o, const Evaluation& best, std::size_t evaluations) {
     std::ostringstream h;
     const auto dG = best.G - o.target_G;
-    h << "\n# Fitted by `hilbench calibrate " << o.scenario << "` (" << evaluations << " lockstep runs of the\n"
+    h << "\n# Fitted by `hilbench calibrate " << o.scenario << "` (" << evaluations << " evaluations of "
+      << std::max(o.seeds, 1) << " lockstep run(s) of the\n"
       << "# relay test in process): the keys below are the fit; everything above is the base vehicle.\n"
       << "# target: G(jw1) = " << number(o.target_G.real()) << (o.target_G.imag() < 0 ? " - " : " + ")
       << number(std::abs(o.target_G.imag())) << "i at period " << number(o.target_period_s) << " s\n"
@@ -205,6 +214,7 @@ std::string header(const CalibrateOptions& o, const Evaluation& best, std::size_
 void write_trace(const CalibrateOptions& o, const std::vector<Evaluation>& evals) {
     nlohmann::json j;
     j["scenario"] = o.scenario;
+    j["seeds_per_evaluation"] = std::max(o.seeds, 1);
     j["target"] = {{"G_re", o.target_G.real()}, {"G_im", o.target_G.imag()}, {"period_s", o.target_period_s}};
     for (const auto& p : o.params) j["parameters"].push_back({{"key", p.key}, {"lo", p.lo}, {"hi", p.hi}});
     for (const auto& e : evals) {

@@ -190,7 +190,8 @@ CLI::App* add_calibrate(CLI::App& app, CalibrateArgs& a) {
     c->add_option("--target-period", a.co.target_period_s, "oscillation period, s")->capture_default_str()->check(CLI::Range(1e-3, 1e3));
     c->add_option("--fit", a.fit, "key=lo:hi, repeatable (default: attitude_estimator_lag_s, gyro_lpf_cutoff_hz, motor_time_constant_s)");
     c->add_option("--grid", a.co.grid_points, "coarse grid points per parameter")->check(CLI::Range(2, 20))->capture_default_str();
-    c->add_option("--max-evaluations", a.co.max_evaluations, "runs at most")->check(CLI::Range(1, 100000))->capture_default_str();
+    c->add_option("--max-evaluations", a.co.max_evaluations, "candidates at most")->check(CLI::Range(1, 100000))->capture_default_str();
+    c->add_option("--seeds", a.co.seeds, "relay runs per candidate (vibration seeds), averaged")->check(CLI::Range(1, 100))->capture_default_str();
     c->add_option("--work-dir", a.co.work_dir, "scratch directory for the runs and calibration.json (must not exist); default out/calibrate-TIME");
     c->add_flag("--quiet", a.quiet, "no line per evaluation");
     return c;

@@ -406,13 +406,14 @@ calibrate)
     # the best is written as a vehicle file that loads, with the target, the
     # fit and the residuals in its comment, and a trace of every run.
     "$exe" calibrate "$sc" --vehicle "$vehicle" --fit attitude_estimator_lag_s=0.05:0.1 --grid 2 \
-        --max-evaluations 3 --out "$work/v.yaml" --work-dir "$work/cal" --quiet >"$work/cal.txt" 2>&1
+        --max-evaluations 3 --seeds 2 --out "$work/v.yaml" --work-dir "$work/cal" --quiet >"$work/cal.txt" 2>&1
     rc=$?
     evals=$(json "$work/cal/calibration.json" "len(d['evaluations'])" 2>/dev/null)
     done_n=$(json "$work/cal/calibration.json" "sum(1 for e in d['evaluations'] if e['done'])" 2>/dev/null)
-    if [[ $rc == 0 && ${evals:-0} == 3 && ${done_n:-0} -ge 1 ]] && grep -q '^# residuals: |G - G_target| / |G_target| = ' "$work/v.yaml" \
+    runs=$(ls -d "$work"/cal/eval_*/run_* 2>/dev/null | wc -l)
+    if [[ $rc == 0 && ${evals:-0} == 3 && ${done_n:-0} -ge 1 && $runs -ge 4 ]] && grep -q '^# residuals: |G - G_target| / |G_target| = ' "$work/v.yaml" \
         && grep -q '^attitude_estimator_lag_s: ' "$work/v.yaml" && grep -q '^# target: G(jw1) = -0.1029 - 0.3324i at period 2.26 s' "$work/v.yaml"; then
-        ok "calibrate: exit 0, $evals runs ($done_n completed the relay test), $(grep '^# fitted' "$work/v.yaml")"
+        ok "calibrate: exit 0, $evals candidates of 2 seeds ($runs runs; $done_n completed), $(grep '^# fitted' "$work/v.yaml")"
     else
         bad "calibrate: exit $rc, evaluations '$evals', completed '$done_n'"; cat "$work/cal.txt"; tail -8 "$work/v.yaml" 2>/dev/null
     fi

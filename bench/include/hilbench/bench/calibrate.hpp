@@ -31,6 +31,11 @@ struct CalibrateOptions {
     std::vector<FitParameter> params;   // empty: default_fit_parameters()
     int grid_points = 4;                // per parameter, coarse grid
     int max_evaluations = 120;
+    // Relay runs per evaluation, with the scenario's sensors.seed, seed + 1,
+    // ...: the vibration phases differ, and G, Kp, d and the period are their
+    // means (a smoother objective than one run's; issue #14 found one run's
+    // d moves by +-25 % for a few per cent of a parameter).
+    int seeds = 1;
     std::string out_vehicle;            // the vehicle file to write
     std::string work_dir;               // scratch: one run directory per evaluation, and calibration.json
     bool progress = true;
