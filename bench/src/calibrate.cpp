@@ -72,8 +72,9 @@ std::string vehicle_text(const std::string& base, const std::map<std::string, do
 
 class Calibrator {
 public:
-    Calibrator(const CalibrateOptions& o, const Scenario& s, std::string base, const std::atomic<bool>& stop)
-        : o_(o), s_(s), base_(std::move(base)), stop_(stop) {}
+    Calibrator(const CalibrateOptions& o, const Scenario& s, std::string base, const plant::VehicleParameters& bp,
+               const std::atomic<bool>& stop)
+        : o_(o), s_(s), base_(std::move(base)), bp_(bp), stop_(stop) {}
 
     // The values a parameter vector sets, with the spin-down lag kept in its
     // base ratio to the spin-up lag when the latter is fitted.
@@ -82,9 +83,8 @@ public:
         for (std::size_t i = 0; i < x.size(); ++i) v[o_.params[i].key] = x[i];
         const auto up = v.find("motor_time_constant_s");
         if (up != v.end() && v.count("motor_time_constant_down_s") == 0) {
-            const plant::VehicleParameters b = plant::load_vehicle(s_.vehicle_path);
-            if (b.motor_time_constant_down_s > 0.0) {
-                v["motor_time_constant_down_s"] = up->second * b.motor_time_constant_down_s / b.motor_time_constant_s;
+            if (bp_.motor_time_constant_down_s > 0.0) {
+                v["motor_time_constant_down_s"] = up->second * bp_.motor_time_constant_down_s / bp_.motor_time_constant_s;
             }
         }
         return v;
@@ -190,6 +190,7 @@ private:
     const CalibrateOptions& o_;
     const Scenario& s_;
     std::string base_;
+    const plant::VehicleParameters& bp_;  // the base vehicle, loaded once
     const std::atomic<bool>& stop_;
     std::vector<Evaluation> evals_;
 };
@@ -280,14 +281,13 @@ int run_calibrate(const CalibrateOptions& opt, const std::atomic<bool>& stop) {
         std::fprintf(stderr, "hilbench calibrate: %s\n", e.what());
         return 2;
     }
-    if (!o.base_vehicle.empty()) {
-        try {
-            (void)plant::load_vehicle(o.base_vehicle);
-        } catch (const config::ConfigError& e) {
-            std::fprintf(stderr, "hilbench calibrate: %s\n", e.what());
-            return 2;
-        }
-        s.vehicle_path = o.base_vehicle;
+    if (!o.base_vehicle.empty()) s.vehicle_path = o.base_vehicle;
+    plant::VehicleParameters bp;
+    try {
+        bp = plant::load_vehicle(s.vehicle_path);
+    } catch (const config::ConfigError& e) {
+        std::fprintf(stderr, "hilbench calibrate: %s\n", e.what());
+        return 2;
     }
     if (s.control != Scenario::Control::kRelayAutotune) {
         std::fprintf(stderr, "hilbench calibrate: %s: needs control: relay_autotune (the relay test identifies G)\n",
@@ -309,7 +309,7 @@ int run_calibrate(const CalibrateOptions& opt, const std::atomic<bool>& stop) {
         return 3;
     }
     const std::string base = read_text(s.vehicle_path);
-    Calibrator c(o, s, base, stop);
+    Calibrator c(o, s, base, bp, stop);
     const Evaluation best = c.search();
     write_trace(o, c.evaluations());
     if (!best.done) {
@@ -317,7 +317,6 @@ int run_calibrate(const CalibrateOptions& opt, const std::atomic<bool>& stop) {
                      o.work_dir.c_str());
         return 1;
     }
-    const plant::VehicleParameters bp = plant::load_vehicle(s.vehicle_path);
     std::ofstream(o.out_vehicle) << vehicle_text(base, c.values(best.x), header(o, best, c.evaluations().size()),
                                                  bp.name + ", calibrated to the paper's relay test");
     try {

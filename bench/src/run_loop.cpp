@@ -58,13 +58,13 @@ RunLoop::RunLoop(const Scenario& s, const plant::VehicleParameters& vp, const no
     for (const auto& [axis, c] : s.disturbances) dist_.add(axis, c);
     hover_cmd_ = plant_.model().cmd_for_speed(vp.hover_speed_radps());
     in_.esc_cmd = plant::RotorVec::Constant(hover_cmd_);
-    // MOTORS_A, MOTORS_B and STATUS always; DOB from the SMC-DOB controller;
-    // AUTOTUNE during the relay test.
     // The mixer's box |u_bar| <= u_max around the base throttle (mixer.hpp).
     const auto& mix = gains.common().model.mixer;
     band_half_ = mix.u_max_N / mix.thrust_per_esc_N;
     esc_lo_ = mix.esc_min;
     esc_hi_ = mix.esc_max;
+    // MOTORS_A, MOTORS_B and STATUS always; DOB from the SMC-DOB controller;
+    // AUTOTUNE during the relay test.
     expects_dob_ = gains.kind == node::ControllerKind::kSmcDobPid;
     expected_frames_ = (expects_dob_ ? 4 : 3) + (s.control == Scenario::Control::kRelayAutotune ? 1 : 0);
     n_steps_ = std::lround(s.duration_s / s.dt_s);
@@ -200,12 +200,14 @@ bool RunLoop::replay_to_restarted(const StepRequest& req, StepAnswer& a) {
 }
 
 void RunLoop::settle(const StepAnswer& a, double t) {
-    if (a.gave_up && !cause_.empty()) return;  // the replay to a restarted controller failed (cause set)
     if (a.gave_up) {
         // Pure lockstep: the plant does not advance without the answer; after
-        // silence_timeout_s of wall time the run ends here.
-        cause_ = "controller silent: no answer to step " + std::to_string(std::lround(t / s_.dt_s)) + " (t = " +
-                 std::to_string(t) + " s) within " + std::to_string(s_.silence_timeout_s) + " s of wall time";
+        // silence_timeout_s of wall time the run ends here. A failed replay
+        // to a restarted controller has given its own cause already.
+        if (cause_.empty()) {
+            cause_ = "controller silent: no answer to step " + std::to_string(std::lround(t / s_.dt_s)) + " (t = " +
+                     std::to_string(t) + " s) within " + std::to_string(s_.silence_timeout_s) + " s of wall time";
+        }
         return;
     }
     if (a.status_seen) last_faults_ = a.faults;

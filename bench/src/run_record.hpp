@@ -80,14 +80,13 @@ struct RowStats {
     double sq_err_dps2[3] = {0, 0, 0};  // p, q against p*, q*; r against the yaw-rate reference
     double max_motor = 0;
     // Motor chatter: period-to-period command changes and band-edge samples.
-    double sq_dcmd[6] = {0, 0, 0, 0, 0, 0};
-    std::uint64_t dcmd_n = 0, edge_samples = 0;
+    double sq_dcmd[6] = {0, 0, 0, 0, 0, 0};  // over the cycles - 1 changes between consecutive rows
+    std::uint64_t edge_samples = 0;
     double prev_motor[6] = {0, 0, 0, 0, 0, 0};
     double band_lo = 0, band_hi = 1;  // of the latest row
     void add(const Row& r) {
         if (cycles > 0) {
             for (int i = 0; i < 6; ++i) sq_dcmd[i] += (r.motor[i] - prev_motor[i]) * (r.motor[i] - prev_motor[i]);
-            ++dcmd_n;
         }
         for (int i = 0; i < 6; ++i) {
             prev_motor[i] = r.motor[i];

@@ -365,4 +365,11 @@ CodecStatus decode(const Frame& f, AutotuneReport& v, std::uint8_t& c) noexcept 
     return decode_typed(f, Msg::kCtrlAutotune, v, c);
 }
 
+CodecStatus encode_boot_announcement(Frame& out) noexcept {
+    Status s;
+    s.mode = Mode::kIdle;
+    s.step_echo = kStepEchoBoot;
+    return encode(s, 0, out);
+}
+
 }  // namespace hilbench::can

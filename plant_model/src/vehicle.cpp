@@ -69,9 +69,6 @@ const std::vector<IntField>& int_fields() {
     return f;
 }
 
-// Keys of the sensor path that mean nothing without an IMU rate.
-constexpr const char* kNeedImu[] = {"gyro_lpf_cutoff_hz", "attitude_lpf_cutoff_hz", "attitude_estimator_lag_s",
-                                    "sensor_delay_samples", "vibration_gyro_radps", "vibration_ripple_radps_per_cmd"};
 
 VehicleParameters parse(const YAML::Node& root, const std::string& file) {
     std::vector<const char*> allowed{"name", "source"};
@@ -95,8 +92,14 @@ VehicleParameters parse(const YAML::Node& root, const std::string& file) {
         p.*(f.member) = static_cast<int>(config::read_integer(root, f.spec, file));
     }
     if (p.imu_rate_hz == 0.0) {
-        for (const char* k : kNeedImu) {
-            if (root[k] && root[k].IsScalar() && root[k].as<double>() != 0.0) {
+        // The sensor path's keys mean nothing without an IMU rate.
+        for (const auto& [k, v] : {std::pair{"gyro_lpf_cutoff_hz", p.gyro_lpf_cutoff_hz},
+                                   std::pair{"attitude_lpf_cutoff_hz", p.attitude_lpf_cutoff_hz},
+                                   std::pair{"attitude_estimator_lag_s", p.attitude_estimator_lag_s},
+                                   std::pair{"sensor_delay_samples", static_cast<double>(p.sensor_delay_samples)},
+                                   std::pair{"vibration_gyro_radps", p.vibration_gyro_radps},
+                                   std::pair{"vibration_ripple_radps_per_cmd", p.vibration_ripple_radps_per_cmd}}) {
+            if (v != 0.0) {
                 throw config::error_at(root[k], file, k, "needs imu_rate_hz > 0 (the sensor path runs at the IMU rate)");
             }
         }

@@ -217,17 +217,16 @@ TEST(BootAnnouncement, IsAnIdleStatusNoRunAnswerCanLookLike) {
     // Golden bytes by hand: ID 0x112; byte 1 = counter 0 | mode idle (0) << 4;
     // byte 2 = faults 0; bytes 3..5 = 0xFFFFFF (step echo, little-endian);
     // bytes 6..7 = compute time 0. Byte 0 is the CRC, checked by decode.
-    can::Status s;
-    s.mode = can::Mode::kIdle;
-    s.step_echo = can::kStepEchoBoot;
     can::Frame f;
-    ASSERT_EQ(can::encode(s, 0, f), can::CodecStatus::kOk);
+    ASSERT_EQ(can::encode_boot_announcement(f), can::CodecStatus::kOk);
     EXPECT_EQ(f.id, 0x112u);
     const std::uint8_t want[7] = {0x00, 0x00, 0xFF, 0xFF, 0xFF, 0x00, 0x00};
     for (std::size_t i = 0; i < 7; ++i) EXPECT_EQ(f.data[i + 1], want[i]) << "byte " << i + 1;
     EXPECT_TRUE(is_boot_frame(f));
     // The same echo in a run mode is an answer (step 2^24 - 1), not a boot.
+    can::Status s;
     s.mode = can::Mode::kRun;
+    s.step_echo = can::kStepEchoBoot;
     EXPECT_FALSE(can::is_boot_announcement(s));
 }
 

@@ -242,36 +242,50 @@ TEST(HexacopterModel, PayloadOffsetShiftsGravityTorqueAndInertia) {
     EXPECT_NEAR(m.inertia_kgm2()(0, 0), p.Ixx_kgm2, 1e-15);
 }
 
-TEST(HexacopterModel, TorqueFreeSpinConservesEnergyAndAngularMomentum) {
-    const VehicleParameters p = asymmetric();
+namespace {
+
+// Torque-free spin from omega0 over `periods` 8 ms periods at tight
+// tolerances: the largest relative drift of the energy 1/2 w.Jw and of |Jw|.
+struct Drift {
+    double energy = 0, momentum = 0;
+    bool ok = true;  // every period integrated without a singularity stop
+};
+Drift torque_free_drift(const VehicleParameters& p, const Vec3& omega0, int periods) {
     SolverOptions o;
     o.rtol = 1e-12;
     o.atol = 1e-14;
     o.max_abs_pitch_rad = 89.0 * std::numbers::pi / 180.0;
     Plant plant(p, o);
     State s;
-    s.omega_B_radps = Vec3(0.4, 0.1, 1.2);  // rad/s, near the stable z (major) axis
+    s.omega_B_radps = omega0;
     s.rotor_speed_radps = hover_speeds(p);  // balanced: zero net rotor torque
     plant.reset(s);
     const Mat3 J = p.inertia_kgm2();
-    auto energy = [&](const Vec3& w) { return 0.5 * w.dot(J * w); };
-    auto momentum = [&](const Vec3& w) { return (J * w).norm(); };
-    const double e0 = energy(s.omega_B_radps);
-    const double h0 = momentum(s.omega_B_radps);
+    const double e0 = 0.5 * omega0.dot(J * omega0), h0 = (J * omega0).norm();
     const Inputs in = hold(p, s.rotor_speed_radps);
-    double worst_e = 0, worst_h = 0;
-    for (int k = 0; k < 7500; ++k) {  // 60 s of 8 ms periods
+    Drift d;
+    for (int k = 0; k < periods; ++k) {
         const auto r = plant.step(0.008, in);
-        ASSERT_EQ(r.status, StepStatus::kOk) << "at t = " << r.t_s;
-        worst_e = std::max(worst_e, std::abs(energy(r.state.omega_B_radps) / e0 - 1));
-        worst_h = std::max(worst_h, std::abs(momentum(r.state.omega_B_radps) / h0 - 1));
+        d.ok = d.ok && r.status == StepStatus::kOk;
+        const Vec3& w = r.state.omega_B_radps;
+        d.energy = std::max(d.energy, std::abs(0.5 * w.dot(J * w) / e0 - 1));
+        d.momentum = std::max(d.momentum, std::abs((J * w).norm() / h0 - 1));
     }
+    return d;
+}
+
+}  // namespace
+
+TEST(HexacopterModel, TorqueFreeSpinConservesEnergyAndAngularMomentum) {
+    // 60 s, near the stable z (major) axis.
+    const Drift d = torque_free_drift(asymmetric(), Vec3(0.4, 0.1, 1.2), 7500);
+    ASSERT_TRUE(d.ok);
     // The bound for tight tolerances over 60 s.
     constexpr double kConservationRelTol = 1e-9;
-    EXPECT_LT(worst_e, kConservationRelTol);
-    EXPECT_LT(worst_h, kConservationRelTol);
+    EXPECT_LT(d.energy, kConservationRelTol);
+    EXPECT_LT(d.momentum, kConservationRelTol);
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.3e / %.3e", worst_e, worst_h);
+    std::snprintf(buf, sizeof buf, "%.3e / %.3e", d.energy, d.momentum);
     RecordProperty("worst_energy_momentum_rel", buf);
 }
 
@@ -388,27 +402,9 @@ TEST(HexacopterModel, FullInertiaTensorMatchesEulersEquationsInPrincipalAxes) {
 }
 
 TEST(HexacopterModel, FullInertiaTensorConservesEnergyAndMomentumTorqueFree) {
-    const VehicleParameters p = full_tensor();
-    SolverOptions o;
-    o.rtol = 1e-12;
-    o.atol = 1e-14;
-    o.max_abs_pitch_rad = 89.0 * std::numbers::pi / 180.0;
-    Plant plant(p, o);
-    State s;
-    s.omega_B_radps = Vec3(0.3, 0.2, 1.0);
-    s.rotor_speed_radps = hover_speeds(p);
-    plant.reset(s);
-    const Mat3 J = p.inertia_kgm2();
-    const double e0 = 0.5 * s.omega_B_radps.dot(J * s.omega_B_radps);
-    const double h0 = (J * s.omega_B_radps).norm();
-    const Inputs in = hold(p, s.rotor_speed_radps);
-    double worst = 0;
-    for (int k = 0; k < 2500; ++k) {  // 20 s
-        const auto r = plant.step(0.008, in);
-        ASSERT_EQ(r.status, StepStatus::kOk);
-        const Vec3& w = r.state.omega_B_radps;
-        worst = std::max({worst, std::abs(0.5 * w.dot(J * w) / e0 - 1), std::abs((J * w).norm() / h0 - 1)});
-    }
+    const Drift d = torque_free_drift(full_tensor(), Vec3(0.3, 0.2, 1.0), 2500);  // 20 s
+    ASSERT_TRUE(d.ok);
     constexpr double kConservationRelTol = 1e-9;
-    EXPECT_LT(worst, kConservationRelTol);
+    EXPECT_LT(d.energy, kConservationRelTol);
+    EXPECT_LT(d.momentum, kConservationRelTol);
 }

@@ -231,11 +231,8 @@ bool ControllerNode::answer(can::Transport& bus, bool fresh) {
 }
 
 bool ControllerNode::announce_boot(can::Transport& bus) {
-    can::Status s;
-    s.mode = can::Mode::kIdle;
-    s.step_echo = can::kStepEchoBoot;
     Frame f;
-    if (can::encode(s, 0, f) != CodecStatus::kOk) {
+    if (can::encode_boot_announcement(f) != CodecStatus::kOk) {
         error_ = "internal: the boot announcement failed to encode";
         return false;
     }

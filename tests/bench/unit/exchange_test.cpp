@@ -180,11 +180,8 @@ TEST(Realtime, ABenchBehindItsDeadlineStillReadsWhatArrived) {
 namespace {
 
 can::Frame boot_frame() {
-    can::Status s;
-    s.mode = can::Mode::kIdle;
-    s.step_echo = can::kStepEchoBoot;
     can::Frame f;
-    can::encode(s, 0, f);
+    can::encode_boot_announcement(f);
     return f;
 }
 

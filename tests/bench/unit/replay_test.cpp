@@ -64,7 +64,7 @@ std::vector<can::Frame> answers(std::uint32_t step, double m0) {
 
 can::Frame boot() {
     can::Frame f;
-    can::encode(can::Status{can::Mode::kIdle, 0, can::kStepEchoBoot, 0}, 0, f);
+    can::encode_boot_announcement(f);
     return f;
 }
 

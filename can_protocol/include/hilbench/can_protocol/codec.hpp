@@ -200,6 +200,8 @@ CodecStatus encode(const Rates& v, std::uint8_t counter, Frame& out) noexcept;
 CodecStatus encode(const Setpoint& v, std::uint8_t counter, Frame& out) noexcept;
 CodecStatus encode_motors(const Motors& v, bool second_half, std::uint8_t counter, Frame& out) noexcept;
 CodecStatus encode(const Status& v, std::uint8_t counter, Frame& out) noexcept;
+// The boot-up announcement (kStepEchoBoot, mode idle, counter 0).
+CodecStatus encode_boot_announcement(Frame& out) noexcept;
 CodecStatus encode(const DobEstimate& v, std::uint8_t counter, Frame& out) noexcept;
 CodecStatus encode(const RateSetpoint& v, std::uint8_t counter, Frame& out) noexcept;
 CodecStatus encode(const AutotuneReport& v, std::uint8_t counter, Frame& out) noexcept;
