@@ -8,11 +8,20 @@ target_include_directories(hilbench_controller_core PUBLIC ${CMAKE_CURRENT_SOURC
 target_link_libraries(hilbench_controller_core PRIVATE hilbench_warnings)
 hilbench_portable_core(hilbench_controller_core)
 
+# The protocol binding (frame handling, E2E, modes, failsafe, replies) and the
+# parameter image: portable, used unchanged by the Linux node and the firmware.
+add_library(hilbench_controller_binding binding/src/binding.cpp binding/src/params.cpp)
+add_library(hilbench::controller_binding ALIAS hilbench_controller_binding)
+target_include_directories(hilbench_controller_binding PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/binding/include)
+target_link_libraries(hilbench_controller_binding PUBLIC hilbench::controller_under_test hilbench::can_protocol
+  PRIVATE hilbench_warnings)
+hilbench_portable_core(hilbench_controller_binding)
+
 # The node: gains loader and protocol binding (Linux side), and its executable.
 add_library(hilbench_controller_node_lib node/src/gains.cpp node/src/node.cpp)
 add_library(hilbench::controller_node ALIAS hilbench_controller_node_lib)
 target_include_directories(hilbench_controller_node_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node/include)
-target_link_libraries(hilbench_controller_node_lib PUBLIC hilbench::controller_under_test hilbench::can_protocol
+target_link_libraries(hilbench_controller_node_lib PUBLIC hilbench::controller_binding hilbench::can_protocol
   hilbench::config PRIVATE hilbench::common hilbench_warnings)
 target_compile_definitions(hilbench_controller_node_lib PUBLIC
   HILBENCH_GAINS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gains")

@@ -1,42 +1,79 @@
-// Firmware-style harness for the Cortex-M4F build check: the controller core
-// and the protocol codec, in float, with no heap, exceptions or RTTI. It is
-// linked into an ELF only to measure code size; it does not run here.
-#include <cstdint>
+// The controller firmware: the portable protocol binding (controller_binding)
+// on a board-support layer (board/board.hpp). Float build, no heap,
+// exceptions or RTTI. The same binding runs in the Linux node; only the
+// transport, the clock and the start-up differ.
+//
+// Boot: read the parameter image from flash (a bad image stops here with a
+// diagnostic: the board never flies on defaults), wait for the host to open
+// the CAN link, announce the boot, then answer every SYNC in lockstep.
+// STATUS carries each update's compute time, measured with the core's cycle
+// counter; on the emulated board under QEMU's -icount that count is
+// deterministic, so lockstep runs stay reproducible with it.
+#include "board/board.hpp"
+#include "hilbench/controller_binding/binding.hpp"
+#include "hilbench/controller_binding/params.hpp"
 
-#include "hilbench/can_protocol/codec.hpp"
-#include "hilbench/controller/cascade.hpp"
-#include "hilbench/controller/failsafe.hpp"
+namespace {
 
-namespace c = hilbench::controller;
+hilbench::binding::Binding g_binding;
 
-// Inputs and outputs in volatile memory, as a flight board's drivers would
-// leave them, so that nothing is optimised away.
-volatile float g_in[10];
-volatile float g_out[6];
-volatile std::uint8_t g_frame[8];
+void send(const hilbench::can::Frame* f, int n) {
+    for (int i = 0; i < n; ++i) {
+        hilbench::board::can_write(f[i]);
+    }
+}
 
-static c::SmcDobPidController g_smc;
-static c::CascadePidController g_pid;
-static c::Failsafe<c::SmcDobPidController> g_fs;
+std::uint16_t to_us(std::uint64_t cycles) {
+    const std::uint64_t us = (cycles * 1000000u + hilbench::board::cpu_hz() / 2u) / hilbench::board::cpu_hz();
+    return static_cast<std::uint16_t>(us > 65535u ? 65535u : us);
+}
+
+}  // namespace
 
 int main() {
-    g_smc.configure(c::SmcDobPidConfig{});
-    g_pid.configure(c::CascadePidConfig{});
+    namespace board = hilbench::board;
+    namespace binding = hilbench::binding;
+    board::init();
+    std::size_t size = 0;
+    const std::uint8_t* image = board::params(size);
+    binding::BindingConfig cfg;
+    const binding::ParamsStatus ps = binding::read_params(image, size, cfg);
+    if (ps != binding::ParamsStatus::kOk) {
+        board::diag("hilbench firmware: not flying: ");
+        board::diag(binding::params_status_name(ps));
+        board::diag("\n");
+        board::halt();
+    }
+    g_binding.configure(cfg);
+    board::diag("hilbench firmware: ");
+    board::diag(binding::kind_name(cfg.kind));
+    board::diag(" configured; waiting for the CAN link to open\n");
+
+    bool announced = false;
+    hilbench::can::Frame f;
     for (;;) {
-        const c::Measurement m{g_in[0], g_in[1], g_in[2], g_in[3], g_in[4], g_in[5]};
-        c::Setpoint sp;
-        sp.roll_rad = g_in[6];
-        sp.pitch_rad = g_in[7];
-        sp.yaw_rate_radps = g_in[8];
-        sp.throttle = g_in[9];
-        std::uint8_t flags = 0;
-        const c::Command a = g_fs.update(g_smc, m, sp, true, flags);
-        const c::Command b = g_pid.update(m, sp);
-        hilbench::can::Motors motors{{a.motor[0], a.motor[1], b.motor[2]}};
-        hilbench::can::Frame f;
-        if (hilbench::can::encode_motors(motors, false, flags & 0x0F, f) == hilbench::can::CodecStatus::kOk) {
-            for (int i = 0; i < 8; ++i) g_frame[i] = f.data[static_cast<unsigned>(i)];
+        const std::uint64_t now = board::cycles();
+        if (!board::can_read(f)) {
+            if (board::can_open() && !announced) {
+                hilbench::can::Frame boot;
+                if (binding::Binding::encode_boot(boot)) {
+                    send(&boot, 1);
+                }
+                announced = true;
+            }
+            continue;
         }
-        for (int i = 0; i < 6; ++i) g_out[i] = a.motor[i];
+        const auto now_ns = static_cast<std::int64_t>(now * 1000000000ull / board::cpu_hz());
+        if (!g_binding.on_frame(f, now_ns)) {
+            continue;
+        }
+        const bool fresh = g_binding.set_complete();
+        const std::uint64_t t0 = board::cycles();
+        g_binding.step(fresh);
+        const std::uint64_t t1 = board::cycles();
+        binding::Reply r;
+        if (g_binding.encode_reply(to_us(t1 - t0), r)) {
+            send(r.frames, r.count);
+        }
     }
 }

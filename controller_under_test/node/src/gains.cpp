@@ -170,8 +170,6 @@ GainsFile parse(const YAML::Node& root, const std::string& file) {
 
 }  // namespace
 
-const char* kind_name(ControllerKind k) { return k == ControllerKind::kSmcDobPid ? "smc_dob_pid" : "cascade_pid"; }
-
 GainsFile load_gains(const std::string& path) { return parse(config::load_yaml_file(path), path); }
 
 GainsFile load_gains_from_string(const std::string& text, const std::string& name) {

@@ -7,9 +7,12 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 
 #include "hilbench/can_protocol/socketcan.hpp"
+#include "hilbench/controller_binding/params.hpp"
 #include "hilbench/controller_node/node.hpp"
 #include "hilbench/config/config_error.hpp"
 
@@ -31,6 +34,9 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"lockstep", "free"}))
         ->capture_default_str();
     app.add_option("--max-steps", max_steps, "stop after this many replies (default: run until signalled)");
+    std::string params_out;
+    app.add_option("--write-params", params_out,
+                   "write the gains as a firmware parameter image (controller_binding/params.hpp) to FILE and exit");
     pid_t parent = 0;
     app.add_option("--exit-with-parent", parent,
                    "stop when process PID (the bench that spawned this node) dies, even by SIGKILL");
@@ -46,6 +52,19 @@ int main(int argc, char** argv) {
     } catch (const hilbench::config::ConfigError& e) {
         std::fprintf(stderr, "hilbench_controller_node: bad gains file: %s\n", e.what());
         return 2;
+    }
+
+    if (!params_out.empty()) {
+        std::uint8_t image[hilbench::binding::kParamsMaxBytes];
+        const std::size_t n = hilbench::binding::write_params(gains, image, sizeof image);
+        std::FILE* f = n > 0 ? std::fopen(params_out.c_str(), "wb") : nullptr;
+        const bool ok = f != nullptr && std::fwrite(image, 1, n, f) == n;
+        if (f == nullptr || std::fclose(f) != 0 || !ok) {
+            std::fprintf(stderr, "hilbench_controller_node: cannot write %s: %s\n", params_out.c_str(),
+                         n == 0 ? "image too large" : std::strerror(errno));
+            return 3;
+        }
+        return 0;
     }
 
     hilbench::can::SocketCanOptions o;

@@ -13,10 +13,8 @@
 #include <chrono>
 #include <cstdint>
 
-#include "hilbench/can_protocol/codec.hpp"
-#include "hilbench/can_protocol/e2e.hpp"
 #include "hilbench/can_protocol/transport.hpp"
-#include "hilbench/controller/autotune.hpp"
+#include "hilbench/controller_binding/binding.hpp"
 #include "hilbench/controller_node/gains.hpp"
 
 namespace hilbench::node {
@@ -26,11 +24,14 @@ struct NodeStats {
     std::uint64_t frames_rx = 0;      // protocol frames accepted
     std::uint64_t frames_tx = 0;
     std::uint64_t foreign = 0;        // "not our frame"
-    std::uint64_t errors[11] = {};    // per CodecStatus code
+    std::uint64_t errors[binding::kCodecStatusCount] = {};  // per CodecStatus code
     std::uint64_t stale_steps = 0;    // steps answered without a complete, fresh sensor set
     std::uint64_t send_failures = 0;
 };
 
+// The Linux side of the binding: transport, clock and run loops. Everything
+// that decides what goes on the bus is in binding::Binding, which the
+// firmware uses unchanged.
 class ControllerNode {
 public:
     explicit ControllerNode(const GainsFile& gains);
@@ -41,7 +42,7 @@ public:
     int run_lockstep(can::Transport& bus, const std::atomic<bool>& stop, long max_steps = -1);
     int run_free(can::Transport& bus, const std::atomic<bool>& stop, long max_steps = -1);
 
-    [[nodiscard]] const NodeStats& stats() const { return stats_; }
+    [[nodiscard]] NodeStats stats() const;
     [[nodiscard]] const char* last_error() const { return error_; }
 
     // Handles one received frame. Returns true when it completed a SYNC.
@@ -57,33 +58,14 @@ public:
     void report_compute_time(bool on) { report_compute_time_ = on; }
 
 private:
-    controller::Command compute(bool fresh, std::uint8_t& flags);
-    // A complete sensor set for the SYNC's step: every part carries its
-    // counter; the setpoint part is RATE_SETPOINT in rate mode.
-    [[nodiscard]] bool set_complete() const;
+    bool send_all(can::Transport& bus, const can::Frame* f, int n);
 
     GainsFile g_;
-    controller::SmcDobPidController smc_;
-    controller::CascadePidController pid_;
-    controller::Failsafe<controller::SmcDobPidController> fs_smc_;
-    controller::Failsafe<controller::CascadePidController> fs_pid_;
-    controller::RelayAutotuner tuner_;
-    // The bench streams the node receives, each with its own E2E receiver.
-    enum class Slot : std::uint8_t { kSync, kAttitude, kRates, kSetpoint, kRateSetpoint, kNone };
-    static Slot slot_of(can::Msg m);
-    can::E2EReceiver rx_[5];  // indexed by Slot
-
-    // The latest accepted bench frames and their counters.
-    can::BenchSync sync_;
-    can::Attitude att_;
-    can::Rates rates_;
-    can::Setpoint sp_;
-    can::RateSetpoint rate_sp_;
-    int counters_[5] = {-1, -1, -1, -1, -1};  // indexed by Slot
+    binding::Binding b_;
     std::int64_t last_sync_ns_ = 0;
-    bool e2e_fault_ = false;
-    can::Mode mode_ = can::Mode::kIdle;
-    NodeStats stats_;
+    std::uint64_t replies_ = 0;
+    std::uint64_t frames_tx_ = 0;
+    std::uint64_t send_failures_ = 0;
     const char* error_ = "";
     bool report_compute_time_ = false;
 };
