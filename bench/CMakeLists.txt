@@ -5,7 +5,7 @@
 hilbench_library(bench SOURCES src/smoke.cpp src/scenario.cpp
   src/runner.cpp src/run_loop.cpp src/controller_host.cpp src/exchange.cpp src/replay.cpp src/faults.cpp
   src/checks.cpp src/report.cpp src/signals_csv.cpp src/summary.cpp src/junit.cpp src/plots.cpp
-  src/verdict_table.cpp src/sweep_file.cpp src/sweep_plan.cpp src/sweep.cpp src/perf.cpp src/calibrate.cpp)
+  src/verdict_table.cpp src/link_info.cpp src/sweep_file.cpp src/sweep_plan.cpp src/sweep.cpp src/perf.cpp src/calibrate.cpp)
 target_link_libraries(hilbench_bench PUBLIC hilbench::can_transport hilbench::plant_model hilbench::controller_node
   hilbench::common PRIVATE nlohmann_json::nlohmann_json)
 target_include_directories(hilbench_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -14,7 +14,9 @@ add_executable(hilbench src/main.cpp)
 target_link_libraries(hilbench PRIVATE hilbench::bench hilbench::plant_model hilbench::controller_under_test
   CLI11::CLI11 nlohmann_json::nlohmann_json hilbench::common hilbench_warnings)
 target_compile_definitions(hilbench PRIVATE HILBENCH_VERSION="${PROJECT_VERSION}"
-  HILBENCH_NODE_EXE_DEFAULT="$<TARGET_FILE:hilbench_controller_node>" HILBENCH_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
+  HILBENCH_NODE_EXE_DEFAULT="$<TARGET_FILE:hilbench_controller_node>" HILBENCH_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}"
+  HILBENCH_FIRMWARE_ELF_DEFAULT="${HILBENCH_FIRMWARE_ELF}"
+  HILBENCH_BOARD_LAUNCHER_DEFAULT="${PROJECT_SOURCE_DIR}/controller_under_test/firmware/emulated-board")
 add_dependencies(hilbench hilbench_controller_node)
 
 if(HILBENCH_BUILD_BENCHMARKS)

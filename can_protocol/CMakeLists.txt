@@ -5,7 +5,8 @@ hilbench_library(can_protocol SOURCES src/crc8.cpp src/codec.cpp src/messages.cp
 hilbench_portable_core(hilbench_can_protocol)
 target_compile_definitions(hilbench_can_protocol PUBLIC HILBENCH_DBC_PATH="${CMAKE_CURRENT_SOURCE_DIR}/hilbench.dbc")
 
-hilbench_library(can_transport SOURCES src/socketcan.cpp src/candump_log.cpp src/virtual_bus.cpp)
+hilbench_library(can_transport SOURCES src/socketcan.cpp src/candump_log.cpp src/virtual_bus.cpp
+  src/interface_info.cpp)
 target_link_libraries(hilbench_can_transport PUBLIC hilbench::can_protocol Threads::Threads PRIVATE hilbench::common)
 
 add_executable(hilbench_protocol_table tools/protocol_table.cpp)

@@ -32,3 +32,30 @@ target_link_libraries(hilbench_controller_node PRIVATE hilbench::controller_node
 
 add_executable(controller_update_loop tools/update_loop.cpp)
 target_link_libraries(controller_update_loop PRIVATE hilbench::controller_under_test hilbench_warnings)
+
+# The firmware for the emulated reference board (QEMU netduinoplus2), built
+# with Debian's arm-none-eabi toolchain by firmware/build-cortex-m4f.sh.
+# `hilbench run --controller firmware` flies it; its vcan tests need it, so a
+# missing toolchain is a configure error unless HILBENCH_FIRMWARE is OFF.
+option(HILBENCH_FIRMWARE "build the controller firmware (needs arm-none-eabi-g++)" ON)
+set(HILBENCH_FIRMWARE_ELF "${CMAKE_CURRENT_BINARY_DIR}/firmware/controller_fw.elf" CACHE INTERNAL "")
+if(HILBENCH_FIRMWARE)
+  find_program(HILBENCH_ARM_GXX arm-none-eabi-g++)
+  if(NOT HILBENCH_ARM_GXX)
+    message(FATAL_ERROR "arm-none-eabi-g++ not found: install gcc-arm-none-eabi and libstdc++-arm-none-eabi-newlib "
+                        "(./hil setup does), or configure with -DHILBENCH_FIRMWARE=OFF")
+  endif()
+  file(GLOB_RECURSE hilbench_fw_sources CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/core/*.hpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/binding/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/binding/*.hpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/firmware/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/firmware/*.hpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/firmware/*.ld
+    ${PROJECT_SOURCE_DIR}/can_protocol/src/*.cpp ${PROJECT_SOURCE_DIR}/can_protocol/include/*.hpp)
+  add_custom_command(OUTPUT ${HILBENCH_FIRMWARE_ELF}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/firmware/build-cortex-m4f.sh ${CMAKE_CURRENT_BINARY_DIR}/firmware
+            > ${CMAKE_CURRENT_BINARY_DIR}/firmware-size.txt
+    DEPENDS ${hilbench_fw_sources} ${CMAKE_CURRENT_SOURCE_DIR}/firmware/build-cortex-m4f.sh
+    COMMENT "Building the controller firmware (arm-none-eabi-g++, Cortex-M4F, float)"
+    VERBATIM)
+  add_custom_target(controller_firmware ALL DEPENDS ${HILBENCH_FIRMWARE_ELF})
+endif()

@@ -1,5 +1,6 @@
 #include "controller_host.hpp"
 
+#include <cstdio>
 #include <cstring>
 
 #include "hilbench/can_protocol/codec.hpp"
@@ -24,6 +25,19 @@ std::unique_ptr<ControllerHost> ControllerHost::open(const HostConfig& c, std::s
         return h;
     }
     h->bus_name_ = c.iface;
+    auto start_child = [&]() {
+        if (c.spawn_args.empty()) return true;
+        const auto r = process::spawn(c.spawn_args);
+        if (r.pid <= 0) {
+            error = "cannot start " + c.spawn_args[0] + ": " + std::strerror(r.error);
+            return false;
+        }
+        h->child_ = r.pid;
+        return true;
+    };
+    if (c.iface_from_child) {
+        if (!start_child() || !h->await_child_iface(c.iface, c.iface_timeout_s, error)) return nullptr;
+    }
     can::SocketCanOptions so;
     so.interface_name = c.iface;
     so.filters = {{can::kControllerIdBase, can::kIdGroupMask}};  // the controller's frames only; the kernel drops the rest
@@ -31,15 +45,33 @@ std::unique_ptr<ControllerHost> ControllerHost::open(const HostConfig& c, std::s
     auto sock = can::SocketCan::open(so, st, error);
     if (!sock) return nullptr;
     h->bus_ = std::move(sock);
-    if (!c.spawn_args.empty()) {
-        const auto r = process::spawn(c.spawn_args);
-        if (r.pid <= 0) {
-            error = "cannot start " + c.spawn_args[0] + ": " + std::strerror(r.error);
-            return nullptr;
-        }
-        h->child_ = r.pid;
-    }
+    if (!c.iface_from_child && !start_child()) return nullptr;
     return h;
+}
+
+bool ControllerHost::await_child_iface(const std::string& iface, double timeout_s, std::string& error) {
+    const double until = clock::monotonic_s() + timeout_s;
+    const std::string flags_path = "/sys/class/net/" + iface + "/flags";
+    for (;;) {
+        // IFF_UP (bit 0) in the interface's flags: the child has finished.
+        if (std::FILE* f = std::fopen(flags_path.c_str(), "r")) {
+            unsigned flags = 0;
+            const bool read = std::fscanf(f, "%x", &flags) == 1;
+            std::fclose(f);
+            if (read && (flags & 1u) != 0) return true;
+        }
+        int st = 0;
+        if (process::exited(child_, st)) {
+            child_ = -1;
+            error = "the emulated board exited before " + iface + " came up (status " + std::to_string(st) + ")";
+            return false;
+        }
+        if (clock::monotonic_s() > until) {
+            error = iface + " did not come up within " + std::to_string(timeout_s) + " s of starting the board";
+            return false;
+        }
+        std::this_thread::sleep_for(50ms);
+    }
 }
 
 ControllerHost::~ControllerHost() { stop(); }

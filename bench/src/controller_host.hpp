@@ -22,6 +22,10 @@ struct HostConfig {
     std::string iface;                    // "virtual", or a CAN interface
     const node::GainsFile* gains = nullptr;  // virtual: the in-process node's gains
     std::vector<std::string> spawn_args;  // CAN: the program to start; empty = external (nothing started)
+    // The started program creates `iface` (the emulated board's SLCAN link):
+    // it is started first, and the interface is opened once it is up.
+    bool iface_from_child = false;
+    double iface_timeout_s = 30;
 };
 
 class ControllerHost {
@@ -46,6 +50,7 @@ public:
 
 private:
     ControllerHost() = default;
+    bool await_child_iface(const std::string& iface, double timeout_s, std::string& error);
     std::unique_ptr<can::Transport> bus_;
     std::string bus_name_;
     std::shared_ptr<can::VirtualBus> vbus_;

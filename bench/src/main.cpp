@@ -46,6 +46,7 @@ struct RunArgs {
     bench::RunOptions ro;
     std::string mode_override;
     bool quiet = false, no_plots = false, validate_only = false;
+    bool iface_given = false;  // --iface was on the command line
 };
 struct SweepArgs {
     std::string file;
@@ -72,6 +73,16 @@ struct CalibrateArgs {
 };
 
 int cmd_run(RunArgs& a) {
+    if (a.ro.controller == "firmware") {
+        // The emulated board's SLCAN link is a new interface, named here
+        // unless --iface names it (one per bench process, so runs in
+        // parallel do not collide).
+        if (!a.iface_given) a.ro.iface = "hbfw" + std::to_string(::getpid());
+        if (a.ro.iface == "virtual") {
+            std::fprintf(stderr, "hilbench run: --controller firmware needs a CAN interface name for the board's SLCAN link, not 'virtual'\n");
+            return 2;
+        }
+    }
     if (a.ro.iface == "virtual" && a.ro.controller == "external") {
         // The virtual bus lives in this process: nothing external can be on it.
         std::fprintf(stderr, "hilbench run: --controller external needs a CAN interface; --iface virtual runs the node in process\n");
@@ -218,13 +229,27 @@ CLI::App* add_run(CLI::App& app, RunArgs& a) {
     auto* run = app.add_subcommand("run", "Run one scenario closed-loop over CAN and write its verdict and outputs");
     run->add_option("scenario", a.scenario, "scenario YAML file")->required();
     run->add_option("--out", a.ro.out_dir, "output directory (must not hold a run already); default out/NAME-TIME");
-    run->add_option("--iface", a.ro.iface, "CAN interface, or 'virtual' for the in-process bus")->capture_default_str();
+    run->add_option("--iface", a.ro.iface,
+                    "CAN interface, or 'virtual' for the in-process bus; with --controller firmware, the name of "
+                    "the SLCAN interface the emulated board creates (default hbfwPID)")
+        ->capture_default_str()
+        ->each([&a](const std::string&) { a.iface_given = true; });
     run->add_option("--mode", a.mode_override, "lockstep | realtime (overrides the scenario)")
         ->check(CLI::IsMember({"lockstep", "realtime"}));
-    run->add_option("--controller", a.ro.controller, "spawn: start the controller node; external: a board on the bus")
-        ->check(CLI::IsMember({"spawn", "external"}))
+    run->add_option("--controller", a.ro.controller,
+                    "spawn: start the controller node; firmware: start the controller firmware on the emulated "
+                    "board (QEMU netduinoplus2, SLCAN); external: a board on the bus")
+        ->check(CLI::IsMember({"spawn", "firmware", "external"}))
+        ->capture_default_str();
+    a.ro.firmware_elf = HILBENCH_FIRMWARE_ELF_DEFAULT;
+    a.ro.board_launcher = HILBENCH_BOARD_LAUNCHER_DEFAULT;
+    run->add_option("--firmware-elf", a.ro.firmware_elf, "firmware image for --controller firmware")->capture_default_str();
+    run->add_option("--board-launcher", a.ro.board_launcher, "emulated-board script for --controller firmware")
         ->capture_default_str();
     run->add_option("--node-exe", a.ro.node_exe, "controller node executable for --controller spawn")->capture_default_str();
+    run->add_option("--node-iface", a.ro.node_iface,
+                    "--controller spawn: the node's interface, when it is not the bench's (e.g. bench on can0, node "
+                    "on can1: two adapters on one bus)");
     run->add_option("--ready-timeout", a.ro.ready_timeout_s, "seconds to wait for the controller's first answer")
         ->check(CLI::Range(0.1, 600.0))
         ->capture_default_str();

@@ -55,6 +55,7 @@ Summary Report::base_summary() const {
     j.has_metrics = true;
     j.metrics = summarise(rec_);
     j.warnings = rec_.warnings;
+    j.link = link_;
     return j;
 }
 

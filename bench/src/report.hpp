@@ -28,6 +28,8 @@ public:
     void write_incomplete_summary();
     void add_row(const Row& r);
     [[nodiscard]] RunRecord& record() { return rec_; }
+    // summary.json's "link" block (see Summary::link), set by the runner.
+    [[nodiscard]] nlohmann::json& link() { return link_; }
     // Evaluates the checks and writes every output.
     Verdict finish(const std::string& early_stop_cause);
     // The run did not finish (interrupted, infrastructure): outputs say so.
@@ -42,6 +44,7 @@ private:
     RunRecord rec_;
     SignalsCsv csv_;
     CheckSet checks_;
+    nlohmann::json link_ = nlohmann::json::object();
 };
 
 }  // namespace hilbench::bench

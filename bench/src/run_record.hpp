@@ -149,6 +149,7 @@ struct RunRecord {
     // STATUS frames: the largest reported compute time, and the first time
     // a detection flag was up at or after the first injected fault.
     std::uint16_t max_compute_us = 0;
+    std::uint64_t compute_us_sum = 0, compute_reports = 0;  // STATUS ST_ComputeTime, for the mean
     double first_fault_status_s = -1;
     AutotuneRecord autotune;
 
@@ -164,6 +165,10 @@ struct RunRecord {
     static constexpr std::uint8_t kDetectionFlags = 0x3F;
     void on_status(double t_s, const can::Status& s) {
         max_compute_us = std::max(max_compute_us, s.compute_time_us);
+        if (!can::is_boot_announcement(s)) {
+            compute_us_sum += s.compute_time_us;
+            ++compute_reports;
+        }
         if ((s.faults & kDetectionFlags) != 0 && first_fault_status_s < 0 && t_s + 1e-9 >= fault_start_s) {
             first_fault_status_s = t_s;
         }

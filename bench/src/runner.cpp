@@ -16,6 +16,7 @@
 #include "hilbench/config/config_error.hpp"
 #include "hilbench/controller_node/gains.hpp"
 #include "hilbench/plant_model/vehicle.hpp"
+#include "link_info.hpp"
 #include "report.hpp"
 #include "run_loop.hpp"
 
@@ -92,8 +93,16 @@ HostConfig host_config(const Scenario& s, const RunOptions& o, const Inputs& in)
     c.iface = o.iface;
     c.gains = &in.gains;
     if (o.iface != "virtual" && o.controller == "spawn") {
-        c.spawn_args = {o.node_exe, "--iface", o.iface, "--gains", s.gains_path, "--mode", "lockstep",
+        c.spawn_args = {o.node_exe, "--iface", o.node_iface.empty() ? o.iface : o.node_iface, "--gains", s.gains_path,
+                        "--mode", "lockstep",
                         "--exit-with-parent", std::to_string(::getpid())};
+    }
+    if (o.controller == "firmware") {
+        c.spawn_args = {o.board_launcher, "--elf", o.firmware_elf, "--gains", s.gains_path, "--iface", o.iface,
+                        "--node-exe", o.node_exe, "--icount-shift", std::to_string(o.firmware_icount_shift),
+                        "--exit-with-parent", std::to_string(::getpid())};
+        c.iface_from_child = true;
+        c.iface_timeout_s = o.ready_timeout_s;
     }
     return c;
 }
@@ -125,6 +134,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
     }
     res.wrote_outputs = true;
     Report report(s, OutputContext{o.out_dir, o.iface, o.controller, o.plots});
+    report.link() = link_start(*host, o);
     report.write_incomplete_summary();
     // Infrastructure failures: exit 3, outputs kept and marked incomplete.
     auto infra = [&](const std::string& why) {
@@ -165,6 +175,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
         if (out == RunLoop::Outcome::kStop) break;
     }
     loop.finish();
+    link_finish(report.link(), *host, o, report.record());
     host->stop();
     log.reset();
     if (interrupted) {

@@ -72,6 +72,7 @@ json metrics_json(const Metrics& m) {
     j["latency_us"] = to_json(m.latency_us);
     j["latency_histogram"] = to_json(m.latency_histogram);
     j["controller_compute_us_max"] = m.controller_compute_us_max;
+    j["controller_compute_us_mean"] = m.controller_compute_us_mean;
     j["unencodable_frames"] = m.unencodable_frames;
     if (m.first_unencodable_s) j["first_unencodable_s"] = *m.first_unencodable_s;
     if (m.autotune) {
@@ -139,6 +140,7 @@ Metrics metrics_from(const json& j) {
     m.injected = injected_from(j.value("injected", json::object()));
     read_realtime_parts(j, m);
     m.controller_compute_us_max = j.value("controller_compute_us_max", std::uint16_t{0});
+    m.controller_compute_us_mean = j.value("controller_compute_us_mean", 0.0);
     m.unencodable_frames = u64("unencodable_frames");
     if (j.contains("first_unencodable_s")) m.first_unencodable_s = j["first_unencodable_s"].get<double>();
     if (j.contains("autotune")) {
@@ -178,6 +180,7 @@ json summary_json(const Summary& s) {
     j["metrics"] = metrics_json(s.metrics);
     if (!s.warnings.empty()) j["warnings"] = s.warnings;
     if (!s.plots_note.empty()) j["plots_note"] = s.plots_note;
+    if (!s.link.empty()) j["link"] = s.link;
     return j;
 }
 
@@ -208,6 +211,7 @@ Summary summary_from(const json& j) {
     if (s.has_metrics) s.metrics = metrics_from(j["metrics"]);
     for (const auto& w : j.value("warnings", json::array())) s.warnings.push_back(w.get<std::string>());
     s.plots_note = j.value("plots_note", "");
+    s.link = j.value("link", json::object());
     return s;
 }
 
@@ -271,6 +275,8 @@ Metrics summarise(const RunRecord& r) {
     m.latency_us = percentiles(r.latency_us);
     for (std::size_t b = 0; b < kLatencyBins; ++b) m.latency_histogram.push_back({kLatencyEdgesUs[b], r.latency_bins[b]});
     m.controller_compute_us_max = r.max_compute_us;
+    m.controller_compute_us_mean =
+        r.compute_reports > 0 ? static_cast<double>(r.compute_us_sum) / static_cast<double>(r.compute_reports) : 0.0;
     m.unencodable_frames = r.unencodable_frames;
     if (r.unencodable_frames > 0) m.first_unencodable_s = r.first_unencodable_s;
     if (r.autotune.frames > 0) {

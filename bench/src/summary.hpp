@@ -62,6 +62,7 @@ struct Metrics {
     Percentiles latency_us;
     std::vector<HistogramBin> latency_histogram;
     std::uint16_t controller_compute_us_max = 0;
+    double controller_compute_us_mean = 0;  // over every STATUS answer
     std::uint64_t unencodable_frames = 0;
     std::optional<double> first_unencodable_s;
     std::optional<AutotuneSummary> autotune;
@@ -83,6 +84,11 @@ struct Summary {
     Metrics metrics;
     std::vector<std::string> warnings;
     std::string plots_note;
+    // The CAN link as the kernel describes it at the start and the end of the
+    // run (kind, driver, controller state, error counters), the bench
+    // socket's TX-queue waits, and for --controller firmware the emulated
+    // board and its compute time in instructions. Written as built.
+    nlohmann::json link = nlohmann::json::object();
 };
 
 // The metrics of a record (whole-run MSEs, percentiles, histogram).

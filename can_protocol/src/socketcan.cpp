@@ -12,6 +12,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -51,6 +52,12 @@ TransportStatus status_from_errno(int err) {
         case EINVAL: return TransportStatus::kFrameTooLong;
         default: return TransportStatus::kSystemError;
     }
+}
+
+std::int64_t monotonic_ns() {
+    timespec t{};
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return t.tv_sec * 1'000'000'000LL + t.tv_nsec;
 }
 
 std::string describe(const char* call, const std::string& iface, int err) {
@@ -224,6 +231,8 @@ std::unique_ptr<SocketCan> SocketCan::open(const SocketCanOptions& o, TransportS
         return nullptr;
     }
     auto sock = std::unique_ptr<SocketCan>(new SocketCan(fd, iface, false));
+    sock->tx_full_backoff_ = o.tx_full_backoff;
+    sock->tx_full_timeout_ = o.tx_full_timeout;
     const CallCheck check{iface, status, error};
     if (!set_options(fd, o, check)) return nullptr;
     if (o.enable_fd) {
@@ -251,13 +260,34 @@ TransportStatus SocketCan::send(const Frame& f) {
     out.len = f.len;
     std::memcpy(out.data, f.data.data(), f.len);
     const std::size_t size = fd_frame ? CANFD_MTU : CAN_MTU;
+    std::int64_t waited_since_ns = -1;
     for (;;) {
         const ssize_t n = ::write(fd_, &out, size);
         if (n == static_cast<ssize_t>(size)) {
+            ++tx_.frames_sent;
+            if (waited_since_ns >= 0) {
+                tx_.max_wait_us = std::max(tx_.max_wait_us, (monotonic_ns() - waited_since_ns) / 1000);
+            }
             return TransportStatus::kOk;
         }
         if (n < 0 && errno == EINTR) {
             continue;
+        }
+        if (n < 0 && (errno == ENOBUFS || errno == EAGAIN)) {
+            // The driver's queue is full: wait for it to drain, never drop.
+            const std::int64_t now = monotonic_ns();
+            if (waited_since_ns < 0) {
+                waited_since_ns = now;
+                ++tx_.frames_delayed;
+            }
+            if (now - waited_since_ns <= tx_full_timeout_.count() * 1000) {
+                ++tx_.full_waits;
+                const timespec pause{0, static_cast<long>(tx_full_backoff_.count() * 1000)};
+                nanosleep(&pause, nullptr);
+                continue;
+            }
+            ++tx_.frames_refused;
+            return fail("write (TX queue still full after the send timeout)", errno);
         }
         if (n < 0) {
             return fail("write", errno);

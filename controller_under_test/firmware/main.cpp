@@ -23,6 +23,34 @@ void send(const hilbench::can::Frame* f, int n) {
     }
 }
 
+// Decimal digits of v into buf (no printf on the board).
+const char* to_decimal(std::uint64_t v, char (&buf)[21]) {
+    char* p = buf + sizeof buf - 1;
+    *p = 0;
+    do {
+        *--p = static_cast<char>('0' + v % 10u);
+        v /= 10u;
+    } while (v != 0);
+    return p;
+}
+
+// The cycle counter against a loop of known length: 10000 iterations of
+// two instructions (subs, bne). On the emulated board under -icount shift=s
+// each instruction is 2^s ns of virtual time, so this prints
+// 20000 * 2^s * 168e-3 cycles (26880 at s = 3): the check that STATUS's
+// compute time converts to instructions as docs/controller.md says.
+void report_cycle_counter() {
+    namespace board = hilbench::board;
+    std::uint32_t n = 10000;
+    const std::uint64_t t0 = board::cycles();
+    __asm volatile("1: subs %0, %0, #1\n bne 1b" : "+r"(n) : : "cc");
+    const std::uint64_t t1 = board::cycles();
+    char buf[21];
+    board::diag("hilbench firmware: cycle counter self-check: ");
+    board::diag(to_decimal(t1 - t0, buf));
+    board::diag(" cycles for 20000 loop instructions\n");
+}
+
 std::uint16_t to_us(std::uint64_t cycles) {
     const std::uint64_t us = (cycles * 1000000u + hilbench::board::cpu_hz() / 2u) / hilbench::board::cpu_hz();
     return static_cast<std::uint16_t>(us > 65535u ? 65535u : us);
@@ -45,6 +73,7 @@ int main() {
         board::halt();
     }
     g_binding.configure(cfg);
+    report_cycle_counter();
     board::diag("hilbench firmware: ");
     board::diag(binding::kind_name(cfg.kind));
     board::diag(" configured; waiting for the CAN link to open\n");

@@ -148,3 +148,16 @@ set_tests_properties(bench_perf_smoke_vcan PROPERTIES LABELS vcan TIMEOUT 600 RE
 hilbench_gtest(bench_unit_tests SOURCES unit/checks_test.cpp unit/faults_test.cpp unit/sweep_plan_test.cpp
   unit/summary_test.cpp unit/exchange_test.cpp unit/replay_test.cpp LIBS hilbench::bench hilbench_test_support)
 target_include_directories(bench_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench/src)
+
+# The controller firmware on the emulated board (QEMU netduinoplus2, SLCAN
+# into the kernel's slcan driver), against the double-precision node; and
+# the bench and the node on two emulated SJA1000 adapters sharing one bus
+# (with-vcan --can-adapters 2 gives can0 and can1).
+if(HILBENCH_FIRMWARE)
+  add_test(NAME bench_firmware_emulated_vcan COMMAND bash ${ACCEPT} firmware $<TARGET_FILE:hilbench>
+    ${SC}/paper/table1_proposed_short.yaml)
+  set_tests_properties(bench_firmware_emulated_vcan PROPERTIES LABELS vcan TIMEOUT 900)
+endif()
+add_test(NAME bench_sja1000_adapters_vcan COMMAND bash ${ACCEPT} adapters $<TARGET_FILE:hilbench>
+  ${SC}/paper/table1_proposed_short.yaml can0 can1)
+set_tests_properties(bench_sja1000_adapters_vcan PROPERTIES LABELS vcan TIMEOUT 900 RESOURCE_LOCK "can0;can1")

@@ -22,6 +22,11 @@
 #                                                        residuals; bad inputs exit 2 before any run
 #   acceptance.sh order HILBENCH BETTER WORSE           two scenarios in process: BETTER's attitude MSE below WORSE's
 #                                                        (the paper's Table 1 ordering)
+#   acceptance.sh firmware HILBENCH SCENARIO             the firmware on the emulated board (SLCAN): passes, twice
+#                                                        identically, and within FW_MAX_DIFF_DEG of the double-precision
+#                                                        node in process; compute time reported as emulated
+#   acceptance.sh adapters HILBENCH SCENARIO A B         the bench on CAN adapter A, the node on B (emulated SJA1000s on
+#                                                        one bus): lockstep and realtime pass; driver, state, counters reported
 # Every run also checks that nothing was lost: bus.log holds exactly
 # frames_tx + frames_rx lines, and summary.json's verdict matches the exit code.
 set -u
@@ -546,6 +551,97 @@ PY
     then ok "hilbench perf on $iface: every section measured; perf.md has $(wc -l <"$work/perf/perf.md") lines"
     else bad "hilbench perf on $iface: exit $rc"; cat "$work/perf.txt"; fi
     [[ $iface != virtual ]] && proof BenchPerf.runs "$iface"
+    ;;
+firmware)
+    # Float (firmware, emulated STM32F405) against double (the Linux node's
+    # binding in process): the same scenario, the same plant and seeds.
+    exe=$1 sc=$2
+    max_diff=${FW_MAX_DIFF_DEG:-2.0}
+    for i in 1 2; do
+        "$exe" run "$sc" --controller firmware --out "$work/fw$i" --quiet --no-plots >"$work/fw$i.txt" 2>&1
+        rc=$?
+        if [[ $rc == 0 ]]; then ok "firmware run $i: exit 0 ($(grep -o 'MSE roll/pitch/attitude: [^;]*' "$work/fw$i.txt"))"
+        else bad "firmware run $i: exit $rc"; sed 's/^/     /' "$work/fw$i.txt"; fi
+        nothing_lost "$work/fw$i" "firmware run $i"
+    done
+    # The board's compute time rides in STATUS; under -icount it depends only on
+    # the instructions run, so even it repeats.
+    # Frames only: each run's board link has its own interface name.
+    if cmp -s <(cut -d' ' -f3- "$work/fw1/bus.log") <(cut -d' ' -f3- "$work/fw2/bus.log") \
+        && cmp -s "$work/fw1/signals.csv" "$work/fw2/signals.csv"; then
+        ok "firmware reruns identical: signals.csv and bus.log payloads, STATUS compute times included ($(wc -l <"$work/fw1/bus.log") frames)"
+    else bad "firmware reruns differ"; diff <(cut -d' ' -f3- "$work/fw1/bus.log") <(cut -d' ' -f3- "$work/fw2/bus.log") | head -n 6; fi
+    "$exe" run "$sc" --iface virtual --out "$work/dbl" --quiet --no-plots >"$work/dbl.txt" 2>&1 \
+        || { bad "double-precision run in process: exit $?"; cat "$work/dbl.txt"; }
+    if "$py" - "$work/fw1" "$work/dbl" "$max_diff" <<'PY'
+import csv, json, sys
+fw, dbl, bound = sys.argv[1], sys.argv[2], float(sys.argv[3])
+def rows(d):
+    return list(csv.DictReader(open(d + "/signals.csv")))
+a, b = rows(fw), rows(dbl)
+assert len(a) == len(b) and len(a) > 0, (len(a), len(b))
+diff = {k: max(abs(float(x[k]) - float(y[k])) for x, y in zip(a, b)) for k in ("roll_deg", "pitch_deg")}
+sf, sd = (json.load(open(d + "/summary.json")) for d in (fw, dbl))
+mf, md = sf["metrics"]["mse_deg2"], sd["metrics"]["mse_deg2"]
+link = sf["link"]
+eb = link["emulated_board"]
+assert sf["controller"]["process"] == "firmware", sf["controller"]
+assert link["driver"] == "slcan" and link["kind"] == "can" and link["arphrd"] == 280, link
+assert link["start"]["state"] == "error-active" and link["end"]["state"] == "error-active", link
+assert eb["icount_shift"] == 3 and eb["virtual_ns_per_instruction"] == 8, eb
+assert 0 < eb["compute_us_mean"] <= eb["compute_us_max"], eb
+assert eb["instructions_per_update_mean"] == eb["compute_us_mean"] * 125, eb
+assert sd["metrics"]["controller_compute_us_max"] == 0  # the Linux node reports none in lockstep
+worst = max(diff.values())
+print(f"float vs double: max |roll diff| {diff['roll_deg']:.3f} deg, max |pitch diff| {diff['pitch_deg']:.3f} deg; "
+      f"attitude MSE firmware {mf['attitude']:.3f}, node {md['attitude']:.3f} deg^2; "
+      f"emulated compute {eb['compute_us_mean']:.2f} us mean, {eb['compute_us_max']} us max "
+      f"({eb['instructions_per_update_mean']:.0f} / {eb['instructions_per_update_max']:.0f} instructions)")
+assert worst <= bound, f"float and double differ by {worst:.3f} deg > {bound}"
+PY
+    then ok "firmware (float) against the node (double): within $max_diff deg over the run; link and emulated compute reported"
+    else bad "firmware against the node: see above"; fi
+    # The firmware's cycle counter, checked against a loop of known length.
+    selfcheck=$(grep -ho 'cycle counter self-check: [0-9]* cycles' "$work/fw1.txt" | head -n 1)
+    if [[ $selfcheck == *" 26880 cycles" || $selfcheck =~ \ 269[0-9][0-9]\ cycles ]]; then
+        ok "firmware $selfcheck for 20000 instructions (168 MHz, 8 ns per instruction: 26880 + the loop's set-up)"
+    else bad "firmware cycle-counter self-check: '$selfcheck' (expected about 26880 cycles)"; fi
+    iface=$("$py" -c "import json; print(json.load(open('$work/fw1/summary.json'))['link']['interface'])")
+    arphrd=$("$py" -c "import json; print(json.load(open('$work/fw1/summary.json'))['link']['arphrd'])")
+    [[ -n ${HILBENCH_VCAN_PROOF:-} && $arphrd == 280 ]] \
+        && echo "BenchFirmware.emulated_board iface=$iface arphrd=280 path=${HILBENCH_VCAN_PATH:-unknown}" >>"$HILBENCH_VCAN_PROOF"
+    ;;
+adapters)
+    exe=$1 sc=$2 a=$3 b=$4
+    for mode in lockstep realtime; do
+        out=$work/ad-$mode
+        "$exe" run "$sc" --iface "$a" --node-iface "$b" --mode "$mode" --out "$out" --quiet --no-plots >"$work/ad-$mode.txt" 2>&1
+        rc=$?
+        if [[ $rc == 0 ]]; then ok "$mode, bench on $a, node on $b: exit 0 ($(grep -o 'MSE roll/pitch/attitude: [^;]*' "$work/ad-$mode.txt"))"
+        else bad "$mode on $a/$b: exit $rc"; sed 's/^/     /' "$work/ad-$mode.txt"; fi
+        nothing_lost "$out" "$mode on $a/$b"
+        if "$py" - "$out/summary.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+l = d["link"]
+assert l["kind"] == "can" and l["arphrd"] == 280 and l["driver"] == "kvaser_pci", l
+for phase in ("start", "end"):
+    p = l[phase]
+    assert p["state"] in ("error-active", "error-warning"), p
+    for k in ("tx_error_counter", "rx_error_counter", "bitrate_bps", "restart_ms", "bus_off", "restarts"):
+        assert k in p, (phase, k)
+    assert p["tx_queue_len"] == 10 and p["bitrate_bps"] == 1000000, p
+t = l["bench_tx"]
+# frames_sent counts from the socket's opening, so it includes the readiness probes.
+assert t["frames_refused"] == 0 and t["frames_sent"] >= d["metrics"]["frames_tx"], (t, d["metrics"]["frames_tx"])
+print(f"driver {l['driver']} ({l.get('bus_info', '')}), {l['end']['state']}, error counters tx {l['end']['tx_error_counter']} "
+      f"rx {l['end']['rx_error_counter']}, bus-off {l['end']['bus_off']}; bench TX waited {t['full_queue_waits']} times "
+      f"for a full queue ({t['frames_delayed_by_full_queue']} frames delayed, max {t['max_wait_us']} us)")
+PY
+        then ok "$mode: summary.json names the driver, the bus state and the error counters"
+        else bad "$mode: link block incomplete"; fi
+    done
+    proof BenchAdapters.sja1000 "$a"
     ;;
 *) echo "unknown subcommand $cmd"; exit 2 ;;
 esac

@@ -11,8 +11,16 @@ namespace hilbench::bench {
 struct RunOptions {
     std::string out_dir;               // must not exist, or be empty
     std::string iface = "vcan0";       // a CAN interface, or "virtual" (in-process bus, controller in a thread)
-    std::string controller = "spawn";  // spawn: start hilbench_controller_node; external: a board already on the bus
-    std::string node_exe;              // the node executable for spawn
+    // spawn: start hilbench_controller_node; firmware: start the firmware on
+    // the emulated board (controller_under_test/firmware/emulated-board),
+    // whose SLCAN link becomes the interface `iface`; external: a board
+    // already on the bus.
+    std::string controller = "spawn";
+    std::string node_exe;              // the node executable (spawn; firmware: writes the parameter image)
+    std::string firmware_elf;          // firmware: the image to run
+    std::string board_launcher;        // firmware: the emulated-board script
+    int firmware_icount_shift = 3;     // firmware: QEMU -icount shift (2^shift ns of virtual time per instruction)
+    std::string node_iface;            // spawn: the node's interface when not iface (two adapters on one bus)
     double ready_timeout_s = 20;       // how long to wait for the controller's first answer
     bool progress = true;
     bool plots = true;                 // gnuplot PNGs (when gnuplot is installed)

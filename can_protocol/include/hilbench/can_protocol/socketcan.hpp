@@ -1,5 +1,6 @@
 #pragma once
 // Linux SocketCAN raw-socket transport.
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,6 +22,21 @@ struct SocketCanOptions {
     bool receive_error_frames = true;
     bool enable_fd = false;        // request CAN FD; needs an FD-capable MTU
     bool receive_own_frames = false;  // CAN_RAW_RECV_OWN_MSGS
+    // A real driver's TX queue is short (qlen 10 on most adapters): when it
+    // is full the kernel refuses a frame with ENOBUFS. send() then waits in
+    // steps of tx_full_backoff and retries, for at most tx_full_timeout, so
+    // that no frame is lost to a momentarily full queue; each wait is counted.
+    std::chrono::microseconds tx_full_backoff{50};
+    std::chrono::microseconds tx_full_timeout{200000};
+};
+
+// What send() had to wait for (SocketCan::tx_stats()).
+struct TxStats {
+    std::uint64_t frames_sent = 0;
+    std::uint64_t frames_delayed = 0;  // frames that met a full TX queue at least once
+    std::uint64_t full_waits = 0;      // ENOBUFS/EAGAIN answers waited out
+    std::uint64_t frames_refused = 0;  // still refused after tx_full_timeout (kTxBufferFull)
+    std::int64_t max_wait_us = 0;      // the longest a frame waited for the queue
 };
 
 class SocketCan final : public Transport {
@@ -37,6 +53,7 @@ public:
     [[nodiscard]] const std::string& name() const override { return name_; }
     [[nodiscard]] bool fd_enabled() const { return fd_enabled_; }
     [[nodiscard]] int native_handle() const { return fd_; }
+    [[nodiscard]] const TxStats& tx_stats() const { return tx_; }
 
 private:
     SocketCan(int fd, std::string name, bool fd_enabled);
@@ -44,6 +61,9 @@ private:
 
     int fd_ = -1;
     std::string name_;
+    TxStats tx_;
+    std::chrono::microseconds tx_full_backoff_{50};
+    std::chrono::microseconds tx_full_timeout_{200000};
     bool fd_enabled_ = false;
     std::string last_error_;
 };
