@@ -159,5 +159,5 @@ if(HILBENCH_FIRMWARE)
   set_tests_properties(bench_firmware_emulated_vcan PROPERTIES LABELS vcan TIMEOUT 900)
 endif()
 add_test(NAME bench_sja1000_adapters_vcan COMMAND bash ${ACCEPT} adapters $<TARGET_FILE:hilbench>
-  ${SC}/paper/table1_proposed_short.yaml can0 can1)
+  ${SC}/paper/table1_proposed_short.yaml ${SC}/realtime/attitude_steps_rt.yaml can0 can1)
 set_tests_properties(bench_sja1000_adapters_vcan PROPERTIES LABELS vcan TIMEOUT 900 RESOURCE_LOCK "can0;can1")

@@ -25,8 +25,9 @@
 #   acceptance.sh firmware HILBENCH SCENARIO             the firmware on the emulated board (SLCAN): passes, twice
 #                                                        identically, and within FW_MAX_DIFF_DEG of the double-precision
 #                                                        node in process; compute time reported as emulated
-#   acceptance.sh adapters HILBENCH SCENARIO A B         the bench on CAN adapter A, the node on B (emulated SJA1000s on
-#                                                        one bus): lockstep and realtime pass; driver, state, counters reported
+#   acceptance.sh adapters HILBENCH LOCKSTEP_SC REALTIME_SC A B   the bench on CAN adapter A, the node on B (emulated
+#                                                        SJA1000s on one bus): a lockstep and a realtime run (mechanism
+#                                                        checks) pass; driver, bus state, error counters reported
 # Every run also checks that nothing was lost: bus.log holds exactly
 # frames_tx + frames_rx lines, and summary.json's verdict matches the exit code.
 set -u
@@ -556,7 +557,9 @@ firmware)
     # Float (firmware, emulated STM32F405) against double (the Linux node's
     # binding in process): the same scenario, the same plant and seeds.
     exe=$1 sc=$2
-    max_diff=${FW_MAX_DIFF_DEG:-2.0}
+    # Measured 0.83 deg (roll) on table1_proposed_short (docs/controller.md):
+    # the switching law amplifies float rounding near the sliding surface.
+    max_diff=${FW_MAX_DIFF_DEG:-1.5}
     for i in 1 2; do
         "$exe" run "$sc" --controller firmware --out "$work/fw$i" --quiet --no-plots >"$work/fw$i.txt" 2>&1
         rc=$?
@@ -598,6 +601,8 @@ print(f"float vs double: max |roll diff| {diff['roll_deg']:.3f} deg, max |pitch 
       f"emulated compute {eb['compute_us_mean']:.2f} us mean, {eb['compute_us_max']} us max "
       f"({eb['instructions_per_update_mean']:.0f} / {eb['instructions_per_update_max']:.0f} instructions)")
 assert worst <= bound, f"float and double differ by {worst:.3f} deg > {bound}"
+rel = abs(mf["attitude"] - md["attitude"]) / md["attitude"]
+assert rel <= 0.05, f"attitude MSEs differ by {100 * rel:.1f} % (> 5 %)"
 PY
     then ok "firmware (float) against the node (double): within $max_diff deg over the run; link and emulated compute reported"
     else bad "firmware against the node: see above"; fi
@@ -612,10 +617,12 @@ PY
         && echo "BenchFirmware.emulated_board iface=$iface arphrd=280 path=${HILBENCH_VCAN_PATH:-unknown}" >>"$HILBENCH_VCAN_PROOF"
     ;;
 adapters)
-    exe=$1 sc=$2 a=$3 b=$4
+    exe=$1 a=$4 b=$5
+    declare -A scs=([lockstep]=$2 [realtime]=$3)
     for mode in lockstep realtime; do
         out=$work/ad-$mode
-        "$exe" run "$sc" --iface "$a" --node-iface "$b" --mode "$mode" --out "$out" --quiet --no-plots >"$work/ad-$mode.txt" 2>&1
+        "$exe" run "${scs[$mode]}" --iface "$a" --node-iface "$b" --mode "$mode" --out "$out" --quiet --no-plots \
+            >"$work/ad-$mode.txt" 2>&1
         rc=$?
         if [[ $rc == 0 ]]; then ok "$mode, bench on $a, node on $b: exit 0 ($(grep -o 'MSE roll/pitch/attitude: [^;]*' "$work/ad-$mode.txt"))"
         else bad "$mode on $a/$b: exit $rc"; sed 's/^/     /' "$work/ad-$mode.txt"; fi

@@ -1,4 +1,4 @@
-hilbench_gtest(can_protocol_tests SOURCES crc8_test.cpp codec_test.cpp e2e_test.cpp dbc_consistency_test.cpp
+hilbench_gtest(can_protocol_tests SOURCES crc8_test.cpp codec_test.cpp e2e_test.cpp dbc_consistency_test.cpp slcan_test.cpp
   LIBS hilbench::can_protocol)
 hilbench_gtest(can_transport_vcan_tests SOURCES socketcan_vcan_test.cpp
   LIBS hilbench::can_transport hilbench_test_support LABELS vcan)
@@ -21,3 +21,8 @@ add_test(NAME can_protocol_doc_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/do
 # runs these under ThreadSanitizer (preset tsan).
 set_property(TEST can_transport_tests APPEND PROPERTY LABELS threads)
 set_tests_properties(can_transport_vcan_tests PROPERTIES RESOURCE_LOCK vcan0)
+
+# Real CAN controller drivers: the emulated SJA1000s can0/can1 (vcan label).
+hilbench_gtest(can_transport_sja1000_tests SOURCES sja1000_adapter_test.cpp
+  LIBS hilbench::can_transport hilbench_test_support LABELS vcan)
+set_tests_properties(can_transport_sja1000_tests PROPERTIES RESOURCE_LOCK "can0;can1")

@@ -104,15 +104,20 @@ int main(int argc, char** argv) {
     hilbench::node::ControllerNode node(gains);
     const int rc = mode == "lockstep" ? node.run_lockstep(*sock, g_stop, max_steps)
                                       : node.run_free(*sock, g_stop, max_steps);
-    const auto& s = node.stats();
-    std::fprintf(stderr,
-                 "hilbench_controller_node: stopped after %llu steps (%llu stale), rx %llu, tx %llu, foreign %llu, "
-                 "bad CRC %llu, counter repeat %llu, counter jump %llu%s%s\n",
-                 static_cast<unsigned long long>(s.steps), static_cast<unsigned long long>(s.stale_steps),
-                 static_cast<unsigned long long>(s.frames_rx), static_cast<unsigned long long>(s.frames_tx),
-                 static_cast<unsigned long long>(s.foreign), static_cast<unsigned long long>(s.errors[3]),
-                 static_cast<unsigned long long>(s.errors[4]), static_cast<unsigned long long>(s.errors[5]),
-                 rc != 0 ? ": " : "", rc != 0 ? node.last_error() : "");
+    const auto s = node.stats();
+    const auto n = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
+    std::fprintf(stderr, "hilbench_controller_node: stopped after %llu steps (%llu stale), rx %llu, tx %llu, foreign %llu",
+                 n(s.steps), n(s.stale_steps), n(s.frames_rx), n(s.frames_tx), n(s.foreign));
+    // Every codec error seen, by its name (CodecStatus codes 2 and up).
+    for (int code = 2; code < hilbench::binding::kCodecStatusCount; ++code) {
+        if (s.errors[code] > 0) {
+            std::fprintf(stderr, ", %s %llu", can::to_string(static_cast<can::CodecStatus>(code)), n(s.errors[code]));
+        }
+    }
+    const auto& t = sock->tx_stats();
+    std::fprintf(stderr, "; TX queue full %llu times (%llu frames delayed, longest %lld us)%s%s\n", n(t.full_waits),
+                 n(t.frames_delayed), static_cast<long long>(t.max_wait_us), rc != 0 ? ": " : "",
+                 rc != 0 ? node.last_error() : "");
     if (rc != 0) {
         std::fprintf(stderr, "hilbench_controller_node: transport error: %s\n", sock->last_error().c_str());
     }
