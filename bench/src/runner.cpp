@@ -107,31 +107,27 @@ HostConfig host_config(const Scenario& s, const RunOptions& o, const Inputs& in)
     return c;
 }
 
+// A run refused before anything was written.
+RunResult refused(int exit_code, const std::string& why) {
+    RunResult r;
+    r.exit_code = exit_code;
+    r.cause = why;
+    return r;
+}
+
 }  // namespace
 
 RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic<bool>& stop) {
-    RunResult res;
     Inputs in;
     std::string err = load_inputs(s, in);
     if (err.empty()) out_dir_free(o.out_dir, err);
-    if (!err.empty()) {
-        res.exit_code = 2;
-        res.cause = err;
-        return res;
-    }
+    if (!err.empty()) return refused(2, err);
     // The interface is opened (and the node started) before anything is
     // written: a missing interface leaves --out untouched.
     auto host = ControllerHost::open(host_config(s, o, in), err);
-    if (!host) {
-        res.exit_code = 3;
-        res.cause = err;
-        return res;
-    }
-    if (!run_dir::create(o.out_dir, err) || !run_dir::create(o.out_dir, err, "plots")) {
-        res.exit_code = 2;
-        res.cause = err;
-        return res;
-    }
+    if (!host) return refused(3, err);
+    if (!run_dir::create(o.out_dir, err) || !run_dir::create(o.out_dir, err, "plots")) return refused(2, err);
+    RunResult res;
     res.wrote_outputs = true;
     Report report(s, OutputContext{o.out_dir, o.iface, o.controller, o.plots});
     report.link() = link_start(*host, o);
@@ -185,7 +181,6 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
         return res;
     }
     const Verdict v = report.finish(loop.cause());
-    res.wrote_outputs = true;
     res.exit_code = v.exit_code;
     res.verdict = v.verdict;
     res.cause = v.cause;

@@ -3,7 +3,10 @@
 # netduinoplus2, STM32F405, Cortex-M4F) with Debian's arm-none-eabi
 # toolchain (gcc-arm-none-eabi, libstdc++-arm-none-eabi-newlib): the
 # portable core, codec and binding in float, -fno-exceptions -fno-rtti, on the
-# board layer in board/netduinoplus2. Checks that no heap allocator was
+# board layer in board/netduinoplus2. -ffp-contract=off: no fused
+# multiply-adds (GCC's default for C++ is to fuse), so that a port built with
+# the same flags computes the same bits (docs/real_board.md, section 5).
+# Checks that no heap allocator was
 # linked, and prints the code size. A failure fails ./hil test.
 #   build-cortex-m4f.sh OUTDIR        -> OUTDIR/controller_fw.elf
 set -euo pipefail
@@ -15,6 +18,7 @@ command -v arm-none-eabi-g++ >/dev/null \
 mkdir -p "$out"
 flags=(-std=c++20 -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -Os -g
        -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit -ffunction-sections -fdata-sections
+       -ffp-contract=off
        -Wall -Wextra -Werror -Wno-double-promotion
        -DHILBENCH_CONTROLLER_FLOAT
        -I"$root/controller_under_test/core/include" -I"$root/can_protocol/include"

@@ -606,6 +606,12 @@ assert rel <= 0.05, f"attitude MSEs differ by {100 * rel:.1f} % (> 5 %)"
 PY
     then ok "firmware (float) against the node (double): within $max_diff deg over the run; link and emulated compute reported"
     else bad "firmware against the node: see above"; fi
+    # The port-matching tool (docs/real_board.md): the reference against itself
+    # is identical; against the double build it finds the first difference.
+    cmpr=$(cd "$(dirname "$0")/../.." && pwd)/controller_under_test/firmware/compare-runs
+    if "$cmpr" "$work/fw1" "$work/fw2" >"$work/cmp1.txt" && ! "$cmpr" "$work/fw1" "$work/dbl" >"$work/cmp2.txt"; then
+        ok "compare-runs: $(cat "$work/cmp1.txt"); against the double build: $(tail -n 1 "$work/cmp2.txt")"
+    else bad "compare-runs: $(cat "$work/cmp1.txt" "$work/cmp2.txt")"; fi
     # The firmware's cycle counter, checked against a loop of known length.
     selfcheck=$(grep -ho 'cycle counter self-check: [0-9]* cycles' "$work/fw1.txt" | head -n 1)
     if [[ $selfcheck == *" 26880 cycles" || $selfcheck =~ \ 269[0-9][0-9]\ cycles ]]; then

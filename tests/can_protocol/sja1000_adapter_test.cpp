@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 
 #include "hilbench/can_protocol/interface_info.hpp"
 #include "hilbench/can_protocol/socketcan.hpp"
@@ -59,48 +62,96 @@ TEST(Sja1000, InterfaceInfoNamesTheDriverAndTheControllerState) {
     EXPECT_NE(err.find("nosuchcan7"), std::string::npos) << err;
 }
 
-TEST(Sja1000, AFullDriverQueueIsWaitedOutAndNoFrameIsLost) {
-    HILBENCH_REQUIRE_CAN_INTERFACE("can0");
-    HILBENCH_REQUIRE_CAN_INTERFACE("can1");
-    auto tx = open_on("can0");
-    auto rx = open_on("can1");
-    ASSERT_TRUE(tx && rx);
-    // Far more frames, back to back, than the driver's queue holds; each
-    // carries its sequence number.
-    constexpr int kFrames = 2000;
+namespace {
+
+struct FloodResult {
     int received = 0;
     int out_of_order = 0;
+};
+
+// Sends `frames` back to back on tx, each with its sequence number, draining
+// rx as it goes, then waits up to `wait` for the rest.
+FloodResult flood(SocketCan& tx, SocketCan& rx, int frames, std::chrono::milliseconds wait) {
+    FloodResult r;
     Frame in;
     hilbench::can::RxMeta meta;
-    for (int i = 0; i < kFrames; ++i) {
+    auto take = [&](std::chrono::microseconds timeout) {
+        if (rx.receive(in, meta, timeout) != TransportStatus::kOk) return false;
+        r.out_of_order += (in.data[0] | (in.data[1] << 8)) != r.received;
+        ++r.received;
+        return true;
+    };
+    for (int i = 0; i < frames; ++i) {
         Frame f;
         f.id = 0x301;
         f.len = 2;
         f.data[0] = static_cast<std::uint8_t>(i & 0xFF);
         f.data[1] = static_cast<std::uint8_t>(i >> 8);
-        ASSERT_EQ(tx->send(f), TransportStatus::kOk) << "frame " << i << ": " << tx->last_error();
-        // Drain the receiver as we go, so that can1's socket buffer is never
-        // what limits the test.
-        while (rx->receive(in, meta, 0us) == TransportStatus::kOk) {
-            out_of_order += (in.data[0] | (in.data[1] << 8)) != received;
-            ++received;
+        EXPECT_EQ(tx.send(f), TransportStatus::kOk) << "frame " << i << ": " << tx.last_error();
+        while (take(0us)) {
         }
     }
-    const auto until = std::chrono::steady_clock::now() + 5s;
-    while (received < kFrames && std::chrono::steady_clock::now() < until) {
-        if (rx->receive(in, meta, 100ms) == TransportStatus::kOk) {
-            out_of_order += (in.data[0] | (in.data[1] << 8)) != received;
-            ++received;
-        }
+    const auto until = std::chrono::steady_clock::now() + wait;
+    while (r.received < frames && std::chrono::steady_clock::now() < until) take(100ms);
+    return r;
+}
+
+// A qdisc on can0 for the test's lifetime (tc needs CAP_NET_ADMIN).
+struct Qdisc {
+    bool ok = false;
+    explicit Qdisc(const char* spec) {
+        const std::string cmd = std::string("tc qdisc replace dev can0 root ") + spec + " 2>&1";
+        ok = std::system(cmd.c_str()) == 0;
     }
+    ~Qdisc() { (void)std::system("tc qdisc del dev can0 root 2>/dev/null"); }
+};
+
+}  // namespace
+
+TEST(Sja1000, AFloodThroughTheRealDriverArrivesWholeAndInOrder) {
+    HILBENCH_REQUIRE_CAN_INTERFACE("can0");
+    HILBENCH_REQUIRE_CAN_INTERFACE("can1");
+    auto tx = open_on("can0");
+    auto rx = open_on("can1");
+    ASSERT_TRUE(tx && rx);
+    constexpr int kFrames = 2000;
+    const FloodResult r = flood(*tx, *rx, kFrames, 5000ms);
     const auto& t = tx->tx_stats();
-    EXPECT_EQ(received, kFrames);
-    EXPECT_EQ(out_of_order, 0);
+    EXPECT_EQ(r.received, kFrames);
+    EXPECT_EQ(r.out_of_order, 0);
     EXPECT_EQ(t.frames_sent, static_cast<std::uint64_t>(kFrames));
     EXPECT_EQ(t.frames_refused, 0u);
-    // The point of the test: the queue did fill, and was waited out.
-    EXPECT_GT(t.full_waits, 0u) << "the driver never refused a frame: the ENOBUFS path was not exercised";
+    // Whether the driver's own queue (qlen 10) filled depends on how fast the
+    // emulated SJA1000's interrupts are served: reported, not asserted (the
+    // next test fills a queue on purpose).
     std::printf("2000 frames can0 -> can1: %llu met a full TX queue, %llu waits, longest %lld us\n",
+                static_cast<unsigned long long>(t.frames_delayed), static_cast<unsigned long long>(t.full_waits),
+                static_cast<long long>(t.max_wait_us));
+}
+
+TEST(Sja1000, AFullQueueIsWaitedOutAndNoFrameIsLost) {
+    HILBENCH_REQUIRE_CAN_INTERFACE("can0");
+    HILBENCH_REQUIRE_CAN_INTERFACE("can1");
+    // The emulated SJA1000 completes each transmission at once, so its queue
+    // fills only by chance. netem in front of the driver, holding each frame
+    // 20 ms with room for 10 (the qlen of real adapters), makes the kernel
+    // refuse the 11th frame of a burst with ENOBUFS, as a saturated bus does.
+    Qdisc q("netem delay 20ms limit 10");
+    ASSERT_TRUE(q.ok) << "tc qdisc replace dev can0 root netem failed (needs CAP_NET_ADMIN and sch_netem)";
+    auto tx = open_on("can0");
+    auto rx = open_on("can1");
+    ASSERT_TRUE(tx && rx);
+    constexpr int kFrames = 300;  // about 0.6 s at 10 frames per 20 ms
+    const FloodResult r = flood(*tx, *rx, kFrames, 5000ms);
+    const auto& t = tx->tx_stats();
+    EXPECT_EQ(r.received, kFrames);
+    EXPECT_EQ(r.out_of_order, 0);
+    EXPECT_EQ(t.frames_sent, static_cast<std::uint64_t>(kFrames));
+    EXPECT_EQ(t.frames_refused, 0u);
+    // At least every 10th frame met a full queue; each waited for one to leave.
+    EXPECT_GE(t.frames_delayed, static_cast<std::uint64_t>(kFrames / 10 - 1));
+    EXPECT_GT(t.full_waits, t.frames_delayed);
+    std::printf("300 frames through netem (limit 10, 20 ms): %llu met a full queue, %llu waits, longest %lld us\n",
                 static_cast<unsigned long long>(t.frames_delayed), static_cast<unsigned long long>(t.full_waits),
                 static_cast<long long>(t.max_wait_us));
 }
