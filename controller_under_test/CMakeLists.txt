@@ -18,7 +18,7 @@ target_link_libraries(hilbench_controller_binding PUBLIC hilbench::controller_un
 hilbench_portable_core(hilbench_controller_binding)
 
 # The node: gains loader and protocol binding (Linux side), and its executable.
-add_library(hilbench_controller_node_lib node/src/gains.cpp node/src/node.cpp)
+add_library(hilbench_controller_node_lib node/src/gains.cpp node/src/node.cpp node/src/inline_node.cpp)
 add_library(hilbench::controller_node ALIAS hilbench_controller_node_lib)
 target_include_directories(hilbench_controller_node_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node/include)
 target_link_libraries(hilbench_controller_node_lib PUBLIC hilbench::controller_binding hilbench::can_protocol

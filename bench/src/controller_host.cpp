@@ -7,6 +7,7 @@
 #include "hilbench/can_protocol/socketcan.hpp"
 #include "hilbench/common/clock.hpp"
 #include "hilbench/common/process.hpp"
+#include "hilbench/controller_node/inline_node.hpp"
 
 namespace hilbench::bench {
 
@@ -14,6 +15,12 @@ using namespace std::chrono_literals;
 
 std::unique_ptr<ControllerHost> ControllerHost::open(const HostConfig& c, std::string& error) {
     std::unique_ptr<ControllerHost> h(new ControllerHost());
+    if (c.iface == "virtual" && !c.inproc_threaded) {
+        h->bus_name_ = "vbus0";  // the virtual bus, whichever path carries it: bus.log names it so
+        h->bus_ = std::make_unique<node::InlineNode>(*c.gains, h->bus_name_);
+        h->inline_ = true;
+        return h;
+    }
     if (c.iface == "virtual") {
         h->bus_name_ = "vbus0";
         h->vbus_ = can::VirtualBus::create("vbus0");
@@ -88,6 +95,13 @@ std::string ControllerHost::wait_ready(double timeout_s, double drain_s, const s
     bool up = false;
     can::Frame f;
     can::RxMeta m;
+    if (inline_) {
+        // The inline node answers inside send(): one probe, nothing to wait for.
+        can::encode(can::BenchSync{0, can::Mode::kIdle, 0.0}, f);
+        bus_->send(f);
+        while (bus_->receive(f, m, std::chrono::microseconds(0)) == can::TransportStatus::kOk) up = true;
+        return up ? "" : "the in-process node did not answer its readiness probe";
+    }
     for (std::uint32_t probe = 0; !up && clock::monotonic_s() < until && !stop_flag.load(); ++probe) {
         can::encode(can::BenchSync{probe, can::Mode::kIdle, 0.0}, f);
         bus_->send(f);

@@ -21,6 +21,10 @@ namespace hilbench::bench {
 struct HostConfig {
     std::string iface;                    // "virtual", or a CAN interface
     const node::GainsFile* gains = nullptr;  // virtual: the in-process node's gains
+    // virtual: the node on its own thread behind the virtual bus (the path
+    // before the inline one, kept for comparison: --inproc threaded), or
+    // called in the bench's thread (node::InlineNode, the default).
+    bool inproc_threaded = false;
     std::vector<std::string> spawn_args;  // CAN: the program to start; empty = external (nothing started)
     // The started program creates `iface` (the emulated board's SLCAN link):
     // it is started first, and the interface is opened once it is up.
@@ -59,6 +63,7 @@ private:
     std::thread node_thread_;
     std::atomic<bool> node_stop_{false};
     pid_t child_ = -1;
+    bool inline_ = false;  // bus_ is a node::InlineNode
 };
 
 }  // namespace hilbench::bench

@@ -36,7 +36,10 @@ json snapshot(const std::string& iface) {
 }  // namespace
 
 json link_start(ControllerHost& host, const RunOptions& o) {
-    if (o.iface == "virtual") return {{"interface", host.bus_name()}, {"kind", "virtual"}, {"driver", "in-process"}};
+    if (o.iface == "virtual") {
+        return {{"interface", host.bus_name()}, {"kind", "virtual"},
+                {"driver", o.inproc_threaded ? "in-process, node thread" : "in-process, inline"}};
+    }
     json j = {{"interface", o.iface}};
     std::string err;
     if (const auto info = can::query_interface(o.iface, err)) {

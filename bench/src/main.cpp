@@ -47,6 +47,7 @@ struct RunArgs {
     std::string mode_override;
     bool quiet = false, no_plots = false, validate_only = false;
     bool iface_given = false;  // --iface was on the command line
+    std::string inproc = "inline";
 };
 struct SweepArgs {
     std::string file;
@@ -104,6 +105,7 @@ int cmd_run(RunArgs& a) {
     }
     if (a.ro.out_dir.empty()) a.ro.out_dir = run_dir::default_name(sc.name);
     a.ro.progress = !a.quiet;
+    a.ro.inproc_threaded = a.inproc == "threaded";
     a.ro.plots = !a.no_plots;
     const auto r = bench::run_scenario(sc, a.ro, stop_signal::install());
     bench::print_verdict(sc, a.ro, r);
@@ -247,6 +249,10 @@ CLI::App* add_run(CLI::App& app, RunArgs& a) {
     run->add_option("--board-launcher", a.ro.board_launcher, "emulated-board script for --controller firmware")
         ->capture_default_str();
     run->add_option("--node-exe", a.ro.node_exe, "controller node executable for --controller spawn")->capture_default_str();
+    run->add_option("--inproc", a.inproc, "--iface virtual: inline (the node called in the bench's thread) or "
+                                          "threaded (the node on its own thread behind the virtual bus)")
+        ->check(CLI::IsMember({"inline", "threaded"}))
+        ->capture_default_str();
     run->add_option("--node-iface", a.ro.node_iface,
                     "--controller spawn: the node's interface, when it is not the bench's (e.g. bench on can0, node "
                     "on can1: two adapters on one bus)");

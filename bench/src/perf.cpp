@@ -117,7 +117,7 @@ struct PerfRun {
 };
 
 PerfRun run_one(const PerfOptions& o, const std::string& file, const std::string& iface, const std::string& out,
-                double duration_override_s, const std::atomic<bool>& stop) {
+                double duration_override_s, const std::atomic<bool>& stop, bool inproc_threaded = false) {
     PerfRun pr;
     Scenario s;
     try {
@@ -136,10 +136,27 @@ PerfRun run_one(const PerfOptions& o, const std::string& file, const std::string
     ro.rt_priority = o.rt_priority;
     ro.mlock = o.mlock;
     ro.cpu = o.cpu;
+    ro.inproc_threaded = inproc_threaded;
     const RunResult r = run_scenario(s, ro, stop);
     pr.summary = read_summary(out + "/summary.json");
     if (r.exit_code >= 2) pr.error = r.cause;
     return pr;
+}
+
+// The in-process throughput, inline (the node in the bench's thread) beside
+// the older path (the node on its own thread behind the virtual bus), one
+// run each, into row. False when a run failed.
+bool measure_inprocess(const PerfOptions& o, const std::string& sc, const std::string& base, json& row,
+                       const std::atomic<bool>& stop) {
+    const PerfRun li = run_one(o, sc, "virtual", base + "virtual", 0, stop);
+    const PerfRun lt = run_one(o, sc, "virtual", base + "virtual_threaded", 0, stop, true);
+    row["realtime_factor_inprocess"] = li.realtime_factor();
+    row["inprocess_period_us"] = li.period_us();
+    row["realtime_factor_inprocess_threaded"] = lt.realtime_factor();
+    row["inprocess_threaded_period_us"] = lt.period_us();
+    row["verdicts"]["inprocess"] = li.verdict();
+    row["verdicts"]["inprocess_threaded"] = lt.verdict();
+    return li.error.empty() && lt.error.empty();
 }
 
 // Floor against loop at one rate, and the in-process throughput.
@@ -150,12 +167,8 @@ json measure_loop(const PerfOptions& o, const Rate& rate, int& rc, const std::at
     json row = {{"rate", rate.label}, {"dt_s", rate.dt_s}};
     if (o.iface == "virtual") {
         // No kernel transport to measure a floor on: only the in-process loop.
-        progress(std::string("lockstep loop at ") + rate.label + " in process");
-        const PerfRun li = run_one(o, sc, "virtual", base + "virtual", 0, stop);
-        row["realtime_factor_inprocess"] = li.realtime_factor();
-        row["inprocess_period_us"] = li.period_us();
-        row["verdicts"] = {{"inprocess", li.verdict()}};
-        if (!li.error.empty()) rc = 3;
+        progress(std::string("lockstep loop at ") + rate.label + " in process (inline, then node thread)");
+        if (!measure_inprocess(o, sc, base, row, stop)) rc = 3;
         return row;
     }
     progress(std::string("floor at ") + rate.label + ": " + std::to_string(o.floor_periods) + " ping-pong periods on " + o.iface);
@@ -171,17 +184,15 @@ json measure_loop(const PerfOptions& o, const Rate& rate, int& rc, const std::at
     const double floor_mean = fsum / static_cast<double>(floor.size());
     progress(std::string("lockstep loop at ") + rate.label + " on " + o.iface);
     const PerfRun lv = run_one(o, sc, o.iface, base + o.iface, 0, stop);
-    progress(std::string("lockstep loop at ") + rate.label + " in process");
-    const PerfRun li = run_one(o, sc, "virtual", base + "virtual", 0, stop);
+    progress(std::string("lockstep loop at ") + rate.label + " in process (inline, then node thread)");
+    if (!measure_inprocess(o, sc, base, row, stop)) rc = 3;
     row["floor_period_us"] = {{"mean", floor_mean}, {"p50", stats::percentile(floor, 0.5)},
                               {"p99", stats::percentile(floor, 0.99)}, {"periods", floor.size()}};
     row["loop_period_us"] = lv.period_us();
     row["ratio_loop_to_floor"] = floor_mean > 0 ? lv.period_us() / floor_mean : 0;
     row["realtime_factor_iface"] = lv.realtime_factor();
-    row["realtime_factor_inprocess"] = li.realtime_factor();
-    row["inprocess_period_us"] = li.period_us();
-    row["verdicts"] = {{"iface", lv.verdict()}, {"inprocess", li.verdict()}};
-    if (!lv.error.empty() || !li.error.empty()) rc = 3;
+    row["verdicts"]["iface"] = lv.verdict();
+    if (!lv.error.empty()) rc = 3;
     return row;
 }
 
@@ -275,14 +286,16 @@ json machine_json(const std::string& iface) {
 
 std::string loops_md(const json& loops, const std::string& iface) {
     std::string md = "| loop | floor per period (mean / p50 / p99) | lockstep loop per period | ratio (target <= 1.3) | realtime factor over " +
-                     iface + " | in process (target >= 1000x) |\n|---|---|---|---|---|---|\n";
+                     iface + " | in process, inline (target >= 1000x) | in process, node thread (the older path) |\n|---|---|---|---|---|---|---|\n";
     for (const auto& r : loops) {
         const std::string rate = r["rate"].get<std::string>();
         if (r.contains("error")) {
-            md += "| " + rate + " | error: " + r["error"].get<std::string>() + " | | | | |\n";
+            md += "| " + rate + " | error: " + r["error"].get<std::string>() + " | | | | | |\n";
             continue;
         }
-        const std::string inproc = fmt(r["realtime_factor_inprocess"]) + "x (" + fmt(r["inprocess_period_us"]) + " us per period) |\n";
+        const std::string inproc = fmt(r["realtime_factor_inprocess"]) + "x (" + fmt(r["inprocess_period_us"]) +
+                                   " us per period) | " + fmt(r["realtime_factor_inprocess_threaded"]) + "x (" +
+                                   fmt(r["inprocess_threaded_period_us"]) + " us per period) |\n";
         if (!r.contains("floor_period_us")) {
             md += "| " + rate + " | (in process: no transport) | | | | " + inproc;
             continue;

@@ -92,6 +92,7 @@ HostConfig host_config(const Scenario& s, const RunOptions& o, const Inputs& in)
     HostConfig c;
     c.iface = o.iface;
     c.gains = &in.gains;
+    c.inproc_threaded = o.inproc_threaded;
     if (o.iface != "virtual" && o.controller == "spawn") {
         c.spawn_args = {o.node_exe, "--iface", o.node_iface.empty() ? o.iface : o.node_iface, "--gains", s.gains_path,
                         "--mode", "lockstep",

@@ -10,6 +10,7 @@
 #include "hilbench/can_protocol/codec.hpp"
 #include "hilbench/can_protocol/virtual_bus.hpp"
 #include "hilbench/controller_node/gains.hpp"
+#include "hilbench/controller_node/inline_node.hpp"
 #include "hilbench/controller_node/node.hpp"
 #include "hilbench/config/config_error.hpp"
 
@@ -387,4 +388,42 @@ TEST_F(NodeOnVirtualBus, RelayAutotuneSendsItsStateEveryPeriod) {
         }
         EXPECT_TRUE(got_autotune) << "step " << step;
     }
+}
+
+// The inline node: the bench's in-process path, in the caller's thread.
+TEST(InlineNode, AnswersInsideSendAndIgnoresWhatItsFilterDrops) {
+    const auto gains = node::load_gains(std::string(HILBENCH_GAINS_DIR) + "/paper_smc_dob_pid.yaml");
+    node::InlineNode bus(gains);
+    can::Frame f;
+    can::RxMeta m;
+    // It boots as a node does: the announcement is the first thing queued.
+    ASSERT_EQ(bus.receive(f, m, std::chrono::microseconds(0)), can::TransportStatus::kOk);
+    EXPECT_TRUE(is_boot_frame(f));
+    EXPECT_EQ(bus.receive(f, m, std::chrono::microseconds(0)), can::TransportStatus::kTimeout);
+    // A frame outside the bench's group (here a controller ID) never reaches it.
+    ASSERT_EQ(can::encode_motors(can::Motors{{0.1, 0.1, 0.1}}, false, 0, f), can::CodecStatus::kOk);
+    ASSERT_EQ(bus.send(f), can::TransportStatus::kOk);
+    EXPECT_EQ(bus.stats().foreign, 0u);
+    EXPECT_EQ(bus.stats().frames_rx, 0u);
+    // A complete set: the answer is there as soon as SYNC was sent, no wait.
+    send_set(bus, 0, can::Mode::kRun, 0.05, 0.0);
+    const Reply r = collect(bus, true);
+    EXPECT_TRUE(r.got_a && r.got_b && r.got_status && r.got_dob);
+    EXPECT_EQ(r.status.step_echo, 0u);
+    EXPECT_EQ(bus.stats().steps, 1u);
+}
+
+TEST(InlineNode, AnUnreadQueueLosesItsOldestAnswersAndCountsThem) {
+    const auto gains = node::load_gains(std::string(HILBENCH_GAINS_DIR) + "/baseline_cascade_pid.yaml");
+    node::InlineNode bus(gains);
+    // 1 boot frame + 20 answers of 3 frames (no DOB) = 61, within 64.
+    for (std::uint32_t k = 0; k < 20; ++k) send_set(bus, k, can::Mode::kRun, 0.0, 0.0);
+    EXPECT_EQ(bus.overflows(), 0u);
+    send_set(bus, 20, can::Mode::kRun, 0.0, 0.0);  // 64 queued
+    send_set(bus, 21, can::Mode::kRun, 0.0, 0.0);  // 3 over
+    EXPECT_EQ(bus.overflows(), 3u);
+    can::Frame f;
+    can::RxMeta m;
+    ASSERT_EQ(bus.receive(f, m, std::chrono::microseconds(0)), can::TransportStatus::kOk);
+    EXPECT_FALSE(is_boot_frame(f));  // the boot frame was the oldest, and went first
 }

@@ -43,6 +43,12 @@ bool ControllerNode::on_frame(const Frame& f, std::int64_t now_ns) {
     return true;
 }
 
+bool ControllerNode::step_lockstep(const Frame& f, std::int64_t now_ns, can::Transport& bus) {
+    // A SYNC is answered whether or not the set is complete; the answer says
+    // which (fresh, or stale with the failsafe's flags).
+    return !on_frame(f, now_ns) || answer(bus, b_.set_complete());
+}
+
 bool ControllerNode::send_all(can::Transport& bus, const Frame* f, int n) {
     for (int i = 0; i < n; ++i) {
         if (bus.send(f[i]) != TransportStatus::kOk) {
@@ -96,12 +102,8 @@ int ControllerNode::run_lockstep(can::Transport& bus, const std::atomic<bool>& s
             error_ = "receive failed";
             return 3;
         }
-        if (on_frame(f, mono_ns())) {
-            // A complete set: every part carries the SYNC's counter.
-            const bool fresh = b_.set_complete();
-            if (!answer(bus, fresh)) {
-                return 3;
-            }
+        if (!step_lockstep(f, mono_ns(), bus)) {
+            return 3;
         }
     }
     return 0;

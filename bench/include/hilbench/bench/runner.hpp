@@ -21,6 +21,7 @@ struct RunOptions {
     std::string board_launcher;        // firmware: the emulated-board script
     int firmware_icount_shift = 3;     // firmware: QEMU -icount shift (2^shift ns of virtual time per instruction)
     std::string node_iface;            // spawn: the node's interface when not iface (two adapters on one bus)
+    bool inproc_threaded = false;      // virtual: the node on its own thread (the older path), not inline
     double ready_timeout_s = 20;       // how long to wait for the controller's first answer
     bool progress = true;
     bool plots = true;                 // gnuplot PNGs (when gnuplot is installed)

@@ -47,6 +47,9 @@ public:
 
     // Handles one received frame. Returns true when it completed a SYNC.
     bool on_frame(const can::Frame& f, std::int64_t now_ns);
+    // One frame in lockstep: handled, and a SYNC answered on `bus`. False
+    // only when the answer could not be encoded or sent (last_error()).
+    bool step_lockstep(const can::Frame& f, std::int64_t now_ns, can::Transport& bus);
     // Computes and sends the answer for the current sensor set.
     bool answer(can::Transport& bus, bool fresh);
     // The boot-up announcement (can::kStepEchoBoot), sent once when a run

@@ -1,0 +1,55 @@
+#include "hilbench/controller_node/inline_node.hpp"
+
+#include <thread>
+
+#include "hilbench/can_protocol/codec.hpp"
+#include "hilbench/common/clock.hpp"
+
+namespace hilbench::node {
+
+InlineNode::InlineNode(const GainsFile& gains, std::string name) : node_(gains), name_(std::move(name)) {
+    // A node announces its boot when it starts; the bench's readiness probe
+    // drains it, as it drains a spawned node's.
+    node_.announce_boot(sink_);
+}
+
+can::TransportStatus InlineNode::Sink::send(const can::Frame& f) {
+    if (size == kCapacity) {
+        // The oldest answer is lost, as a full socket receive buffer loses it.
+        head = (head + 1) % kCapacity;
+        --size;
+        ++overflows;
+    }
+    const std::size_t at = (head + size) % kCapacity;
+    q[at] = f;
+    t[at] = clock::realtime_ns();
+    ++size;
+    return can::TransportStatus::kOk;
+}
+
+can::TransportStatus InlineNode::send(const can::Frame& f) {
+    // The node's socket filter: the bench's ID group only.
+    if (f.extended || (f.id & can::kIdGroupMask) != can::kBenchIdBase) {
+        return can::TransportStatus::kOk;
+    }
+    if (!node_.step_lockstep(f, clock::monotonic_ns(), sink_)) {
+        error_ = std::string("in-process node: ") + node_.last_error();
+        return can::TransportStatus::kSystemError;
+    }
+    return can::TransportStatus::kOk;
+}
+
+can::TransportStatus InlineNode::receive(can::Frame& f, can::RxMeta& meta, std::chrono::microseconds timeout) {
+    if (sink_.size == 0) {
+        if (timeout.count() > 0) std::this_thread::sleep_for(timeout);
+        return can::TransportStatus::kTimeout;
+    }
+    f = sink_.q[sink_.head];
+    meta = can::RxMeta{};
+    meta.timestamp_ns = sink_.t[sink_.head];
+    sink_.head = (sink_.head + 1) % Sink::kCapacity;
+    --sink_.size;
+    return can::TransportStatus::kOk;
+}
+
+}  // namespace hilbench::node
