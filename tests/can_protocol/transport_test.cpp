@@ -103,6 +103,18 @@ TEST(CandumpLog, GoldenLines) {
     fd.frame.fd = true;
     fd.frame.len = 12;
     EXPECT_EQ(format_candump_line(fd), "(0000000000.000005) can0 123##1000000000000000000000000");
+    LogEntry err;  // an error frame: CAN_ERR_FLAG (0x20000000) and the class bits, 8 digits
+    err.timestamp_us = 1000000;
+    err.interface_name = "can1";
+    err.error_frame = true;
+    err.frame.id = 0x004;
+    err.frame.len = 8;
+    EXPECT_EQ(format_candump_line(err), "(0000000001.000000) can1 20000004#0000000000000000");
+    char small[20];
+    EXPECT_EQ(format_candump_line(err, small, sizeof small), 0u);  // too small: nothing
+    std::string long_name(200, 'x');  // longer than the fixed buffer: the string form still works
+    err.interface_name = long_name;
+    EXPECT_EQ(format_candump_line(err), "(0000000001.000000) " + long_name + " 20000004#0000000000000000");
 }
 
 TEST(CandumpLog, ParseRoundTripAndErrors) {

@@ -28,6 +28,8 @@ struct LogEntry {
 
 // Formats one line (without the newline).
 std::string format_candump_line(const LogEntry& e);
+// The same into out (no terminator, no newline); its length, or 0 when cap is too small.
+std::size_t format_candump_line(const LogEntry& e, char* out, std::size_t cap);
 
 // Parses one line; on failure returns false and says what was expected.
 bool parse_candump_line(const std::string& line, LogEntry& out, std::string& error);
