@@ -1,5 +1,5 @@
 # Paper Table 1, "Proposed Method", compressed to 7 s for the firmware on the
-# emulated board (its SLCAN link carries about 28 periods per second inside
+# emulated board (its SLCAN link carries 8-19 periods per second inside
 # CI's VM, so the full 30 s would take minutes): the same controller,
 # vehicle, turbulence and checks as table1_proposed.yaml, with roll, pitch
 # and yaw steps one after another instead of spread over 30 s.
