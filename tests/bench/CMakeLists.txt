@@ -108,7 +108,13 @@ set_tests_properties(bench_realtime_netem_vcan PROPERTIES LABELS vcan TIMEOUT 30
 add_test(NAME bench_scenarios_threads_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> virtual
   ${SC}/paper/attitude_steps.yaml ${SC}/faults/duplicate.yaml ${SC}/faults/reorder.yaml ${SC}/faults/delay_1ms.yaml
   ${SC}/faults/controller_silence.yaml ${SC}/paper/relay_autotune.yaml)
-set_tests_properties(bench_scenarios_threads_virtual PROPERTIES TIMEOUT 300 ENVIRONMENT "ACCEPT_RUN_ARGS=--no-plots")
+# --inproc threaded: in process, the bench calls the node inline by default;
+# the node-thread path (virtual bus, node thread) is what TSan must see.
+set_tests_properties(bench_scenarios_threads_virtual PROPERTIES TIMEOUT 300
+  ENVIRONMENT "ACCEPT_RUN_ARGS=--no-plots --inproc threaded")
+# The two in-process paths give the same run, frame for frame.
+add_test(NAME bench_inproc_paths_identical_virtual COMMAND bash ${ACCEPT} inproc-paths $<TARGET_FILE:hilbench>
+  ${SC}/faults/drop_10pct.yaml)
 set_property(TEST bench_scenarios_threads_virtual bench_rerun_identical_virtual bench_sigint_virtual APPEND PROPERTY LABELS threads)
 set_tests_properties(bench_smoke_vcan_tests PROPERTIES RESOURCE_LOCK vcan0)
 

@@ -22,6 +22,7 @@
 #                                                        residuals; bad inputs exit 2 before any run
 #   acceptance.sh order HILBENCH BETTER WORSE           two scenarios in process: BETTER's attitude MSE below WORSE's
 #                                                        (the paper's Table 1 ordering)
+#   acceptance.sh inproc-paths HILBENCH SCENARIO         in process, inline and node-thread paths: identical outputs
 #   acceptance.sh firmware HILBENCH SCENARIO             the firmware on the emulated board (SLCAN): passes, twice
 #                                                        identically, and within FW_MAX_DIFF_DEG of the double-precision
 #                                                        node in process; compute time reported as emulated
@@ -552,6 +553,21 @@ PY
     then ok "hilbench perf on $iface: every section measured; perf.md has $(wc -l <"$work/perf/perf.md") lines"
     else bad "hilbench perf on $iface: exit $rc"; cat "$work/perf.txt"; fi
     [[ $iface != virtual ]] && proof BenchPerf.runs "$iface"
+    ;;
+inproc-paths)
+    exe=$1 sc=$2
+    for p in inline threaded; do
+        "$exe" run "$sc" --iface virtual --inproc "$p" --out "$work/$p" --quiet --no-plots >"$work/$p.txt" 2>&1 \
+            || { [[ $? == 1 ]] || { bad "$p: exit code"; cat "$work/$p.txt"; }; }
+    done
+    if cmp -s "$work/inline/signals.csv" "$work/threaded/signals.csv" \
+        && cmp -s <(cut -d' ' -f2- "$work/inline/bus.log") <(cut -d' ' -f2- "$work/threaded/bus.log"); then
+        ok "inline and node-thread paths: signals.csv and bus.log identical ($(wc -l <"$work/inline/bus.log") frames)"
+    else bad "the in-process paths differ"; fi
+    d1=$(json "$work/inline/summary.json" "d['link']['driver']")
+    d2=$(json "$work/threaded/summary.json" "d['link']['driver']")
+    [[ $d1 == "in-process, inline" && $d2 == "in-process, node thread" ]] && ok "summary.json names the path ($d1 / $d2)" \
+        || bad "link.driver: '$d1' / '$d2'"
     ;;
 firmware)
     # Float (firmware, emulated STM32F405) against double (the Linux node's
