@@ -48,8 +48,21 @@ add_test(NAME bench_scenarios_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_
   ${ACCEPT_SCENARIOS_A} ${ACCEPT_SCENARIOS_B} ${ACCEPT_SCENARIOS_VIRTUAL})
 add_test(NAME bench_bad_scenarios COMMAND bash ${ACCEPT} bad $<TARGET_FILE:hilbench> ${BAD_SCENARIOS})
 add_test(NAME bench_rerun_identical_virtual COMMAND bash ${ACCEPT} rerun $<TARGET_FILE:hilbench> virtual ${SC}/paper/attitude_steps.yaml)
-add_test(NAME bench_scenarios_vcan0 COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan0 ${ACCEPT_SCENARIOS_A})
-add_test(NAME bench_scenarios_vcan1 COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan1 ${ACCEPT_SCENARIOS_B})
+# Over CAN (issue #16: CI time), the scenarios where the kernel path adds to
+# what bench_scenarios_virtual asserts for every scenario: each message kind
+# (DOB; AUTOTUNE in mode relay_autotune; RATE_SETPOINT in mode rate),
+# corruption and duplicates through a real socket to a separate node
+# process, the kernel filters under a full-rate foreign flood, silence and
+# delay timing across processes. The others (gusts, sensor faults, loss and
+# reordering patterns) act in the plant or in the bench's fault injector,
+# above the transport, identically on every interface: with their seeded
+# generators their injected counts are the same in process as over vcan.
+set(ACCEPT_SCENARIOS_VCAN0 ${SC}/paper/table1_proposed.yaml ${SC}/faults/corrupt_bits.yaml
+  ${SC}/faults/controller_silence.yaml ${SC}/faults/delay_4ms.yaml)
+set(ACCEPT_SCENARIOS_VCAN1 ${SC}/paper/relay_autotune.yaml ${SC}/paper/rate_steps.yaml
+  ${SC}/faults/foreign_flood_full_rate.yaml ${SC}/faults/duplicate.yaml)
+add_test(NAME bench_scenarios_vcan0 COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan0 ${ACCEPT_SCENARIOS_VCAN0})
+add_test(NAME bench_scenarios_vcan1 COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan1 ${ACCEPT_SCENARIOS_VCAN1})
 add_test(NAME bench_rerun_identical_vcan COMMAND bash ${ACCEPT} rerun $<TARGET_FILE:hilbench> vcan0 ${SC}/paper/attitude_steps.yaml)
 add_test(NAME bench_controller_killed_vcan COMMAND bash ${ACCEPT} killed $<TARGET_FILE:hilbench>
   $<TARGET_FILE:hilbench_controller_node> vcan1 ${SC}/paper/table1_proposed.yaml
