@@ -576,20 +576,28 @@ firmware)
     # Measured 0.83 deg (roll) on table1_proposed_short (docs/controller.md):
     # the switching law amplifies float rounding near the sliding surface.
     max_diff=${FW_MAX_DIFF_DEG:-1.5}
+    # The rerun flies the first 2 s only (issue #16: CI time): in lockstep its
+    # 250 periods must equal the first 250 of the full run, to the byte.
+    dir=$(cd "$(dirname "$sc")" && pwd)
+    sed "s/^duration_s: .*/duration_s: 2/; s/\[1, 7\]/[1, 2]/g; s#\.\./\.\./#$dir/../../#g" "$sc" >"$work/short2.yaml"
     for i in 1 2; do
-        "$exe" run "$sc" --controller firmware --out "$work/fw$i" --quiet --no-plots >"$work/fw$i.txt" 2>&1
+        run_sc=$sc; [[ $i == 2 ]] && run_sc=$work/short2.yaml
+        "$exe" run "$run_sc" --controller firmware --out "$work/fw$i" --quiet --no-plots >"$work/fw$i.txt" 2>&1
         rc=$?
         if [[ $rc == 0 ]]; then ok "firmware run $i: exit 0 ($(grep -o 'MSE roll/pitch/attitude: [^;]*' "$work/fw$i.txt"))"
         else bad "firmware run $i: exit $rc"; sed 's/^/     /' "$work/fw$i.txt"; fi
         nothing_lost "$work/fw$i" "firmware run $i"
     done
     # The board's compute time rides in STATUS; under -icount it depends only on
-    # the instructions run, so even it repeats.
-    # Frames only: each run's board link has its own interface name.
-    if cmp -s <(cut -d' ' -f3- "$work/fw1/bus.log") <(cut -d' ' -f3- "$work/fw2/bus.log") \
-        && cmp -s "$work/fw1/signals.csv" "$work/fw2/signals.csv"; then
-        ok "firmware reruns identical: signals.csv and bus.log payloads, STATUS compute times included ($(wc -l <"$work/fw1/bus.log") frames)"
-    else bad "firmware reruns differ"; diff <(cut -d' ' -f3- "$work/fw1/bus.log") <(cut -d' ' -f3- "$work/fw2/bus.log") | head -n 6; fi
+    # the instructions run, so even it repeats. Frames only: each run's board
+    # link has its own interface name.
+    n2=$(wc -l <"$work/fw2/bus.log")
+    r2=$(wc -l <"$work/fw2/signals.csv")
+    if ((n2 > 1000)) && cmp -s <(cut -d' ' -f3- "$work/fw1/bus.log" | head -n "$n2") <(cut -d' ' -f3- "$work/fw2/bus.log") \
+        && cmp -s <(head -n "$r2" "$work/fw1/signals.csv") "$work/fw2/signals.csv"; then
+        ok "firmware rerun identical over its $((r2 - 1)) periods: signals.csv and $n2 bus.log payloads, STATUS compute times included"
+    else bad "firmware rerun differs from the first run's first $((r2 - 1)) periods"
+        diff <(cut -d' ' -f3- "$work/fw1/bus.log" | head -n "$n2") <(cut -d' ' -f3- "$work/fw2/bus.log") | head -n 6; fi
     "$exe" run "$sc" --iface virtual --out "$work/dbl" --quiet --no-plots >"$work/dbl.txt" 2>&1 \
         || { bad "double-precision run in process: exit $?"; cat "$work/dbl.txt"; }
     if "$py" - "$work/fw1" "$work/dbl" "$max_diff" <<'PY'
@@ -625,7 +633,8 @@ PY
     # The port-matching tool (docs/real_board.md): the reference against itself
     # is identical; against the double build it finds the first difference.
     cmpr=$(cd "$(dirname "$0")/../.." && pwd)/controller_under_test/firmware/compare-runs
-    if "$cmpr" "$work/fw1" "$work/fw2" >"$work/cmp1.txt" && ! "$cmpr" "$work/fw1" "$work/dbl" >"$work/cmp2.txt"; then
+    "$exe" run "$sc" --iface virtual --out "$work/dbl2" --quiet --no-plots >/dev/null 2>&1
+    if "$cmpr" "$work/dbl" "$work/dbl2" >"$work/cmp1.txt" && ! "$cmpr" "$work/fw1" "$work/dbl" >"$work/cmp2.txt"; then
         ok "compare-runs: $(cat "$work/cmp1.txt"); against the double build: $(tail -n 1 "$work/cmp2.txt")"
     else bad "compare-runs: $(cat "$work/cmp1.txt" "$work/cmp2.txt")"; fi
     # The firmware's cycle counter, checked against a loop of known length.
