@@ -151,7 +151,11 @@ killed)
 signal)
     exe=$1 iface=$2 sig=$3 sc=$4
     out=$work/sig
-    "$exe" run "$sc" --iface "$iface" --out "$out" --quiet --no-plots >"$work/sig.txt" 2>&1 &
+    # The scenario made an hour long: however fast the machine (in process
+    # the 30 s run takes about 0.1 s), the signal lands while it runs.
+    dir=$(cd "$(dirname "$sc")" && pwd)
+    sed "s/^duration_s: .*/duration_s: 3600/; s#\.\./\.\./#$dir/../../#g" "$sc" >"$work/long.yaml"
+    "$exe" run "$work/long.yaml" --iface "$iface" --out "$out" --quiet --no-plots >"$work/sig.txt" 2>&1 &
     pid=$!
     wait_rows "$out" 100
     kill "-$sig" "$pid"
