@@ -49,6 +49,14 @@ proof() {  # test-name iface: record that this ran on a kernel CAN interface
     fi
 }
 
+long_copy() {  # scenario out.yaml: the scenario made an hour long (paths made absolute), so
+    # that an action taken a few hundred periods in lands while it runs,
+    # however fast the machine
+    local dir
+    dir=$(cd "$(dirname "$1")" && pwd)
+    sed "s/^duration_s: .*/duration_s: 3600/; s#\.\./\.\./#$dir/../../#g" "$1" >"$2"
+}
+
 wait_rows() {  # dir n: until dir/signals.csv has more than n lines (at most 60 s)
     local dir=$1 want=$2 n
     for _ in $(seq 600); do
@@ -135,7 +143,8 @@ killed)
     # Kill the node once the run is under way (200 periods in), not on a
     # fixed timer: start-up time differs between machines and the VM.
     ( wait_rows "$work/k" 200; kill -KILL "$node_pid" ) &
-    "$exe" run "$sc" --iface "$iface" --controller external --out "$work/k" --quiet >"$work/k.txt" 2>&1
+    long_copy "$sc" "$work/long.yaml"
+    "$exe" run "$work/long.yaml" --iface "$iface" --controller external --out "$work/k" --quiet >"$work/k.txt" 2>&1
     rc=$?
     wait
     cause=$(json "$work/k/summary.json" "d['cause']" 2>/dev/null)
@@ -151,10 +160,8 @@ killed)
 signal)
     exe=$1 iface=$2 sig=$3 sc=$4
     out=$work/sig
-    # The scenario made an hour long: however fast the machine (in process
-    # the 30 s run takes about 0.1 s), the signal lands while it runs.
-    dir=$(cd "$(dirname "$sc")" && pwd)
-    sed "s/^duration_s: .*/duration_s: 3600/; s#\.\./\.\./#$dir/../../#g" "$sc" >"$work/long.yaml"
+    # In process the 30 s run takes about 0.1 s: an hour-long copy.
+    long_copy "$sc" "$work/long.yaml"
     "$exe" run "$work/long.yaml" --iface "$iface" --out "$out" --quiet --no-plots >"$work/sig.txt" 2>&1 &
     pid=$!
     wait_rows "$out" 100
@@ -176,7 +183,8 @@ signal)
 bench-killed)
     exe=$1 iface=$2 sc=$3
     out=$work/bk
-    "$exe" run "$sc" --iface "$iface" --out "$out" --quiet --no-plots >"$work/bk.txt" 2>&1 &
+    long_copy "$sc" "$work/long.yaml"
+    "$exe" run "$work/long.yaml" --iface "$iface" --out "$out" --quiet --no-plots >"$work/bk.txt" 2>&1 &
     pid=$!
     wait_rows "$out" 300
     kill -KILL "$pid"
@@ -482,7 +490,8 @@ realtime-stop)
 iface-down)
     exe=$1 iface=$2 sc=$3
     out=$work/down
-    "$exe" run "$sc" --iface "$iface" --out "$out" --quiet --no-plots >"$work/down.txt" 2>&1 &
+    long_copy "$sc" "$work/long.yaml"
+    "$exe" run "$work/long.yaml" --iface "$iface" --out "$out" --quiet --no-plots >"$work/down.txt" 2>&1 &
     pid=$!
     wait_rows "$out" 200
     ip link set "$iface" down
