@@ -6,6 +6,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "hilbench/plant_model/plant.hpp"
@@ -17,13 +18,33 @@ namespace {
 constexpr double kDt = 0.008;     // control period, s (paper: 8 ms)
 constexpr int kPeriods = 250;     // 2 s trajectory for the accuracy figures
 
-Inputs inputs_at(int k) {
+// Two input profiles. kSmooth: all six commands varying slowly (0.55 +-
+// 0.05) and a smooth disturbance. kSwitching: what the SMC inner loop sends
+// in the paper's scenarios (docs/performance.md): every command jumping
+// between the mixer band's edges (0.28 and 0.86) from period to period in a
+// fixed pseudo-random pattern, under a disturbance torque that steps every
+// period like the sampled Dryden turbulence.
+enum Profile : int { kSmooth = 0, kSwitching = 1 };
+
+Inputs inputs_at(int k, int profile) {
     const double t = k * kDt;
     Inputs in;
-    for (int i = 0; i < kRotors; ++i) {
-        in.esc_cmd(i) = 0.55 + 0.05 * std::sin(2.0 * t + i);
+    if (profile == kSmooth) {
+        for (int i = 0; i < kRotors; ++i) {
+            in.esc_cmd(i) = 0.55 + 0.05 * std::sin(2.0 * t + i);
+        }
+        in.disturbance_torque_B_Nm = Vec3(0.02 * std::cos(3 * t), -0.01, 0.005);
+        return in;
     }
-    in.disturbance_torque_B_Nm = Vec3(0.02 * std::cos(3 * t), -0.01, 0.005);
+    // A multiplicative hash of (k, i): deterministic, roughly balanced, and
+    // pairs of opposite rotors differ so the body really is pushed about.
+    for (int i = 0; i < kRotors; ++i) {
+        const unsigned h = (static_cast<unsigned>(k) * 2654435761u) ^ (static_cast<unsigned>(i) * 40503u);
+        in.esc_cmd(i) = ((h >> 13) & 1u) != 0 ? 0.86 : 0.28;
+    }
+    const unsigned h = static_cast<unsigned>(k) * 2246822519u;
+    const double step = static_cast<double>((h >> 8) & 0xffu) / 255.0 - 0.5;  // [-0.5, 0.5]
+    in.disturbance_torque_B_Nm = Vec3(0.02 * std::cos(3 * t) + 0.01 * step, -0.01 - 0.01 * step, 0.002 * step);
     return in;
 }
 
@@ -33,13 +54,13 @@ State initial(const VehicleParameters& p) {
     return s;
 }
 
-std::vector<State> cvode_trajectory(const SolverOptions& o) {
+std::vector<State> cvode_trajectory(const SolverOptions& o, int profile) {
     VehicleParameters p;
     Plant plant(p, o);
     plant.reset(initial(p));
     std::vector<State> out;
     for (int k = 0; k < kPeriods; ++k) {
-        out.push_back(plant.step(kDt, inputs_at(k)).state);
+        out.push_back(plant.step(kDt, inputs_at(k, profile)).state);
     }
     return out;
 }
@@ -82,17 +103,30 @@ double max_error(const std::vector<State>& a, const std::vector<State>& ref) {
     return e;
 }
 
-const std::vector<State>& reference() {
-    static const std::vector<State> ref = [] {
-        SolverOptions o;
-        o.rtol = 1e-12;
-        o.atol = 1e-14;
-        return cvode_trajectory(o);
-    }();
-    return ref;
+// The reference is the restart path (twelve states, every period started
+// afresh: no history carried over an input change) at rtol 1e-12, so the
+// continuous path is measured against a solution that does not share its
+// closed-form motors or its run across boundaries.
+const std::vector<State>& reference(int profile) {
+    static const std::vector<State> ref[2] = {[] {
+                                                  SolverOptions o;
+                                                  o.integration = Integration::kRestart;
+                                                  o.rtol = 1e-12;
+                                                  o.atol = 1e-14;
+                                                  return cvode_trajectory(o, kSmooth);
+                                              }(),
+                                              [] {
+                                                  SolverOptions o;
+                                                  o.integration = Integration::kRestart;
+                                                  o.rtol = 1e-12;
+                                                  o.atol = 1e-14;
+                                                  return cvode_trajectory(o, kSwitching);
+                                              }()};
+    return ref[profile];
 }
 
 // range(0) = 0: the default tolerances; otherwise rtol = 10^-range(0).
+// range(1): the input profile; range(2): 1 = kRestart (the old path).
 void cvode_period(benchmark::State& st, Method method) {
     VehicleParameters p;
     SolverOptions o;
@@ -101,12 +135,14 @@ void cvode_period(benchmark::State& st, Method method) {
         o.atol = o.rtol * 1e-3;
     }
     o.method = method;
+    const int profile = static_cast<int>(st.range(1));
+    o.integration = st.range(2) != 0 ? Integration::kRestart : Integration::kContinuous;
     Plant plant(p, o);
     plant.reset(initial(p));
     int k = 0;
     long steps = 0, rhs = 0, etf = 0, periods = 0;
     for (auto _ : st) {
-        const auto r = plant.step(kDt, inputs_at(k));
+        const auto r = plant.step(kDt, inputs_at(k, profile));
         benchmark::DoNotOptimize(r.state.euler_rad.data());
         steps += r.stats.steps;
         rhs += r.stats.rhs_evals;
@@ -123,19 +159,22 @@ void cvode_period(benchmark::State& st, Method method) {
     st.counters["rhs_evals_per_period"] = static_cast<double>(rhs) / static_cast<double>(periods);
     st.counters["err_test_fails_per_period"] = static_cast<double>(etf) / static_cast<double>(periods);
     st.counters["rtol"] = o.rtol;
-    st.counters["max_err_vs_ref"] = max_error(cvode_trajectory(o), reference());
+    st.counters["max_err_vs_ref"] = max_error(cvode_trajectory(o, profile), reference(profile));
+    st.SetLabel(std::string(profile == kSmooth ? "smooth" : "switching") +
+                (o.integration == Integration::kRestart ? " restart" : " continuous"));
 }
 
 void BM_PlantPeriod_CvodeAdams(benchmark::State& st) { cvode_period(st, Method::kAdams); }
 void BM_PlantPeriod_CvodeBdf(benchmark::State& st) { cvode_period(st, Method::kBdf); }
 
 void BM_PlantPeriod_Rk4_1kHz(benchmark::State& st) {
+    const int profile = static_cast<int>(st.range(0));
     VehicleParameters p;
     Rk4Plant plant(p, 1e-3);
     plant.reset(initial(p));
     int k = 0;
     for (auto _ : st) {
-        const State s = plant.step(kDt, inputs_at(k));
+        const State s = plant.step(kDt, inputs_at(k, profile));
         benchmark::DoNotOptimize(s.euler_rad.data());
         if (++k == kPeriods) {
             st.PauseTiming();
@@ -148,15 +187,30 @@ void BM_PlantPeriod_Rk4_1kHz(benchmark::State& st) {
     acc.reset(initial(p));
     std::vector<State> traj;
     for (int j = 0; j < kPeriods; ++j) {
-        traj.push_back(acc.step(kDt, inputs_at(j)));
+        traj.push_back(acc.step(kDt, inputs_at(j, profile)));
     }
     st.counters["rhs_evals_per_period"] = 32;  // 8 steps x 4 stages, by construction
-    st.counters["max_err_vs_ref"] = max_error(traj, reference());
+    st.counters["max_err_vs_ref"] = max_error(traj, reference(profile));
+    st.SetLabel(profile == kSmooth ? "smooth" : "switching");
 }
 
 }  // namespace
 
-BENCHMARK(BM_PlantPeriod_CvodeAdams)->Arg(0)->Arg(8)->Arg(10);
-BENCHMARK(BM_PlantPeriod_CvodeBdf)->Arg(0)->Arg(8);
-BENCHMARK(BM_PlantPeriod_Rk4_1kHz);
+// Args: {tolerance, profile, restart}. Each continuous case is listed beside
+// its restart case (the path before issue #16).
+BENCHMARK(BM_PlantPeriod_CvodeAdams)
+    ->ArgNames({"rtol_exp", "profile", "restart"})
+    ->Args({0, kSmooth, 1})
+    ->Args({0, kSmooth, 0})
+    ->Args({0, kSwitching, 1})
+    ->Args({0, kSwitching, 0})
+    ->Args({8, kSwitching, 1})
+    ->Args({8, kSwitching, 0})
+    ->Args({10, kSwitching, 1})
+    ->Args({10, kSwitching, 0});
+BENCHMARK(BM_PlantPeriod_CvodeBdf)
+    ->ArgNames({"rtol_exp", "profile", "restart"})
+    ->Args({0, kSwitching, 1})
+    ->Args({0, kSwitching, 0});
+BENCHMARK(BM_PlantPeriod_Rk4_1kHz)->ArgNames({"profile"})->Arg(kSmooth)->Arg(kSwitching);
 BENCHMARK_MAIN();

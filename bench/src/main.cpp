@@ -253,6 +253,14 @@ CLI::App* add_run(CLI::App& app, RunArgs& a) {
                                           "threaded (the node on its own thread behind the virtual bus)")
         ->check(CLI::IsMember({"inline", "threaded"}))
         ->capture_default_str();
+    run->add_option("--plant-integration", a.ro.plant_integration,
+                    "continuous (held inputs in closed form, CVODE across periods) or restart (CVODE re-initialised "
+                    "every period: the path before issue #16)")
+        ->check(CLI::IsMember({"continuous", "restart"}))
+        ->capture_default_str();
+    run->add_option("--plant-rtol", a.ro.plant_rtol, "the plant's CVODE relative tolerance (absolute: rtol * 1e-3)")
+        ->check(CLI::Range(1e-13, 1e-2))
+        ->capture_default_str();
     run->add_option("--node-iface", a.ro.node_iface,
                     "--controller spawn: the node's interface, when it is not the bench's (e.g. bench on can0, node "
                     "on can1: two adapters on one bus)");

@@ -56,6 +56,7 @@ Summary Report::base_summary() const {
     j.metrics = summarise(rec_);
     j.warnings = rec_.warnings;
     j.link = link_;
+    j.plant_solver = plant_solver_;
     return j;
 }
 

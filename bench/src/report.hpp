@@ -30,6 +30,8 @@ public:
     [[nodiscard]] RunRecord& record() { return rec_; }
     // summary.json's "link" block (see Summary::link), set by the runner.
     [[nodiscard]] nlohmann::json& link() { return link_; }
+    // summary.json's "plant_solver" block (see Summary::plant_solver).
+    [[nodiscard]] nlohmann::json& plant_solver() { return plant_solver_; }
     // Evaluates the checks and writes every output.
     Verdict finish(const std::string& early_stop_cause);
     // The run did not finish (interrupted, infrastructure): outputs say so.
@@ -45,6 +47,7 @@ private:
     SignalsCsv csv_;
     CheckSet checks_;
     nlohmann::json link_ = nlohmann::json::object();
+    nlohmann::json plant_solver_ = nlohmann::json::object();
 };
 
 }  // namespace hilbench::bench

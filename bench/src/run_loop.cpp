@@ -29,6 +29,14 @@ can::Mode mode_for(Scenario::Control c) {
     return can::Mode::kRun;
 }
 
+plant::SolverOptions solver_options(const RunOptions& o) {
+    plant::SolverOptions so;
+    so.integration = o.plant_integration == "restart" ? plant::Integration::kRestart : plant::Integration::kContinuous;
+    so.rtol = o.plant_rtol;
+    so.atol = o.plant_rtol * 1e-3;
+    return so;
+}
+
 }  // namespace
 
 double wrap_pi(double a) { return std::remainder(a, 2 * std::numbers::pi); }
@@ -45,7 +53,7 @@ RunLoop::RunLoop(const Scenario& s, const plant::VehicleParameters& vp, const no
       bus_(logged_, s.can_faults),
       policy_(make_policy(s)),
       collector_(*policy_, bus_, report.record()),
-      plant_(vp),
+      plant_(vp, solver_options(o)),
       dist_(s.dt_s),
       path_(vp, s.sensors.seed),
       sensors_(s.sensors),
@@ -281,6 +289,7 @@ RunLoop::Outcome RunLoop::step(long k) {
 
     path_.set_commands(in_.esc_cmd, s_.dt_s);
     const plant::StepResult r = plant_.step(s_.dt_s, in_, path_.enabled() ? &path_ : nullptr);
+    ++periods_stepped_;
     // The row holds the response at t + dt; its reference is taken at the
     // same instant, so that an error compares samples of one time.
     record(t, references(t + s_.dt_s), r, a.answered());
@@ -312,6 +321,24 @@ void RunLoop::finish() {
                                 bus_.name() + "?");
     }
     rec_.injected = bus_.counts();
+    {
+        const auto& t = plant_.total_stats();
+        const auto& so = plant_.options();
+        const double periods = static_cast<double>(std::max<long>(periods_stepped_, 1));
+        report_.plant_solver() = {
+            {"integrator", "CVODE Adams"},
+            {"integration", so.integration == plant::Integration::kRestart ? "restart" : "continuous"},
+            {"rtol", so.rtol},
+            {"atol", so.atol},
+            {"periods", periods_stepped_},
+            {"steps", t.steps},
+            {"rhs_evals", t.rhs_evals},
+            {"error_test_failures", t.error_test_failures},
+            {"restarts", t.restarts},
+            {"steps_per_period", static_cast<double>(t.steps) / periods},
+            {"rhs_evals_per_period", static_cast<double>(t.rhs_evals) / periods},
+        };
+    }
     if (rec_.controller_restarts > 0) {
         std::string w = "the controller restarted " + std::to_string(rec_.controller_restarts) + " time(s)";
         if (policy_->pure_lockstep()) {

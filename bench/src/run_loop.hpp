@@ -68,6 +68,7 @@ private:
     AnswerCollector collector_;
 
     plant::Plant plant_;
+    long periods_stepped_ = 0;  // plant periods integrated (summary.json plant_solver)
     plant::DisturbanceGenerator dist_;
     plant::SensorPath path_;  // the vehicle's IMU, filters, estimator and transport delay
     plant::SensorModel sensors_;

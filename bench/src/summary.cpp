@@ -181,6 +181,7 @@ json summary_json(const Summary& s) {
     if (!s.warnings.empty()) j["warnings"] = s.warnings;
     if (!s.plots_note.empty()) j["plots_note"] = s.plots_note;
     if (!s.link.empty()) j["link"] = s.link;
+    if (!s.plant_solver.empty()) j["plant_solver"] = s.plant_solver;
     return j;
 }
 
@@ -212,6 +213,7 @@ Summary summary_from(const json& j) {
     for (const auto& w : j.value("warnings", json::array())) s.warnings.push_back(w.get<std::string>());
     s.plots_note = j.value("plots_note", "");
     s.link = j.value("link", json::object());
+    s.plant_solver = j.value("plant_solver", json::object());
     return s;
 }
 

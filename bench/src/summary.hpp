@@ -89,6 +89,10 @@ struct Summary {
     // socket's TX-queue waits, and for --controller firmware the emulated
     // board and its compute time in instructions. Written as built.
     nlohmann::json link = nlohmann::json::object();
+    // The plant's integrator and what it cost: path, tolerances, CVODE
+    // steps, right-hand-side evaluations, error-test failures and restarts
+    // (totals and per period). Written as built.
+    nlohmann::json plant_solver = nlohmann::json::object();
 };
 
 // The metrics of a record (whole-run MSEs, percentiles, histogram).

@@ -42,6 +42,7 @@ void HexacopterModel::set_payload(const Payload& payload) {
     const Vec3& r = payload.offset_B_m;
     J_ = p_.inertia_kgm2() + payload.mass_kg * (r.squaredNorm() * Mat3::Identity() - r * r.transpose());
     J_inv_ = J_.inverse();
+    ++revision_;
 }
 
 RotorVec HexacopterModel::apply_esc(const RotorVec& cmd, const RotorVec& previous_applied, double dt_s) const {
@@ -136,13 +137,9 @@ Mat3 euler_rate_matrix(const Vec3& e) {
     return R;
 }
 
-void HexacopterModel::derivative(const double* x, const RotorVec& target, const Vec3& dist, double* xdot) const {
+void HexacopterModel::body_derivative(const double* x, const RotorVec& w, const Vec3& dist, double* xdot) const {
     const Vec3 euler(x[0], x[1], x[2]);
     const Vec3 omega(x[3], x[4], x[5]);
-    RotorVec w;
-    for (int i = 0; i < kRotors; ++i) {
-        w(i) = x[6 + i];
-    }
     const Vec3 tau = rotor_torque_B_Nm(w) + gravity_torque_B_Nm(euler) + dist;
     // Euler's equations, J w' = tau - w x (J w); with diagonal J this is
     // exactly eq. (7).
@@ -152,16 +149,41 @@ void HexacopterModel::derivative(const double* x, const RotorVec& target, const 
         xdot[k] = euler_dot(k);
         xdot[3 + k] = omega_dot(k);
     }
+}
+
+void HexacopterModel::body_derivative_split(const double* x, const Vec3& omega_held, double* xdot) const {
+    const Vec3 euler(x[0], x[1], x[2]);
+    const Vec3 omega = Vec3(x[3], x[4], x[5]) + omega_held;
+    // eq. (7) without the held torques, whose integral is omega_held.
+    const Vec3 z_dot = J_inv_ * (gravity_torque_B_Nm(euler) - omega.cross(J_ * omega));
+    const Vec3 euler_dot = euler_rate_matrix(euler) * omega;
+    for (int k = 0; k < 3; ++k) {
+        xdot[k] = euler_dot(k);
+        xdot[3 + k] = z_dot(k);
+    }
+}
+
+Vec3 HexacopterModel::rotor_accel_per_w2(int i) const {
+    const auto k = static_cast<std::size_t>(i);
+    const double eta = health_.efficiency[k];
+    const Vec3& r = geom_.position_B_m[k];
+    const double kf = eta * p_.thrust_coeff_N_per_radps2;
+    return J_inv_ * Vec3(-r.y() * kf, r.x() * kf, geom_.spin_sign[k] * eta * p_.torque_coeff_Nm_per_radps2);
+}
+
+void HexacopterModel::derivative(const double* x, const RotorVec& target, const Vec3& dist, double* xdot) const {
+    RotorVec w;
+    for (int i = 0; i < kRotors; ++i) {
+        w(i) = x[6 + i];
+    }
+    body_derivative(x, w, dist, xdot);
     // First-order motor lag toward the ESC's target, which the speed limit
     // caps (target_speed_radps clamps it), so w never exceeds the limit.
     // Spin-down may be slower than spin-up (an ESC without active braking):
     // within one held command the speed approaches its target from one side
     // only, so the choice does not switch inside an integration segment.
-    const double inv_up = 1.0 / p_.motor_time_constant_s;
-    const double inv_down = p_.motor_time_constant_down_s > 0.0 ? 1.0 / p_.motor_time_constant_down_s : inv_up;
     for (int i = 0; i < kRotors; ++i) {
-        const double e = target(i) - w(i);
-        xdot[6 + i] = e * (e >= 0.0 ? inv_up : inv_down);
+        xdot[6 + i] = (target(i) - w(i)) * lag_rate_per_s(target(i), w(i));
     }
 }
 

@@ -13,6 +13,35 @@
 
 namespace hilbench::plant {
 
+namespace {
+constexpr int kBodyStates = 6;  // (phi, theta, psi, p, q, r): CVODE's vector in kContinuous
+}  // namespace
+
+RotorVec Plant::MotorSegment::speed_at(double t_s) const {
+    const double dt = std::max(t_s - t0_s, 0.0);
+    RotorVec w;
+    for (int i = 0; i < kRotors; ++i) {
+        w(i) = target_radps(i) + (w0_radps(i) - target_radps(i)) * std::exp(-rate_per_s(i) * dt);
+    }
+    return w;
+}
+
+Vec3 Plant::MotorSegment::omega_held_at(double t_s) const {
+    const double s = std::max(t_s - t0_s, 0.0);
+    Vec3 om = omega_held0_B_radps + disturbance_accel_B_radps2 * s;
+    for (int i = 0; i < kRotors; ++i) {
+        // w = T + D e^{-r s}: w^2 = T^2 + 2 T D e^{-r s} + D^2 e^{-2 r s}.
+        const double T = target_radps(i);
+        const double D = w0_radps(i) - T;
+        const double r = rate_per_s(i);
+        // (1 - e^{-x}) / r computed as -expm1(-x) / r keeps its digits for small s.
+        const double i1 = -std::expm1(-r * s) / r;
+        const double i2 = -std::expm1(-2.0 * r * s) / (2.0 * r);
+        om += accel_per_w2[static_cast<std::size_t>(i)] * (T * T * s + 2.0 * T * D * i1 + D * D * i2);
+    }
+    return om;
+}
+
 SundialsError::SundialsError(const std::string& call, int code, const std::string& detail)
     : std::runtime_error(call + " failed with code " + std::to_string(code) + (detail.empty() ? "" : ": " + detail)),
       code_(code) {}
@@ -61,6 +90,19 @@ struct Plant::Callbacks {
         self->model_.derivative(x, self->target_speed_, self->disturbance_, xd);
         return 0;
     }
+    // kContinuous: the six rigid-body states, with the rotor speeds of the
+    // segment's closed-form lag at t.
+    static int rhs_body(realtype t, N_Vector y, N_Vector ydot, void* user) {
+        auto* self = static_cast<Plant*>(user);
+        const double* x = N_VGetArrayPointer(y);
+        for (int i = 0; i < kBodyStates; ++i) {
+            if (!std::isfinite(x[i])) {
+                return 1;
+            }
+        }
+        self->model_.body_derivative_split(x, self->motors_.omega_held_at(t), N_VGetArrayPointer(ydot));
+        return 0;
+    }
     static int pitch_root(realtype /*t*/, N_Vector y, realtype* g, void* user) {
         const auto* self = static_cast<const Plant*>(user);
         g[0] = self->options_.max_abs_pitch_rad - std::abs(N_VGetArrayPointer(y)[1]);
@@ -91,7 +133,10 @@ T* check_ptr(T* p, const char* call) {
 }  // namespace
 
 Plant::Plant(const VehicleParameters& params, const SolverOptions& options)
-    : model_(params), options_(options), cvode_(std::make_unique<Cvode>()) {
+    : model_(params),
+      options_(options),
+      cvode_(std::make_unique<Cvode>()),
+      continuous_(options.integration == Integration::kContinuous) {
     if (!(options.rtol > 0.0) || !(options.atol > 0.0) || options.max_steps <= 0 ||
         !(options.max_abs_pitch_rad > 0.0 && options.max_abs_pitch_rad < std::numbers::pi / 2)) {
         throw std::invalid_argument("SolverOptions: rtol, atol, max_steps must be > 0 and max_abs_pitch_rad in (0, pi/2)");
@@ -99,18 +144,27 @@ Plant::Plant(const VehicleParameters& params, const SolverOptions& options)
     SUNContext ctx = nullptr;
     check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create", "");
     cvode_->ctx.reset(ctx);
-    cvode_->y.reset(check_ptr(N_VNew_Serial(State::kSize, ctx), "N_VNew_Serial"));
+    const int n = continuous_ ? kBodyStates : State::kSize;
+    cvode_->y.reset(check_ptr(N_VNew_Serial(n, ctx), "N_VNew_Serial"));
     N_VConst(0.0, cvode_->y.get());
+    if (continuous_) {
+        // The fused vector operations (one call for a linear combination
+        // instead of one per term) take about a quarter off CVODE's cost on
+        // a 6-vector (docs/performance.md). Not in kRestart, which stays
+        // bit-for-bit the path it was.
+        check(N_VEnableFusedOps_Serial(cvode_->y.get(), SUNTRUE), "N_VEnableFusedOps_Serial", "");
+    }
     const int lmm = options.method == Method::kBdf ? CV_BDF : CV_ADAMS;
     cvode_->mem.reset(check_ptr(CVodeCreate(lmm, ctx), "CVodeCreate"));
     void* mem = cvode_->mem.get();
     check(CVodeSetErrHandlerFn(mem, &Callbacks::error_handler, cvode_.get()), "CVodeSetErrHandlerFn", "");
-    check(CVodeInit(mem, &Callbacks::rhs, 0.0, cvode_->y.get()), "CVodeInit", cvode_->last_message);
+    check(CVodeInit(mem, continuous_ ? &Callbacks::rhs_body : &Callbacks::rhs, 0.0, cvode_->y.get()), "CVodeInit",
+          cvode_->last_message);
     check(CVodeSStolerances(mem, options.rtol, options.atol), "CVodeSStolerances", cvode_->last_message);
     check(CVodeSetUserData(mem, this), "CVodeSetUserData", "");
     check(CVodeSetMaxNumSteps(mem, options.max_steps), "CVodeSetMaxNumSteps", "");
     if (options.method == Method::kBdf) {
-        cvode_->A.reset(check_ptr(SUNDenseMatrix(State::kSize, State::kSize, ctx), "SUNDenseMatrix"));
+        cvode_->A.reset(check_ptr(SUNDenseMatrix(n, n, ctx), "SUNDenseMatrix"));
         cvode_->ls.reset(check_ptr(SUNLinSol_Dense(cvode_->y.get(), cvode_->A.get(), ctx), "SUNLinSol_Dense"));
         check(CVodeSetLinearSolver(mem, cvode_->ls.get(), cvode_->A.get()), "CVodeSetLinearSolver",
               cvode_->last_message);
@@ -136,6 +190,21 @@ void Plant::reset(const State& initial, double t0_s) {
     for (int i = 0; i < kRotors; ++i) esc_output_cmd_(i) = model_.cmd_for_speed(initial.rotor_speed_radps(i));
     total_ = SolverStats{};
     initialised_ = true;
+    needs_reinit_ = true;
+}
+
+void Plant::begin_segment(double t0_s) {
+    // The rotors start where the previous segment's closed form left them
+    // (state_ holds them at t0_s), so their speeds are continuous.
+    motors_.omega_held0_B_radps = rebase_held_rate_ ? Vec3::Zero() : motors_.omega_held_at(t0_s);
+    motors_.disturbance_accel_B_radps2 = model_.inertia_inv_per_kgm2() * disturbance_;
+    motors_.t0_s = t0_s;
+    motors_.w0_radps = state_.rotor_speed_radps;
+    motors_.target_radps = target_speed_;
+    for (int i = 0; i < kRotors; ++i) {
+        motors_.rate_per_s(i) = model_.lag_rate_per_s(target_speed_(i), state_.rotor_speed_radps(i));
+        motors_.accel_per_w2[static_cast<std::size_t>(i)] = model_.rotor_accel_per_w2(i);
+    }
 }
 
 StepResult Plant::step(double dt_s, const Inputs& in, SampleSink* sink) {
@@ -173,7 +242,17 @@ StepResult Plant::step(double dt_s, const Inputs& in, SampleSink* sink) {
 }
 
 State Plant::clean(const double* x, double t_s) const {
-    State next = unpack(x);
+    State next;
+    if (continuous_) {
+        for (int k = 0; k < 3; ++k) {
+            next.euler_rad(k) = x[k];
+            next.omega_B_radps(k) = x[3 + k];
+        }
+        next.rotor_speed_radps = motors_.speed_at(t_s);
+        next.omega_B_radps += motors_.omega_held_at(t_s);
+    } else {
+        next = unpack(x);
+    }
     // The lag converges monotonically toward a target within [0, limit]; clip
     // the integrator's tiny overshoots so the limit holds exactly.
     for (int i = 0; i < kRotors; ++i) {
@@ -192,9 +271,41 @@ State Plant::clean(const double* x, double t_s) const {
 bool Plant::integrate_to(double t_b_s, SampleSink* sink, StepResult& result) {
     void* mem = cvode_->mem.get();
     N_Vector y = cvode_->y.get();
-    pack(state_, N_VGetArrayPointer(y));
-    // The inputs changed, so the multistep history is invalid: re-initialise.
-    check(CVodeReInit(mem, t_s_, y), "CVodeReInit", cvode_->last_message);
+    if (continuous_) {
+        // The rotor inputs are continuous in time, so CVODE's history stays
+        // valid across the boundary; only a new state (reset) or a jump in the
+        // model itself (a fault changing the health or the payload) restarts
+        // it. The held disturbance torque may step at a boundary: CVODE's
+        // error test sees that step and shortens its steps there.
+        // omega_B = z + omega_held: both grow like the integral of the
+        // torques while their sum stays small, and CVODE's relative tolerance
+        // applies to z. Past a bound the split is re-based (omega_held = 0),
+        // which restarts CVODE like a reset.
+        const bool rebase = motors_.omega_held_at(t_s_).cwiseAbs().maxCoeff() > options_.rebase_held_rate_radps;
+        const bool reinit = needs_reinit_ || rebase || model_.revision() != model_revision_;
+        rebase_held_rate_ = reinit;
+        begin_segment(t_s_);
+        if (reinit) {
+            double* x = N_VGetArrayPointer(y);
+            for (int k = 0; k < 3; ++k) {
+                x[k] = state_.euler_rad(k);
+                x[3 + k] = state_.omega_B_radps(k);
+            }
+            check(CVodeReInit(mem, t_s_, y), "CVodeReInit", cvode_->last_message);
+            counted_ = SolverStats{};
+            needs_reinit_ = false;
+            ++result.stats.restarts;
+            ++total_.restarts;
+            model_revision_ = model_.revision();
+        }
+    } else {
+        pack(state_, N_VGetArrayPointer(y));
+        // The inputs changed, so the multistep history is invalid: re-initialise.
+        check(CVodeReInit(mem, t_s_, y), "CVodeReInit", cvode_->last_message);
+        counted_ = SolverStats{};
+        ++result.stats.restarts;
+        ++total_.restarts;
+    }
     check(CVodeSetStopTime(mem, t_b_s), "CVodeSetStopTime", cvode_->last_message);
     realtype t_reached = t_s_;
     int rc = CV_SUCCESS;
@@ -211,27 +322,38 @@ bool Plant::integrate_to(double t_b_s, SampleSink* sink, StepResult& result) {
         if (sample) sink->on_sample(next, clean(N_VGetArrayPointer(y), t_reached));
         if (tout >= t_b_s) break;
     }
-
-    long v = 0;
-    check(CVodeGetNumSteps(mem, &v), "CVodeGetNumSteps", "");
-    result.stats.steps += v;
-    total_.steps += v;
-    check(CVodeGetNumRhsEvals(mem, &v), "CVodeGetNumRhsEvals", "");
-    result.stats.rhs_evals += v;
-    total_.rhs_evals += v;
-    check(CVodeGetNumErrTestFails(mem, &v), "CVodeGetNumErrTestFails", "");
-    result.stats.error_test_failures += v;
-    total_.error_test_failures += v;
-    check(CVodeGetNumNonlinSolvConvFails(mem, &v), "CVodeGetNumNonlinSolvConvFails", "");
-    result.stats.nonlinear_convergence_failures += v;
-    total_.nonlinear_convergence_failures += v;
+    add_counters(result);
 
     state_ = clean(N_VGetArrayPointer(y), t_reached);
     t_s_ = t_reached;
+    if (rc == CV_ROOT_RETURN) {
+        // CVODE's internal time is past the root: a later step must restart.
+        needs_reinit_ = true;
+    }
     result.status = rc == CV_ROOT_RETURN ? StepStatus::kSingularityApproach : StepStatus::kOk;
     result.t_s = t_s_;
     result.state = state_;
     return rc != CV_ROOT_RETURN;
+}
+
+void Plant::add_counters(StepResult& result) {
+    void* mem = cvode_->mem.get();
+    // CVODE's counters run on from the last ReInit: add what is new.
+    SolverStats now;
+    check(CVodeGetNumSteps(mem, &now.steps), "CVodeGetNumSteps", "");
+    check(CVodeGetNumRhsEvals(mem, &now.rhs_evals), "CVodeGetNumRhsEvals", "");
+    check(CVodeGetNumErrTestFails(mem, &now.error_test_failures), "CVodeGetNumErrTestFails", "");
+    check(CVodeGetNumNonlinSolvConvFails(mem, &now.nonlinear_convergence_failures), "CVodeGetNumNonlinSolvConvFails",
+          "");
+    const auto add = [](SolverStats& to, const SolverStats& a, const SolverStats& b) {
+        to.steps += a.steps - b.steps;
+        to.rhs_evals += a.rhs_evals - b.rhs_evals;
+        to.error_test_failures += a.error_test_failures - b.error_test_failures;
+        to.nonlinear_convergence_failures += a.nonlinear_convergence_failures - b.nonlinear_convergence_failures;
+    };
+    add(result.stats, now, counted_);
+    add(total_, now, counted_);
+    counted_ = now;
 }
 
 }  // namespace hilbench::plant

@@ -15,7 +15,13 @@
 # order); summary.json with the fields that measure the machine rather than
 # the run removed (wall time, realtime factor, latency, period lateness,
 # realtime options, the values of latency checks); junit.xml without its
-# time attribute and latency figures; the exit code.
+# time attribute and latency figures; the exit code. summary.json's
+# plant_solver block (CVODE's counts, deterministic) is kept apart in
+# plant_solver.json, and a file the golden set does not have (one recorded
+# before it existed) is not compared.
+# GOLDEN_RUN_ARGS: extra arguments for the runs of `compare` (not of the
+# golden record), e.g. "--plant-integration restart" to check that the old
+# integration path still gives the old outputs.
 # Realtime scenarios are run with --mode lockstep: their lockstep outputs
 # are as deterministic as any other's.
 set -euo pipefail
@@ -38,6 +44,10 @@ for k in ("wall_s", "realtime_factor", "max_rss_kB", "latency_us", "latency_hist
           "realtime_options", "controller_compute_us_max"):
     m.pop(k, None)
 d.pop("scenario_file", None)  # absolute path of the checkout
+if len(sys.argv) > 2:
+    json.dump(d.pop("plant_solver", {}), open(sys.argv[2], "w"), indent=1, sort_keys=True)
+else:
+    d.pop("plant_solver", None)
 import re
 d["cause"] = re.sub(r"[0-9.]+ us vs limit", "(latency) us vs limit", d.get("cause", ""))
 for c in d.get("checks", []):
@@ -47,20 +57,20 @@ print(json.dumps(d, indent=1, sort_keys=True))
 PY
 }
 
-record() {  # hilbench dir
-    local exe=$1 dir=$2 sc name out rc n=0
+record() {  # hilbench dir [extra run args]
+    local exe=$1 dir=$2 extra=${3:-} sc name out rc n=0
     mkdir -p "$dir"
     while IFS= read -r sc; do
         name=$(realpath --relative-to="$root/scenarios" "$sc" | tr '/' '_')
         name=${name%.yaml}
         out=$(mktemp -d /tmp/hil-golden.XXXXXX)
         rc=0
-        "$exe" run "$sc" --iface virtual --mode lockstep --out "$out/run" --quiet --no-plots >"$out/console.txt" 2>&1 || rc=$?
+        "$exe" run "$sc" --iface virtual --mode lockstep --out "$out/run" --quiet --no-plots $extra >"$out/console.txt" 2>&1 || rc=$?
         mkdir -p "$dir/$name"
         echo "$rc" >"$dir/$name/exit_code"
         if [[ -f $out/run/signals.csv ]]; then cp "$out/run/signals.csv" "$dir/$name/signals.csv"; fi
         if [[ -f $out/run/bus.log ]]; then cut -d' ' -f2- "$out/run/bus.log" >"$dir/$name/bus_payloads.txt"; fi
-        if [[ -f $out/run/summary.json ]]; then normalise_summary "$out/run/summary.json" >"$dir/$name/summary.json"; fi
+        if [[ -f $out/run/summary.json ]]; then normalise_summary "$out/run/summary.json" "$dir/$name/plant_solver.json" >"$dir/$name/summary.json"; fi
         if [[ -f $out/run/junit.xml ]]; then sed -e 's/ time="[^"]*"//' -e 's/value [0-9.]* us/value (latency) us/' "$out/run/junit.xml" >"$dir/$name/junit.xml"; fi
         if [[ -f $out/run/autotune.json ]]; then cp "$out/run/autotune.json" "$dir/$name/autotune.json"; fi
         rm -rf "$out"
@@ -73,15 +83,20 @@ record() {  # hilbench dir
 compare() {  # hilbench dir
     local exe=$1 want=$2 got diffs=0 name
     got=$(mktemp -d /tmp/hil-golden-new.XXXXXX)
-    record "$exe" "$got" >/dev/null
+    record "$exe" "$got" "${GOLDEN_RUN_ARGS:-}" >/dev/null
+    local f differ
     for d in "$want"/*/; do
         name=$(basename "$d")
         if [[ ! -d $got/$name ]]; then echo "MISSING $name (no longer run)"; diffs=$((diffs + 1)); continue; fi
-        if diff -r -q "$d" "$got/$name" >/dev/null; then
+        differ=""
+        for f in "$d"*; do
+            cmp -s "$f" "$got/$name/$(basename "$f")" || differ+=" $(basename "$f")"
+        done
+        if [[ -z $differ ]]; then
             echo "same    $name"
         else
-            echo "DIFFERS $name"
-            { diff -r "$d" "$got/$name" || true; } | head -n 12 | sed 's/^/        /' || true
+            echo "DIFFERS $name:$differ"
+            for f in $differ; do { diff "$d$f" "$got/$name/$f" 2>&1 || true; } | head -n 6 | sed 's/^/        /'; done
             diffs=$((diffs + 1))
         fi
     done

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "hilbench/plant_model/plant.hpp"
@@ -49,39 +50,153 @@ double max_error(const std::vector<State>& a, const std::vector<State>& b) {
 
 }  // namespace
 
-TEST(PlantIntegration, ErrorFallsAsToleranceTightens) {
+// The reference for both paths is the restart path at rtol 1e-12: twelve
+// states, every period started afresh, so it shares neither the continuous
+// path's closed-form motors nor its run across period boundaries.
+const std::vector<State>& restart_reference(int periods) {
+    static std::vector<State> ref;
+    if (static_cast<int>(ref.size()) != periods) {
+        SolverOptions o;
+        o.integration = Integration::kRestart;
+        o.rtol = 1e-12;
+        o.atol = 1e-14;
+        ref = run(o, periods);
+    }
+    return ref;
+}
+
+struct Convergence {
+    Integration integration;
+    const char* name;
+    // Decades of accuracy that rtol 1e-4 -> 1e-10 must buy at least, and the
+    // error (rad, rad/s) at rtol 1e-10. The continuous path converges more
+    // slowly at tight tolerances: the inputs step every period, which puts a
+    // jump into the third derivative of the Euler angles that its multistep
+    // history runs across (measured: 1e-4 -> 1e-10 gives 3.6 decades).
+    double min_decades;
+    double max_error_tightest;
+};
+
+class PlantConvergence : public ::testing::TestWithParam<Convergence> {};
+
+TEST_P(PlantConvergence, ErrorFallsAsToleranceTightens) {
     constexpr int kPeriods = 250;  // 2 s
-    SolverOptions ref;
-    ref.rtol = 1e-12;
-    ref.atol = 1e-14;
-    const auto reference = run(ref, kPeriods);
+    const auto& reference = restart_reference(kPeriods);
     double previous = 1e9;
     double first = 0.0;
     for (const double rtol : {1e-4, 1e-6, 1e-8, 1e-10}) {
         SolverOptions o;
+        o.integration = GetParam().integration;
         o.rtol = rtol;
         o.atol = rtol * 1e-3;
         const double e = max_error(run(o, kPeriods), reference);
         EXPECT_LT(e, previous) << "rtol " << rtol;
         char buf[32];
         std::snprintf(buf, sizeof buf, "%.3e", e);
-        RecordProperty("max_error_rtol_1e-" + std::to_string(static_cast<int>(std::lround(-std::log10(rtol)))), buf);
+        RecordProperty(std::string(GetParam().name) + "_max_error_rtol_1e-" +
+                           std::to_string(static_cast<int>(std::lround(-std::log10(rtol)))),
+                       buf);
+        std::printf("%s rtol %.0e: max error %.3e\n", GetParam().name, rtol, e);
         first = first == 0.0 ? e : first;
         previous = e;
     }
-    // Six decades of rtol buy at least five of accuracy, and at rtol 1e-10
-    // the error (rad, rad/s) is far below any sensor resolution.
-    EXPECT_LT(previous, first * 1e-5);
-    EXPECT_LT(previous, 1e-7);
+    EXPECT_LT(previous, first * std::pow(10.0, -GetParam().min_decades));
+    EXPECT_LT(previous, GetParam().max_error_tightest);
+}
+
+INSTANTIATE_TEST_SUITE_P(Paths, PlantConvergence,
+                         ::testing::Values(Convergence{Integration::kRestart, "restart", 5.0, 1e-7},
+                                           Convergence{Integration::kContinuous, "continuous", 3.0, 1e-6}),
+                         [](const ::testing::TestParamInfo<Convergence>& tp) { return std::string(tp.param.name); });
+
+// Issue #16: the continuous path at the default tolerances is no less
+// accurate than the restart path at the same tolerances, against the same
+// independent reference, and it does not restart.
+TEST(PlantIntegration, ContinuousAtDefaultsIsAsAccurateAsRestart) {
+    constexpr int kPeriods = 250;
+    const auto& reference = restart_reference(kPeriods);
+    SolverOptions restart;
+    restart.integration = Integration::kRestart;
+    const double e_restart = max_error(run(restart, kPeriods), reference);
+    const double e_continuous = max_error(run(SolverOptions{}, kPeriods), reference);
+    std::printf("defaults: restart %.3e, continuous %.3e\n", e_restart, e_continuous);
+    EXPECT_LE(e_continuous, e_restart);
+
+    VehicleParameters p;
+    Plant plant(p);
+    State s;
+    s.rotor_speed_radps = RotorVec::Constant(p.hover_speed_radps());
+    plant.reset(s);
+    Inputs in;
+    for (int k = 0; k < 50; ++k) {
+        in.esc_cmd = RotorVec::Constant(k % 2 == 0 ? 0.3 : 0.8);  // a step every period
+        in.disturbance_torque_B_Nm = Vec3(0.01 * (k % 3), 0.0, 0.0);
+        plant.step(0.008, in);
+    }
+    EXPECT_EQ(plant.total_stats().restarts, 1);  // the first step only
+}
+
+TEST(PlantIntegration, ContinuousRestartsOnResetAndOnAModelChange) {
+    VehicleParameters p;
+    Plant plant(p);
+    State s;
+    s.rotor_speed_radps = RotorVec::Constant(p.hover_speed_radps());
+    plant.reset(s);
+    Inputs in;
+    in.esc_cmd = RotorVec::Constant(0.5);
+    EXPECT_EQ(plant.step(0.008, in).stats.restarts, 1);
+    EXPECT_EQ(plant.step(0.008, in).stats.restarts, 0);
+    RotorHealth h;
+    h.efficiency[2] = 0.5;  // a thrust loss: the dynamics jump
+    plant.model().set_health(h);
+    EXPECT_EQ(plant.step(0.008, in).stats.restarts, 1);
+    EXPECT_EQ(plant.step(0.008, in).stats.restarts, 0);
+    plant.reset(s);
+    EXPECT_EQ(plant.step(0.008, in).stats.restarts, 1);
+}
+
+// The split omega_B = z + omega_held_B is re-based before omega_held_B
+// grows past its bound: a yaw torque held for seconds spins the vehicle up
+// (no drag about z), and the body rate must stay what the restart path says.
+TEST(PlantIntegration, ContinuousRebasesALongHeldTorque) {
+    VehicleParameters p;
+    SolverOptions restart;
+    restart.integration = Integration::kRestart;
+    restart.rtol = 1e-10;
+    restart.atol = 1e-13;
+    Plant a(p), b(p, restart);
+    State s;
+    s.rotor_speed_radps = RotorVec::Constant(p.hover_speed_radps());
+    a.reset(s);
+    b.reset(s);
+    Inputs in;
+    in.esc_cmd = RotorVec::Constant(p.hover_speed_radps() / p.rotor_speed_per_cmd_radps);
+    in.disturbance_torque_B_Nm = Vec3(0.0, 0.0, 0.05);  // 1.1 rad/s^2 about z_B
+    long restarts = 0;
+    for (int k = 0; k < 625; ++k) {  // 5 s: r reaches about 5.6 rad/s
+        restarts += a.step(0.008, in).stats.restarts;
+        b.step(0.008, in);
+    }
+    EXPECT_GE(restarts, 2);  // the first step, then at least one re-base
+    const double r = b.state().omega_B_radps.z();
+    EXPECT_GT(r, 4.0);
+    // Relative tolerance 1e-6 of a 5 rad/s rate, with margin.
+    EXPECT_NEAR(a.state().omega_B_radps.z(), r, 1e-4);
+    EXPECT_LT(max_attitude_error(a.state(), b.state()), 1e-3);
 }
 
 TEST(PlantIntegration, BdfAgreesWithAdams) {
-    SolverOptions adams;
-    adams.rtol = 1e-10;
-    adams.atol = 1e-12;
-    SolverOptions bdf = adams;
-    bdf.method = Method::kBdf;
-    EXPECT_LT(max_error(run(adams, 125), run(bdf, 125)), 1e-7);
+    for (const auto integration : {Integration::kRestart, Integration::kContinuous}) {
+        SolverOptions adams;
+        adams.integration = integration;
+        adams.rtol = 1e-10;
+        adams.atol = 1e-12;
+        SolverOptions bdf = adams;
+        bdf.method = Method::kBdf;
+        // The continuous path at tight tolerances is bounded by its slower
+        // convergence (PlantConvergence): 1e-6 there, 1e-7 on restart.
+        EXPECT_LT(max_error(run(adams, 125), run(bdf, 125)), integration == Integration::kRestart ? 1e-7 : 1e-6);
+    }
 }
 
 TEST(PlantIntegration, ExposesSolverStatistics) {

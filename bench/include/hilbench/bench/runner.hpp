@@ -22,6 +22,12 @@ struct RunOptions {
     int firmware_icount_shift = 3;     // firmware: QEMU -icount shift (2^shift ns of virtual time per instruction)
     std::string node_iface;            // spawn: the node's interface when not iface (two adapters on one bus)
     bool inproc_threaded = false;      // virtual: the node on its own thread (the older path), not inline
+    // The plant's integrator (plant.hpp): "continuous" (closed-form held
+    // inputs, CVODE across periods) or "restart" (the path before issue #16,
+    // CVODE re-initialised every period), at this relative tolerance
+    // (absolute: rtol * 1e-3, rad and rad/s).
+    std::string plant_integration = "continuous";
+    double plant_rtol = 1e-6;
     double ready_timeout_s = 20;       // how long to wait for the controller's first answer
     bool progress = true;
     bool plots = true;                 // gnuplot PNGs (when gnuplot is installed)

@@ -128,7 +128,13 @@ public:
     explicit HexacopterModel(const VehicleParameters& p);
 
     void set_payload(const Payload& payload);
-    void set_health(const RotorHealth& health) { health_ = health; }
+    void set_health(const RotorHealth& health) {
+        health_ = health;
+        ++revision_;
+    }
+    // Counts set_payload and set_health calls: a jump in the dynamics that an
+    // integrator running across periods must restart at.
+    [[nodiscard]] unsigned revision() const { return revision_; }
     [[nodiscard]] const RotorHealth& health() const { return health_; }
     [[nodiscard]] const VehicleParameters& params() const { return p_; }
     [[nodiscard]] const RotorGeometry& geometry() const { return geom_; }
@@ -147,6 +153,29 @@ public:
     // x' = f(x). Layout of x as in State.
     void derivative(const double* x, const RotorVec& target_speed_radps, const Vec3& disturbance_B_Nm,
                     double* xdot) const;
+    // The rigid-body part alone: (euler, omega_B)' for given rotor speeds,
+    // x and xdot of 6 entries (the motor lag solved elsewhere).
+    void body_derivative(const double* x, const RotorVec& rotor_speed_radps, const Vec3& disturbance_B_Nm,
+                         double* xdot) const;
+    // The same in the variables of the continuous integration: x = (euler,
+    // z) with omega_B = z + omega_held_B, where omega_held_B is the body rate
+    // that the held input torques (rotors and disturbance) have built up,
+    // which the plant integrates in closed form; xdot = (euler', z'), and z'
+    // has only the torques that depend on the state (gyroscopic, payload
+    // weight), so it is continuous where the inputs step.
+    void body_derivative_split(const double* x, const Vec3& omega_held_B_radps, double* xdot) const;
+    [[nodiscard]] const Mat3& inertia_inv_per_kgm2() const { return J_inv_; }
+    // J^-1 times rotor i's body torque per unit w_i^2 (thrust moment and
+    // reaction torque, with its efficiency), 1/(kg m^2) * N m/(rad/s)^2.
+    [[nodiscard]] Vec3 rotor_accel_per_w2(int i) const;
+    // 1 / tau of the lag for a rotor at w heading to target (spin-up or
+    // spin-down side), 1/s.
+    [[nodiscard]] double lag_rate_per_s(double target_radps, double w_radps) const {
+        const double inv_up = 1.0 / p_.motor_time_constant_s;
+        return target_radps - w_radps >= 0.0 || !(p_.motor_time_constant_down_s > 0.0)
+                   ? inv_up
+                   : 1.0 / p_.motor_time_constant_down_s;
+    }
     [[nodiscard]] Outputs outputs(const State& s, const Vec3& disturbance_B_Nm) const;
 
     // Body torque from rotor speeds alone (thrust moments + reaction torques).
@@ -161,6 +190,7 @@ private:
     Payload payload_;
     Mat3 J_;
     Mat3 J_inv_;
+    unsigned revision_ = 0;
 };
 
 // Euler-angle rates from body rates: the paper's R_BPY matrix.

@@ -1,7 +1,23 @@
 #pragma once
 // The integrated plant: HexacopterModel advanced by SUNDIALS CVODE, one
 // control period at a time, with inputs held (zero-order hold) over each
-// period and the integrator re-initialised at every input change.
+// period.
+//
+// Two ways to integrate the same model (SolverOptions::integration):
+//  - kContinuous (default). The held inputs are integrated in closed form:
+//    the motor lag per held command (w(t) = T + (w0 - T) exp(-(t - t0)/tau),
+//    exact for eq. (7)'s first-order rotor stage), and the body rate that the
+//    held torques build up, omega_held_B(t) = J^-1 int (tau_rotors + d) dt
+//    (w^2 is a sum of exponentials, d is constant). CVODE integrates the
+//    Euler angles and z = omega_B - omega_held_B, whose right-hand side has
+//    only the state-dependent torques (gyroscopic, payload weight): it is
+//    continuous where the inputs step, so CVODE runs on across period
+//    boundaries, stopping at each (CVodeSetStopTime), without a restart.
+//    Running on across the steps without that split was tried and rejected:
+//    the kinks put errors into the multistep history that the error test
+//    does not see (8e-3 rad against 2.4e-4, docs/performance.md).
+//  - kRestart: the twelve-state system, CVODE re-initialised at every input
+//    change (order-1 restart). The path before issue #16, kept to compare.
 #include <memory>
 #include <numbers>
 #include <stdexcept>
@@ -16,14 +32,23 @@ enum class Method : std::uint8_t {
     kBdf,    // stiff, Newton iteration with a dense linear solver
 };
 
+enum class Integration : std::uint8_t {
+    kContinuous,  // closed-form motor lag, CVODE runs across periods (default)
+    kRestart,     // motors in CVODE's state, re-initialised every period
+};
+
 struct SolverOptions {
     Method method = Method::kAdams;
+    Integration integration = Integration::kContinuous;
     double rtol = 1e-6;               // relative tolerance
     double atol = 1e-9;               // absolute tolerance (rad, rad/s and rad/s alike)
     long max_steps = 20000;           // per control period
     // |theta| beyond which a step ends with kSingularityApproach: the Euler
     // kinematics (R_BPY) are singular at +-90 deg.
     double max_abs_pitch_rad = 85.0 * std::numbers::pi / 180.0;
+    // kContinuous: largest |omega_held_B| component, rad/s, before the split
+    // omega_B = z + omega_held_B is re-based (a CVODE restart); see plant.cpp.
+    double rebase_held_rate_radps = 4.0;
 };
 
 struct SolverStats {
@@ -31,6 +56,7 @@ struct SolverStats {
     long rhs_evals = 0;
     long error_test_failures = 0;
     long nonlinear_convergence_failures = 0;
+    long restarts = 0;  // CVodeReInit calls (kRestart: one per segment)
 };
 
 // A failed SUNDIALS call: names the call and its return code.
@@ -91,11 +117,32 @@ public:
     // Used by the CVODE callbacks.
     struct Callbacks;
 
+    // The held motor command of one integration segment, solved in closed
+    // form: each rotor approaches its target with the time constant of the
+    // side it starts on (the lag's direction cannot change inside a segment).
+    struct MotorSegment {
+        double t0_s = 0.0;
+        RotorVec w0_radps = RotorVec::Zero();
+        RotorVec target_radps = RotorVec::Zero();
+        RotorVec rate_per_s = RotorVec::Zero();  // 1 / tau of each rotor's side
+        Vec3 omega_held0_B_radps = Vec3::Zero();    // body rate the held torques built up until t0
+        std::array<Vec3, kRotors> accel_per_w2{};   // HexacopterModel::rotor_accel_per_w2
+        Vec3 disturbance_accel_B_radps2 = Vec3::Zero();  // J^-1 times the held disturbance torque
+        [[nodiscard]] RotorVec speed_at(double t_s) const;
+        // omega_held_B(t) = omega_held0 + J^-1 d (t - t0) + sum_i a_i
+        // int_t0^t w_i^2: in closed form (w_i^2 is a sum of exponentials).
+        [[nodiscard]] Vec3 omega_held_at(double t_s) const;
+    };
+
 private:
     // Integrates from t_s_ to t_b_s with the current target held, sampling
     // for `sink`; false when the pitch root stopped it.
     bool integrate_to(double t_b_s, SampleSink* sink, StepResult& result);
+    // The full state at t_s from CVODE's vector (12 states, or the 6 rigid-
+    // body states plus the closed-form motors), range-checked.
     [[nodiscard]] State clean(const double* x, double t_s) const;
+    void begin_segment(double t0_s);
+    void add_counters(StepResult& result);
     HexacopterModel model_;
     SolverOptions options_;
     State state_;
@@ -108,6 +155,12 @@ private:
     struct Cvode;
     std::unique_ptr<Cvode> cvode_;
     bool initialised_ = false;
+    bool continuous_ = true;
+    bool needs_reinit_ = true;       // continuous: CVODE's history does not hold state_
+    unsigned model_revision_ = 0;    // continuous: the model's revision CVODE's history was built with
+    MotorSegment motors_;
+    bool rebase_held_rate_ = true;  // the next segment starts omega_held at 0 (after a ReInit)
+    SolverStats counted_;            // CVODE's counters already added (they run on since the last ReInit)
 };
 
 }  // namespace hilbench::plant
