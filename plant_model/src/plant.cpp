@@ -29,14 +29,25 @@ RotorVec Plant::MotorSegment::speed_at(double t_s) const {
 Vec3 Plant::MotorSegment::omega_held_at(double t_s) const {
     const double s = std::max(t_s - t0_s, 0.0);
     Vec3 om = omega_held0_B_radps + disturbance_accel_B_radps2 * s;
+    // The rotors share one or two lag rates (spin-up, spin-down), so the
+    // exponential is computed once per distinct rate: this runs at every
+    // right-hand-side evaluation.
+    double last_rate = -1.0;
+    double m1 = 0.0;  // expm1(-r s)
     for (int i = 0; i < kRotors; ++i) {
-        // w = T + D e^{-r s}: w^2 = T^2 + 2 T D e^{-r s} + D^2 e^{-2 r s}.
+        // w = T + D e^{-r s}: w^2 = T^2 + 2 T D e^{-r s} + D^2 e^{-2 r s}, so
+        // int_0^s w^2 = T^2 s + 2 T D (1 - e^{-r s})/r + D^2 (1 - e^{-2 r s})/(2 r),
+        // with 1 - e^{-x} as -expm1(-x) to keep its digits for small s, and
+        // expm1(-2x) = expm1(-x) (expm1(-x) + 2).
         const double T = target_radps(i);
         const double D = w0_radps(i) - T;
         const double r = rate_per_s(i);
-        // (1 - e^{-x}) / r computed as -expm1(-x) / r keeps its digits for small s.
-        const double i1 = -std::expm1(-r * s) / r;
-        const double i2 = -std::expm1(-2.0 * r * s) / (2.0 * r);
+        if (r != last_rate) {
+            m1 = std::expm1(-r * s);
+            last_rate = r;
+        }
+        const double i1 = -m1 / r;
+        const double i2 = -(m1 * (m1 + 2.0)) / (2.0 * r);
         om += accel_per_w2[static_cast<std::size_t>(i)] * (T * T * s + 2.0 * T * D * i1 + D * D * i2);
     }
     return om;
