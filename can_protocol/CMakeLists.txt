@@ -7,7 +7,7 @@ target_compile_definitions(hilbench_can_protocol PUBLIC HILBENCH_DBC_PATH="${CMA
 
 hilbench_library(can_transport SOURCES src/socketcan.cpp src/candump_log.cpp src/virtual_bus.cpp
   src/interface_info.cpp)
-target_link_libraries(hilbench_can_transport PUBLIC hilbench::can_protocol Threads::Threads PRIVATE hilbench::common)
+target_link_libraries(hilbench_can_transport PUBLIC hilbench::can_protocol hilbench::common Threads::Threads)
 
 add_executable(hilbench_protocol_table tools/protocol_table.cpp)
 target_link_libraries(hilbench_protocol_table PRIVATE hilbench::can_protocol hilbench_warnings)

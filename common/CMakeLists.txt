@@ -3,8 +3,10 @@
 #                     and the typed readers every loader uses (vehicle, gains,
 #                     scenario, sweep files)
 #   hilbench::common  Linux plumbing: clocks, child processes, stop signals,
-#                     output directories, percentiles (header-light, no YAML)
+#                     output directories, percentiles, mapped logs
+#                     (header-light, no YAML)
 hilbench_library(config SOURCES src/config_error.cpp)
 target_link_libraries(hilbench_config PUBLIC yaml-cpp)
 
-hilbench_library(common SOURCES src/process.cpp src/stop_signal.cpp src/run_dir.cpp src/stats.cpp src/quantiles.cpp)
+hilbench_library(common SOURCES src/process.cpp src/stop_signal.cpp src/run_dir.cpp src/stats.cpp src/quantiles.cpp
+  src/mapped_log.cpp)

@@ -4,22 +4,24 @@
 
 namespace hilbench::bench {
 
-SignalsCsv::SignalsCsv(const std::string& path) : f_(std::fopen(path.c_str(), "w")) {
-    if (f_ == nullptr) return;
-    std::fprintf(f_,
+SignalsCsv::SignalsCsv(const std::string& path) {
+    std::string error;
+    log_ = mapped_log::Log::create(path, true, error);
+    if (!log_) return;
+    log_->append(
                  "t_s,roll_ref_deg,roll_deg,pitch_ref_deg,pitch_deg,yaw_rate_ref_dps,yaw_rate_dps,yaw_deg,"
                  "p_dps,q_dps,r_dps,motor1_esc,motor2_esc,motor3_esc,motor4_esc,motor5_esc,motor6_esc,"
                  "rotor1_radps,rotor2_radps,rotor3_radps,rotor4_radps,rotor5_radps,rotor6_radps,"
                  "dist_x_Nm,dist_y_Nm,dist_z_Nm,dhat_x_Nm,dhat_y_Nm,dhat_z_Nm,answered,status_faults,"
                  "roll_rate_ref_dps,pitch_rate_ref_dps\n");
-    std::fflush(f_);
+    log_->commit();
 }
 
 SignalsCsv::~SignalsCsv() { close(); }
 
 void SignalsCsv::close() {
-    if (f_ != nullptr) std::fclose(f_);
-    f_ = nullptr;
+    if (log_) log_->close();
+    log_.reset();
 }
 
 std::size_t format_row(const Row& r, char* buf, std::size_t size) {
@@ -50,11 +52,11 @@ std::size_t format_row(const Row& r, char* buf, std::size_t size) {
 }
 
 void SignalsCsv::write(const Row& r) {
-    if (f_ == nullptr) return;
+    if (!log_) return;
     char buf[1024];
     const std::size_t n = format_row(r, buf, sizeof buf);
-    std::fwrite(buf, 1, n, f_);
-    std::fflush(f_);  // flushed every period: a killed run keeps what it had
+    log_->append(buf, n);
+    log_->commit();  // every period: a killed run keeps what it had
 }
 
 }  // namespace hilbench::bench

@@ -1,8 +1,11 @@
 #pragma once
-// signals.csv: one row per control period, written and flushed as the run
-// goes, so a killed bench keeps every period it finished.
-#include <cstdio>
+// signals.csv: one row per control period, committed as the run goes
+// (mapped_log.hpp: no system call per row), so a killed bench keeps every
+// period it finished.
+#include <memory>
 #include <string>
+
+#include "hilbench/common/mapped_log.hpp"
 
 #include "run_record.hpp"
 
@@ -18,7 +21,7 @@ public:
     void close();
 
 private:
-    std::FILE* f_ = nullptr;
+    std::unique_ptr<mapped_log::Log> log_;
 };
 
 // Formats one row (33 columns, with the newline) into buf; returns its length.

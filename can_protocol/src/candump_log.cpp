@@ -211,42 +211,31 @@ bool parse_candump_line(const std::string& line, LogEntry& out, std::string& err
 }
 
 std::unique_ptr<CandumpWriter> CandumpWriter::create(const std::string& path, bool overwrite, std::string& error) {
-    const int flags = O_WRONLY | O_CREAT | O_CLOEXEC | (overwrite ? O_TRUNC : O_EXCL);
-    const int fd = ::open(path.c_str(), flags, 0644);
-    if (fd < 0) {
-        error = "cannot create log " + path + ": " + std::strerror(errno);
+    auto log = mapped_log::Log::create(path, overwrite, error);
+    if (!log) {
+        error = "cannot create log: " + error;
         return nullptr;
     }
-    std::FILE* f = ::fdopen(fd, "w");
-    if (f == nullptr) {
-        error = "fdopen " + path + ": " + std::strerror(errno);
-        ::close(fd);
-        return nullptr;
-    }
-    return std::unique_ptr<CandumpWriter>(new CandumpWriter(f));
+    return std::unique_ptr<CandumpWriter>(new CandumpWriter(std::move(log)));
 }
 
-CandumpWriter::~CandumpWriter() {
-    if (f_ != nullptr) {
-        std::fclose(f_);
-    }
-}
+CandumpWriter::~CandumpWriter() { log_->close(); }
 
 bool CandumpWriter::write(const LogEntry& e) {
     char buf[256];
     std::size_t n = format_candump_line(e, buf, sizeof buf - 1);
     if (n > 0) {
         buf[n++] = '\n';
-        if (std::fwrite(buf, 1, n, f_) != n) return false;
+        if (!log_->append(buf, n)) return false;
     } else {
-        const std::string line = format_candump_line(e);  // an unusually long interface name
-        if (std::fputs(line.c_str(), f_) < 0 || std::fputc('\n', f_) == EOF) return false;
+        const std::string line = format_candump_line(e) + '\n';  // an unusually long interface name
+        if (!log_->append(line)) return false;
     }
     ++lines_;
     return true;
 }
 
-bool CandumpWriter::flush() { return std::fflush(f_) == 0; }
+bool CandumpWriter::flush() { return log_->commit(); }
 
 LogReadResult read_candump_log(const std::string& path) {
     LogReadResult r;

@@ -90,7 +90,11 @@ set_tests_properties(bench_realtime_vcan PROPERTIES LABELS vcan TIMEOUT 300 ENVI
 add_test(NAME bench_sigint_virtual COMMAND bash ${ACCEPT} signal $<TARGET_FILE:hilbench> virtual INT ${SC}/paper/table1_proposed.yaml)
 add_test(NAME bench_sigterm_vcan COMMAND bash ${ACCEPT} signal $<TARGET_FILE:hilbench> vcan0 TERM ${SC}/paper/table1_proposed.yaml)
 add_test(NAME bench_sigkill_bench_vcan COMMAND bash ${ACCEPT} bench-killed $<TARGET_FILE:hilbench> vcan1 ${SC}/paper/table1_proposed.yaml)
-set_tests_properties(bench_sigint_virtual PROPERTIES TIMEOUT 120)
+# In process the outputs are written through shared mappings (mapped_log.hpp)
+# and their keeper process cuts them to the last committed period; in the VM
+# (9p) they fall back to write(2): both paths meet the same check.
+add_test(NAME bench_sigkill_bench_virtual COMMAND bash ${ACCEPT} bench-killed $<TARGET_FILE:hilbench> virtual ${SC}/paper/table1_proposed.yaml)
+set_tests_properties(bench_sigint_virtual bench_sigkill_bench_virtual PROPERTIES TIMEOUT 120)
 set_tests_properties(bench_sigterm_vcan bench_sigkill_bench_vcan PROPERTIES LABELS vcan TIMEOUT 300)
 set_tests_properties(bench_sigterm_vcan PROPERTIES RESOURCE_LOCK vcan0)
 set_tests_properties(bench_sigkill_bench_vcan PROPERTIES RESOURCE_LOCK vcan1)

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "hilbench/common/mapped_log.hpp"
 #include "hilbench/can_protocol/frame.hpp"
 #include "hilbench/can_protocol/transport.hpp"
 
@@ -43,14 +44,17 @@ public:
     CandumpWriter& operator=(const CandumpWriter&) = delete;
 
     bool write(const LogEntry& e);
-    // Pushes buffered lines to the kernel. The bench calls this once per
+    // Commits the lines written so far: they are the log's even if the
+    // process is killed next (mapped_log.hpp: a memory store, no system call,
+    // unless the log is on the write(2) path). The bench calls this once per
     // control period, so a killed process loses at most that period.
     bool flush();
     [[nodiscard]] std::uint64_t lines() const { return lines_; }
+    [[nodiscard]] mapped_log::Io io() const { return log_->io(); }
 
 private:
-    explicit CandumpWriter(std::FILE* f) : f_(f) {}
-    std::FILE* f_;
+    explicit CandumpWriter(std::unique_ptr<mapped_log::Log> log) : log_(std::move(log)) {}
+    std::unique_ptr<mapped_log::Log> log_;
     std::uint64_t lines_ = 0;
 };
 
