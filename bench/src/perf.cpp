@@ -117,7 +117,8 @@ struct PerfRun {
 };
 
 PerfRun run_one(const PerfOptions& o, const std::string& file, const std::string& iface, const std::string& out,
-                double duration_override_s, const std::atomic<bool>& stop, bool inproc_threaded = false) {
+                double duration_override_s, const std::atomic<bool>& stop, bool inproc_threaded = false,
+                bool before_issue16 = false) {
     PerfRun pr;
     Scenario s;
     try {
@@ -137,26 +138,42 @@ PerfRun run_one(const PerfOptions& o, const std::string& file, const std::string
     ro.mlock = o.mlock;
     ro.cpu = o.cpu;
     ro.inproc_threaded = inproc_threaded;
+    if (before_issue16) {
+        // Everything as it was before issue #16: CVODE re-initialised every
+        // period and the logs written with write(2) at every period.
+        ro.plant_integration = "restart";
+        ::setenv("HILBENCH_LOG_IO", "flush", 1);
+    }
     const RunResult r = run_scenario(s, ro, stop);
+    if (before_issue16) ::unsetenv("HILBENCH_LOG_IO");
     pr.summary = read_summary(out + "/summary.json");
     if (r.exit_code >= 2) pr.error = r.cause;
     return pr;
 }
 
 // The in-process throughput, inline (the node in the bench's thread) beside
-// the older path (the node on its own thread behind the virtual bus), one
-// run each, into row. False when a run failed.
+// the node on its own thread behind the virtual bus, and beside the whole
+// path before issue #16 (node thread, CVODE restarted every period, a
+// write(2) per log per period), one run each, into row. False when a run
+// failed.
 bool measure_inprocess(const PerfOptions& o, const std::string& sc, const std::string& base, json& row,
                        const std::atomic<bool>& stop) {
     const PerfRun li = run_one(o, sc, "virtual", base + "virtual", 0, stop);
     const PerfRun lt = run_one(o, sc, "virtual", base + "virtual_threaded", 0, stop, true);
+    const PerfRun lb = run_one(o, sc, "virtual", base + "virtual_before16", 0, stop, true, true);
+    row["realtime_factor_inprocess_before16"] = lb.realtime_factor();
+    row["inprocess_before16_period_us"] = lb.period_us();
+    row["verdicts"]["inprocess_before16"] = lb.verdict();
+    if (li.has_metrics() && lb.has_metrics() && lb.period_us() > 0) {
+        row["speedup_over_before16"] = lb.period_us() / li.period_us();
+    }
     row["realtime_factor_inprocess"] = li.realtime_factor();
     row["inprocess_period_us"] = li.period_us();
     row["realtime_factor_inprocess_threaded"] = lt.realtime_factor();
     row["inprocess_threaded_period_us"] = lt.period_us();
     row["verdicts"]["inprocess"] = li.verdict();
     row["verdicts"]["inprocess_threaded"] = lt.verdict();
-    return li.error.empty() && lt.error.empty();
+    return li.error.empty() && lt.error.empty() && lb.error.empty();
 }
 
 // Floor against loop at one rate, and the in-process throughput.
@@ -286,16 +303,18 @@ json machine_json(const std::string& iface) {
 
 std::string loops_md(const json& loops, const std::string& iface) {
     std::string md = "| loop | floor per period (mean / p50 / p99) | lockstep loop per period | ratio (target <= 1.3) | realtime factor over " +
-                     iface + " | in process, inline (target >= 1000x) | in process, node thread (the older path) |\n|---|---|---|---|---|---|---|\n";
+                     iface + " | in process, inline (target >= 1000x) | in process, node thread | in process as before issue #16 (node thread, CVODE restarts, write per period) |\n|---|---|---|---|---|---|---|---|\n";
     for (const auto& r : loops) {
         const std::string rate = r["rate"].get<std::string>();
         if (r.contains("error")) {
-            md += "| " + rate + " | error: " + r["error"].get<std::string>() + " | | | | | |\n";
+            md += "| " + rate + " | error: " + r["error"].get<std::string>() + " | | | | | | |\n";
             continue;
         }
         const std::string inproc = fmt(r["realtime_factor_inprocess"]) + "x (" + fmt(r["inprocess_period_us"]) +
                                    " us per period) | " + fmt(r["realtime_factor_inprocess_threaded"]) + "x (" +
-                                   fmt(r["inprocess_threaded_period_us"]) + " us per period) |\n";
+                                   fmt(r["inprocess_threaded_period_us"]) + " us per period) | " +
+                                   fmt(r.value("realtime_factor_inprocess_before16", json(0.0))) + "x (" +
+                                   fmt(r.value("inprocess_before16_period_us", json(0.0))) + " us per period) |\n";
         if (!r.contains("floor_period_us")) {
             md += "| " + rate + " | (in process: no transport) | | | | " + inproc;
             continue;
