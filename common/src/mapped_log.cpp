@@ -17,7 +17,11 @@ namespace hilbench::mapped_log {
 
 namespace {
 
-constexpr std::uint64_t kChunk = 4u << 20;  // the file grows ahead by 4 MiB: one ftruncate + mmap per 4 MiB
+constexpr std::uint64_t kChunk = 4u << 20;  // the file grows ahead by 4 MiB: one fallocate + mremap per 4 MiB
+// Pages written are handed back every 1 MiB (MADV_DONTNEED: on a shared file
+// mapping the dirty pages stay in the page cache and are written back), so
+// the process's RSS does not grow with the length of the run (issue #16).
+constexpr std::uint64_t kRelease = 1u << 20;
 constexpr int kSlots = 64;                  // logs open at once in one process (a sweep's workers included)
 constexpr std::size_t kPathMax = 4000;
 
@@ -220,6 +224,11 @@ bool Log::append(const char* data, std::size_t n) {
     if (size_ + n > mapped_ && !grow(size_ + n)) return false;
     std::memcpy(map_ + size_, data, n);
     size_ += n;
+    if (size_ - released_ >= kRelease) {
+        const auto page = static_cast<std::uint64_t>(::sysconf(_SC_PAGESIZE));
+        const std::uint64_t upto = size_ / page * page;  // whole pages only: the last one is still being filled
+        if (::madvise(map_ + released_, upto - released_, MADV_DONTNEED) == 0) released_ = upto;
+    }
     return true;
 }
 

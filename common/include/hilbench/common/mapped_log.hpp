@@ -68,6 +68,7 @@ private:
     std::uint64_t mapped_ = 0;     // bytes mapped (= the file's length on disk while open)
     std::uint64_t size_ = 0;       // bytes appended
     std::uint64_t written_ = 0;    // kWrite: bytes handed to write(2)
+    std::uint64_t released_ = 0;   // kMapped: pages below this offset handed back (madvise)
     std::string pending_;          // kWrite: appended, not yet written
     int slot_ = -1;                // the keeper's slot for this file
     std::string error_;
