@@ -3,9 +3,11 @@
 #include <sys/resource.h>
 
 #include <nlohmann/json.hpp>
+#include <cstdio>
 #include <numbers>
 
 #include "hilbench/controller/autotune.hpp"
+#include "html_report.hpp"
 #include "junit.hpp"
 #include "plots.hpp"
 
@@ -66,6 +68,8 @@ void Report::write_incomplete_summary() {
     j.exit_code = -1;
     j.cause = "run in progress or killed";
     write_summary(o_.out_dir + "/summary.json", j);
+    std::string error;
+    write_run_report(o_.out_dir, j, error);  // a killed run leaves a report that says so
 }
 
 void Report::write_autotune() const {
@@ -111,6 +115,8 @@ Verdict Report::finish(const std::string& early_stop_cause) {
     j.checks = checks;
     j.plots_note = plots_note;
     write_summary(o_.out_dir + "/summary.json", j);
+    std::string error;
+    if (!write_run_report(o_.out_dir, j, error)) std::fprintf(stderr, "hilbench: %s\n", error.c_str());
     return v;
 }
 
@@ -121,6 +127,8 @@ void Report::finish_incomplete(int exit_code, const std::string& cause) {
     j.exit_code = exit_code;
     j.cause = cause;
     write_summary(o_.out_dir + "/summary.json", j);
+    std::string error;
+    write_run_report(o_.out_dir, j, error);
     write_file_atomic(o_.out_dir + "/junit.xml", junit_xml(s_.name, {}, cause.empty() ? "incomplete" : "incomplete: " + cause,
                                                            rec_.wall_s));
 }

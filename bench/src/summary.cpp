@@ -303,6 +303,8 @@ bool write_file_atomic(const std::string& path, const std::string& text) {
     return std::rename(tmp.c_str(), path.c_str()) == 0;
 }
 
+nlohmann::json to_json(const Summary& s) { return summary_json(s); }
+
 bool write_summary(const std::string& path, const Summary& s) {
     return write_file_atomic(path, summary_json(s).dump(2) + "\n");
 }

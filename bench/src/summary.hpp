@@ -95,6 +95,9 @@ struct Summary {
     nlohmann::json plant_solver = nlohmann::json::object();
 };
 
+// summary.json's content (what write_summary writes).
+nlohmann::json to_json(const Summary& s);
+
 // The metrics of a record (whole-run MSEs, percentiles, histogram).
 Metrics summarise(const RunRecord& r);
 

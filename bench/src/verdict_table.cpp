@@ -39,6 +39,7 @@ void print_verdict(const Scenario& s, const RunOptions& o, const RunResult& r) {
     std::printf("  verdict: %s (exit %d)%s%s\n", r.verdict.c_str(), r.exit_code, r.cause.empty() ? "" : " - ",
                 r.cause.c_str());
     std::printf("  outputs: %s/{summary.json,junit.xml,signals.csv,bus.log,plots/}\n", o.out_dir.c_str());
+    std::printf("  report: %s/report.html\n", o.out_dir.c_str());
 }
 
 }  // namespace hilbench::bench

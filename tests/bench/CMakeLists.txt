@@ -184,3 +184,9 @@ endif()
 add_test(NAME bench_sja1000_adapters_vcan COMMAND bash ${ACCEPT} adapters $<TARGET_FILE:hilbench>
   ${SC}/paper/table1_proposed_short.yaml ${SC}/realtime/attitude_steps_rt.yaml can0 can1)
 set_tests_properties(bench_sja1000_adapters_vcan PROPERTIES LABELS vcan TIMEOUT 900 RESOURCE_LOCK "can0;can1")
+
+# report.html in headless Chromium (issue #17): DOM and screenshot checks on a
+# run with an injected fault, with and without plots.
+add_test(NAME bench_report_browser_virtual COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_test.sh
+  $<TARGET_FILE:hilbench> ${SC}/faults/corrupt_bits.yaml)
+set_tests_properties(bench_report_browser_virtual PROPERTIES TIMEOUT 180)

@@ -1,0 +1,266 @@
+#include "html_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "hilbench/can_protocol/codec.hpp"
+
+namespace hilbench::bench {
+
+std::string html_escape(const std::string& s) {
+    std::string out;
+    out.reserve(s.size());
+    for (const char c : s) {
+        switch (c) {
+            case '&': out += "&amp;"; break;
+            case '<': out += "&lt;"; break;
+            case '>': out += "&gt;"; break;
+            case '"': out += "&quot;"; break;
+            case '\'': out += "&#39;"; break;
+            default: out += c;
+        }
+    }
+    return out;
+}
+
+std::string base64(const std::string& in) {
+    static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    out.reserve((in.size() + 2) / 3 * 4);
+    std::size_t i = 0;
+    for (; i + 2 < in.size(); i += 3) {
+        const auto n = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8) |
+                       static_cast<unsigned char>(in[i + 2]);
+        out += kAlphabet[(n >> 18) & 63];
+        out += kAlphabet[(n >> 12) & 63];
+        out += kAlphabet[(n >> 6) & 63];
+        out += kAlphabet[n & 63];
+    }
+    if (i + 1 == in.size()) {
+        const auto n = static_cast<unsigned char>(in[i]) << 16;
+        out += kAlphabet[(n >> 18) & 63];
+        out += kAlphabet[(n >> 12) & 63];
+        out += "==";
+    } else if (i + 2 == in.size()) {
+        const auto n = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8);
+        out += kAlphabet[(n >> 18) & 63];
+        out += kAlphabet[(n >> 12) & 63];
+        out += kAlphabet[(n >> 6) & 63];
+        out += '=';
+    }
+    return out;
+}
+
+namespace {
+
+std::string num(double v, int digits = 4) {
+    if (!std::isfinite(v)) return v > 0 ? "inf" : v < 0 ? "-inf" : "nan";
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    return buf;
+}
+
+std::string slurp(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) return {};
+    std::ostringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+}
+
+const char* kStyle = R"(
+body{font-family:system-ui,sans-serif;margin:1.5em auto;max-width:1100px;color:#111;padding:0 1em}
+h1{font-size:1.5em;margin-bottom:.2em} h2{font-size:1.15em;margin-top:1.6em;border-bottom:1px solid #ccc}
+table{border-collapse:collapse;margin:.5em 0;font-size:.92em} th,td{border:1px solid #ccc;padding:.25em .6em;text-align:left}
+th{background:#f2f2f2} td.n{text-align:right;font-variant-numeric:tabular-nums}
+.pass{background:#d8f0d8} .fail{background:#f6d0d0} .incomplete{background:#f6ecc8}
+.badge{display:inline-block;padding:.2em .7em;border-radius:.3em;font-weight:bold}
+.meta{color:#444} img{max-width:100%;border:1px solid #ddd;margin:.4em 0}
+.bar{background:#0072B2;height:1em;display:inline-block;vertical-align:middle}
+.note{background:#f6ecc8;padding:.4em .7em}
+)";
+
+void table_row(std::ostringstream& h, const std::string& k, const std::string& v, bool numeric = true) {
+    h << "<tr><th>" << html_escape(k) << "</th><td" << (numeric ? " class=\"n\"" : "") << ">" << html_escape(v)
+      << "</td></tr>\n";
+}
+
+void verdict_table(std::ostringstream& h, const Summary& s) {
+    h << "<h2>Checks</h2>\n<table id=\"verdict-table\">\n<tr><th>check</th><th>result</th><th>value</th><th>limit</th>"
+         "<th>unit</th><th>detail</th></tr>\n";
+    for (const auto& c : s.checks) {
+        const char* cls = c.as_expected ? "pass" : "fail";
+        h << "<tr class=\"" << cls << "\"><td>" << html_escape(c.name) << "</td><td>"
+          << (c.passed ? "pass" : "fail") << (c.as_expected ? "" : " (not as expected)") << "</td><td class=\"n\">"
+          << num(c.value) << "</td><td class=\"n\">" << num(c.limit) << "</td><td>" << html_escape(c.unit) << "</td><td>"
+          << html_escape(c.detail) << "</td></tr>\n";
+    }
+    if (s.checks.empty()) h << "<tr><td colspan=\"6\">no checks were evaluated (the run did not finish)</td></tr>\n";
+    h << "</table>\n";
+}
+
+// The injected faults on the run's time axis, drawn as SVG bars (one lane
+// per fault), with the same list as a table under it.
+void fault_timeline(std::ostringstream& h, const Summary& s) {
+    const double T = std::max(s.metrics.sim_s, 1e-3);
+    h << "<h2>Injected faults</h2>\n";
+    const int lanes = static_cast<int>(s.injected_faults.size());
+    const int w = 1000, lane_h = 22, top = 20;
+    const int height = top + std::max(lanes, 1) * lane_h + 24;
+    h << "<svg id=\"fault-timeline\" xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w + 200 << "\" height=\"" << height
+      << "\" role=\"img\" aria-label=\"injected faults on the time axis\">\n"
+      << "<line x1=\"190\" y1=\"" << height - 20 << "\" x2=\"" << 190 + w << "\" y2=\"" << height - 20
+      << "\" stroke=\"#444\"/>\n";
+    for (int k = 0; k <= 10; ++k) {
+        const double x = 190 + w * k / 10.0;
+        h << "<text x=\"" << x << "\" y=\"" << height - 4 << "\" font-size=\"11\" text-anchor=\"middle\">"
+          << num(T * k / 10.0, 3) << " s</text>\n";
+    }
+    for (int i = 0; i < lanes; ++i) {
+        const auto& f = s.injected_faults[static_cast<std::size_t>(i)];
+        const double t0 = std::clamp(f.start_s, 0.0, T);
+        const double t1 = std::clamp(f.end_s.value_or(T), t0, T);
+        const double x0 = 190 + w * t0 / T;
+        const double x1 = std::max(190 + w * t1 / T, x0 + 2);
+        const int y = top + i * lane_h;
+        h << "<text x=\"185\" y=\"" << y + 14 << "\" font-size=\"12\" text-anchor=\"end\">" << html_escape(f.kind)
+          << (f.direction ? " (" + html_escape(*f.direction) + ")" : "") << "</text>\n"
+          << "<rect class=\"fault\" x=\"" << x0 << "\" y=\"" << y + 3 << "\" width=\"" << x1 - x0 << "\" height=\""
+          << lane_h - 6 << "\" fill=\"#D55E00\"><title>" << html_escape(f.kind) << ": " << num(t0) << " - "
+          << (f.end_s ? num(t1) + " s" : std::string("end of run")) << "</title></rect>\n";
+    }
+    if (lanes == 0) {
+        h << "<text x=\"190\" y=\"" << top + 14 << "\" font-size=\"12\">none: this scenario injects no faults</text>\n";
+    }
+    h << "</svg>\n";
+    const auto& in = s.metrics.injected;
+    h << "<table id=\"injected-counts\"><tr><th>frames dropped</th><th>duplicated</th><th>corrupted</th><th>silenced</th>"
+         "<th>delayed</th><th>reordered</th></tr><tr><td class=\"n\">"
+      << in.dropped << "</td><td class=\"n\">" << in.duplicated << "</td><td class=\"n\">" << in.corrupted
+      << "</td><td class=\"n\">" << in.silenced << "</td><td class=\"n\">" << in.delayed << "</td><td class=\"n\">"
+      << in.reordered << "</td></tr></table>\n";
+}
+
+void bus_stats(std::ostringstream& h, const Summary& s) {
+    const auto& m = s.metrics;
+    h << "<h2>Bus</h2>\n<table id=\"bus-stats\">\n";
+    table_row(h, "frames sent by the bench", std::to_string(m.frames_tx));
+    table_row(h, "frames received", std::to_string(m.frames_rx));
+    table_row(h, "control periods", std::to_string(m.cycles));
+    table_row(h, "deadline misses", std::to_string(m.deadline_misses));
+    table_row(h, "missing answers", std::to_string(m.missing_answers));
+    table_row(h, "lost frames (most in a row)", std::to_string(m.lost_frames) + " (" +
+                                                      std::to_string(m.max_consecutive_lost) + ")");
+    table_row(h, "late frames", std::to_string(m.late_frames));
+    table_row(h, "duplicate frames", std::to_string(m.duplicate_frames));
+    table_row(h, "foreign frames sent / received", std::to_string(m.foreign_frames_sent) + " / " +
+                                                         std::to_string(m.foreign_frames_rx));
+    table_row(h, "error frames", std::to_string(m.error_frames));
+    table_row(h, "controller restarts", std::to_string(m.controller_restarts));
+    for (std::size_t i = 1; i < m.codec_errors.by_code.size(); ++i) {
+        if (m.codec_errors.by_code[i] == 0) continue;
+        table_row(h, std::string("refused frames: ") + can::to_string(static_cast<can::CodecStatus>(i)),
+                  std::to_string(m.codec_errors.by_code[i]));
+    }
+    table_row(h, "latency p50 / p99 / p99.9 / max", num(m.latency_us.p50) + " / " + num(m.latency_us.p99) + " / " +
+                                                          num(m.latency_us.p999) + " / " + num(m.latency_us.max) + " us");
+    h << "</table>\n";
+    if (!s.link.empty()) {
+        h << "<table id=\"link\">\n";
+        for (const auto& [k, v] : s.link.items()) table_row(h, "link: " + k, v.is_string() ? v.get<std::string>() : v.dump(), false);
+        h << "</table>\n";
+    }
+}
+
+void latency_histogram(std::ostringstream& h, const Summary& s) {
+    h << "<h2>Latency (SYNC sent to the last motor frame back)</h2>\n<table id=\"latency-histogram\">\n"
+         "<tr><th>up to</th><th>periods</th><th></th></tr>\n";
+    std::uint64_t most = 1;
+    for (const auto& b : s.metrics.latency_histogram) most = std::max(most, b.count);
+    for (const auto& b : s.metrics.latency_histogram) {
+        const double w = 400.0 * static_cast<double>(b.count) / static_cast<double>(most);
+        h << "<tr><td class=\"n\">" << (std::isinf(b.le_us) ? std::string("more") : num(b.le_us) + " us")
+          << "</td><td class=\"n\">" << b.count << "</td><td><span class=\"bar\" style=\"width:" << num(w, 4)
+          << "px\"></span></td></tr>\n";
+    }
+    h << "</table>\n";
+}
+
+void plots(std::ostringstream& h, const std::string& dir, const Summary& s) {
+    h << "<h2>Plots</h2>\n<section id=\"plots\">\n";
+    const std::string note = !s.plots_note.empty()       ? s.plots_note
+                             : s.verdict == "incomplete" ? std::string("the run did not finish: no plots were drawn")
+                                                         : std::string();
+    if (!note.empty()) {
+        h << "<p class=\"note\" id=\"plots-note\">" << html_escape(note) << "</p>\n</section>\n";
+        return;
+    }
+    for (const auto& name : report_plot_names()) {
+        const std::string png = slurp(dir + "/plots/" + name + ".png");
+        if (png.empty()) {
+            if (s.plots_note.empty()) h << "<p class=\"note\">plots/" << html_escape(name) << ".png is missing</p>\n";
+            continue;
+        }
+        h << "<figure><img id=\"plot-" << name << "\" alt=\"" << html_escape(name) << "\" src=\"data:image/png;base64,"
+          << base64(png) << "\"></figure>\n";
+    }
+    h << "</section>\n";
+}
+
+void metrics_table(std::ostringstream& h, const Summary& s) {
+    const auto& m = s.metrics;
+    h << "<h2>Tracking and motors</h2>\n<table id=\"metrics\">\n";
+    table_row(h, "attitude MSE (roll / pitch / both)", num(m.mse_roll_deg2) + " / " + num(m.mse_pitch_deg2) + " / " +
+                                                             num(m.mse_attitude_deg2) + " deg^2");
+    table_row(h, "rate MSE (p / q / r)", num(m.mse_roll_rate_dps2) + " / " + num(m.mse_pitch_rate_dps2) + " / " +
+                                             num(m.mse_yaw_rate_dps2) + " (deg/s)^2");
+    table_row(h, "largest motor command (limit)", num(m.max_motor_cmd) + " (" + num(m.motor_cmd_limit) + ")");
+    table_row(h, "mixer band", "[" + num(m.motor_band_lo) + ", " + num(m.motor_band_hi) + "]");
+    table_row(h, "motor ripple (RMS period-to-period change)", num(m.motor_ripple_rms) + " ESC units");
+    table_row(h, "motor samples at the band's edges", num(100.0 * m.motor_band_edge_fraction, 3) + " %");
+    table_row(h, "simulated / wall time", num(m.sim_s) + " s / " + num(m.wall_s) + " s (" + num(m.realtime_factor) + "x)");
+    h << "</table>\n";
+    if (!s.plant_solver.empty()) {
+        h << "<table id=\"plant-solver\">\n";
+        for (const auto& [k, v] : s.plant_solver.items()) {
+            table_row(h, "plant: " + k, v.is_string() ? v.get<std::string>() : v.is_number_float() ? num(v.get<double>()) : v.dump());
+        }
+        h << "</table>\n";
+    }
+}
+
+}  // namespace
+
+bool write_run_report(const std::string& dir, const Summary& s, std::string& error) {
+    std::ostringstream h;
+    const std::string verdict = s.verdict;
+    h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>" << html_escape(s.scenario) << ": "
+      << html_escape(verdict) << " - hilbench</title>\n<style>" << kStyle << "</style></head><body>\n";
+    h << "<h1>" << html_escape(s.scenario) << " <span id=\"verdict\" class=\"badge " << html_escape(verdict) << "\">"
+      << html_escape(verdict) << "</span></h1>\n";
+    h << "<p class=\"meta\">controller " << html_escape(s.controller_kind) << " (" << html_escape(s.controller_gains)
+      << "), " << html_escape(s.mode) << " over " << html_escape(s.interface) << "; exit code " << s.exit_code << "</p>\n";
+    if (!s.cause.empty()) h << "<p class=\"note\" id=\"cause\">" << html_escape(s.cause) << "</p>\n";
+    for (const auto& w : s.warnings) h << "<p class=\"note\">warning: " << html_escape(w) << "</p>\n";
+    h << "<p class=\"meta\">outputs beside this file: <a href=\"summary.json\">summary.json</a>, <a href=\"junit.xml\">"
+         "junit.xml</a>, <a href=\"signals.csv\">signals.csv</a>, <a href=\"bus.log\">bus.log</a></p>\n";
+    verdict_table(h, s);
+    if (s.has_metrics) metrics_table(h, s);
+    plots(h, dir, s);
+    fault_timeline(h, s);
+    if (s.has_metrics) {
+        bus_stats(h, s);
+        latency_histogram(h, s);
+    }
+    h << "</body></html>\n";
+    if (!write_file_atomic(dir + "/report.html", h.str())) {
+        error = "cannot write " + dir + "/report.html";
+        return false;
+    }
+    return true;
+}
+
+}  // namespace hilbench::bench

@@ -1,0 +1,108 @@
+#!/usr/bin/env bash
+# report.html in a real browser (issue #17): headless Chromium loads a run's
+# report from disk, its DOM must hold the verdict table (one row per check
+# in summary.json), every plot as an embedded image, the fault timeline (one
+# bar per injected fault), the bus statistics and the latency histogram, and
+# the screenshot must not be blank. A --no-plots run's report must still
+# have the tables and say why it has no plots.
+#
+#   report_browser_test.sh HILBENCH SCENARIO [SCREENSHOT_COPY]
+set -uo pipefail
+exe=$1 sc=$2 copy=${3:-}
+py=/usr/bin/python3
+work=$(mktemp -d /tmp/hil-report.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+fails=0
+ok() { echo "ok   $*"; }
+bad() { echo "FAIL $*"; fails=$((fails + 1)); }
+
+browser=$(command -v chromium || true)
+[[ -n $browser ]] || { bad "chromium is not installed (Debian package chromium; ./hil setup installs it)"; exit 1; }
+# Chromium wants a writable home and no sandbox as root; nothing here reaches the network.
+export HOME=$work/home
+mkdir -p "$HOME"
+chrome() { "$browser" --headless=new --no-sandbox --disable-gpu --hide-scrollbars --no-first-run \
+    --user-data-dir="$work/profile" "$@" 2>>"$work/chromium.log"; }
+
+"$exe" run "$sc" --iface virtual --out "$work/run" --quiet >"$work/run.txt" 2>&1
+"$exe" run "$sc" --iface virtual --out "$work/noplots" --quiet --no-plots >"$work/noplots.txt" 2>&1
+for d in run noplots; do
+    [[ -s $work/$d/report.html ]] && ok "$d: report.html written ($(stat -c %s "$work/$d/report.html") bytes)" \
+        || bad "$d: no report.html"
+done
+if grep -Eiq '<script|src="https?:|href="https?:|@import' "$work/run/report.html"; then
+    bad "report.html refers to the network or runs scripts"
+else ok "report.html is self-contained: no scripts, no http(s) references"; fi
+
+chrome --dump-dom "file://$work/run/report.html" >"$work/dom.html"
+chrome --dump-dom "file://$work/noplots/report.html" >"$work/dom_noplots.html"
+chrome --window-size=1200,4000 --screenshot="$work/shot.png" "file://$work/run/report.html" >/dev/null
+
+"$py" - "$work" <<'PY'
+import json, sys
+from html.parser import HTMLParser
+work = sys.argv[1]
+fails = 0
+def check(cond, what):
+    global fails
+    print(("ok   " if cond else "FAIL ") + what)
+    fails += 0 if cond else 1
+
+class Dom(HTMLParser):
+    """The elements of the DOM Chromium rendered: by id, and the table rows of each table."""
+    def __init__(self):
+        super().__init__()
+        self.ids, self.rows, self.stack, self.fault_bars, self.imgs = {}, {}, [], 0, {}
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if "id" in a:
+            self.ids[a["id"]] = tag
+        if tag == "table":
+            self.stack.append(a.get("id", ""))
+        if tag == "tr" and self.stack:
+            self.rows[self.stack[-1]] = self.rows.get(self.stack[-1], 0) + 1
+        if tag == "rect" and a.get("class") == "fault":
+            self.fault_bars += 1
+        if tag == "img" and "id" in a:
+            self.imgs[a["id"]] = a.get("src", "")
+    def handle_endtag(self, tag):
+        if tag == "table" and self.stack:
+            self.stack.pop()
+
+for name, dom_file, plots in (("with plots", "dom.html", True), ("--no-plots", "dom_noplots.html", False)):
+    summary = json.load(open(f"{work}/{'run' if plots else 'noplots'}/summary.json"))
+    d = Dom()
+    d.feed(open(f"{work}/{dom_file}").read())
+    checks = len(summary["checks"])
+    check(d.ids.get("verdict-table") == "table" and d.rows.get("verdict-table", 0) == checks + 1,
+          f"{name}: verdict table with a row for each of the {checks} checks ({d.rows.get('verdict-table', 0) - 1} rows)")
+    for el in ("verdict", "metrics", "bus-stats", "latency-histogram", "fault-timeline", "plots", "plant-solver"):
+        check(el in d.ids, f"{name}: #{el} is in the DOM ({d.ids.get(el, 'missing')})")
+    faults = len(summary.get("injected_faults", []))
+    check(d.fault_bars == faults, f"{name}: the fault timeline has {d.fault_bars} bars for {faults} injected faults")
+    bins = len(summary["metrics"]["latency_histogram"])
+    check(d.rows.get("latency-histogram", 0) == bins + 1, f"{name}: latency histogram with {bins} bins")
+    names = ["roll", "pitch", "yaw_rate", "rates", "motors", "disturbance"]
+    if plots:
+        for p in names:
+            src = d.imgs.get("plot-" + p, "")
+            check(src.startswith("data:image/png;base64,") and len(src) > 5000, f"{name}: plot-{p} embedded ({len(src)} characters)")
+    else:
+        check(not d.imgs and "plots-note" in d.ids, f"{name}: no plot images, and the note says why")
+
+from PIL import Image
+img = Image.open(f"{work}/shot.png").convert("RGB")
+w, h = img.size
+small = img.resize((w // 4, h // 4))
+px = list(small.getdata())
+nonwhite = sum(1 for r, g, b in px if r + g + b < 720) / len(px)
+colours = len(set(px))
+check(nonwhite > 0.05 and colours > 50,
+      f"screenshot {w}x{h} is not blank: {100 * nonwhite:.1f} % of it not white, {colours} distinct colours")
+sys.exit(1 if fails else 0)
+PY
+rc=$?
+((rc == 0)) || fails=$((fails + 1))
+if [[ -n $copy && $fails == 0 ]]; then cp "$work/shot.png" "$copy" && ok "screenshot copied to $copy"; fi
+if ((fails)); then echo "report browser test: $fails failure(s)"; sed 's/^/  chromium: /' "$work/chromium.log" | grep -v dbus | tail -5; exit 1; fi
+echo "report browser test: all passed"
