@@ -6,7 +6,11 @@
 #include <fstream>
 #include <sstream>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include "hilbench/can_protocol/codec.hpp"
+#include "hilbench/common/process.hpp"
 
 namespace hilbench::bench {
 
@@ -232,7 +236,113 @@ void metrics_table(std::ostringstream& h, const Summary& s) {
     }
 }
 
+// gnuplot: MSE mean +- sigma against each parameter, with min and max.
+std::string sweep_plot(const std::string& dir, const std::string& name, const nlohmann::json& rows,
+                       const std::string& sweep) {
+    const std::string gnuplot = "/usr/bin/gnuplot";
+    if (::access(gnuplot.c_str(), X_OK) != 0) return {};
+    const std::string dat = dir + "/plots/sweep_" + name + ".dat";
+    const std::string png = dir + "/plots/sweep_" + name + ".png";
+    bool any_sigma = false;
+    {
+        std::ofstream d(dat);
+        d << "# value mse_mean sigma min max runs\n";
+        for (const auto& r : rows) {
+            const bool sd = r.contains("mse_attitude_deg2_sd") && r["mse_attitude_deg2_sd"].is_number();
+            any_sigma = any_sigma || sd;
+            if (!r["mse_attitude_deg2_mean"].is_number()) continue;
+            d << r["value"].get<double>() << " " << r["mse_attitude_deg2_mean"].get<double>() << " "
+              << (sd ? r["mse_attitude_deg2_sd"].get<double>() : 0.0) << " " << r["mse_attitude_deg2_min"].get<double>()
+              << " " << r["mse_attitude_deg2_max"].get<double>() << " " << r["runs"].get<int>() << "\n";
+        }
+    }
+    const std::string gp = dir + "/plots/sweep_" + name + ".gp";
+    {
+        std::ofstream g(gp);
+        g << "set terminal pngcairo size 1000,500 noenhanced\nset output '" << png << "'\nset grid\nset key outside\n"
+          << "set title 'attitude MSE against " << name << ": " << sweep << "'\nset xlabel '" << name
+          << "'\nset ylabel 'attitude MSE [deg^2]'\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n"
+          << "plot '" << dat << "' using 1:2:3 with yerrorlines lw 2 pt 7 lc '#0072B2' title '"
+          << (any_sigma ? "mean +- sigma over the runs at this value" : "one run per value (no sigma)") << "', '" << dat
+          << "' using 1:4 with points pt 6 lc '#D55E00' title 'min', '" << dat
+          << "' using 1:5 with points pt 4 lc '#D55E00' title 'max'\n";
+    }
+    const auto child = process::spawn({gnuplot, gp});
+    if (child.pid <= 0) return {};
+    const int st = process::wait_for(child.pid);
+    if (!WIFEXITED(st) || WEXITSTATUS(st) != 0) return {};
+    return slurp(png);
+}
+
 }  // namespace
+
+bool write_sweep_report(const std::string& dir, const nlohmann::json& j, const std::vector<std::string>& names,
+                        const std::vector<SweepRunRow>& runs, bool want_plots, std::string& error) {
+    std::ostringstream h;
+    const std::string verdict = j.value("verdict", "incomplete");
+    const std::string sweep = j.value("sweep", "");
+    h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>sweep " << html_escape(sweep) << ": "
+      << html_escape(verdict) << " - hilbench</title>\n<style>" << kStyle << "</style></head><body>\n";
+    h << "<h1>sweep " << html_escape(sweep) << " <span id=\"verdict\" class=\"badge " << html_escape(verdict) << "\">"
+      << html_escape(verdict) << "</span></h1>\n<p class=\"meta\">scenario " << html_escape(j.value("scenario", ""))
+      << "; " << j.value("passed", 0) << " of " << j.value("runs", 0) << " runs passed, " << j.value("failed", 0)
+      << " failed, " << j.value("infrastructure_errors", 0) << " infrastructure errors, " << j.value("not_run", 0)
+      << " not run; " << j.value("workers", 1) << " workers, " << num(j.value("wall_s", 0.0)) << " s</p>\n";
+    if (j.contains("cause")) h << "<p class=\"note\">" << html_escape(j["cause"].get<std::string>()) << "</p>\n";
+    if (j.contains("worst")) {
+        h << "<p class=\"meta\" id=\"worst\">largest attitude MSE: run " << j["worst"]["run"].get<int>() << ", "
+          << num(j["worst"]["mse_attitude_deg2"].get<double>()) << " deg^2</p>\n";
+    }
+    h << "<h2>Attitude MSE against each parameter</h2>\n";
+    const auto per = j.value("per_parameter", nlohmann::json::object());
+    for (const auto& name : names) {
+        if (!per.contains(name)) continue;
+        h << "<table id=\"parameter-" << html_escape(name) << "\" class=\"parameter\"><tr><th>" << html_escape(name)
+          << "</th><th>runs</th><th>passed</th><th>MSE mean</th><th>sigma</th><th>min</th><th>max</th></tr>\n";
+        for (const auto& r : per[name]) {
+            const auto f = [&](const char* k) { return r.contains(k) && r[k].is_number() ? num(r[k].get<double>()) : std::string("-"); };
+            h << "<tr><td class=\"n\">" << num(r["value"].get<double>()) << "</td><td class=\"n\">" << r["runs"].get<int>()
+              << "</td><td class=\"n\">" << r["passed"].get<int>() << "</td><td class=\"n\">" << f("mse_attitude_deg2_mean")
+              << "</td><td class=\"n\">" << f("mse_attitude_deg2_sd") << "</td><td class=\"n\">" << f("mse_attitude_deg2_min")
+              << "</td><td class=\"n\">" << f("mse_attitude_deg2_max") << "</td></tr>\n";
+        }
+        h << "</table>\n";
+        const std::string png = want_plots ? sweep_plot(dir, name, per[name], sweep) : std::string();
+        if (!png.empty()) {
+            h << "<figure><img id=\"plot-sweep-" << html_escape(name) << "\" alt=\"MSE against " << html_escape(name)
+              << "\" src=\"data:image/png;base64," << base64(png) << "\"></figure>\n";
+        } else {
+            h << "<p class=\"note\">no plot of " << html_escape(name)
+              << (want_plots ? " (gnuplot not installed or failed)" : " (plots not requested)") << "</p>\n";
+        }
+    }
+    h << "<h2>Runs</h2>\n<table id=\"runs-table\"><tr><th>run</th>";
+    for (const auto& n : names) h << "<th>" << html_escape(n) << "</th>";
+    h << "<th>seed</th><th>interface</th><th>verdict</th><th>attitude MSE</th><th>max motor</th><th>lost frames</th>"
+         "<th>cause</th></tr>\n";
+    for (const auto& r : runs) {
+        const std::string v = r.summary ? r.summary->verdict : "not run";
+        h << "<tr class=\"" << (v == "pass" ? "pass" : v == "fail" ? "fail" : "incomplete") << "\"><td><a href=\""
+          << html_escape(r.dir) << "/report.html\">" << r.index << "</a></td>";
+        for (const double x : r.values) h << "<td class=\"n\">" << num(x) << "</td>";
+        h << "<td class=\"n\">" << (r.seed >= 0 ? std::to_string(r.seed) : std::string("-")) << "</td><td>"
+          << html_escape(r.iface) << "</td><td>" << html_escape(v) << "</td>";
+        if (r.summary && r.summary->has_metrics) {
+            const auto& m = r.summary->metrics;
+            h << "<td class=\"n\">" << num(m.mse_attitude_deg2) << "</td><td class=\"n\">" << num(m.max_motor_cmd)
+              << "</td><td class=\"n\">" << m.lost_frames << "</td>";
+        } else {
+            h << "<td></td><td></td><td></td>";
+        }
+        h << "<td>" << html_escape(r.summary ? r.summary->cause : std::string()) << "</td></tr>\n";
+    }
+    h << "</table>\n</body></html>\n";
+    if (!write_file_atomic(dir + "/sweep_report.html", h.str())) {
+        error = "cannot write " + dir + "/sweep_report.html";
+        return false;
+    }
+    return true;
+}
 
 bool write_run_report(const std::string& dir, const Summary& s, std::string& error) {
     std::ostringstream h;

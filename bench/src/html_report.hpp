@@ -28,6 +28,24 @@ inline const std::vector<std::string>& report_plot_names() {
 // it cannot be written.
 bool write_run_report(const std::string& out_dir, const Summary& s, std::string& error);
 
+// One run of a sweep, as its report lists it.
+struct SweepRunRow {
+    int index = 0;
+    std::vector<double> values;  // one per parameter
+    long long seed = -1;         // -1: no Monte Carlo seed
+    std::string iface, dir;      // dir relative to the sweep's output directory
+    const Summary* summary = nullptr;  // nullptr: not run
+};
+
+// Writes out_dir/sweep_report.html: the sweep's verdict, its result table,
+// and per parameter the attitude MSE against the value (mean +- sigma where
+// several runs share it, their min and max), drawn by gnuplot when it is
+// installed and `plots` (plots/sweep_NAME.png, embedded); `sweep_summary` is
+// sweep_summary.json's content.
+bool write_sweep_report(const std::string& out_dir, const nlohmann::json& sweep_summary,
+                        const std::vector<std::string>& parameter_names, const std::vector<SweepRunRow>& runs,
+                        bool plots, std::string& error);
+
 // Escapes &, <, >, " and ' for HTML text and attribute values.
 std::string html_escape(const std::string& s);
 // RFC 4648 base64.

@@ -1,6 +1,7 @@
 // run_sweep: every planned run written out and validated before any starts,
 // then N worker processes (`hilbench run`, one interface each), sweep.csv as
 // runs finish, and sweep_summary.json at the end.
+#include "html_report.hpp"
 #include "hilbench/bench/sweep.hpp"
 
 #include <signal.h>
@@ -251,8 +252,8 @@ void print_table(const Sweep& sw, const json& j, const RunSpec* worst, const std
     }
     std::printf("  pass rate %d / %d%s\n", j["passed"].get<int>(), j["runs"].get<int>(), j.contains("cause") ? " (interrupted)" : "");
     if (worst != nullptr) std::printf("  worst: run %04d, attitude MSE %.4f deg^2\n", worst->index, worst->mse());
-    std::printf("  verdict: %s (exit %d)\n  outputs: %s/{sweep_summary.json,sweep.csv,runs/}\n",
-                j["verdict"].get<std::string>().c_str(), j["exit_code"].get<int>(), out_abs.c_str());
+    std::printf("  verdict: %s (exit %d)\n  outputs: %s/{sweep_summary.json,sweep.csv,runs/}\n  report: %s/sweep_report.html\n",
+                j["verdict"].get<std::string>().c_str(), j["exit_code"].get<int>(), out_abs.c_str(), out_abs.c_str());
 }
 
 int aggregate(const Sweep& sw, const SweepOptions& o, const std::vector<RunSpec>& runs, bool interrupted,
@@ -282,6 +283,21 @@ int aggregate(const Sweep& sw, const SweepOptions& o, const std::vector<RunSpec>
     }
     if (interrupted) j["cause"] = "interrupted";
     std::ofstream(out_abs + "/sweep_summary.json") << j.dump(2) << "\n";
+    {
+        std::vector<std::string> names;
+        for (const auto& p : sw.parameters) names.push_back(p.name);
+        std::vector<SweepRunRow> rows;
+        for (const auto& r : runs) {
+            std::error_code ec;
+            const std::string rel = fs::relative(r.dir, out_abs, ec).string();
+            rows.push_back({r.index, r.values, r.seed, r.iface, ec ? r.dir : rel, r.summary ? &*r.summary : nullptr});
+        }
+        std::sort(rows.begin(), rows.end(), [](const SweepRunRow& a, const SweepRunRow& b) { return a.index < b.index; });
+        std::error_code ec;
+        fs::create_directories(out_abs + "/plots", ec);
+        std::string error;
+        if (!write_sweep_report(out_abs, j, names, rows, true, error)) std::fprintf(stderr, "hilbench sweep: %s\n", error.c_str());
+    }
     print_table(sw, j, worst, out_abs);
     return exit_code;
 }

@@ -188,5 +188,5 @@ set_tests_properties(bench_sja1000_adapters_vcan PROPERTIES LABELS vcan TIMEOUT 
 # report.html in headless Chromium (issue #17): DOM and screenshot checks on a
 # run with an injected fault, with and without plots.
 add_test(NAME bench_report_browser_virtual COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_test.sh
-  $<TARGET_FILE:hilbench> ${SC}/faults/corrupt_bits.yaml)
+  $<TARGET_FILE:hilbench> ${SC}/faults/corrupt_bits.yaml ${SC}/paper/table3_k1_seeds.yaml)
 set_tests_properties(bench_report_browser_virtual PROPERTIES TIMEOUT 180)

@@ -4,11 +4,13 @@
 # in summary.json), every plot as an embedded image, the fault timeline (one
 # bar per injected fault), the bus statistics and the latency histogram, and
 # the screenshot must not be blank. A --no-plots run's report must still
-# have the tables and say why it has no plots.
+# have the tables and say why it has no plots. A sweep's sweep_report.html
+# must hold a row per run, the per-value table of each parameter, and its
+# MSE plot.
 #
-#   report_browser_test.sh HILBENCH SCENARIO [SCREENSHOT_COPY]
+#   report_browser_test.sh HILBENCH SCENARIO SWEEP [SCREENSHOT_COPY]
 set -uo pipefail
-exe=$1 sc=$2 copy=${3:-}
+exe=$1 sc=$2 sweep=$3 copy=${4:-}
 py=/usr/bin/python3
 work=$(mktemp -d /tmp/hil-report.XXXXXX)
 trap 'rm -rf "$work"' EXIT
@@ -26,6 +28,8 @@ chrome() { "$browser" --headless=new --no-sandbox --disable-gpu --hide-scrollbar
 
 "$exe" run "$sc" --iface virtual --out "$work/run" --quiet >"$work/run.txt" 2>&1
 "$exe" run "$sc" --iface virtual --out "$work/noplots" --quiet --no-plots >"$work/noplots.txt" 2>&1
+"$exe" sweep "$sweep" --iface virtual --workers 2 --out "$work/sweep" --quiet >"$work/sweep.txt" 2>&1
+[[ -s $work/sweep/sweep_report.html ]] && ok "sweep: sweep_report.html written" || bad "sweep: no sweep_report.html"
 for d in run noplots; do
     [[ -s $work/$d/report.html ]] && ok "$d: report.html written ($(stat -c %s "$work/$d/report.html") bytes)" \
         || bad "$d: no report.html"
@@ -37,6 +41,8 @@ else ok "report.html is self-contained: no scripts, no http(s) references"; fi
 chrome --dump-dom "file://$work/run/report.html" >"$work/dom.html"
 chrome --dump-dom "file://$work/noplots/report.html" >"$work/dom_noplots.html"
 chrome --window-size=1200,4000 --screenshot="$work/shot.png" "file://$work/run/report.html" >/dev/null
+chrome --dump-dom "file://$work/sweep/sweep_report.html" >"$work/dom_sweep.html"
+chrome --window-size=1100,1400 --screenshot="$work/shot_sweep.png" "file://$work/sweep/sweep_report.html" >/dev/null
 
 "$py" - "$work" <<'PY'
 import json, sys
@@ -90,15 +96,25 @@ for name, dom_file, plots in (("with plots", "dom.html", True), ("--no-plots", "
     else:
         check(not d.imgs and "plots-note" in d.ids, f"{name}: no plot images, and the note says why")
 
+sw = json.load(open(f"{work}/sweep/sweep_summary.json"))
+d = Dom()
+d.feed(open(f"{work}/dom_sweep.html").read())
+check(d.rows.get("runs-table", 0) == sw["runs"] + 1, f"sweep: a row for each of its {sw['runs']} runs")
+for name, rows in sw["per_parameter"].items():
+    check(d.rows.get("parameter-" + name, 0) == len(rows) + 1, f"sweep: {name} table with its {len(rows)} values")
+    src = d.imgs.get("plot-sweep-" + name, "")
+    check(src.startswith("data:image/png;base64,") and len(src) > 5000, f"sweep: MSE against {name} plotted and embedded")
+
 from PIL import Image
-img = Image.open(f"{work}/shot.png").convert("RGB")
-w, h = img.size
-small = img.resize((w // 4, h // 4))
-px = list(small.getdata())
-nonwhite = sum(1 for r, g, b in px if r + g + b < 720) / len(px)
-colours = len(set(px))
-check(nonwhite > 0.05 and colours > 50,
-      f"screenshot {w}x{h} is not blank: {100 * nonwhite:.1f} % of it not white, {colours} distinct colours")
+for shot in ("shot.png", "shot_sweep.png"):
+    img = Image.open(f"{work}/{shot}").convert("RGB")
+    w, h = img.size
+    small = img.resize((w // 4, h // 4))
+    px = list(small.getdata())
+    nonwhite = sum(1 for r, g, b in px if r + g + b < 720) / len(px)
+    colours = len(set(px))
+    check(nonwhite > 0.05 and colours > 50,
+          f"{shot} {w}x{h} is not blank: {100 * nonwhite:.1f} % of it not white, {colours} distinct colours")
 sys.exit(1 if fails else 0)
 PY
 rc=$?
