@@ -264,6 +264,10 @@ CLI::App* add_run(CLI::App& app, RunArgs& a) {
     run->add_option("--node-iface", a.ro.node_iface,
                     "--controller spawn: the node's interface, when it is not the bench's (e.g. bench on can0, node "
                     "on can1: two adapters on one bus)");
+    run->add_option("--board-timeout", a.ro.board_timeout_s,
+                    "--controller firmware: seconds to wait for the emulated board's SLCAN link")
+        ->check(CLI::Range(1.0, 3600.0))
+        ->capture_default_str();
     run->add_option("--ready-timeout", a.ro.ready_timeout_s, "seconds to wait for the controller's first answer")
         ->check(CLI::Range(0.1, 600.0))
         ->capture_default_str();

@@ -103,7 +103,7 @@ HostConfig host_config(const Scenario& s, const RunOptions& o, const Inputs& in)
                         "--node-exe", o.node_exe, "--icount-shift", std::to_string(o.firmware_icount_shift),
                         "--exit-with-parent", std::to_string(::getpid())};
         c.iface_from_child = true;
-        c.iface_timeout_s = o.ready_timeout_s;
+        c.iface_timeout_s = o.board_timeout_s;
     }
     return c;
 }

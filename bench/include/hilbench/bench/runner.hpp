@@ -29,6 +29,12 @@ struct RunOptions {
     std::string plant_integration = "continuous";
     double plant_rtol = 1e-6;
     double ready_timeout_s = 20;       // how long to wait for the controller's first answer
+    // firmware: how long the emulated board may take to bring its SLCAN link
+    // up (QEMU starting, the image loading, slcand attaching). In the CI VM
+    // that is an emulator inside an emulator on a shared machine: 20 s was
+    // once not enough (ci16), so the bound is generous; a board that never
+    // comes up still fails, with the launcher's log.
+    double board_timeout_s = 180;
     bool progress = true;
     bool plots = true;                 // gnuplot PNGs (when gnuplot is installed)
     // Realtime only; each is reported in summary.json as used or not.
