@@ -1,4 +1,5 @@
 hilbench_gtest(can_protocol_tests SOURCES crc8_test.cpp codec_test.cpp e2e_test.cpp dbc_consistency_test.cpp slcan_test.cpp
+  container_test.cpp
   LIBS hilbench::can_protocol)
 hilbench_gtest(can_transport_vcan_tests SOURCES socketcan_vcan_test.cpp
   LIBS hilbench::can_transport hilbench_test_support LABELS vcan)
