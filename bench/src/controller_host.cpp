@@ -48,6 +48,7 @@ std::unique_ptr<ControllerHost> ControllerHost::open(const HostConfig& c, std::s
     can::SocketCanOptions so;
     so.interface_name = c.iface;
     so.filters = {{can::kControllerIdBase, can::kIdGroupMask}};  // the controller's frames only; the kernel drops the rest
+    so.enable_fd = c.enable_fd;
     can::TransportStatus st{};
     auto sock = can::SocketCan::open(so, st, error);
     if (!sock) return nullptr;

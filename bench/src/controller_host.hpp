@@ -25,6 +25,7 @@ struct HostConfig {
     // before the inline one, kept for comparison: --inproc threaded), or
     // called in the bench's thread (node::InlineNode, the default).
     bool inproc_threaded = false;
+    bool enable_fd = false;  // CAN: CAN FD frames on the bench's socket (protocol: fd; the interface needs MTU 72)
     std::vector<std::string> spawn_args;  // CAN: the program to start; empty = external (nothing started)
     // The started program creates `iface` (the emulated board's SLCAN link):
     // it is started first, and the interface is opened once it is up.

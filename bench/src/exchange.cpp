@@ -1,3 +1,4 @@
+#include "hilbench/can_protocol/container.hpp"
 #include "exchange.hpp"
 
 #include <algorithm>
@@ -74,17 +75,32 @@ bool AnswerCollector::collect(const StepRequest& req, plant::RotorVec& esc_cmd, 
             error = "receive failed on " + bus_.name() + ": " + bus_.last_error();
             return false;
         }
-        can::Message msg;
-        const can::CodecStatus cs = can::decode(f, msg);
-        if (cs == can::CodecStatus::kNotOurFrame) {
-            rec_.foreign_rx++;
-            continue;
+        // protocol: fd: one CAN FD container holds the controller's whole
+        // answer; its PDUs are checked one by one as classic frames are.
+        can::Frame pdus[can::kContainerSlots];
+        std::size_t n = 1;
+        const can::Frame* frames = &f;
+        if (can::is_container(f)) {
+            const can::CodecStatus us = can::unpack_container(f, pdus, can::kContainerSlots, n);
+            if (us != can::CodecStatus::kOk) {
+                rec_.codec_errors.count(us);
+                continue;
+            }
+            frames = pdus;
         }
-        if (cs != can::CodecStatus::kOk) {
-            rec_.codec_errors.count(cs);
-            continue;
+        for (std::size_t i = 0; i < n && !a.restarted; ++i) {
+            can::Message msg;
+            const can::CodecStatus cs = can::decode(frames[i], msg);
+            if (cs == can::CodecStatus::kNotOurFrame) {
+                rec_.foreign_rx++;
+                continue;
+            }
+            if (cs != can::CodecStatus::kOk) {
+                rec_.codec_errors.count(cs);
+                continue;
+            }
+            on_message(req, msg, m, esc_cmd, a);
         }
-        on_message(req, msg, m, esc_cmd, a);
         if (a.restarted) break;
     }
     return true;

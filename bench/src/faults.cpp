@@ -1,3 +1,4 @@
+#include "hilbench/can_protocol/container.hpp"
 #include "faults.hpp"
 
 #include <algorithm>
@@ -140,13 +141,39 @@ bool FaultInjector::take_sync_lost() {
 
 void FaultInjector::note_loss(const can::Frame& original, bool to_controller, bool still_decodes) {
     if (still_decodes) return;  // a corruption the CRC missed: the frame still arrives as a (wrong) message
-    can::Message m;
-    if (can::decode(original, m) != can::CodecStatus::kOk) return;  // not a protocol frame: nothing waits for it
-    if (to_controller) {
-        if (m.msg == can::Msg::kBenchSync) sync_lost_ = true;
-    } else {
-        rx_losses_.push_back({m.msg, m.counter});
+    // A CAN FD container lost (or refused by its CRC) loses every PDU in it.
+    can::Frame pdus[can::kContainerSlots];
+    std::size_t n = 1;
+    const can::Frame* frames = &original;
+    if (can::is_container(original)) {
+        if (can::unpack_container(original, pdus, can::kContainerSlots, n) != can::CodecStatus::kOk) return;
+        frames = pdus;
     }
+    for (std::size_t i = 0; i < n; ++i) {
+        can::Message m;
+        if (can::decode(frames[i], m) != can::CodecStatus::kOk) continue;  // not a protocol frame: nothing waits for it
+        if (to_controller) {
+            if (m.msg == can::Msg::kBenchSync) sync_lost_ = true;
+        } else {
+            rx_losses_.push_back({m.msg, m.counter});
+        }
+    }
+}
+
+bool FaultInjector::still_decodes(const can::Frame& f) {
+    // A corrupted container arrives only if its own CRC and every PDU's pass.
+    can::Frame pdus[can::kContainerSlots];
+    std::size_t n = 1;
+    const can::Frame* frames = &f;
+    if (can::is_container(f)) {
+        if (can::unpack_container(f, pdus, can::kContainerSlots, n) != can::CodecStatus::kOk) return false;
+        frames = pdus;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        can::Message m;
+        if (can::decode(frames[i], m) != can::CodecStatus::kOk) return false;
+    }
+    return true;
 }
 
 can::TransportStatus FaultInjector::send(const can::Frame& in) {
@@ -160,7 +187,7 @@ can::TransportStatus FaultInjector::send(const can::Frame& in) {
     }
     if (corrupted != corrupted_before) {
         can::Message m;
-        note_loss(in, true, can::decode(f, m) == can::CodecStatus::kOk);
+        note_loss(in, true, still_decodes(f));
     }
     if (v.hold && !tx_held_) {
         tx_held_ = f;  // the next frame overtakes it
@@ -243,7 +270,7 @@ can::TransportStatus FaultInjector::receive(can::Frame& f, can::RxMeta& m, std::
         }
         if (corrupted != corrupted_before) {
             can::Message seen;
-            note_loss(original, false, can::decode(f, seen) == can::CodecStatus::kOk);
+            note_loss(original, false, still_decodes(f));
         }
         if (v.delay_s > 0 || !rx_delayed_.empty()) {
             rx_delayed_.push_back({f, m, Clock::now() + std::chrono::nanoseconds(static_cast<long long>(v.delay_s * 1e9))});

@@ -89,6 +89,8 @@ private:
     std::optional<std::pair<can::Frame, can::RxMeta>> rx_held_;
     std::vector<Loss> rx_losses_;
     bool sync_lost_ = false;
+    // The frame (or every PDU of its container) decodes as it arrived.
+    static bool still_decodes(const can::Frame& f);
     void note_loss(const can::Frame& original, bool to_controller, bool still_decodes);
 };
 

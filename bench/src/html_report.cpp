@@ -171,6 +171,13 @@ void bus_stats(std::ostringstream& h, const Summary& s) {
     }
     table_row(h, "latency p50 / p99 / p99.9 / max", num(m.latency_us.p50) + " / " + num(m.latency_us.p99) + " / " +
                                                           num(m.latency_us.p999) + " / " + num(m.latency_us.max) + " us");
+    if (!s.protocol.empty()) {
+        const auto& p = s.protocol;
+        table_row(h, "protocol", p.value("kind", "") + ", " + num(p.value("frames_per_period", 0.0)) + " frames per period");
+        table_row(h, "bus load (worst-case stuffing)",
+                  num(p.value("bus_load_percent", 0.0), 3) + " % at " + num(p.value("bitrate_bps", 0.0) / 1e6) + " Mbit/s" +
+                      (p.contains("data_bitrate_bps") ? " / " + num(p["data_bitrate_bps"].get<double>() / 1e6) + " Mbit/s data" : ""));
+    }
     h << "</table>\n";
     if (!s.link.empty()) {
         h << "<table id=\"link\">\n";

@@ -59,6 +59,7 @@ Summary Report::base_summary() const {
     j.warnings = rec_.warnings;
     j.link = link_;
     j.plant_solver = plant_solver_;
+    j.protocol = protocol_;
     return j;
 }
 

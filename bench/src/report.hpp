@@ -32,6 +32,7 @@ public:
     [[nodiscard]] nlohmann::json& link() { return link_; }
     // summary.json's "plant_solver" block (see Summary::plant_solver).
     [[nodiscard]] nlohmann::json& plant_solver() { return plant_solver_; }
+    [[nodiscard]] nlohmann::json& protocol() { return protocol_; }
     // Evaluates the checks and writes every output.
     Verdict finish(const std::string& early_stop_cause);
     // The run did not finish (interrupted, infrastructure): outputs say so.
@@ -48,6 +49,7 @@ private:
     CheckSet checks_;
     nlohmann::json link_ = nlohmann::json::object();
     nlohmann::json plant_solver_ = nlohmann::json::object();
+    nlohmann::json protocol_ = nlohmann::json::object();
 };
 
 }  // namespace hilbench::bench

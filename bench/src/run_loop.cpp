@@ -1,3 +1,4 @@
+#include "hilbench/can_protocol/container.hpp"
 #include "run_loop.hpp"
 
 #include <algorithm>
@@ -145,6 +146,28 @@ bool RunLoop::send_sensor_set(StepRequest& req, const plant::Measurement& meas, 
     }
     enc[3] = can::encode(can::BenchSync{req.step, run_mode_, std::clamp(ref.throttle, 0.0, 1.0)}, frames[3]);
     req.t_send_ns = clock::realtime_ns();  // latency is measured from here
+    if (s_.protocol == Scenario::Protocol::kFd) {
+        // One CAN FD container for the whole set, SYNC in its last slot.
+        can::Frame ok[4];
+        std::size_t n = 0;
+        for (int i = 0; i < 4; ++i) {
+            if (enc[i] != can::CodecStatus::kOk) {
+                rec_.on_unencodable(req.t_s);
+                continue;
+            }
+            ok[n++] = frames[i];
+        }
+        can::Frame fd;
+        if (can::pack_container(can::kBenchContainerId, ok, n, fd) != can::CodecStatus::kOk) {
+            cause_ = "internal: the sensor set did not fit its CAN FD container at t = " + std::to_string(req.t_s) + " s";
+            return false;
+        }
+        if (bus_.send(fd) != can::TransportStatus::kOk) {
+            cause_ = "send failed on " + bus_.name() + ": " + bus_.last_error() + " at t = " + std::to_string(req.t_s) + " s";
+            return false;
+        }
+        return true;
+    }
     for (int i = 0; i < 4; ++i) {
         if (enc[i] != can::CodecStatus::kOk) {
             rec_.on_unencodable(req.t_s);
@@ -338,6 +361,24 @@ void RunLoop::finish() {
             {"steps_per_period", static_cast<double>(t.steps) / periods},
             {"rhs_evals_per_period", static_cast<double>(t.rhs_evals) / periods},
         };
+    }
+    {
+        const bool fd = s_.protocol == Scenario::Protocol::kFd;
+        const double sim_s = static_cast<double>(periods_stepped_) * s_.dt_s;
+        const double wire_s = logged_.wire_seconds(s_.bitrate_bps, s_.data_bitrate_bps);
+        const double frames = static_cast<double>(logged_.frames_tx() + logged_.frames_rx());
+        nlohmann::json p = {
+            {"kind", fd ? "fd" : "classic"},
+            {"bitrate_bps", s_.bitrate_bps},
+            {"frames", logged_.frames_tx() + logged_.frames_rx()},
+            {"fd_frames", logged_.fd_frames()},
+            {"frames_per_period", periods_stepped_ > 0 ? frames / static_cast<double>(periods_stepped_) : 0.0},
+            {"wire_s", wire_s},
+            {"bus_load_percent", sim_s > 0 ? 100.0 * wire_s / sim_s : 0.0},
+            {"stuffing", "worst case"},
+        };
+        if (fd) p["data_bitrate_bps"] = s_.data_bitrate_bps;
+        report_.protocol() = p;
     }
     if (rec_.controller_restarts > 0) {
         std::string w = "the controller restarted " + std::to_string(rec_.controller_restarts) + " time(s)";

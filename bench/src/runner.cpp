@@ -93,9 +93,10 @@ HostConfig host_config(const Scenario& s, const RunOptions& o, const Inputs& in)
     c.iface = o.iface;
     c.gains = &in.gains;
     c.inproc_threaded = o.inproc_threaded;
+    c.enable_fd = s.protocol == Scenario::Protocol::kFd;
     if (o.iface != "virtual" && o.controller == "spawn") {
         c.spawn_args = {o.node_exe, "--iface", o.node_iface.empty() ? o.iface : o.node_iface, "--gains", s.gains_path,
-                        "--mode", "lockstep",
+                        "--mode", "lockstep", "--protocol", s.protocol == Scenario::Protocol::kFd ? "fd" : "classic",
                         "--exit-with-parent", std::to_string(::getpid())};
     }
     if (o.controller == "firmware") {
@@ -121,6 +122,12 @@ RunResult refused(int exit_code, const std::string& why) {
 RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic<bool>& stop) {
     Inputs in;
     std::string err = load_inputs(s, in);
+    if (err.empty() && s.protocol == Scenario::Protocol::kFd && o.controller == "firmware") {
+        // The firmware's binding and containers build for the board, but its
+        // link is SLCAN, which carries classic frames only.
+        err = s.path + ": protocol: fd is not available with --controller firmware (the emulated board's SLCAN link "
+              "carries classic CAN frames only)";
+    }
     if (err.empty()) out_dir_free(o.out_dir, err);
     if (!err.empty()) return refused(2, err);
     // The interface is opened (and the node started) before anything is

@@ -490,7 +490,7 @@ Scenario load_scenario(const std::string& path) {
                                        "control_period_s", "answer_timeout_s", "silence_limit_periods", "references",
                                        "disturbances", "faults", "sensors", "can_faults", "checks", "control",
                                        "autotune", "on_missing_answer", "silence_timeout_s", "metrics_window_s",
-                                       nullptr};
+                                       "protocol", "bitrate_bps", "data_bitrate_bps", nullptr};
     reject_unknown_keys(root, keys, path, "the scenario");
     Scenario s;
     s.path = path;
@@ -511,6 +511,15 @@ Scenario load_scenario(const std::string& path) {
     if (mode == "lockstep") s.mode = Scenario::Mode::kLockstep;
     else if (mode == "realtime") s.mode = Scenario::Mode::kRealtime;
     else throw error_at(root["mode"], path, "mode", "expected lockstep or realtime");
+    const std::string protocol = config::read_string(root, "protocol", "classic", false, path);
+    if (protocol == "classic") s.protocol = Scenario::Protocol::kClassic;
+    else if (protocol == "fd") s.protocol = Scenario::Protocol::kFd;
+    else throw error_at(root["protocol"], path, "protocol", "expected classic or fd");
+    s.bitrate_bps = read_number(root, NumberSpec{"bitrate_bps", "bit/s", 1e4, 1e6, false, 1e6}, path);
+    s.data_bitrate_bps = read_number(root, NumberSpec{"data_bitrate_bps", "bit/s", 1e5, 1.2e7, false, 5e6}, path);
+    if (root["data_bitrate_bps"] && s.protocol != Scenario::Protocol::kFd) {
+        throw error_at(root["data_bitrate_bps"], path, "data_bitrate_bps", "only with protocol: fd (the CAN FD data phase)");
+    }
     const std::string control = config::read_string(root, "control", "attitude", false, path);
     if (control == "attitude") s.control = Scenario::Control::kAttitude;
     else if (control == "rate") s.control = Scenario::Control::kRate;

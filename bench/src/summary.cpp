@@ -182,6 +182,7 @@ json summary_json(const Summary& s) {
     if (!s.plots_note.empty()) j["plots_note"] = s.plots_note;
     if (!s.link.empty()) j["link"] = s.link;
     if (!s.plant_solver.empty()) j["plant_solver"] = s.plant_solver;
+    if (!s.protocol.empty()) j["protocol"] = s.protocol;
     return j;
 }
 
@@ -214,6 +215,7 @@ Summary summary_from(const json& j) {
     s.plots_note = j.value("plots_note", "");
     s.link = j.value("link", json::object());
     s.plant_solver = j.value("plant_solver", json::object());
+    s.protocol = j.value("protocol", json::object());
     return s;
 }
 

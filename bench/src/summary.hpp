@@ -93,6 +93,11 @@ struct Summary {
     // steps, right-hand-side evaluations, error-test failures and restarts
     // (totals and per period). Written as built.
     nlohmann::json plant_solver = nlohmann::json::object();
+    // The protocol on the bus and the load it made: classic or fd, frames per
+    // period, the bit rates it is computed at, the frames' time on the wire
+    // (worst-case stuffing, every frame sent and received, foreign ones
+    // included) and that as a fraction of the simulated time. Written as built.
+    nlohmann::json protocol = nlohmann::json::object();
 };
 
 // summary.json's content (what write_summary writes).

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "hilbench/can_protocol/bus_load.hpp"
 #include "hilbench/common/clock.hpp"
 
 namespace hilbench::can {
@@ -262,11 +263,44 @@ LogReadResult read_candump_log(const std::string& path) {
     return r;
 }
 
+void LoggedTransport::count(const Frame& f) {
+    const std::size_t n = f.len > kFdMaxLen ? kFdMaxLen : f.len;
+    if (f.fd) {
+        ++fd_by_len_[n];
+    } else if (f.extended) {
+        ++classic_ext_by_len_[n];
+    } else {
+        ++classic_by_len_[n];
+    }
+}
+
+std::uint64_t LoggedTransport::fd_frames() const {
+    std::uint64_t n = 0;
+    for (const auto c : fd_by_len_) n += c;
+    return n;
+}
+
+double LoggedTransport::wire_seconds(double nominal_bps, double data_bps) const {
+    double s = 0;
+    for (std::size_t len = 0; len <= kFdMaxLen; ++len) {
+        const auto l = static_cast<std::uint8_t>(len);
+        if (classic_by_len_[len] != 0 && len <= kClassicMaxLen) {
+            s += static_cast<double>(classic_by_len_[len]) * classic_frame_bits(l, false, true) / nominal_bps;
+        }
+        if (classic_ext_by_len_[len] != 0 && len <= kClassicMaxLen) {
+            s += static_cast<double>(classic_ext_by_len_[len]) * classic_frame_bits(l, true, true) / nominal_bps;
+        }
+        if (fd_by_len_[len] != 0) s += static_cast<double>(fd_by_len_[len]) * fd_frame_seconds(l, nominal_bps, data_bps);
+    }
+    return s;
+}
+
 TransportStatus LoggedTransport::send(const Frame& frame) {
     const std::int64_t t = realtime_us();
     const TransportStatus st = inner_.send(frame);
     if (st == TransportStatus::kOk) {
         ++tx_;
+        count(frame);
         log_ok_ = log_.write(LogEntry{t, inner_.name(), frame, false}) && log_ok_;
     }
     return st;
@@ -277,6 +311,7 @@ TransportStatus LoggedTransport::receive(Frame& frame, RxMeta& meta, std::chrono
     const std::int64_t t = meta.timestamp_ns > 0 ? meta.timestamp_ns / 1000 : realtime_us();
     if (st == TransportStatus::kOk) {
         ++rx_;
+        count(frame);
         log_ok_ = log_.write(LogEntry{t, inner_.name(), frame, false}) && log_ok_;
     } else if (st == TransportStatus::kErrorFrame) {
         ++err_;

@@ -258,6 +258,9 @@ TransportStatus SocketCan::send(const Frame& f) {
     canfd_frame out{};
     out.can_id = f.id | (f.extended ? CAN_EFF_FLAG : 0u);
     out.len = f.len;
+    // FD frames go with bit-rate switching: the data phase at the data rate
+    // (what bus.log's "##1" says, and what the bus-load figures assume).
+    if (fd_frame) out.flags = CANFD_BRS;
     std::memcpy(out.data, f.data.data(), f.len);
     const std::size_t size = fd_frame ? CANFD_MTU : CAN_MTU;
     std::int64_t waited_since_ns = -1;

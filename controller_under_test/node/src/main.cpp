@@ -34,6 +34,12 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"lockstep", "free"}))
         ->capture_default_str();
     app.add_option("--max-steps", max_steps, "stop after this many replies (default: run until signalled)");
+    std::string protocol = "classic";
+    app.add_option("--protocol", protocol,
+                   "classic, or fd: CAN FD frames enabled on the socket (the interface needs MTU 72); the node then "
+                   "answers CAN FD containers with containers")
+        ->check(CLI::IsMember({"classic", "fd"}))
+        ->capture_default_str();
     std::string params_out;
     app.add_option("--write-params", params_out,
                    "write the gains as a firmware parameter image (controller_binding/params.hpp) to FILE and exit");
@@ -70,6 +76,7 @@ int main(int argc, char** argv) {
     hilbench::can::SocketCanOptions o;
     o.interface_name = iface;
     o.filters = {{can::kBenchIdBase, can::kIdGroupMask}};  // 0x100-0x107: the bench's frames only
+    o.enable_fd = protocol == "fd";
     hilbench::can::TransportStatus st{};
     std::string err;
     auto sock = hilbench::can::SocketCan::open(o, st, err);
@@ -112,6 +119,13 @@ int main(int argc, char** argv) {
     for (int code = 2; code < hilbench::binding::kCodecStatusCount; ++code) {
         if (s.errors[code] > 0) {
             std::fprintf(stderr, ", %s %llu", can::to_string(static_cast<can::CodecStatus>(code)), n(s.errors[code]));
+        }
+    }
+    if (s.fd_containers_rx > 0) std::fprintf(stderr, ", CAN FD containers %llu", n(s.fd_containers_rx));
+    for (int code = 2; code < hilbench::binding::kCodecStatusCount; ++code) {
+        if (s.container_errors[code] > 0) {
+            std::fprintf(stderr, ", containers refused (%s) %llu", can::to_string(static_cast<can::CodecStatus>(code)),
+                         n(s.container_errors[code]));
         }
     }
     const auto& t = sock->tx_stats();

@@ -1,3 +1,4 @@
+#include "hilbench/can_protocol/container.hpp"
 #include "hilbench/controller_node/node.hpp"
 
 #include <time.h>
@@ -32,15 +33,41 @@ NodeStats ControllerNode::stats() const {
     }
     s.stale_steps = b.stale_steps;
     s.send_failures = send_failures_;
+    s.fd_containers_rx = fd_rx_;
+    for (int i = 0; i < binding::kCodecStatusCount; ++i) {
+        s.container_errors[i] = container_errors_[i];
+    }
     return s;
 }
 
-bool ControllerNode::on_frame(const Frame& f, std::int64_t now_ns) {
+bool ControllerNode::on_pdu(const Frame& f, std::int64_t now_ns) {
     if (!b_.on_frame(f, now_ns)) {
         return false;
     }
     last_sync_ns_ = now_ns;
     return true;
+}
+
+bool ControllerNode::on_frame(const Frame& f, std::int64_t now_ns) {
+    if (!can::is_container(f)) {
+        return on_pdu(f, now_ns);
+    }
+    // A CAN FD container: its PDUs in slot order, SYNC last, each checked by
+    // the binding exactly as a classic frame would be.
+    Frame pdus[can::kContainerSlots];
+    std::size_t n = 0;
+    const can::CodecStatus st = can::unpack_container(f, pdus, can::kContainerSlots, n);
+    if (st != can::CodecStatus::kOk) {
+        ++container_errors_[static_cast<int>(st)];
+        return false;
+    }
+    fd_ = true;
+    ++fd_rx_;
+    bool sync = false;
+    for (std::size_t i = 0; i < n; ++i) {
+        sync = on_pdu(pdus[i], now_ns) || sync;
+    }
+    return sync;
 }
 
 bool ControllerNode::step_lockstep(const Frame& f, std::int64_t now_ns, can::Transport& bus) {
@@ -50,6 +77,20 @@ bool ControllerNode::step_lockstep(const Frame& f, std::int64_t now_ns, can::Tra
 }
 
 bool ControllerNode::send_all(can::Transport& bus, const Frame* f, int n) {
+    if (fd_ && n > 1) {
+        Frame c;
+        if (can::pack_container(can::kControllerContainerId, f, static_cast<std::size_t>(n), c) != can::CodecStatus::kOk) {
+            error_ = "internal: a reply did not fit its CAN FD container";
+            return false;
+        }
+        if (bus.send(c) != TransportStatus::kOk) {
+            ++send_failures_;
+            error_ = "send failed";
+            return false;
+        }
+        ++frames_tx_;
+        return true;
+    }
     for (int i = 0; i < n; ++i) {
         if (bus.send(f[i]) != TransportStatus::kOk) {
             ++send_failures_;

@@ -84,6 +84,13 @@ struct Scenario {
     std::string controller_kind;  // smc_dob_pid | cascade_pid (node::kind_name of the gains file's kind)
     std::string gains_path;
     enum class Mode { kLockstep, kRealtime } mode = Mode::kLockstep;
+    // classic: 8 classic frames per period (hilbench.dbc); fd: 2 CAN FD
+    // frames, each a container of one direction's PDUs (hilbench_fd.dbc,
+    // can_protocol/container.hpp). The bit rates are what summary.json's bus
+    // load is computed at (the bench does not set the adapter's bit timing).
+    enum class Protocol { kClassic, kFd } protocol = Protocol::kClassic;
+    double bitrate_bps = 1e6;       // nominal (arbitration) bit rate, bit/s
+    double data_bitrate_bps = 5e6;  // CAN FD data phase, bit/s
     // What the controller is asked to do: attitude (outer + inner loop),
     // rate (inner loop alone on roll_rate/pitch_rate/yaw_rate references),
     // relay_autotune (the relay test of section 3.2 on roll).

@@ -6,6 +6,7 @@
 // Standard IDs are 3 hex digits, extended IDs 8; CAN FD frames use
 // ID##<flags>DATA with one hex digit of flags (bit 0 = BRS, bit 1 = ESI);
 // error frames carry CAN_ERR_FLAG (0x20000000) in an 8-digit ID.
+#include <array>
 #include <cstdint>
 #include <cstdio>
 #include <memory>
@@ -78,11 +79,19 @@ public:
     [[nodiscard]] std::uint64_t frames_rx() const { return rx_; }
     [[nodiscard]] std::uint64_t error_frames() const { return err_; }
     [[nodiscard]] bool log_ok() const { return log_ok_; }
+    // Time on the wire of every frame sent and received, seconds, at these
+    // bit rates (data_bps: the CAN FD data phase, bit-rate switching), with
+    // worst-case bit stuffing (bus_load.hpp). The bus load of a run is this
+    // over the simulated time.
+    [[nodiscard]] double wire_seconds(double nominal_bps, double data_bps) const;
+    [[nodiscard]] std::uint64_t fd_frames() const;
 
 private:
+    void count(const Frame& f);
     Transport& inner_;
     CandumpWriter& log_;
     std::uint64_t tx_ = 0, rx_ = 0, err_ = 0;
+    std::array<std::uint64_t, kFdMaxLen + 1> classic_by_len_{}, classic_ext_by_len_{}, fd_by_len_{};
     bool log_ok_ = true;
 };
 

@@ -27,6 +27,8 @@ struct NodeStats {
     std::uint64_t errors[binding::kCodecStatusCount] = {};  // per CodecStatus code
     std::uint64_t stale_steps = 0;    // steps answered without a complete, fresh sensor set
     std::uint64_t send_failures = 0;
+    std::uint64_t fd_containers_rx = 0;  // CAN FD containers received (protocol: fd)
+    std::uint64_t container_errors[binding::kCodecStatusCount] = {};  // containers refused, per CodecStatus code
 };
 
 // The Linux side of the binding: transport, clock and run loops. Everything
@@ -62,6 +64,7 @@ public:
 
 private:
     bool send_all(can::Transport& bus, const can::Frame* f, int n);
+    bool on_pdu(const can::Frame& f, std::int64_t now_ns);
 
     GainsFile g_;
     binding::Binding b_;
@@ -71,6 +74,11 @@ private:
     std::uint64_t send_failures_ = 0;
     const char* error_ = "";
     bool report_compute_time_ = false;
+    // protocol: fd. The node answers in the form it is asked: once a CAN FD
+    // container has arrived, each reply goes out as one container too.
+    bool fd_ = false;
+    std::uint64_t fd_rx_ = 0;
+    std::uint64_t container_errors_[binding::kCodecStatusCount] = {};
 };
 
 }  // namespace hilbench::node
