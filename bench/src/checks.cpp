@@ -241,6 +241,10 @@ std::vector<CheckOutcome> CheckSet::finish(const RunRecord& r) const {
                 o.unit = c.kind == Check::Kind::kMotorRipple ? "ESC units" : "fraction";
                 if (x.n == 0) o.detail = "no samples in the window";
                 break;
+            case Check::Kind::kBusLoad:
+                o.value = r.bus_load_percent;
+                o.unit = "percent";
+                break;
         }
         // A check passes when it could be evaluated (no detail) and its value
         // is within its bound: at most `max`, or at least `min`.

@@ -378,6 +378,7 @@ void RunLoop::finish() {
             {"stuffing", "worst case"},
         };
         if (fd) p["data_bitrate_bps"] = s_.data_bitrate_bps;
+        rec_.bus_load_percent = p["bus_load_percent"].get<double>();
         report_.protocol() = p;
     }
     if (rec_.controller_restarts > 0) {

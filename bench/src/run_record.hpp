@@ -116,6 +116,9 @@ inline constexpr std::size_t kLatencyBins = std::size(kLatencyEdgesUs);
 
 // What one run measured, in memory that does not grow with its length.
 struct RunRecord {
+    // Frames' time on the wire over the simulated time, percent (worst-case
+    // stuffing; set at the end of the run: summary.json protocol block).
+    double bus_load_percent = 0;
     RowStats rows;
 
     // Loop counters.

@@ -304,6 +304,7 @@ void read_kind_and_bound(const YAML::Node& c, const std::string& file, Check& ch
         {"autotune_delay", Check::Kind::kAutotuneDelay, "s", 10},
         {"motor_ripple", Check::Kind::kMotorRipple, "ESC units", 1},
         {"motor_band_edge_fraction", Check::Kind::kMotorBandEdge, "", 1},
+        {"bus_load", Check::Kind::kBusLoad, "percent", 1e4},
     };
     const std::string kind = config::read_string(c, "kind", "", true, file);
     for (const auto& k : kinds) {
@@ -317,7 +318,7 @@ void read_kind_and_bound(const YAML::Node& c, const std::string& file, Check& ch
     throw error_at(c["kind"], file, "kind",
                    "expected motor_limit, mse, max_abs_error, overshoot, settling_time, steady_state_error, "
                    "deadline_misses, consecutive_lost, latency_p99, latency_p50, fault_detected, autotune_completed, "
-                   "autotune_kp, autotune_delay, motor_ripple or motor_band_edge_fraction");
+                   "autotune_kp, autotune_delay, motor_ripple, motor_band_edge_fraction or bus_load");
 }
 
 void read_window(const YAML::Node& w, const std::string& file, const Scenario& s, Check& ch) {

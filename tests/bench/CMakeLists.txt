@@ -190,3 +190,14 @@ set_tests_properties(bench_sja1000_adapters_vcan PROPERTIES LABELS vcan TIMEOUT 
 add_test(NAME bench_report_browser_virtual COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_test.sh
   $<TARGET_FILE:hilbench> ${SC}/faults/corrupt_bits.yaml ${SC}/paper/table3_k1_seeds.yaml)
 set_tests_properties(bench_report_browser_virtual PROPERTIES TIMEOUT 180)
+
+# protocol: fd (issue #17): the 1 kHz scenario in CAN FD containers, in
+# process and over a real vcan0 (MTU 72) in lockstep and realtime, with its
+# bus load in summary.json; the classic counterpart must fail its bus-load
+# check.
+add_test(NAME bench_fd_virtual COMMAND bash ${ACCEPT} fd $<TARGET_FILE:hilbench> virtual
+  ${SC}/fd/attitude_steps_1khz_fd.yaml ${SC}/fd/attitude_steps_1khz_classic.yaml)
+add_test(NAME bench_fd_vcan COMMAND bash ${ACCEPT} fd $<TARGET_FILE:hilbench> vcan0
+  ${SC}/fd/attitude_steps_1khz_fd.yaml ${SC}/fd/attitude_steps_1khz_classic.yaml)
+set_tests_properties(bench_fd_virtual PROPERTIES TIMEOUT 120)
+set_tests_properties(bench_fd_vcan PROPERTIES LABELS vcan TIMEOUT 300 RESOURCE_LOCK vcan0)

@@ -5,6 +5,7 @@
 #   acceptance.sh rerun HILBENCH IFACE SCENARIO        two lockstep runs: identical signals.csv and bus.log payloads
 #   acceptance.sh killed HILBENCH NODE IFACE SCENARIO GAINS  the controller SIGKILLed mid-run: detected, exit 1, outputs kept
 #   acceptance.sh signal HILBENCH IFACE SIGNAL SCENARIO  the bench gets SIGINT/SIGTERM mid-run: exit 1, incomplete, nothing lost
+#   acceptance.sh fd HILBENCH IFACE FD_SCENARIO CLASSIC_SCENARIO  CAN FD containers in lockstep and realtime: 2 FD frames a period, python-can reads them, bus load < 70 %; the classic counterpart's bus-load check fails
 #   acceptance.sh bench-killed HILBENCH IFACE SCENARIO   the bench SIGKILLed mid-run: outputs intact to the last period, incomplete
 #   acceptance.sh sweep HILBENCH IFACES WORKERS RUNS SWEEP  a sweep: exit 0, RUNS rows, every run's summary agrees with the CSV
 #   acceptance.sh sweep-bad HILBENCH SWEEP               a bad sweep file: exit 2 with file:line:column, nothing run
@@ -581,6 +582,55 @@ inproc-paths)
     d2=$(json "$work/threaded/summary.json" "d['link']['driver']")
     [[ $d1 == "in-process, inline" && $d2 == "in-process, node thread" ]] && ok "summary.json names the path ($d1 / $d2)" \
         || bad "link.driver: '$d1' / '$d2'"
+    ;;
+fd)
+    # protocol: fd (issue #17): every period is one CAN FD container each way.
+    exe=$1 iface=$2 sc=$3 classic=$4
+    # Realtime at 1 kHz on a shared (or emulated) machine misses deadlines
+    # as the machine allows: the realtime run asserts the mechanism, so its
+    # copy leaves out the timing checks (every step answered, no lost
+    # answers); the lockstep run keeps them.
+    dir=$(cd "$(dirname "$sc")" && pwd)
+    sed -e '/kind: deadline_misses/d' -e '/kind: consecutive_lost/d' -e "s#\.\./\.\./#$dir/../../#g" "$sc" >"$work/fd_rt.yaml"
+    for mode in lockstep realtime; do
+        out=$work/fd_$mode
+        run_sc=$sc; [[ $mode == realtime ]] && run_sc=$work/fd_rt.yaml
+        "$exe" run "$run_sc" --iface "$iface" --mode "$mode" --out "$out" --quiet --no-plots >"$work/fd_$mode.txt" 2>&1
+        rc=$?
+        if [[ $rc == 0 ]]; then ok "fd $mode on $iface: exit 0 ($(grep -o 'MSE roll/pitch/attitude: [^;]*' "$work/fd_$mode.txt"))"
+        else bad "fd $mode on $iface: exit $rc"; sed 's/^/     /' "$work/fd_$mode.txt"; continue; fi
+        nothing_lost "$out" "fd $mode"
+        if "$py" - "$out" "$mode" <<'PY'
+import json, sys, can
+out, mode = sys.argv[1], sys.argv[2]
+p = json.load(open(out + "/summary.json"))["protocol"]
+m = json.load(open(out + "/summary.json"))["metrics"]
+assert p["kind"] == "fd", p
+assert p["fd_frames"] == p["frames"] == m["frames_tx"] + m["frames_rx"], p
+frames = list(can.CanutilsLogReader(out + "/bus.log"))
+fd = [f for f in frames if f.is_fd and f.bitrate_switch and f.dlc == 48]
+assert len(fd) == len(frames) == p["frames"], (len(fd), len(frames))
+ids = {f.arbitration_id for f in frames}
+assert ids == {0x107, 0x117}, sorted(hex(i) for i in ids)
+# Lockstep: exactly one container each way per period. Realtime: the same on
+# an idle bus; allow for nothing more than the frames the summary counted.
+if mode == "lockstep":
+    assert abs(p["frames_per_period"] - 2.0) < 1e-9, p
+assert p["bus_load_percent"] < 70, p
+print(f"{len(frames)} CAN FD frames (BRS, 48 bytes) read by python-can, {p['frames_per_period']:.3f} a period, "
+      f"bus load {p['bus_load_percent']:.1f} % at {p['bitrate_bps']/1e6:g}/{p['data_bitrate_bps']/1e6:g} Mbit/s")
+PY
+        then ok "fd $mode: containers on the wire and the bus load in summary.json"
+        else bad "fd $mode: protocol block or bus.log wrong"; fi
+    done
+    out=$work/classic
+    "$exe" run "$classic" --iface "$iface" --out "$out" --quiet --no-plots >"$work/classic.txt" 2>&1
+    rc=$?
+    load=$(json "$out/summary.json" "round(d['protocol']['bus_load_percent'], 1)" 2>/dev/null)
+    if [[ $rc == 1 ]] && grep -q "check 'bus load under 70 %' failed" "$work/classic.txt"; then
+        ok "classic at 1 kHz: the bus-load check fails as it must ($load % of 1 Mbit/s)"
+    else bad "classic at 1 kHz: exit $rc, bus load '$load' (expected the bus-load check to fail)"; fi
+    [[ $iface != virtual ]] && proof BenchFd.containers "$iface"
     ;;
 firmware)
     # Float (firmware, emulated STM32F405) against double (the Linux node's

@@ -61,6 +61,7 @@ struct Check {
         kAutotuneDelay,      // the identified delay d (eq. 22), s
         kMotorRipple,        // RMS of the period-to-period motor command change over the window, ESC units
         kMotorBandEdge,      // fraction of motor samples at the mixer's band edges over the window
+        kBusLoad,            // the run's bus load, percent (summary.json protocol.bus_load_percent)
     } kind;
     std::string name;
     // The signal a check reads. kAttitude is roll and pitch together.
