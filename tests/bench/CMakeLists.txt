@@ -196,8 +196,8 @@ set_tests_properties(bench_report_browser_virtual PROPERTIES TIMEOUT 180)
 # bus load in summary.json; the classic counterpart must fail its bus-load
 # check.
 add_test(NAME bench_fd_virtual COMMAND bash ${ACCEPT} fd $<TARGET_FILE:hilbench> virtual
-  ${SC}/fd/attitude_steps_1khz_fd.yaml ${SC}/fd/attitude_steps_1khz_classic.yaml)
+  ${SC}/fd/attitude_steps_1khz_fd.yaml ${SC}/fd/attitude_steps_fd_rt.yaml ${SC}/fd/attitude_steps_1khz_classic.yaml)
 add_test(NAME bench_fd_vcan COMMAND bash ${ACCEPT} fd $<TARGET_FILE:hilbench> vcan0
-  ${SC}/fd/attitude_steps_1khz_fd.yaml ${SC}/fd/attitude_steps_1khz_classic.yaml)
+  ${SC}/fd/attitude_steps_1khz_fd.yaml ${SC}/fd/attitude_steps_fd_rt.yaml ${SC}/fd/attitude_steps_1khz_classic.yaml)
 set_tests_properties(bench_fd_virtual PROPERTIES TIMEOUT 120)
 set_tests_properties(bench_fd_vcan PROPERTIES LABELS vcan TIMEOUT 300 RESOURCE_LOCK vcan0)

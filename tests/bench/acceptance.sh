@@ -5,7 +5,7 @@
 #   acceptance.sh rerun HILBENCH IFACE SCENARIO        two lockstep runs: identical signals.csv and bus.log payloads
 #   acceptance.sh killed HILBENCH NODE IFACE SCENARIO GAINS  the controller SIGKILLed mid-run: detected, exit 1, outputs kept
 #   acceptance.sh signal HILBENCH IFACE SIGNAL SCENARIO  the bench gets SIGINT/SIGTERM mid-run: exit 1, incomplete, nothing lost
-#   acceptance.sh fd HILBENCH IFACE FD_SCENARIO CLASSIC_SCENARIO  CAN FD containers in lockstep and realtime: 2 FD frames a period, python-can reads them, bus load < 70 %; the classic counterpart's bus-load check fails
+#   acceptance.sh fd HILBENCH IFACE FD_SCENARIO RT_FD_SCENARIO CLASSIC_SCENARIO  CAN FD containers in lockstep and realtime: 2 FD frames a period, python-can reads them, bus load < 70 %; the classic counterpart's bus-load check fails
 #   acceptance.sh bench-killed HILBENCH IFACE SCENARIO   the bench SIGKILLed mid-run: outputs intact to the last period, incomplete
 #   acceptance.sh sweep HILBENCH IFACES WORKERS RUNS SWEEP  a sweep: exit 0, RUNS rows, every run's summary agrees with the CSV
 #   acceptance.sh sweep-bad HILBENCH SWEEP               a bad sweep file: exit 2 with file:line:column, nothing run
@@ -585,17 +585,14 @@ inproc-paths)
     ;;
 fd)
     # protocol: fd (issue #17): every period is one CAN FD container each way.
-    exe=$1 iface=$2 sc=$3 classic=$4
-    # Realtime at 1 kHz on a shared (or emulated) machine misses deadlines
-    # as the machine allows: the realtime run asserts the mechanism, so its
-    # copy leaves out the timing checks (every step answered, no lost
-    # answers); the lockstep run keeps them.
-    dir=$(cd "$(dirname "$sc")" && pwd)
-    sed -e '/kind: deadline_misses/d' -e '/kind: consecutive_lost/d' -e "s#\.\./\.\./#$dir/../../#g" "$sc" >"$work/fd_rt.yaml"
+    exe=$1 iface=$2 sc=$3 rt=$4 classic=$5
+    # The lockstep run is the 1 kHz scenario with its timing checks; the
+    # realtime one a 125 Hz scenario without them (a realtime loop's timing
+    # is the machine's, not the protocol's: ./hil perf).
     for mode in lockstep realtime; do
         out=$work/fd_$mode
-        run_sc=$sc; [[ $mode == realtime ]] && run_sc=$work/fd_rt.yaml
-        "$exe" run "$run_sc" --iface "$iface" --mode "$mode" --out "$out" --quiet --no-plots >"$work/fd_$mode.txt" 2>&1
+        run_sc=$sc; [[ $mode == realtime ]] && run_sc=$rt
+        "$exe" run "$run_sc" --iface "$iface" --out "$out" --quiet --no-plots >"$work/fd_$mode.txt" 2>&1
         rc=$?
         if [[ $rc == 0 ]]; then ok "fd $mode on $iface: exit 0 ($(grep -o 'MSE roll/pitch/attitude: [^;]*' "$work/fd_$mode.txt"))"
         else bad "fd $mode on $iface: exit $rc"; sed 's/^/     /' "$work/fd_$mode.txt"; continue; fi
