@@ -25,7 +25,7 @@ flags=(-std=c++20 -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -Os
        -I"$root/controller_under_test/binding/include")
 srcs=("$root"/controller_under_test/core/src/*.cpp "$root"/controller_under_test/binding/src/*.cpp
       "$root"/can_protocol/src/crc8.cpp "$root"/can_protocol/src/codec.cpp "$root"/can_protocol/src/messages.cpp
-      "$root"/can_protocol/src/e2e.cpp "$root"/can_protocol/src/slcan.cpp
+      "$root"/can_protocol/src/e2e.cpp "$root"/can_protocol/src/slcan.cpp "$root"/can_protocol/src/container.cpp
       "$fw"/board/netduinoplus2/startup.cpp "$fw"/board/netduinoplus2/board.cpp "$fw"/main.cpp)
 objs=()
 pids=()

@@ -9,6 +9,7 @@
 // STATUS carries each update's compute time, measured with the core's cycle
 // counter; on the emulated board under QEMU's -icount that count is
 // deterministic, so lockstep runs stay reproducible with it.
+#include "hilbench/can_protocol/container.hpp"
 #include "board/board.hpp"
 #include "hilbench/controller_binding/binding.hpp"
 #include "hilbench/controller_binding/params.hpp"
@@ -16,6 +17,7 @@
 namespace {
 
 hilbench::binding::Binding g_binding;
+bool g_fd = false;  // a CAN FD container has arrived: answer in containers
 
 void send(const hilbench::can::Frame* f, int n) {
     for (int i = 0; i < n; ++i) {
@@ -93,7 +95,23 @@ int main() {
             continue;
         }
         const auto now_ns = static_cast<std::int64_t>(now * 1000000000ull / board::cpu_hz());
-        if (!g_binding.on_frame(f, now_ns)) {
+        // protocol: fd: a CAN FD container is unpacked into its PDUs (SYNC
+        // last) and the answer goes back as one container. The netduinoplus2
+        // board's SLCAN link carries classic frames only, so there this path
+        // waits for a board with an FDCAN peripheral; the code is the same.
+        bool sync = false;
+        if (hilbench::can::is_container(f)) {
+            hilbench::can::Frame pdus[hilbench::can::kContainerSlots];
+            std::size_t n = 0;
+            if (hilbench::can::unpack_container(f, pdus, hilbench::can::kContainerSlots, n) != hilbench::can::CodecStatus::kOk) {
+                continue;
+            }
+            g_fd = true;
+            for (std::size_t i = 0; i < n; ++i) sync = g_binding.on_frame(pdus[i], now_ns) || sync;
+        } else {
+            sync = g_binding.on_frame(f, now_ns);
+        }
+        if (!sync) {
             continue;
         }
         const bool fresh = g_binding.set_complete();
@@ -102,7 +120,13 @@ int main() {
         const std::uint64_t t1 = board::cycles();
         binding::Reply r;
         if (g_binding.encode_reply(to_us(t1 - t0), r)) {
-            send(r.frames, r.count);
+            hilbench::can::Frame c;
+            if (g_fd && hilbench::can::pack_container(hilbench::can::kControllerContainerId, r.frames,
+                                                       static_cast<std::size_t>(r.count), c) == hilbench::can::CodecStatus::kOk) {
+                send(&c, 1);
+            } else {
+                send(r.frames, r.count);
+            }
         }
     }
 }

@@ -21,8 +21,22 @@ for (const line of fs.readFileSync(vectorsPath, 'utf8').split('\n')) {
   if (!line.trim()) continue;
   const v = JSON.parse(line);
   const msg = byId.get(v.id);
+  if (v.data.length > 8 && (!msg || msg.dlc !== v.data.length)) {
+    // candied 2.2.0 reads a DBC message's DLC as one digit and builds only
+    // classic frames: it cannot represent a 48-byte CAN FD message. Exit 3
+    // says exactly that (run.sh reports it); if a later candied reads the
+    // container, the cross-check below runs on it instead.
+    console.log(`candied cannot read CAN FD message ${v.id} (${v.data.length} bytes): ` +
+                (msg ? `it parsed a DLC of ${msg.dlc}` : 'the message is missing from its parse of the DBC'));
+    process.exit(3);
+  }
   if (!msg) { failures.push(`id ${v.id}: not in the DBC as candied read it`); continue; }
-  const bound = can.decode(can.createFrame(v.id, v.data));
+  // candied's createFrame refuses payloads over 8 bytes (it builds classic
+  // frames); its decoder extracts bits from a payload of any length, so a
+  // CAN FD container (hilbench_fd.dbc) is handed to it as a frame object.
+  const frame = v.data.length > 8 ? { id: v.id, dlc: v.data.length, isExtended: false, payload: v.data }
+                                  : can.createFrame(v.id, v.data);
+  const bound = can.decode(frame);
   const names = Object.keys(v.values);
   if (bound.boundSignals.size !== names.length) {
     failures.push(`${msg.name}: candied sees ${bound.boundSignals.size} signals, the encoder wrote ${names.length}`);

@@ -16,3 +16,15 @@ if [[ $(cat "$work/node_modules/candied/package.json" 2>/dev/null | grep -o '"ve
 fi
 "$vectors_exe" 300 20261214 >"$work/vectors.jsonl"
 NODE_PATH=$work/node_modules node "$here/crosscheck.js" "$dbc" "$work/vectors.jsonl"
+# protocol: fd: the two CAN FD containers against hilbench_fd.dbc.
+# candied cannot represent CAN FD messages (exit 3, with the reason): then
+# the containers are covered by the golden-byte tests (container_test.cpp)
+# and python-can reading the FD log (acceptance.sh fd), and this says so.
+"$vectors_exe" 300 20261215 fd >"$work/vectors_fd.jsonl"
+rc=0
+NODE_PATH=$work/node_modules node "$here/crosscheck.js" "$(dirname "$dbc")/hilbench_fd.dbc" "$work/vectors_fd.jsonl" || rc=$?
+if [[ $rc == 3 ]]; then
+    echo "NOTE: hilbench_fd.dbc (CAN FD containers) is not cross-checked: candied@$version does not support CAN FD messages"
+elif [[ $rc != 0 ]]; then
+    exit "$rc"
+fi
