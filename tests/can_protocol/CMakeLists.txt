@@ -27,3 +27,9 @@ set_tests_properties(can_transport_vcan_tests PROPERTIES RESOURCE_LOCK vcan0)
 hilbench_gtest(can_transport_sja1000_tests SOURCES sja1000_adapter_test.cpp
   LIBS hilbench::can_transport hilbench_test_support LABELS vcan)
 set_tests_properties(can_transport_sja1000_tests PROPERTIES RESOURCE_LOCK "can0;can1")
+
+# hilbench_fd.dbc is generated from hilbench.dbc: it must be what the
+# generator makes of the DBC as it is now.
+add_test(NAME can_protocol_fd_dbc_generated
+  COMMAND bash -c "/usr/bin/python3 \"$0/tools/make_fd_dbc.py\" \"$0/hilbench.dbc\" | diff - \"$0/hilbench_fd.dbc\""
+          ${PROJECT_SOURCE_DIR}/can_protocol)
