@@ -77,30 +77,19 @@ bool AnswerCollector::collect(const StepRequest& req, plant::RotorVec& esc_cmd, 
         }
         // protocol: fd: one CAN FD container holds the controller's whole
         // answer; its PDUs are checked one by one as classic frames are.
-        can::Frame pdus[can::kContainerSlots];
-        std::size_t n = 1;
-        const can::Frame* frames = &f;
-        if (can::is_container(f)) {
-            const can::CodecStatus us = can::unpack_container(f, pdus, can::kContainerSlots, n);
-            if (us != can::CodecStatus::kOk) {
-                rec_.codec_errors.count(us);
-                continue;
-            }
-            frames = pdus;
-        }
-        for (std::size_t i = 0; i < n && !a.restarted; ++i) {
+        const can::CodecStatus us = can::for_each_pdu(f, [&](const can::Frame& pdu) {
+            if (a.restarted) return;
             can::Message msg;
-            const can::CodecStatus cs = can::decode(frames[i], msg);
+            const can::CodecStatus cs = can::decode(pdu, msg);
             if (cs == can::CodecStatus::kNotOurFrame) {
                 rec_.foreign_rx++;
-                continue;
-            }
-            if (cs != can::CodecStatus::kOk) {
+            } else if (cs != can::CodecStatus::kOk) {
                 rec_.codec_errors.count(cs);
-                continue;
+            } else {
+                on_message(req, msg, m, esc_cmd, a);
             }
-            on_message(req, msg, m, esc_cmd, a);
-        }
+        });
+        if (us != can::CodecStatus::kOk) rec_.codec_errors.count(us);
         if (a.restarted) break;
     }
     return true;

@@ -142,38 +142,25 @@ bool FaultInjector::take_sync_lost() {
 void FaultInjector::note_loss(const can::Frame& original, bool to_controller, bool still_decodes) {
     if (still_decodes) return;  // a corruption the CRC missed: the frame still arrives as a (wrong) message
     // A CAN FD container lost (or refused by its CRC) loses every PDU in it.
-    can::Frame pdus[can::kContainerSlots];
-    std::size_t n = 1;
-    const can::Frame* frames = &original;
-    if (can::is_container(original)) {
-        if (can::unpack_container(original, pdus, can::kContainerSlots, n) != can::CodecStatus::kOk) return;
-        frames = pdus;
-    }
-    for (std::size_t i = 0; i < n; ++i) {
+    (void)can::for_each_pdu(original, [&](const can::Frame& pdu) {
         can::Message m;
-        if (can::decode(frames[i], m) != can::CodecStatus::kOk) continue;  // not a protocol frame: nothing waits for it
+        if (can::decode(pdu, m) != can::CodecStatus::kOk) return;  // not a protocol frame: nothing waits for it
         if (to_controller) {
             if (m.msg == can::Msg::kBenchSync) sync_lost_ = true;
         } else {
             rx_losses_.push_back({m.msg, m.counter});
         }
-    }
+    });
 }
 
 bool FaultInjector::still_decodes(const can::Frame& f) {
     // A corrupted container arrives only if its own CRC and every PDU's pass.
-    can::Frame pdus[can::kContainerSlots];
-    std::size_t n = 1;
-    const can::Frame* frames = &f;
-    if (can::is_container(f)) {
-        if (can::unpack_container(f, pdus, can::kContainerSlots, n) != can::CodecStatus::kOk) return false;
-        frames = pdus;
-    }
-    for (std::size_t i = 0; i < n; ++i) {
+    bool all = true;
+    const can::CodecStatus st = can::for_each_pdu(f, [&](const can::Frame& pdu) {
         can::Message m;
-        if (can::decode(frames[i], m) != can::CodecStatus::kOk) return false;
-    }
-    return true;
+        all = all && can::decode(pdu, m) == can::CodecStatus::kOk;
+    });
+    return st == can::CodecStatus::kOk && all;
 }
 
 can::TransportStatus FaultInjector::send(const can::Frame& in) {

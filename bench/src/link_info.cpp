@@ -76,7 +76,7 @@ void link_finish(json& link, ControllerHost& host, const RunOptions& o, const Ru
         // -icount every instruction is 2^shift ns, so the count follows, to
         // within half a microsecond's worth of instructions.
         const double ns = emulated_ns_per_instruction(o.firmware_icount_shift);
-        const double mean_us = static_cast<double>(rec.compute_us_sum) / static_cast<double>(rec.compute_reports);
+        const double mean_us = rec.compute_us_mean();
         link["emulated_board"]["compute_us_mean"] = mean_us;
         link["emulated_board"]["compute_us_max"] = rec.max_compute_us;
         link["emulated_board"]["instructions_per_update_mean"] = mean_us * 1000.0 / ns;

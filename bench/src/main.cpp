@@ -46,7 +46,7 @@ struct RunArgs {
     bench::RunOptions ro;
     std::string mode_override;
     bool quiet = false, no_plots = false, validate_only = false;
-    bool iface_given = false;  // --iface was on the command line
+    std::string iface;  // --iface as given; empty: the default for the controller (below)
     std::string inproc = "inline";
 };
 struct SweepArgs {
@@ -74,11 +74,12 @@ struct CalibrateArgs {
 };
 
 int cmd_run(RunArgs& a) {
+    // --iface's default depends on the controller: the bench's vcan0, or a
+    // new SLCAN interface per bench process for the emulated board (runs in
+    // parallel do not collide).
+    if (a.iface.empty()) a.iface = a.ro.controller == "firmware" ? "hbfw" + std::to_string(::getpid()) : "vcan0";
+    a.ro.iface = a.iface;
     if (a.ro.controller == "firmware") {
-        // The emulated board's SLCAN link is a new interface, named here
-        // unless --iface names it (one per bench process, so runs in
-        // parallel do not collide).
-        if (!a.iface_given) a.ro.iface = "hbfw" + std::to_string(::getpid());
         if (a.ro.iface == "virtual") {
             std::fprintf(stderr, "hilbench run: --controller firmware needs a CAN interface name for the board's SLCAN link, not 'virtual'\n");
             return 2;
@@ -231,11 +232,9 @@ CLI::App* add_run(CLI::App& app, RunArgs& a) {
     auto* run = app.add_subcommand("run", "Run one scenario closed-loop over CAN and write its verdict and outputs");
     run->add_option("scenario", a.scenario, "scenario YAML file")->required();
     run->add_option("--out", a.ro.out_dir, "output directory (must not hold a run already); default out/NAME-TIME");
-    run->add_option("--iface", a.ro.iface,
-                    "CAN interface, or 'virtual' for the in-process bus; with --controller firmware, the name of "
-                    "the SLCAN interface the emulated board creates (default hbfwPID)")
-        ->capture_default_str()
-        ->each([&a](const std::string&) { a.iface_given = true; });
+    run->add_option("--iface", a.iface,
+                    "CAN interface, or 'virtual' for the in-process bus (default vcan0); with --controller firmware, "
+                    "the name of the SLCAN interface the emulated board creates (default hbfwPID)");
     run->add_option("--mode", a.mode_override, "lockstep | realtime (overrides the scenario)")
         ->check(CLI::IsMember({"lockstep", "realtime"}));
     run->add_option("--controller", a.ro.controller,

@@ -116,6 +116,12 @@ inline constexpr std::size_t kLatencyBins = std::size(kLatencyEdgesUs);
 
 // What one run measured, in memory that does not grow with its length.
 struct RunRecord {
+    // Mean of the compute times the controller reported in STATUS, us (0
+    // when none): summary.json's controller_compute_us_mean and the
+    // emulated board's figure in the link block.
+    [[nodiscard]] double compute_us_mean() const {
+        return compute_reports > 0 ? static_cast<double>(compute_us_sum) / static_cast<double>(compute_reports) : 0.0;
+    }
     // Frames' time on the wire over the simulated time, percent (worst-case
     // stuffing; set at the end of the run: summary.json protocol block).
     double bus_load_percent = 0;

@@ -279,8 +279,7 @@ Metrics summarise(const RunRecord& r) {
     m.latency_us = percentiles(r.latency_us);
     for (std::size_t b = 0; b < kLatencyBins; ++b) m.latency_histogram.push_back({kLatencyEdgesUs[b], r.latency_bins[b]});
     m.controller_compute_us_max = r.max_compute_us;
-    m.controller_compute_us_mean =
-        r.compute_reports > 0 ? static_cast<double>(r.compute_us_sum) / static_cast<double>(r.compute_reports) : 0.0;
+    m.controller_compute_us_mean = r.compute_us_mean();
     m.unencodable_frames = r.unencodable_frames;
     if (r.unencodable_frames > 0) m.first_unencodable_s = r.first_unencodable_s;
     if (r.autotune.frames > 0) {

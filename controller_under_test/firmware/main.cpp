@@ -100,17 +100,9 @@ int main() {
         // board's SLCAN link carries classic frames only, so there this path
         // waits for a board with an FDCAN peripheral; the code is the same.
         bool sync = false;
-        if (hilbench::can::is_container(f)) {
-            hilbench::can::Frame pdus[hilbench::can::kContainerSlots];
-            std::size_t n = 0;
-            if (hilbench::can::unpack_container(f, pdus, hilbench::can::kContainerSlots, n) != hilbench::can::CodecStatus::kOk) {
-                continue;
-            }
-            g_fd = true;
-            for (std::size_t i = 0; i < n; ++i) sync = g_binding.on_frame(pdus[i], now_ns) || sync;
-        } else {
-            sync = g_binding.on_frame(f, now_ns);
-        }
+        const auto st = hilbench::can::for_each_pdu(
+            f, [&](const hilbench::can::Frame& pdu) { sync = g_binding.on_frame(pdu, now_ns) || sync; });
+        g_fd = g_fd || (st == hilbench::can::CodecStatus::kOk && hilbench::can::is_container(f));
         if (!sync) {
             continue;
         }

@@ -620,8 +620,10 @@ PY
         then ok "fd $mode: containers on the wire and the bus load in summary.json"
         else bad "fd $mode: protocol block or bus.log wrong"; fi
     done
+    # The classic counterpart's bus load is computed from its frames, which
+    # are the same in process: it runs there (issue #16: CI time).
     out=$work/classic
-    "$exe" run "$classic" --iface "$iface" --out "$out" --quiet --no-plots >"$work/classic.txt" 2>&1
+    "$exe" run "$classic" --iface virtual --out "$out" --quiet --no-plots >"$work/classic.txt" 2>&1
     rc=$?
     load=$(json "$out/summary.json" "round(d['protocol']['bus_load_percent'], 1)" 2>/dev/null)
     if [[ $rc == 1 ]] && grep -q "check 'bus load under 70 %' failed" "$work/classic.txt"; then

@@ -106,6 +106,14 @@ struct Qdisc {
     ~Qdisc() { (void)std::system("tc qdisc del dev can0 root 2>/dev/null"); }
 };
 
+// Every frame sent, none refused, all received in order.
+void expect_delivered(const FloodResult& r, const hilbench::can::TxStats& t, int frames) {
+    EXPECT_EQ(r.received, frames);
+    EXPECT_EQ(r.out_of_order, 0);
+    EXPECT_EQ(t.frames_sent, static_cast<std::uint64_t>(frames));
+    EXPECT_EQ(t.frames_refused, 0u);
+}
+
 }  // namespace
 
 TEST(Sja1000, AFloodThroughTheRealDriverArrivesWholeAndInOrder) {
@@ -117,10 +125,7 @@ TEST(Sja1000, AFloodThroughTheRealDriverArrivesWholeAndInOrder) {
     constexpr int kFrames = 2000;
     const FloodResult r = flood(*tx, *rx, kFrames, 5000ms);
     const auto& t = tx->tx_stats();
-    EXPECT_EQ(r.received, kFrames);
-    EXPECT_EQ(r.out_of_order, 0);
-    EXPECT_EQ(t.frames_sent, static_cast<std::uint64_t>(kFrames));
-    EXPECT_EQ(t.frames_refused, 0u);
+    expect_delivered(r, t, kFrames);
     // Whether the driver's own queue (qlen 10) filled depends on how fast the
     // emulated SJA1000's interrupts are served: reported, not asserted (the
     // next test fills a queue on purpose).
@@ -144,10 +149,7 @@ TEST(Sja1000, AFullQueueIsWaitedOutAndNoFrameIsLost) {
     constexpr int kFrames = 300;  // about 0.6 s at 10 frames per 20 ms
     const FloodResult r = flood(*tx, *rx, kFrames, 5000ms);
     const auto& t = tx->tx_stats();
-    EXPECT_EQ(r.received, kFrames);
-    EXPECT_EQ(r.out_of_order, 0);
-    EXPECT_EQ(t.frames_sent, static_cast<std::uint64_t>(kFrames));
-    EXPECT_EQ(t.frames_refused, 0u);
+    expect_delivered(r, t, kFrames);
     // At least every 10th frame met a full queue; each waited for one to leave.
     EXPECT_GE(t.frames_delayed, static_cast<std::uint64_t>(kFrames / 10 - 1));
     EXPECT_GT(t.full_waits, t.frames_delayed);

@@ -54,19 +54,14 @@ bool ControllerNode::on_frame(const Frame& f, std::int64_t now_ns) {
     }
     // A CAN FD container: its PDUs in slot order, SYNC last, each checked by
     // the binding exactly as a classic frame would be.
-    Frame pdus[can::kContainerSlots];
-    std::size_t n = 0;
-    const can::CodecStatus st = can::unpack_container(f, pdus, can::kContainerSlots, n);
+    bool sync = false;
+    const can::CodecStatus st = can::for_each_pdu(f, [&](const Frame& pdu) { sync = on_pdu(pdu, now_ns) || sync; });
     if (st != can::CodecStatus::kOk) {
         ++container_errors_[static_cast<int>(st)];
         return false;
     }
     fd_ = true;
     ++fd_rx_;
-    bool sync = false;
-    for (std::size_t i = 0; i < n; ++i) {
-        sync = on_pdu(pdus[i], now_ns) || sync;
-    }
     return sync;
 }
 

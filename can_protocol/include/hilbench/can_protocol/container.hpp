@@ -58,4 +58,22 @@ CodecStatus pack_container(std::uint32_t container_id, const Frame* pdus, std::s
 // `out` untouched on error.
 CodecStatus unpack_container(const Frame& in, Frame* out, std::size_t cap, std::size_t& n) noexcept;
 
+// Calls fn(pdu) for each PDU a received frame carries: the frame itself
+// when it is not a container, else the container's PDUs in slot order.
+// Returns kOk, or the container's refusal (fn is then not called): the one
+// place every receiver (bench, node, firmware, fault injector) unpacks.
+template <typename Fn>
+CodecStatus for_each_pdu(const Frame& f, Fn&& fn) {
+    if (!is_container(f)) {
+        fn(f);
+        return CodecStatus::kOk;
+    }
+    Frame pdus[kContainerSlots];
+    std::size_t n = 0;
+    const CodecStatus st = unpack_container(f, pdus, kContainerSlots, n);
+    if (st != CodecStatus::kOk) return st;
+    for (std::size_t i = 0; i < n; ++i) fn(pdus[i]);
+    return CodecStatus::kOk;
+}
+
 }  // namespace hilbench::can
