@@ -12,9 +12,15 @@ command -v valgrind >/dev/null || { echo "valgrind is not installed (Debian: val
 mkdir -p "$out"
 for run in 1 2; do
     rm -rf "$out/run$run"
-    valgrind --tool=callgrind --callgrind-out-file="$out/callgrind.$run.out" \
+    # One file per process (%p): the bench forks its log keeper
+    # (common/mapped_log.hpp), whose profile would otherwise overwrite the
+    # bench's. The bench's is the largest.
+    rm -f "$out"/callgrind."$run".*.out
+    valgrind --tool=callgrind --callgrind-out-file="$out/callgrind.$run.%p.out" \
         "$build/bench/hilbench" run "$root/scenarios/paper/table1_proposed.yaml" --iface virtual \
         --out "$out/run$run" --quiet --no-plots >/dev/null 2>"$out/valgrind.$run.txt"
+    mv "$(ls -S "$out"/callgrind."$run".*.out | head -n 1)" "$out/callgrind.$run.out"
+    rm -f "$out"/callgrind."$run".*.out
     callgrind_annotate --inclusive=no --auto=no --threshold=100 "$out/callgrind.$run.out" >"$out/annotate.$run.txt"
 done
 /usr/bin/python3 - "$out" <<'PY'
