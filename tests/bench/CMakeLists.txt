@@ -57,7 +57,9 @@ add_test(NAME bench_rerun_identical_virtual COMMAND bash ${ACCEPT} rerun $<TARGE
 # reordering patterns) act in the plant or in the bench's fault injector,
 # above the transport, identically on every interface: with their seeded
 # generators their injected counts are the same in process as over vcan.
-set(ACCEPT_SCENARIOS_VCAN0 ${SC}/paper/table1_proposed.yaml ${SC}/faults/corrupt_bits.yaml
+# Table 1 flies its 7 s version (the same checks; the 30 s run is in
+# bench_scenarios_virtual, and ./hil demo flies it over vcan0).
+set(ACCEPT_SCENARIOS_VCAN0 ${SC}/paper/table1_proposed_short.yaml ${SC}/faults/corrupt_bits.yaml
   ${SC}/faults/controller_silence.yaml ${SC}/faults/delay_4ms.yaml)
 set(ACCEPT_SCENARIOS_VCAN1 ${SC}/paper/relay_autotune.yaml ${SC}/paper/rate_steps.yaml
   ${SC}/faults/foreign_flood_full_rate.yaml ${SC}/faults/duplicate.yaml)
