@@ -66,8 +66,25 @@ namespace {
 
 struct FloodResult {
     int received = 0;
-    int out_of_order = 0;
+    int out_of_order = 0;  // a sequence number not above the one before: reordered or duplicated
+    int last = -1;
 };
+
+// What the receiving interface's driver counted as lost on its side:
+// SJA1000 data overruns (its 64-byte RX FIFO full), and frames the kernel
+// dropped before a socket saw them.
+std::uint64_t rx_losses_reported(const char* iface) {
+    std::uint64_t sum = 0;
+    for (const char* stat : {"rx_over_errors", "rx_fifo_errors", "rx_dropped", "rx_missed_errors"}) {
+        const std::string path = std::string("/sys/class/net/") + iface + "/statistics/" + stat;
+        if (std::FILE* f = std::fopen(path.c_str(), "r")) {
+            unsigned long long v = 0;
+            if (std::fscanf(f, "%llu", &v) == 1) sum += v;
+            std::fclose(f);
+        }
+    }
+    return sum;
+}
 
 // Sends `frames` back to back on tx, each with its sequence number, draining
 // rx as it goes, then waits up to `wait` for the rest.
@@ -77,7 +94,9 @@ FloodResult flood(SocketCan& tx, SocketCan& rx, int frames, std::chrono::millise
     hilbench::can::RxMeta meta;
     auto take = [&](std::chrono::microseconds timeout) {
         if (rx.receive(in, meta, timeout) != TransportStatus::kOk) return false;
-        r.out_of_order += (in.data[0] | (in.data[1] << 8)) != r.received;
+        const int seq = in.data[0] | (in.data[1] << 8);
+        r.out_of_order += seq <= r.last;
+        r.last = seq;
         ++r.received;
         return true;
     };
@@ -106,26 +125,38 @@ struct Qdisc {
     ~Qdisc() { (void)std::system("tc qdisc del dev can0 root 2>/dev/null"); }
 };
 
-// Every frame sent, none refused, all received in order.
-void expect_delivered(const FloodResult& r, const hilbench::can::TxStats& t, int frames) {
-    EXPECT_EQ(r.received, frames);
-    EXPECT_EQ(r.out_of_order, 0);
+// The sender lost nothing (every frame sent, none refused: what
+// SocketCan::send's wait on a full queue is for), the frames arrived in
+// order, and any frame that did not arrive was counted as lost by the
+// receiving driver (an RX overrun of the emulated SJA1000 depends on how
+// fast the VM serves its interrupts: counted and reported, never silent).
+void expect_delivered(const FloodResult& r, const hilbench::can::TxStats& t, int frames,
+                      std::uint64_t rx_losses_before) {
     EXPECT_EQ(t.frames_sent, static_cast<std::uint64_t>(frames));
     EXPECT_EQ(t.frames_refused, 0u);
+    EXPECT_EQ(r.out_of_order, 0);
+    EXPECT_LE(r.received, frames);
+    const std::uint64_t reported = rx_losses_reported("can1") - rx_losses_before;
+    if (r.received < frames) {
+        EXPECT_GT(reported, 0u) << frames - r.received << " frames missing and can1's driver reported no loss";
+    }
+    std::printf("%d of %d frames received in order; can1 reported %llu RX losses (overruns, drops)\n", r.received,
+                frames, static_cast<unsigned long long>(reported));
 }
 
 }  // namespace
 
-TEST(Sja1000, AFloodThroughTheRealDriverArrivesWholeAndInOrder) {
+TEST(Sja1000, AFloodThroughTheRealDriverArrivesInOrderWithEveryLossReported) {
     HILBENCH_REQUIRE_CAN_INTERFACE("can0");
     HILBENCH_REQUIRE_CAN_INTERFACE("can1");
     auto tx = open_on("can0");
     auto rx = open_on("can1");
     ASSERT_TRUE(tx && rx);
     constexpr int kFrames = 2000;
+    const std::uint64_t losses_before = rx_losses_reported("can1");
     const FloodResult r = flood(*tx, *rx, kFrames, 5000ms);
     const auto& t = tx->tx_stats();
-    expect_delivered(r, t, kFrames);
+    expect_delivered(r, t, kFrames, losses_before);
     // Whether the driver's own queue (qlen 10) filled depends on how fast the
     // emulated SJA1000's interrupts are served: reported, not asserted (the
     // next test fills a queue on purpose).
@@ -134,7 +165,7 @@ TEST(Sja1000, AFloodThroughTheRealDriverArrivesWholeAndInOrder) {
                 static_cast<long long>(t.max_wait_us));
 }
 
-TEST(Sja1000, AFullQueueIsWaitedOutAndNoFrameIsLost) {
+TEST(Sja1000, AFullQueueIsWaitedOutAndTheSenderLosesNothing) {
     HILBENCH_REQUIRE_CAN_INTERFACE("can0");
     HILBENCH_REQUIRE_CAN_INTERFACE("can1");
     // The emulated SJA1000 completes each transmission at once, so its queue
@@ -147,9 +178,10 @@ TEST(Sja1000, AFullQueueIsWaitedOutAndNoFrameIsLost) {
     auto rx = open_on("can1");
     ASSERT_TRUE(tx && rx);
     constexpr int kFrames = 300;  // about 0.6 s at 10 frames per 20 ms
+    const std::uint64_t losses_before = rx_losses_reported("can1");
     const FloodResult r = flood(*tx, *rx, kFrames, 5000ms);
     const auto& t = tx->tx_stats();
-    expect_delivered(r, t, kFrames);
+    expect_delivered(r, t, kFrames, losses_before);
     // At least every 10th frame met a full queue; each waited for one to leave.
     EXPECT_GE(t.frames_delayed, static_cast<std::uint64_t>(kFrames / 10 - 1));
     EXPECT_GT(t.full_waits, t.frames_delayed);
