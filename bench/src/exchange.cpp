@@ -11,6 +11,12 @@ namespace {
 
 constexpr std::uint32_t bit(can::Msg m) { return 1u << static_cast<unsigned>(m); }
 
+// The messages a controller sends: any of them shows it is not silent.
+constexpr bool from_controller(can::Msg m) {
+    return m == can::Msg::kCtrlMotorsA || m == can::Msg::kCtrlMotorsB || m == can::Msg::kCtrlStatus ||
+           m == can::Msg::kCtrlDob || m == can::Msg::kCtrlAutotune;
+}
+
 }  // namespace
 
 bool AnswerCollector::complete(const StepRequest& req, const StepAnswer& a) {
@@ -26,7 +32,18 @@ void AnswerCollector::absorb_losses(const StepRequest& req, StepAnswer& a) {
     }
 }
 
+void AnswerCollector::measure_late(std::uint32_t step_echo, std::uint8_t counter, const LateAnswer& la) {
+    if (la.counter != counter || !la.a || !la.b) return;
+    const Sent& s = sent_[step_echo % kSentSteps];
+    if ((s.step & 0xFFFFFFu) != step_echo || s.t_send_ns <= 0 || la.t_ns < s.t_send_ns) return;
+    rec_.add_latency(static_cast<double>(la.t_ns - s.t_send_ns) / 1e3);
+    rec_.late_answers++;
+}
+
 bool AnswerCollector::collect(const StepRequest& req, plant::RotorVec& esc_cmd, StepAnswer& a, std::string& error) {
+    // 24-bit step echoes: the ring's index agrees with step_echo % kSentSteps.
+    static_assert((0x1000000u % kSentSteps) == 0);
+    sent_[req.step % kSentSteps] = {req.step, req.t_send_ns};
     if (!a.got_a && !a.got_b) {
         for (int i = 0; i < 6; ++i) a.motors[i] = esc_cmd(i);
     }
@@ -95,6 +112,24 @@ bool AnswerCollector::collect(const StepRequest& req, plant::RotorVec& esc_cmd, 
     return true;
 }
 
+void AnswerCollector::on_late(const can::Message& msg, std::int64_t t_rx_ns, plant::RotorVec& esc_cmd, StepAnswer& a) {
+    rec_.late_frames++;  // an answer to an earlier step
+    const bool motors = msg.msg == can::Msg::kCtrlMotorsA || msg.msg == can::Msg::kCtrlMotorsB;
+    const int base = msg.msg == can::Msg::kCtrlMotorsA ? 0 : 3;
+    if (motors) {
+        if (late_.counter != msg.counter) late_ = LateAnswer{msg.counter, false, false, 0};
+        (base == 0 ? late_.a : late_.b) = true;
+        late_.t_ns = std::max(late_.t_ns, t_rx_ns);
+    } else if (msg.msg == can::Msg::kCtrlStatus) {
+        measure_late(msg.status.step_echo, msg.counter, late_);
+        late_ = LateAnswer{};
+    }
+    if (motors && p_.applies_late_commands()) {
+        for (int i = 0; i < 3; ++i) a.motors[base + i] = msg.motors.cmd[i];
+        for (int i = 0; i < 3; ++i) esc_cmd(base + i) = msg.motors.cmd[i];
+    }
+}
+
 void AnswerCollector::on_message(const StepRequest& req, const can::Message& msg, const can::RxMeta& m,
                                  plant::RotorVec& esc_cmd, StepAnswer& a) {
     if (msg.msg == can::Msg::kCtrlStatus && can::is_boot_announcement(msg.status)) {
@@ -103,21 +138,19 @@ void AnswerCollector::on_message(const StepRequest& req, const can::Message& msg
         // the run reports the restart.
         rec_.controller_restarts++;
         a.restarted = p_.pure_lockstep();
+        a.heard = true;
         return;
     }
-    const bool motors = msg.msg == can::Msg::kCtrlMotorsA || msg.msg == can::Msg::kCtrlMotorsB;
+    if (from_controller(msg.msg)) a.heard = true;
     const int base = msg.msg == can::Msg::kCtrlMotorsA ? 0 : 3;
     // The 4-bit counter repeats every 16 steps: a backlog of answers (a
     // controller that was stopped, then resumed) can carry this step's
     // counter. A frame stamped before this step's sensor set was sent
     // cannot answer it.
     const bool before_send = m.timestamp_ns > 0 && m.timestamp_ns < req.t_send_ns;
+    const std::int64_t t_rx_ns = m.timestamp_ns > 0 ? m.timestamp_ns : clock::realtime_ns();
     if (msg.counter != req.counter || before_send) {
-        rec_.late_frames++;  // an answer to an earlier step
-        if (motors && p_.applies_late_commands()) {
-            for (int i = 0; i < 3; ++i) a.motors[base + i] = msg.motors.cmd[i];
-            for (int i = 0; i < 3; ++i) esc_cmd(base + i) = msg.motors.cmd[i];
-        }
+        on_late(msg, t_rx_ns, esc_cmd, a);
         return;
     }
     switch (msg.msg) {
@@ -130,7 +163,7 @@ void AnswerCollector::on_message(const StepRequest& req, const can::Message& msg
             }
             flag = true;
             for (int i = 0; i < 3; ++i) a.motors[base + i] = msg.motors.cmd[i];
-            a.t_answer_ns = std::max(a.t_answer_ns, m.timestamp_ns > 0 ? m.timestamp_ns : clock::realtime_ns());
+            a.t_answer_ns = std::max(a.t_answer_ns, t_rx_ns);
             ++a.got;
             break;
         }
@@ -139,6 +172,7 @@ void AnswerCollector::on_message(const StepRequest& req, const can::Message& msg
                 // The status echoes the step it answers: this whole answer
                 // (and the motor frames before it) is for an older step.
                 rec_.late_frames += 1u + (a.got_a ? 1u : 0u) + (a.got_b ? 1u : 0u);
+                measure_late(msg.status.step_echo, msg.counter, LateAnswer{msg.counter, a.got_a, a.got_b, a.t_answer_ns});
                 a.got_a = a.got_b = false;
                 a.got = 0;
                 for (int i = 0; i < 6; ++i) a.motors[i] = esc_cmd(i);

@@ -14,6 +14,7 @@
 //             arrives, and apply the latest motor commands even when they
 //             answer an earlier step (zero-order hold).
 // Frames are decoded once, into can::Message, and read by field name.
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <string>
@@ -109,6 +110,10 @@ struct StepAnswer {
     // A controller announced its boot (can::kStepEchoBoot) while this step
     // waited: pure lockstep replays the history to it, then collects again.
     bool restarted = false;
+    // Some frame from the controller (an answer to this step or a late one
+    // to an earlier step, or a boot announcement) arrived while this step
+    // was collected: a controller that answers late is slow, not silent.
+    bool heard = false;
     [[nodiscard]] bool answered() const { return got_a && got_b; }
 };
 
@@ -125,10 +130,30 @@ public:
 private:
     void on_message(const StepRequest& req, const can::Message& msg, const can::RxMeta& m, plant::RotorVec& esc_cmd,
                     StepAnswer& a);
+    // A frame answering an earlier step: counted, its answer's latency
+    // measured once its STATUS arrives, and (realtime) its commands applied.
+    void on_late(const can::Message& msg, std::int64_t t_rx_ns, plant::RotorVec& esc_cmd, StepAnswer& a);
     // Pure lockstep: records the injector's losses of this step's frames.
     void absorb_losses(const StepRequest& req, StepAnswer& a);
     // Every expected frame of the step received or known lost.
     [[nodiscard]] static bool complete(const StepRequest& req, const StepAnswer& a);
+    // The motor frames of one late answer, until its STATUS names the step
+    // it answers (the 4-bit counter alone repeats every 16 steps).
+    struct LateAnswer {
+        std::uint8_t counter = 0xFF;
+        bool a = false, b = false;
+        std::int64_t t_ns = 0;  // the later motor frame's receive time
+    };
+    // A late answer whose STATUS echoes step_echo: its latency, if the step
+    // is among the last kSentSteps sent and both motor frames were seen.
+    void measure_late(std::uint32_t step_echo, std::uint8_t counter, const LateAnswer& la);
+    struct Sent {
+        std::uint32_t step = 0xFFFFFFFFu;
+        std::int64_t t_send_ns = 0;
+    };
+    static constexpr std::size_t kSentSteps = 256;
+    std::array<Sent, kSentSteps> sent_{};
+    LateAnswer late_;
     const ExchangePolicy& p_;
     FaultInjector& bus_;
     RunRecord& rec_;

@@ -159,6 +159,7 @@ void bus_stats(std::ostringstream& h, const Summary& s) {
     table_row(h, "lost frames (most in a row)", std::to_string(m.lost_frames) + " (" +
                                                       std::to_string(m.max_consecutive_lost) + ")");
     table_row(h, "late frames", std::to_string(m.late_frames));
+    table_row(h, "late answers (after their period; latency measured)", std::to_string(m.late_answers));
     table_row(h, "duplicate frames", std::to_string(m.duplicate_frames));
     table_row(h, "foreign frames sent / received", std::to_string(m.foreign_frames_sent) + " / " +
                                                          std::to_string(m.foreign_frames_rx));

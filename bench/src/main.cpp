@@ -257,6 +257,11 @@ CLI::App* add_run(CLI::App& app, RunArgs& a) {
                     "every period: the path before issue #16)")
         ->check(CLI::IsMember({"continuous", "restart"}))
         ->capture_default_str();
+    run->add_option("--plant-vector-ops", a.ro.plant_vector_ops,
+                    "continuous: CVODE's vector operations at the state's fixed length (fixed) or SUNDIALS' serial "
+                    "ones (serial: the baseline; the results are bit-identical)")
+        ->check(CLI::IsMember({"fixed", "serial"}))
+        ->capture_default_str();
     run->add_option("--plant-rtol", a.ro.plant_rtol, "the plant's CVODE relative tolerance (absolute: rtol * 1e-3)")
         ->check(CLI::Range(1e-13, 1e-2))
         ->capture_default_str();

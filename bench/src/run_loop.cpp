@@ -35,6 +35,7 @@ plant::SolverOptions solver_options(const RunOptions& o) {
     so.integration = o.plant_integration == "restart" ? plant::Integration::kRestart : plant::Integration::kContinuous;
     so.rtol = o.plant_rtol;
     so.atol = o.plant_rtol * 1e-3;
+    so.fixed_length_vector_ops = o.plant_vector_ops != "serial";
     return so;
 }
 
@@ -246,6 +247,7 @@ void RunLoop::settle(const StepAnswer& a, double t) {
     if (a.answered()) {
         for (int i = 0; i < 6; ++i) in_.esc_cmd(i) = a.motors[i];
         consecutive_ = 0;
+        silent_periods_ = 0;
         return;
     }
     // Zero-order hold: the previous (or, in realtime, the latest late)
@@ -253,9 +255,15 @@ void RunLoop::settle(const StepAnswer& a, double t) {
     rec_.missing_answers++;
     if (!realtime_) rec_.deadline_misses++;
     rec_.max_consecutive_lost = std::max(rec_.max_consecutive_lost, ++consecutive_);
-    if (consecutive_ >= s_.silence_limit_periods) {
-        cause_ = "controller silent: no answer for " + std::to_string(consecutive_) + " periods, since t = " +
-                 std::to_string(t - (consecutive_ - 1) * s_.dt_s) + " s";
+    // Silence is periods in which nothing at all came from the controller.
+    // A controller whose answers all come late (a slow board, or a loaded
+    // machine) is counted in missing_answers and late_answers, and the run
+    // goes on: ending it as "silent" would name the wrong failure, and make
+    // a realtime run's outcome depend on the machine's speed.
+    silent_periods_ = a.heard ? 0 : silent_periods_ + 1;
+    if (silent_periods_ >= s_.silence_limit_periods) {
+        cause_ = "controller silent: no frame from it for " + std::to_string(silent_periods_) + " periods, since t = " +
+                 std::to_string(t - (silent_periods_ - 1) * s_.dt_s) + " s";
     }
 }
 
@@ -351,6 +359,7 @@ void RunLoop::finish() {
         report_.plant_solver() = {
             {"integrator", "CVODE Adams"},
             {"integration", so.integration == plant::Integration::kRestart ? "restart" : "continuous"},
+            {"vector_ops", so.integration == plant::Integration::kRestart || !so.fixed_length_vector_ops ? "serial" : "fixed"},
             {"rtol", so.rtol},
             {"atol", so.atol},
             {"periods", periods_stepped_},

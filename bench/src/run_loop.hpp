@@ -87,7 +87,8 @@ private:
     std::chrono::nanoseconds period_{0};
     SteadyClock::time_point period_end_;
     double t_wall0_ = 0, next_progress_ = 0;
-    int consecutive_ = 0;
+    int consecutive_ = 0;      // unanswered steps in a row (max_consecutive_lost)
+    int silent_periods_ = 0;   // steps in a row with no frame at all from the controller (silence_limit_periods)
     double dhat_[3] = {0, 0, 0};
     std::uint8_t last_faults_ = 0;
     std::string cause_;

@@ -132,6 +132,7 @@ struct RunRecord {
     std::uint64_t deadline_misses = 0;  // lockstep: unanswered steps; realtime: bench overruns
     std::uint64_t missing_answers = 0;  // steps without both motor frames
     std::uint64_t late_frames = 0;      // answers to an earlier step
+    std::uint64_t late_answers = 0;     // whole answers (both motor frames and STATUS) that came after their step, latency measured
     std::uint64_t duplicates = 0;       // a second answer to one step
     std::uint64_t controller_restarts = 0;  // boot announcements seen during the run
     std::uint64_t replayed_frames = 0;      // pure lockstep: bench frames sent again to a restarted controller
@@ -143,8 +144,11 @@ struct RunRecord {
     InjectedCounts injected;
     int max_consecutive_lost = 0;
 
-    // Sensor set sent to last motor frame, per answered step: percentiles to
-    // 1 % (stats::StreamingQuantiles) and the exact coarse histogram.
+    // Sensor set sent to last motor frame, per answer that arrived (on time,
+    // or late and identified by its STATUS step echo): percentiles to 1 %
+    // (stats::StreamingQuantiles) and the exact coarse histogram. Late
+    // answers are in it so that a slow controller cannot look fast by
+    // having its slow answers left out.
     stats::StreamingQuantiles latency_us;
     std::array<std::uint64_t, kLatencyBins> latency_bins{};
     stats::StreamingQuantiles period_lateness_us;  // realtime: start of each period after its deadline

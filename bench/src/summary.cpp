@@ -58,6 +58,7 @@ json metrics_json(const Metrics& m) {
     j["codec_errors"] = m.codec_errors.by_code;
     j["lost_frames"] = m.lost_frames;
     j["late_frames"] = m.late_frames;
+    j["late_answers"] = m.late_answers;
     j["duplicate_frames"] = m.duplicate_frames;
     j["controller_restarts"] = m.controller_restarts;
     j["replayed_frames"] = m.replayed_frames;
@@ -129,6 +130,7 @@ Metrics metrics_from(const json& j) {
     for (std::size_t i = 0; i < ce.size() && i < kCodecStatusCount; ++i) m.codec_errors.by_code[i] = ce[i].get<std::uint64_t>();
     m.lost_frames = u64("lost_frames");
     m.late_frames = u64("late_frames");
+    m.late_answers = u64("late_answers");
     m.duplicate_frames = u64("duplicate_frames");
     m.controller_restarts = u64("controller_restarts");
     m.replayed_frames = u64("replayed_frames");
@@ -265,6 +267,7 @@ Metrics summarise(const RunRecord& r) {
     m.codec_errors = r.codec_errors;
     m.lost_frames = r.injected.dropped + r.injected.silenced;
     m.late_frames = r.late_frames;
+    m.late_answers = r.late_answers;
     m.duplicate_frames = r.duplicates;
     m.controller_restarts = r.controller_restarts;
     m.replayed_frames = r.replayed_frames;

@@ -52,7 +52,7 @@ struct Metrics {
     std::uint64_t deadline_misses = 0, missing_answers = 0;
     std::uint64_t frames_tx = 0, frames_rx = 0;
     CodecErrorCounts codec_errors;
-    std::uint64_t lost_frames = 0, late_frames = 0, duplicate_frames = 0;
+    std::uint64_t lost_frames = 0, late_frames = 0, late_answers = 0, duplicate_frames = 0;
     std::uint64_t controller_restarts = 0, replayed_frames = 0, replay_mismatches = 0;
     std::uint64_t foreign_frames_sent = 0, foreign_frames_rx = 0, error_frames = 0;
     int max_consecutive_lost = 0;

@@ -1,5 +1,7 @@
 #include "hilbench/plant_model/plant.hpp"
 
+#include "fixed_nvector.hpp"
+
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -15,6 +17,7 @@ namespace hilbench::plant {
 
 namespace {
 constexpr int kBodyStates = 6;  // (phi, theta, psi, p, q, r): CVODE's vector in kContinuous
+static_assert(kBodyStates == detail::kFixedNVectorLength);
 }  // namespace
 
 RotorVec Plant::MotorSegment::speed_at(double t_s) const {
@@ -164,6 +167,11 @@ Plant::Plant(const VehicleParameters& params, const SolverOptions& options)
         // a 6-vector (docs/performance.md). Not in kRestart, which stays
         // bit-for-bit the path it was.
         check(N_VEnableFusedOps_Serial(cvode_->y.get(), SUNTRUE), "N_VEnableFusedOps_Serial", "");
+        // After the fused operations are enabled, and before CVodeInit
+        // clones y into CVODE's own vectors, which inherit the table.
+        if (options.fixed_length_vector_ops && !detail::use_fixed_length_ops(cvode_->y.get())) {
+            throw SundialsError("N_Vector", 0, "no fixed-length operations for a vector of length " + std::to_string(n));
+        }
     }
     const int lmm = options.method == Method::kBdf ? CV_BDF : CV_ADAMS;
     cvode_->mem.reset(check_ptr(CVodeCreate(lmm, ctx), "CVodeCreate"));

@@ -342,13 +342,18 @@ dt = float((re.search(r"(?m)^control_period_s: *([0-9.]+)", text) or [0, 0.008])
 periods = round(dur / dt)
 assert m["cycles"] == periods, (m["cycles"], periods)
 answered = m["cycles"] - m["missing_answers"]
-assert sum(b["count"] for b in m["latency_histogram"]) == answered, (m["latency_histogram"], answered)
+# Latency is measured for every answer that came: on time, or late (after
+# its period; placed by its STATUS step echo). A late answer is for a step
+# counted missing.
+late = m["late_answers"]
+assert 0 <= late <= m["missing_answers"], (late, m["missing_answers"])
+assert sum(b["count"] for b in m["latency_histogram"]) == answered + late, (m["latency_histogram"], answered, late)
 assert m["deadline_misses"] <= m["cycles"]
 pl = m["period_lateness_us"]
 assert pl["p50"] <= pl["p99"] <= pl["max"], pl
 assert set(m["realtime_options"]) == {"sched_fifo", "mlockall", "cpu_affinity"}, m["realtime_options"]
 assert answered > 0 and m["latency_us"]["p50"] > 0
-print(f"{periods} periods recorded, {answered} answered (histogram agrees), {m['deadline_misses']} overruns counted, "
+print(f"{periods} periods recorded, {answered} answered on time and {late} late (histogram agrees), {m['deadline_misses']} overruns counted, "
       f"latency p50 {m['latency_us']['p50']:.0f} us, lateness p99 {pl['p99']:.0f} us")
 PY
     then ok "realtime on $iface: every period recorded; latency, lateness and overruns reported and consistent"

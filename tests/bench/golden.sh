@@ -41,7 +41,7 @@ import json, sys
 d = json.load(open(sys.argv[1]))
 m = d.get("metrics", {})
 for k in ("wall_s", "realtime_factor", "max_rss_kB", "latency_us", "latency_histogram", "period_lateness_us",
-          "realtime_options", "controller_compute_us_max"):
+          "realtime_options", "controller_compute_us_max", "late_answers"):
     m.pop(k, None)
 d.pop("scenario_file", None)  # absolute path of the checkout
 if len(sys.argv) > 2:

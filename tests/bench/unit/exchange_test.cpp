@@ -8,6 +8,7 @@
 #include <deque>
 
 #include "exchange.hpp"
+#include "hilbench/common/clock.hpp"
 #include "hilbench/testing/fake_bus.hpp"
 
 using namespace hilbench;
@@ -49,188 +50,205 @@ CanFault fault(CanFault::Kind k, CanFault::Direction d) {
     return f;
 }
 
-}  // namespace
-
-TEST(PureLockstep, ACompleteAnswerIsTaken) {
-    FakeBus bus;
-    const std::vector<CanFault> none;
-    FaultInjector inj(bus, none);
-    RunRecord rec;
-    const LockstepWaitPolicy policy(3600);
-    AnswerCollector c(policy, inj, rec);
-    answer(bus, 7, 0.61);
-    plant::RotorVec esc = plant::RotorVec::Constant(0.4);
-    StepAnswer a;
-    std::string err;
-    ASSERT_TRUE(c.collect(request(7), esc, a, err));
-    EXPECT_TRUE(a.answered());
-    EXPECT_DOUBLE_EQ(a.motors[0], 0.61);
-    EXPECT_TRUE(a.dob_seen);
-    EXPECT_FALSE(a.gave_up);
-}
-
-TEST(PureLockstep, ALostSyncIsKnownAtOnce) {
-    FakeBus bus;
-    const std::vector<CanFault> faults{fault(CanFault::Kind::kDrop, CanFault::Direction::kToController)};
-    FaultInjector inj(bus, faults);
-    can::Frame sync;
-    can::encode(can::BenchSync{9, can::Mode::kRun, 0.5}, sync);
-    inj.send(sync);  // dropped on its way to the controller
-    EXPECT_TRUE(bus.sent.empty());
-    RunRecord rec;
-    const LockstepWaitPolicy policy(3600);
-    AnswerCollector c(policy, inj, rec);
-    plant::RotorVec esc = plant::RotorVec::Constant(0.4);
-    StepAnswer a;
-    std::string err;
-    ASSERT_TRUE(c.collect(request(9), esc, a, err));  // returns: no answer will come
-    EXPECT_TRUE(a.sync_lost);
-    EXPECT_FALSE(a.answered());
-    EXPECT_FALSE(a.gave_up);
-}
-
-TEST(PureLockstep, AnAnswerFrameTheInjectorDroppedIsNotWaitedFor) {
-    FakeBus bus;
-    auto f = fault(CanFault::Kind::kDrop, CanFault::Direction::kToBench);
-    f.burst_frames = 1;  // exactly the first frame to the bench: MOTORS_A
-    const std::vector<CanFault> faults{f};
-    FaultInjector inj(bus, faults);
-    RunRecord rec;
-    const LockstepWaitPolicy policy(3600);
-    AnswerCollector c(policy, inj, rec);
-    answer(bus, 3, 0.7);
-    plant::RotorVec esc = plant::RotorVec::Constant(0.4);
-    StepAnswer a;
-    std::string err;
-    ASSERT_TRUE(c.collect(request(3), esc, a, err));
-    EXPECT_FALSE(a.answered());  // MOTORS_A is gone: the step holds
-    EXPECT_TRUE(a.got_b);
-    EXPECT_TRUE(a.status_seen);
-    EXPECT_NE(a.lost_mask & (1u << static_cast<unsigned>(can::Msg::kCtrlMotorsA)), 0u);
-    EXPECT_FALSE(a.gave_up);
-}
-
-TEST(PureLockstep, AFrameCorruptedBeyondRecognitionIsKnownLost) {
-    FakeBus bus;
-    auto f = fault(CanFault::Kind::kCorrupt, CanFault::Direction::kToBench);
-    f.bits = 1;  // CRC-8 J1850 detects every 1-bit error
-    const std::vector<CanFault> faults{f};
-    FaultInjector inj(bus, faults);
-    RunRecord rec;
-    const LockstepWaitPolicy policy(3600);
-    AnswerCollector c(policy, inj, rec);
-    answer(bus, 5, 0.7);
-    plant::RotorVec esc = plant::RotorVec::Constant(0.4);
-    StepAnswer a;
-    std::string err;
-    ASSERT_TRUE(c.collect(request(5), esc, a, err));  // every frame corrupted: all known lost, no wait
-    EXPECT_FALSE(a.answered());
-    EXPECT_EQ(rec.codec_errors.of(can::CodecStatus::kBadCrc), 4u);
-}
-
-TEST(PureLockstep, SilenceEndsTheStepOnlyAtTheWallClockTimeout) {
-    FakeBus bus;
-    const std::vector<CanFault> none;
-    FaultInjector inj(bus, none);
-    RunRecord rec;
-    const LockstepWaitPolicy policy(0.2);
-    AnswerCollector c(policy, inj, rec);
-    plant::RotorVec esc = plant::RotorVec::Constant(0.4);
-    StepAnswer a;
-    std::string err;
-    ASSERT_TRUE(c.collect(request(1), esc, a, err));
-    EXPECT_TRUE(a.gave_up);
-    EXPECT_FALSE(a.answered());
-}
-
-TEST(HoldLockstep, TheOldPolicyGivesUpAfterItsAnswerTimeoutAndHolds) {
-    FakeBus bus;
-    const std::vector<CanFault> none;
-    FaultInjector inj(bus, none);
-    RunRecord rec;
-    const LockstepPolicy policy(0.05);
-    AnswerCollector c(policy, inj, rec);
-    plant::RotorVec esc = plant::RotorVec::Constant(0.4);
-    StepAnswer a;
-    std::string err;
-    ASSERT_TRUE(c.collect(request(1), esc, a, err));
-    EXPECT_FALSE(a.gave_up);  // not silence: the step holds and the run goes on
-    EXPECT_FALSE(a.answered());
-}
-
-TEST(Realtime, ABenchBehindItsDeadlineStillReadsWhatArrived) {
-    FakeBus bus;
-    const std::vector<CanFault> none;
-    FaultInjector inj(bus, none);
-    RunRecord rec;
-    const RealtimePolicy policy;
-    AnswerCollector c(policy, inj, rec);
-    answer(bus, 4, 0.66);
-    plant::RotorVec esc = plant::RotorVec::Constant(0.4);
-    StepAnswer a;
-    std::string err;
-    StepRequest req = request(4);
-    req.period_end = SteadyClock::now() - std::chrono::milliseconds(300);  // 300 ms late already
-    ASSERT_TRUE(c.collect(req, esc, a, err));
-    EXPECT_TRUE(a.answered());
-    EXPECT_DOUBLE_EQ(a.motors[0], 0.66);
-    EXPECT_TRUE(bus.inbox.empty());  // everything that had arrived was read
-}
-
-namespace {
-
 can::Frame boot_frame() {
     can::Frame f;
     can::encode_boot_announcement(f);
     return f;
 }
 
-}  // namespace
-
-TEST(PureLockstep, ABootAnnouncementEndsTheWaitForAReplayAndTheWaitResumes) {
+// One collector on a fake bus, with the faults given and the policy P.
+template <class P>
+struct Rig {
+    template <class... Args>
+    explicit Rig(std::vector<CanFault> f, Args... policy_args)
+        : faults(std::move(f)), inj(bus, faults), policy(policy_args...), c(policy, inj, rec) {}
+    bool collect(const StepRequest& req) { return c.collect(req, esc, a, err); }
     FakeBus bus;
-    const std::vector<CanFault> none;
-    FaultInjector inj(bus, none);
+    std::vector<CanFault> faults;
+    FaultInjector inj;
     RunRecord rec;
-    const LockstepWaitPolicy policy(3600);
-    AnswerCollector c(policy, inj, rec);
-    // The old controller got MOTORS_A of step 4 out before it died.
-    answer(bus, 4, 0.66);
-    bus.inbox.resize(1);
-    bus.inbox.push_back(boot_frame());
+    P policy;
+    AnswerCollector c;
     plant::RotorVec esc = plant::RotorVec::Constant(0.4);
     StepAnswer a;
     std::string err;
-    ASSERT_TRUE(c.collect(request(4), esc, a, err));
-    EXPECT_TRUE(a.restarted);
-    EXPECT_TRUE(a.got_a);
-    EXPECT_FALSE(a.gave_up);
-    EXPECT_EQ(rec.controller_restarts, 1u);
-    EXPECT_EQ(rec.late_frames, 0u) << "the boot announcement is not an answer to an earlier step";
+};
+
+}  // namespace
+
+TEST(PureLockstep, ACompleteAnswerIsTaken) {
+    Rig<LockstepWaitPolicy> r({}, 3600);
+    answer(r.bus, 7, 0.61);
+    ASSERT_TRUE(r.collect(request(7)));
+    EXPECT_TRUE(r.a.answered());
+    EXPECT_DOUBLE_EQ(r.a.motors[0], 0.61);
+    EXPECT_TRUE(r.a.dob_seen);
+    EXPECT_TRUE(r.a.heard);
+    EXPECT_FALSE(r.a.gave_up);
+}
+
+TEST(PureLockstep, ALostSyncIsKnownAtOnce) {
+    Rig<LockstepWaitPolicy> r({fault(CanFault::Kind::kDrop, CanFault::Direction::kToController)}, 3600);
+    can::Frame sync;
+    can::encode(can::BenchSync{9, can::Mode::kRun, 0.5}, sync);
+    r.inj.send(sync);  // dropped on its way to the controller
+    EXPECT_TRUE(r.bus.sent.empty());
+    ASSERT_TRUE(r.collect(request(9)));  // returns: no answer will come
+    EXPECT_TRUE(r.a.sync_lost);
+    EXPECT_FALSE(r.a.answered());
+    EXPECT_FALSE(r.a.gave_up);
+}
+
+TEST(PureLockstep, AnAnswerFrameTheInjectorDroppedIsNotWaitedFor) {
+    auto f = fault(CanFault::Kind::kDrop, CanFault::Direction::kToBench);
+    f.burst_frames = 1;  // exactly the first frame to the bench: MOTORS_A
+    Rig<LockstepWaitPolicy> r({f}, 3600);
+    answer(r.bus, 3, 0.7);
+    ASSERT_TRUE(r.collect(request(3)));
+    EXPECT_FALSE(r.a.answered());  // MOTORS_A is gone: the step holds
+    EXPECT_TRUE(r.a.got_b);
+    EXPECT_TRUE(r.a.status_seen);
+    EXPECT_NE(r.a.lost_mask & (1u << static_cast<unsigned>(can::Msg::kCtrlMotorsA)), 0u);
+    EXPECT_FALSE(r.a.gave_up);
+}
+
+TEST(PureLockstep, AFrameCorruptedBeyondRecognitionIsKnownLost) {
+    auto f = fault(CanFault::Kind::kCorrupt, CanFault::Direction::kToBench);
+    f.bits = 1;  // CRC-8 J1850 detects every 1-bit error
+    Rig<LockstepWaitPolicy> r({f}, 3600);
+    answer(r.bus, 5, 0.7);
+    ASSERT_TRUE(r.collect(request(5)));  // every frame corrupted: all known lost, no wait
+    EXPECT_FALSE(r.a.answered());
+    EXPECT_FALSE(r.a.heard) << "a frame that fails its CRC is not the controller being heard";
+    EXPECT_EQ(r.rec.codec_errors.of(can::CodecStatus::kBadCrc), 4u);
+}
+
+TEST(PureLockstep, SilenceEndsTheStepOnlyAtTheWallClockTimeout) {
+    Rig<LockstepWaitPolicy> r({}, 0.2);
+    ASSERT_TRUE(r.collect(request(1)));
+    EXPECT_TRUE(r.a.gave_up);
+    EXPECT_FALSE(r.a.answered());
+    EXPECT_FALSE(r.a.heard);
+}
+
+TEST(HoldLockstep, TheOldPolicyGivesUpAfterItsAnswerTimeoutAndHolds) {
+    Rig<LockstepPolicy> r({}, 0.05);
+    ASSERT_TRUE(r.collect(request(1)));
+    EXPECT_FALSE(r.a.gave_up);  // not silence: the step holds and the run goes on
+    EXPECT_FALSE(r.a.answered());
+}
+
+TEST(Realtime, ABenchBehindItsDeadlineStillReadsWhatArrived) {
+    Rig<RealtimePolicy> r({});
+    answer(r.bus, 4, 0.66);
+    StepRequest req = request(4);
+    req.period_end = SteadyClock::now() - std::chrono::milliseconds(300);  // 300 ms late already
+    ASSERT_TRUE(r.collect(req));
+    EXPECT_TRUE(r.a.answered());
+    EXPECT_DOUBLE_EQ(r.a.motors[0], 0.66);
+    EXPECT_TRUE(r.bus.inbox.empty());  // everything that had arrived was read
+}
+
+// A controller that answers every step one step late (a slow board, or a
+// loaded machine): the answers are applied, counted as late, their latency is
+// measured from the step their STATUS echoes, and the controller is heard,
+// so the run does not call it silent.
+TEST(Realtime, ALateAnswerIsAppliedHeardAndItsLatencyMeasured) {
+    Rig<RealtimePolicy> r({});
+    const std::int64_t now = clock::realtime_ns();
+    StepRequest s10 = request(10);
+    s10.t_send_ns = now - 20'000'000;  // step 10's sensor set went out 20 ms ago
+    s10.period_end = SteadyClock::now();
+    ASSERT_TRUE(r.collect(s10));  // nothing yet
+    EXPECT_FALSE(r.a.answered());
+    EXPECT_FALSE(r.a.heard);
+
+    StepRequest s11 = request(11);
+    s11.t_send_ns = now - 12'000'000;
+    s11.period_end = SteadyClock::now();
+    r.a = StepAnswer{};
+    answer(r.bus, 10, 0.71);  // step 10's answer arrives during step 11
+    ASSERT_TRUE(r.collect(s11));
+    EXPECT_FALSE(r.a.answered()) << "an answer to step 10 does not answer step 11";
+    EXPECT_TRUE(r.a.heard);
+    EXPECT_DOUBLE_EQ(r.esc(0), 0.71) << "realtime applies the late commands at once";
+    EXPECT_EQ(r.rec.late_answers, 1u);
+    EXPECT_EQ(r.rec.late_frames, 4u);
+    ASSERT_FALSE(r.rec.latency_us.empty());
+    EXPECT_GE(r.rec.latency_us.percentile(0.5), 20'000.0) << "measured from step 10's send, not step 11's";
+}
+
+// The 4-bit counter repeats every 16 steps: an answer to step 2 arriving
+// while step 18 waits carries step 18's counter. Its STATUS echoes step 2,
+// so it is late, and its latency is taken from step 2's send.
+TEST(Realtime, AnAnswerSixteenStepsLateIsToldApartByItsStepEcho) {
+    Rig<RealtimePolicy> r({});
+    const std::int64_t now = clock::realtime_ns();
+    StepRequest s2 = request(2);
+    s2.t_send_ns = now - 130'000'000;
+    s2.period_end = SteadyClock::now();
+    ASSERT_TRUE(r.collect(s2));
+    StepRequest s18 = request(18);
+    ASSERT_EQ(s18.counter, s2.counter);
+    s18.t_send_ns = now - 2'000'000;
+    s18.period_end = SteadyClock::now();
+    r.a = StepAnswer{};
+    answer(r.bus, 2, 0.52);
+    ASSERT_TRUE(r.collect(s18));
+    EXPECT_FALSE(r.a.answered());
+    EXPECT_EQ(r.rec.late_answers, 1u);
+    EXPECT_GE(r.rec.latency_us.percentile(0.5), 130'000.0);
+}
+
+// An answer older than the send-time ring cannot be placed: its slot holds
+// a newer step. It is counted as late frames, and no latency is invented.
+TEST(Realtime, AnAnswerOlderThanTheRingGetsNoLatency) {
+    Rig<RealtimePolicy> r({});
+    StepRequest s999 = request(999);  // 999 and 743 share a slot of the 256-step ring
+    s999.t_send_ns = clock::realtime_ns() - 1'000'000;
+    s999.period_end = SteadyClock::now();
+    ASSERT_TRUE(r.collect(s999));
+    StepRequest s1000 = request(1000);
+    s1000.t_send_ns = clock::realtime_ns();
+    s1000.period_end = SteadyClock::now();
+    ASSERT_NE(can::counter_for_step(743), s1000.counter);
+    r.a = StepAnswer{};
+    answer(r.bus, 743, 0.5);
+    ASSERT_TRUE(r.collect(s1000));
+    EXPECT_EQ(r.rec.late_answers, 0u);
+    EXPECT_TRUE(r.rec.latency_us.empty());
+    EXPECT_EQ(r.rec.late_frames, 4u);
+    EXPECT_TRUE(r.a.heard);
+}
+
+TEST(PureLockstep, ABootAnnouncementEndsTheWaitForAReplayAndTheWaitResumes) {
+    Rig<LockstepWaitPolicy> r({}, 3600);
+    // The old controller got MOTORS_A of step 4 out before it died.
+    answer(r.bus, 4, 0.66);
+    r.bus.inbox.resize(1);
+    r.bus.inbox.push_back(boot_frame());
+    ASSERT_TRUE(r.collect(request(4)));
+    EXPECT_TRUE(r.a.restarted);
+    EXPECT_TRUE(r.a.got_a);
+    EXPECT_FALSE(r.a.gave_up);
+    EXPECT_EQ(r.rec.controller_restarts, 1u);
+    EXPECT_EQ(r.rec.late_frames, 0u) << "the boot announcement is not an answer to an earlier step";
     // The new controller, after the replay, answers the rest of the step.
-    a.restarted = false;
-    answer(bus, 4, 0.66);
-    bus.inbox.pop_front();  // its MOTORS_A went to the replay, which compared it with the logged one
-    ASSERT_TRUE(c.collect(request(4), esc, a, err));
-    EXPECT_TRUE(a.answered());
-    EXPECT_DOUBLE_EQ(a.motors[0], 0.66) << "what had arrived before the restart is kept";
-    EXPECT_EQ(rec.duplicates, 0u);
+    r.a.restarted = false;
+    answer(r.bus, 4, 0.66);
+    r.bus.inbox.pop_front();  // its MOTORS_A went to the replay, which compared it with the logged one
+    ASSERT_TRUE(r.collect(request(4)));
+    EXPECT_TRUE(r.a.answered());
+    EXPECT_DOUBLE_EQ(r.a.motors[0], 0.66) << "what had arrived before the restart is kept";
+    EXPECT_EQ(r.rec.duplicates, 0u);
 }
 
 TEST(HoldLockstep, ABootAnnouncementIsCountedButNotReplayed) {
-    FakeBus bus;
-    const std::vector<CanFault> none;
-    FaultInjector inj(bus, none);
-    RunRecord rec;
-    const LockstepPolicy policy(0.001);
-    AnswerCollector c(policy, inj, rec);
-    bus.inbox.push_back(boot_frame());
-    answer(bus, 2, 0.5);
-    plant::RotorVec esc = plant::RotorVec::Constant(0.4);
-    StepAnswer a;
-    std::string err;
-    ASSERT_TRUE(c.collect(request(2), esc, a, err));
-    EXPECT_FALSE(a.restarted);
-    EXPECT_TRUE(a.answered());
-    EXPECT_EQ(rec.controller_restarts, 1u);
+    Rig<LockstepPolicy> r({}, 0.001);
+    r.bus.inbox.push_back(boot_frame());
+    answer(r.bus, 2, 0.5);
+    ASSERT_TRUE(r.collect(request(2)));
+    EXPECT_FALSE(r.a.restarted);
+    EXPECT_TRUE(r.a.answered());
+    EXPECT_EQ(r.rec.controller_restarts, 1u);
 }

@@ -28,6 +28,7 @@ struct RunOptions {
     // (absolute: rtol * 1e-3, rad and rad/s).
     std::string plant_integration = "continuous";
     double plant_rtol = 1e-6;
+    std::string plant_vector_ops = "fixed";  // fixed (src/fixed_nvector.hpp) or serial (SUNDIALS' own)
     double ready_timeout_s = 20;       // how long to wait for the controller's first answer
     // firmware: how long the emulated board may take to bring its SLCAN link
     // up (QEMU starting, the image loading, slcand attaching). In the CI VM

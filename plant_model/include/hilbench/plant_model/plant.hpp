@@ -49,6 +49,11 @@ struct SolverOptions {
     // kContinuous: largest |omega_held_B| component, rad/s, before the split
     // omega_B = z + omega_held_B is re-based (a CVODE restart); see plant.cpp.
     double rebase_held_rate_radps = 4.0;
+    // kContinuous: CVODE's vector operations at the body state's fixed
+    // length (src/fixed_nvector.hpp); bit-identical results, fewer
+    // instructions. false keeps SUNDIALS' serial operations (the perf
+    // comparison's baseline).
+    bool fixed_length_vector_ops = true;
 };
 
 struct SolverStats {
