@@ -25,6 +25,10 @@ constexpr int kPeriods = 250;     // 2 s trajectory for the accuracy figures
 // fixed pseudo-random pattern, under a disturbance torque that steps every
 // period like the sampled Dryden turbulence.
 enum Profile : int { kSmooth = 0, kSwitching = 1 };
+// kContinuous (the default), kRestart (before issue #16), and kContinuous
+// with SUNDIALS' serial vector operations instead of the fixed-length ones
+// (plant_model/src/fixed_nvector.hpp; the same numbers, more instructions).
+enum PathArg : int { kPathContinuous = 0, kPathRestart = 1, kPathSerialOps = 2 };
 
 Inputs inputs_at(int k, int profile) {
     const double t = k * kDt;
@@ -48,16 +52,10 @@ Inputs inputs_at(int k, int profile) {
     return in;
 }
 
-State initial(const VehicleParameters& p) {
-    State s;
-    s.rotor_speed_radps = RotorVec::Constant(p.hover_speed_radps());
-    return s;
-}
-
 std::vector<State> cvode_trajectory(const SolverOptions& o, int profile) {
     VehicleParameters p;
     Plant plant(p, o);
-    plant.reset(initial(p));
+    plant.reset(hover_state(p));
     std::vector<State> out;
     for (int k = 0; k < kPeriods; ++k) {
         out.push_back(plant.step(kDt, inputs_at(k, profile)).state);
@@ -126,7 +124,7 @@ const std::vector<State>& reference(int profile) {
 }
 
 // range(0) = 0: the default tolerances; otherwise rtol = 10^-range(0).
-// range(1): the input profile; range(2): 1 = kRestart (the old path).
+// range(1): the input profile; range(2): the path (kPath*).
 void cvode_period(benchmark::State& st, Method method) {
     VehicleParameters p;
     SolverOptions o;
@@ -136,9 +134,10 @@ void cvode_period(benchmark::State& st, Method method) {
     }
     o.method = method;
     const int profile = static_cast<int>(st.range(1));
-    o.integration = st.range(2) != 0 ? Integration::kRestart : Integration::kContinuous;
+    o.integration = st.range(2) == kPathRestart ? Integration::kRestart : Integration::kContinuous;
+    o.fixed_length_vector_ops = st.range(2) != kPathSerialOps;
     Plant plant(p, o);
-    plant.reset(initial(p));
+    plant.reset(hover_state(p));
     int k = 0;
     long steps = 0, rhs = 0, etf = 0, periods = 0;
     for (auto _ : st) {
@@ -151,7 +150,7 @@ void cvode_period(benchmark::State& st, Method method) {
         if (++k == kPeriods) {  // keep the trajectory in its validated range
             st.PauseTiming();
             k = 0;
-            plant.reset(initial(p));
+            plant.reset(hover_state(p));
             st.ResumeTiming();
         }
     }
@@ -161,7 +160,9 @@ void cvode_period(benchmark::State& st, Method method) {
     st.counters["rtol"] = o.rtol;
     st.counters["max_err_vs_ref"] = max_error(cvode_trajectory(o, profile), reference(profile));
     st.SetLabel(std::string(profile == kSmooth ? "smooth" : "switching") +
-                (o.integration == Integration::kRestart ? " restart" : " continuous"));
+                (st.range(2) == kPathRestart      ? " restart"
+                 : st.range(2) == kPathSerialOps ? " continuous, serial vector ops"
+                                                 : " continuous"));
 }
 
 void BM_PlantPeriod_CvodeAdams(benchmark::State& st) { cvode_period(st, Method::kAdams); }
@@ -171,7 +172,7 @@ void BM_PlantPeriod_Rk4_1kHz(benchmark::State& st) {
     const int profile = static_cast<int>(st.range(0));
     VehicleParameters p;
     Rk4Plant plant(p, 1e-3);
-    plant.reset(initial(p));
+    plant.reset(hover_state(p));
     int k = 0;
     for (auto _ : st) {
         const State s = plant.step(kDt, inputs_at(k, profile));
@@ -179,12 +180,12 @@ void BM_PlantPeriod_Rk4_1kHz(benchmark::State& st) {
         if (++k == kPeriods) {
             st.PauseTiming();
             k = 0;
-            plant.reset(initial(p));
+            plant.reset(hover_state(p));
             st.ResumeTiming();
         }
     }
     Rk4Plant acc(p, 1e-3);
-    acc.reset(initial(p));
+    acc.reset(hover_state(p));
     std::vector<State> traj;
     for (int j = 0; j < kPeriods; ++j) {
         traj.push_back(acc.step(kDt, inputs_at(j, profile)));
@@ -196,21 +197,24 @@ void BM_PlantPeriod_Rk4_1kHz(benchmark::State& st) {
 
 }  // namespace
 
-// Args: {tolerance, profile, restart}. Each continuous case is listed beside
-// its restart case (the path before issue #16).
+// Args: {tolerance, profile, path}. Each continuous case is listed beside
+// its restart case (the path before issue #16) and, at the default
+// tolerance, beside the continuous path with SUNDIALS' serial vector ops.
 BENCHMARK(BM_PlantPeriod_CvodeAdams)
-    ->ArgNames({"rtol_exp", "profile", "restart"})
-    ->Args({0, kSmooth, 1})
-    ->Args({0, kSmooth, 0})
-    ->Args({0, kSwitching, 1})
-    ->Args({0, kSwitching, 0})
-    ->Args({8, kSwitching, 1})
-    ->Args({8, kSwitching, 0})
-    ->Args({10, kSwitching, 1})
-    ->Args({10, kSwitching, 0});
+    ->ArgNames({"rtol_exp", "profile", "path"})
+    ->Args({0, kSmooth, kPathRestart})
+    ->Args({0, kSmooth, kPathSerialOps})
+    ->Args({0, kSmooth, kPathContinuous})
+    ->Args({0, kSwitching, kPathRestart})
+    ->Args({0, kSwitching, kPathSerialOps})
+    ->Args({0, kSwitching, kPathContinuous})
+    ->Args({8, kSwitching, kPathRestart})
+    ->Args({8, kSwitching, kPathContinuous})
+    ->Args({10, kSwitching, kPathRestart})
+    ->Args({10, kSwitching, kPathContinuous});
 BENCHMARK(BM_PlantPeriod_CvodeBdf)
-    ->ArgNames({"rtol_exp", "profile", "restart"})
-    ->Args({0, kSwitching, 1})
-    ->Args({0, kSwitching, 0});
+    ->ArgNames({"rtol_exp", "profile", "path"})
+    ->Args({0, kSwitching, kPathRestart})
+    ->Args({0, kSwitching, kPathContinuous});
 BENCHMARK(BM_PlantPeriod_Rk4_1kHz)->ArgNames({"profile"})->Arg(kSmooth)->Arg(kSwitching);
 BENCHMARK_MAIN();

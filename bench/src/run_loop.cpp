@@ -61,8 +61,7 @@ RunLoop::RunLoop(const Scenario& s, const plant::VehicleParameters& vp, const no
       sensors_(s.sensors),
       plant_faults_(s.plant_faults),
       sensor_faults_(s.plant_faults) {
-    plant::State x0;
-    x0.rotor_speed_radps = plant::RotorVec::Constant(vp.hover_speed_radps());
+    const plant::State x0 = plant::hover_state(vp);
     plant_.reset(x0);
     path_.reset(x0, 0.0);
     for (const auto& [axis, c] : s.disturbances) dist_.add(axis, c);

@@ -226,4 +226,10 @@ double max_attitude_error(const State& a, const State& b) {
                     (a.omega_B_radps - b.omega_B_radps).cwiseAbs().maxCoeff());
 }
 
+State hover_state(const VehicleParameters& p) {
+    State s;
+    s.rotor_speed_radps = RotorVec::Constant(p.hover_speed_radps());
+    return s;
+}
+
 }  // namespace hilbench::plant

@@ -30,8 +30,7 @@ template <typename Ctrl>
 Trace run_step(Ctrl& ctrl, int axis, double step, double seconds) {
     p::VehicleParameters vp;
     p::Plant plant(vp);
-    p::State s;
-    s.rotor_speed_radps = p::RotorVec::Constant(vp.hover_speed_radps());
+    const p::State s = p::hover_state(vp);
     plant.reset(s);
     const double hover_cmd = vp.hover_speed_radps() / vp.rotor_speed_per_cmd_radps;
     p::Inputs in;
@@ -121,8 +120,7 @@ TEST(ClosedLoop, RelayAutotuneOnTheFullPlantGivesSensibleGains) {
     tuner.configure(c::RelayConfig{});
     p::VehicleParameters vp;
     p::Plant plant(vp);
-    p::State s;
-    s.rotor_speed_radps = p::RotorVec::Constant(vp.hover_speed_radps());
+    const p::State s = p::hover_state(vp);
     plant.reset(s);
     const double hover_cmd = vp.hover_speed_radps() / vp.rotor_speed_per_cmd_radps;
     p::Inputs in;
@@ -175,8 +173,7 @@ TEST(ClosedLoop, Eq17VariantsCompared) {
         ctrl.configure(cfg);
         p::VehicleParameters vp;
         p::Plant plant(vp);
-        p::State s;
-        s.rotor_speed_radps = p::RotorVec::Constant(vp.hover_speed_radps());
+        const p::State s = p::hover_state(vp);
         plant.reset(s);
         const double hover_cmd = vp.hover_speed_radps() / vp.rotor_speed_per_cmd_radps;
         p::Inputs in;

@@ -22,8 +22,7 @@ std::vector<State> run(const SolverOptions& o, int periods, double dt = 0.008) {
     pl.mass_kg = 0.2;
     pl.offset_B_m = Vec3(0.02, -0.01, 0.03);
     plant.model().set_payload(pl);
-    State s;
-    s.rotor_speed_radps = RotorVec::Constant(p.hover_speed_radps());
+    const State s = hover_state(p);
     plant.reset(s);
     std::vector<State> out;
     for (int k = 0; k < periods; ++k) {
@@ -124,8 +123,7 @@ TEST(PlantIntegration, ContinuousAtDefaultsIsAsAccurateAsRestart) {
 
     VehicleParameters p;
     Plant plant(p);
-    State s;
-    s.rotor_speed_radps = RotorVec::Constant(p.hover_speed_radps());
+    const State s = hover_state(p);
     plant.reset(s);
     Inputs in;
     for (int k = 0; k < 50; ++k) {
@@ -139,8 +137,7 @@ TEST(PlantIntegration, ContinuousAtDefaultsIsAsAccurateAsRestart) {
 TEST(PlantIntegration, ContinuousRestartsOnResetAndOnAModelChange) {
     VehicleParameters p;
     Plant plant(p);
-    State s;
-    s.rotor_speed_radps = RotorVec::Constant(p.hover_speed_radps());
+    const State s = hover_state(p);
     plant.reset(s);
     Inputs in;
     in.esc_cmd = RotorVec::Constant(0.5);
@@ -165,8 +162,7 @@ TEST(PlantIntegration, ContinuousRebasesALongHeldTorque) {
     restart.rtol = 1e-10;
     restart.atol = 1e-13;
     Plant a(p), b(p, restart);
-    State s;
-    s.rotor_speed_radps = RotorVec::Constant(p.hover_speed_radps());
+    const State s = hover_state(p);
     a.reset(s);
     b.reset(s);
     Inputs in;
@@ -218,8 +214,7 @@ TEST(PlantIntegration, SingularityApproachEndsTheStepCleanly) {
     SolverOptions o;
     o.max_abs_pitch_rad = 80.0 * std::numbers::pi / 180.0;
     Plant plant(p, o);
-    State s;
-    s.rotor_speed_radps = RotorVec::Constant(p.hover_speed_radps());
+    const State s = hover_state(p);
     plant.reset(s);
     Inputs in;
     in.esc_cmd = s.rotor_speed_radps / p.rotor_speed_per_cmd_radps;

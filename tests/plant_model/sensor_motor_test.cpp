@@ -48,12 +48,7 @@ VehicleParameters with_path() {
     return p;
 }
 
-State level() {
-    VehicleParameters p;
-    State s;
-    s.rotor_speed_radps = RotorVec::Constant(p.hover_speed_radps());
-    return s;
-}
+State level() { return hover_state(VehicleParameters{}); }
 
 }  // namespace
 

@@ -107,6 +107,10 @@ struct State {
     static constexpr int kSize = 6 + kRotors;
 };
 
+// Level, at rest, every rotor at p's hover speed: where the bench and the
+// tests start a flight.
+[[nodiscard]] State hover_state(const VehicleParameters& p);
+
 // Inputs held constant over one control period (zero-order hold).
 struct Inputs {
     RotorVec esc_cmd = RotorVec::Zero();          // ESC units, as received
