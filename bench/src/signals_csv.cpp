@@ -2,6 +2,8 @@
 
 #include <charconv>
 
+#include "exact_format.hpp"
+
 namespace hilbench::bench {
 
 SignalsCsv::SignalsCsv(const std::string& path) {
@@ -25,15 +27,16 @@ void SignalsCsv::close() {
 }
 
 std::size_t format_row(const Row& r, char* buf, std::size_t size) {
-    // std::to_chars (%.9g semantics) is about 3x cheaper than fprintf
-    // (docs/performance.md). A row is at most 33 * 17 characters.
+    // %.9g and %.6f exactly as std::to_chars gives them, without its
+    // general multi-precision path (exact_format.hpp; docs/performance.md).
+    // A row is at most 33 * 25 characters.
     char* p = buf;
     char* const end = buf + size;
     auto num = [&](double v) {
         *p++ = ',';
-        p = std::to_chars(p, end - 1, v, std::chars_format::general, 9).ptr;
+        p = format_g9(p, end - 1, v);
     };
-    p = std::to_chars(p, end, r.t_s, std::chars_format::fixed, 6).ptr;
+    p = format_fixed6(p, end, r.t_s);
     const double head[] = {r.ref_deg[0], r.euler_deg[0], r.ref_deg[1], r.euler_deg[1], r.ref_deg[2],
                            r.rate_dps[2], r.euler_deg[2], r.rate_dps[0], r.rate_dps[1], r.rate_dps[2]};
     for (double v : head) num(v);

@@ -1,0 +1,130 @@
+#include "exact_format.hpp"
+
+#include <charconv>
+#include <system_error>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+namespace hilbench::bench {
+namespace {
+
+__extension__ typedef unsigned __int128 u128;  // GCC and Clang on 64-bit targets
+
+constexpr std::uint64_t kPow10[20] = {1ull,
+                                      10ull,
+                                      100ull,
+                                      1000ull,
+                                      10000ull,
+                                      100000ull,
+                                      1000000ull,
+                                      10000000ull,
+                                      100000000ull,
+                                      1000000000ull,
+                                      10000000000ull,
+                                      100000000000ull,
+                                      1000000000000ull,
+                                      10000000000000ull,
+                                      100000000000000ull,
+                                      1000000000000000ull,
+                                      10000000000000000ull,
+                                      100000000000000000ull,
+                                      1000000000000000000ull,
+                                      10000000000000000000ull};
+
+// round(a * 10^k), ties to even, exactly; a > 0 normal with a binary
+// exponent below 0 (a < 2^52), 0 <= k <= 19. False outside that, or when
+// the result does not fit in 64 bits.
+bool scaled_round(double a, int k, std::uint64_t& q) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &a, sizeof bits);
+    const int biased = static_cast<int>((bits >> 52) & 0x7FF);
+    if (biased == 0 || biased == 0x7FF) return false;  // zero, subnormal, inf, nan
+    const std::uint64_t m = (bits & ((1ull << 52) - 1)) | (1ull << 52);
+    const int shift = 1075 - biased;  // a = m * 2^-shift
+    if (shift <= 0 || shift >= 127 || k < 0 || k > 19) return false;
+    const u128 num = static_cast<u128>(m) * kPow10[k];  // < 2^53 * 10^19 < 2^117
+    const u128 one = static_cast<u128>(1) << shift;
+    u128 whole = num >> shift;
+    const u128 rest = num & (one - 1);
+    const u128 half = one >> 1;
+    if (rest > half || (rest == half && (whole & 1) != 0)) ++whole;
+    if (whole > static_cast<u128>(UINT64_MAX)) return false;
+    q = static_cast<std::uint64_t>(whole);
+    return true;
+}
+
+// The decimal digits of q, exactly `width` of them (leading zeros).
+char* put_digits(char* p, std::uint64_t q, int width) {
+    for (int i = width - 1; i >= 0; --i) {
+        p[i] = static_cast<char>('0' + q % 10);
+        q /= 10;
+    }
+    return p + width;
+}
+
+int digit_count(std::uint64_t q) {
+    int n = 1;
+    while (n < 20 && q >= kPow10[n]) ++n;
+    return n;
+}
+
+constexpr long kFastRoom = 24;  // sign, 9 digits, point, up to 12 decimals
+
+char* fallback_g9(char* p, char* end, double v) {
+    const auto r = std::to_chars(p, end, v, std::chars_format::general, 9);
+    return r.ec == std::errc{} ? r.ptr : end;
+}
+
+}  // namespace
+
+char* format_g9(char* p, char* end, double v) {
+    const double a = std::fabs(v);
+    if (!(a >= 1e-4 && a < 1e9) || end - p < kFastRoom) return fallback_g9(p, end, v);
+    // X = floor(log10(a)) of the value rounded to 9 digits: guessed from a,
+    // then corrected by the integer result itself.
+    int x = static_cast<int>(std::floor(std::log10(a)));
+    std::uint64_t q = 0;
+    for (int tries = 0;; ++tries) {
+        if (tries == 3 || x < -4 || x > 8 || !scaled_round(a, 8 - x, q)) return fallback_g9(p, end, v);
+        if (q >= kPow10[9]) {
+            ++x;
+        } else if (q < kPow10[8]) {
+            --x;
+        } else {
+            break;
+        }
+    }
+    // %g's style f with 8 - x decimals, trailing zeros removed.
+    if (v < 0) *p++ = '-';
+    const int decimals = 8 - x;
+    std::uint64_t frac = q % kPow10[decimals];
+    const std::uint64_t whole = q / kPow10[decimals];
+    p = put_digits(p, whole, digit_count(whole));
+    int kept = decimals;
+    while (kept > 0 && frac % 10 == 0) {
+        frac /= 10;
+        --kept;
+    }
+    if (kept > 0) {
+        *p++ = '.';
+        p = put_digits(p, frac, kept);
+    }
+    return p;
+}
+
+char* format_fixed6(char* p, char* end, double v) {
+    const double a = std::fabs(v);
+    std::uint64_t q = 0;
+    if (!(a >= 1e-7 && a < 1e12) || end - p < kFastRoom || !scaled_round(a, 6, q)) {
+        const auto r = std::to_chars(p, end, v, std::chars_format::fixed, 6);
+        return r.ec == std::errc{} ? r.ptr : end;
+    }
+    if (v < 0) *p++ = '-';
+    const std::uint64_t whole = q / kPow10[6];
+    p = put_digits(p, whole, digit_count(whole));
+    *p++ = '.';
+    return put_digits(p, q % kPow10[6], 6);
+}
+
+}  // namespace hilbench::bench
