@@ -171,7 +171,7 @@ bool dispatch(std::vector<RunSpec>& runs, const SweepOptions& o, SweepCsv& csv, 
             }
             ++next;
         }
-        bool any_running = false;
+        bool any_running = false, reaped = false;
         for (auto& s : slot_run) {
             if (s < 0) continue;
             any_running = true;
@@ -180,6 +180,7 @@ bool dispatch(std::vector<RunSpec>& runs, const SweepOptions& o, SweepCsv& csv, 
             if (process::exited(r.pid, st)) {
                 finish(r, st);
                 s = -1;
+                reaped = true;
             }
         }
         if (interrupted && !any_running) break;
@@ -193,7 +194,14 @@ bool dispatch(std::vector<RunSpec>& runs, const SweepOptions& o, SweepCsv& csv, 
             std::fprintf(stderr, "[sweep] %zu / %zu runs done, %d running, %.0f s elapsed%s\n", done, runs.size(),
                          static_cast<int>(running), el, left.c_str());
         }
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        if (any_running && !reaped) {
+            std::vector<pid_t> running;
+            for (int s : slot_run) {
+                if (s >= 0) running.push_back(runs[static_cast<std::size_t>(s)].pid);
+            }
+            // Until a run ends (or 0.5 s, for the progress line and a stop).
+            process::wait_any_exit(running, 0.5);
+        }
     }
     return !interrupted;
 }

@@ -1,7 +1,9 @@
 #include "hilbench/common/process.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
+#include <sys/syscall.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -50,6 +52,29 @@ bool exited(pid_t pid, int& status) {
         return true;
     }
     return false;
+}
+
+void wait_any_exit(const std::vector<pid_t>& pids, double timeout_s) {
+    std::vector<pollfd> fds;
+    fds.reserve(pids.size());
+    bool fallback = false;
+    for (pid_t p : pids) {
+        if (p <= 0) continue;
+        const long fd = ::syscall(SYS_pidfd_open, p, 0);
+        if (fd < 0) {
+            fallback = true;
+            break;
+        }
+        fds.push_back({static_cast<int>(fd), POLLIN, 0});
+    }
+    if (!fallback && !fds.empty()) {
+        // EINTR (a signal, e.g. the sweep's SIGINT) ends the wait early: the
+        // caller looks at its stop flag.
+        ::poll(fds.data(), fds.size(), static_cast<int>(timeout_s * 1000));
+    } else if (!pids.empty()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    for (const auto& f : fds) ::close(f.fd);
 }
 
 int wait_for(pid_t pid) {

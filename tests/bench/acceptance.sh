@@ -42,7 +42,13 @@ fails=0
 ok() { echo "ok   $*"; passes=$((passes + 1)); }
 bad() { echo "FAIL $*"; fails=$((fails + 1)); }
 py=/usr/bin/python3
-json() { "$py" -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$@"; }
+# json FILE FILTER: one value of a JSON file (jq; strings printed raw). jq
+# starts in a fraction of a second inside the emulated VM, where a Python
+# start costs 1.5-3 s and most tests read several values (docs/ci.md).
+json() { jq -r "$2" "$1"; }
+# pyjson FILE EXPR: a Python expression over the file's data d, for what jq
+# would make unreadable (formatting).
+pyjson() { "$py" -c "import json,sys; d=json.load(open(sys.argv[1])); print(eval(sys.argv[2]))" "$@"; }
 
 proof() {  # test-name iface: record that this ran on a kernel CAN interface
     if [[ -n ${HILBENCH_VCAN_PROOF:-} && $(cat "/sys/class/net/$2/type" 2>/dev/null) == 280 ]]; then
@@ -71,8 +77,8 @@ wait_rows() {  # dir n: until dir/signals.csv has more than n lines (at most 60 
 nothing_lost() {  # out_dir name
     local out=$1 name=$2 lines tx rx
     lines=$(wc -l <"$out/bus.log")
-    tx=$(json "$out/summary.json" "d['metrics']['frames_tx']")
-    rx=$(json "$out/summary.json" "d['metrics']['frames_rx']")
+    tx=$(json "$out/summary.json" ".metrics.frames_tx")
+    rx=$(json "$out/summary.json" ".metrics.frames_rx")
     if [[ $lines == $((tx + rx)) ]]; then ok "$name: bus.log has all $lines frames (tx $tx + rx $rx)"
     else bad "$name: bus.log has $lines lines, summary says tx $tx + rx $rx"; fi
 }
@@ -89,7 +95,7 @@ scenarios)
         out=$work/$name
         "$exe" run "$sc" --iface "$iface" --out "$out" --quiet ${ACCEPT_RUN_ARGS:-} >"$work/$name.txt" 2>&1
         rc=$?
-        verdict=$(json "$out/summary.json" "d['verdict']" 2>/dev/null)
+        verdict=$(json "$out/summary.json" ".verdict" 2>/dev/null)
         if [[ $rc == "$want" && $verdict == "$expect" ]]; then
             ok "$name on $iface: exit $rc, verdict $verdict as expected ($(grep -o 'MSE roll/pitch/attitude: [^;]*' "$work/$name.txt"))"
         else
@@ -97,15 +103,15 @@ scenarios)
         fi
         nothing_lost "$out" "$name"
         if [[ ${ACCEPT_RUN_ARGS:-} != *--no-plots* && -x /usr/bin/gnuplot ]]; then
-            note=$(json "$out/summary.json" "d.get('plots_note', '')" 2>/dev/null)
+            note=$(json "$out/summary.json" '.plots_note // ""'  2>/dev/null)
             missing=""
             for png in roll pitch yaw_rate rates motors disturbance; do [[ -s $out/plots/$png.png ]] || missing+=" $png"; done
-            scn=$(json "$out/summary.json" "d['scenario']" 2>/dev/null)
+            scn=$(json "$out/summary.json" ".scenario" 2>/dev/null)
             if [[ -z $note && -z $missing ]] && grep -qF "set title 'roll: $scn - " "$out/plots/plots.gp"; then :
             else bad "$name: plots: note '$note', missing:${missing:- none}"; fi
         fi
         if grep -q '^control: *relay_autotune' "$sc"; then
-            model=$(json "$out/autotune.json" "'Kp %.4f d %.4f s -> Kc %.3f tauI %.4f s tauD %.5f s' % (d['model']['Kp'], d['model']['delay_s'], d['gains_eq23']['Kc'], d['gains_eq23']['tauI_s'], d['gains_eq23']['tauD_s'])" 2>/dev/null)
+            model=$(pyjson "$out/autotune.json" "'Kp %.4f d %.4f s -> Kc %.3f tauI %.4f s tauD %.5f s' % (d['model']['Kp'], d['model']['delay_s'], d['gains_eq23']['Kc'], d['gains_eq23']['tauI_s'], d['gains_eq23']['tauD_s'])" 2>/dev/null)
             [[ -n $model ]] && ok "$name: autotune.json: $model" || bad "$name: no identified model in autotune.json"
         fi
         [[ $iface != virtual ]] && proof "BenchScenario.$name" "$iface"
@@ -148,7 +154,7 @@ killed)
     "$exe" run "$work/long.yaml" --iface "$iface" --controller external --out "$work/k" --quiet >"$work/k.txt" 2>&1
     rc=$?
     wait
-    cause=$(json "$work/k/summary.json" "d['cause']" 2>/dev/null)
+    cause=$(json "$work/k/summary.json" ".cause" 2>/dev/null)
     rows=$(($(wc -l <"$work/k/signals.csv") - 1))
     if [[ $rc == 1 && $cause == *"controller silent"* && $rows -gt 0 ]]; then
         ok "controller SIGKILLed: exit 1, '$cause', $rows rows of signals kept"
@@ -169,8 +175,8 @@ signal)
     kill "-$sig" "$pid"
     wait "$pid"
     rc=$?
-    verdict=$(json "$out/summary.json" "d['verdict']" 2>/dev/null)
-    cause=$(json "$out/summary.json" "d['cause']" 2>/dev/null)
+    verdict=$(json "$out/summary.json" ".verdict" 2>/dev/null)
+    cause=$(json "$out/summary.json" ".cause" 2>/dev/null)
     if [[ $rc == 1 && $verdict == incomplete && $cause == interrupted* ]]; then
         ok "SIG$sig: exit 1, verdict incomplete, '$cause'"
     else
@@ -190,7 +196,7 @@ bench-killed)
     wait_rows "$out" 300
     kill -KILL "$pid"
     wait "$pid" 2>/dev/null
-    verdict=$(json "$out/summary.json" "d['verdict']" 2>/dev/null)
+    verdict=$(json "$out/summary.json" ".verdict" 2>/dev/null)
     [[ $verdict == incomplete ]] && ok "bench SIGKILLed: summary.json reads incomplete" \
         || bad "bench SIGKILLed: summary.json verdict '$verdict'"
     # The node the bench spawned must not outlive it: an orphan would keep
@@ -299,7 +305,7 @@ inputs)
     refuse "a missing interface" 3 "does not exist" -- run "$sc" --iface nosuchcan0 --out "$work/o" --quiet
     # A refused --out shows nothing of the run already there.
     "$exe" run "$sc" --iface virtual --out "$work/first" --quiet --no-plots >/dev/null 2>&1
-    first=$(json "$work/first/summary.json" "d['scenario']")
+    first=$(json "$work/first/summary.json" ".scenario")
     msg=$("$exe" run "$sc" --iface virtual --out "$work/first" --quiet --no-plots 2>&1)
     rc=$?
     if [[ $rc == 2 && $msg == *"already holds a run"* && $msg != *"check "* && $msg != *"MSE"* ]]; then
@@ -370,7 +376,7 @@ netem)
     trap 'tc qdisc del dev "$iface" root 2>/dev/null; rm -rf "$work"' EXIT
     "$exe" run "$sc" --iface "$iface" --out "$work/netem" --quiet --no-plots >"$work/netem.txt" 2>&1
     rc=$?
-    p50=$(json "$work/netem/summary.json" "d['metrics']['latency_us']['p50']" 2>/dev/null)
+    p50=$(json "$work/netem/summary.json" ".metrics.latency_us.p50" 2>/dev/null)
     if [[ $rc == 0 ]]; then ok "realtime under netem delay $delay: exit 0, latency p50 ${p50} us"
     else bad "realtime under netem delay $delay: exit $rc"; cat "$work/netem.txt"; fi
     nothing_lost "$work/netem" netem
@@ -394,9 +400,9 @@ node-stop|node-restart)
     [[ $cmd == node-restart ]] && pkill -TERM -f "hilbench_controller_node --iface $iface --gains $gains" 2>/dev/null
     kill -TERM "$node_pid" 2>/dev/null
     wait 2>/dev/null
-    restarts=$(json "$out/summary.json" "d['metrics']['controller_restarts']" 2>/dev/null)
-    replayed=$(json "$out/summary.json" "d['metrics']['replayed_frames']" 2>/dev/null)
-    differed=$(json "$out/summary.json" "d['metrics']['replay_mismatches']" 2>/dev/null)
+    restarts=$(json "$out/summary.json" ".metrics.controller_restarts" 2>/dev/null)
+    replayed=$(json "$out/summary.json" ".metrics.replayed_frames" 2>/dev/null)
+    differed=$(json "$out/summary.json" ".metrics.replay_mismatches" 2>/dev/null)
     # Pure lockstep: the stopped controller only delays the run, and the
     # restarted one is given the run's history, so it holds the same state.
     # The same scenario, undisturbed, must give the same signals.csv byte for
@@ -406,8 +412,8 @@ node-stop|node-restart)
     "$exe" run "$sc" --iface "$iface" --controller external --out "$work/ref" --quiet --no-plots >"$work/ref.txt" 2>&1
     kill -TERM "$ref_pid" 2>/dev/null
     wait "$ref_pid" 2>/dev/null
-    wall=$(json "$out/summary.json" "d['metrics']['wall_s']" 2>/dev/null)
-    wall0=$(json "$work/ref/summary.json" "d['metrics']['wall_s']" 2>/dev/null)
+    wall=$(json "$out/summary.json" ".metrics.wall_s" 2>/dev/null)
+    wall0=$(json "$work/ref/summary.json" ".metrics.wall_s" 2>/dev/null)
     if [[ $rc == 0 ]] && cmp -s "$out/signals.csv" "$work/ref/signals.csv"; then
         ok "$cmd: exit 0, signals.csv identical to the undisturbed run ($(wc -l <"$out/signals.csv") lines; wall $wall s against $wall0 s)"
     else
@@ -433,8 +439,8 @@ calibrate)
     "$exe" calibrate "$sc" --vehicle "$vehicle" --fit attitude_estimator_lag_s=0.05:0.1 --grid 2 \
         --max-evaluations 3 --seeds 2 --out "$work/v.yaml" --work-dir "$work/cal" --quiet >"$work/cal.txt" 2>&1
     rc=$?
-    evals=$(json "$work/cal/calibration.json" "len(d['evaluations'])" 2>/dev/null)
-    done_n=$(json "$work/cal/calibration.json" "sum(1 for e in d['evaluations'] if e['done'])" 2>/dev/null)
+    evals=$( json "$work/cal/calibration.json" '.evaluations | length'  2>/dev/null)
+    done_n=$(json "$work/cal/calibration.json" '[.evaluations[] | select(.done)] | length'  2>/dev/null)
     runs=$(ls -d "$work"/cal/eval_*/run_* 2>/dev/null | wc -l)
     if [[ $rc == 0 && ${evals:-0} == 3 && ${done_n:-0} -ge 1 && $runs -ge 4 ]] && grep -q '^# residuals: |G - G_target| / |G_target| = ' "$work/v.yaml" \
         && grep -q '^attitude_estimator_lag_s: ' "$work/v.yaml" && grep -q '^# target: G(jw1) = -0.1029 - 0.3324i at period 2.26 s' "$work/v.yaml"; then
@@ -463,8 +469,8 @@ order)
     for sc in "$better" "$worse"; do
         "$exe" run "$sc" --iface virtual --out "$work/$(basename "$sc" .yaml)" --quiet --no-plots >"$work/$(basename "$sc" .yaml).txt" 2>&1
     done
-    a=$(json "$work/$(basename "$better" .yaml)/summary.json" "d['metrics']['mse_deg2']['attitude']" 2>/dev/null)
-    b=$(json "$work/$(basename "$worse" .yaml)/summary.json" "d['metrics']['mse_deg2']['attitude']" 2>/dev/null)
+    a=$(json "$work/$(basename "$better" .yaml)/summary.json" ".metrics.mse_deg2.attitude" 2>/dev/null)
+    b=$(json "$work/$(basename "$worse" .yaml)/summary.json" ".metrics.mse_deg2.attitude" 2>/dev/null)
     if [[ -n $a && -n $b ]] && awk -v a="$a" -v b="$b" 'BEGIN{exit !(a < b)}'; then
         ok "order: $(basename "$better" .yaml) attitude MSE $a deg^2 < $(basename "$worse" .yaml) $b deg^2 (Table 1: 9.17 < 21.42)"
     else
@@ -481,8 +487,8 @@ realtime-stop)
     rc=$?
     kill -TERM "$node_pid" 2>/dev/null
     wait 2>/dev/null
-    missing=$(json "$out/summary.json" "d['metrics']['missing_answers']" 2>/dev/null)
-    run=$(json "$out/summary.json" "d['metrics']['max_consecutive_lost']" 2>/dev/null)
+    missing=$(json "$out/summary.json" ".metrics.missing_answers" 2>/dev/null)
+    run=$(json "$out/summary.json" ".metrics.max_consecutive_lost" 2>/dev/null)
     # 0.5 s at 8 ms is 62 periods; at least half of them must be counted (the
     # stop's edges fall inside periods, and a loaded machine stretches it).
     if [[ $rc == 0 && ${missing:-0} -ge 31 && ${run:-0} -ge 31 ]]; then
@@ -504,8 +510,8 @@ iface-down)
     wait "$pid"
     rc=$?
     ip link set "$iface" up
-    verdict=$(json "$out/summary.json" "d['verdict']" 2>/dev/null)
-    cause=$(json "$out/summary.json" "d['cause']" 2>/dev/null)
+    verdict=$(json "$out/summary.json" ".verdict" 2>/dev/null)
+    cause=$(json "$out/summary.json" ".cause" 2>/dev/null)
     if [[ $rc == 3 && $verdict == incomplete && $cause == *"down"* ]]; then
         ok "$iface down mid-run: exit 3, incomplete, '$cause'"
     else
@@ -583,8 +589,8 @@ inproc-paths)
         && cmp -s <(cut -d' ' -f2- "$work/inline/bus.log") <(cut -d' ' -f2- "$work/threaded/bus.log"); then
         ok "inline and node-thread paths: signals.csv and bus.log identical ($(wc -l <"$work/inline/bus.log") frames)"
     else bad "the in-process paths differ"; fi
-    d1=$(json "$work/inline/summary.json" "d['link']['driver']")
-    d2=$(json "$work/threaded/summary.json" "d['link']['driver']")
+    d1=$(json "$work/inline/summary.json" ".link.driver")
+    d2=$(json "$work/threaded/summary.json" ".link.driver")
     [[ $d1 == "in-process, inline" && $d2 == "in-process, node thread" ]] && ok "summary.json names the path ($d1 / $d2)" \
         || bad "link.driver: '$d1' / '$d2'"
     ;;
@@ -630,7 +636,7 @@ PY
     out=$work/classic
     "$exe" run "$classic" --iface virtual --out "$out" --quiet --no-plots >"$work/classic.txt" 2>&1
     rc=$?
-    load=$(json "$out/summary.json" "round(d['protocol']['bus_load_percent'], 1)" 2>/dev/null)
+    load=$(json "$out/summary.json" '.protocol.bus_load_percent * 10 | round / 10'  2>/dev/null)
     if [[ $rc == 1 ]] && grep -q "check 'bus load under 70 %' failed" "$work/classic.txt"; then
         ok "classic at 1 kHz: the bus-load check fails as it must ($load % of 1 Mbit/s)"
     else bad "classic at 1 kHz: exit $rc, bus load '$load' (expected the bus-load check to fail)"; fi

@@ -19,6 +19,13 @@ SpawnResult spawn(const std::vector<std::string>& args, const std::string& stdou
 // Non-blocking: true and the wait status when the child has exited.
 bool exited(pid_t pid, int& status);
 
+// Blocks until one of pids (children) has exited or timeout_s has passed;
+// does not reap (exited() does). A pidfd per child (Linux 5.3+) wakes it as
+// soon as one exits; where pidfds are missing it polls every millisecond.
+// Sweeps of runs lasting tens of milliseconds lost a fifth of their time to
+// a 20 ms polling sleep (issue #16, docs/performance.md).
+void wait_any_exit(const std::vector<pid_t>& pids, double timeout_s);
+
 // Waits for the child and returns its wait status.
 int wait_for(pid_t pid);
 
