@@ -75,7 +75,7 @@ set_tests_properties(bench_scenarios_vcan0 bench_rerun_identical_vcan PROPERTIES
 set_tests_properties(bench_scenarios_vcan1 bench_controller_killed_vcan PROPERTIES RESOURCE_LOCK vcan1)
 # Plots are made by the in-process run of the same scenarios; over vcan (in
 # the emulated VM) gnuplot would only add minutes.
-set_tests_properties(bench_scenarios_vcan0 bench_scenarios_vcan1 PROPERTIES ENVIRONMENT "ACCEPT_RUN_ARGS=--no-plots")
+set_tests_properties(bench_scenarios_vcan0 bench_scenarios_vcan1 PROPERTIES ENVIRONMENT "ACCEPT_RUN_ARGS=--no-plots" COST 50)
 set_tests_properties(bench_scenarios_virtual bench_bad_scenarios bench_rerun_identical_virtual PROPERTIES TIMEOUT 300)
 
 # Real-time mode over the in-process bus and over vcan0.
@@ -165,7 +165,7 @@ set_tests_properties(bench_unprivileged_vcan PROPERTIES LABELS vcan TIMEOUT 300 
 add_test(NAME bench_perf_smoke_virtual COMMAND bash ${ACCEPT} perf $<TARGET_FILE:hilbench> virtual)
 add_test(NAME bench_perf_smoke_vcan COMMAND bash ${ACCEPT} perf $<TARGET_FILE:hilbench> vcan0)
 set_tests_properties(bench_perf_smoke_virtual PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
-set_tests_properties(bench_perf_smoke_vcan PROPERTIES LABELS vcan TIMEOUT 600 RESOURCE_LOCK "vcan0;vcan1")
+set_tests_properties(bench_perf_smoke_vcan PROPERTIES LABELS vcan TIMEOUT 600 RESOURCE_LOCK "vcan0;vcan1" COST 37)
 
 # Unit tests of the bench's parts (checks and verdicts, the fault injector,
 # plant and sensor faults, sweep expansion, the typed summary), fed
@@ -182,7 +182,11 @@ target_include_directories(bench_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench/
 if(HILBENCH_FIRMWARE)
   add_test(NAME bench_firmware_emulated_vcan COMMAND bash ${ACCEPT} firmware $<TARGET_FILE:hilbench>
     ${SC}/paper/table1_proposed_short.yaml)
-  set_tests_properties(bench_firmware_emulated_vcan PROPERTIES LABELS vcan TIMEOUT 900)
+  # COST: ctest -j starts the costliest tests first. A fresh clone has no
+  # timing history (Testing/Temporary/CTestCostData.txt), so the VM phase's
+  # longest entry, this one (about 170 s, on its own interface), is named
+  # here, and the other vcan tests fill the second lane beside it.
+  set_tests_properties(bench_firmware_emulated_vcan PROPERTIES LABELS vcan TIMEOUT 900 COST 170)
 endif()
 add_test(NAME bench_sja1000_adapters_vcan COMMAND bash ${ACCEPT} adapters $<TARGET_FILE:hilbench>
   ${SC}/paper/table1_proposed_short.yaml ${SC}/realtime/attitude_steps_rt.yaml can0 can1)
@@ -203,4 +207,4 @@ add_test(NAME bench_fd_virtual COMMAND bash ${ACCEPT} fd $<TARGET_FILE:hilbench>
 add_test(NAME bench_fd_vcan COMMAND bash ${ACCEPT} fd $<TARGET_FILE:hilbench> vcan0
   ${SC}/fd/attitude_steps_1khz_fd.yaml ${SC}/fd/attitude_steps_fd_rt.yaml ${SC}/fd/attitude_steps_1khz_classic.yaml)
 set_tests_properties(bench_fd_virtual PROPERTIES TIMEOUT 120)
-set_tests_properties(bench_fd_vcan PROPERTIES LABELS vcan TIMEOUT 300 RESOURCE_LOCK vcan0)
+set_tests_properties(bench_fd_vcan PROPERTIES LABELS vcan TIMEOUT 300 RESOURCE_LOCK vcan0 COST 47)
