@@ -342,6 +342,10 @@ void RunLoop::finish() {
     rec_.wall_s = clock::monotonic_s() - t_wall0_;
     rec_.frames_tx = logged_.frames_tx();
     rec_.frames_rx = logged_.frames_rx();
+    // Every error frame bus.log holds, whichever read met it (the answer
+    // collector, a drain, a replay): bus.log = frames_tx + frames_rx +
+    // error_frames, line for line.
+    rec_.error_frames = logged_.error_frames();
     rec_.fault_start_s = std::min(bus_.first_fault_start_s(), sensor_faults_.first_start_s());
     if (rec_.duplicates > bus_.duplicated) {
         // Two answers to one step that the bench did not duplicate itself:

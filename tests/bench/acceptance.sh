@@ -75,12 +75,16 @@ wait_rows() {  # dir n: until dir/signals.csv has more than n lines (at most 60 
 }
 
 nothing_lost() {  # out_dir name
-    local out=$1 name=$2 lines tx rx
+    # bus.log holds every frame sent and received, and the error frames the
+    # interface reported (a real or emulated adapter under load: RX
+    # overruns, ci22).
+    local out=$1 name=$2 lines tx rx err
     lines=$(wc -l <"$out/bus.log")
     tx=$(json "$out/summary.json" ".metrics.frames_tx")
     rx=$(json "$out/summary.json" ".metrics.frames_rx")
-    if [[ $lines == $((tx + rx)) ]]; then ok "$name: bus.log has all $lines frames (tx $tx + rx $rx)"
-    else bad "$name: bus.log has $lines lines, summary says tx $tx + rx $rx"; fi
+    err=$(json "$out/summary.json" ".metrics.error_frames")
+    if [[ $lines == $((tx + rx + err)) ]]; then ok "$name: bus.log has all $lines frames (tx $tx + rx $rx + error frames $err)"
+    else bad "$name: bus.log has $lines lines, summary says tx $tx + rx $rx + error frames $err"; fi
 }
 
 case $cmd in
