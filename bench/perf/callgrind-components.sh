@@ -27,14 +27,16 @@ done
 import re, sys, json
 out = sys.argv[1]
 groups = [
-    ("plant model: CVODE and SUNDIALS", r"libsundials"),
+    # plant::detail:: is the fixed-length N_Vector (plant_model/src/fixed_nvector.hpp), which does SUNDIALS' vector work.
+    ("plant model: CVODE and SUNDIALS", r"libsundials|hilbench::plant::detail::"),
     ("plant model: dynamics, ESC, sensors, disturbances", r"hilbench::plant::"),
     ("controller core (SMC-DOB, PID, mixer)", r"hilbench::controller::"),
     ("controller node (framing, E2E, failsafe glue)", r"hilbench::node::"),
     ("protocol codec and E2E", r"hilbench::can::(encode|decode|e2e|crc|E2E|message|find_message|counter|.*crc8)"),
     ("transport: virtual bus, candump writer", r"hilbench::can::"),
-    ("bench: runner, faults, report", r"hilbench::bench::"),
-    ("number formatting and stdio (CSV, bus.log)", r"printf|vfprintf|__printf_fp|_IO_|__mpn|hack_digit|to_chars|__strchrnul|fwrite|fflush|^[?]+:0x[0-9a-f]+ .*libstdc"),
+    # exact_format.cpp (signals.csv's numbers) counts as formatting, as to_chars did before it.
+    ("bench: runner, faults, report", r"hilbench::bench::(?!format_g9|format_fixed6|\(anonymous namespace\)::(scaled_round|put_digits|digit_count))"),
+    ("number formatting and stdio (CSV, bus.log)", r"format_g9|format_fixed6|scaled_round|printf|vfprintf|__printf_fp|_IO_|__mpn|hack_digit|to_chars|__strchrnul|fwrite|fflush|^[?]+:0x[0-9a-f]+ .*libstdc"),
     ("threads and synchronisation", r"pthread|futex|__lll|condition_variable|mutex"),
     ("YAML and JSON (loading, summary)", r"YAML::|nlohmann|yaml"),
     ("Eigen", r"Eigen::"),

@@ -5,7 +5,8 @@
 # socket timestamps cannot be below 4 ms: that is the mechanism asserted (the
 # median, so a few frames that beat the qdisc's timer could not hide a bench
 # that ignores it). A slower machine only adds latency, so the bound holds
-# under any load. Tracking and deadline budgets are not asserted: under
+# under any load: answers that come after their period are measured too
+# (late_answers), and a controller that answers late is not "silent". Tracking and deadline budgets are not asserted: under
 # 4-6 ms of added latency and the emulated VM's jitter the SMC loop has been
 # seen both tracking within 2 deg and oscillating at 17 deg (CI /tmp/ci17),
 # the physics of added delay, not the bench.
