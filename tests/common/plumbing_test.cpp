@@ -1,5 +1,6 @@
 // Clocks, child processes, output folders and percentiles.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -52,6 +53,28 @@ TEST(Process, StopEndsAChildThatIgnoresSigterm) {
     process::stop(r.pid, 0.2);  // SIGTERM ignored: SIGKILL after the grace time, and reaped
     int st = 0;
     EXPECT_FALSE(process::exited(r.pid, st));  // already reaped: nothing left to wait for
+}
+
+// The sweep's wait (process::wait_any_exit): it returns when the first of
+// its children ends, not at its timeout and not when the last ends, and it
+// reaps nothing (exited() does). The long child is a FIFO read that only
+// this test ends, so "still running" is not a matter of timing.
+TEST(Process, WaitAnyExitReturnsWhenTheFirstChildEnds) {
+    char t[] = "/tmp/hil-wait.XXXXXX";
+    const std::string dir = ::mkdtemp(t);
+    const std::string fifo = dir + "/hold";
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    const auto held = process::spawn({"/bin/sh", "-c", "read x < " + fifo});
+    const auto quick = process::spawn({"/bin/true"});
+    ASSERT_GT(held.pid, 0);
+    ASSERT_GT(quick.pid, 0);
+    process::wait_any_exit({held.pid, quick.pid}, 3600.0);  // a stuck wait would be ctest's timeout
+    int st = 0;
+    EXPECT_TRUE(process::exited(quick.pid, st));
+    EXPECT_FALSE(process::exited(held.pid, st));
+    std::system(("echo go > " + fifo).c_str());
+    EXPECT_EQ(WEXITSTATUS(process::wait_for(held.pid)), 0);
+    std::system(("rm -rf " + dir).c_str());
 }
 
 TEST(RunDir, HoldsRunAndCreate) {
