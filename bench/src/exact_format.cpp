@@ -1,5 +1,7 @@
 #include "exact_format.hpp"
 
+#include <algorithm>
+#include <array>
 #include <charconv>
 #include <system_error>
 #include <cmath>
@@ -54,13 +56,35 @@ bool scaled_round(double a, int k, std::uint64_t& q) {
     return true;
 }
 
+// "00" "01" ... "99": two digits per division.
+constexpr auto kDigitPairs = [] {
+    std::array<char, 200> t{};
+    for (int i = 0; i < 100; ++i) {
+        t[static_cast<std::size_t>(2 * i)] = static_cast<char>('0' + i / 10);
+        t[static_cast<std::size_t>(2 * i + 1)] = static_cast<char>('0' + i % 10);
+    }
+    return t;
+}();
+
 // The decimal digits of q, exactly `width` of them (leading zeros).
 char* put_digits(char* p, std::uint64_t q, int width) {
-    for (int i = width - 1; i >= 0; --i) {
-        p[i] = static_cast<char>('0' + q % 10);
-        q /= 10;
+    int i = width;
+    while (i >= 2) {
+        i -= 2;
+        std::memcpy(p + i, kDigitPairs.data() + 2 * (q % 100), 2);
+        q /= 100;
     }
+    if (i == 1) p[0] = static_cast<char>('0' + q % 10);
     return p + width;
+}
+
+// floor(log10(a)) or one less, from a's binary exponent alone (1233 / 4096
+// is log10(2) to 4 digits): format_g9 corrects the guess from the digits.
+int decimal_exponent_guess(double a) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &a, sizeof bits);
+    const int e2 = static_cast<int>((bits >> 52) & 0x7FF) - 1023;
+    return (e2 * 1233) >> 12;  // arithmetic shift (C++20): floor for negative e2 too
 }
 
 int digit_count(std::uint64_t q) {
@@ -81,9 +105,9 @@ char* fallback_g9(char* p, char* end, double v) {
 char* format_g9(char* p, char* end, double v) {
     const double a = std::fabs(v);
     if (!(a >= 1e-4 && a < 1e9) || end - p < kFastRoom) return fallback_g9(p, end, v);
-    // X = floor(log10(a)) of the value rounded to 9 digits: guessed from a,
-    // then corrected by the integer result itself.
-    int x = static_cast<int>(std::floor(std::log10(a)));
+    // X = floor(log10(a)) of the value rounded to 9 digits: guessed from
+    // a's binary exponent, then corrected by the integer result itself.
+    int x = std::clamp(decimal_exponent_guess(a), -4, 8);
     std::uint64_t q = 0;
     for (int tries = 0;; ++tries) {
         if (tries == 3 || x < -4 || x > 8 || !scaled_round(a, 8 - x, q)) return fallback_g9(p, end, v);
