@@ -1,7 +1,8 @@
 #include "exact_format.hpp"
 
+#include "hilbench/common/decimal.hpp"
+
 #include <algorithm>
-#include <array>
 #include <charconv>
 #include <system_error>
 #include <cmath>
@@ -56,28 +57,6 @@ bool scaled_round(double a, int k, std::uint64_t& q) {
     return true;
 }
 
-// "00" "01" ... "99": two digits per division.
-constexpr auto kDigitPairs = [] {
-    std::array<char, 200> t{};
-    for (int i = 0; i < 100; ++i) {
-        t[static_cast<std::size_t>(2 * i)] = static_cast<char>('0' + i / 10);
-        t[static_cast<std::size_t>(2 * i + 1)] = static_cast<char>('0' + i % 10);
-    }
-    return t;
-}();
-
-// The decimal digits of q, exactly `width` of them (leading zeros).
-char* put_digits(char* p, std::uint64_t q, int width) {
-    int i = width;
-    while (i >= 2) {
-        i -= 2;
-        std::memcpy(p + i, kDigitPairs.data() + 2 * (q % 100), 2);
-        q /= 100;
-    }
-    if (i == 1) p[0] = static_cast<char>('0' + q % 10);
-    return p + width;
-}
-
 // floor(log10(a)) or one less, from a's binary exponent alone (1233 / 4096
 // is log10(2) to 4 digits): format_g9 corrects the guess from the digits.
 int decimal_exponent_guess(double a) {
@@ -87,16 +66,12 @@ int decimal_exponent_guess(double a) {
     return (e2 * 1233) >> 12;  // arithmetic shift (C++20): floor for negative e2 too
 }
 
-int digit_count(std::uint64_t q) {
-    int n = 1;
-    while (n < 20 && q >= kPow10[n]) ++n;
-    return n;
-}
 
 constexpr long kFastRoom = 24;  // sign, 9 digits, point, up to 12 decimals
 
-char* fallback_g9(char* p, char* end, double v) {
-    const auto r = std::to_chars(p, end, v, std::chars_format::general, 9);
+// std::to_chars itself, for what the fast paths do not take.
+char* fallback(char* p, char* end, double v, std::chars_format format, int precision) {
+    const auto r = std::to_chars(p, end, v, format, precision);
     return r.ec == std::errc{} ? r.ptr : end;
 }
 
@@ -104,13 +79,13 @@ char* fallback_g9(char* p, char* end, double v) {
 
 char* format_g9(char* p, char* end, double v) {
     const double a = std::fabs(v);
-    if (!(a >= 1e-4 && a < 1e9) || end - p < kFastRoom) return fallback_g9(p, end, v);
+    if (!(a >= 1e-4 && a < 1e9) || end - p < kFastRoom) return fallback(p, end, v, std::chars_format::general, 9);
     // X = floor(log10(a)) of the value rounded to 9 digits: guessed from
     // a's binary exponent, then corrected by the integer result itself.
     int x = std::clamp(decimal_exponent_guess(a), -4, 8);
     std::uint64_t q = 0;
     for (int tries = 0;; ++tries) {
-        if (tries == 3 || x < -4 || x > 8 || !scaled_round(a, 8 - x, q)) return fallback_g9(p, end, v);
+        if (tries == 3 || x < -4 || x > 8 || !scaled_round(a, 8 - x, q)) return fallback(p, end, v, std::chars_format::general, 9);
         if (q >= kPow10[9]) {
             ++x;
         } else if (q < kPow10[8]) {
@@ -124,7 +99,7 @@ char* format_g9(char* p, char* end, double v) {
     const int decimals = 8 - x;
     std::uint64_t frac = q % kPow10[decimals];
     const std::uint64_t whole = q / kPow10[decimals];
-    p = put_digits(p, whole, digit_count(whole));
+    p = decimal::put(p, whole);
     int kept = decimals;
     while (kept > 0 && frac % 10 == 0) {
         frac /= 10;
@@ -132,7 +107,7 @@ char* format_g9(char* p, char* end, double v) {
     }
     if (kept > 0) {
         *p++ = '.';
-        p = put_digits(p, frac, kept);
+        p = decimal::put(p, frac, kept);
     }
     return p;
 }
@@ -141,14 +116,13 @@ char* format_fixed6(char* p, char* end, double v) {
     const double a = std::fabs(v);
     std::uint64_t q = 0;
     if (!(a >= 1e-7 && a < 1e12) || end - p < kFastRoom || !scaled_round(a, 6, q)) {
-        const auto r = std::to_chars(p, end, v, std::chars_format::fixed, 6);
-        return r.ec == std::errc{} ? r.ptr : end;
+        return fallback(p, end, v, std::chars_format::fixed, 6);
     }
     if (v < 0) *p++ = '-';
     const std::uint64_t whole = q / kPow10[6];
-    p = put_digits(p, whole, digit_count(whole));
+    p = decimal::put(p, whole);
     *p++ = '.';
-    return put_digits(p, q % kPow10[6], 6);
+    return decimal::put(p, q % kPow10[6], 6);
 }
 
 }  // namespace hilbench::bench

@@ -6,6 +6,8 @@
 
 #include <cerrno>
 #include <cstring>
+
+#include "hilbench/common/decimal.hpp"
 #include <fstream>
 
 #include "hilbench/can_protocol/bus_load.hpp"
@@ -40,28 +42,8 @@ std::size_t format_candump_line(const LogEntry& e, char* out, std::size_t cap) {
     if (cap < need) return 0;
     std::size_t k = 0;
     const std::int64_t us = e.timestamp_us < 0 ? 0 : e.timestamp_us;
-    // Two digits per division ("00".."99"), right to left.
-    static constexpr char kPairs[] =
-        "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
-        "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
-        "8081828384858687888990919293949596979899";
     auto digits = [&](std::uint64_t v, int width) {
-        char tmp[20];
-        int d = 20;
-        while (v >= 100u) {
-            d -= 2;
-            std::memcpy(tmp + d, kPairs + 2 * (v % 100u), 2);
-            v /= 100u;
-        }
-        if (v >= 10u) {
-            d -= 2;
-            std::memcpy(tmp + d, kPairs + 2 * v, 2);
-        } else {
-            tmp[--d] = static_cast<char>('0' + v);
-        }
-        for (int pad = width - (20 - d); pad > 0; --pad) out[k++] = '0';
-        std::memcpy(out + k, tmp + d, static_cast<std::size_t>(20 - d));
-        k += static_cast<std::size_t>(20 - d);
+        k = static_cast<std::size_t>(decimal::put(out + k, v, width) - out);
     };
     out[k++] = '(';
     digits(static_cast<std::uint64_t>(us / 1'000'000), 10);
