@@ -20,22 +20,20 @@ using hilbench::bench::format_g9;
 
 namespace {
 
-std::string ours_g9(double v) {
+// One number through a formatter under test, and through std::to_chars
+// with the format it must reproduce (the buffer holds even %.6f of 1e308).
+std::string ours(char* (*format)(char*, char*, double), double v) {
     char b[400];
-    return {b, format_g9(b, b + sizeof b, v)};
+    return {b, format(b, b + sizeof b, v)};
 }
-std::string ref_g9(double v) {
+std::string ref(std::chars_format format, int precision, double v) {
     char b[400];
-    return {b, std::to_chars(b, b + sizeof b, v, std::chars_format::general, 9).ptr};
+    return {b, std::to_chars(b, b + sizeof b, v, format, precision).ptr};
 }
-std::string ours_f6(double v) {
-    char b[400];
-    return {b, format_fixed6(b, b + sizeof b, v)};
-}
-std::string ref_f6(double v) {
-    char b[400];
-    return {b, std::to_chars(b, b + sizeof b, v, std::chars_format::fixed, 6).ptr};
-}
+std::string ours_g9(double v) { return ours(format_g9, v); }
+std::string ref_g9(double v) { return ref(std::chars_format::general, 9, v); }
+std::string ours_f6(double v) { return ours(format_fixed6, v); }
+std::string ref_f6(double v) { return ref(std::chars_format::fixed, 6, v); }
 
 }  // namespace
 
