@@ -17,6 +17,10 @@ constexpr bool from_controller(can::Msg m) {
            m == can::Msg::kCtrlDob || m == can::Msg::kCtrlAutotune;
 }
 
+// A frame's receive time: the kernel's timestamp, or now (a transport
+// without timestamps). Read only for motor frames, which the latency needs.
+std::int64_t rx_time_ns(const can::RxMeta& m) { return m.timestamp_ns > 0 ? m.timestamp_ns : clock::realtime_ns(); }
+
 }  // namespace
 
 bool AnswerCollector::complete(const StepRequest& req, const StepAnswer& a) {
@@ -112,14 +116,14 @@ bool AnswerCollector::collect(const StepRequest& req, plant::RotorVec& esc_cmd, 
     return true;
 }
 
-void AnswerCollector::on_late(const can::Message& msg, std::int64_t t_rx_ns, plant::RotorVec& esc_cmd, StepAnswer& a) {
+void AnswerCollector::on_late(const can::Message& msg, const can::RxMeta& m, plant::RotorVec& esc_cmd, StepAnswer& a) {
     rec_.late_frames++;  // an answer to an earlier step
     const bool motors = msg.msg == can::Msg::kCtrlMotorsA || msg.msg == can::Msg::kCtrlMotorsB;
     const int base = msg.msg == can::Msg::kCtrlMotorsA ? 0 : 3;
     if (motors) {
         if (late_.counter != msg.counter) late_ = LateAnswer{msg.counter, false, false, 0};
         (base == 0 ? late_.a : late_.b) = true;
-        late_.t_ns = std::max(late_.t_ns, t_rx_ns);
+        late_.t_ns = std::max(late_.t_ns, rx_time_ns(m));
     } else if (msg.msg == can::Msg::kCtrlStatus) {
         measure_late(msg.status.step_echo, msg.counter, late_);
         late_ = LateAnswer{};
@@ -148,9 +152,8 @@ void AnswerCollector::on_message(const StepRequest& req, const can::Message& msg
     // counter. A frame stamped before this step's sensor set was sent
     // cannot answer it.
     const bool before_send = m.timestamp_ns > 0 && m.timestamp_ns < req.t_send_ns;
-    const std::int64_t t_rx_ns = m.timestamp_ns > 0 ? m.timestamp_ns : clock::realtime_ns();
     if (msg.counter != req.counter || before_send) {
-        on_late(msg, t_rx_ns, esc_cmd, a);
+        on_late(msg, m, esc_cmd, a);
         return;
     }
     switch (msg.msg) {
@@ -163,7 +166,7 @@ void AnswerCollector::on_message(const StepRequest& req, const can::Message& msg
             }
             flag = true;
             for (int i = 0; i < 3; ++i) a.motors[base + i] = msg.motors.cmd[i];
-            a.t_answer_ns = std::max(a.t_answer_ns, t_rx_ns);
+            a.t_answer_ns = std::max(a.t_answer_ns, rx_time_ns(m));
             ++a.got;
             break;
         }

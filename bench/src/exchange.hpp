@@ -132,7 +132,7 @@ private:
                     StepAnswer& a);
     // A frame answering an earlier step: counted, its answer's latency
     // measured once its STATUS arrives, and (realtime) its commands applied.
-    void on_late(const can::Message& msg, std::int64_t t_rx_ns, plant::RotorVec& esc_cmd, StepAnswer& a);
+    void on_late(const can::Message& msg, const can::RxMeta& m, plant::RotorVec& esc_cmd, StepAnswer& a);
     // Pure lockstep: records the injector's losses of this step's frames.
     void absorb_losses(const StepRequest& req, StepAnswer& a);
     // Every expected frame of the step received or known lost.
