@@ -132,7 +132,6 @@ struct Ops {
             return 0;
         }
         double* zd = d(z);
-        int first = 1;
         if (X[0] == z) {
             if (c[0] != 1.0) {
                 for (int j = 0; j < N; ++j) zd[j] *= c[0];
@@ -141,7 +140,7 @@ struct Ops {
             const double* xd = d(X[0]);
             for (int j = 0; j < N; ++j) zd[j] = c[0] * xd[j];
         }
-        for (int i = first; i < nvec; ++i) {
+        for (int i = 1; i < nvec; ++i) {
             const double* xd = d(X[i]);
             for (int j = 0; j < N; ++j) zd[j] += c[i] * xd[j];
         }

@@ -107,7 +107,7 @@ scenarios)
         fi
         nothing_lost "$out" "$name"
         if [[ ${ACCEPT_RUN_ARGS:-} != *--no-plots* && -x /usr/bin/gnuplot ]]; then
-            note=$(json "$out/summary.json" '.plots_note // ""'  2>/dev/null)
+            note=$(json "$out/summary.json" '.plots_note // ""' 2>/dev/null)
             missing=""
             for png in roll pitch yaw_rate rates motors disturbance; do [[ -s $out/plots/$png.png ]] || missing+=" $png"; done
             scn=$(json "$out/summary.json" ".scenario" 2>/dev/null)
@@ -443,8 +443,8 @@ calibrate)
     "$exe" calibrate "$sc" --vehicle "$vehicle" --fit attitude_estimator_lag_s=0.05:0.1 --grid 2 \
         --max-evaluations 3 --seeds 2 --out "$work/v.yaml" --work-dir "$work/cal" --quiet >"$work/cal.txt" 2>&1
     rc=$?
-    evals=$( json "$work/cal/calibration.json" '.evaluations | length'  2>/dev/null)
-    done_n=$(json "$work/cal/calibration.json" '[.evaluations[] | select(.done)] | length'  2>/dev/null)
+    evals=$(json "$work/cal/calibration.json" '.evaluations | length' 2>/dev/null)
+    done_n=$(json "$work/cal/calibration.json" '[.evaluations[] | select(.done)] | length' 2>/dev/null)
     runs=$(ls -d "$work"/cal/eval_*/run_* 2>/dev/null | wc -l)
     if [[ $rc == 0 && ${evals:-0} == 3 && ${done_n:-0} -ge 1 && $runs -ge 4 ]] && grep -q '^# residuals: |G - G_target| / |G_target| = ' "$work/v.yaml" \
         && grep -q '^attitude_estimator_lag_s: ' "$work/v.yaml" && grep -q '^# target: G(jw1) = -0.1029 - 0.3324i at period 2.26 s' "$work/v.yaml"; then
@@ -640,7 +640,7 @@ PY
     out=$work/classic
     "$exe" run "$classic" --iface virtual --out "$out" --quiet --no-plots >"$work/classic.txt" 2>&1
     rc=$?
-    load=$(json "$out/summary.json" '.protocol.bus_load_percent * 10 | round / 10'  2>/dev/null)
+    load=$(json "$out/summary.json" '.protocol.bus_load_percent * 10 | round / 10' 2>/dev/null)
     if [[ $rc == 1 ]] && grep -q "check 'bus load under 70 %' failed" "$work/classic.txt"; then
         ok "classic at 1 kHz: the bus-load check fails as it must ($load % of 1 Mbit/s)"
     else bad "classic at 1 kHz: exit $rc, bus load '$load' (expected the bus-load check to fail)"; fi
