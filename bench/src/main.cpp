@@ -309,6 +309,9 @@ CLI::App* add_perf(CLI::App& app, PerfArgs& a) {
     perf->add_option("--realtime-s", a.po.realtime_s, "length of each realtime run, s")->check(CLI::Range(1.0, 3600.0))->capture_default_str();
     perf->add_option("--floor-periods", a.po.floor_periods, "ping-pong periods for the transport floor")
         ->check(CLI::Range(100, 1000000))->capture_default_str();
+    perf->add_option("--lockstep-periods", a.po.lockstep_periods,
+                     "periods of each lockstep run (default: the scenario's, 2000); a smoke test needs fewer")
+        ->check(CLI::Range(100, 1000000));
     perf->add_option("--source-dir", a.po.source_dir, "the hilbench checkout (for scenarios/perf)")->capture_default_str();
     perf->add_flag("--no-sweeps", a.no_sweeps, "skip the sweep-scaling measurement");
     perf->add_option("--rt-priority", a.po.rt_priority, "realtime runs under SCHED_FIFO at this priority")->check(CLI::Range(1, 99));

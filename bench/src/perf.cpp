@@ -156,17 +156,18 @@ PerfRun run_one(const PerfOptions& o, const std::string& file, const std::string
 // path before issue #16 (node thread, CVODE restarted every period, a
 // write(2) per log per period), one run each, into row. False when a run
 // failed.
-bool measure_inprocess(const PerfOptions& o, const std::string& sc, const std::string& base, json& row,
-                       const std::atomic<bool>& stop) {
-    const PerfRun li = run_one(o, sc, "virtual", base + "virtual", 0, stop);
-    const PerfRun lt = run_one(o, sc, "virtual", base + "virtual_threaded", 0, stop, true);
-    const PerfRun lb = run_one(o, sc, "virtual", base + "virtual_before16", 0, stop, true, true);
+bool measure_inprocess(const PerfOptions& o, const std::string& sc, const std::string& base, double duration_s,
+                       json& row, const std::atomic<bool>& stop) {
+    const PerfRun li = run_one(o, sc, "virtual", base + "virtual", duration_s, stop);
+    const PerfRun lt = run_one(o, sc, "virtual", base + "virtual_threaded", duration_s, stop, true);
+    const PerfRun lb = run_one(o, sc, "virtual", base + "virtual_before16", duration_s, stop, true, true);
     row["realtime_factor_inprocess_before16"] = lb.realtime_factor();
     row["inprocess_before16_period_us"] = lb.period_us();
     row["verdicts"]["inprocess_before16"] = lb.verdict();
     if (li.has_metrics() && lb.has_metrics() && lb.period_us() > 0) {
         row["speedup_over_before16"] = lb.period_us() / li.period_us();
     }
+    row["cycles_inprocess"] = li.has_metrics() ? li.m().cycles : 0;
     row["realtime_factor_inprocess"] = li.realtime_factor();
     row["inprocess_period_us"] = li.period_us();
     row["realtime_factor_inprocess_threaded"] = lt.realtime_factor();
@@ -182,10 +183,13 @@ json measure_loop(const PerfOptions& o, const Rate& rate, int& rc, const std::at
     const std::string sc = o.source_dir + "/scenarios/perf/" + rate.lockstep_file;
     const std::string base = o.out_dir + "/lockstep_" + rate.tag + "_";
     json row = {{"rate", rate.label}, {"dt_s", rate.dt_s}};
+    // The scenario's own length unless --lockstep-periods shortens it.
+    const double duration_s = o.lockstep_periods > 0 ? o.lockstep_periods * rate.dt_s : 0.0;
+    if (duration_s > 0) row["lockstep_periods"] = o.lockstep_periods;
     if (o.iface == "virtual") {
         // No kernel transport to measure a floor on: only the in-process loop.
         progress(std::string("lockstep loop at ") + rate.label + " in process (inline, then node thread)");
-        if (!measure_inprocess(o, sc, base, row, stop)) rc = 3;
+        if (!measure_inprocess(o, sc, base, duration_s, row, stop)) rc = 3;
         return row;
     }
     progress(std::string("floor at ") + rate.label + ": " + std::to_string(o.floor_periods) + " ping-pong periods on " + o.iface);
@@ -200,9 +204,9 @@ json measure_loop(const PerfOptions& o, const Rate& rate, int& rc, const std::at
     for (double v : floor) fsum += v;
     const double floor_mean = fsum / static_cast<double>(floor.size());
     progress(std::string("lockstep loop at ") + rate.label + " on " + o.iface);
-    const PerfRun lv = run_one(o, sc, o.iface, base + o.iface, 0, stop);
+    const PerfRun lv = run_one(o, sc, o.iface, base + o.iface, duration_s, stop);
     progress(std::string("lockstep loop at ") + rate.label + " in process (inline, then node thread)");
-    if (!measure_inprocess(o, sc, base, row, stop)) rc = 3;
+    if (!measure_inprocess(o, sc, base, duration_s, row, stop)) rc = 3;
     row["floor_period_us"] = {{"mean", floor_mean}, {"p50", stats::percentile(floor, 0.5)},
                               {"p99", stats::percentile(floor, 0.99)}, {"periods", floor.size()}};
     row["loop_period_us"] = lv.period_us();
@@ -373,7 +377,12 @@ std::string perf_markdown(const json& res, const std::string& iface) {
     std::string md = "## hilbench perf on " + iface + " (" + mc["interface_type"].get<std::string>() + "), " +
                      mc["kernel"].get<std::string>() + ", " + std::to_string(mc["cpus"].get<unsigned>()) + " CPUs; " +
                      mc["note"].get<std::string>() + "\n\n";
-    md += loops_md(res["floor_vs_loop"], iface) + realtime_md(res["realtime"]) + bus_load_md(res["bus_load"]);
+    const auto& loops = res["floor_vs_loop"];
+    if (!loops.empty() && loops[0].contains("lockstep_periods")) {
+        md += "Lockstep runs shortened to " + std::to_string(loops[0]["lockstep_periods"].get<int>()) +
+              " periods each (--lockstep-periods; the figures in docs/performance.md use the scenarios' 2000).\n\n";
+    }
+    md += loops_md(loops, iface) + realtime_md(res["realtime"]) + bus_load_md(res["bus_load"]);
     if (res.contains("sweep_scaling") && res["sweep_scaling"].contains("speedup")) {
         const auto& s = res["sweep_scaling"];
         md += "\nSweep of 20 runs (scenarios/sweeps/gust_seeds_20.yaml, in process): " + fmt(s["wall_s_1_workers"]) +

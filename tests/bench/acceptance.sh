@@ -558,7 +558,11 @@ perf)
     exe=$1 iface=$2
     extra=(--no-sweeps)
     [[ $iface == virtual ]] && extra=()
-    "$exe" perf --iface "$iface" --out "$work/perf" --realtime-s 1 --floor-periods 200 "${extra[@]}" >"$work/perf.txt" 2>&1
+    # A smoke test of the mechanism: 250 periods per lockstep run are enough
+    # to check that every section is measured (issue #16: CI time; in the VM
+    # the scenarios' 2000 periods took a minute).
+    "$exe" perf --iface "$iface" --out "$work/perf" --realtime-s 1 --floor-periods 200 --lockstep-periods 250 \
+        "${extra[@]}" >"$work/perf.txt" 2>&1
     rc=$?
     if [[ $rc == 0 ]] && "$py" - "$work/perf/perf.json" "$iface" <<'PY'
 import json, sys
@@ -568,6 +572,7 @@ loops = d["floor_vs_loop"]
 assert [r["rate"] for r in loops] == ["125 Hz", "1 kHz"], loops
 for r in loops:
     assert r["inprocess_period_us"] > 0 and r["realtime_factor_inprocess"] > 0, r
+    assert r["lockstep_periods"] == 250 and r["cycles_inprocess"] == 250, r
     if iface != "virtual":
         assert r["floor_period_us"]["periods"] == 200 and r["floor_period_us"]["mean"] > 0, r
         assert r["loop_period_us"] > 0 and r["ratio_loop_to_floor"] > 0, r

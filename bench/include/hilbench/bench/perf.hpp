@@ -22,6 +22,9 @@ struct PerfOptions {
     std::string source_dir;  // the checkout (scenarios/perf, scenarios/sweeps)
     double realtime_s = 60;  // length of each realtime run
     int floor_periods = 2000;
+    // Periods of each lockstep run (its duration becomes periods x dt);
+    // 0 keeps the scenario's own length (2000 periods at either rate).
+    int lockstep_periods = 0;
     bool sweeps = true;
     int rt_priority = 0;
     bool mlock = false;
