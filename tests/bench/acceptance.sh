@@ -672,14 +672,36 @@ firmware)
     done
     # The board's compute time rides in STATUS; under -icount it depends only on
     # the instructions run, so even it repeats. Frames only: each run's board
-    # link has its own interface name.
+    # link has its own interface name. Within one answer (the controller's
+    # frames between two of the bench's), the order bus.log shows is the
+    # kernel's: slcan hands each chunk of the UART's input to the network
+    # stack from a workqueue that may run on either CPU, so on a multi-core
+    # host two frames of one answer can reach the socket swapped (their
+    # kernel timestamps show it; seen once in 7000 frames with the board on
+    # the host). So the answers are compared as sets, and the swaps counted.
     n2=$(wc -l <"$work/fw2/bus.log")
     r2=$(wc -l <"$work/fw2/signals.csv")
-    if ((n2 > 1000)) && cmp -s <(cut -d' ' -f3- "$work/fw1/bus.log" | head -n "$n2") <(cut -d' ' -f3- "$work/fw2/bus.log") \
+    canon() {  # bus.log -> payloads, each answer's frames sorted; prints the swaps to fd 3
+        "$py" -c '
+import sys
+out, run, swaps = [], [], 0
+def flush():
+    global run, swaps
+    swaps += run != sorted(run, key=lambda x: x.split("#")[0])
+    out.extend(sorted(run)); run = []
+for line in open(sys.argv[1]).read().splitlines()[:int(sys.argv[2])]:
+    frame = line.split(" ", 2)[2]
+    if frame.startswith("11"): run.append(frame)
+    else: flush(); out.append(frame)
+flush()
+print("\n".join(out))
+print(swaps, file=sys.stderr)' "$1" "$2"
+    }
+    if ((n2 > 1000)) && cmp -s <(canon "$work/fw1/bus.log" "$n2" 2>"$work/swaps1") <(canon "$work/fw2/bus.log" "$n2" 2>"$work/swaps2") \
         && cmp -s <(head -n "$r2" "$work/fw1/signals.csv") "$work/fw2/signals.csv"; then
-        ok "firmware rerun identical over its $((r2 - 1)) periods: signals.csv and $n2 bus.log payloads, STATUS compute times included"
+        ok "firmware rerun identical over its $((r2 - 1)) periods: signals.csv and $n2 bus.log payloads, STATUS compute times included ($(cat "$work/swaps1") and $(cat "$work/swaps2") answers arrived reordered by the kernel)"
     else bad "firmware rerun differs from the first run's first $((r2 - 1)) periods"
-        diff <(cut -d' ' -f3- "$work/fw1/bus.log" | head -n "$n2") <(cut -d' ' -f3- "$work/fw2/bus.log") | head -n 6; fi
+        diff <(canon "$work/fw1/bus.log" "$n2" 2>/dev/null) <(canon "$work/fw2/bus.log" "$n2" 2>/dev/null) | head -n 6; fi
     "$exe" run "$sc" --iface virtual --out "$work/dbl" --quiet --no-plots >"$work/dbl.txt" 2>&1 \
         || { bad "double-precision run in process: exit $?"; cat "$work/dbl.txt"; }
     if "$py" - "$work/fw1" "$work/dbl" "$max_diff" <<'PY'
