@@ -92,6 +92,7 @@ int main() {
                 }
                 announced = true;
             }
+            board::idle();
             continue;
         }
         const auto now_ns = static_cast<std::int64_t>(now * 1000000000ull / board::cpu_hz());

@@ -22,6 +22,13 @@ bool can_write(const can::Frame& f);
 // only while it is open, as on a USB adapter.
 bool can_open();
 
+// Waits for work: returns when the link may have input (at once if it has),
+// and at least once per cycle-counter wrap. A core that polls instead keeps
+// its emulator busy while it waits: QEMU ran the polling loop at a full host
+// core between periods (5.7 s of CPU for 150 periods spaced 20 ms apart,
+// against 1.7 s with this WFI); a real MCU saves power the same way.
+void idle();
+
 // A free-running cycle count of the core clock, extended to 64 bits; call
 // at least every 2^24 cycles (0.1 s at 168 MHz) so that no wrap is missed.
 std::uint64_t cycles();

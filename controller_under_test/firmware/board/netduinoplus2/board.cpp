@@ -26,8 +26,13 @@ constexpr std::uint32_t kUsart1 = 0x40011000u;
 constexpr std::uint32_t kUsartSr = kUsart1 + 0x00u, kUsartDr = kUsart1 + 0x04u, kUsartBrr = kUsart1 + 0x08u,
                         kUsartCr1 = kUsart1 + 0x0Cu;
 constexpr std::uint32_t kSrRxne = 1u << 5, kSrTxe = 1u << 7;
-constexpr std::uint32_t kCr1Ue = 1u << 13, kCr1Te = 1u << 3, kCr1Re = 1u << 2;
+constexpr std::uint32_t kCr1Ue = 1u << 13, kCr1Te = 1u << 3, kCr1Re = 1u << 2, kCr1Rxneie = 1u << 5;
 constexpr std::uint32_t kSysTickCsr = 0xE000E010u, kSysTickRvr = 0xE000E014u, kSysTickCvr = 0xE000E018u;
+constexpr std::uint32_t kCsrEnable = 1u << 0, kCsrTickint = 1u << 1, kCsrClksource = 1u << 2;
+// NVIC (ARMv7-M ARM B3.4) and SCB ICSR (B3.2.4): USART1 is IRQ 37 (RM0090
+// table 61), bit 5 of the second enable and clear-pending words.
+constexpr std::uint32_t kNvicIser1 = 0xE000E104u, kNvicIcpr1 = 0xE000E284u, kUsart1IrqBit = 1u << 5;
+constexpr std::uint32_t kScbIcsr = 0xE000ED04u, kIcsrPendstclr = 1u << 25;
 constexpr std::uint32_t kCpuHz = 168000000u;  // the F405's full speed; QEMU's netduinoplus2 SYSCLK
 constexpr std::uint32_t kBaud = 115200u;
 
@@ -72,12 +77,32 @@ void init() {
     reg(kGpioA + kGpioModer) = (reg(kGpioA + kGpioModer) & ~(0xFu << 18)) | (0xAu << 18);
     reg(kGpioA + kGpioAfrh) = (reg(kGpioA + kGpioAfrh) & ~(0xFFu << 4)) | (0x77u << 4);
     reg(kUsartBrr) = (kCpuHz / 2u + kBaud / 2u) / kBaud;  // APB2 at SYSCLK/2
-    reg(kUsartCr1) = kCr1Ue | kCr1Te | kCr1Re;
-    // SysTick free-running on the core clock, no interrupt.
+    // RXNEIE and the SysTick interrupt only wake idle()'s WFI: with PRIMASK
+    // set, no handler ever runs (WFI wakes on a pending interrupt even when
+    // it is masked, ARMv7-M ARM B1.5.19), so the firmware needs no vectors.
+    __asm volatile("cpsid i" ::: "memory");
+    reg(kUsartCr1) = kCr1Ue | kCr1Te | kCr1Re | kCr1Rxneie;
+    reg(kNvicIser1) = kUsart1IrqBit;
+    // SysTick free-running on the core clock; its wrap (every 2^24 cycles)
+    // pends an interrupt that wakes idle() in time for cycles() to see it.
     reg(kSysTickRvr) = 0x00FFFFFFu;
     reg(kSysTickCvr) = 0;
-    reg(kSysTickCsr) = (1u << 2) | 1u;
+    reg(kSysTickCsr) = kCsrClksource | kCsrTickint | kCsrEnable;
     g_last_cvr = reg(kSysTickCvr);
+}
+
+void idle() {
+    // Clear what woke us last, then look again before sleeping: a character
+    // that arrives after the look pends the interrupt, and WFI returns at
+    // once. The cycle count is taken after the clear, so the next SysTick
+    // wrap wakes us within 2^24 cycles of it.
+    reg(kNvicIcpr1) = kUsart1IrqBit;
+    reg(kScbIcsr) = kIcsrPendstclr;
+    __asm volatile("dsb" ::: "memory");
+    (void)cycles();
+    if ((reg(kUsartSr) & kSrRxne) == 0) {
+        __asm volatile("wfi" ::: "memory");
+    }
 }
 
 std::uint64_t cycles() {
