@@ -609,6 +609,7 @@ fd)
     # The lockstep run is the 1 kHz scenario with its timing checks; the
     # realtime one a 125 Hz scenario without them (a realtime loop's timing
     # is the machine's, not the protocol's: ./hil perf).
+    fd_checked=()
     for mode in lockstep realtime; do
         out=$work/fd_$mode
         run_sc=$sc; [[ $mode == realtime ]] && run_sc=$rt
@@ -617,29 +618,48 @@ fd)
         if [[ $rc == 0 ]]; then ok "fd $mode on $iface: exit 0 ($(grep -o 'MSE roll/pitch/attitude: [^;]*' "$work/fd_$mode.txt"))"
         else bad "fd $mode on $iface: exit $rc"; sed 's/^/     /' "$work/fd_$mode.txt"; continue; fi
         nothing_lost "$out" "fd $mode"
-        if "$py" - "$out" "$mode" <<'PY'
-import json, sys, can
-out, mode = sys.argv[1], sys.argv[2]
-p = json.load(open(out + "/summary.json"))["protocol"]
-m = json.load(open(out + "/summary.json"))["metrics"]
-assert p["kind"] == "fd", p
-assert p["fd_frames"] == p["frames"] == m["frames_tx"] + m["frames_rx"], p
-frames = list(can.CanutilsLogReader(out + "/bus.log"))
-fd = [f for f in frames if f.is_fd and f.bitrate_switch and f.dlc == 48]
-assert len(fd) == len(frames) == p["frames"], (len(fd), len(frames))
-ids = {f.arbitration_id for f in frames}
-assert ids == {0x107, 0x117}, sorted(hex(i) for i in ids)
-# Lockstep: exactly one container each way per period. Realtime: the same on
-# an idle bus; allow for nothing more than the frames the summary counted.
-if mode == "lockstep":
-    assert abs(p["frames_per_period"] - 2.0) < 1e-9, p
-assert p["bus_load_percent"] < 70, p
-print(f"{len(frames)} CAN FD frames (BRS, 48 bytes) read by python-can, {p['frames_per_period']:.3f} a period, "
-      f"bus load {p['bus_load_percent']:.1f} % at {p['bitrate_bps']/1e6:g}/{p['data_bitrate_bps']/1e6:g} Mbit/s")
-PY
-        then ok "fd $mode: containers on the wire and the bus load in summary.json"
-        else bad "fd $mode: protocol block or bus.log wrong"; fi
+        fd_checked+=("$out" "$mode")
     done
+    # Both runs' frames in one Python (issue #16: importing python-can takes
+    # seconds in the VM): one line per run, "ok|bad MODE: what".
+    if ((${#fd_checked[@]})); then
+        verdicts=0
+        while IFS= read -r line; do
+            case $line in
+                ok\ *) ok "${line#ok }"; verdicts=$((verdicts + 1)) ;;
+                bad\ *) bad "${line#bad }"; verdicts=$((verdicts + 1)) ;;
+                *) echo "$line" ;;
+            esac
+        done < <("$py" - "${fd_checked[@]}" <<'PY' 2>&1
+import json, sys, can
+def check(out, mode):
+    p = json.load(open(out + "/summary.json"))["protocol"]
+    m = json.load(open(out + "/summary.json"))["metrics"]
+    assert p["kind"] == "fd", p
+    assert p["fd_frames"] == p["frames"] == m["frames_tx"] + m["frames_rx"], p
+    frames = list(can.CanutilsLogReader(out + "/bus.log"))
+    fd = [f for f in frames if f.is_fd and f.bitrate_switch and f.dlc == 48]
+    assert len(fd) == len(frames) == p["frames"], (len(fd), len(frames))
+    ids = {f.arbitration_id for f in frames}
+    assert ids == {0x107, 0x117}, sorted(hex(i) for i in ids)
+    # Lockstep: exactly one container each way per period. Realtime: the same
+    # on an idle bus; allow for nothing more than the frames the summary counted.
+    if mode == "lockstep":
+        assert abs(p["frames_per_period"] - 2.0) < 1e-9, p
+    assert p["bus_load_percent"] < 70, p
+    return (f"{len(frames)} CAN FD frames (BRS, 48 bytes) read by python-can, {p['frames_per_period']:.3f} a period, "
+            f"bus load {p['bus_load_percent']:.1f} % at {p['bitrate_bps']/1e6:g}/{p['data_bitrate_bps']/1e6:g} Mbit/s")
+args = sys.argv[1:]
+for out, mode in zip(args[0::2], args[1::2]):
+    try:
+        print(f"ok fd {mode}: containers on the wire and the bus load in summary.json ({check(out, mode)})")
+    except Exception as e:  # any failure of the check is this run's verdict
+        print(f"bad fd {mode}: protocol block or bus.log wrong: {e!r}")
+PY
+        )
+        # A Python that died before its verdicts (an import error) fails too.
+        ((verdicts == ${#fd_checked[@]} / 2)) || bad "fd: the frame check gave $verdicts verdicts for $((${#fd_checked[@]} / 2)) runs (its output is above)"
+    fi
     # The classic counterpart's bus load is computed from its frames, which
     # are the same in process: it runs there (issue #16: CI time).
     out=$work/classic
