@@ -22,6 +22,12 @@ constexpr std::uint64_t kChunk = 4u << 20;  // the file grows ahead by 4 MiB: on
 // mapping the dirty pages stay in the page cache and are written back), so
 // the process's RSS does not grow with the length of the run (issue #16).
 constexpr std::uint64_t kRelease = 1u << 20;
+// Pages ahead of the writer are made present 256 KiB at a time
+// (MADV_POPULATE_WRITE, Linux 5.14): a first store to each page of a shared
+// file mapping is otherwise a page fault, and on this machine kind (a
+// paravirtualised guest) those faults were a tenth of an in-process run's
+// time (perf record, table1_proposed flown for 600 s).
+constexpr std::uint64_t kPopulate = 256u << 10;
 constexpr int kSlots = 64;                  // logs open at once in one process (a sweep's workers included)
 constexpr std::size_t kPathMax = 4000;
 
@@ -191,6 +197,24 @@ bool Log::grow(std::uint64_t need) {
     return true;
 }
 
+void Log::populate(std::uint64_t need) {
+    // Best effort: where the kernel lacks MADV_POPULATE_WRITE the stores
+    // fault the pages in one by one, as before.
+    std::uint64_t end = need + kPopulate;
+    end = end > mapped_ ? mapped_ : end;
+    const auto page = static_cast<std::uint64_t>(::sysconf(_SC_PAGESIZE));
+    end = (end + page - 1) / page * page;
+    end = end > mapped_ ? mapped_ : end;
+#ifdef MADV_POPULATE_WRITE
+    if (populate_ok_ && end > populated_) {
+        const int saved = errno;
+        populate_ok_ = ::madvise(map_ + populated_, end - populated_, MADV_POPULATE_WRITE) == 0;
+        errno = saved;
+    }
+#endif
+    populated_ = end > populated_ ? end : populated_;
+}
+
 void Log::fall_back_to_write() {
     // A file system that cannot map or reserve (9p without a page cache, for
     // one): the log is written the old way. Nothing is lost: the first chunk
@@ -222,6 +246,7 @@ bool Log::append(const char* data, std::size_t n) {
         return true;
     }
     if (size_ + n > mapped_ && !grow(size_ + n)) return false;
+    if (size_ + n > populated_) populate(size_ + n);
     std::memcpy(map_ + size_, data, n);
     size_ += n;
     if (size_ - released_ >= kRelease) {

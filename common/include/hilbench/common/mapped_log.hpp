@@ -58,6 +58,7 @@ public:
 private:
     Log() = default;
     bool grow(std::uint64_t need);
+    void populate(std::uint64_t need);  // make the pages up to need + kPopulate present
     void fall_back_to_write();
     bool fail(const std::string& what);
 
@@ -69,6 +70,8 @@ private:
     std::uint64_t size_ = 0;       // bytes appended
     std::uint64_t written_ = 0;    // kWrite: bytes handed to write(2)
     std::uint64_t released_ = 0;   // kMapped: pages below this offset handed back (madvise)
+    std::uint64_t populated_ = 0;  // kMapped: pages below this offset made present ahead of the stores
+    bool populate_ok_ = true;      // false once the kernel refused MADV_POPULATE_WRITE
     std::string pending_;          // kWrite: appended, not yet written
     int slot_ = -1;                // the keeper's slot for this file
     std::string error_;
