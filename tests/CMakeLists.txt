@@ -16,6 +16,14 @@ endif()
 # vcan_setup's failure paths: clear errors, no hangs.
 add_test(NAME vcan_setup_error_paths COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vcan_setup/with_vcan_errors_test.sh)
 set_tests_properties(vcan_setup_error_paths PROPERTIES LABELS setup TIMEOUT 300)
+# with-vcan --boards' host side (vcan_setup/board-host): its refusals, a real
+# board started on a slot's socket and stopped, its end with its parent.
+if(HILBENCH_FIRMWARE)
+  add_test(NAME vcan_setup_board_host COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vcan_setup/board_host_test.sh
+    ${HILBENCH_FIRMWARE_ELF} $<TARGET_FILE:hilbench_controller_node>
+    ${PROJECT_SOURCE_DIR}/controller_under_test/gains/paper_smc_dob_pid.yaml)
+  set_tests_properties(vcan_setup_board_host PROPERTIES LABELS setup TIMEOUT 120)
+endif()
 
 # netem acts on vcan0 only when vcan was loaded with echo=1 (vcan_setup does).
 add_test(NAME vcan_netem_echo COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vcan_setup/netem_vcan_test.sh $<TARGET_FILE:hilbench>)
