@@ -486,7 +486,10 @@ realtime-stop)
     out=$work/rs
     "$node" --iface "$iface" --gains "$gains" >"$work/node.txt" 2>&1 &
     node_pid=$!
-    ( wait_rows "$out" 200; kill -STOP "$node_pid"; sleep 0.5; kill -CONT "$node_pid" ) &
+    # When the signals went out (bash's clock, no process started), so that a
+    # failure shows whether the machine delayed the SIGCONT.
+    ( wait_rows "$out" 200; kill -STOP "$node_pid"; echo "$EPOCHREALTIME" >"$work/stop_at"; sleep 0.5
+      kill -CONT "$node_pid"; echo "$EPOCHREALTIME" >"$work/cont_at" ) &
     "$exe" run "$sc" --iface "$iface" --controller external --out "$out" --quiet --no-plots >"$work/rs.txt" 2>&1
     rc=$?
     kill -TERM "$node_pid" 2>/dev/null
@@ -496,9 +499,10 @@ realtime-stop)
     # 0.5 s at 8 ms is 62 periods; at least half of them must be counted (the
     # stop's edges fall inside periods, and a loaded machine stretches it).
     if [[ $rc == 0 && ${missing:-0} -ge 31 && ${run:-0} -ge 31 ]]; then
-        ok "realtime, node stopped 0.5 s: exit 0, $missing missing answers counted, $run in a row"
+        ok "realtime, node stopped 0.5 s: exit 0, $missing missing answers counted, $run in a row (SIGCONT $(awk '{printf "%.2f", $1}' <(paste "$work/cont_at" "$work/stop_at" | awk '{print $1 - $2}')) s after SIGSTOP)"
     else
         bad "realtime, node stopped 0.5 s: exit $rc, missing_answers '$missing', longest run '$run' (want >= 31)"; cat "$work/rs.txt" "$work/node.txt"
+        echo "     SIGSTOP at $(cat "$work/stop_at" 2>/dev/null), SIGCONT at $(cat "$work/cont_at" 2>/dev/null || echo 'never')"
     fi
     nothing_lost "$out" realtime-stop
     proof BenchRealtime.stopped "$iface"
