@@ -91,13 +91,19 @@ case $cmd in
 scenarios)
     exe=$1 iface=$2
     shift 2
+    run_args=${ACCEPT_RUN_ARGS:-}
+    # In the emulated VM (TCG, no FPU of its own) gnuplot takes 4-6 s a run,
+    # 0.3 s natively. The PNGs are drawn from signals.csv alone, whatever the
+    # interface, and bench_scenarios_virtual checks them for every scenario,
+    # these included; so runs over CAN in the VM skip them.
+    [[ ${HILBENCH_VCAN_PATH:-} == vm && $iface != virtual ]] && run_args+=" --no-plots"
     for sc in "$@"; do
         name=$(basename "$sc" .yaml)
         expect=$(sed -n 's/^expect: *\([a-z]*\).*/\1/p' "$sc")
         expect=${expect:-pass}
         want=0; [[ $expect == fail ]] && want=1
         out=$work/$name
-        "$exe" run "$sc" --iface "$iface" --out "$out" --quiet ${ACCEPT_RUN_ARGS:-} >"$work/$name.txt" 2>&1
+        "$exe" run "$sc" --iface "$iface" --out "$out" --quiet $run_args >"$work/$name.txt" 2>&1
         rc=$?
         verdict=$(json "$out/summary.json" ".verdict" 2>/dev/null)
         if [[ $rc == "$want" && $verdict == "$expect" ]]; then
@@ -106,7 +112,7 @@ scenarios)
             bad "$name on $iface: exit $rc verdict '$verdict', expected $expect"; sed 's/^/     /' "$work/$name.txt"
         fi
         nothing_lost "$out" "$name"
-        if [[ ${ACCEPT_RUN_ARGS:-} != *--no-plots* && -x /usr/bin/gnuplot ]]; then
+        if [[ $run_args != *--no-plots* && -x /usr/bin/gnuplot ]]; then
             note=$(json "$out/summary.json" '.plots_note // ""' 2>/dev/null)
             missing=""
             for png in roll pitch yaw_rate rates motors disturbance; do [[ -s $out/plots/$png.png ]] || missing+=" $png"; done
@@ -138,7 +144,9 @@ bad)
     ;;
 rerun)
     exe=$1 iface=$2 sc=$3
-    for i in 1 2; do "$exe" run "$sc" --iface "$iface" --out "$work/run$i" --quiet >/dev/null 2>&1 || true; done
+    # No plots: this test compares the run's own outputs (gnuplot's PNGs are
+    # checked by the scenario suites, and cost 4-6 s a run in the VM).
+    for i in 1 2; do "$exe" run "$sc" --iface "$iface" --out "$work/run$i" --quiet --no-plots >/dev/null 2>&1 || true; done
     diff <(cut -d' ' -f2- "$work/run1/bus.log") <(cut -d' ' -f2- "$work/run2/bus.log") | head -n 6
     if cmp -s "$work/run1/signals.csv" "$work/run2/signals.csv"; then ok "signals.csv byte-identical on rerun ($(wc -l <"$work/run1/signals.csv") lines)"
     else bad "signals.csv differs between reruns"; fi
@@ -155,7 +163,7 @@ killed)
     # fixed timer: start-up time differs between machines and the VM.
     ( wait_rows "$work/k" 200; kill -KILL "$node_pid" ) &
     long_copy "$sc" "$work/long.yaml"
-    "$exe" run "$work/long.yaml" --iface "$iface" --controller external --out "$work/k" --quiet >"$work/k.txt" 2>&1
+    "$exe" run "$work/long.yaml" --iface "$iface" --controller external --out "$work/k" --quiet --no-plots >"$work/k.txt" 2>&1
     rc=$?
     wait
     cause=$(json "$work/k/summary.json" ".cause" 2>/dev/null)

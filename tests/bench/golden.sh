@@ -25,6 +25,9 @@
 # Realtime scenarios are run with --mode lockstep: their lockstep outputs
 # are as deterministic as any other's.
 set -euo pipefail
+# Debian's interpreter: a python3 earlier in PATH may be a wrapper script.
+py=/usr/bin/python3
+[[ -x $py ]] || py=python3
 here=$(cd "$(dirname "$(readlink -f "$0")")" && pwd)
 root=$(cd "$here/../.." && pwd)
 
@@ -36,7 +39,7 @@ scenarios() {
 }
 
 normalise_summary() {  # summary.json -> stdout
-    python3 - "$1" <<'PY'
+    "$py" - "$1" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
 m = d.get("metrics", {})

@@ -12,9 +12,13 @@ mkdir -p "$tmp/long" "$tmp/cycle"
 printf '#include "b.hpp"\n' >"$tmp/cycle/a.hpp"
 printf '#include "a.hpp"\n' >"$tmp/cycle/b.hpp"
 fails=0
-if python3 "$here/function_length.py" 80 "$tmp/long" >/dev/null; then echo "FAIL checker accepted a 92-line function"; fails=1
+# Debian's interpreter: a python3 earlier in PATH may be a wrapper (pyenv's
+# shims cost 0.45 s a start here).
+py=/usr/bin/python3
+[[ -x $py ]] || py=python3
+if "$py" "$here/function_length.py" 80 "$tmp/long" >/dev/null; then echo "FAIL checker accepted a 92-line function"; fails=1
 else echo "ok   checker refuses a 92-line function"; fi
-if python3 "$here/function_length.py" 80 "$tmp/cycle" >/dev/null; then echo "FAIL checker accepted an include cycle"; fails=1
+if "$py" "$here/function_length.py" 80 "$tmp/cycle" >/dev/null; then echo "FAIL checker accepted an include cycle"; fails=1
 else echo "ok   checker refuses an include cycle"; fi
-python3 "$here/function_length.py" 80 "$root/bench/src" "$root/can_protocol/src" || fails=1
+"$py" "$here/function_length.py" 80 "$root/bench/src" "$root/can_protocol/src" || fails=1
 exit $fails
