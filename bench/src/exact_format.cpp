@@ -66,7 +66,6 @@ int decimal_exponent_guess(double a) {
     return (e2 * 1233) >> 12;  // arithmetic shift (C++20): floor for negative e2 too
 }
 
-
 constexpr long kFastRoom = 24;  // sign, 9 digits, point, up to 12 decimals
 
 // std::to_chars itself, for what the fast paths do not take.

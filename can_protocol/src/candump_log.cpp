@@ -6,12 +6,11 @@
 
 #include <cerrno>
 #include <cstring>
-
-#include "hilbench/common/decimal.hpp"
 #include <fstream>
 
 #include "hilbench/can_protocol/bus_load.hpp"
 #include "hilbench/common/clock.hpp"
+#include "hilbench/common/decimal.hpp"
 
 namespace hilbench::can {
 namespace {

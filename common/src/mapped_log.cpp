@@ -200,10 +200,9 @@ bool Log::grow(std::uint64_t need) {
 void Log::populate(std::uint64_t need) {
     // Best effort: where the kernel lacks MADV_POPULATE_WRITE the stores
     // fault the pages in one by one, as before.
-    std::uint64_t end = need + kPopulate;
-    end = end > mapped_ ? mapped_ : end;
+    // Up to a page boundary, and never past the mapping.
     const auto page = static_cast<std::uint64_t>(::sysconf(_SC_PAGESIZE));
-    end = (end + page - 1) / page * page;
+    std::uint64_t end = (need + kPopulate + page - 1) / page * page;
     end = end > mapped_ ? mapped_ : end;
 #ifdef MADV_POPULATE_WRITE
     if (populate_ok_ && end > populated_) {

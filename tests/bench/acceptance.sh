@@ -702,70 +702,100 @@ firmware)
         else bad "firmware run $i: exit $rc"; sed 's/^/     /' "$work/fw$i.txt"; fi
         nothing_lost "$work/fw$i" "firmware run $i"
     done
-    # The board's compute time rides in STATUS; under -icount it depends only on
-    # the instructions run, so even it repeats. Frames only: each run's board
-    # link has its own interface name. Within one answer (the controller's
-    # frames between two of the bench's), the order bus.log shows is the
-    # kernel's: slcan hands each chunk of the UART's input to the network
-    # stack from a workqueue that may run on either CPU, so on a multi-core
-    # host two frames of one answer can reach the socket swapped (their
-    # kernel timestamps show it; seen once in 7000 frames with the board on
-    # the host). So the answers are compared as sets, and the swaps counted.
-    n2=$(wc -l <"$work/fw2/bus.log")
-    r2=$(wc -l <"$work/fw2/signals.csv")
-    canon() {  # bus.log -> payloads, each answer's frames sorted; prints the swaps to fd 3
-        "$py" -c '
-import sys
-out, run, swaps = [], [], 0
-def flush():
-    global run, swaps
-    swaps += run != sorted(run, key=lambda x: x.split("#")[0])
-    out.extend(sorted(run)); run = []
-for line in open(sys.argv[1]).read().splitlines()[:int(sys.argv[2])]:
-    frame = line.split(" ", 2)[2]
-    if frame.startswith("11"): run.append(frame)
-    else: flush(); out.append(frame)
-flush()
-print("\n".join(out))
-print(swaps, file=sys.stderr)' "$1" "$2"
-    }
-    if ((n2 > 1000)) && cmp -s <(canon "$work/fw1/bus.log" "$n2" 2>"$work/swaps1") <(canon "$work/fw2/bus.log" "$n2" 2>"$work/swaps2") \
-        && cmp -s <(head -n "$r2" "$work/fw1/signals.csv") "$work/fw2/signals.csv"; then
-        ok "firmware rerun identical over its $((r2 - 1)) periods: signals.csv and $n2 bus.log payloads, STATUS compute times included ($(cat "$work/swaps1") and $(cat "$work/swaps2") answers arrived reordered by the kernel)"
-    else bad "firmware rerun differs from the first run's first $((r2 - 1)) periods"
-        diff <(canon "$work/fw1/bus.log" "$n2" 2>/dev/null) <(canon "$work/fw2/bus.log" "$n2" 2>/dev/null) | head -n 6; fi
     "$exe" run "$sc" --iface virtual --out "$work/dbl" --quiet --no-plots >"$work/dbl.txt" 2>&1 \
         || { bad "double-precision run in process: exit $?"; cat "$work/dbl.txt"; }
-    if "$py" - "$work/fw1" "$work/dbl" "$max_diff" <<'PY'
+    # One Python for the rerun and the float-against-double checks (each start
+    # of the interpreter costs about a second in the VM): one line per check,
+    # "ok|bad what", and a last "link IFACE ARPHRD" line for the proof.
+    verdicts=0 link=
+    while IFS= read -r line; do
+        case $line in
+            ok\ *) ok "${line#ok }"; verdicts=$((verdicts + 1)) ;;
+            bad\ *) bad "${line#bad }"; verdicts=$((verdicts + 1)) ;;
+            link\ *) link=${line#link } ;;
+            *) echo "     $line" ;;
+        esac
+    done < <("$py" - "$work/fw1" "$work/fw2" "$work/dbl" "$max_diff" <<'PY' 2>&1
 import csv, json, sys
-fw, dbl, bound = sys.argv[1], sys.argv[2], float(sys.argv[3])
-def rows(d):
-    return list(csv.DictReader(open(d + "/signals.csv")))
-a, b = rows(fw), rows(dbl)
-assert len(a) == len(b) and len(a) > 0, (len(a), len(b))
-diff = {k: max(abs(float(x[k]) - float(y[k])) for x, y in zip(a, b)) for k in ("roll_deg", "pitch_deg")}
-sf, sd = (json.load(open(d + "/summary.json")) for d in (fw, dbl))
-mf, md = sf["metrics"]["mse_deg2"], sd["metrics"]["mse_deg2"]
-link = sf["link"]
-eb = link["emulated_board"]
-assert sf["controller"]["process"] == "firmware", sf["controller"]
-assert link["driver"] == "slcan" and link["kind"] == "can" and link["arphrd"] == 280, link
-assert link["start"]["state"] == "error-active" and link["end"]["state"] == "error-active", link
-assert eb["icount_shift"] == 3 and eb["virtual_ns_per_instruction"] == 8, eb
-assert 0 < eb["compute_us_mean"] <= eb["compute_us_max"], eb
-assert eb["instructions_per_update_mean"] == eb["compute_us_mean"] * 125, eb
-assert sd["metrics"]["controller_compute_us_max"] == 0  # the Linux node reports none in lockstep
-worst = max(diff.values())
-print(f"float vs double: max |roll diff| {diff['roll_deg']:.3f} deg, max |pitch diff| {diff['pitch_deg']:.3f} deg; "
-      f"attitude MSE firmware {mf['attitude']:.3f}, node {md['attitude']:.3f} deg^2; "
-      f"emulated compute {eb['compute_us_mean']:.2f} us mean, {eb['compute_us_max']} us max "
-      f"({eb['instructions_per_update_mean']:.0f} / {eb['instructions_per_update_max']:.0f} instructions)")
-assert worst <= bound, f"float and double differ by {worst:.3f} deg > {bound}"
-rel = abs(mf["attitude"] - md["attitude"]) / md["attitude"]
-assert rel <= 0.05, f"attitude MSEs differ by {100 * rel:.1f} % (> 5 %)"
+fw1, fw2, dbl, bound = sys.argv[1], sys.argv[2], sys.argv[3], float(sys.argv[4])
+
+# The rerun flies the first 250 periods again: its outputs must equal the
+# first run's, to the byte. The board's compute time rides in STATUS; under
+# -icount it depends only on the instructions run, so even it repeats. Frames
+# only: each run's board link has its own interface name. Within one answer
+# (the controller's frames between two of the bench's), the order bus.log
+# shows is the kernel's: slcan hands each chunk of the UART's input to the
+# network stack from a workqueue that may run on either CPU, so on a
+# multi-core host two frames of one answer can reach the socket swapped
+# (their kernel timestamps show it; seen once in 7000 frames with the board
+# on the host). So the answers are compared as sets, and the swaps counted.
+def canon(path, n):
+    out, run, swaps = [], [], 0
+    def flush():
+        nonlocal run, swaps
+        swaps += run != sorted(run, key=lambda x: x.split("#")[0])
+        out.extend(sorted(run))
+        run = []
+    for line in open(path).read().splitlines()[:n]:
+        frame = line.split(" ", 2)[2]
+        if frame.startswith("11"):
+            run.append(frame)
+        else:
+            flush()
+            out.append(frame)
+    flush()
+    return out, swaps
+
+try:
+    n2 = len(open(fw2 + "/bus.log").read().splitlines())
+    rows2 = open(fw2 + "/signals.csv").read().splitlines()
+    rows1 = open(fw1 + "/signals.csv").read().splitlines()[:len(rows2)]
+    (c1, s1), (c2, s2) = canon(fw1 + "/bus.log", n2), canon(fw2 + "/bus.log", n2)
+    if n2 > 1000 and c1 == c2 and rows1 == rows2:
+        print(f"ok firmware rerun identical over its {len(rows2) - 1} periods: signals.csv and {n2} bus.log payloads, "
+              f"STATUS compute times included ({s1} and {s2} answers arrived reordered by the kernel)")
+    else:
+        first = next((i for i, (x, y) in enumerate(zip(c1, c2)) if x != y), None)
+        print(f"bad firmware rerun differs from the first run's first {len(rows2) - 1} periods "
+              f"({n2} frames; first payload difference at {first}: "
+              f"{c1[first] if first is not None else '-'} against {c2[first] if first is not None else '-'}; "
+              f"signals.csv {'equal' if rows1 == rows2 else 'differs'})")
+except Exception as e:  # a missing or damaged output is this check's verdict
+    print(f"bad firmware rerun: outputs unreadable: {e!r}")
+
+try:
+    def rows(d):
+        return list(csv.DictReader(open(d + "/signals.csv")))
+    a, b = rows(fw1), rows(dbl)
+    assert len(a) == len(b) and len(a) > 0, (len(a), len(b))
+    diff = {k: max(abs(float(x[k]) - float(y[k])) for x, y in zip(a, b)) for k in ("roll_deg", "pitch_deg")}
+    sf, sd = (json.load(open(d + "/summary.json")) for d in (fw1, dbl))
+    mf, md = sf["metrics"]["mse_deg2"], sd["metrics"]["mse_deg2"]
+    link = sf["link"]
+    eb = link["emulated_board"]
+    assert sf["controller"]["process"] == "firmware", sf["controller"]
+    assert link["driver"] == "slcan" and link["kind"] == "can" and link["arphrd"] == 280, link
+    assert link["start"]["state"] == "error-active" and link["end"]["state"] == "error-active", link
+    assert eb["icount_shift"] == 3 and eb["virtual_ns_per_instruction"] == 8, eb
+    assert 0 < eb["compute_us_mean"] <= eb["compute_us_max"], eb
+    assert eb["instructions_per_update_mean"] == eb["compute_us_mean"] * 125, eb
+    assert sd["metrics"]["controller_compute_us_max"] == 0  # the Linux node reports none in lockstep
+    worst = max(diff.values())
+    print(f"float vs double: max |roll diff| {diff['roll_deg']:.3f} deg, max |pitch diff| {diff['pitch_deg']:.3f} deg; "
+          f"attitude MSE firmware {mf['attitude']:.3f}, node {md['attitude']:.3f} deg^2; "
+          f"emulated compute {eb['compute_us_mean']:.2f} us mean, {eb['compute_us_max']} us max "
+          f"({eb['instructions_per_update_mean']:.0f} / {eb['instructions_per_update_max']:.0f} instructions)")
+    assert worst <= bound, f"float and double differ by {worst:.3f} deg > {bound}"
+    rel = abs(mf["attitude"] - md["attitude"]) / md["attitude"]
+    assert rel <= 0.05, f"attitude MSEs differ by {100 * rel:.1f} % (> 5 %)"
+    print(f"ok firmware (float) against the node (double): within {bound} deg over the run; link and emulated compute reported")
+    print(f"link {link['interface']} {link['arphrd']}")
+except Exception as e:
+    print(f"bad firmware against the node: {e!r}")
 PY
-    then ok "firmware (float) against the node (double): within $max_diff deg over the run; link and emulated compute reported"
-    else bad "firmware against the node: see above"; fi
+)
+    # A Python that died before its verdicts (an import error) fails too.
+    ((verdicts == 2)) || bad "firmware: the output checks gave $verdicts verdicts, not 2 (their output is above)"
     # The port-matching tool (docs/real_board.md): the reference against itself
     # is identical; against the double build it finds the first difference.
     cmpr=$(cd "$(dirname "$0")/../.." && pwd)/controller_under_test/firmware/compare-runs
@@ -778,9 +808,8 @@ PY
     if [[ $selfcheck == *" 26880 cycles" || $selfcheck =~ \ 269[0-9][0-9]\ cycles ]]; then
         ok "firmware $selfcheck for 20000 instructions (168 MHz, 8 ns per instruction: 26880 + the loop's set-up)"
     else bad "firmware cycle-counter self-check: '$selfcheck' (expected about 26880 cycles)"; fi
-    iface=$("$py" -c "import json; print(json.load(open('$work/fw1/summary.json'))['link']['interface'])")
-    arphrd=$("$py" -c "import json; print(json.load(open('$work/fw1/summary.json'))['link']['arphrd'])")
-    [[ -n ${HILBENCH_VCAN_PROOF:-} && $arphrd == 280 ]] \
+    read -r iface arphrd <<<"$link"
+    [[ -n ${HILBENCH_VCAN_PROOF:-} && ${arphrd:-} == 280 ]] \
         && echo "BenchFirmware.emulated_board iface=$iface arphrd=280 path=${HILBENCH_VCAN_PATH:-unknown}" >>"$HILBENCH_VCAN_PROOF"
     ;;
 adapters)

@@ -31,6 +31,7 @@ ask() {  # request, expected reply (a prefix)
 ask "status 0" "error 0 the board's qemu-system-arm is not running"
 ask "stop 7" "error 7 no such board slot (with-vcan --boards 2)"
 ask "reboot 1" "error 1 unknown request 'reboot'"
+ask "status 1 a b c d e" "error 1 too many fields in 'status'"
 ask "start 1 /nonexistent $elf 3 $tmp/log" "error 1 no such image"
 ask "start 1 $elf $elf 11 $tmp/log" "error 1 bad icount shift '11'"
 ask "start 1 $elf $elf 3 /nonexistent/log" "error 1 no directory for the log"
