@@ -49,7 +49,8 @@ void await_answer(const can::Frame& logged, can::Transport& raw, std::chrono::mi
 
 }  // namespace
 
-ReplayResult replay_history(const std::string& log_path, can::Transport& raw, std::chrono::microseconds answer_timeout) {
+ReplayResult replay_history(const std::string& log_path, std::uint64_t lines, can::Transport& raw,
+                            std::chrono::microseconds answer_timeout) {
     ReplayResult r;
     std::ifstream in(log_path);
     if (!in) {
@@ -57,7 +58,11 @@ ReplayResult replay_history(const std::string& log_path, can::Transport& raw, st
         return r;
     }
     std::string line, why;
-    for (long n = 1; std::getline(in, line); ++n) {
+    for (std::uint64_t n = 1; n <= lines; ++n) {
+        if (!std::getline(in, line)) {
+            r.error = log_path + ": " + std::to_string(n - 1) + " lines, but the run had committed " + std::to_string(lines);
+            return r;
+        }
         can::LogEntry e;
         if (!can::parse_candump_line(line, e, why)) {
             r.error = log_path + ":" + std::to_string(n) + ": " + why;

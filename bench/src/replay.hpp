@@ -34,8 +34,12 @@ struct ReplayResult {
     std::string error;      // the log could not be read, or the transport failed
 };
 
-// Replays `log_path` (candump -L, as the run writes it) to `raw`. Waits at
-// most `answer_timeout` of wall time for each logged answer.
-ReplayResult replay_history(const std::string& log_path, can::Transport& raw, std::chrono::microseconds answer_timeout);
+// Replays the first `lines` lines of `log_path` (candump -L, as the run
+// writes it) to `raw`: the writer's committed lines (CandumpWriter::lines()
+// after a flush). A mapped log's file runs on past them, sized ahead and
+// zero-filled (mapped_log.hpp), until it is closed. Waits at most
+// `answer_timeout` of wall time for each logged answer.
+ReplayResult replay_history(const std::string& log_path, std::uint64_t lines, can::Transport& raw,
+                            std::chrono::microseconds answer_timeout);
 
 }  // namespace hilbench::bench

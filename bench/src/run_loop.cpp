@@ -210,7 +210,7 @@ bool RunLoop::replay_to_restarted(const StepRequest& req, StepAnswer& a) {
         return false;
     }
     const auto timeout = std::chrono::microseconds(static_cast<long>(s_.silence_timeout_s * 1e6));
-    const ReplayResult r = replay_history(o_.out_dir + "/bus.log", raw_, timeout);
+    const ReplayResult r = replay_history(o_.out_dir + "/bus.log", log_.lines(), raw_, timeout);
     rec_.replayed_frames += r.frames_sent;
     rec_.replay_mismatches += r.answers_differed;
     if (r.rebooted) {

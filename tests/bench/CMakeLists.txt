@@ -99,7 +99,9 @@ add_test(NAME bench_sigkill_bench_virtual COMMAND bash ${ACCEPT} bench-killed $<
 set_tests_properties(bench_sigint_virtual bench_sigkill_bench_virtual PROPERTIES TIMEOUT 120)
 set_tests_properties(bench_sigterm_vcan bench_sigkill_bench_vcan PROPERTIES LABELS vcan TIMEOUT 300)
 set_tests_properties(bench_sigterm_vcan PROPERTIES RESOURCE_LOCK vcan0)
-set_tests_properties(bench_sigkill_bench_vcan PROPERTIES RESOURCE_LOCK vcan1)
+# Its scratch stays in /tmp: in the VM that is 9p, where the logs take the
+# write(2) fallback (the other VM tests use the guest's tmpfs, acceptance.sh).
+set_tests_properties(bench_sigkill_bench_vcan PROPERTIES RESOURCE_LOCK vcan1 ENVIRONMENT ACCEPT_TMPDIR=/tmp)
 
 # Sweeps: Table 3's K1 grid with two workers, in process and over vcan0 and
 # vcan1 (one worker each); a bad sweep file is refused before anything runs.

@@ -35,7 +35,14 @@
 set -u
 cmd=$1
 shift
-work=$(mktemp -d /tmp/hil-accept.XXXXXX)
+# Scratch. In with-vcan's VM, /tmp is the host's, over 9p without a page
+# cache: a 7 s run's two logs, written there with write(2), cost the VM 1-2 s
+# of CPU (in process 1.8-2.5 s against 0.65 s on a tmpfs, docs/ci.md), so
+# there the guest's own tmpfs holds it. ACCEPT_TMPDIR overrides:
+# bench_sigkill_bench_vcan keeps /tmp, for the write(2) fallback on 9p.
+scratch=${ACCEPT_TMPDIR:-/tmp}
+[[ -z ${ACCEPT_TMPDIR:-} && ${HILBENCH_VCAN_PATH:-} == vm && -d /dev/shm && -w /dev/shm ]] && scratch=/dev/shm
+work=$(mktemp -d "$scratch/hil-accept.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 passes=0
 fails=0

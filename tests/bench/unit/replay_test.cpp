@@ -28,11 +28,13 @@ struct TempLog {
         path = t;
     }
     ~TempLog() { std::remove(path.c_str()); }
-    void write(const std::vector<std::string>& lines) const {
+    void write(const std::vector<std::string>& text) {
         std::ofstream o(path);
-        for (const auto& l : lines) o << l << "\n";
+        for (const auto& l : text) o << l << "\n";
+        lines = text.size();
     }
     std::string path;
+    std::uint64_t lines = 0;
 };
 
 std::string line(const can::Frame& f) {
@@ -99,7 +101,7 @@ TEST(Replay, SendsEveryBenchFrameInOrderAndMatchesEachAnswer) {
     log.write(killed_at_step_2());
     RecordingBus bus;
     bus.on_send = answer_like_the_log;
-    const ReplayResult r = replay_history(log.path, bus, 1h);
+    const ReplayResult r = replay_history(log.path, log.lines, bus, 1h);
     ASSERT_TRUE(r.error.empty()) << r.error;
     EXPECT_FALSE(r.silent);
     EXPECT_FALSE(r.rebooted);
@@ -126,7 +128,7 @@ TEST(Replay, AnAnswerUnlikeItsPredecessorsIsCounted) {
         if (can::decode(f, s, c) != can::CodecStatus::kOk) return;
         for (const auto& a : answers(s.step_index, s.step_index == 1 ? 0.9 : 0.6)) inbox.push_back(a);
     };
-    const ReplayResult r = replay_history(log.path, bus, 1h);
+    const ReplayResult r = replay_history(log.path, log.lines, bus, 1h);
     ASSERT_TRUE(r.error.empty()) << r.error;
     EXPECT_EQ(r.answers_differed, 1u) << "step 1's MOTORS_A";
     EXPECT_EQ(r.answers_matched, 5u);
@@ -136,7 +138,7 @@ TEST(Replay, ASilentControllerEndsItAtTheTimeout) {
     TempLog log;
     log.write(killed_at_step_2());
     RecordingBus bus;  // answers nothing
-    const ReplayResult r = replay_history(log.path, bus, 2ms);
+    const ReplayResult r = replay_history(log.path, log.lines, bus, 2ms);
     EXPECT_TRUE(r.silent);
     EXPECT_EQ(r.frames_sent, 4u) << "it stops at the first answer it waits for";
 }
@@ -148,7 +150,7 @@ TEST(Replay, AnotherBootDuringItIsReported) {
     bus.on_send = [](const can::Frame& f, std::deque<can::Frame>& inbox) {
         if (f.id == 0x100) inbox.push_back(boot());
     };
-    const ReplayResult r = replay_history(log.path, bus, 1h);
+    const ReplayResult r = replay_history(log.path, log.lines, bus, 1h);
     EXPECT_TRUE(r.rebooted);
     EXPECT_EQ(r.answers_matched, 0u);
 }
@@ -160,7 +162,7 @@ TEST(Replay, AMalformedLogLineIsNamed) {
     log.write(l);
     RecordingBus bus;
     bus.on_send = answer_like_the_log;
-    const ReplayResult r = replay_history(log.path, bus, 1h);
+    const ReplayResult r = replay_history(log.path, log.lines, bus, 1h);
     EXPECT_NE(r.error.find(log.path + ":3: "), std::string::npos) << r.error;
 }
 
@@ -169,7 +171,60 @@ TEST(Replay, ASendFailureIsAnError) {
     log.write(killed_at_step_2());
     RecordingBus bus;
     bus.fail_sends = true;
-    const ReplayResult r = replay_history(log.path, bus, 1h);
+    const ReplayResult r = replay_history(log.path, log.lines, bus, 1h);
     EXPECT_NE(r.error.find("send failed on fake0"), std::string::npos) << r.error;
     EXPECT_EQ(r.frames_sent, 0u);
+}
+
+// A mapped bus.log (mapped_log.hpp) is sized ahead and zero-filled past the
+// committed lines until it is closed; a replay during the run must stop at
+// the committed lines (found over vcan with the logs on a tmpfs: the node
+// restart test failed on the padding's first byte).
+TEST(Replay, StopsAtTheCommittedLinesOfALogSizedAhead) {
+    TempLog log;
+    log.write(killed_at_step_2());
+    {
+        std::ofstream o(log.path, std::ios::app | std::ios::binary);
+        const std::string zeros(65536, '\0');
+        o << zeros;
+    }
+    RecordingBus bus;
+    bus.on_send = answer_like_the_log;
+    const ReplayResult r = replay_history(log.path, log.lines, bus, 1h);
+    ASSERT_TRUE(r.error.empty()) << r.error;
+    EXPECT_EQ(r.frames_sent, 12u);
+    EXPECT_EQ(r.answers_matched, 6u);
+}
+
+TEST(Replay, ALogShorterThanItsCommittedLinesIsAnError) {
+    TempLog log;
+    log.write(killed_at_step_2());
+    RecordingBus bus;
+    bus.on_send = answer_like_the_log;
+    const ReplayResult r = replay_history(log.path, log.lines + 2, bus, 1h);
+    EXPECT_NE(r.error.find(": " + std::to_string(log.lines) + " lines, but the run had committed " +
+                           std::to_string(log.lines + 2)),
+              std::string::npos)
+        << r.error;
+}
+
+// The bench's own writer, replayed while it is still open, as the run does.
+TEST(Replay, ReadsTheBenchsOwnWriterWhileItIsOpen) {
+    TempLog log;
+    std::remove(log.path.c_str());
+    std::string error;
+    auto w = can::CandumpWriter::create(log.path, false, error);
+    ASSERT_TRUE(w) << error;
+    for (std::uint32_t s = 0; s < 2; ++s) {
+        for (const auto& f : bench_set(s)) ASSERT_TRUE(w->write(can::LogEntry{1702566000123456, "vcan1", f, false}));
+        for (const auto& f : answers(s, 0.6 + 0.1 * s)) ASSERT_TRUE(w->write(can::LogEntry{1702566000123456, "vcan1", f, false}));
+    }
+    ASSERT_TRUE(w->flush());
+    RecordingBus bus;
+    bus.on_send = answer_like_the_log;
+    const ReplayResult r = replay_history(log.path, w->lines(), bus, 1h);
+    ASSERT_TRUE(r.error.empty()) << r.error << " (log written with " << (w->io() == mapped_log::Io::kMapped ? "mapping" : "write(2)")
+                                 << ")";
+    EXPECT_EQ(r.frames_sent, 8u);
+    EXPECT_EQ(r.answers_matched, 6u);
 }
