@@ -52,6 +52,13 @@ function(hilbench_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS;ENV" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main hilbench_warnings)
+  if(HILBENCH_FUZZ)
+    # libFuzzer's coverage feedback is needed in the code under fuzzing (the
+    # libraries and the harnesses), not in the tests' own sources, where it
+    # cost a fifth to a third of each compile (docs/ci.md). The sanitizer
+    # runtime the tests link still carries the hooks the libraries call.
+    target_compile_options(${name} PRIVATE -fno-sanitize=fuzzer-no-link)
+  endif()
   add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
   set_tests_properties(${name} PROPERTIES
     SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"

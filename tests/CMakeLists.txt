@@ -25,6 +25,13 @@ if(HILBENCH_FIRMWARE)
   set_tests_properties(vcan_setup_board_host PROPERTIES LABELS setup TIMEOUT 120)
 endif()
 
+# The fuzzing campaign's verdicts (tests/fuzz/run-fuzzers.sh), with stand-in
+# harnesses: a slow unit or timeout that does not happen again alone is not
+# a finding; a reproduced one and a crash are. Label setup: a script, nothing
+# for the sanitizers to instrument.
+add_test(NAME fuzz_campaign_verdicts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run_fuzzers_verdict_test.sh)
+set_tests_properties(fuzz_campaign_verdicts PROPERTIES LABELS setup TIMEOUT 60)
+
 # netem acts on vcan0 only when vcan was loaded with echo=1 (vcan_setup does).
 add_test(NAME vcan_netem_echo COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/vcan_setup/netem_vcan_test.sh $<TARGET_FILE:hilbench>)
 set_tests_properties(vcan_netem_echo PROPERTIES LABELS vcan TIMEOUT 120 SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")

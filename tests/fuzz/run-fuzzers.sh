@@ -11,7 +11,12 @@
 # (REPORT_DIR/fuzz-report.md and .json) lists executions, corpus growth and
 # findings per harness. A crash, leak or timeout fails the run; its input is
 # kept in REPORT_DIR/<harness>/ to be added to tests/fuzz/regressions/<harness>/
-# with the fix.
+# with the fix. A slow unit or a timeout is a statement about time, which a
+# busy machine can make alone (ci36: a 92-byte input "took" 16 s in the
+# campaign and 0.13 s when run again), so each is run again once, alone,
+# with the same 10 s limit: only one that fails or is slow again is a
+# finding; the others are listed as not reproduced, in
+# REPORT_DIR/<harness>/not-reproduced/.
 set -u
 build=${1:?usage: run-fuzzers.sh BUILD_DIR SECONDS PARALLEL REPORT_DIR}
 budget=${2:-seed:1}
@@ -32,12 +37,15 @@ else
     secs=$budget
 fi
 
-run_one() {
-    local name=$1 exe=$build/tests/fuzz/fuzz_$1 dir=$report/$1 limit
+# One campaign of harness $1 in $2 (a fresh copy of the seed corpus); sets
+# rc and execs. Slow units and timeouts are then run again alone (see the top):
+# those that pass within the limit move to not-reproduced/; not_repro_timeout
+# says whether a timeout was among them (the campaign stopped there).
+campaign() {
+    local name=$1 dir=$2 exe=$build/tests/fuzz/fuzz_$1 limit art t0 t rrc
+    rm -rf "$dir/corpus" "$dir/artifacts"
     mkdir -p "$dir/corpus" "$dir/artifacts"
     cp -r "$here/corpus/$name/." "$dir/corpus/"
-    local seeds
-    seeds=$(find "$dir/corpus" -type f | wc -l)
     if [[ $secs == reproducible ]]; then
         # One process, a fixed seed and a fixed count: the same inputs in the
         # same order on every machine. -max_total_time is only a backstop.
@@ -49,9 +57,41 @@ run_one() {
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
         "$exe" "$dir/corpus" "${limit[@]}" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
         -print_final_stats=1 -artifact_prefix="$dir/artifacts/" >"$dir/log.txt" 2>&1
-    local rc=$? execs findings
+    rc=$?
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$dir/log.txt" | grep -o '[0-9]*$' | tail -n 1)
-    findings=$(find "$dir/artifacts" -type f | wc -l)
+    not_repro_timeout=0
+    for art in "$dir/artifacts"/slow-unit-* "$dir/artifacts"/timeout-*; do
+        [[ -f $art ]] || continue
+        t0=$EPOCHREALTIME
+        ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+            "$exe" -timeout=10 -rss_limit_mb=2048 "$art" >"$art.rerun.txt" 2>&1
+        rrc=$?
+        t=$(awk -v a="$t0" -v b="$EPOCHREALTIME" 'BEGIN{printf "%.2f", b - a}')
+        if ((rrc == 0)) && awk -v t="$t" 'BEGIN{exit !(t < 10)}'; then
+            mkdir -p "$dir/not-reproduced"
+            mv "$art" "$art.rerun.txt" "$dir/not-reproduced/"
+            echo "${art##*/} ran again in $t s" >>"$dir/not-reproduced/summary.txt"
+            [[ ${art##*/} == timeout-* ]] && not_repro_timeout=1
+        else
+            echo "${art##*/} again: exit $rrc after $t s" >>"$dir/log.txt"
+        fi
+    done
+}
+
+run_one() {
+    local name=$1 dir=$report/$1 seeds findings rc execs not_repro_timeout
+    rm -rf "$dir/not-reproduced"
+    campaign "$name" "$dir"
+    # A timeout that does not happen again ended the campaign early for a
+    # reason that was not the code's: the same campaign once more (the same
+    # inputs in the same order); its verdict is the harness's.
+    if ((not_repro_timeout)) && [[ -z $(find "$dir/artifacts" -type f ! -name '*.rerun.txt') ]]; then
+        echo "campaign run again: a timeout in the first did not reproduce" >>"$dir/not-reproduced/summary.txt"
+        mv "$dir/log.txt" "$dir/not-reproduced/first-campaign-log.txt"
+        campaign "$name" "$dir"
+    fi
+    seeds=$(find "$here/corpus/$name" -type f | wc -l)
+    findings=$(find "$dir/artifacts" -type f ! -name '*.rerun.txt' | wc -l)
     echo "$name $rc ${execs:-0} $seeds $(find "$dir/corpus" -type f | wc -l) $findings" >"$dir/result"
 }
 
@@ -77,6 +117,8 @@ for h in "${harnesses[@]}"; do
     if [[ $rc != 0 || $findings != 0 ]]; then
         verdict="FAILED (exit $rc; see $report/$h/log.txt)"
         fail=1
+    elif [[ -f $report/$h/not-reproduced/summary.txt ]]; then
+        verdict="clean ($(grep -c ' ran again in ' "$report/$h/not-reproduced/summary.txt") input(s) slow or timed out in the campaign, not when run alone: $(tr '\n' ';' <"$report/$h/not-reproduced/summary.txt" | sed 's/;$//; s/;/; /g'))"
     fi
     b=$secs
     [[ $secs == reproducible ]] && b="seed $seed, ${ci_runs[$name]} runs"
