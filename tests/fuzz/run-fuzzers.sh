@@ -37,6 +37,9 @@ else
     secs=$budget
 fi
 
+# The sanitizers' settings for the campaign and for each input run again.
+sanitizer_env=(ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1)
+
 # One campaign of harness $1 in $2 (a fresh copy of the seed corpus); sets
 # rc and execs. Slow units and timeouts are then run again alone (see the top):
 # those that pass within the limit move to not-reproduced/; not_repro_timeout
@@ -54,8 +57,7 @@ campaign() {
         limit=(-max_total_time="$secs")
     fi
     # -timeout: one input taking > 10 s is a hang; -rss_limit_mb: a blow-up.
-    ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-        "$exe" "$dir/corpus" "${limit[@]}" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
+    env "${sanitizer_env[@]}" "$exe" "$dir/corpus" "${limit[@]}" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
         -print_final_stats=1 -artifact_prefix="$dir/artifacts/" >"$dir/log.txt" 2>&1
     rc=$?
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$dir/log.txt" | grep -o '[0-9]*$' | tail -n 1)
@@ -63,8 +65,7 @@ campaign() {
     for art in "$dir/artifacts"/slow-unit-* "$dir/artifacts"/timeout-*; do
         [[ -f $art ]] || continue
         t0=$EPOCHREALTIME
-        ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-            "$exe" -timeout=10 -rss_limit_mb=2048 "$art" >"$art.rerun.txt" 2>&1
+        env "${sanitizer_env[@]}" "$exe" -timeout=10 -rss_limit_mb=2048 "$art" >"$art.rerun.txt" 2>&1
         rrc=$?
         t=$(awk -v a="$t0" -v b="$EPOCHREALTIME" 'BEGIN{printf "%.2f", b - a}')
         if ((rrc == 0)) && awk -v t="$t" 'BEGIN{exit !(t < 10)}'; then
