@@ -123,26 +123,14 @@ void autotune_value(const Check& c, const RunRecord& r, CheckOutcome& o) {
     o.value = c.kind == Check::Kind::kAutotuneKp ? at.Kp : at.delay_s;
 }
 
-// One row into motor_ripple / motor_band_edge_fraction.
+// One row into motor_ripple / motor_band_edge_fraction: a change is counted
+// only between two rows inside the window.
 void add_motor_row(const Check& c, CheckState& x, const Row& r) {
-    if (!in_window(c, r)) {
-        x.have_motor = false;  // a change is counted only between two rows inside the window
-        return;
+    if (in_window(c, r)) {
+        x.chatter.add(r);
+    } else {
+        x.chatter.interrupt();
     }
-    for (int i = 0; i < 6; ++i) {
-        if (c.kind == Check::Kind::kMotorRipple) {
-            if (x.have_motor) {
-                const double d = r.motor[i] - x.prev_motor[i];
-                x.sum += d * d;
-                ++x.n;
-            }
-        } else {
-            x.sum += at_band_edge(r.motor[i], r) ? 1.0 : 0.0;
-            ++x.n;
-        }
-        x.prev_motor[i] = r.motor[i];
-    }
-    x.have_motor = true;
 }
 
 void autotune_completed(const RunRecord& r, CheckOutcome& o) {
@@ -235,11 +223,14 @@ std::vector<CheckOutcome> CheckSet::finish(const RunRecord& r) const {
             case Check::Kind::kAutotuneKp:
             case Check::Kind::kAutotuneDelay: autotune_value(c, r, o); break;
             case Check::Kind::kMotorRipple:
+                o.value = x.chatter.ripple_rms();
+                o.unit = "ESC units";
+                if (x.chatter.changes == 0) o.detail = "no samples in the window";
+                break;
             case Check::Kind::kMotorBandEdge:
-                o.value = x.n == 0 ? 0 : c.kind == Check::Kind::kMotorRipple ? std::sqrt(x.sum / static_cast<double>(x.n))
-                                                                            : x.sum / static_cast<double>(x.n);
-                o.unit = c.kind == Check::Kind::kMotorRipple ? "ESC units" : "fraction";
-                if (x.n == 0) o.detail = "no samples in the window";
+                o.value = x.chatter.edge_fraction();
+                o.unit = "fraction";
+                if (x.chatter.rows == 0) o.detail = "no samples in the window";
                 break;
             case Check::Kind::kBusLoad:
                 o.value = r.bus_load_percent;

@@ -36,9 +36,8 @@ struct CheckState {
     bool pending_next = false;  // the latest span row was outside the band
     double t_after_out = 0;     // time of the row after the last one outside
     std::deque<std::pair<double, double>> tail;  // (t, |deviation|) over the last 0.5 s of the span
-    // motor_ripple, motor_band_edge_fraction
-    double prev_motor[6] = {0, 0, 0, 0, 0, 0};
-    bool have_motor = false;
+    // motor_ripple, motor_band_edge_fraction: the rows inside the window
+    MotorChatter chatter;
 };
 
 class CheckSet {

@@ -156,9 +156,14 @@ void AnswerCollector::on_message(const StepRequest& req, const can::Message& msg
         on_late(msg, m, esc_cmd, a);
         return;
     }
+    if (a.older_answer_open && (msg.msg == can::Msg::kCtrlDob || msg.msg == can::Msg::kCtrlAutotune)) {
+        rec_.late_frames++;  // the rest of the older answer whose STATUS came before
+        return;
+    }
     switch (msg.msg) {
         case can::Msg::kCtrlMotorsA:
         case can::Msg::kCtrlMotorsB: {
+            a.older_answer_open = false;  // a new answer begins
             bool& flag = base == 0 ? a.got_a : a.got_b;
             if (flag) {
                 rec_.duplicates++;
@@ -180,8 +185,10 @@ void AnswerCollector::on_message(const StepRequest& req, const can::Message& msg
                 a.got = 0;
                 for (int i = 0; i < 6; ++i) a.motors[i] = esc_cmd(i);
                 a.t_answer_ns = 0;
+                a.older_answer_open = true;
                 return;
             }
+            a.older_answer_open = false;
             a.faults = msg.status.faults;
             a.status_seen = true;
             rec_.on_status(req.t_s, msg.status);

@@ -114,6 +114,11 @@ struct StepAnswer {
     // to an earlier step, or a boot announcement) arrived while this step
     // was collected: a controller that answers late is slow, not silent.
     bool heard = false;
+    // A STATUS with this step's counter echoed an older step (the 4-bit
+    // counter repeats every 16 steps). The node sends MOTORS_A, MOTORS_B,
+    // STATUS, then DOB and AUTOTUNE, so the DOB and AUTOTUNE frames that
+    // follow it, until the next motor frame, are that older answer's too.
+    bool older_answer_open = false;
     [[nodiscard]] bool answered() const { return got_a && got_b; }
 };
 

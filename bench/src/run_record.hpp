@@ -42,6 +42,46 @@ inline bool at_band_edge(double cmd, const Row& r) {
     return std::abs(cmd - r.band_lo) <= kBandEdgeTolerance || std::abs(cmd - r.band_hi) <= kBandEdgeTolerance;
 }
 
+// Motor chatter over consecutive rows: the squared period-to-period command
+// changes, and the samples at the mixer band's edges. One definition for the
+// whole-run metrics (RowStats: motor_ripple_rms, motor_band_edge_fraction)
+// and the windowed checks of the same names.
+struct MotorChatter {
+    double sq_change[6] = {0, 0, 0, 0, 0, 0};  // per motor, ESC units^2
+    std::uint64_t changes = 0;                 // consecutive row pairs counted
+    std::uint64_t rows = 0;
+    std::uint64_t edge_samples = 0;  // motor samples at a band edge, of 6 * rows
+    double prev[6] = {0, 0, 0, 0, 0, 0};
+    bool have_prev = false;
+    void add(const Row& r) {
+        if (have_prev) {
+            for (int i = 0; i < 6; ++i) sq_change[i] += (r.motor[i] - prev[i]) * (r.motor[i] - prev[i]);
+            ++changes;
+        }
+        for (int i = 0; i < 6; ++i) {
+            prev[i] = r.motor[i];
+            if (at_band_edge(r.motor[i], r)) ++edge_samples;
+        }
+        ++rows;
+        have_prev = true;
+    }
+    // The next row does not follow the last one added (a window's gap): no
+    // change is counted across it.
+    void interrupt() { have_prev = false; }
+    // RMS change of motor i, and of all six together.
+    [[nodiscard]] double ripple_rms(int i) const {
+        return changes > 0 ? std::sqrt(sq_change[i] / static_cast<double>(changes)) : 0.0;
+    }
+    [[nodiscard]] double ripple_rms() const {
+        double all = 0;
+        for (double v : sq_change) all += v;
+        return changes > 0 ? std::sqrt(all / (6.0 * static_cast<double>(changes))) : 0.0;
+    }
+    [[nodiscard]] double edge_fraction() const {
+        return rows > 0 ? static_cast<double>(edge_samples) / (6.0 * static_cast<double>(rows)) : 0.0;
+    }
+};
+
 // An attitude error wrapped into [-180, 180] deg before any metric: a vehicle
 // that tumbled once is 360 deg from where it started, not 360 deg wrong.
 inline double wrap_error_deg(double e) { return std::remainder(e, 360.0); }
@@ -79,19 +119,10 @@ struct RowStats {
     double sq_err_deg2[2] = {0, 0};    // roll, pitch (wrapped to +-180 deg)
     double sq_err_dps2[3] = {0, 0, 0};  // p, q against p*, q*; r against the yaw-rate reference
     double max_motor = 0;
-    // Motor chatter: period-to-period command changes and band-edge samples.
-    double sq_dcmd[6] = {0, 0, 0, 0, 0, 0};  // over the cycles - 1 changes between consecutive rows
-    std::uint64_t edge_samples = 0;
-    double prev_motor[6] = {0, 0, 0, 0, 0, 0};
+    MotorChatter chatter;  // every row: the cycles - 1 changes between consecutive rows
     double band_lo = 0, band_hi = 1;  // of the latest row
     void add(const Row& r) {
-        if (cycles > 0) {
-            for (int i = 0; i < 6; ++i) sq_dcmd[i] += (r.motor[i] - prev_motor[i]) * (r.motor[i] - prev_motor[i]);
-        }
-        for (int i = 0; i < 6; ++i) {
-            prev_motor[i] = r.motor[i];
-            if (at_band_edge(r.motor[i], r)) ++edge_samples;
-        }
+        chatter.add(r);
         band_lo = r.band_lo;
         band_hi = r.band_hi;
         ++cycles;

@@ -248,15 +248,9 @@ Metrics summarise(const RunRecord& r) {
     m.mse_pitch_rate_dps2 = rs.sq_err_dps2[1] / n;
     m.mse_yaw_rate_dps2 = rs.sq_err_dps2[2] / n;
     m.max_motor_cmd = rs.max_motor;
-    const std::uint64_t changes = rs.cycles > 0 ? rs.cycles - 1 : 0;
-    double all = 0;
-    for (int i = 0; i < 6; ++i) {
-        all += rs.sq_dcmd[i];
-        m.motor_ripple_rms_per_motor[static_cast<std::size_t>(i)] =
-            changes > 0 ? std::sqrt(rs.sq_dcmd[i] / static_cast<double>(changes)) : 0.0;
-    }
-    m.motor_ripple_rms = changes > 0 ? std::sqrt(all / (6.0 * static_cast<double>(changes))) : 0.0;
-    m.motor_band_edge_fraction = rs.cycles > 0 ? static_cast<double>(rs.edge_samples) / (6.0 * static_cast<double>(rs.cycles)) : 0.0;
+    for (int i = 0; i < 6; ++i) m.motor_ripple_rms_per_motor[static_cast<std::size_t>(i)] = rs.chatter.ripple_rms(i);
+    m.motor_ripple_rms = rs.chatter.ripple_rms();
+    m.motor_band_edge_fraction = rs.chatter.edge_fraction();
     m.motor_band_lo = rs.band_lo;
     m.motor_band_hi = rs.band_hi;
     m.cycles = rs.cycles;

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "checks.hpp"
+#include "summary.hpp"
 
 using namespace hilbench::bench;
 
@@ -101,6 +102,67 @@ TEST(Checks, MotorLimitIsTheLargestCommand) {
     EXPECT_NEAR(o.value, 0.91, kTol);
     EXPECT_FALSE(o.passed);
     EXPECT_TRUE(one(check(Check::Kind::kMotorLimit, 0.91), r).passed);
+}
+
+// Four rows, t = 0.1 .. 0.4 s, in a band [0.1, 0.5]: motor 0 goes 0.3, 0.5,
+// 0.5, 0.1 (changes 0.2, 0, -0.4; three samples at a band edge), the other
+// five stay at 0.3 (inside the band, no change).
+SyntheticRun chatter_rows() {
+    SyntheticRun r;
+    const double m0[4] = {0.3, 0.5, 0.5, 0.1};
+    for (int i = 0; i < 4; ++i) {
+        Row row;
+        row.t_s = 0.1 * (i + 1);
+        row.band_lo = 0.1;
+        row.band_hi = 0.5;
+        for (double& m : row.motor) m = 0.3;
+        row.motor[0] = m0[i];
+        r.rows.push_back(row);
+        r.rec.rows.add(row);
+    }
+    return r;
+}
+
+TEST(Checks, MotorRippleIsTheRmsChangeBetweenRowsInsideTheWindow) {
+    const SyntheticRun r = chatter_rows();
+    // Whole run: (0.04 + 0 + 0.16) over 3 changes of 6 motors.
+    Check c = check(Check::Kind::kMotorRipple, 0.1);
+    EXPECT_NEAR(one(c, r).value, std::sqrt(0.20 / 18.0), kTol);
+    EXPECT_FALSE(one(c, r).passed);
+    // Rows 2-4: 0 and 0.16 over 2 changes; the change from row 1 into the
+    // window is not counted.
+    c.window_start_s = 0.15;
+    c.window_end_s = 0.45;
+    EXPECT_NEAR(one(c, r).value, std::sqrt(0.16 / 12.0), kTol);
+    // One row: no change to measure, and the outcome says so.
+    c.window_start_s = 0.25;
+    c.window_end_s = 0.35;
+    const CheckOutcome o = one(c, r);
+    EXPECT_EQ(o.value, 0.0);
+    EXPECT_EQ(o.detail, "no samples in the window");
+}
+
+TEST(Checks, MotorBandEdgeFractionCountsSamplesAtEitherEdge) {
+    const SyntheticRun r = chatter_rows();
+    Check c = check(Check::Kind::kMotorBandEdge, 0.5);
+    EXPECT_NEAR(one(c, r).value, 3.0 / 24.0, kTol);  // 0.5, 0.5 (upper), 0.1 (lower)
+    c.window_start_s = 0.15;
+    c.window_end_s = 0.45;
+    EXPECT_NEAR(one(c, r).value, 3.0 / 18.0, kTol);
+    c.window_start_s = 0.05;
+    c.window_end_s = 0.15;
+    EXPECT_NEAR(one(c, r).value, 0.0, kTol);  // 0.3 is inside the band
+}
+
+// summary.json's whole-run figures and the checks over the whole run are
+// one computation: they agree to the bit.
+TEST(Checks, WholeRunChecksAgreeWithTheSummaryMetrics) {
+    const SyntheticRun r = chatter_rows();
+    const Metrics m = summarise(r.rec);
+    EXPECT_EQ(one(check(Check::Kind::kMotorRipple, 1), r).value, m.motor_ripple_rms);
+    EXPECT_EQ(one(check(Check::Kind::kMotorBandEdge, 1), r).value, m.motor_band_edge_fraction);
+    EXPECT_NEAR(m.motor_ripple_rms_per_motor[0], std::sqrt(0.20 / 3.0), kTol);
+    EXPECT_EQ(m.motor_ripple_rms_per_motor[1], 0.0);
 }
 
 // A 10 deg roll step at t = 1.0 s; the response rises to 12 at 1.2 s, then

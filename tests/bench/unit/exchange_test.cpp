@@ -19,7 +19,7 @@ namespace {
 using FakeBus = hilbench::testing::RecordingBus;
 
 // The node's four answer frames for a step.
-void answer(FakeBus& bus, std::uint32_t step, double m0) {
+void answer(FakeBus& bus, std::uint32_t step, double m0, double dob_roll_Nm = 0.01) {
     const auto c = can::counter_for_step(step);
     can::Frame f;
     can::encode_motors(can::Motors{{m0, 0.5, 0.5}}, false, c, f);
@@ -28,7 +28,7 @@ void answer(FakeBus& bus, std::uint32_t step, double m0) {
     bus.inbox.push_back(f);
     can::encode(can::Status{can::Mode::kRun, 0, step, 0}, c, f);
     bus.inbox.push_back(f);
-    can::encode(can::DobEstimate{{0.01, 0.0, 0.0}}, c, f);
+    can::encode(can::DobEstimate{{dob_roll_Nm, 0.0, 0.0}}, c, f);
     bus.inbox.push_back(f);
 }
 
@@ -198,6 +198,35 @@ TEST(Realtime, AnAnswerSixteenStepsLateIsToldApartByItsStepEcho) {
     EXPECT_FALSE(r.a.answered());
     EXPECT_EQ(r.rec.late_answers, 1u);
     EXPECT_GE(r.rec.latency_us.percentile(0.5), 130'000.0);
+    // All four frames are step 2's, the DOB after its STATUS too.
+    EXPECT_FALSE(r.a.dob_seen);
+    EXPECT_EQ(r.a.got, 0);
+    EXPECT_EQ(r.rec.late_frames, 4u);
+}
+
+// The same backlog, followed by step 18's own answer: every value taken is
+// step 18's (motor 0 and the DOB's roll estimate tell the two apart).
+TEST(Realtime, TheDobOfALateAnswerWithTheSameCounterIsNotTakenForThisStep) {
+    Rig<RealtimePolicy> r({});
+    const std::int64_t now = clock::realtime_ns();
+    StepRequest s2 = request(2);
+    s2.t_send_ns = now - 130'000'000;
+    s2.period_end = SteadyClock::now();
+    ASSERT_TRUE(r.collect(s2));
+    StepRequest s18 = request(18);
+    s18.t_send_ns = now - 2'000'000;
+    s18.period_end = SteadyClock::now();
+    r.a = StepAnswer{};
+    answer(r.bus, 2, 0.52, -0.25);
+    answer(r.bus, 18, 0.61, 0.125);
+    ASSERT_TRUE(r.collect(s18));
+    EXPECT_TRUE(r.a.answered());
+    EXPECT_TRUE(r.a.dob_seen);
+    EXPECT_TRUE(r.a.status_seen);
+    EXPECT_EQ(r.a.got, 4);
+    EXPECT_NEAR(r.a.motors[0], 0.61, 1e-4);
+    EXPECT_NEAR(r.a.dhat_Nm[0], 0.125, 1e-3);
+    EXPECT_EQ(r.rec.late_frames, 4u);
 }
 
 // An answer older than the send-time ring cannot be placed: its slot holds
