@@ -12,6 +12,10 @@ endif()
 option(HILBENCH_WERROR "Treat warnings as errors" OFF)
 option(HILBENCH_BUILD_TESTS "Build the googletest suites" ON)
 option(HILBENCH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# OFF: the googletest binaries labelled vcan are left out of the default
+# build target (their ctest entries stay, labelled vcan). ./hil test builds
+# its sanitizer trees so: they run only the tests that are not vcan.
+option(HILBENCH_BUILD_VCAN_TESTS "Build the googletest binaries of the vcan tests by default" ON)
 set(HILBENCH_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list, e.g. address,undefined")
 option(HILBENCH_FUZZ "Build the libFuzzer harnesses (clang only; instruments every target for coverage)" OFF)
 

@@ -12,6 +12,7 @@ target_link_libraries(hilbench_bench PUBLIC hilbench::can_transport hilbench::pl
 target_include_directories(hilbench_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 add_executable(hilbench src/main.cpp)
+hilbench_not_fuzzed(hilbench)
 target_link_libraries(hilbench PRIVATE hilbench::bench hilbench::plant_model hilbench::controller_under_test
   CLI11::CLI11 nlohmann_json::nlohmann_json hilbench::common hilbench_warnings)
 target_compile_definitions(hilbench PRIVATE HILBENCH_VERSION="${PROJECT_VERSION}"

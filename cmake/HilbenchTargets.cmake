@@ -45,6 +45,17 @@ function(hilbench_portable_core target)
     VERBATIM)
 endfunction()
 
+# hilbench_not_fuzzed(target): libFuzzer's coverage feedback is needed in
+# the code under fuzzing (the libraries and the harnesses), not in a test's
+# own sources or a program's main, where it cost a fifth to a third of each
+# compile (docs/ci.md). The sanitizer runtime linked in still carries the
+# hooks the libraries call.
+function(hilbench_not_fuzzed target)
+  if(HILBENCH_FUZZ)
+    target_compile_options(${target} PRIVATE -fno-sanitize=fuzzer-no-link)
+  endif()
+endfunction()
+
 # hilbench_gtest(NAME src... LIBS ... [LABELS ...]) : one googletest binary,
 # registered with ctest. A test that calls GTEST_SKIP is reported by ctest as
 # skipped (not as passed), so CI can refuse skipped vcan tests.
@@ -52,13 +63,10 @@ function(hilbench_gtest name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS;ENV" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gmock GTest::gtest_main hilbench_warnings)
-  if(HILBENCH_FUZZ)
-    # libFuzzer's coverage feedback is needed in the code under fuzzing (the
-    # libraries and the harnesses), not in the tests' own sources, where it
-    # cost a fifth to a third of each compile (docs/ci.md). The sanitizer
-    # runtime the tests link still carries the hooks the libraries call.
-    target_compile_options(${name} PRIVATE -fno-sanitize=fuzzer-no-link)
+  if(NOT HILBENCH_BUILD_VCAN_TESTS AND "vcan" IN_LIST ARG_LABELS)
+    set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL TRUE)
   endif()
+  hilbench_not_fuzzed(${name})
   add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
   set_tests_properties(${name} PROPERTIES
     SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"

@@ -27,6 +27,7 @@ target_compile_definitions(hilbench_controller_node_lib PUBLIC
   HILBENCH_GAINS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gains")
 
 add_executable(hilbench_controller_node node/src/main.cpp)
+hilbench_not_fuzzed(hilbench_controller_node)
 target_link_libraries(hilbench_controller_node PRIVATE hilbench::controller_node hilbench::can_transport
   CLI11::CLI11 hilbench_warnings)
 

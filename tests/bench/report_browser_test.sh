@@ -9,6 +9,12 @@
 # MSE plot.
 #
 #   report_browser_test.sh HILBENCH SCENARIO SWEEP [SCREENSHOT_COPY]
+#
+# REPORT_BROWSER_RENDER=0 (./hil test's ASan stage): the same DOM checks on
+# the files themselves, without Chromium and its screenshots. The reports
+# carry no scripts (checked below), so the DOM Chromium renders is the
+# file's; what that stage is for is the bench's report and plot code under
+# the sanitizers, and the native stage renders the same HTML in Chromium.
 set -uo pipefail
 exe=$1 sc=$2 sweep=$3 copy=${4:-}
 py=/usr/bin/python3
@@ -18,8 +24,9 @@ fails=0
 ok() { echo "ok   $*"; }
 bad() { echo "FAIL $*"; fails=$((fails + 1)); }
 
+render=${REPORT_BROWSER_RENDER:-1}
 browser=$(command -v chromium || true)
-[[ -n $browser ]] || { bad "chromium is not installed (Debian package chromium; ./hil setup installs it)"; exit 1; }
+[[ $render == 0 || -n $browser ]] || { bad "chromium is not installed (Debian package chromium; ./hil setup installs it)"; exit 1; }
 # Chromium wants a writable home and no sandbox as root; nothing here reaches the network.
 export HOME=$work/home
 mkdir -p "$HOME"
@@ -38,16 +45,25 @@ if grep -Eiq '<script|src="https?:|href="https?:|@import' "$work/run/report.html
     bad "report.html refers to the network or runs scripts"
 else ok "report.html is self-contained: no scripts, no http(s) references"; fi
 
-chrome --dump-dom "file://$work/run/report.html" >"$work/dom.html"
-chrome --dump-dom "file://$work/noplots/report.html" >"$work/dom_noplots.html"
-chrome --window-size=1200,4000 --screenshot="$work/shot.png" "file://$work/run/report.html" >/dev/null
-chrome --dump-dom "file://$work/sweep/sweep_report.html" >"$work/dom_sweep.html"
-chrome --window-size=1100,1400 --screenshot="$work/shot_sweep.png" "file://$work/sweep/sweep_report.html" >/dev/null
+if [[ $render == 0 ]]; then
+    if grep -Eiq '<script' "$work/sweep/sweep_report.html"; then bad "sweep_report.html runs scripts"; fi
+    cp "$work/run/report.html" "$work/dom.html"
+    cp "$work/noplots/report.html" "$work/dom_noplots.html"
+    cp "$work/sweep/sweep_report.html" "$work/dom_sweep.html"
+    ok "REPORT_BROWSER_RENDER=0: the DOM checks read the files; no Chromium, no screenshots"
+else
+    chrome --dump-dom "file://$work/run/report.html" >"$work/dom.html"
+    chrome --dump-dom "file://$work/noplots/report.html" >"$work/dom_noplots.html"
+    chrome --window-size=1200,4000 --screenshot="$work/shot.png" "file://$work/run/report.html" >/dev/null
+    chrome --dump-dom "file://$work/sweep/sweep_report.html" >"$work/dom_sweep.html"
+    chrome --window-size=1100,1400 --screenshot="$work/shot_sweep.png" "file://$work/sweep/sweep_report.html" >/dev/null
+fi
 
-"$py" - "$work" <<'PY'
+"$py" - "$work" "$render" <<'PY'
 import json, sys
 from html.parser import HTMLParser
 work = sys.argv[1]
+render = sys.argv[2] != "0"
 fails = 0
 def check(cond, what):
     global fails
@@ -106,7 +122,7 @@ for name, rows in sw["per_parameter"].items():
     check(src.startswith("data:image/png;base64,") and len(src) > 5000, f"sweep: MSE against {name} plotted and embedded")
 
 from PIL import Image
-for shot in ("shot.png", "shot_sweep.png"):
+for shot in ("shot.png", "shot_sweep.png") if render else ():
     img = Image.open(f"{work}/{shot}").convert("RGB")
     w, h = img.size
     small = img.resize((w // 4, h // 4))
@@ -119,6 +135,6 @@ sys.exit(1 if fails else 0)
 PY
 rc=$?
 ((rc == 0)) || fails=$((fails + 1))
-if [[ -n $copy && $fails == 0 ]]; then cp "$work/shot.png" "$copy" && ok "screenshot copied to $copy"; fi
+if [[ -n $copy && $fails == 0 && $render != 0 ]]; then cp "$work/shot.png" "$copy" && ok "screenshot copied to $copy"; fi
 if ((fails)); then echo "report browser test: $fails failure(s)"; sed 's/^/  chromium: /' "$work/chromium.log" | grep -v dbus | tail -5; exit 1; fi
 echo "report browser test: all passed"
