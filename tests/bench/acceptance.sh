@@ -103,7 +103,12 @@ scenarios)
     # 0.3 s natively. The PNGs are drawn from signals.csv alone, whatever the
     # interface, and bench_scenarios_virtual checks them for every scenario,
     # these included; so runs over CAN in the VM skip them.
-    [[ ${HILBENCH_VCAN_PATH:-} == vm && $iface != virtual ]] && run_args+=" --no-plots"
+    if [[ ${HILBENCH_VCAN_PATH:-} == vm && $iface != virtual ]]; then
+        run_args+=" --no-plots"
+        echo "note: over $iface in the emulated VM the runs skip their plots (bench_scenarios_virtual checks every scenario's)"
+    elif [[ $run_args == *--no-plots* ]]; then
+        echo "note: the runs skip their plots (ACCEPT_RUN_ARGS=$run_args)"
+    fi
     for sc in "$@"; do
         name=$(basename "$sc" .yaml)
         expect=$(sed -n 's/^expect: *\([a-z]*\).*/\1/p' "$sc")

@@ -37,8 +37,11 @@ else
     secs=$budget
 fi
 
-# The sanitizers' settings for the campaign and for each input run again.
-sanitizer_env=(ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1)
+# The sanitizers' settings for the campaign and for each input run again
+# (shared with ./hil's ASan stage).
+# shellcheck source=../sanitizer-options.sh
+source "$(dirname "$(readlink -f "$0")")/../sanitizer-options.sh"
+sanitizer_env=("${hilbench_sanitizer_env[@]}")
 
 # One campaign of harness $1 in $2 (a fresh copy of the seed corpus); sets
 # rc and execs. Slow units and timeouts are then run again alone (see the top):
