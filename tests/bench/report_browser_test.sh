@@ -136,5 +136,9 @@ PY
 rc=$?
 ((rc == 0)) || fails=$((fails + 1))
 if [[ -n $copy && $fails == 0 && $render != 0 ]]; then cp "$work/shot.png" "$copy" && ok "screenshot copied to $copy"; fi
-if ((fails)); then echo "report browser test: $fails failure(s)"; sed 's/^/  chromium: /' "$work/chromium.log" | grep -v dbus | tail -5; exit 1; fi
+if ((fails)); then
+    echo "report browser test: $fails failure(s)"
+    [[ -f $work/chromium.log ]] && sed 's/^/  chromium: /' "$work/chromium.log" | grep -v dbus | tail -5
+    exit 1
+fi
 echo "report browser test: all passed"
