@@ -409,13 +409,29 @@ netem)
 node-stop|node-restart)
     exe=$1 node=$2 iface=$3 sc=$4 gains=$5
     out=$work/n
-    "$node" --iface "$iface" --gains "$gains" >"$work/node1.txt" 2>&1 &
+    # The node stops (SIGSTOP) or kills itself (SIGKILL) right after its
+    # 200th reply (--raise-after), so the fault lands mid-run (the scenario
+    # has 1000 steps) whatever the machine's speed. It used to be sent from
+    # here once signals.csv had 200 rows; under load that poll once saw them
+    # only after the run had ended, and the restart never happened (ci4,
+    # docs/ci.md).
+    signal=STOP
+    [[ $cmd == node-restart ]] && signal=KILL
+    "$node" --iface "$iface" --gains "$gains" --raise-after 200 --raise-signal "$signal" >"$work/node1.txt" 2>&1 &
     node_pid=$!
-    ( wait_rows "$out" 200
+    ( # Until the node is stopped (T) or dead (Z, or gone): /proc, read by
+      # bash itself, starts no process.
+      state=R
+      for _ in $(seq 1200); do
+          state=$( { read -r _ _ st _ <"/proc/$node_pid/stat" && echo "$st"; } 2>/dev/null || echo gone)
+          [[ $state == T || $state == Z || $state == gone ]] && break
+          sleep 0.05
+      done
+      echo "$state" >"$work/node1.state"
       if [[ $cmd == node-stop ]]; then
-          kill -STOP "$node_pid"; sleep 0.5; kill -CONT "$node_pid"
+          sleep 0.5; kill -CONT "$node_pid"
       else
-          kill -KILL "$node_pid"; sleep 0.2
+          sleep 0.2
           exec "$node" --iface "$iface" --gains "$gains" >"$work/node2.txt" 2>&1
       fi ) &
     helper=$!
@@ -443,6 +459,14 @@ node-stop|node-restart)
     else
         bad "$cmd: exit $rc, signals.csv differs from the undisturbed run"; cat "$work/n.txt"
         diff <(head -c 2000 "$out/signals.csv") <(head -c 2000 "$work/ref/signals.csv") | head -5
+    fi
+    want_state=T
+    [[ $cmd == node-restart ]] && want_state="Z or gone"
+    got_state=$(cat "$work/node1.state" 2>/dev/null)
+    if [[ $want_state == *"$got_state"* && -n $got_state ]]; then
+        ok "$cmd: the node raised SIG$signal on itself after its 200th reply (state $got_state)"
+    else
+        bad "$cmd: the node was not stopped or dead after 60 s (state '${got_state}', want $want_state)"
     fi
     if [[ $cmd == node-stop && ${restarts:-x} == 0 && ${replayed:-x} == 0 ]]; then
         ok "node-stop: no restart seen, nothing replayed (a stopped node keeps its state)"

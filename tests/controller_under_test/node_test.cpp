@@ -1,6 +1,8 @@
 // The controller node: gains files, and the node over the in-process bus.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
 #include <atomic>
 #include <fstream>
 #include <iterator>
@@ -167,12 +169,13 @@ TEST(GainsFile, NormalisedReadingScalesTheInnerGainsByTheReachableTorque) {
 
 class NodeOnVirtualBus : public ::testing::Test {
 protected:
-    void start(const std::string& gains_file) {
+    void start(const std::string& gains_file, std::uint64_t raise_after = 0, int signo = 0) {
         gains_ = node::load_gains(std::string(HILBENCH_GAINS_DIR) + "/" + gains_file);
         bus_ = can::VirtualBus::create();
         node_port_ = bus_->attach({{can::kBenchIdBase, can::kIdGroupMask}});
         bench_ = bus_->attach({{can::kControllerIdBase, can::kIdGroupMask}});
         node_ = std::make_unique<node::ControllerNode>(gains_);
+        if (raise_after > 0) node_->raise_after(raise_after, signo);
         thread_ = std::thread([this] { rc_ = node_->run_lockstep(*node_port_, stop_); });
         // Before anything else, the node announces its boot.
         can::Frame f;
@@ -212,6 +215,39 @@ TEST_F(NodeOnVirtualBus, AnswersEachSetInLockstepAndReportsStatus) {
     }
     stop();
     EXPECT_EQ(node_->stats().steps, 40u);
+}
+
+std::atomic<int> g_usr1{0};
+
+// --raise-after's mechanism, with SIGUSR1 for the SIGSTOP or SIGKILL the
+// node program raises: once, right after the Nth reply, never before.
+TEST_F(NodeOnVirtualBus, RaisesItsSignalOnceRightAfterTheNthReply) {
+    struct sigaction sa {}, old {};
+    sa.sa_handler = [](int) { g_usr1.fetch_add(1); };
+    ASSERT_EQ(::sigaction(SIGUSR1, &sa, &old), 0);
+    g_usr1 = 0;
+    start("paper_smc_dob_pid.yaml", 5, SIGUSR1);
+    const auto raised_within = [](std::chrono::milliseconds t) {
+        const auto until = std::chrono::steady_clock::now() + t;
+        while (g_usr1.load() == 0 && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(1ms);
+        return g_usr1.load();
+    };
+    for (std::uint32_t step = 0; step < 4; ++step) {
+        send_set(*bench_, step, can::Mode::kRun, 0.0, 0.0);
+        ASSERT_TRUE(collect(*bench_, true).got_status) << "step " << step;
+    }
+    // After 4 replies nothing; the node thread raises right after its 5th.
+    EXPECT_EQ(raised_within(50ms), 0);
+    send_set(*bench_, 4, can::Mode::kRun, 0.0, 0.0);
+    ASSERT_TRUE(collect(*bench_, true).got_status);
+    EXPECT_EQ(raised_within(5s), 1);
+    for (std::uint32_t step = 5; step < 9; ++step) {
+        send_set(*bench_, step, can::Mode::kRun, 0.0, 0.0);
+        ASSERT_TRUE(collect(*bench_, true).got_status) << "step " << step;
+    }
+    stop();
+    EXPECT_EQ(g_usr1.load(), 1) << "raised once";
+    ::sigaction(SIGUSR1, &old, nullptr);
 }
 
 TEST(BootAnnouncement, IsAnIdleStatusNoRunAnswerCanLookLike) {

@@ -43,6 +43,14 @@ int main(int argc, char** argv) {
     std::string params_out;
     app.add_option("--write-params", params_out,
                    "write the gains as a firmware parameter image (controller_binding/params.hpp) to FILE and exit");
+    long raise_after = 0;
+    std::string raise_signal = "STOP";
+    app.add_option("--raise-after", raise_after,
+                   "fault injection: right after this many replies, raise --raise-signal on this process (0: never)")
+        ->check(CLI::Range(0L, 1L << 40));
+    app.add_option("--raise-signal", raise_signal, "STOP (stopped until SIGCONT) or KILL")
+        ->check(CLI::IsMember({"STOP", "KILL"}))
+        ->capture_default_str();
     pid_t parent = 0;
     app.add_option("--exit-with-parent", parent,
                    "stop when process PID (the bench that spawned this node) dies, even by SIGKILL");
@@ -109,6 +117,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hilbench_controller_node: %s on %s, %s mode, dt %.4f s\n",
                  hilbench::node::kind_name(gains.kind), iface.c_str(), mode.c_str(), gains.common().dt_s);
     hilbench::node::ControllerNode node(gains);
+    if (raise_after > 0) node.raise_after(static_cast<std::uint64_t>(raise_after), raise_signal == "KILL" ? SIGKILL : SIGSTOP);
     const int rc = mode == "lockstep" ? node.run_lockstep(*sock, g_stop, max_steps)
                                       : node.run_free(*sock, g_stop, max_steps);
     const auto s = node.stats();

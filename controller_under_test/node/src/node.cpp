@@ -1,6 +1,7 @@
 #include "hilbench/can_protocol/container.hpp"
 #include "hilbench/controller_node/node.hpp"
 
+#include <signal.h>
 #include <time.h>
 
 #include <algorithm>
@@ -141,8 +142,15 @@ int ControllerNode::run_lockstep(can::Transport& bus, const std::atomic<bool>& s
         if (!step_lockstep(f, mono_ns(), bus)) {
             return 3;
         }
+        maybe_raise();
     }
     return 0;
+}
+
+void ControllerNode::maybe_raise() {
+    if (raise_after_ == 0 || replies_ < raise_after_) return;
+    raise_after_ = 0;  // once
+    ::raise(raise_signal_);
 }
 
 int ControllerNode::run_free(can::Transport& bus, const std::atomic<bool>& stop, long max_steps) {
@@ -187,6 +195,7 @@ int ControllerNode::run_free(can::Transport& bus, const std::atomic<bool>& stop,
         if (!answer(bus, fresh)) {
             return 3;
         }
+        maybe_raise();
     }
     return 0;
 }

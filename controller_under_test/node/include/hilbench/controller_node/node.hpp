@@ -61,9 +61,19 @@ public:
     // Lockstep runs must be reproducible to the byte, so the measured compute
     // time is reported only in free-running mode (0 in lockstep).
     void report_compute_time(bool on) { report_compute_time_ = on; }
+    // Fault injection for the node program (--raise-after): right after its
+    // Nth reply, run_lockstep and run_free raise `signo` on this process
+    // (SIGSTOP: it stops until continued; SIGKILL: it dies), so a test
+    // stops or kills the controller at a step that does not depend on the
+    // machine's speed. 0: never (the default, and the in-process node's).
+    void raise_after(std::uint64_t replies, int signo) {
+        raise_after_ = replies;
+        raise_signal_ = signo;
+    }
 
 private:
     bool send_all(can::Transport& bus, const can::Frame* f, int n);
+    void maybe_raise();
     bool on_pdu(const can::Frame& f, std::int64_t now_ns);
 
     GainsFile g_;
@@ -74,6 +84,8 @@ private:
     std::uint64_t send_failures_ = 0;
     const char* error_ = "";
     bool report_compute_time_ = false;
+    std::uint64_t raise_after_ = 0;
+    int raise_signal_ = 0;
     // protocol: fd. The node answers in the form it is asked: once a CAN FD
     // container has arrived, each reply goes out as one container too.
     bool fd_ = false;
