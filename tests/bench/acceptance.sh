@@ -423,7 +423,7 @@ node-stop|node-restart)
       # bash itself, starts no process.
       state=R
       for _ in $(seq 1200); do
-          state=$( { read -r _ _ st _ <"/proc/$node_pid/stat" && echo "$st"; } 2>/dev/null || echo gone)
+          read -r _ _ state _ 2>/dev/null <"/proc/$node_pid/stat" || state=gone
           [[ $state == T || $state == Z || $state == gone ]] && break
           sleep 0.05
       done
@@ -460,14 +460,12 @@ node-stop|node-restart)
         bad "$cmd: exit $rc, signals.csv differs from the undisturbed run"; cat "$work/n.txt"
         diff <(head -c 2000 "$out/signals.csv") <(head -c 2000 "$work/ref/signals.csv") | head -5
     fi
-    want_state=T
-    [[ $cmd == node-restart ]] && want_state="Z or gone"
     got_state=$(cat "$work/node1.state" 2>/dev/null)
-    if [[ $want_state == *"$got_state"* && -n $got_state ]]; then
-        ok "$cmd: the node raised SIG$signal on itself after its 200th reply (state $got_state)"
-    else
-        bad "$cmd: the node was not stopped or dead after 60 s (state '${got_state}', want $want_state)"
-    fi
+    case $cmd:$got_state in
+        node-stop:T | node-restart:Z | node-restart:gone)
+            ok "$cmd: the node raised SIG$signal on itself after its 200th reply (state $got_state)" ;;
+        *) bad "$cmd: the node was not stopped (node-stop: T) or dead (node-restart: Z or gone) after 60 s: state '$got_state'" ;;
+    esac
     if [[ $cmd == node-stop && ${restarts:-x} == 0 && ${replayed:-x} == 0 ]]; then
         ok "node-stop: no restart seen, nothing replayed (a stopped node keeps its state)"
     elif [[ $cmd == node-restart && ${restarts:-x} == 1 && ${replayed:-0} -gt 0 && ${differed:-x} == 0 ]]; then

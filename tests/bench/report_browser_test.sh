@@ -41,12 +41,15 @@ for d in run noplots; do
     [[ -s $work/$d/report.html ]] && ok "$d: report.html written ($(stat -c %s "$work/$d/report.html") bytes)" \
         || bad "$d: no report.html"
 done
-if grep -Eiq '<script|src="https?:|href="https?:|@import' "$work/run/report.html"; then
-    bad "report.html refers to the network or runs scripts"
-else ok "report.html is self-contained: no scripts, no http(s) references"; fi
+# Self-contained, and so the DOM a browser builds is the file's own (which
+# REPORT_BROWSER_RENDER=0 relies on).
+for f in run/report.html noplots/report.html sweep/sweep_report.html; do
+    if grep -Eiq '<script|src="https?:|href="https?:|@import' "$work/$f"; then
+        bad "$f refers to the network or runs scripts"
+    else ok "$f is self-contained: no scripts, no http(s) references"; fi
+done
 
 if [[ $render == 0 ]]; then
-    if grep -Eiq '<script' "$work/sweep/sweep_report.html"; then bad "sweep_report.html runs scripts"; fi
     cp "$work/run/report.html" "$work/dom.html"
     cp "$work/noplots/report.html" "$work/dom_noplots.html"
     cp "$work/sweep/sweep_report.html" "$work/dom_sweep.html"

@@ -181,18 +181,26 @@ TEST(Realtime, ALateAnswerIsAppliedHeardAndItsLatencyMeasured) {
 // The 4-bit counter repeats every 16 steps: an answer to step 2 arriving
 // while step 18 waits carries step 18's counter. Its STATUS echoes step 2,
 // so it is late, and its latency is taken from step 2's send.
-TEST(Realtime, AnAnswerSixteenStepsLateIsToldApartByItsStepEcho) {
-    Rig<RealtimePolicy> r({});
+// Step 2 sent 130 ms ago and collected (nothing answered it), then step 18,
+// which has step 2's counter, sent 2 ms ago: its request, with the rig's
+// answer cleared for it.
+StepRequest step18_after_step2(Rig<RealtimePolicy>& r) {
     const std::int64_t now = clock::realtime_ns();
     StepRequest s2 = request(2);
     s2.t_send_ns = now - 130'000'000;
     s2.period_end = SteadyClock::now();
-    ASSERT_TRUE(r.collect(s2));
+    EXPECT_TRUE(r.collect(s2));
     StepRequest s18 = request(18);
-    ASSERT_EQ(s18.counter, s2.counter);
+    EXPECT_EQ(s18.counter, s2.counter);
     s18.t_send_ns = now - 2'000'000;
     s18.period_end = SteadyClock::now();
     r.a = StepAnswer{};
+    return s18;
+}
+
+TEST(Realtime, AnAnswerSixteenStepsLateIsToldApartByItsStepEcho) {
+    Rig<RealtimePolicy> r({});
+    const StepRequest s18 = step18_after_step2(r);
     answer(r.bus, 2, 0.52);
     ASSERT_TRUE(r.collect(s18));
     EXPECT_FALSE(r.a.answered());
@@ -208,15 +216,7 @@ TEST(Realtime, AnAnswerSixteenStepsLateIsToldApartByItsStepEcho) {
 // step 18's (motor 0 and the DOB's roll estimate tell the two apart).
 TEST(Realtime, TheDobOfALateAnswerWithTheSameCounterIsNotTakenForThisStep) {
     Rig<RealtimePolicy> r({});
-    const std::int64_t now = clock::realtime_ns();
-    StepRequest s2 = request(2);
-    s2.t_send_ns = now - 130'000'000;
-    s2.period_end = SteadyClock::now();
-    ASSERT_TRUE(r.collect(s2));
-    StepRequest s18 = request(18);
-    s18.t_send_ns = now - 2'000'000;
-    s18.period_end = SteadyClock::now();
-    r.a = StepAnswer{};
+    const StepRequest s18 = step18_after_step2(r);
     answer(r.bus, 2, 0.52, -0.25);
     answer(r.bus, 18, 0.61, 0.125);
     ASSERT_TRUE(r.collect(s18));
