@@ -29,6 +29,11 @@ ask() {  # request, expected reply (a prefix)
 }
 
 ask "status 0" "error 0 the board's qemu-system-arm is not running"
+# A request that arrives in two pieces, with board-host's 2 s read timeout
+# between them, is one request.
+printf 's' >&7
+sleep 2.5
+ask "tatus 0" "error 0 the board's qemu-system-arm is not running"
 ask "stop 7" "error 7 no such board slot (with-vcan --boards 2)"
 ask "reboot 1" "error 1 unknown request 'reboot'"
 ask "status 1 a b c d e" "error 1 too many fields in 'status'"
