@@ -25,10 +25,13 @@ constexpr int kPeriods = 250;     // 2 s trajectory for the accuracy figures
 // fixed pseudo-random pattern, under a disturbance torque that steps every
 // period like the sampled Dryden turbulence.
 enum Profile : int { kSmooth = 0, kSwitching = 1 };
-// kContinuous (the default), kRestart (before issue #16), and kContinuous
-// with SUNDIALS' serial vector operations instead of the fixed-length ones
-// (plant_model/src/fixed_nvector.hpp; the same numbers, more instructions).
-enum PathArg : int { kPathContinuous = 0, kPathRestart = 1, kPathSerialOps = 2 };
+// kContinuous (the default: the body rate's and the Euler angles' held
+// parts in closed form), kRestart (before issue #16), kContinuous with
+// SUNDIALS' serial vector operations instead of the fixed-length ones
+// (plant_model/src/fixed_nvector.hpp; the same numbers, more instructions),
+// and kContinuous with the body rate's split alone (split_angles = false:
+// the default of 2026-12-15/16).
+enum PathArg : int { kPathContinuous = 0, kPathRestart = 1, kPathSerialOps = 2, kPathRateSplit = 3 };
 
 Inputs inputs_at(int k, int profile) {
     const double t = k * kDt;
@@ -136,6 +139,7 @@ void cvode_period(benchmark::State& st, Method method) {
     const int profile = static_cast<int>(st.range(1));
     o.integration = st.range(2) == kPathRestart ? Integration::kRestart : Integration::kContinuous;
     o.fixed_length_vector_ops = st.range(2) != kPathSerialOps;
+    o.split_angles = st.range(2) != kPathRateSplit;
     Plant plant(p, o);
     plant.reset(hover_state(p));
     int k = 0;
@@ -162,6 +166,7 @@ void cvode_period(benchmark::State& st, Method method) {
     st.SetLabel(std::string(profile == kSmooth ? "smooth" : "switching") +
                 (st.range(2) == kPathRestart      ? " restart"
                  : st.range(2) == kPathSerialOps ? " continuous, serial vector ops"
+                 : st.range(2) == kPathRateSplit ? " continuous, rate split only"
                                                  : " continuous"));
 }
 
@@ -198,19 +203,24 @@ void BM_PlantPeriod_Rk4_1kHz(benchmark::State& st) {
 }  // namespace
 
 // Args: {tolerance, profile, path}. Each continuous case is listed beside
-// its restart case (the path before issue #16) and, at the default
-// tolerance, beside the continuous path with SUNDIALS' serial vector ops.
+// its restart case (the path before issue #16) and its rate-split-only case
+// and, at the default tolerance, beside the continuous path with SUNDIALS'
+// serial vector ops.
 BENCHMARK(BM_PlantPeriod_CvodeAdams)
     ->ArgNames({"rtol_exp", "profile", "path"})
     ->Args({0, kSmooth, kPathRestart})
     ->Args({0, kSmooth, kPathSerialOps})
+    ->Args({0, kSmooth, kPathRateSplit})
     ->Args({0, kSmooth, kPathContinuous})
     ->Args({0, kSwitching, kPathRestart})
     ->Args({0, kSwitching, kPathSerialOps})
+    ->Args({0, kSwitching, kPathRateSplit})
     ->Args({0, kSwitching, kPathContinuous})
     ->Args({8, kSwitching, kPathRestart})
+    ->Args({8, kSwitching, kPathRateSplit})
     ->Args({8, kSwitching, kPathContinuous})
     ->Args({10, kSwitching, kPathRestart})
+    ->Args({10, kSwitching, kPathRateSplit})
     ->Args({10, kSwitching, kPathContinuous});
 BENCHMARK(BM_PlantPeriod_CvodeBdf)
     ->ArgNames({"rtol_exp", "profile", "path"})

@@ -253,9 +253,10 @@ CLI::App* add_run(CLI::App& app, RunArgs& a) {
         ->check(CLI::IsMember({"inline", "threaded"}))
         ->capture_default_str();
     run->add_option("--plant-integration", a.ro.plant_integration,
-                    "continuous (held inputs in closed form, CVODE across periods) or restart (CVODE re-initialised "
-                    "every period: the path before issue #16)")
-        ->check(CLI::IsMember({"continuous", "restart"}))
+                    "continuous (held inputs, and the body rate and Euler angles they build up, in closed form; CVODE "
+                    "across periods), continuous-rate (the same with the body rate's held part alone: the default "
+                    "until 2026-12-17) or restart (CVODE re-initialised every period: the path before issue #16)")
+        ->check(CLI::IsMember({"continuous", "continuous-rate", "restart"}))
         ->capture_default_str();
     run->add_option("--plant-vector-ops", a.ro.plant_vector_ops,
                     "continuous: CVODE's vector operations at the state's fixed length (fixed) or SUNDIALS' serial "

@@ -163,6 +163,21 @@ void HexacopterModel::body_derivative_split(const double* x, const Vec3& omega_h
     }
 }
 
+void HexacopterModel::body_derivative_split_angle(const double* x, const Vec3& omega_held, const Vec3& theta_held,
+                                                  double* xdot) const {
+    const Vec3 euler = Vec3(x[0], x[1], x[2]) + theta_held;
+    const Vec3 omega = Vec3(x[3], x[4], x[5]) + omega_held;
+    const Vec3 z_dot = J_inv_ * (gravity_torque_B_Nm(euler) - omega.cross(J_ * omega));
+    // W(euler) omega - omega_held = W(euler) z + (W(euler) - I) omega_held:
+    // the second form is the one whose kinks are small, the first the one
+    // with fewer operations (the rounding is the same order either way).
+    const Vec3 xi_dot = euler_rate_matrix(euler) * omega - omega_held;
+    for (int k = 0; k < 3; ++k) {
+        xdot[k] = xi_dot(k);
+        xdot[3 + k] = z_dot(k);
+    }
+}
+
 Vec3 HexacopterModel::rotor_accel_per_w2(int i) const {
     const auto k = static_cast<std::size_t>(i);
     const double eta = health_.efficiency[k];

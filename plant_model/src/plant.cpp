@@ -56,6 +56,58 @@ Vec3 Plant::MotorSegment::omega_held_at(double t_s) const {
     return om;
 }
 
+void Plant::MotorSegment::fold() {
+    // w_i^2 = T^2 + 2 T D e^{-r s} + D^2 e^{-2 r s} (omega_held_at): the
+    // constant parts of all rotors add to G, the exponential parts of the
+    // rotors that share a rate to u_r and v_r.
+    held_accel_B_radps2 = disturbance_accel_B_radps2;
+    group_count = 0;
+    for (int i = 0; i < kRotors; ++i) {
+        const double T = target_radps(i);
+        const double D = w0_radps(i) - T;
+        const double r = rate_per_s(i);
+        const Vec3& a = accel_per_w2[static_cast<std::size_t>(i)];
+        held_accel_B_radps2 += a * (T * T);
+        int g = 0;
+        while (g < group_count && groups[static_cast<std::size_t>(g)].rate_per_s != r) ++g;
+        auto& grp = groups[static_cast<std::size_t>(g)];
+        if (g == group_count) {
+            grp = RateGroup{r, Vec3::Zero(), Vec3::Zero()};
+            ++group_count;
+        }
+        grp.u_radps += a * (2.0 * T * D / r);
+        grp.v_radps += a * (D * D / (2.0 * r));
+    }
+    cached_t_s_ = std::numeric_limits<double>::quiet_NaN();
+}
+
+void Plant::MotorSegment::held_at(double t_s, Vec3& om, Vec3& th) const {
+    if (t_s == cached_t_s_) {
+        om = cached_omega_held_;
+        th = cached_theta_held_;
+        return;
+    }
+    const double s = std::max(t_s - t0_s, 0.0);
+    om = omega_held0_B_radps + held_accel_B_radps2 * s;
+    th = theta_held0_B_rad + (omega_held0_B_radps + held_accel_B_radps2 * (0.5 * s)) * s;
+    for (int g = 0; g < group_count; ++g) {
+        const RateGroup& grp = groups[static_cast<std::size_t>(g)];
+        const double r = grp.rate_per_s;
+        // 1 - e^{-x} as -expm1(-x) keeps its digits for small s, and
+        // 1 - e^{-2x} = -expm1(-x) (expm1(-x) + 2). s - e1/r is the integral
+        // of e1 (it cancels for small r s, but its absolute error stays
+        // at the rounding of s).
+        const double m1 = std::expm1(-r * s);
+        const double e1 = -m1;
+        const double e2 = -(m1 * (m1 + 2.0));
+        om += grp.u_radps * e1 + grp.v_radps * e2;
+        th += grp.u_radps * (s - e1 / r) + grp.v_radps * (s - e2 / (2.0 * r));
+    }
+    cached_t_s_ = t_s;
+    cached_omega_held_ = om;
+    cached_theta_held_ = th;
+}
+
 SundialsError::SundialsError(const std::string& call, int code, const std::string& detail)
     : std::runtime_error(call + " failed with code " + std::to_string(code) + (detail.empty() ? "" : ": " + detail)),
       code_(code) {}
@@ -117,9 +169,31 @@ struct Plant::Callbacks {
         self->model_.body_derivative_split(x, self->motors_.omega_held_at(t), N_VGetArrayPointer(ydot));
         return 0;
     }
-    static int pitch_root(realtype /*t*/, N_Vector y, realtype* g, void* user) {
+    // split_angles: the six states are (xi, z), euler = xi + theta_held.
+    static int rhs_body_angle(realtype t, N_Vector y, N_Vector ydot, void* user) {
+        auto* self = static_cast<Plant*>(user);
+        const double* x = N_VGetArrayPointer(y);
+        for (int i = 0; i < kBodyStates; ++i) {
+            if (!std::isfinite(x[i])) {
+                return 1;
+            }
+        }
+        Vec3 omega_held;
+        Vec3 theta_held;
+        self->motors_.held_at(t, omega_held, theta_held);
+        self->model_.body_derivative_split_angle(x, omega_held, theta_held, N_VGetArrayPointer(ydot));
+        return 0;
+    }
+    static int pitch_root(realtype t, N_Vector y, realtype* g, void* user) {
         const auto* self = static_cast<const Plant*>(user);
-        g[0] = self->options_.max_abs_pitch_rad - std::abs(N_VGetArrayPointer(y)[1]);
+        double pitch_rad = N_VGetArrayPointer(y)[1];
+        if (self->split_angles_) {
+            Vec3 omega_held;
+            Vec3 theta_held;
+            self->motors_.held_at(t, omega_held, theta_held);
+            pitch_rad += theta_held(1);
+        }
+        g[0] = self->options_.max_abs_pitch_rad - std::abs(pitch_rad);
         return 0;
     }
     static void error_handler(int /*code*/, const char* module, const char* function, char* msg, void* data) {
@@ -150,10 +224,14 @@ Plant::Plant(const VehicleParameters& params, const SolverOptions& options)
     : model_(params),
       options_(options),
       cvode_(std::make_unique<Cvode>()),
-      continuous_(options.integration == Integration::kContinuous) {
+      continuous_(options.integration == Integration::kContinuous),
+      split_angles_(continuous_ && options.split_angles) {
     if (!(options.rtol > 0.0) || !(options.atol > 0.0) || options.max_steps <= 0 ||
-        !(options.max_abs_pitch_rad > 0.0 && options.max_abs_pitch_rad < std::numbers::pi / 2)) {
-        throw std::invalid_argument("SolverOptions: rtol, atol, max_steps must be > 0 and max_abs_pitch_rad in (0, pi/2)");
+        !(options.max_abs_pitch_rad > 0.0 && options.max_abs_pitch_rad < std::numbers::pi / 2) ||
+        !(options.rebase_held_rate_radps > 0.0) || !(options.rebase_held_angle_rad > 0.0)) {
+        throw std::invalid_argument(
+            "SolverOptions: rtol, atol, max_steps, rebase_held_rate_radps and rebase_held_angle_rad must be > 0 and "
+            "max_abs_pitch_rad in (0, pi/2)");
     }
     SUNContext ctx = nullptr;
     check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create", "");
@@ -177,8 +255,8 @@ Plant::Plant(const VehicleParameters& params, const SolverOptions& options)
     cvode_->mem.reset(check_ptr(CVodeCreate(lmm, ctx), "CVodeCreate"));
     void* mem = cvode_->mem.get();
     check(CVodeSetErrHandlerFn(mem, &Callbacks::error_handler, cvode_.get()), "CVodeSetErrHandlerFn", "");
-    check(CVodeInit(mem, continuous_ ? &Callbacks::rhs_body : &Callbacks::rhs, 0.0, cvode_->y.get()), "CVodeInit",
-          cvode_->last_message);
+    CVRhsFn rhs = split_angles_ ? &Callbacks::rhs_body_angle : continuous_ ? &Callbacks::rhs_body : &Callbacks::rhs;
+    check(CVodeInit(mem, rhs, 0.0, cvode_->y.get()), "CVodeInit", cvode_->last_message);
     check(CVodeSStolerances(mem, options.rtol, options.atol), "CVodeSStolerances", cvode_->last_message);
     check(CVodeSetUserData(mem, this), "CVodeSetUserData", "");
     check(CVodeSetMaxNumSteps(mem, options.max_steps), "CVodeSetMaxNumSteps", "");
@@ -215,7 +293,18 @@ void Plant::reset(const State& initial, double t0_s) {
 void Plant::begin_segment(double t0_s) {
     // The rotors start where the previous segment's closed form left them
     // (state_ holds them at t0_s), so their speeds are continuous.
-    motors_.omega_held0_B_radps = rebase_held_rate_ ? Vec3::Zero() : motors_.omega_held_at(t0_s);
+    if (rebase_held_rate_) {
+        motors_.omega_held0_B_radps = Vec3::Zero();
+        motors_.theta_held0_B_rad = Vec3::Zero();
+    } else if (split_angles_) {
+        Vec3 omega_held;
+        Vec3 theta_held;
+        motors_.held_at(t0_s, omega_held, theta_held);
+        motors_.omega_held0_B_radps = omega_held;
+        motors_.theta_held0_B_rad = theta_held;
+    } else {
+        motors_.omega_held0_B_radps = motors_.omega_held_at(t0_s);
+    }
     motors_.disturbance_accel_B_radps2 = model_.inertia_inv_per_kgm2() * disturbance_;
     motors_.t0_s = t0_s;
     motors_.w0_radps = state_.rotor_speed_radps;
@@ -224,6 +313,7 @@ void Plant::begin_segment(double t0_s) {
         motors_.rate_per_s(i) = model_.lag_rate_per_s(target_speed_(i), state_.rotor_speed_radps(i));
         motors_.accel_per_w2[static_cast<std::size_t>(i)] = model_.rotor_accel_per_w2(i);
     }
+    if (split_angles_) motors_.fold();
 }
 
 StepResult Plant::step(double dt_s, const Inputs& in, SampleSink* sink) {
@@ -268,7 +358,15 @@ State Plant::clean(const double* x, double t_s) const {
             next.omega_B_radps(k) = x[3 + k];
         }
         next.rotor_speed_radps = motors_.speed_at(t_s);
-        next.omega_B_radps += motors_.omega_held_at(t_s);
+        if (split_angles_) {
+            Vec3 omega_held;
+            Vec3 theta_held;
+            motors_.held_at(t_s, omega_held, theta_held);
+            next.omega_B_radps += omega_held;
+            next.euler_rad += theta_held;
+        } else {
+            next.omega_B_radps += motors_.omega_held_at(t_s);
+        }
     } else {
         next = unpack(x);
     }
@@ -300,7 +398,16 @@ bool Plant::integrate_to(double t_b_s, SampleSink* sink, StepResult& result) {
         // torques while their sum stays small, and CVODE's relative tolerance
         // applies to z. Past a bound the split is re-based (omega_held = 0),
         // which restarts CVODE like a reset.
-        const bool rebase = motors_.omega_held_at(t_s_).cwiseAbs().maxCoeff() > options_.rebase_held_rate_radps;
+        bool rebase = false;
+        if (split_angles_) {
+            Vec3 omega_held;
+            Vec3 theta_held;
+            motors_.held_at(t_s_, omega_held, theta_held);
+            rebase = omega_held.cwiseAbs().maxCoeff() > options_.rebase_held_rate_radps ||
+                     theta_held.cwiseAbs().maxCoeff() > options_.rebase_held_angle_rad;
+        } else {
+            rebase = motors_.omega_held_at(t_s_).cwiseAbs().maxCoeff() > options_.rebase_held_rate_radps;
+        }
         const bool reinit = needs_reinit_ || rebase || model_.revision() != model_revision_;
         rebase_held_rate_ = reinit;
         begin_segment(t_s_);

@@ -66,6 +66,7 @@ const std::vector<State>& restart_reference(int periods) {
 
 struct Convergence {
     Integration integration;
+    bool split_angles;  // kContinuous: the Euler angles' held part in closed form too
     const char* name;
     // Decades of accuracy that rtol 1e-4 -> 1e-10 must buy at least, and the
     // error (rad, rad/s) at rtol 1e-10. The continuous path converges more
@@ -86,6 +87,7 @@ TEST_P(PlantConvergence, ErrorFallsAsToleranceTightens) {
     for (const double rtol : {1e-4, 1e-6, 1e-8, 1e-10}) {
         SolverOptions o;
         o.integration = GetParam().integration;
+        o.split_angles = GetParam().split_angles;
         o.rtol = rtol;
         o.atol = rtol * 1e-3;
         const double e = max_error(run(o, kPeriods), reference);
@@ -104,8 +106,9 @@ TEST_P(PlantConvergence, ErrorFallsAsToleranceTightens) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Paths, PlantConvergence,
-                         ::testing::Values(Convergence{Integration::kRestart, "restart", 5.0, 1e-7},
-                                           Convergence{Integration::kContinuous, "continuous", 3.0, 1e-6}),
+                         ::testing::Values(Convergence{Integration::kRestart, false, "restart", 5.0, 1e-7},
+                                           Convergence{Integration::kContinuous, true, "continuous", 3.0, 1e-6},
+                                           Convergence{Integration::kContinuous, false, "continuous_rate", 3.0, 1e-6}),
                          [](const ::testing::TestParamInfo<Convergence>& tp) { return std::string(tp.param.name); });
 
 // Issue #16: the continuous path at the default tolerances is no less
@@ -132,6 +135,55 @@ TEST(PlantIntegration, ContinuousAtDefaultsIsAsAccurateAsRestart) {
         plant.step(0.008, in);
     }
     EXPECT_EQ(plant.total_stats().restarts, 1);  // the first step only
+}
+
+// The closed forms of one segment (plant.hpp, MotorSegment): the folded
+// held_at gives the same rate as omega_held_at's rotor-by-rotor sum, and its
+// angle is that rate's integral, here against composite Simpson quadrature
+// of omega_held_at (an independent route: no closed-form integral).
+TEST(PlantIntegration, HeldAngleIsTheIntegralOfTheHeldRate) {
+    Plant::MotorSegment m;
+    m.t0_s = 0.25;
+    m.omega_held0_B_radps = Vec3(0.3, -1.2, 2.5);
+    m.theta_held0_B_rad = Vec3(0.01, 0.2, -0.3);
+    m.disturbance_accel_B_radps2 = Vec3(0.5, -0.25, 1.0);
+    for (int i = 0; i < kRotors; ++i) {
+        m.w0_radps(i) = 400.0 + 60.0 * i;
+        m.target_radps(i) = i % 2 == 0 ? 900.0 - 30.0 * i : 250.0 + 10.0 * i;
+        // Spin-up and spin-down rates, as the lag gives them, and one rotor
+        // with a third rate (a group of its own).
+        m.rate_per_s(i) = i == 5 ? 7.5 : (m.target_radps(i) > m.w0_radps(i) ? 25.0 : 12.5);
+        m.accel_per_w2[static_cast<std::size_t>(i)] = Vec3(1e-5 * (i - 2.5), -2e-5 * std::cos(i), 3e-6 * (i % 3 - 1));
+    }
+    m.fold();
+    EXPECT_EQ(m.group_count, 3);
+    // Relative agreement of two sums of the same terms in another order.
+    constexpr double kRateTol_radps = 1e-12;
+    // Simpson with 2000 intervals over at most 8 ms: its error is far below
+    // this (the integrand is a few exponentials with rates under 50/s).
+    constexpr double kAngleTol_rad = 1e-12;
+    for (const double dt : {0.0, 1e-7, 1e-4, 0.002, 0.008}) {
+        const double t = m.t0_s + dt;
+        Vec3 omega;
+        Vec3 theta;
+        m.held_at(t, omega, theta);
+        const Vec3 rate_sum = m.omega_held_at(t);
+        EXPECT_LT((omega - rate_sum).cwiseAbs().maxCoeff(), kRateTol_radps * rate_sum.cwiseAbs().maxCoeff()) << dt;
+        constexpr int kIntervals = 2000;
+        const double h = dt / kIntervals;
+        Vec3 integral = m.omega_held_at(m.t0_s) + m.omega_held_at(t);
+        for (int k = 1; k < kIntervals; ++k) {
+            integral += (k % 2 == 1 ? 4.0 : 2.0) * m.omega_held_at(m.t0_s + k * h);
+        }
+        integral *= h / 3.0;
+        EXPECT_LT((theta - m.theta_held0_B_rad - integral).cwiseAbs().maxCoeff(), kAngleTol_rad) << dt;
+        // Asked again at the same time (the cached answer): the same.
+        Vec3 omega2;
+        Vec3 theta2;
+        m.held_at(t, omega2, theta2);
+        EXPECT_EQ(omega2, omega);
+        EXPECT_EQ(theta2, theta);
+    }
 }
 
 TEST(PlantIntegration, ContinuousRestartsOnResetAndOnAModelChange) {
@@ -161,24 +213,37 @@ TEST(PlantIntegration, ContinuousRebasesALongHeldTorque) {
     restart.integration = Integration::kRestart;
     restart.rtol = 1e-10;
     restart.atol = 1e-13;
-    Plant a(p), b(p, restart);
-    const State s = hover_state(p);
-    a.reset(s);
-    b.reset(s);
-    Inputs in;
-    in.esc_cmd = RotorVec::Constant(p.hover_speed_radps() / p.rotor_speed_per_cmd_radps);
-    in.disturbance_torque_B_Nm = Vec3(0.0, 0.0, 0.05);  // 1.1 rad/s^2 about z_B
-    long restarts = 0;
-    for (int k = 0; k < 625; ++k) {  // 5 s: r reaches about 5.6 rad/s
-        restarts += a.step(0.008, in).stats.restarts;
-        b.step(0.008, in);
+    long restarts_of[2] = {0, 0};
+    for (const bool split_angles : {false, true}) {
+        SolverOptions o;
+        o.split_angles = split_angles;
+        Plant a(p, o), b(p, restart);
+        const State s = hover_state(p);
+        a.reset(s);
+        b.reset(s);
+        Inputs in;
+        in.esc_cmd = RotorVec::Constant(p.hover_speed_radps() / p.rotor_speed_per_cmd_radps);
+        in.disturbance_torque_B_Nm = Vec3(0.0, 0.0, 0.05);  // 1.1 rad/s^2 about z_B
+        long restarts = 0;
+        for (int k = 0; k < 625; ++k) {  // 5 s: r reaches about 5.6 rad/s
+            restarts += a.step(0.008, in).stats.restarts;
+            b.step(0.008, in);
+        }
+        EXPECT_GE(restarts, 2) << split_angles;  // the first step, then at least one re-base
+        restarts_of[split_angles ? 1 : 0] = restarts;
+        const double r = b.state().omega_B_radps.z();
+        EXPECT_GT(r, 4.0);
+        // Relative tolerance 1e-6 of a 5 rad/s rate, with margin.
+        EXPECT_NEAR(a.state().omega_B_radps.z(), r, 1e-4) << split_angles;
+        EXPECT_LT(max_attitude_error(a.state(), b.state()), 1e-3) << split_angles;
+        // The yaw angle itself (about 14 rad by now), which the angle split
+        // carries in theta_held between its re-bases.
+        EXPECT_NEAR(a.state().euler_rad.z(), b.state().euler_rad.z(), 1e-3) << split_angles;
+        EXPECT_GT(b.state().euler_rad.z(), 10.0);
     }
-    EXPECT_GE(restarts, 2);  // the first step, then at least one re-base
-    const double r = b.state().omega_B_radps.z();
-    EXPECT_GT(r, 4.0);
-    // Relative tolerance 1e-6 of a 5 rad/s rate, with margin.
-    EXPECT_NEAR(a.state().omega_B_radps.z(), r, 1e-4);
-    EXPECT_LT(max_attitude_error(a.state(), b.state()), 1e-3);
+    // The held yaw angle passes its 0.5 rad bound long before the held rate
+    // passes 4 rad/s: the angle split re-bases more often.
+    EXPECT_GT(restarts_of[1], restarts_of[0]);
 }
 
 TEST(PlantIntegration, BdfAgreesWithAdams) {

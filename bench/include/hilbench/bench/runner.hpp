@@ -23,7 +23,8 @@ struct RunOptions {
     std::string node_iface;            // spawn: the node's interface when not iface (two adapters on one bus)
     bool inproc_threaded = false;      // virtual: the node on its own thread (the older path), not inline
     // The plant's integrator (plant.hpp): "continuous" (closed-form held
-    // inputs, CVODE across periods) or "restart" (the path before issue #16,
+    // inputs, CVODE across periods), "continuous-rate" (the same without the
+    // Euler angles' split) or "restart" (the path before issue #16,
     // CVODE re-initialised every period), at this relative tolerance
     // (absolute: rtol * 1e-3, rad and rad/s).
     std::string plant_integration = "continuous";

@@ -168,6 +168,13 @@ public:
     // has only the torques that depend on the state (gyroscopic, payload
     // weight), so it is continuous where the inputs step.
     void body_derivative_split(const double* x, const Vec3& omega_held_B_radps, double* xdot) const;
+    // The same with the Euler angles split too: x = (xi, z) with euler =
+    // xi + theta_held, theta_held = int omega_held dt (also in closed form),
+    // so xi' = W(euler) omega_B - omega_held_B. The kink the held rate has
+    // where a motor target steps reaches xi' only through (W(euler) - I),
+    // which is of the order of the tilt, instead of with factor one.
+    void body_derivative_split_angle(const double* x, const Vec3& omega_held_B_radps, const Vec3& theta_held_rad,
+                                     double* xdot) const;
     [[nodiscard]] const Mat3& inertia_inv_per_kgm2() const { return J_inv_; }
     // J^-1 times rotor i's body torque per unit w_i^2 (thrust moment and
     // reaction torque, with its efficiency), 1/(kg m^2) * N m/(rad/s)^2.

@@ -18,6 +18,8 @@
 //    does not see (8e-3 rad against 2.4e-4, docs/performance.md).
 //  - kRestart: the twelve-state system, CVODE re-initialised at every input
 //    change (order-1 restart). The path before issue #16, kept to compare.
+#include <array>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
@@ -49,6 +51,13 @@ struct SolverOptions {
     // kContinuous: largest |omega_held_B| component, rad/s, before the split
     // omega_B = z + omega_held_B is re-based (a CVODE restart); see plant.cpp.
     double rebase_held_rate_radps = 4.0;
+    // kContinuous: the Euler angles' held part, theta_held = int
+    // omega_held dt, in closed form too, CVODE integrating xi = euler -
+    // theta_held (HexacopterModel::body_derivative_split_angle). false keeps
+    // the Euler angles themselves in CVODE (the path of 2026-12-15).
+    bool split_angles = true;
+    // split_angles: largest |theta_held| component, rad, before a re-base.
+    double rebase_held_angle_rad = 0.5;
     // kContinuous: CVODE's vector operations at the body state's fixed
     // length (src/fixed_nvector.hpp); bit-identical results, fewer
     // instructions. false keeps SUNDIALS' serial operations (the perf
@@ -137,6 +146,33 @@ public:
         // omega_held_B(t) = omega_held0 + J^-1 d (t - t0) + sum_i a_i
         // int_t0^t w_i^2: in closed form (w_i^2 is a sum of exponentials).
         [[nodiscard]] Vec3 omega_held_at(double t_s) const;
+        // split_angles: int omega_held dt until t0, rad.
+        Vec3 theta_held0_B_rad = Vec3::Zero();
+        // split_angles: the same sums as omega_held_at with the rotors of one
+        // lag rate folded into per-segment coefficients (fold()), so each
+        // evaluation costs one exponential per distinct rate:
+        //   omega_held = omega_held0 + G s + sum_r (u_r e1_r + v_r e2_r),
+        //   theta_held = theta_held0 + omega_held0 s + G s^2/2
+        //                + sum_r (u_r (s - e1_r/r) + v_r (s - e2_r/(2 r))),
+        // with s = t - t0, e1 = 1 - e^{-r s}, e2 = 1 - e^{-2 r s}.
+        struct RateGroup {
+            double rate_per_s = 0.0;
+            Vec3 u_radps = Vec3::Zero();  // sum_i a_i 2 T_i D_i / r
+            Vec3 v_radps = Vec3::Zero();  // sum_i a_i D_i^2 / (2 r)
+        };
+        std::array<RateGroup, kRotors> groups{};
+        int group_count = 0;
+        Vec3 held_accel_B_radps2 = Vec3::Zero();  // G = J^-1 d + sum_i a_i T_i^2
+        void fold();
+        // omega_held and theta_held at t_s from the folded coefficients. CVODE
+        // asks for the same t several times (the corrector's last evaluation,
+        // the root function, the output), so the last answer is kept.
+        void held_at(double t_s, Vec3& omega_held_B_radps, Vec3& theta_held_B_rad) const;
+
+    private:
+        mutable double cached_t_s_ = std::numeric_limits<double>::quiet_NaN();
+        mutable Vec3 cached_omega_held_ = Vec3::Zero();
+        mutable Vec3 cached_theta_held_ = Vec3::Zero();
     };
 
 private:
@@ -164,6 +200,7 @@ private:
     bool needs_reinit_ = true;       // continuous: CVODE's history does not hold state_
     unsigned model_revision_ = 0;    // continuous: the model's revision CVODE's history was built with
     MotorSegment motors_;
+    bool split_angles_ = false;      // kContinuous with SolverOptions::split_angles
     bool rebase_held_rate_ = true;  // the next segment starts omega_held at 0 (after a ReInit)
     SolverStats counted_;            // CVODE's counters already added (they run on since the last ReInit)
 };
