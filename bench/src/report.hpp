@@ -27,6 +27,8 @@ public:
     // summary.json "incomplete" (a killed bench leaves that).
     void write_incomplete_summary();
     void add_row(const Row& r);
+    // Returns once signals.csv holds every row added (its keeper writes it).
+    void sync_signals() { csv_.sync(); }
     [[nodiscard]] RunRecord& record() { return rec_; }
     // summary.json's "link" block (see Summary::link), set by the runner.
     [[nodiscard]] nlohmann::json& link() { return link_; }

@@ -208,7 +208,9 @@ bool RunLoop::collect(const StepRequest& req, StepAnswer& a) {
 }
 
 bool RunLoop::replay_to_restarted(const StepRequest& req, StepAnswer& a) {
-    if (!log_.flush()) {
+    // The keeper writes bus.log (mapped_log.hpp): all of it must be in the
+    // file before it is read back.
+    if (!log_.sync()) {
         cause_ = "cannot flush bus.log before replaying it to the restarted controller";
         return false;
     }
@@ -342,6 +344,11 @@ void RunLoop::finish() {
     // Frames still held back by a delay or reorder fault go out now, so the
     // log and the counts hold everything that was sent.
     bus_.flush();
+    // The run ends when its logs are in their files: the keeper formats them
+    // on the other core (mapped_log.hpp), and what it still has to do
+    // counts in the wall time.
+    log_.sync();
+    report_.sync_signals();
     rec_.wall_s = clock::monotonic_s() - t_wall0_;
     rec_.frames_tx = logged_.frames_tx();
     rec_.frames_rx = logged_.frames_rx();
@@ -364,7 +371,9 @@ void RunLoop::finish() {
         const double periods = static_cast<double>(std::max<long>(periods_stepped_, 1));
         report_.plant_solver() = {
             {"integrator", "CVODE Adams"},
-            {"integration", so.integration == plant::Integration::kRestart ? "restart" : "continuous"},
+            {"integration", so.integration == plant::Integration::kRestart ? "restart"
+                            : so.split_angles                                ? "continuous"
+                                                                             : "continuous-rate"},
             {"vector_ops", so.integration == plant::Integration::kRestart || !so.fixed_length_vector_ops ? "serial" : "fixed"},
             {"rtol", so.rtol},
             {"atol", so.atol},

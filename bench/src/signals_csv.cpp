@@ -1,6 +1,8 @@
 #include "signals_csv.hpp"
 
 #include <charconv>
+#include <cstring>
+#include <type_traits>
 
 #include "exact_format.hpp"
 
@@ -54,12 +56,30 @@ std::size_t format_row(const Row& r, char* buf, std::size_t size) {
     return static_cast<std::size_t>(p - buf);
 }
 
+namespace {
+
+static_assert(std::is_trivially_copyable_v<Row> && sizeof(Row) <= mapped_log::kMaxRecord,
+              "a Row goes to the log keeper as its bytes");
+static_assert(mapped_log::kMaxFormatted >= 1024, "a row is at most 33 numbers of 9 digits and their exponents");
+
+// Runs in the log keeper (mapped_log.hpp: kKeeper), or here on the other paths.
+std::size_t format_row_record(const void* record, char* out, std::size_t cap) {
+    Row r;
+    std::memcpy(&r, record, sizeof r);
+    return format_row(r, out, cap);
+}
+
+}  // namespace
+
 void SignalsCsv::write(const Row& r) {
     if (!log_) return;
-    char buf[1024];
-    const std::size_t n = format_row(r, buf, sizeof buf);
-    log_->append(buf, n);
+    // The row's 33 numbers are formatted by the keeper, on the other core.
+    log_->append_record(&format_row_record, &r, sizeof r);
     log_->commit();  // every period: a killed run keeps what it had
+}
+
+void SignalsCsv::sync() {
+    if (log_) log_->sync();
 }
 
 }  // namespace hilbench::bench

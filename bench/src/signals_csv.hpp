@@ -18,6 +18,8 @@ public:
     SignalsCsv(const SignalsCsv&) = delete;
     SignalsCsv& operator=(const SignalsCsv&) = delete;
     void write(const Row& r);
+    // Returns once the file holds every row written (mapped_log.hpp: Log::sync).
+    void sync();
     void close();
 
 private:

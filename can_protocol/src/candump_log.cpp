@@ -5,8 +5,10 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstddef>
 #include <cstring>
 #include <fstream>
+#include <type_traits>
 
 #include "hilbench/can_protocol/bus_load.hpp"
 #include "hilbench/common/clock.hpp"
@@ -33,14 +35,18 @@ bool valid_fd_len(std::size_t n) {
 
 std::int64_t realtime_us() { return clock::realtime_ns() / 1000; }
 
-std::size_t format_candump_line(const LogEntry& e, char* out, std::size_t cap) {
+namespace {
+
+// One line from its parts: the writer's LogEntry, or the keeper's record.
+std::size_t format_line(std::int64_t timestamp_us, const char* name, std::size_t name_len, const Frame& frame,
+                        bool error_frame, char* out, std::size_t cap) {
     // Written by hand, not with snprintf: this runs for every frame of every
     // run, and snprintf cost about 3 500 instructions a line.
-    const std::size_t n = e.frame.len > kFdMaxLen ? kFdMaxLen : e.frame.len;
-    const std::size_t need = 20 + e.interface_name.size() + 1 + 8 + 3 + 2 * n;
+    const std::size_t n = frame.len > kFdMaxLen ? kFdMaxLen : frame.len;
+    const std::size_t need = 20 + name_len + 1 + 8 + 3 + 2 * n;
     if (cap < need) return 0;
     std::size_t k = 0;
-    const std::int64_t us = e.timestamp_us < 0 ? 0 : e.timestamp_us;
+    const std::int64_t us = timestamp_us < 0 ? 0 : timestamp_us;
     auto digits = [&](std::uint64_t v, int width) {
         k = static_cast<std::size_t>(decimal::put(out + k, v, width) - out);
     };
@@ -50,24 +56,62 @@ std::size_t format_candump_line(const LogEntry& e, char* out, std::size_t cap) {
     digits(static_cast<std::uint64_t>(us % 1'000'000), 6);
     out[k++] = ')';
     out[k++] = ' ';
-    std::memcpy(out + k, e.interface_name.data(), e.interface_name.size());
-    k += e.interface_name.size();
+    std::memcpy(out + k, name, name_len);
+    k += name_len;
     out[k++] = ' ';
-    const bool wide = e.error_frame || e.frame.extended;
-    const std::uint32_t id = e.error_frame ? ((e.frame.id & 0x1FFFFFFFu) | kCanErrFlag)
-                             : e.frame.extended ? (e.frame.id & kExtIdMask)
-                                                : (e.frame.id & kStdIdMask);
+    const bool wide = error_frame || frame.extended;
+    const std::uint32_t id = error_frame ? ((frame.id & 0x1FFFFFFFu) | kCanErrFlag)
+                             : frame.extended ? (frame.id & kExtIdMask)
+                                                : (frame.id & kStdIdMask);
     for (int shift = wide ? 28 : 8; shift >= 0; shift -= 4) out[k++] = kHex[(id >> shift) & 0xFu];
     out[k++] = '#';
-    if (e.frame.fd) {
+    if (frame.fd) {
         out[k++] = '#';
         out[k++] = '1';  // flags: BRS; hilbench sends FD frames with bit-rate switching
     }
     for (std::size_t i = 0; i < n; ++i) {
-        out[k++] = kHex[e.frame.data[i] >> 4];
-        out[k++] = kHex[e.frame.data[i] & 0xF];
+        out[k++] = kHex[frame.data[i] >> 4];
+        out[k++] = kHex[frame.data[i] & 0xF];
     }
     return k;
+}
+
+// What the bench's thread copies into the keeper's ring for one frame
+// (mapped_log.hpp, kKeeper): the line's parts, the payload only as long as
+// the frame's.
+struct CandumpRecord {
+    std::int64_t timestamp_us;
+    std::uint32_t id;
+    std::uint8_t len;
+    std::uint8_t flags;  // bit 0 extended, bit 1 FD, bit 2 error frame
+    std::uint8_t name_len;
+    std::uint8_t pad;
+    char name[16];
+    std::uint8_t data[kFdMaxLen];
+};
+static_assert(std::is_trivially_copyable_v<CandumpRecord> && sizeof(CandumpRecord) <= mapped_log::kMaxRecord);
+
+// Runs in the keeper: plain computation on the record's bytes.
+std::size_t format_record(const void* record, char* out, std::size_t cap) {
+    CandumpRecord r;
+    std::memcpy(&r, record, offsetof(CandumpRecord, data));
+    Frame f;
+    f.id = r.id;
+    f.extended = (r.flags & 1u) != 0;
+    f.fd = (r.flags & 2u) != 0;
+    f.len = r.len;
+    std::memcpy(f.data.data(), static_cast<const unsigned char*>(record) + offsetof(CandumpRecord, data),
+                r.len > kFdMaxLen ? kFdMaxLen : r.len);
+    const std::size_t n = format_line(r.timestamp_us, r.name, r.name_len, f, (r.flags & 4u) != 0, out, cap - 1);
+    out[n] = '\n';
+    return n + 1;
+}
+
+}  // namespace
+
+std::size_t format_candump_line(const LogEntry& e, char* out, std::size_t cap) {
+    return format_line(e.timestamp_us, e.interface_name.data(), e.interface_name.size(), e.frame, e.error_frame, out,
+                       cap);
 }
 
 std::string format_candump_line(const LogEntry& e) {
@@ -217,6 +261,21 @@ std::unique_ptr<CandumpWriter> CandumpWriter::create(const std::string& path, bo
 CandumpWriter::~CandumpWriter() { log_->close(); }
 
 bool CandumpWriter::write(const LogEntry& e) {
+    if (e.interface_name.size() <= sizeof(CandumpRecord::name) && log_->io() == mapped_log::Io::kKeeper) {
+        // Formatted by the keeper, off this thread.
+        CandumpRecord r{};
+        r.timestamp_us = e.timestamp_us;
+        r.id = e.frame.id;
+        r.len = e.frame.len > kFdMaxLen ? static_cast<std::uint8_t>(kFdMaxLen) : e.frame.len;
+        r.flags = static_cast<std::uint8_t>((e.frame.extended ? 1u : 0u) | (e.frame.fd ? 2u : 0u) |
+                                            (e.error_frame ? 4u : 0u));
+        r.name_len = static_cast<std::uint8_t>(e.interface_name.size());
+        std::memcpy(r.name, e.interface_name.data(), e.interface_name.size());
+        std::memcpy(r.data, e.frame.data.data(), r.len);
+        if (!log_->append_record(&format_record, &r, offsetof(CandumpRecord, data) + r.len)) return false;
+        ++lines_;
+        return true;
+    }
     char buf[256];
     std::size_t n = format_candump_line(e, buf, sizeof buf - 1);
     if (n > 0) {
@@ -231,6 +290,8 @@ bool CandumpWriter::write(const LogEntry& e) {
 }
 
 bool CandumpWriter::flush() { return log_->commit(); }
+
+bool CandumpWriter::sync() { return log_->sync(); }
 
 LogReadResult read_candump_log(const std::string& path) {
     LogReadResult r;

@@ -1,6 +1,7 @@
 #include "hilbench/common/mapped_log.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <pthread.h>
 #include <signal.h>
 #include <sys/mman.h>
@@ -11,6 +12,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <mutex>
 
 namespace hilbench::mapped_log {
@@ -40,10 +42,41 @@ struct Slot {
 };
 static_assert(std::atomic<std::uint64_t>::is_always_lock_free, "the keeper reads the lengths lock-free");
 
+// kKeeper: one ring per open log, single writer (the log's), single reader
+// (the keeper). Positions count bytes since the log was opened; a record
+// sits at position % kRingBytes and never wraps: the bytes before the end
+// are skipped (a wrap record, or fewer than a header).
+constexpr int kRings = 8;                          // kKeeper logs open at once; more fall back to kMapped
+constexpr std::uint64_t kRingBytes = 1u << 20;     // about 1 700 periods of a 125 Hz run's two logs
+constexpr std::uint32_t kRecordBytes = 0, kRecordFormatted = 1, kRecordWrap = 2;
+struct RecordHeader {
+    std::uint32_t length;  // payload bytes
+    std::uint32_t kind;    // kRecord*
+    Formatter format;      // kRecordFormatted: the same address in the keeper (a fork, not an exec)
+};
+constexpr std::uint64_t kHeaderBytes = sizeof(RecordHeader);
+static_assert(kHeaderBytes == 16 && kRingBytes % 8 == 0);
+constexpr std::uint64_t round8(std::uint64_t n) { return (n + 7) / 8 * 8; }
+
+struct Ring {
+    std::atomic<std::uint64_t> head;   // bytes committed by the writer
+    std::atomic<std::uint64_t> tail;   // bytes the keeper has formatted and written
+    std::atomic<std::uint32_t> state;  // 0 free, 1 open, 2 closed by the writer (the keeper drains it, then 0)
+    std::atomic<std::int32_t> error;   // errno of the keeper's failed open or write; 0 if none
+    std::atomic<std::uint32_t> slot;   // the file's slot (its path)
+    alignas(4096) unsigned char data[kRingBytes];  // page-aligned: madvise below
+};
+
+struct Shared {
+    Slot slots[kSlots];
+    Ring rings[kRings];
+};
+
 struct Keeper {
     Slot* slots = nullptr;
+    Ring* rings = nullptr;
     bool running = false;
-    int write_fd = -1;  // the bench's end of the keeper's pipe
+    int write_fd = -1;  // the bench's end of the keeper's pipe: closed when it dies; a byte wakes the keeper
     std::mutex mu;  // slot allocation (sweep workers open logs from several threads)
 };
 
@@ -52,8 +85,92 @@ Keeper& keeper() {
     return k;
 }
 
-// Runs in the forked child: only async-signal-safe calls from here on.
-[[noreturn]] void keeper_main(int read_fd, Slot* slots) {
+void wake_keeper() {
+    const int fd = keeper().write_fd;
+    if (fd < 0) return;
+    const char b = 0;
+    const int saved = errno;
+    (void)!::write(fd, &b, 1);  // non-blocking: a full pipe already wakes it
+    errno = saved;
+}
+
+// The keeper's side of one ring.
+struct KeeperFile {
+    int fd = -1;
+    std::uint64_t written = 0;
+};
+
+void keeper_write(Ring& r, KeeperFile& f, const char* buf, std::size_t n) {
+    if (n == 0 || f.fd < 0 || r.error.load(std::memory_order_relaxed) != 0) return;
+    std::size_t off = 0;
+    while (off < n) {
+        const ssize_t w = ::write(f.fd, buf + off, n - off);
+        if (w < 0) {
+            if (errno == EINTR) continue;
+            r.error.store(errno, std::memory_order_release);  // the writer's next commit reports it
+            return;
+        }
+        off += static_cast<std::size_t>(w);
+    }
+    f.written += n;
+}
+
+// Formats and writes what the ring's writer has committed. After an error
+// the records are still consumed (and dropped), so the writer never waits
+// on a file that cannot be written; it fails at its next commit instead.
+void drain(Shared* sh, int i, KeeperFile& f, bool writer_gone) {
+    Ring& r = sh->rings[i];
+    const std::uint32_t st = r.state.load(std::memory_order_acquire);
+    if (st == 0) return;
+    const std::uint32_t slot = r.slot.load(std::memory_order_relaxed);
+    if (f.fd < 0 && r.error.load(std::memory_order_relaxed) == 0) {
+        f.fd = ::open(sh->slots[slot].path, O_WRONLY | O_CLOEXEC);
+        f.written = 0;
+        if (f.fd < 0) r.error.store(errno, std::memory_order_release);
+    }
+    // The head is read after the state: a ring seen closed has its final head.
+    const std::uint64_t head = r.head.load(std::memory_order_acquire);
+    std::uint64_t p = r.tail.load(std::memory_order_relaxed);
+    static char buf[64 * 1024];  // the keeper is single-threaded
+    std::size_t used = 0;
+    while (p < head) {
+        const std::uint64_t off = p % kRingBytes;
+        if (kRingBytes - off < kHeaderBytes) {
+            p += kRingBytes - off;
+            continue;
+        }
+        RecordHeader h{};
+        std::memcpy(&h, r.data + off, sizeof h);
+        if (h.kind == kRecordWrap) {
+            p += kRingBytes - off;
+            continue;
+        }
+        if (used + kMaxFormatted > sizeof buf) {
+            keeper_write(r, f, buf, used);
+            used = 0;
+        }
+        const unsigned char* payload = r.data + off + kHeaderBytes;
+        if (h.kind == kRecordBytes) {
+            std::memcpy(buf + used, payload, h.length);  // at most kMaxFormatted (Log::append splits)
+            used += h.length;
+        } else {
+            used += h.format(payload, buf + used, kMaxFormatted);
+        }
+        p += kHeaderBytes + round8(h.length);
+    }
+    keeper_write(r, f, buf, used);
+    sh->slots[slot].committed.store(f.written, std::memory_order_release);
+    r.tail.store(p, std::memory_order_release);
+    if ((st == 2 || writer_gone) && p == head) {
+        if (f.fd >= 0) ::close(f.fd);
+        f.fd = -1;
+        r.state.store(0, std::memory_order_release);
+    }
+}
+
+// Runs in the forked child: only async-signal-safe calls from here on (and
+// the formatters, which are plain computation).
+[[noreturn]] void keeper_main(int read_fd, Shared* sh) {
     struct sigaction ign {};
     ign.sa_handler = SIG_IGN;
     // A Ctrl-C or a TERM for the run's process group is the bench's to act
@@ -71,19 +188,33 @@ Keeper& keeper() {
         ::dup2(null, 2);
         if (null > 2) ::close(null);
     }
-    char b;
-    for (;;) {
-        const ssize_t n = ::read(read_fd, &b, 1);
-        if (n == 0) break;                 // the bench is gone
-        if (n < 0 && errno != EINTR) break;
+    KeeperFile files[kRings];
+    bool gone = false;
+    while (!gone) {
+        bool active = false;
+        for (int i = 0; i < kRings; ++i) active = active || sh->rings[i].state.load(std::memory_order_acquire) != 0;
+        // While a ring is open the keeper looks every millisecond (about
+        // 0.5 % of a core); the writer wakes it at once when it waits on it
+        // (sync, close, a full ring). With no ring open it sleeps until a
+        // byte or EOF.
+        pollfd pfd{read_fd, POLLIN, 0};
+        const int rc = ::poll(&pfd, 1, active ? 1 : -1);
+        if (rc > 0) {
+            char b[256];
+            const ssize_t n = ::read(read_fd, b, sizeof b);
+            if (n == 0 || (n < 0 && errno != EINTR && errno != EAGAIN)) gone = true;  // the bench is gone
+        }
+        for (int i = 0; i < kRings; ++i) drain(sh, i, files[i], false);
     }
+    // Everything the writers committed is in the rings: write it out.
+    for (int i = 0; i < kRings; ++i) drain(sh, i, files[i], true);
     for (int i = 0; i < kSlots; ++i) {
-        if (slots[i].state.load(std::memory_order_acquire) != 1) continue;
-        const int fd = ::open(slots[i].path, O_WRONLY | O_CLOEXEC);
+        if (sh->slots[i].state.load(std::memory_order_acquire) != 1) continue;
+        const int fd = ::open(sh->slots[i].path, O_WRONLY | O_CLOEXEC);
         if (fd < 0) continue;
-        // Cut the zero padding of the chunk ahead: the file ends on the last
-        // committed line.
-        (void)::ftruncate(fd, static_cast<off_t>(slots[i].committed.load(std::memory_order_acquire)));
+        // Cut the zero padding of the chunk ahead (kMapped): the file ends
+        // on the last committed line. A kKeeper file is already that long.
+        (void)::ftruncate(fd, static_cast<off_t>(sh->slots[i].committed.load(std::memory_order_acquire)));
         ::close(fd);
     }
     ::_exit(0);
@@ -92,26 +223,28 @@ Keeper& keeper() {
 bool start_keeper() {
     Keeper& k = keeper();
     if (k.running) return true;
-    void* mem = ::mmap(nullptr, sizeof(Slot) * kSlots, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+    void* mem = ::mmap(nullptr, sizeof(Shared), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
     if (mem == MAP_FAILED) return false;
     int fds[2];
-    if (::pipe2(fds, O_CLOEXEC) != 0) {
-        ::munmap(mem, sizeof(Slot) * kSlots);
+    if (::pipe2(fds, O_CLOEXEC | O_NONBLOCK) != 0) {
+        ::munmap(mem, sizeof(Shared));
         return false;
     }
-    auto* slots = static_cast<Slot*>(mem);  // zero-filled: every slot free
+    auto* sh = static_cast<Shared*>(mem);  // zero-filled: every slot and ring free
     const pid_t pid = ::fork();
     if (pid < 0) {
         ::close(fds[0]);
         ::close(fds[1]);
-        ::munmap(mem, sizeof(Slot) * kSlots);
+        ::munmap(mem, sizeof(Shared));
         return false;
     }
-    if (pid == 0) keeper_main(fds[0], slots);
+    if (pid == 0) keeper_main(fds[0], sh);
     // The bench keeps the write end (close-on-exec, so a spawned node does
-    // not hold it) and never writes to it: its end closes when it dies.
+    // not hold it): its end closes when it dies, and a byte written to it
+    // wakes the keeper.
     ::close(fds[0]);
-    k.slots = slots;
+    k.slots = sh->slots;
+    k.rings = sh->rings;
     k.running = true;
     k.write_fd = fds[1];
     // A process forked from this one (and not exec'd) must not hold the pipe:
@@ -125,8 +258,35 @@ bool start_keeper() {
             if (kc.write_fd >= 0) ::close(kc.write_fd);
             kc.write_fd = -1;
             kc.slots = nullptr;
+            kc.rings = nullptr;
             kc.running = false;
         });
+    }
+    return true;
+}
+
+// Waits (sleeping, waking the keeper) until done(); false when the keeper
+// makes no progress for kStall: it has died or stopped.
+template <class Done>
+bool wait_for_keeper(const Ring& r, Done done) {
+    constexpr double kStall_s = 10.0;
+    std::uint64_t last_tail = r.tail.load(std::memory_order_acquire);
+    timespec since{};
+    ::clock_gettime(CLOCK_MONOTONIC, &since);
+    while (!done()) {
+        wake_keeper();
+        const timespec nap{0, 20'000};
+        ::nanosleep(&nap, nullptr);
+        const std::uint64_t t = r.tail.load(std::memory_order_acquire);
+        timespec now{};
+        ::clock_gettime(CLOCK_MONOTONIC, &now);
+        if (t != last_tail) {
+            last_tail = t;
+            since = now;
+        } else if (static_cast<double>(now.tv_sec - since.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec - since.tv_nsec) >
+                   kStall_s) {
+            return false;
+        }
     }
     return true;
 }
@@ -136,7 +296,8 @@ bool start_keeper() {
 Io Log::default_io() {
     const char* v = std::getenv("HILBENCH_LOG_IO");
     if (v != nullptr && std::strcmp(v, "flush") == 0) return Io::kWrite;
-    return Io::kMapped;
+    if (v != nullptr && std::strcmp(v, "mapped") == 0) return Io::kMapped;
+    return Io::kKeeper;
 }
 
 std::unique_ptr<Log> Log::create(const std::string& path, bool overwrite, std::string& error, Io io) {
@@ -150,7 +311,7 @@ std::unique_ptr<Log> Log::create(const std::string& path, bool overwrite, std::s
     log->fd_ = fd;
     log->path_ = path;
     log->io_ = Io::kWrite;
-    if (io == Io::kMapped && path.size() < kPathMax) {
+    if ((io == Io::kMapped || io == Io::kKeeper) && path.size() < kPathMax) {
         Keeper& k = keeper();
         std::lock_guard<std::mutex> lock(k.mu);
         if (start_keeper()) {
@@ -166,6 +327,32 @@ std::unique_ptr<Log> Log::create(const std::string& path, bool overwrite, std::s
                     k.slots[i].state.store(1, std::memory_order_release);
                     log->slot_ = i;
                     log->io_ = Io::kMapped;
+                    if (io == Io::kKeeper) {
+                        for (int j = 0; j < kRings; ++j) {
+                            Ring& r = k.rings[j];
+                            if (r.state.load(std::memory_order_acquire) != 0) continue;
+                            r.head.store(0, std::memory_order_relaxed);
+                            r.tail.store(0, std::memory_order_relaxed);
+                            r.error.store(0, std::memory_order_relaxed);
+                            r.slot.store(static_cast<std::uint32_t>(i), std::memory_order_relaxed);
+                            r.state.store(1, std::memory_order_release);
+#ifdef MADV_POPULATE_WRITE
+                            // The ring's pages made present now, before the
+                            // run's loop: a first store to each is otherwise
+                            // a page fault there (costly on this machine kind,
+                            // see kPopulate). Best effort.
+                            {
+                                const int saved = errno;
+                                (void)::madvise(r.data, kRingBytes, MADV_POPULATE_WRITE);
+                                errno = saved;
+                            }
+#endif
+                            log->ring_ = j;
+                            log->io_ = Io::kKeeper;
+                            wake_keeper();  // it looks every millisecond while a ring is open
+                            break;
+                        }
+                    }
                 }
                 std::free(abs);
                 break;
@@ -229,8 +416,71 @@ void Log::fall_back_to_write() {
     io_ = Io::kWrite;
 }
 
+bool Log::ring_room(std::uint64_t need) {
+    Ring& r = keeper().rings[ring_];
+    const auto fits = [&] { return ring_pos_ + need - r.tail.load(std::memory_order_acquire) <= kRingBytes; };
+    if (fits()) return true;
+    // The keeper is a ring behind: let it have everything, uncommitted whole
+    // records included (only a period of more than a ring's worth of frames
+    // gets here with records uncommitted), and wait for it.
+    r.head.store(ring_pos_, std::memory_order_release);
+    if (!wait_for_keeper(r, fits)) {
+        errno = ETIMEDOUT;
+        return fail("the log keeper stopped writing");
+    }
+    return true;
+}
+
+void Log::ring_put(std::uint32_t kind, Formatter format, const void* data, std::size_t n) {
+    unsigned char* ring = keeper().rings[ring_].data;
+    const std::uint64_t off = ring_pos_ % kRingBytes;
+    if (kRingBytes - off < kHeaderBytes + round8(n)) {
+        if (kRingBytes - off >= kHeaderBytes) {
+            const RecordHeader wrap{0, kRecordWrap, nullptr};
+            std::memcpy(ring + off, &wrap, sizeof wrap);
+        }
+        ring_pos_ += kRingBytes - off;
+        ring_put(kind, format, data, n);
+        return;
+    }
+    const RecordHeader h{static_cast<std::uint32_t>(n), kind, format};
+    std::memcpy(ring + off, &h, sizeof h);
+    std::memcpy(ring + off + kHeaderBytes, data, n);
+    ring_pos_ += kHeaderBytes + round8(n);
+}
+
+bool Log::append_record(Formatter format, const void* record, std::size_t n) {
+    if (fd_ < 0 || !error_.empty()) return false;
+    if (n > kMaxRecord || format == nullptr) {
+        errno = EINVAL;
+        return fail("a record too long for");
+    }
+    if (io_ != Io::kKeeper) {
+        char buf[kMaxFormatted];
+        return append(buf, format(record, buf, sizeof buf));
+    }
+    if (keeper().rings == nullptr) return true;  // a forked copy of the writer: the file is its parent's
+    // Room for the record and for skipping to the ring's start.
+    const std::uint64_t need = kHeaderBytes + round8(n);
+    if (!ring_room(2 * need)) return false;
+    ring_put(kRecordFormatted, format, record, n);
+    size_ += n;
+    return true;
+}
+
 bool Log::append(const char* data, std::size_t n) {
     if (fd_ < 0 || !error_.empty()) return false;
+    if (io_ == Io::kKeeper) {
+        if (keeper().rings == nullptr) return true;  // a forked copy of the writer
+        for (std::size_t off = 0; off < n;) {
+            const std::size_t m = n - off < kMaxFormatted ? n - off : kMaxFormatted;
+            if (!ring_room(2 * (kHeaderBytes + round8(m)))) return false;
+            ring_put(kRecordBytes, nullptr, data + off, m);
+            off += m;
+        }
+        size_ += n;
+        return true;
+    }
     if (io_ == Io::kMapped && size_ == 0 && map_ == nullptr) {
         const int saved = errno;
         if (!grow(n)) {
@@ -258,6 +508,17 @@ bool Log::append(const char* data, std::size_t n) {
 
 bool Log::commit() {
     if (fd_ < 0 || !error_.empty()) return false;
+    if (io_ == Io::kKeeper) {
+        Ring* rings = keeper().rings;
+        if (rings == nullptr) return true;  // a forked copy of the writer
+        Ring& r = rings[ring_];
+        if (const int e = r.error.load(std::memory_order_acquire); e != 0) {
+            errno = e;
+            return fail("cannot write");
+        }
+        r.head.store(ring_pos_, std::memory_order_release);
+        return true;
+    }
     if (io_ == Io::kMapped) {
         Slot* slots = keeper().slots;
         if (slots == nullptr) return true;  // a forked copy of the writer: the file is its parent's
@@ -278,9 +539,39 @@ bool Log::commit() {
     return true;
 }
 
+bool Log::sync() {
+    if (!commit()) return false;
+    if (io_ != Io::kKeeper || keeper().rings == nullptr) return true;
+    const Ring& r = keeper().rings[ring_];
+    if (!wait_for_keeper(r, [&] { return r.tail.load(std::memory_order_acquire) == ring_pos_; })) {
+        errno = ETIMEDOUT;
+        return fail("the log keeper stopped writing");
+    }
+    return commit();  // reports an error the keeper met on the way
+}
+
 bool Log::close() {
     if (fd_ < 0) return error_.empty();
     bool ok = commit();
+    if (io_ == Io::kKeeper) {
+        Keeper& k = keeper();
+        if (k.rings != nullptr) {
+            Ring& r = k.rings[ring_];
+            r.head.store(ring_pos_, std::memory_order_release);
+            r.state.store(2, std::memory_order_release);
+            if (!wait_for_keeper(r, [&] { return r.state.load(std::memory_order_acquire) == 0; })) {
+                errno = ETIMEDOUT;
+                ok = fail("the log keeper stopped writing");
+            } else if (const int e = r.error.load(std::memory_order_acquire); e != 0) {
+                errno = e;
+                ok = fail("cannot write");
+            }
+            std::lock_guard<std::mutex> lock(k.mu);
+            if (k.slots != nullptr) k.slots[slot_].state.store(0, std::memory_order_release);
+        }
+        slot_ = -1;
+        ring_ = -1;
+    }
     if (io_ == Io::kMapped) {
         if (map_ != nullptr) ::munmap(map_, mapped_);
         map_ = nullptr;

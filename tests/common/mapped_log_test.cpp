@@ -7,6 +7,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstring>
+#include <string_view>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -41,10 +43,51 @@ long file_size(const std::string& path) {
 
 std::string line(int i) { return "line " + std::to_string(i) + " of the log, with some width to it\n"; }
 
+// A binary record and its formatter (mapped_log::Formatter): what the
+// bench's rows and frames are to their logs. The expected text is made with
+// snprintf, not with this formatter.
+struct TestRecord {
+    int index;
+    double value;
+    char tag[40];
+};
+std::size_t format_test_record(const void* rec, char* out, std::size_t cap) {
+    TestRecord r;
+    std::memcpy(&r, rec, sizeof r);
+    // The formatter's own digits, by hand (no stdio in the keeper).
+    std::size_t k = 0;
+    const char head[] = "record ";
+    for (const char c : std::string_view(head)) out[k++] = c;
+    char digits[16];
+    int n = 0;
+    unsigned v = static_cast<unsigned>(r.index);
+    do {
+        digits[n++] = static_cast<char>('0' + v % 10);
+        v /= 10;
+    } while (v != 0);
+    while (n > 0) out[k++] = digits[--n];
+    out[k++] = ' ';
+    for (std::size_t i = 0; i < sizeof r.tag && r.tag[i] != 0 && k + 2 < cap; ++i) out[k++] = r.tag[i];
+    out[k++] = '\n';
+    return k;
+}
+TestRecord record(int i) {
+    TestRecord r{};
+    r.index = i;
+    r.value = 0.5 * i;
+    std::snprintf(r.tag, sizeof r.tag, "tag-%d%s", i * 7, i % 3 == 0 ? "-long-and-longer" : "");
+    return r;
+}
+std::string record_text(int i) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "record %d %s\n", i, record(i).tag);
+    return buf;
+}
+
 }  // namespace
 
 TEST(MappedLog, ClosedLogIsExactlyWhatWasAppended) {
-    for (const Io io : {Io::kMapped, Io::kWrite}) {
+    for (const Io io : {Io::kKeeper, Io::kMapped, Io::kWrite}) {
         const std::string path = temp_path("a.log");
         std::string error;
         auto log = Log::create(path, false, error, io);
@@ -135,5 +178,114 @@ TEST(MappedLog, KilledWriterLeavesExactlyTheCommittedLines) {
     while (file_size(path) != static_cast<long>(want.size()) && std::chrono::steady_clock::now() < deadline) {
         std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
+    EXPECT_EQ(slurp(path), want);
+}
+
+// Records and lines in any order, on every path: the file is what the
+// formatter makes of each record, in the order appended. 60 000 records are
+// about 3 MB of ring: kKeeper's 1 MiB ring wraps about four times, with the
+// writer waiting for the keeper when it is full.
+TEST(MappedLog, RecordsAreFormattedInOrderOnEveryPath) {
+    for (const Io io : {Io::kKeeper, Io::kMapped, Io::kWrite}) {
+        const std::string path = temp_path("records.log");
+        std::string error;
+        auto log = Log::create(path, false, error, io);
+        ASSERT_TRUE(log) << error;
+        EXPECT_EQ(log->io(), io);
+        std::string want;
+        for (int i = 0; i < 60000; ++i) {
+            if (i % 1000 == 0) {
+                ASSERT_TRUE(log->append(line(i)));
+                want += line(i);
+            }
+            const TestRecord r = record(i);
+            ASSERT_TRUE(log->append_record(&format_test_record, &r, sizeof r)) << log->error();
+            want += record_text(i);
+            if (i % 9 == 0) {
+                ASSERT_TRUE(log->commit()) << log->error();
+            }
+        }
+        ASSERT_TRUE(log->close()) << log->error();
+        EXPECT_EQ(slurp(path), want) << static_cast<int>(io);
+    }
+}
+
+// sync() returns once the file holds everything committed: a reader during
+// the run (the bench replaying bus.log to a restarted controller) reads it all.
+TEST(MappedLog, SyncPutsEverythingCommittedInTheFile) {
+    const std::string path = temp_path("sync.log");
+    std::string error;
+    auto log = Log::create(path, false, error, Io::kKeeper);
+    ASSERT_TRUE(log) << error;
+    ASSERT_EQ(log->io(), Io::kKeeper);
+    std::string want;
+    for (int round = 0; round < 5; ++round) {
+        for (int i = 0; i < 200; ++i) {
+            const TestRecord r = record(round * 200 + i);
+            ASSERT_TRUE(log->append_record(&format_test_record, &r, sizeof r));
+            want += record_text(round * 200 + i);
+        }
+        ASSERT_TRUE(log->sync()) << log->error();
+        EXPECT_EQ(slurp(path), want) << "round " << round;
+    }
+    ASSERT_TRUE(log->close());
+}
+
+// A file the keeper cannot write: the writer's next commit, sync or close
+// fails with the system's reason, and nothing waits for ever.
+TEST(MappedLog, AKeeperWriteErrorReachesTheWriter) {
+    std::string error;
+    auto log = Log::create("/dev/full", true, error, Io::kKeeper);
+    ASSERT_TRUE(log) << error;
+    ASSERT_EQ(log->io(), Io::kKeeper);
+    const TestRecord r = record(1);
+    ASSERT_TRUE(log->append_record(&format_test_record, &r, sizeof r));
+    EXPECT_FALSE(log->sync());
+    EXPECT_NE(log->error().find("No space left on device"), std::string::npos) << log->error();
+    EXPECT_NE(log->error().find("/dev/full"), std::string::npos) << log->error();
+    EXPECT_FALSE(log->commit());
+    EXPECT_FALSE(log->close());
+}
+
+// The writer SIGKILLed with records committed and one appended after them:
+// the keeper, which outlives it, formats and writes every committed record
+// and nothing else.
+TEST(MappedLog, KilledWriterKeepsEveryCommittedRecord) {
+    const std::string path = temp_path("killed-records.log");
+    std::string want;
+    for (int i = 0; i < 20000; ++i) want += record_text(i);
+    int ready[2];
+    ASSERT_EQ(::pipe(ready), 0);
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        std::string error;
+        auto log = Log::create(path, false, error, Io::kKeeper);
+        if (!log) ::_exit(3);
+        for (int i = 0; i < 20000; ++i) {
+            const TestRecord r = record(i);
+            log->append_record(&format_test_record, &r, sizeof r);
+            if (i % 100 == 99) log->commit();
+        }
+        const TestRecord late = record(999999);
+        log->append_record(&format_test_record, &late, sizeof late);  // never committed
+        char c = log->io() == Io::kKeeper ? 'k' : 'o';
+        (void)::write(ready[1], &c, 1);
+        ::pause();  // killed here, with the keeper perhaps still formatting
+        ::_exit(4);
+    }
+    ::close(ready[1]);
+    char c = 0;
+    ASSERT_EQ(::read(ready[0], &c, 1), 1) << "the writer could not create its log";
+    EXPECT_EQ(c, 'k');
+    ::kill(pid, SIGKILL);
+    int st = 0;
+    ::waitpid(pid, &st, 0);
+    ASSERT_TRUE(WIFSIGNALED(st));
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (file_size(path) != static_cast<long>(want.size()) && std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // nothing more arrives after it
     EXPECT_EQ(slurp(path), want);
 }

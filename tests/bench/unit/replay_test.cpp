@@ -208,7 +208,8 @@ TEST(Replay, ALogShorterThanItsCommittedLinesIsAnError) {
         << r.error;
 }
 
-// The bench's own writer, replayed while it is still open, as the run does.
+// The bench's own writer, replayed while it is still open, as the run does
+// (after sync(): the log keeper formats the lines, mapped_log.hpp).
 TEST(Replay, ReadsTheBenchsOwnWriterWhileItIsOpen) {
     TempLog log;
     std::remove(log.path.c_str());
@@ -219,11 +220,14 @@ TEST(Replay, ReadsTheBenchsOwnWriterWhileItIsOpen) {
         for (const auto& f : bench_set(s)) ASSERT_TRUE(w->write(can::LogEntry{1702566000123456, "vcan1", f, false}));
         for (const auto& f : answers(s, 0.6 + 0.1 * s)) ASSERT_TRUE(w->write(can::LogEntry{1702566000123456, "vcan1", f, false}));
     }
-    ASSERT_TRUE(w->flush());
+    ASSERT_TRUE(w->sync());
     RecordingBus bus;
     bus.on_send = answer_like_the_log;
     const ReplayResult r = replay_history(log.path, w->lines(), bus, 1h);
-    ASSERT_TRUE(r.error.empty()) << r.error << " (log written with " << (w->io() == mapped_log::Io::kMapped ? "mapping" : "write(2)")
+    ASSERT_TRUE(r.error.empty()) << r.error << " (log written "
+                                 << (w->io() == mapped_log::Io::kKeeper   ? "by the keeper"
+                                     : w->io() == mapped_log::Io::kMapped ? "through a mapping"
+                                                                          : "with write(2)")
                                  << ")";
     EXPECT_EQ(r.frames_sent, 8u);
     EXPECT_EQ(r.answers_matched, 6u);

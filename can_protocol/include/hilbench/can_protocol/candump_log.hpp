@@ -50,6 +50,9 @@ public:
     // unless the log is on the write(2) path). The bench calls this once per
     // control period, so a killed process loses at most that period.
     bool flush();
+    // Commits, and returns once the file holds every line committed (the
+    // keeper formats them: mapped_log.hpp), for reading the log mid-run.
+    bool sync();
     [[nodiscard]] std::uint64_t lines() const { return lines_; }
     [[nodiscard]] mapped_log::Io io() const { return log_->io(); }
 

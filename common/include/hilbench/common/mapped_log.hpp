@@ -1,21 +1,29 @@
 #pragma once
-// An append-only log file written through a shared memory mapping, so that
-// writing a line costs a memcpy and no system call (issue #16: the per-period
-// fflush of signals.csv and bus.log was 14 % of an in-process period).
+// An append-only log file whose writer makes no system call per line.
 //
-// Nothing a killed writer finished is lost: bytes stored into a MAP_SHARED
-// file mapping are in the page cache at once and survive a SIGKILL of the
-// writer. What a SIGKILL would leave wrong is the file's length: the file is
-// grown ahead in chunks, so its tail would be zero padding. A keeper process
-// (forked once, before the first log is opened) holds the other end of a
-// pipe; when the writer dies, however it dies, the pipe reads EOF and the
-// keeper cuts every open log back to the length last committed, then exits.
-// commit() is one atomic store into memory shared with the keeper, so a log
-// ends on the last line the writer had committed: whole lines only.
+// Three ways to write it (Io):
+//  - kKeeper (default): the writer copies each line, or a binary record and
+//    the function that formats it, into a ring in memory it shares with a
+//    keeper process (forked once, before the first log is opened). The
+//    keeper formats the records and writes the file with write(2), on the
+//    machine's other core: a control period's signals.csv row and candump
+//    lines cost the writer a memcpy each instead of their formatting
+//    (issue #16). commit() publishes what was appended with one atomic
+//    store; the keeper writes only what was committed, in order, so the
+//    bytes of the file are those the writer would have produced itself,
+//    whatever the scheduling. When the writer dies, however it dies, the
+//    keeper's pipe reads EOF: it writes everything committed, then exits. So
+//    a SIGKILLed writer loses nothing it had committed, as with kMapped.
+//  - kMapped: the writer formats and stores into a shared file mapping (a
+//    memcpy, no system call); the file is grown ahead in chunks, and on the
+//    writer's death the keeper cuts it back to the length last committed.
+//  - kWrite: write(2) at every commit, the way it was before issue #16.
 //
-// Without a keeper (fork refused), on a file system that cannot map the file
-// (9p without a page cache), or with HILBENCH_LOG_IO=flush, the log is
-// written with write(2) at every commit, the way it was before.
+// Without a keeper (fork refused), on a file system that cannot map the
+// file (kMapped; 9p without a page cache), or with HILBENCH_LOG_IO=flush,
+// a log is written with write(2). HILBENCH_LOG_IO=mapped selects kMapped
+// (the comparison's baseline). kKeeper falls back to kMapped when all of
+// its rings are taken.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -24,9 +32,18 @@
 namespace hilbench::mapped_log {
 
 enum class Io : std::uint8_t {
+    kKeeper,  // lines and records copied into a ring; the keeper formats and writes them
     kMapped,  // memcpy into a shared mapping, the keeper fixes the length
     kWrite,   // write(2) at every commit (the path before issue #16)
 };
+
+// Formats one record into out (at most cap bytes, cap >= kMaxFormatted) and
+// returns the length written. Under kKeeper it runs in the keeper, a process
+// forked (not exec'd) from the writer: it must be plain computation on the
+// record's bytes, with no allocation, no locks and no I/O.
+using Formatter = std::size_t (*)(const void* record, char* out, std::size_t cap);
+inline constexpr std::size_t kMaxRecord = 512;      // bytes of one record
+inline constexpr std::size_t kMaxFormatted = 2048;  // bytes a formatter may write for one record
 
 class Log {
 public:
@@ -43,16 +60,25 @@ public:
     // error().
     bool append(const char* data, std::size_t n);
     bool append(const std::string& s) { return append(s.data(), s.size()); }
+    // Appends what `format` makes of the record's n bytes (n <= kMaxRecord):
+    // formatted by the keeper (kKeeper), or here at once (kMapped, kWrite).
+    bool append_record(Formatter format, const void* record, std::size_t n);
     // Everything appended so far is part of the file even if the writer is
     // killed next. No system call on the mapped path.
     bool commit();
-    // Commits, cuts the file to its length and closes it.
+    // Commits, and returns once the file holds everything committed (kKeeper:
+    // the keeper has written it), for a reader of the file during the run.
+    bool sync();
+    // Commits, cuts the file to its length and closes it (kKeeper: once the
+    // keeper has written everything).
     bool close();
+    // Bytes appended (kKeeper: the ring's bytes, records as copied, not as
+    // formatted).
     [[nodiscard]] std::uint64_t size() const { return size_; }
     [[nodiscard]] Io io() const { return io_; }
     [[nodiscard]] const std::string& error() const { return error_; }
 
-    // kMapped unless HILBENCH_LOG_IO=flush, or no keeper could be started.
+    // kKeeper unless HILBENCH_LOG_IO=flush (kWrite) or =mapped (kMapped).
     static Io default_io();
 
 private:
@@ -60,6 +86,10 @@ private:
     bool grow(std::uint64_t need);
     void populate(std::uint64_t need);  // make the pages up to need + kPopulate present
     void fall_back_to_write();
+    // kKeeper: room for need bytes at the ring's head (waiting for the
+    // keeper if it is full); false when the keeper has stopped draining.
+    bool ring_room(std::uint64_t need);
+    void ring_put(std::uint32_t kind, Formatter format, const void* data, std::size_t n);
     bool fail(const std::string& what);
 
     Io io_ = Io::kWrite;
@@ -74,6 +104,8 @@ private:
     bool populate_ok_ = true;      // false once the kernel refused MADV_POPULATE_WRITE
     std::string pending_;          // kWrite: appended, not yet written
     int slot_ = -1;                // the keeper's slot for this file
+    int ring_ = -1;                // kKeeper: the ring this log writes to
+    std::uint64_t ring_pos_ = 0;   // kKeeper: bytes put into the ring (published at commit)
     std::string error_;
 };
 
