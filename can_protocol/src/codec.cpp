@@ -39,33 +39,12 @@ void store_le(std::uint64_t w, std::uint8_t* b) {
     }
 }
 
-std::uint64_t field_mask(const SignalDef& s) {
-    return (s.length >= 64 ? ~0ull : ((1ull << s.length) - 1)) << s.start_bit;
-}
-
-// Raw integer limits equivalent to the physical [min, max]; the small slack
-// absorbs the binary representation of decimal factors (e.g. 0.0001).
-std::int64_t raw_min(const SignalDef& s) {
-    return static_cast<std::int64_t>(std::ceil((s.min - s.offset) / s.factor - 1e-9));
-}
-std::int64_t raw_max(const SignalDef& s) {
-    return static_cast<std::int64_t>(std::floor((s.max - s.offset) / s.factor + 1e-9));
-}
-
 std::int64_t extract(std::uint64_t w, const SignalDef& s) {
     const std::uint64_t u = (w >> s.start_bit) & ((s.length >= 64) ? ~0ull : ((1ull << s.length) - 1));
     if (s.is_signed && s.length < 64 && (u & (1ull << (s.length - 1))) != 0) {
         return static_cast<std::int64_t>(u | ~((1ull << s.length) - 1));  // sign-extend
     }
     return static_cast<std::int64_t>(u);
-}
-
-std::uint64_t defined_bits(const MessageDef& def) {
-    std::uint64_t m = 0;
-    for (std::uint8_t i = 0; i < def.signal_count; ++i) {
-        m |= field_mask(def.signals[i]);
-    }
-    return m;
 }
 
 }  // namespace
@@ -96,8 +75,8 @@ CodecStatus encode(const MessageDef& def, const double* values, std::size_t valu
         if (!(scaled > -9.2e18 && scaled < 9.2e18)) {
             return CodecStatus::kValueOutOfRange;
         }
-        const std::int64_t r = std::llround(scaled);
-        if (r < raw_min(s) || r > raw_max(s)) {
+        const std::int64_t r = detail::round_half_away(scaled);
+        if (r < s.raw_min || r > s.raw_max) {
             return CodecStatus::kValueOutOfRange;
         }
         raws[i] = r;
@@ -105,7 +84,7 @@ CodecStatus encode(const MessageDef& def, const double* values, std::size_t valu
     std::uint64_t w = static_cast<std::uint64_t>(counter & 0x0Fu) << def.signals[1].start_bit;
     for (std::size_t i = 0; i < n_app; ++i) {
         const SignalDef& s = def.signals[i + 2];
-        w |= (static_cast<std::uint64_t>(raws[i]) << s.start_bit) & field_mask(s);
+        w |= (static_cast<std::uint64_t>(raws[i]) << s.start_bit) & s.mask;
     }
     Frame f;
     f.id = def.id;
@@ -131,7 +110,7 @@ CodecStatus decode(const Frame& frame, Decoded& out) noexcept {
         return CodecStatus::kBadCrc;
     }
     const std::uint64_t w = load_le(b);
-    if ((w & ~defined_bits(*def)) != 0) {
+    if ((w & ~def->defined_bits) != 0) {
         return CodecStatus::kReservedBitsSet;
     }
     Decoded d;
@@ -141,7 +120,7 @@ CodecStatus decode(const Frame& frame, Decoded& out) noexcept {
     for (std::uint8_t i = 0; i < d.value_count; ++i) {
         const SignalDef& s = def->signals[i + 2];
         const std::int64_t r = extract(w, s);
-        if (r < raw_min(s) || r > raw_max(s)) {
+        if (r < s.raw_min || r > s.raw_max) {
             return CodecStatus::kValueOutOfRange;
         }
         d.values[i] = static_cast<double>(r) * s.factor + s.offset;

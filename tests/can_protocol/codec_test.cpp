@@ -464,3 +464,42 @@ TEST(CodecErrors, EveryTwoBitFlipIsDetectedAndThreeBitResidualIsKnown) {
     EXPECT_EQ(undetected3, 198);
     RecordProperty("three_bit_patterns_passing_crc", undetected3);
 }
+
+// The encoder's rounding (detail::round_half_away) is llround's, on random
+// values of every magnitude up to the encoder's bound, on exact ties, and
+// next to them (the doubles either side of each .5).
+TEST(CodecRounding, RoundHalfAwayIsLlround) {
+    std::mt19937_64 rng(20261217);
+    std::uniform_real_distribution<double> mant(-1.0, 1.0);
+    std::uniform_int_distribution<int> expo(-30, 62);
+    for (int i = 0; i < 1000000; ++i) {
+        const double x = std::ldexp(mant(rng), expo(rng));
+        ASSERT_EQ(detail::round_half_away(x), std::llround(x)) << x;
+    }
+    for (long k = -100000; k <= 100000; ++k) {
+        const double tie = static_cast<double>(k) + 0.5;
+        for (const double x : {tie, std::nextafter(tie, -1e300), std::nextafter(tie, 1e300), -tie}) {
+            ASSERT_EQ(detail::round_half_away(x), std::llround(x)) << x;
+        }
+    }
+    for (const double x : {0.0, -0.0, 0.49999999999999994, -0.49999999999999994, 4503599627370495.5,
+                           4503599627370497.0, 9007199254740993.0, 9.1e18, -9.1e18}) {
+        EXPECT_EQ(detail::round_half_away(x), std::llround(x)) << x;
+    }
+}
+
+// The tables' derived fields, against the DBC's own numbers worked by hand:
+// ATT_Roll is 16 bits at bit 16, factor 1e-4, range +-3.1416 rad, so its raw
+// range is +-31416; SYNC_StepIndex is 32 bits at 16, factor 1, 0..2^32-1.
+TEST(CodecTables, DerivedLimitsAndMasks) {
+    const MessageDef& att = message(Msg::kBenchAttitude);
+    EXPECT_EQ(att.signals[2].raw_min, -31416);
+    EXPECT_EQ(att.signals[2].raw_max, 31416);
+    EXPECT_EQ(att.signals[2].mask, 0xFFFFull << 16);
+    EXPECT_EQ(att.defined_bits, 0xFFFFFFFFFFFF0FFFull);  // bits 12..15 are reserved
+    const MessageDef& sync = message(Msg::kBenchSync);
+    EXPECT_EQ(sync.signals[3].raw_min, 0);
+    EXPECT_EQ(sync.signals[3].raw_max, 4294967295LL);
+    EXPECT_EQ(sync.signals[3].mask, 0xFFFFFFFFull << 16);
+    EXPECT_EQ(sync.defined_bits, ~0ull);
+}

@@ -36,6 +36,33 @@ const char* to_string(CodecStatus s) noexcept;
 
 enum class Node : std::uint8_t { kBench, kController };
 
+namespace detail {
+// constexpr floor and ceil to an integer, for the tables' derived fields
+// (std::floor and std::ceil are not constexpr in C++20). Exact for |x| < 2^63:
+// the cast truncates toward zero, and a double past 2^53 is an integer.
+constexpr std::int64_t floor_to_int(double x) {
+    const auto i = static_cast<std::int64_t>(x);
+    return static_cast<double>(i) > x ? i - 1 : i;
+}
+constexpr std::int64_t ceil_to_int(double x) {
+    const auto i = static_cast<std::int64_t>(x);
+    return static_cast<double>(i) < x ? i + 1 : i;
+}
+// llround for the encoder, without the library call (it ran for every
+// signal of every frame): the same result for every finite |x| < 2^63. The
+// fraction x - t is exact, so ties round away from zero as llround's do.
+constexpr std::int64_t round_half_away(double x) {
+    const auto t = static_cast<std::int64_t>(x);  // toward zero
+    const double frac = x - static_cast<double>(t);
+    if (frac >= 0.5) return t + 1;
+    if (frac <= -0.5) return t - 1;
+    return t;
+}
+constexpr std::uint64_t field_mask(std::uint8_t start_bit, std::uint8_t length) {
+    return (length >= 64 ? ~0ull : ((1ull << length) - 1)) << start_bit;
+}
+}  // namespace detail
+
 struct SignalDef {
     const char* name;
     std::uint8_t start_bit;  // Intel (little-endian) start bit = LSB position
@@ -46,7 +73,23 @@ struct SignalDef {
     double min;  // physical range, as in the DBC
     double max;
     const char* unit;
+    // Derived from the fields above when the table is built, not written in
+    // it (the codec needs them for every signal of every frame): the raw
+    // integer limits equivalent to the physical [min, max], with a small
+    // slack for the binary representation of decimal factors (e.g. 0.0001),
+    // and the bits the signal occupies.
+    std::int64_t raw_min = detail::ceil_to_int((min - offset) / factor - 1e-9);
+    std::int64_t raw_max = detail::floor_to_int((max - offset) / factor + 1e-9);
+    std::uint64_t mask = detail::field_mask(start_bit, length);
 };
+
+namespace detail {
+constexpr std::uint64_t defined_bits(const SignalDef* signals, std::uint8_t count) {
+    std::uint64_t m = 0;
+    for (std::uint8_t i = 0; i < count; ++i) m |= signals[i].mask;
+    return m;
+}
+}  // namespace detail
 
 struct MessageDef {
     const char* name;
@@ -57,6 +100,8 @@ struct MessageDef {
     Node sender;
     const SignalDef* signals;  // [0] = CRC, [1] = counter, then the application signals
     std::uint8_t signal_count;
+    // Derived: every bit some signal occupies (the rest must be zero).
+    std::uint64_t defined_bits = detail::defined_bits(signals, signal_count);
 };
 
 // Indices into the message table.
