@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 namespace hilbench::bench {
 namespace {
@@ -9,16 +10,24 @@ namespace {
 // Signals a check can read. Attitude angles in deg; rates in deg/s.
 enum Signal { kRollSig = 0, kPitchSig = 1, kYawRateSig = 2, kRollRateSig = 3, kPitchRateSig = 4 };
 
-std::vector<int> signals_of(Check::Axis a) {
+// The signals an axis covers: static tables, since this runs for every check
+// on every row (it returned a std::vector, two allocations a row).
+std::span<const int> signals_of(Check::Axis a) {
+    static constexpr int kRoll[] = {kRollSig};
+    static constexpr int kPitch[] = {kPitchSig};
+    static constexpr int kYawRate[] = {kYawRateSig};
+    static constexpr int kRollRate[] = {kRollRateSig};
+    static constexpr int kPitchRate[] = {kPitchRateSig};
+    static constexpr int kAttitude[] = {kRollSig, kPitchSig};
     switch (a) {
-        case Check::Axis::kRoll: return {kRollSig};
-        case Check::Axis::kPitch: return {kPitchSig};
-        case Check::Axis::kYawRate: return {kYawRateSig};
-        case Check::Axis::kRollRate: return {kRollRateSig};
-        case Check::Axis::kPitchRate: return {kPitchRateSig};
-        case Check::Axis::kAttitude: return {kRollSig, kPitchSig};
+        case Check::Axis::kRoll: return kRoll;
+        case Check::Axis::kPitch: return kPitch;
+        case Check::Axis::kYawRate: return kYawRate;
+        case Check::Axis::kRollRate: return kRollRate;
+        case Check::Axis::kPitchRate: return kPitchRate;
+        case Check::Axis::kAttitude: return kAttitude;
     }
-    return {kRollSig};
+    return kRoll;
 }
 
 double ref(const Row& r, int sig) { return sig < 3 ? r.ref_deg[sig] : r.rate_ref_dps[sig - 3]; }

@@ -1,6 +1,8 @@
 #include "hilbench/can_protocol/codec.hpp"
 
+#include <bit>
 #include <cmath>
+#include <cstring>
 
 #include "hilbench/can_protocol/crc8.hpp"
 
@@ -25,8 +27,15 @@ const char* to_string(CodecStatus s) noexcept {
 
 namespace {
 
+// The payload as one little-endian word. On a little-endian machine (the
+// bench's x86-64, the flight board's Cortex-M) that is one 8-byte copy; the
+// loops are the portable definition.
 std::uint64_t load_le(const std::uint8_t* b) {
     std::uint64_t w = 0;
+    if constexpr (std::endian::native == std::endian::little) {
+        std::memcpy(&w, b, sizeof w);
+        return w;
+    }
     for (int i = 7; i >= 0; --i) {
         w = (w << 8) | b[i];
     }
@@ -34,6 +43,10 @@ std::uint64_t load_le(const std::uint8_t* b) {
 }
 
 void store_le(std::uint64_t w, std::uint8_t* b) {
+    if constexpr (std::endian::native == std::endian::little) {
+        std::memcpy(b, &w, sizeof w);
+        return;
+    }
     for (int i = 0; i < 8; ++i) {
         b[i] = static_cast<std::uint8_t>(w >> (8 * i));
     }
