@@ -116,9 +116,17 @@ struct PerfRun {
     [[nodiscard]] double realtime_factor() const { return has_metrics() ? m().realtime_factor : 0.0; }
 };
 
+// Which of the kept paths a run takes (each older one stays reachable by an
+// option, so that a figure is measured beside its baseline by one binary).
+enum class Path : std::uint8_t {
+    kNow,            // the defaults
+    kThreaded,       // the node on its own thread behind the virtual bus
+    kBefore17,       // as on 2026-12-16: the body rate's split alone, the logs formatted in the bench's thread
+    kBeforeIssue16,  // node thread, CVODE re-initialised every period, a write(2) per log per period
+};
+
 PerfRun run_one(const PerfOptions& o, const std::string& file, const std::string& iface, const std::string& out,
-                double duration_override_s, const std::atomic<bool>& stop, bool inproc_threaded = false,
-                bool before_issue16 = false) {
+                double duration_override_s, const std::atomic<bool>& stop, Path path = Path::kNow) {
     PerfRun pr;
     Scenario s;
     try {
@@ -137,15 +145,21 @@ PerfRun run_one(const PerfOptions& o, const std::string& file, const std::string
     ro.rt_priority = o.rt_priority;
     ro.mlock = o.mlock;
     ro.cpu = o.cpu;
-    ro.inproc_threaded = inproc_threaded;
-    if (before_issue16) {
+    ro.inproc_threaded = path == Path::kThreaded || path == Path::kBeforeIssue16;
+    const char* log_io = nullptr;
+    if (path == Path::kBefore17) {
+        ro.plant_integration = "continuous-rate";
+        log_io = "mapped";
+    } else if (path == Path::kBeforeIssue16) {
         // Everything as it was before issue #16: CVODE re-initialised every
         // period and the logs written with write(2) at every period.
         ro.plant_integration = "restart";
-        ::setenv("HILBENCH_LOG_IO", "flush", 1);
+        log_io = "flush";
     }
+    // The log path is read when a log is created (mapped_log.hpp).
+    if (log_io != nullptr) ::setenv("HILBENCH_LOG_IO", log_io, 1);
     const RunResult r = run_scenario(s, ro, stop);
-    if (before_issue16) ::unsetenv("HILBENCH_LOG_IO");
+    if (log_io != nullptr) ::unsetenv("HILBENCH_LOG_IO");
     pr.summary = read_summary(out + "/summary.json");
     if (r.exit_code >= 2) pr.error = r.cause;
     return pr;
@@ -159,8 +173,15 @@ PerfRun run_one(const PerfOptions& o, const std::string& file, const std::string
 bool measure_inprocess(const PerfOptions& o, const std::string& sc, const std::string& base, double duration_s,
                        json& row, const std::atomic<bool>& stop) {
     const PerfRun li = run_one(o, sc, "virtual", base + "virtual", duration_s, stop);
-    const PerfRun lt = run_one(o, sc, "virtual", base + "virtual_threaded", duration_s, stop, true);
-    const PerfRun lb = run_one(o, sc, "virtual", base + "virtual_before16", duration_s, stop, true, true);
+    const PerfRun lt = run_one(o, sc, "virtual", base + "virtual_threaded", duration_s, stop, Path::kThreaded);
+    const PerfRun lp = run_one(o, sc, "virtual", base + "virtual_before17", duration_s, stop, Path::kBefore17);
+    const PerfRun lb = run_one(o, sc, "virtual", base + "virtual_before16", duration_s, stop, Path::kBeforeIssue16);
+    row["realtime_factor_inprocess_before17"] = lp.realtime_factor();
+    row["inprocess_before17_period_us"] = lp.period_us();
+    row["verdicts"]["inprocess_before17"] = lp.verdict();
+    if (li.has_metrics() && lp.has_metrics() && li.period_us() > 0) {
+        row["speedup_over_before17"] = lp.period_us() / li.period_us();
+    }
     row["realtime_factor_inprocess_before16"] = lb.realtime_factor();
     row["inprocess_before16_period_us"] = lb.period_us();
     row["verdicts"]["inprocess_before16"] = lb.verdict();
@@ -174,7 +195,7 @@ bool measure_inprocess(const PerfOptions& o, const std::string& sc, const std::s
     row["inprocess_threaded_period_us"] = lt.period_us();
     row["verdicts"]["inprocess"] = li.verdict();
     row["verdicts"]["inprocess_threaded"] = lt.verdict();
-    return li.error.empty() && lt.error.empty() && lb.error.empty();
+    return li.error.empty() && lt.error.empty() && lp.error.empty() && lb.error.empty();
 }
 
 // Floor against loop at one rate, and the in-process throughput.
@@ -307,16 +328,19 @@ json machine_json(const std::string& iface) {
 
 std::string loops_md(const json& loops, const std::string& iface) {
     std::string md = "| loop | floor per period (mean / p50 / p99) | lockstep loop per period | ratio (target <= 1.3) | realtime factor over " +
-                     iface + " | in process, inline (target >= 1000x) | in process, node thread | in process as before issue #16 (node thread, CVODE restarts, write per period) |\n|---|---|---|---|---|---|---|---|\n";
+                     iface + " | in process, inline (target >= 1000x at 125 Hz, >= 200x at 1 kHz) | in process, node thread | in process as on 2026-12-16 (rate split only, logs formatted in the loop) | in process as before issue #16 (node thread, CVODE restarts, write per period) |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& r : loops) {
         const std::string rate = r["rate"].get<std::string>();
         if (r.contains("error")) {
-            md += "| " + rate + " | error: " + r["error"].get<std::string>() + " | | | | | | |\n";
+            md += "| " + rate + " | error: " + r["error"].get<std::string>() + " | | | | | | | |\n";
             continue;
         }
         const std::string inproc = fmt(r["realtime_factor_inprocess"]) + "x (" + fmt(r["inprocess_period_us"]) +
                                    " us per period) | " + fmt(r["realtime_factor_inprocess_threaded"]) + "x (" +
                                    fmt(r["inprocess_threaded_period_us"]) + " us per period) | " +
+                                   fmt(r.value("realtime_factor_inprocess_before17", json(0.0))) + "x (" +
+                                   fmt(r.value("inprocess_before17_period_us", json(0.0))) + " us per period; now " +
+                                   fmt(r.value("speedup_over_before17", json(0.0)), 2) + "x faster) | " +
                                    fmt(r.value("realtime_factor_inprocess_before16", json(0.0))) + "x (" +
                                    fmt(r.value("inprocess_before16_period_us", json(0.0))) + " us per period) |\n";
         if (!r.contains("floor_period_us")) {

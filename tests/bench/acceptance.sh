@@ -619,6 +619,10 @@ assert [r["rate"] for r in loops] == ["125 Hz", "1 kHz"], loops
 for r in loops:
     assert r["inprocess_period_us"] > 0 and r["realtime_factor_inprocess"] > 0, r
     assert r["lockstep_periods"] == 250 and r["cycles_inprocess"] == 250, r
+    # Each older path measured beside the default by the same binary.
+    for k in ("before17", "before16"):
+        assert r[f"realtime_factor_inprocess_{k}"] > 0 and r["verdicts"][f"inprocess_{k}"] != "error", (k, r)
+    assert r["speedup_over_before17"] > 0 and r["speedup_over_before16"] > 0, r
     if iface != "virtual":
         assert r["floor_period_us"]["periods"] == 200 and r["floor_period_us"]["mean"] > 0, r
         assert r["loop_period_us"] > 0 and r["ratio_loop_to_floor"] > 0, r
