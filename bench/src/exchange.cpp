@@ -70,21 +70,29 @@ bool AnswerCollector::collect(const StepRequest& req, plant::RotorVec& esc_cmd, 
         } else if (p_.ends_when_answered() && a.got >= req.expected_frames) {
             break;
         }
-        auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - SteadyClock::now());
-        if (left.count() <= 0) {
-            if (!p_.applies_late_commands()) {
-                a.gave_up = pure;
-                break;
+        // A frame already waiting is read at once, without the clock read
+        // that sizes a wait: the deadline is looked at again once none is.
+        const bool waiting = bus_.frame_waiting();
+        std::chrono::microseconds wait{0};
+        if (!waiting) {
+            auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - SteadyClock::now());
+            if (left.count() <= 0) {
+                if (!p_.applies_late_commands()) {
+                    a.gave_up = pure;
+                    break;
+                }
+                // Realtime and already behind this period's deadline: still read
+                // what has arrived (without waiting), or a bench that fell behind
+                // once would never read an answer again and end as "silent".
+                left = std::chrono::microseconds(0);
             }
-            // Realtime and already behind this period's deadline: still read
-            // what has arrived (without waiting), or a bench that fell behind
-            // once would never read an answer again and end as "silent".
-            left = std::chrono::microseconds(0);
+            wait = std::min(left, slice);
         }
         can::Frame f;
         can::RxMeta m;
-        const can::TransportStatus st = bus_.receive(f, m, std::min(left, slice));
+        const can::TransportStatus st = bus_.receive(f, m, wait);
         if (st == can::TransportStatus::kTimeout) {
+            if (waiting) continue;  // a fault took it: look at the clock again
             if (!pure) break;
             continue;
         }

@@ -108,6 +108,9 @@ FaultInjector::Verdict FaultInjector::mangle(can::Frame& f, bool to_controller) 
 }
 
 can::TransportStatus FaultInjector::release_due_tx() {
+    // Called for every frame sent and every receive: no clock read when
+    // nothing is held back (a clock read is dear in a paravirtualised guest).
+    if (tx_delayed_.empty()) return can::TransportStatus::kOk;
     const auto now = Clock::now();
     while (!tx_delayed_.empty() && tx_delayed_.front().due <= now) {
         const can::TransportStatus st = inner_.send(tx_delayed_.front().f);
@@ -204,6 +207,38 @@ can::TransportStatus FaultInjector::flush() {
     return can::TransportStatus::kOk;
 }
 
+FaultInjector::Clock::time_point FaultInjector::LazyDeadline::from(Clock::time_point now) {
+    if (!set) {
+        at = now + timeout;
+        set = true;
+    }
+    return at;
+}
+
+can::TransportStatus FaultInjector::read_bus(can::Frame& f, can::RxMeta& m, LazyDeadline& deadline, bool& fell_due) {
+    fell_due = false;
+    // A frame already waiting on the bus (the in-process node's answers,
+    // nearly always) is taken without a clock read.
+    if (rx_delayed_.empty() && tx_delayed_.empty() && inner_.frame_waiting()) {
+        return inner_.receive(f, m, std::chrono::microseconds(0));
+    }
+    const auto now = Clock::now();
+    if (!rx_delayed_.empty() && rx_delayed_.front().due <= now) {
+        f = rx_delayed_.front().f;
+        m = rx_delayed_.front().m;
+        m.timestamp_ns = realtime_ns();  // it reaches the bench now
+        rx_delayed_.pop_front();
+        fell_due = true;
+        return can::TransportStatus::kOk;
+    }
+    // Wait for the bus, but no longer than the next held frame's due time.
+    auto until = deadline.from(now);
+    if (!rx_delayed_.empty()) until = std::min(until, rx_delayed_.front().due);
+    if (!tx_delayed_.empty()) until = std::min(until, tx_delayed_.front().due);
+    const auto left = std::chrono::duration_cast<std::chrono::microseconds>(until - now);
+    return inner_.receive(f, m, left.count() > 0 ? left : std::chrono::microseconds(0));
+}
+
 can::TransportStatus FaultInjector::receive(can::Frame& f, can::RxMeta& m, std::chrono::microseconds timeout) {
     // The period's frames to the controller are all sent: a held one goes now.
     if (tx_held_) {
@@ -211,7 +246,7 @@ can::TransportStatus FaultInjector::receive(can::Frame& f, can::RxMeta& m, std::
         tx_held_.reset();
         if (const auto st = emit(held, 0); st != can::TransportStatus::kOk) return st;
     }
-    const auto deadline = Clock::now() + timeout;
+    LazyDeadline deadline{timeout};
     for (;;) {
         if (const auto st = release_due_tx(); st != can::TransportStatus::kOk) return st;
         if (!pending_.empty()) {
@@ -220,22 +255,12 @@ can::TransportStatus FaultInjector::receive(can::Frame& f, can::RxMeta& m, std::
             pending_.pop_front();
             return can::TransportStatus::kOk;
         }
-        const auto now = Clock::now();
-        if (!rx_delayed_.empty() && rx_delayed_.front().due <= now) {
-            f = rx_delayed_.front().f;
-            m = rx_delayed_.front().m;
-            m.timestamp_ns = realtime_ns();  // it reaches the bench now
-            rx_delayed_.pop_front();
-            return can::TransportStatus::kOk;
-        }
-        // Wait for the bus, but no longer than the next held frame's due time.
-        auto until = deadline;
-        if (!rx_delayed_.empty()) until = std::min(until, rx_delayed_.front().due);
-        if (!tx_delayed_.empty()) until = std::min(until, tx_delayed_.front().due);
-        const auto left = std::chrono::duration_cast<std::chrono::microseconds>(until - now);
-        const can::TransportStatus st = inner_.receive(f, m, left.count() > 0 ? left : std::chrono::microseconds(0));
+        bool fell_due = false;
+        const can::TransportStatus st = read_bus(f, m, deadline, fell_due);
+        if (fell_due) return st;  // a delayed frame, already through the faults
         if (st == can::TransportStatus::kTimeout) {
-            if (Clock::now() < deadline) continue;  // a held frame fell due
+            const auto now = Clock::now();
+            if (now < deadline.from(now)) continue;  // a held frame fell due
             if (rx_held_) {
                 // Nothing came to overtake it: deliver it late but whole.
                 f = rx_held_->first;

@@ -32,6 +32,11 @@ public:
     can::TransportStatus receive(can::Frame& f, can::RxMeta& m, std::chrono::microseconds timeout) override;
     [[nodiscard]] const std::string& last_error() const override { return inner_.last_error(); }
     [[nodiscard]] const std::string& name() const override { return inner_.name(); }
+    // A frame to read at once: one queued here, or one on the bus while
+    // nothing is held back (a fault may still drop or hold it).
+    [[nodiscard]] bool frame_waiting() const override {
+        return !pending_.empty() || (rx_delayed_.empty() && tx_delayed_.empty() && !tx_held_ && inner_.frame_waiting());
+    }
     // Frames of a foreign ID to flood the bus with this period.
     [[nodiscard]] int flood_frames() const;
     [[nodiscard]] bool any_active() const;
@@ -60,6 +65,20 @@ public:
 
 private:
     using Clock = std::chrono::steady_clock;
+    // A receive's deadline, read from the clock only when first needed:
+    // before the first wait that could block, or when a frame is held back.
+    // Frames already waiting are taken before it is read, so it starts later
+    // by the time they took (microseconds, no waiting).
+    struct LazyDeadline {
+        std::chrono::microseconds timeout;
+        Clock::time_point at{};
+        bool set = false;
+        Clock::time_point from(Clock::time_point now);
+    };
+    // One read from the bus for receive(): a waiting frame at once, a
+    // delayed frame that fell due (fell_due: already through the faults), or
+    // a wait up to the deadline or the next held frame's due time.
+    can::TransportStatus read_bus(can::Frame& f, can::RxMeta& m, LazyDeadline& deadline, bool& fell_due);
     struct Active {
         CanFault f;
         plant::Rng rng;

@@ -87,9 +87,15 @@ TransportStatus VirtualPort::send(const Frame& f) {
     return TransportStatus::kOk;
 }
 
+bool VirtualPort::frame_waiting() const {
+    std::lock_guard<std::mutex> lock(bus_->mutex_);
+    return !queue_.empty();
+}
+
 TransportStatus VirtualPort::receive(Frame& f, RxMeta& meta, std::chrono::microseconds timeout) {
     std::unique_lock<std::mutex> lock(bus_->mutex_);
-    if (!cv_.wait_for(lock, timeout, [this] { return !queue_.empty(); })) {
+    // wait_for reads the clock even when the predicate already holds.
+    if (queue_.empty() && !cv_.wait_for(lock, timeout, [this] { return !queue_.empty(); })) {
         return TransportStatus::kTimeout;
     }
     f = queue_.front().first;

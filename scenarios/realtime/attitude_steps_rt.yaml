@@ -23,4 +23,7 @@ references:
   pitch_deg: [[0, 0], [5, 10], [7, 0]]
 checks:
   - {kind: motor_limit, name: motor commands within ESC range, max: 1.0}
-  - {kind: latency_p50, name: latency measured from socket timestamps (above 0), min: 1}
+  # Above 0: measured, from the timestamps. Not a speed budget: in process
+  # the median is about 4 us in real time and 0.9 us in lockstep on the CI
+  # machine kind (2026-12-17), so the floor is 0.1 us, not 1.
+  - {kind: latency_p50, name: latency measured from socket timestamps (above 0), min: 0.1}

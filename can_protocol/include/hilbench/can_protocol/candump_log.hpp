@@ -78,6 +78,7 @@ public:
     TransportStatus receive(Frame& frame, RxMeta& meta, std::chrono::microseconds timeout) override;
     [[nodiscard]] const std::string& last_error() const override { return inner_.last_error(); }
     [[nodiscard]] const std::string& name() const override { return inner_.name(); }
+    [[nodiscard]] bool frame_waiting() const override { return inner_.frame_waiting(); }
     [[nodiscard]] std::uint64_t frames_tx() const { return tx_; }
     [[nodiscard]] std::uint64_t frames_rx() const { return rx_; }
     [[nodiscard]] std::uint64_t error_frames() const { return err_; }

@@ -66,6 +66,13 @@ public:
     // Human-readable detail of the last failure (names the call and errno).
     [[nodiscard]] virtual const std::string& last_error() const = 0;
     [[nodiscard]] virtual const std::string& name() const = 0;
+    // True when a frame is already waiting, so that receive(..., 0) returns
+    // it at once; false when none is, or when the transport cannot tell
+    // without a system call (a socket). A caller that would otherwise read
+    // the clock to size its wait can skip that read (a clock read costs
+    // about 30 ns in a paravirtualised guest, and the in-process loop made
+    // about 28 a period).
+    [[nodiscard]] virtual bool frame_waiting() const { return false; }
 };
 
 }  // namespace hilbench::can

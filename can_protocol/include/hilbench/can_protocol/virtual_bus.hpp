@@ -23,6 +23,7 @@ public:
     ~VirtualPort() override;
     TransportStatus send(const Frame& frame) override;
     TransportStatus receive(Frame& frame, RxMeta& meta, std::chrono::microseconds timeout) override;
+    [[nodiscard]] bool frame_waiting() const override;
     [[nodiscard]] const std::string& last_error() const override { return last_error_; }
     [[nodiscard]] const std::string& name() const override { return name_; }
     // Frames dropped because this port's queue was full (like a socket's

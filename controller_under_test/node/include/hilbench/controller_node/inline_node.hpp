@@ -27,6 +27,7 @@ public:
     can::TransportStatus receive(can::Frame& frame, can::RxMeta& meta, std::chrono::microseconds timeout) override;
     [[nodiscard]] const std::string& last_error() const override { return error_; }
     [[nodiscard]] const std::string& name() const override { return name_; }
+    [[nodiscard]] bool frame_waiting() const override { return sink_.size > 0; }
 
     [[nodiscard]] NodeStats stats() const { return node_.stats(); }
     [[nodiscard]] std::uint64_t overflows() const { return sink_.overflows; }
