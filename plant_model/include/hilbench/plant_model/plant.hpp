@@ -13,6 +13,12 @@
 //    only the state-dependent torques (gyroscopic, payload weight): it is
 //    continuous where the inputs step, so CVODE runs on across period
 //    boundaries, stopping at each (CVodeSetStopTime), without a restart.
+//    With SolverOptions::split_angles (the default) the Euler angles are
+//    split the same way: theta_held = int omega_held dt in closed form,
+//    CVODE integrating xi = euler - theta_held. The kink a stepped motor
+//    target puts into omega_held then reaches xi' only through
+//    (W(euler) - I), of the order of the tilt: Table 1 takes 3.7 CVODE
+//    steps a period instead of 6.7 (docs/performance.md).
 //    Running on across the steps without that split was tried and rejected:
 //    the kinks put errors into the multistep history that the error test
 //    does not see (8e-3 rad against 2.4e-4, docs/performance.md).
