@@ -61,7 +61,10 @@ constexpr std::uint64_t round8(std::uint64_t n) { return (n + 7) / 8 * 8; }
 struct Ring {
     std::atomic<std::uint64_t> head;   // bytes committed by the writer
     std::atomic<std::uint64_t> tail;   // bytes the keeper has formatted and written
-    std::atomic<std::uint32_t> state;  // 0 free, 1 open, 2 closed by the writer (the keeper drains it, then 0)
+    // 0 free, 1 open, 2 closed by the writer, 3 drained by the keeper (the
+    // writer, which waits for 3, frees it: a ring freed by the keeper could
+    // be taken by another log before the closing writer saw it drained).
+    std::atomic<std::uint32_t> state;
     std::atomic<std::int32_t> error;   // errno of the keeper's failed open or write; 0 if none
     std::atomic<std::uint32_t> slot;   // the file's slot (its path)
     alignas(4096) unsigned char data[kRingBytes];  // page-aligned: madvise below
@@ -121,7 +124,7 @@ void keeper_write(Ring& r, KeeperFile& f, const char* buf, std::size_t n) {
 void drain(Shared* sh, int i, KeeperFile& f, bool writer_gone) {
     Ring& r = sh->rings[i];
     const std::uint32_t st = r.state.load(std::memory_order_acquire);
-    if (st == 0) return;
+    if (st != 1 && st != 2) return;
     const std::uint32_t slot = r.slot.load(std::memory_order_relaxed);
     if (f.fd < 0 && r.error.load(std::memory_order_relaxed) == 0) {
         f.fd = ::open(sh->slots[slot].path, O_WRONLY | O_CLOEXEC);
@@ -164,7 +167,7 @@ void drain(Shared* sh, int i, KeeperFile& f, bool writer_gone) {
     if ((st == 2 || writer_gone) && p == head) {
         if (f.fd >= 0) ::close(f.fd);
         f.fd = -1;
-        r.state.store(0, std::memory_order_release);
+        r.state.store(3, std::memory_order_release);
     }
 }
 
@@ -192,7 +195,10 @@ void drain(Shared* sh, int i, KeeperFile& f, bool writer_gone) {
     bool gone = false;
     while (!gone) {
         bool active = false;
-        for (int i = 0; i < kRings; ++i) active = active || sh->rings[i].state.load(std::memory_order_acquire) != 0;
+        for (int i = 0; i < kRings; ++i) {
+            const std::uint32_t st = sh->rings[i].state.load(std::memory_order_acquire);
+            active = active || st == 1 || st == 2;
+        }
         // While a ring is open the keeper looks every millisecond (about
         // 0.5 % of a core); the writer wakes it at once when it waits on it
         // (sync, close, a full ring). With no ring open it sleeps until a
@@ -559,7 +565,7 @@ bool Log::close() {
             Ring& r = k.rings[ring_];
             r.head.store(ring_pos_, std::memory_order_release);
             r.state.store(2, std::memory_order_release);
-            if (!wait_for_keeper(r, [&] { return r.state.load(std::memory_order_acquire) == 0; })) {
+            if (!wait_for_keeper(r, [&] { return r.state.load(std::memory_order_acquire) == 3; })) {
                 errno = ETIMEDOUT;
                 ok = fail("the log keeper stopped writing");
             } else if (const int e = r.error.load(std::memory_order_acquire); e != 0) {
@@ -568,6 +574,10 @@ bool Log::close() {
             }
             std::lock_guard<std::mutex> lock(k.mu);
             if (k.slots != nullptr) k.slots[slot_].state.store(0, std::memory_order_release);
+            // Free for the next log once drained (a keeper that stopped
+            // leaves it taken: one ring fewer, never a ring written twice).
+            std::uint32_t drained = 3;
+            r.state.compare_exchange_strong(drained, 0, std::memory_order_acq_rel);
         }
         slot_ = -1;
         ring_ = -1;

@@ -289,3 +289,39 @@ TEST(MappedLog, KilledWriterKeepsEveryCommittedRecord) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));  // nothing more arrives after it
     EXPECT_EQ(slurp(path), want);
 }
+
+// Logs opened and closed over and over from two threads (a calibration's
+// runs in one process): the eight rings are taken and freed again and
+// again, each closing writer frees its ring only once it has seen it
+// drained, and every file is whole and every close succeeds.
+TEST(MappedLog, LogsOpenedAndClosedFromTwoThreadsKeepTheirOwnRings) {
+    const std::string dir = temp_path("two-threads");
+    ASSERT_EQ(::mkdir(dir.c_str(), 0755), 0);
+    std::string want;
+    for (int i = 0; i < 300; ++i) want += record_text(i);
+    auto writer = [&](int who, int* failures) {
+        for (int round = 0; round < 40; ++round) {
+            const std::string path = dir + "/" + std::to_string(who) + "-" + std::to_string(round) + ".log";
+            std::string error;
+            auto log = Log::create(path, false, error, Io::kKeeper);
+            if (!log) {
+                ++*failures;
+                continue;
+            }
+            for (int i = 0; i < 300; ++i) {
+                const TestRecord r = record(i);
+                log->append_record(&format_test_record, &r, sizeof r);
+                if (i % 10 == 9) log->commit();
+            }
+            if (!log->close() || slurp(path) != want) ++*failures;
+        }
+    };
+    int failures_a = 0;
+    int failures_b = 0;
+    std::thread a(writer, 0, &failures_a);
+    std::thread b(writer, 1, &failures_b);
+    a.join();
+    b.join();
+    EXPECT_EQ(failures_a, 0);
+    EXPECT_EQ(failures_b, 0);
+}
