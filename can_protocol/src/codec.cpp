@@ -63,10 +63,9 @@ std::int64_t extract(std::uint64_t w, const SignalDef& s) {
 }  // namespace
 
 std::uint8_t e2e_crc(const MessageDef& def, const std::uint8_t* payload8) noexcept {
-    const std::uint8_t id[2] = {static_cast<std::uint8_t>(def.data_id & 0xFFu),
-                                static_cast<std::uint8_t>(def.data_id >> 8)};
-    std::uint8_t c = crc8_j1850_update(kCrc8J1850Init, id, 2);
-    c = crc8_j1850_update(c, payload8 + 1, 7);
+    // CRC over (data ID low, data ID high, bytes 1..7): the data ID's part
+    // is the table's e2e_crc_seed.
+    const std::uint8_t c = crc8_j1850_update(def.e2e_crc_seed, payload8 + 1, 7);
     return static_cast<std::uint8_t>(c ^ kCrc8J1850XorOut);
 }
 

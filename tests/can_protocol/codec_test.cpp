@@ -9,6 +9,7 @@
 
 #include "hilbench/can_protocol/bus_load.hpp"
 #include "hilbench/can_protocol/codec.hpp"
+#include "hilbench/can_protocol/crc8.hpp"
 
 using namespace hilbench::can;
 
@@ -502,4 +503,12 @@ TEST(CodecTables, DerivedLimitsAndMasks) {
     EXPECT_EQ(sync.signals[3].raw_max, 4294967295LL);
     EXPECT_EQ(sync.signals[3].mask, 0xFFFFFFFFull << 16);
     EXPECT_EQ(sync.defined_bits, ~0ull);
+    // The E2E seed is the CRC of the data ID's bytes from the initial
+    // value, by the table-driven CRC the tests check against a bitwise one.
+    for (std::size_t m = 0; m < kMessageCount; ++m) {
+        const MessageDef& def = messages()[m];
+        const std::uint8_t id[2] = {static_cast<std::uint8_t>(def.data_id & 0xFFu),
+                                    static_cast<std::uint8_t>(def.data_id >> 8)};
+        EXPECT_EQ(def.e2e_crc_seed, crc8_j1850_update(kCrc8J1850Init, id, 2)) << def.name;
+    }
 }

@@ -1,5 +1,6 @@
 #include "hilbench/controller_node/inline_node.hpp"
 
+#include <algorithm>
 #include <thread>
 
 #include "hilbench/can_protocol/codec.hpp"
@@ -11,6 +12,20 @@ InlineNode::InlineNode(const GainsFile& gains, std::string name) : node_(gains),
     // A node announces its boot when it starts; the bench's readiness probe
     // drains it, as it drains a spawned node's.
     node_.announce_boot(sink_);
+    stamp_new_frames();
+}
+
+void InlineNode::stamp_new_frames() {
+    // What one call of the node queued becomes readable to the bench when
+    // the call returns: one receive timestamp for all of it, taken now (one
+    // clock read a step instead of one per frame; a read costs 30 ns in a
+    // paravirtualised guest).
+    if (sink_.unstamped == 0) return;
+    const std::int64_t now = clock::realtime_ns();
+    for (std::size_t k = sink_.size - sink_.unstamped; k < sink_.size; ++k) {
+        sink_.t[(sink_.head + k) % Sink::kCapacity] = now;
+    }
+    sink_.unstamped = 0;
 }
 
 can::TransportStatus InlineNode::Sink::send(const can::Frame& f) {
@@ -22,8 +37,9 @@ can::TransportStatus InlineNode::Sink::send(const can::Frame& f) {
     }
     const std::size_t at = (head + size) % kCapacity;
     q[at] = f;
-    t[at] = clock::realtime_ns();
+    t[at] = 0;  // stamped by InlineNode::send when the node's step returns
     ++size;
+    unstamped = std::min(unstamped + 1, size);
     return can::TransportStatus::kOk;
 }
 
@@ -32,7 +48,9 @@ can::TransportStatus InlineNode::send(const can::Frame& f) {
     if (f.extended || (f.id & can::kIdGroupMask) != can::kBenchIdBase) {
         return can::TransportStatus::kOk;
     }
-    if (!node_.step_lockstep(f, clock::monotonic_ns(), sink_)) {
+    const bool ok = node_.step_lockstep(f, clock::monotonic_ns(), sink_);
+    stamp_new_frames();
+    if (!ok) {
         error_ = std::string("in-process node: ") + node_.last_error();
         return can::TransportStatus::kSystemError;
     }

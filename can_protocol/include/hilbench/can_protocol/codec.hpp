@@ -11,7 +11,9 @@
 // because its data ID differs (masquerade).
 #include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 
+#include "hilbench/can_protocol/crc8.hpp"
 #include "hilbench/can_protocol/frame.hpp"
 
 namespace hilbench::can {
@@ -84,6 +86,19 @@ struct SignalDef {
 };
 
 namespace detail {
+// CRC-8/SAE-J1850 (crc8.hpp) of the E2E data ID's two bytes, low first,
+// from the initial value: where every frame's E2E CRC starts (computed bit
+// by bit here, for the table; crc8.cpp's table-driven update continues it).
+constexpr std::uint8_t e2e_crc_seed(std::uint16_t data_id) {
+    std::uint8_t c = kCrc8J1850Init;
+    for (const std::uint8_t byte : {static_cast<std::uint8_t>(data_id & 0xFFu), static_cast<std::uint8_t>(data_id >> 8)}) {
+        c = static_cast<std::uint8_t>(c ^ byte);
+        for (int b = 0; b < 8; ++b) {
+            c = static_cast<std::uint8_t>((c & 0x80u) != 0 ? ((c << 1) ^ kCrc8J1850Poly) : (c << 1));
+        }
+    }
+    return c;
+}
 constexpr std::uint64_t defined_bits(const SignalDef* signals, std::uint8_t count) {
     std::uint64_t m = 0;
     for (std::uint8_t i = 0; i < count; ++i) m |= signals[i].mask;
@@ -100,8 +115,10 @@ struct MessageDef {
     Node sender;
     const SignalDef* signals;  // [0] = CRC, [1] = counter, then the application signals
     std::uint8_t signal_count;
-    // Derived: every bit some signal occupies (the rest must be zero).
+    // Derived: every bit some signal occupies (the rest must be zero), and
+    // the E2E CRC's state after the data ID (the same for every frame).
     std::uint64_t defined_bits = detail::defined_bits(signals, signal_count);
+    std::uint8_t e2e_crc_seed = detail::e2e_crc_seed(data_id);
 };
 
 // Indices into the message table.

@@ -39,6 +39,7 @@ private:
         std::array<can::Frame, kCapacity> q{};
         std::array<std::int64_t, kCapacity> t{};
         std::size_t head = 0, size = 0;
+        std::size_t unstamped = 0;  // the newest frames, queued by the call under way, not yet stamped
         std::uint64_t overflows = 0;  // frames dropped because the bench did not read (a full socket buffer)
         std::string err, nm = "inline-node";
         can::TransportStatus send(const can::Frame& f) override;
@@ -49,6 +50,7 @@ private:
         [[nodiscard]] const std::string& name() const override { return nm; }
     };
 
+    void stamp_new_frames();  // the receive time of what the last call queued
     ControllerNode node_;
     Sink sink_;
     std::string name_;
