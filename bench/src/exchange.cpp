@@ -63,6 +63,11 @@ bool AnswerCollector::collect(const StepRequest& req, plant::RotorVec& esc_cmd, 
     // back (reorder) is released, and losses are seen, without waiting for
     // the give-up deadline.
     const auto slice = std::chrono::microseconds(pure ? 10'000 : 1'000'000'000);
+    // Frames read without looking at the clock since it was last read: after
+    // this many the deadline is looked at anyway, so that a bus that always
+    // has a frame waiting cannot keep the collection from its deadline.
+    constexpr int kMaxReadsWithoutClock = 64;
+    int reads_without_clock = 0;
     for (;;) {
         if (pure) {
             absorb_losses(req, a);
@@ -72,7 +77,8 @@ bool AnswerCollector::collect(const StepRequest& req, plant::RotorVec& esc_cmd, 
         }
         // A frame already waiting is read at once, without the clock read
         // that sizes a wait: the deadline is looked at again once none is.
-        const bool waiting = bus_.frame_waiting();
+        const bool waiting = reads_without_clock < kMaxReadsWithoutClock && bus_.frame_waiting();
+        reads_without_clock = waiting ? reads_without_clock + 1 : 0;
         std::chrono::microseconds wait{0};
         if (!waiting) {
             auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - SteadyClock::now());
@@ -104,24 +110,29 @@ bool AnswerCollector::collect(const StepRequest& req, plant::RotorVec& esc_cmd, 
             error = "receive failed on " + bus_.name() + ": " + bus_.last_error();
             return false;
         }
-        // protocol: fd: one CAN FD container holds the controller's whole
-        // answer; its PDUs are checked one by one as classic frames are.
-        const can::CodecStatus us = can::for_each_pdu(f, [&](const can::Frame& pdu) {
-            if (a.restarted) return;
-            can::Message msg;
-            const can::CodecStatus cs = can::decode(pdu, msg);
-            if (cs == can::CodecStatus::kNotOurFrame) {
-                rec_.foreign_rx++;
-            } else if (cs != can::CodecStatus::kOk) {
-                rec_.codec_errors.count(cs);
-            } else {
-                on_message(req, msg, m, esc_cmd, a);
-            }
-        });
-        if (us != can::CodecStatus::kOk) rec_.codec_errors.count(us);
+        take_frame(req, f, m, esc_cmd, a);
         if (a.restarted) break;
     }
     return true;
+}
+
+void AnswerCollector::take_frame(const StepRequest& req, const can::Frame& f, const can::RxMeta& m,
+                                 plant::RotorVec& esc_cmd, StepAnswer& a) {
+    // protocol: fd: one CAN FD container holds the controller's whole
+    // answer; its PDUs are checked one by one as classic frames are.
+    const can::CodecStatus us = can::for_each_pdu(f, [&](const can::Frame& pdu) {
+        if (a.restarted) return;
+        can::Message msg;
+        const can::CodecStatus cs = can::decode(pdu, msg);
+        if (cs == can::CodecStatus::kNotOurFrame) {
+            rec_.foreign_rx++;
+        } else if (cs != can::CodecStatus::kOk) {
+            rec_.codec_errors.count(cs);
+        } else {
+            on_message(req, msg, m, esc_cmd, a);
+        }
+    });
+    if (us != can::CodecStatus::kOk) rec_.codec_errors.count(us);
 }
 
 void AnswerCollector::on_late(const can::Message& msg, const can::RxMeta& m, plant::RotorVec& esc_cmd, StepAnswer& a) {

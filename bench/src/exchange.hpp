@@ -138,6 +138,10 @@ private:
     // A frame answering an earlier step: counted, its answer's latency
     // measured once its STATUS arrives, and (realtime) its commands applied.
     void on_late(const can::Message& msg, const can::RxMeta& m, plant::RotorVec& esc_cmd, StepAnswer& a);
+    // One frame read from the bus: its PDUs decoded and taken (or counted as
+    // foreign or as codec errors).
+    void take_frame(const StepRequest& req, const can::Frame& f, const can::RxMeta& m, plant::RotorVec& esc_cmd,
+                    StepAnswer& a);
     // Pure lockstep: records the injector's losses of this step's frames.
     void absorb_losses(const StepRequest& req, StepAnswer& a);
     // Every expected frame of the step received or known lost.

@@ -131,6 +131,44 @@ TEST(PureLockstep, SilenceEndsTheStepOnlyAtTheWallClockTimeout) {
     EXPECT_FALSE(r.a.heard);
 }
 
+// A bus that always has a frame waiting (here: foreign ones) lets the
+// collector read without looking at the clock, but only so many frames in a
+// row: the step still ends at its silence timeout instead of reading for
+// ever (the collection looks at the clock every 64 frames at the most).
+struct EndlessForeignBus final : can::Transport {
+    can::TransportStatus send(const can::Frame&) override { return can::TransportStatus::kOk; }
+    can::TransportStatus receive(can::Frame& f, can::RxMeta& m, std::chrono::microseconds) override {
+        ++reads;
+        f = can::Frame{};
+        f.id = 0x7FF;  // no message of the protocol
+        f.len = 8;
+        m = can::RxMeta{};
+        return can::TransportStatus::kOk;
+    }
+    [[nodiscard]] bool frame_waiting() const override { return true; }
+    [[nodiscard]] const std::string& last_error() const override { return err; }
+    [[nodiscard]] const std::string& name() const override { return nm; }
+    long reads = 0;
+    std::string err = "none", nm = "endless0";
+};
+
+TEST(PureLockstep, ABusThatAlwaysHasAFrameWaitingStillEndsAtTheTimeout) {
+    EndlessForeignBus bus;
+    std::vector<CanFault> faults;
+    FaultInjector inj(bus, faults);
+    RunRecord rec;
+    LockstepWaitPolicy policy(0.2);
+    AnswerCollector c(policy, inj, rec);
+    plant::RotorVec esc = plant::RotorVec::Constant(0.4);
+    StepAnswer a;
+    std::string err;
+    ASSERT_TRUE(c.collect(request(1), esc, a, err)) << err;
+    EXPECT_TRUE(a.gave_up);
+    EXPECT_FALSE(a.answered());
+    EXPECT_GT(rec.foreign_rx, 64u);
+    EXPECT_EQ(static_cast<long>(rec.foreign_rx), bus.reads);
+}
+
 TEST(HoldLockstep, TheOldPolicyGivesUpAfterItsAnswerTimeoutAndHolds) {
     Rig<LockstepPolicy> r({}, 0.05);
     ASSERT_TRUE(r.collect(request(1)));
