@@ -144,15 +144,17 @@ struct Plant::Cvode {
 };
 
 struct Plant::Callbacks {
+    static bool all_finite(const double* x, int n) {
+        for (int i = 0; i < n; ++i) {
+            if (!std::isfinite(x[i])) return false;
+        }
+        return true;
+    }
     static int rhs(realtype /*t*/, N_Vector y, N_Vector ydot, void* user) {
         auto* self = static_cast<Plant*>(user);
         const double* x = N_VGetArrayPointer(y);
         double* xd = N_VGetArrayPointer(ydot);
-        for (int i = 0; i < State::kSize; ++i) {
-            if (!std::isfinite(x[i])) {
-                return 1;  // recoverable: CVODE retries with a smaller step
-            }
-        }
+        if (!all_finite(x, State::kSize)) return 1;  // recoverable: CVODE retries with a smaller step
         self->model_.derivative(x, self->target_speed_, self->disturbance_, xd);
         return 0;
     }
@@ -161,11 +163,7 @@ struct Plant::Callbacks {
     static int rhs_body(realtype t, N_Vector y, N_Vector ydot, void* user) {
         auto* self = static_cast<Plant*>(user);
         const double* x = N_VGetArrayPointer(y);
-        for (int i = 0; i < kBodyStates; ++i) {
-            if (!std::isfinite(x[i])) {
-                return 1;
-            }
-        }
+        if (!all_finite(x, kBodyStates)) return 1;
         self->model_.body_derivative_split(x, self->motors_.omega_held_at(t), N_VGetArrayPointer(ydot));
         return 0;
     }
@@ -173,11 +171,7 @@ struct Plant::Callbacks {
     static int rhs_body_angle(realtype t, N_Vector y, N_Vector ydot, void* user) {
         auto* self = static_cast<Plant*>(user);
         const double* x = N_VGetArrayPointer(y);
-        for (int i = 0; i < kBodyStates; ++i) {
-            if (!std::isfinite(x[i])) {
-                return 1;
-            }
-        }
+        if (!all_finite(x, kBodyStates)) return 1;
         Vec3 omega_held;
         Vec3 theta_held;
         self->motors_.held_at(t, omega_held, theta_held);

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -84,6 +85,42 @@ std::string record_text(int i) {
     return buf;
 }
 
+// Forks a writer and SIGKILLs it once it has written. `write` runs in the
+// child: it creates and fills the log and returns the path the log took
+// ('k' keeper, 'm' mapping, 'w' write(2); 0 if it could not create it).
+// `before_kill` sees that letter in the parent while the writer still
+// lives. Returns the letter once the writer is reaped and the file has
+// want_size bytes (or after 10 s: the keeper acts when its pipe reads EOF, a
+// moment after the kill).
+char kill_writer(const std::string& path, std::size_t want_size, const std::function<char()>& write,
+                 const std::function<void(char)>& before_kill = {}) {
+    int ready[2];
+    EXPECT_EQ(::pipe(ready), 0);
+    const pid_t pid = ::fork();
+    EXPECT_GE(pid, 0);
+    if (pid == 0) {
+        const char c = write();
+        if (c == 0) ::_exit(3);
+        (void)::write(ready[1], &c, 1);
+        ::pause();  // killed here
+        ::_exit(4);
+    }
+    ::close(ready[1]);
+    char c = 0;
+    EXPECT_EQ(::read(ready[0], &c, 1), 1) << "the writer could not create its log";
+    ::close(ready[0]);
+    if (before_kill) before_kill(c);
+    ::kill(pid, SIGKILL);
+    int st = 0;
+    ::waitpid(pid, &st, 0);
+    EXPECT_TRUE(WIFSIGNALED(st));
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (file_size(path) != static_cast<long>(want_size) && std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return c;
+}
+
 }  // namespace
 
 TEST(MappedLog, ClosedLogIsExactlyWhatWasAppended) {
@@ -145,39 +182,24 @@ TEST(MappedLog, KilledWriterLeavesExactlyTheCommittedLines) {
     const std::string path = temp_path("killed.log");
     std::string want;
     for (int i = 0; i < 500; ++i) want += line(i);
-    int ready[2];
-    ASSERT_EQ(::pipe(ready), 0);
-    const pid_t pid = ::fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
+    const auto write = [&]() -> char {
         std::string error;
         auto log = Log::create(path, false, error, Io::kMapped);
-        if (!log) ::_exit(3);
+        if (!log) return 0;
         for (int i = 0; i < 500; ++i) log->append(line(i));
         log->commit();
         log->append("a line never committed\n", 23);
-        char c = log->io() == Io::kMapped ? 'm' : 'w';
-        (void)::write(ready[1], &c, 1);
-        ::pause();  // killed here
-        ::_exit(4);
-    }
-    ::close(ready[1]);
-    char c = 0;
-    ASSERT_EQ(::read(ready[0], &c, 1), 1) << "the writer could not create its log";
-    if (c == 'm') {
-        EXPECT_GE(file_size(path), 4L << 20);  // grown ahead while it runs
-    } else {
-        std::printf("this file system cannot map the log: the write(2) fallback was tested\n");
-    }
-    ::kill(pid, SIGKILL);
-    int st = 0;
-    ::waitpid(pid, &st, 0);
-    ASSERT_TRUE(WIFSIGNALED(st));
-    // The keeper acts when its pipe reads EOF, a moment after the kill.
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-    while (file_size(path) != static_cast<long>(want.size()) && std::chrono::steady_clock::now() < deadline) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
+        const char c = log->io() == Io::kMapped ? 'm' : 'w';
+        (void)log.release();  // still open when the writer is killed
+        return c;
+    };
+    kill_writer(path, want.size(), write, [&](char c) {
+        if (c == 'm') {
+            EXPECT_GE(file_size(path), 4L << 20);  // grown ahead while it runs
+        } else {
+            std::printf("this file system cannot map the log: the write(2) fallback was tested\n");
+        }
+    });
     EXPECT_EQ(slurp(path), want);
 }
 
@@ -254,14 +276,10 @@ TEST(MappedLog, KilledWriterKeepsEveryCommittedRecord) {
     const std::string path = temp_path("killed-records.log");
     std::string want;
     for (int i = 0; i < 20000; ++i) want += record_text(i);
-    int ready[2];
-    ASSERT_EQ(::pipe(ready), 0);
-    const pid_t pid = ::fork();
-    ASSERT_GE(pid, 0);
-    if (pid == 0) {
+    const auto write = [&]() -> char {
         std::string error;
         auto log = Log::create(path, false, error, Io::kKeeper);
-        if (!log) ::_exit(3);
+        if (!log) return 0;
         for (int i = 0; i < 20000; ++i) {
             const TestRecord r = record(i);
             log->append_record(&format_test_record, &r, sizeof r);
@@ -269,24 +287,11 @@ TEST(MappedLog, KilledWriterKeepsEveryCommittedRecord) {
         }
         const TestRecord late = record(999999);
         log->append_record(&format_test_record, &late, sizeof late);  // never committed
-        char c = log->io() == Io::kKeeper ? 'k' : 'o';
-        (void)::write(ready[1], &c, 1);
-        ::pause();  // killed here, with the keeper perhaps still formatting
-        ::_exit(4);
-    }
-    ::close(ready[1]);
-    char c = 0;
-    ASSERT_EQ(::read(ready[0], &c, 1), 1) << "the writer could not create its log";
-    EXPECT_EQ(c, 'k');
-    ::kill(pid, SIGKILL);
-    int st = 0;
-    ::waitpid(pid, &st, 0);
-    ASSERT_TRUE(WIFSIGNALED(st));
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-    while (file_size(path) != static_cast<long>(want.size()) && std::chrono::steady_clock::now() < deadline) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // nothing more arrives after it
+        const char c = log->io() == Io::kKeeper ? 'k' : 'o';
+        (void)log.release();  // still open (the keeper perhaps still formatting) when the writer is killed
+        return c;
+    };
+    EXPECT_EQ(kill_writer(path, want.size(), write), 'k');
     EXPECT_EQ(slurp(path), want);
 }
 
