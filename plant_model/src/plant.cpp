@@ -181,12 +181,7 @@ struct Plant::Callbacks {
     static int pitch_root(realtype t, N_Vector y, realtype* g, void* user) {
         const auto* self = static_cast<const Plant*>(user);
         double pitch_rad = N_VGetArrayPointer(y)[1];
-        if (self->split_angles_) {
-            Vec3 omega_held;
-            Vec3 theta_held;
-            self->motors_.held_at(t, omega_held, theta_held);
-            pitch_rad += theta_held(1);
-        }
+        if (self->split_angles_) pitch_rad += self->held(t).theta_B_rad(1);
         g[0] = self->options_.max_abs_pitch_rad - std::abs(pitch_rad);
         return 0;
     }
@@ -287,18 +282,9 @@ void Plant::reset(const State& initial, double t0_s) {
 void Plant::begin_segment(double t0_s) {
     // The rotors start where the previous segment's closed form left them
     // (state_ holds them at t0_s), so their speeds are continuous.
-    if (rebase_held_rate_) {
-        motors_.omega_held0_B_radps = Vec3::Zero();
-        motors_.theta_held0_B_rad = Vec3::Zero();
-    } else if (split_angles_) {
-        Vec3 omega_held;
-        Vec3 theta_held;
-        motors_.held_at(t0_s, omega_held, theta_held);
-        motors_.omega_held0_B_radps = omega_held;
-        motors_.theta_held0_B_rad = theta_held;
-    } else {
-        motors_.omega_held0_B_radps = motors_.omega_held_at(t0_s);
-    }
+    const Held h = rebase_held_rate_ ? Held{} : held(t0_s);
+    motors_.omega_held0_B_radps = h.omega_B_radps;
+    motors_.theta_held0_B_rad = h.theta_B_rad;
     motors_.disturbance_accel_B_radps2 = model_.inertia_inv_per_kgm2() * disturbance_;
     motors_.t0_s = t0_s;
     motors_.w0_radps = state_.rotor_speed_radps;
@@ -308,6 +294,16 @@ void Plant::begin_segment(double t0_s) {
         motors_.accel_per_w2[static_cast<std::size_t>(i)] = model_.rotor_accel_per_w2(i);
     }
     if (split_angles_) motors_.fold();
+}
+
+Plant::Held Plant::held(double t_s) const {
+    Held h;
+    if (split_angles_) {
+        motors_.held_at(t_s, h.omega_B_radps, h.theta_B_rad);
+    } else {
+        h.omega_B_radps = motors_.omega_held_at(t_s);
+    }
+    return h;
 }
 
 StepResult Plant::step(double dt_s, const Inputs& in, SampleSink* sink) {
@@ -352,15 +348,9 @@ State Plant::clean(const double* x, double t_s) const {
             next.omega_B_radps(k) = x[3 + k];
         }
         next.rotor_speed_radps = motors_.speed_at(t_s);
-        if (split_angles_) {
-            Vec3 omega_held;
-            Vec3 theta_held;
-            motors_.held_at(t_s, omega_held, theta_held);
-            next.omega_B_radps += omega_held;
-            next.euler_rad += theta_held;
-        } else {
-            next.omega_B_radps += motors_.omega_held_at(t_s);
-        }
+        const Held h = held(t_s);
+        next.omega_B_radps += h.omega_B_radps;
+        if (split_angles_) next.euler_rad += h.theta_B_rad;
     } else {
         next = unpack(x);
     }
@@ -392,16 +382,10 @@ bool Plant::integrate_to(double t_b_s, SampleSink* sink, StepResult& result) {
         // torques while their sum stays small, and CVODE's relative tolerance
         // applies to z. Past a bound the split is re-based (omega_held = 0),
         // which restarts CVODE like a reset.
-        bool rebase = false;
-        if (split_angles_) {
-            Vec3 omega_held;
-            Vec3 theta_held;
-            motors_.held_at(t_s_, omega_held, theta_held);
-            rebase = omega_held.cwiseAbs().maxCoeff() > options_.rebase_held_rate_radps ||
-                     theta_held.cwiseAbs().maxCoeff() > options_.rebase_held_angle_rad;
-        } else {
-            rebase = motors_.omega_held_at(t_s_).cwiseAbs().maxCoeff() > options_.rebase_held_rate_radps;
-        }
+        // theta_held is zero without the angle split.
+        const Held h = held(t_s_);
+        const bool rebase = h.omega_B_radps.cwiseAbs().maxCoeff() > options_.rebase_held_rate_radps ||
+                            h.theta_B_rad.cwiseAbs().maxCoeff() > options_.rebase_held_angle_rad;
         const bool reinit = needs_reinit_ || rebase || model_.revision() != model_revision_;
         rebase_held_rate_ = reinit;
         begin_segment(t_s_);

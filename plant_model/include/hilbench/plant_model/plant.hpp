@@ -189,6 +189,13 @@ private:
     // body states plus the closed-form motors), range-checked.
     [[nodiscard]] State clean(const double* x, double t_s) const;
     void begin_segment(double t0_s);
+    // The segment's held parts at t_s: omega_held, and theta_held with the
+    // angle split (zero without it).
+    struct Held {
+        Vec3 omega_B_radps = Vec3::Zero();
+        Vec3 theta_B_rad = Vec3::Zero();
+    };
+    [[nodiscard]] Held held(double t_s) const;
     void add_counters(StepResult& result);
     HexacopterModel model_;
     SolverOptions options_;
@@ -207,7 +214,7 @@ private:
     unsigned model_revision_ = 0;    // continuous: the model's revision CVODE's history was built with
     MotorSegment motors_;
     bool split_angles_ = false;      // kContinuous with SolverOptions::split_angles
-    bool rebase_held_rate_ = true;  // the next segment starts omega_held at 0 (after a ReInit)
+    bool rebase_held_rate_ = true;  // the next segment starts omega_held (and theta_held) at 0 (after a ReInit)
     SolverStats counted_;            // CVODE's counters already added (they run on since the last ReInit)
 };
 
