@@ -261,8 +261,10 @@ std::unique_ptr<CandumpWriter> CandumpWriter::create(const std::string& path, bo
 CandumpWriter::~CandumpWriter() { log_->close(); }
 
 bool CandumpWriter::write(const LogEntry& e) {
-    if (e.interface_name.size() <= sizeof(CandumpRecord::name) && log_->io() == mapped_log::Io::kKeeper) {
-        // Formatted by the keeper, off this thread.
+    bool ok = false;
+    if (e.interface_name.size() <= sizeof(CandumpRecord::name)) {
+        // As a record: the keeper formats it, off this thread (kKeeper), or
+        // append_record formats it here (the other paths).
         CandumpRecord r{};
         r.timestamp_us = e.timestamp_us;
         r.id = e.frame.id;
@@ -272,21 +274,12 @@ bool CandumpWriter::write(const LogEntry& e) {
         r.name_len = static_cast<std::uint8_t>(e.interface_name.size());
         std::memcpy(r.name, e.interface_name.data(), e.interface_name.size());
         std::memcpy(r.data, e.frame.data.data(), r.len);
-        if (!log_->append_record(&format_record, &r, offsetof(CandumpRecord, data) + r.len)) return false;
-        ++lines_;
-        return true;
-    }
-    char buf[256];
-    std::size_t n = format_candump_line(e, buf, sizeof buf - 1);
-    if (n > 0) {
-        buf[n++] = '\n';
-        if (!log_->append(buf, n)) return false;
+        ok = log_->append_record(&format_record, &r, offsetof(CandumpRecord, data) + r.len);
     } else {
-        const std::string line = format_candump_line(e) + '\n';  // an unusually long interface name
-        if (!log_->append(line)) return false;
+        ok = log_->append(format_candump_line(e) + '\n');  // an unusually long interface name
     }
-    ++lines_;
-    return true;
+    if (ok) ++lines_;
+    return ok;
 }
 
 bool CandumpWriter::flush() { return log_->commit(); }
