@@ -53,7 +53,7 @@ void store_le(std::uint64_t w, std::uint8_t* b) {
 }
 
 std::int64_t extract(std::uint64_t w, const SignalDef& s) {
-    const std::uint64_t u = (w >> s.start_bit) & ((s.length >= 64) ? ~0ull : ((1ull << s.length) - 1));
+    const std::uint64_t u = (w & s.mask) >> s.start_bit;
     if (s.is_signed && s.length < 64 && (u & (1ull << (s.length - 1))) != 0) {
         return static_cast<std::int64_t>(u | ~((1ull << s.length) - 1));  // sign-extend
     }

@@ -8,13 +8,7 @@ namespace {
 // 256-entry table built at compile time from the polynomial, MSB first.
 constexpr std::array<std::uint8_t, 256> make_table() {
     std::array<std::uint8_t, 256> t{};
-    for (unsigned i = 0; i < 256; ++i) {
-        auto c = static_cast<std::uint8_t>(i);
-        for (int b = 0; b < 8; ++b) {
-            c = static_cast<std::uint8_t>((c & 0x80u) ? ((c << 1) ^ kCrc8J1850Poly) : (c << 1));
-        }
-        t[i] = c;
-    }
+    for (unsigned i = 0; i < 256; ++i) t[i] = crc8_j1850_shift8(static_cast<std::uint8_t>(i));
     return t;
 }
 constexpr auto kTable = make_table();

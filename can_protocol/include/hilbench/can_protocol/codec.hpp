@@ -87,15 +87,12 @@ struct SignalDef {
 
 namespace detail {
 // CRC-8/SAE-J1850 (crc8.hpp) of the E2E data ID's two bytes, low first,
-// from the initial value: where every frame's E2E CRC starts (computed bit
-// by bit here, for the table; crc8.cpp's table-driven update continues it).
+// from the initial value: where every frame's E2E CRC starts (constexpr,
+// for the table; crc8.cpp's table-driven update continues it).
 constexpr std::uint8_t e2e_crc_seed(std::uint16_t data_id) {
     std::uint8_t c = kCrc8J1850Init;
     for (const std::uint8_t byte : {static_cast<std::uint8_t>(data_id & 0xFFu), static_cast<std::uint8_t>(data_id >> 8)}) {
-        c = static_cast<std::uint8_t>(c ^ byte);
-        for (int b = 0; b < 8; ++b) {
-            c = static_cast<std::uint8_t>((c & 0x80u) != 0 ? ((c << 1) ^ kCrc8J1850Poly) : (c << 1));
-        }
+        c = crc8_j1850_shift8(static_cast<std::uint8_t>(c ^ byte));
     }
     return c;
 }

@@ -12,6 +12,15 @@ inline constexpr std::uint8_t kCrc8J1850XorOut = 0xFF;
 
 // Continues a CRC over `len` bytes. `crc` is the running register value
 // (start from kCrc8J1850Init; apply kCrc8J1850XorOut once at the end).
+// One byte's eight polynomial steps, MSB first: what the table holds for
+// each byte value (crc8.cpp), and what constexpr code can use directly.
+constexpr std::uint8_t crc8_j1850_shift8(std::uint8_t c) {
+    for (int b = 0; b < 8; ++b) {
+        c = static_cast<std::uint8_t>((c & 0x80u) != 0 ? ((c << 1) ^ kCrc8J1850Poly) : (c << 1));
+    }
+    return c;
+}
+
 std::uint8_t crc8_j1850_update(std::uint8_t crc, const std::uint8_t* data, std::size_t len) noexcept;
 
 // The complete AUTOSAR Crc_CalculateCRC8 over one buffer.
