@@ -437,7 +437,15 @@ bool Log::ring_room(std::uint64_t need) {
     return true;
 }
 
-void Log::ring_put(std::uint32_t kind, Formatter format, const void* data, std::size_t n) {
+bool Log::ring_put(std::uint32_t kind, Formatter format, const void* data, std::size_t n) {
+    if (keeper().rings == nullptr) return true;  // a forked copy of the writer: the file is its parent's
+    // Room for the record and for skipping to the ring's start.
+    if (!ring_room(2 * (kHeaderBytes + round8(n)))) return false;
+    ring_store(kind, format, data, n);
+    return true;
+}
+
+void Log::ring_store(std::uint32_t kind, Formatter format, const void* data, std::size_t n) {
     unsigned char* ring = keeper().rings[ring_].data;
     const std::uint64_t off = ring_pos_ % kRingBytes;
     if (kRingBytes - off < kHeaderBytes + round8(n)) {
@@ -446,7 +454,7 @@ void Log::ring_put(std::uint32_t kind, Formatter format, const void* data, std::
             std::memcpy(ring + off, &wrap, sizeof wrap);
         }
         ring_pos_ += kRingBytes - off;
-        ring_put(kind, format, data, n);
+        ring_store(kind, format, data, n);
         return;
     }
     const RecordHeader h{static_cast<std::uint32_t>(n), kind, format};
@@ -465,11 +473,7 @@ bool Log::append_record(Formatter format, const void* record, std::size_t n) {
         char buf[kMaxFormatted];
         return append(buf, format(record, buf, sizeof buf));
     }
-    if (keeper().rings == nullptr) return true;  // a forked copy of the writer: the file is its parent's
-    // Room for the record and for skipping to the ring's start.
-    const std::uint64_t need = kHeaderBytes + round8(n);
-    if (!ring_room(2 * need)) return false;
-    ring_put(kRecordFormatted, format, record, n);
+    if (!ring_put(kRecordFormatted, format, record, n)) return false;
     size_ += n;
     return true;
 }
@@ -477,11 +481,9 @@ bool Log::append_record(Formatter format, const void* record, std::size_t n) {
 bool Log::append(const char* data, std::size_t n) {
     if (fd_ < 0 || !error_.empty()) return false;
     if (io_ == Io::kKeeper) {
-        if (keeper().rings == nullptr) return true;  // a forked copy of the writer
         for (std::size_t off = 0; off < n;) {
             const std::size_t m = n - off < kMaxFormatted ? n - off : kMaxFormatted;
-            if (!ring_room(2 * (kHeaderBytes + round8(m)))) return false;
-            ring_put(kRecordBytes, nullptr, data + off, m);
+            if (!ring_put(kRecordBytes, nullptr, data + off, m)) return false;
             off += m;
         }
         size_ += n;

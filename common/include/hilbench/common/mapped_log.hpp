@@ -89,7 +89,10 @@ private:
     // kKeeper: room for need bytes at the ring's head (waiting for the
     // keeper if it is full); false when the keeper has stopped draining.
     bool ring_room(std::uint64_t need);
-    void ring_put(std::uint32_t kind, Formatter format, const void* data, std::size_t n);
+    // kKeeper: waits for room, then stores a record (ring_store); true, and
+    // nothing stored, in a forked copy of the writer.
+    bool ring_put(std::uint32_t kind, Formatter format, const void* data, std::size_t n);
+    void ring_store(std::uint32_t kind, Formatter format, const void* data, std::size_t n);
     bool fail(const std::string& what);
 
     Io io_ = Io::kWrite;
