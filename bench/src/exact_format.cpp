@@ -78,6 +78,13 @@ char* fallback(char* p, char* end, double v, std::chars_format format, int preci
 
 char* format_g9(char* p, char* end, double v) {
     const double a = std::fabs(v);
+    // Zero is a quarter of a flight log's numbers (the unused disturbance
+    // and rate-reference columns); to_chars takes its general path for it.
+    if (a == 0 && end - p >= 2) {
+        if (std::signbit(v)) *p++ = '-';
+        *p++ = '0';
+        return p;
+    }
     if (!(a >= 1e-4 && a < 1e9) || end - p < kFastRoom) return fallback(p, end, v, std::chars_format::general, 9);
     // X = floor(log10(a)) of the value rounded to 9 digits: guessed from
     // a's binary exponent, then corrected by the integer result itself.

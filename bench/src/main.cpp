@@ -1,5 +1,7 @@
 // hilbench: the bench's command-line entry point. main() declares the
 // subcommands; each one runs in its own small function below.
+#include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -295,6 +297,9 @@ CLI::App* add_sweep(CLI::App& app, SweepArgs& a) {
     sweep->add_option("--iface", a.ifaces,
         "'virtual', or a comma-separated list of CAN interfaces, one per worker (vcan0,vcan1)")->capture_default_str();
     sweep->add_flag("--quiet", a.quiet, "no progress line");
+    sweep->add_flag_callback("--process-per-run", [&a] { a.so.pool = false; },
+                             "start a `hilbench run` process per run (the path before 2026-12-17) instead of one "
+                             "worker process per worker that runs its runs one after another");
     sweep->add_flag("--validate-only", a.validate_only, "only check the sweep file and every run it generates (exit 0 or 2)");
     return sweep;
 }
@@ -344,6 +349,93 @@ CLI::App* add_small(CLI::App& app, SmokeArgs& sm, PeerArgs& pe, PerfPeerArgs& pp
     return smoke;
 }
 
+// One job of a pooled sweep worker: `hilbench run ARGS` in this process,
+// with its stdout and stderr in `console` (as the sweep gives a run of its
+// own). The arguments go through the same parser as the command line, so a
+// pooled run is the run an exec'd `hilbench run` would have been.
+int worker_job(const std::vector<std::string>& fields) {
+    const int con = ::open(fields[0].c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (con < 0) return 3;
+    std::fflush(stdout);
+    std::fflush(stderr);
+    ::dup2(con, 1);
+    ::dup2(con, 2);
+    ::close(con);
+    CLI::App app{"hilbench"};
+    RunArgs ra;
+    add_run(app, ra);
+    std::vector<const char*> argv{"hilbench"};
+    for (std::size_t i = 1; i < fields.size(); ++i) argv.push_back(fields[i].c_str());
+    int code = 2;
+    try {
+        app.parse(static_cast<int>(argv.size()), argv.data());
+        code = cmd_run(ra);
+    } catch (const CLI::ParseError& e) {
+        code = app.exit(e) == 0 ? 0 : 2;
+    }
+    std::fflush(stdout);
+    std::fflush(stderr);
+    return code;
+}
+
+// `hilbench sweep-worker`: runs jobs from stdin, one a line (the console
+// file, then the `run` arguments, tab-separated), and answers each with its
+// exit code on stdout, until stdin ends or a stop signal. A sweep starts one
+// per worker instead of a process per run (issue #16: the start-up of a
+// process per run kept a 2-worker sweep at 1.4x). An exception ends the
+// worker after it has answered, so that no run inherits a half-torn state;
+// a crash ends it without an answer, and the sweep records the run as an
+// infrastructure error and starts another worker.
+int cmd_sweep_worker() {
+    const int jobs = ::fcntl(0, F_DUPFD_CLOEXEC, 3);
+    const int answers = ::fcntl(1, F_DUPFD_CLOEXEC, 3);
+    const int diag = ::fcntl(2, F_DUPFD_CLOEXEC, 3);
+    const int null = ::open("/dev/null", O_RDWR | O_CLOEXEC);
+    if (jobs < 0 || answers < 0 || diag < 0 || null < 0) return 3;
+    ::dup2(null, 0);  // a run's children (the node) do not hold the job pipe
+    const auto& stop = stop_signal::install();
+    const char* crash_on = std::getenv("HILBENCH_TEST_SWEEP_WORKER_CRASH");  // the sweep's crash test
+    std::string buf;
+    char chunk[4096];
+    while (!stop.load()) {
+        const std::size_t nl = buf.find('\n');
+        if (nl == std::string::npos) {
+            const ssize_t n = ::read(jobs, chunk, sizeof chunk);
+            if (n < 0 && errno == EINTR) continue;
+            if (n <= 0) break;
+            buf.append(chunk, static_cast<std::size_t>(n));
+            continue;
+        }
+        const std::vector<std::string> fields = [&] {
+            std::vector<std::string> f;
+            for (std::size_t a = 0; a <= nl;) {
+                const std::size_t t = std::min(buf.find('\t', a), nl);
+                f.push_back(buf.substr(a, t - a));
+                a = t + 1;
+            }
+            return f;
+        }();
+        buf.erase(0, nl + 1);
+        if (fields.size() < 2) return 3;
+        if (crash_on != nullptr && fields[0].find(crash_on) != std::string::npos) ::raise(SIGKILL);
+        int code = 3;
+        bool fatal = false;
+        try {
+            code = worker_job(fields);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "hilbench run: %s\n", e.what());
+            std::fflush(stderr);
+            fatal = true;
+        }
+        ::dup2(null, 1);
+        ::dup2(diag, 2);
+        const std::string line = std::to_string(code) + "\n";
+        if (::write(answers, line.data(), line.size()) != static_cast<ssize_t>(line.size())) return 3;
+        if (fatal) return 3;
+    }
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -359,6 +451,10 @@ int main(int argc, char** argv) {
     CLI::App *peer = nullptr, *perf_peer = nullptr, *tune = nullptr;
     auto* smoke = add_small(app, sm, pe, pp, tu, &peer, &perf_peer, &tune);
     auto* version = app.add_subcommand("version", "Print versions");
+    // Hidden: started by `hilbench sweep` (bench/src/sweep.cpp), one per worker.
+    auto* sweep_worker = app.add_subcommand("sweep-worker", "")->group("");
+    std::string worker_of;
+    sweep_worker->add_option("--for", worker_of, "the sweep's output folder (shown by ps; nothing else)");
     auto* run = add_run(app, ra);
     auto* sweep = add_sweep(app, sa);
     auto* perf = add_perf(app, pa);
@@ -375,6 +471,7 @@ int main(int argc, char** argv) {
         return 0;
     }
     if (*run) return cmd_run(ra);
+    if (*sweep_worker) return cmd_sweep_worker();
     if (*sweep) return cmd_sweep(sa);
     if (*perf_peer) return bench::perf_peer(pp.iface, pp.idle_ms, pp.parent);
     if (*perf) return cmd_perf(pa);

@@ -1,16 +1,21 @@
 // run_sweep: every planned run written out and validated before any starts,
-// then N worker processes (`hilbench run`, one interface each), sweep.csv as
-// runs finish, and sweep_summary.json at the end.
+// then N workers (one interface each), sweep.csv as runs finish, and
+// sweep_summary.json at the end. A worker is a `hilbench sweep-worker`
+// process that runs its runs one after another, each as `hilbench run`
+// would; or (SweepOptions::pool false) a `hilbench run` process per run.
 #include "html_report.hpp"
 #include "hilbench/bench/sweep.hpp"
 
+#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -77,9 +82,58 @@ std::string run_label(const Sweep& sw, const PlannedRun& p) {
     return l;
 }
 
-// Every planned run's inputs into runs/NNNN (validated beforehand by
-// validate_sweep_runs).
-std::string write_runs(const Sweep& sw, const Scenario& base, const std::string& out_abs, std::vector<RunSpec>& runs) {
+// Removes what it names when it goes out of scope, unless kept.
+struct RemoveOnExit {
+    explicit RemoveOnExit(std::vector<std::string> p) : paths(std::move(p)) {}
+    std::vector<std::string> paths;
+    bool keep = false;
+    ~RemoveOnExit() {
+        if (keep) return;
+        for (const auto& p : paths) {
+            std::error_code ec;
+            fs::remove_all(p, ec);
+        }
+    }
+    RemoveOnExit(const RemoveOnExit&) = delete;
+    RemoveOnExit& operator=(const RemoveOnExit&) = delete;
+};
+
+// Loads run p's inputs, written in dir, with the scenario loader. A bad run
+// throws ConfigError located in the sweep file: at the first parameter's
+// value that made it, or at the monte_carlo entry; it quotes the run's own
+// error with the folder shown as "run".
+void check_run(const Sweep& sw, const PlannedRun& p, const std::string& dir) {
+    try {
+        (void)load_scenario(dir + "/scenario.yaml");
+    } catch (const config::ConfigError& e) {
+        FileMark at = sw.mc_mark;
+        std::string key = "monte_carlo";
+        if (!sw.parameters.empty()) {
+            const auto& p0 = sw.parameters[0];
+            const auto k = static_cast<std::size_t>(std::find(p0.values.begin(), p0.values.end(), p.values[0]) -
+                                                    p0.values.begin());
+            at = p0.value_marks.at(k);
+            key = "values";
+        }
+        std::string inner = e.what();
+        if (const auto slash = inner.find(dir); slash != std::string::npos) inner.replace(slash, dir.size(), "run");
+        throw config::ConfigError(sw.path, at.line, at.column, key,
+                                  "run " + std::to_string(p.index) + " (" + run_label(sw, p) + ") is not a valid scenario: " + inner);
+    }
+}
+
+// Every planned run's inputs written into runs/NNNN and checked, in one
+// pass. A run that cannot be written returns an error, a bad one throws
+// ConfigError (check_run); either way nothing written is left behind: the
+// runs folder goes, and the output folder too when this call made it.
+std::string prepare_runs(const Sweep& sw, const std::string& out_abs, std::vector<RunSpec>& runs) {
+    std::error_code ec;
+    const bool made_out = !fs::exists(out_abs, ec);
+    RemoveOnExit undo({out_abs + "/runs"});
+    if (made_out) undo.paths.push_back(out_abs);
+    fs::create_directories(out_abs + "/runs", ec);
+    if (ec) return "cannot create " + out_abs + "/runs: " + ec.message();
+    const Scenario base = load_scenario(sw.scenario_path);
     for (const auto& p : plan(sw, base)) {
         RunSpec r;
         r.index = p.index;
@@ -89,8 +143,10 @@ std::string write_runs(const Sweep& sw, const Scenario& base, const std::string&
         r.values = p.values;
         r.seed = p.seed;
         if (!write_run_inputs(sw, base, p, r.dir)) return "cannot write the inputs in " + r.dir;
+        check_run(sw, p, r.dir);
         runs.push_back(std::move(r));
     }
+    undo.keep = true;
     return "";
 }
 
@@ -135,19 +191,36 @@ void SweepCsv::row(const RunSpec& r) {
     std::fflush(f_);
 }
 
-// Runs every spec with `workers` processes; false when interrupted.
-bool dispatch(std::vector<RunSpec>& runs, const SweepOptions& o, SweepCsv& csv, const std::atomic<bool>& stop, double t0) {
+// The arguments of run r's `hilbench run` (after the program's name).
+std::vector<std::string> run_args(const RunSpec& r) {
+    return {"run", r.dir + "/scenario.yaml", "--iface", r.iface, "--out", r.dir, "--quiet", "--no-plots"};
+}
+
+void finish(RunSpec& r, int status, SweepCsv& csv, std::size_t& done) {
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 3;
+    r.summary = read_summary(r.dir + "/summary.json");
+    csv.row(r);
+    ++done;
+}
+
+// "[sweep] 4 / 20 runs done, 2 running, 3 s elapsed, about 12 s left", every 2 s.
+void progress_line(const SweepOptions& o, std::size_t done, std::size_t total, long running, double t0, double& next) {
+    if (!o.progress || clock::monotonic_s() <= next) return;
+    next = clock::monotonic_s() + 2;
+    const double el = clock::monotonic_s() - t0;
+    const std::string left =
+        done > 0 ? ", about " + sweep_number(std::round(el / static_cast<double>(done) * static_cast<double>(total - done))) + " s left"
+                 : "";
+    std::fprintf(stderr, "[sweep] %zu / %zu runs done, %ld running, %.0f s elapsed%s\n", done, total, running, el, left.c_str());
+}
+
+// A process per run (SweepOptions::pool false); false when interrupted.
+bool dispatch_spawn(std::vector<RunSpec>& runs, const SweepOptions& o, SweepCsv& csv, const std::atomic<bool>& stop, double t0) {
     const int workers = std::max(1, o.workers);
     std::vector<int> slot_run(static_cast<std::size_t>(workers), -1);
     std::size_t next = 0, done = 0;
     double next_progress = clock::monotonic_s() + 2;
     bool interrupted = false;
-    auto finish = [&](RunSpec& r, int status) {
-        r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 3;
-        r.summary = read_summary(r.dir + "/summary.json");
-        csv.row(r);
-        ++done;
-    };
     while (done < runs.size()) {
         if (stop.load() && !interrupted) {
             interrupted = true;
@@ -159,13 +232,13 @@ bool dispatch(std::vector<RunSpec>& runs, const SweepOptions& o, SweepCsv& csv, 
             if (slot_run[slot] >= 0 || next >= runs.size()) continue;
             RunSpec& r = runs[next];
             r.iface = o.ifaces[slot % o.ifaces.size()];
-            const auto child = process::spawn({o.hilbench_exe, "run", r.dir + "/scenario.yaml", "--iface", r.iface, "--out",
-                                               r.dir, "--quiet", "--no-plots"},
-                                              r.dir + "/console.txt");
+            std::vector<std::string> args = run_args(r);
+            args.insert(args.begin(), o.hilbench_exe);
+            const auto child = process::spawn(args, r.dir + "/console.txt");
             r.pid = child.pid;
             if (child.pid <= 0) {
                 std::fprintf(stderr, "hilbench sweep: cannot start %s\n", o.hilbench_exe.c_str());
-                finish(r, 3 << 8);
+                finish(r, 3 << 8, csv, done);
             } else {
                 slot_run[slot] = static_cast<int>(next);
             }
@@ -178,22 +251,14 @@ bool dispatch(std::vector<RunSpec>& runs, const SweepOptions& o, SweepCsv& csv, 
             RunSpec& r = runs[static_cast<std::size_t>(s)];
             int st = 0;
             if (process::exited(r.pid, st)) {
-                finish(r, st);
+                finish(r, st, csv, done);
                 s = -1;
                 reaped = true;
             }
         }
         if (interrupted && !any_running) break;
-        if (o.progress && clock::monotonic_s() > next_progress) {
-            next_progress = clock::monotonic_s() + 2;
-            const double el = clock::monotonic_s() - t0;
-            const auto running = std::count_if(slot_run.begin(), slot_run.end(), [](int s) { return s >= 0; });
-            const std::string left = done > 0 ? ", about " + sweep_number(std::round(el / static_cast<double>(done) *
-                                                                                    static_cast<double>(runs.size() - done))) + " s left"
-                                              : "";
-            std::fprintf(stderr, "[sweep] %zu / %zu runs done, %d running, %.0f s elapsed%s\n", done, runs.size(),
-                         static_cast<int>(running), el, left.c_str());
-        }
+        progress_line(o, done, runs.size(), std::count_if(slot_run.begin(), slot_run.end(), [](int s) { return s >= 0; }),
+                      t0, next_progress);
         if (any_running && !reaped) {
             std::vector<pid_t> running;
             for (int s : slot_run) {
@@ -203,6 +268,142 @@ bool dispatch(std::vector<RunSpec>& runs, const SweepOptions& o, SweepCsv& csv, 
             process::wait_any_exit(running, 0.5);
         }
     }
+    return !interrupted;
+}
+
+// One pooled worker: a `hilbench sweep-worker` and the run it holds.
+struct Worker {
+    process::PipedChild c;
+    int run = -1;        // index into the runs; -1: idle
+    std::string answer;  // a partial answer line
+    void close_jobs() {
+        if (c.to_child >= 0) ::close(c.to_child);
+        c.to_child = -1;
+    }
+    // Reaps the worker (its answers have ended) and returns its wait status.
+    int reap() {
+        close_jobs();
+        if (c.from_child >= 0) ::close(c.from_child);
+        const int st = process::wait_for(c.pid);
+        c = {};
+        return st;
+    }
+};
+
+process::PipedChild start_worker(const SweepOptions& o, const std::string& out_abs) {
+    return process::spawn_piped({o.hilbench_exe, "sweep-worker", "--for", out_abs});
+}
+
+// Hands run r to w, starting a worker process when w has none (or its
+// last one has died).
+bool give(Worker& w, const RunSpec& r, int index, const SweepOptions& o, const std::string& out_abs) {
+    std::string line = r.dir + "/console.txt";
+    for (const auto& a : run_args(r)) line += "\t" + a;
+    line += "\n";
+    for (int attempt = 0; attempt < 2; ++attempt) {
+        if (w.c.pid <= 0) w.c = start_worker(o, out_abs);
+        if (w.c.pid <= 0) return false;
+        std::size_t off = 0;
+        while (off < line.size()) {
+            const ssize_t n = ::write(w.c.to_child, line.data() + off, line.size() - off);
+            if (n < 0 && errno == EINTR) continue;
+            if (n <= 0) break;
+            off += static_cast<std::size_t>(n);
+        }
+        if (off == line.size()) {
+            w.run = index;
+            return true;
+        }
+        (void)w.reap();  // it died while idle (EPIPE): a new one takes the run
+    }
+    return false;
+}
+
+// Reads what w has answered: each line ends its run. At EOF the worker has
+// ended: a run it held without answering crashed with it (exit 3), unless it
+// ended cleanly on a stop before starting the run (back to the queue).
+void read_answers(Worker& w, std::vector<RunSpec>& runs, std::deque<int>& queue, SweepCsv& csv, std::size_t& done) {
+    char buf[256];
+    const ssize_t n = ::read(w.c.from_child, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) return;
+    if (n > 0) {
+        w.answer.append(buf, static_cast<std::size_t>(n));
+        for (std::size_t nl; (nl = w.answer.find('\n')) != std::string::npos; w.answer.erase(0, nl + 1)) {
+            if (w.run < 0) continue;  // an answer without a job: cannot happen, but is not a run
+            const int code = std::clamp(std::atoi(w.answer.substr(0, nl).c_str()), 0, 255);
+            finish(runs[static_cast<std::size_t>(w.run)], code << 8, csv, done);
+            w.run = -1;
+        }
+        return;
+    }
+    const int st = w.reap();
+    if (w.run < 0) return;
+    if (WIFEXITED(st) && WEXITSTATUS(st) == 0) {
+        queue.push_front(w.run);
+    } else {
+        std::fprintf(stderr, "hilbench sweep: the worker running %s ended without an answer (%s %d)\n",
+                     runs[static_cast<std::size_t>(w.run)].dir.c_str(), WIFSIGNALED(st) ? "signal" : "exit",
+                     WIFSIGNALED(st) ? WTERMSIG(st) : WEXITSTATUS(st));
+        finish(runs[static_cast<std::size_t>(w.run)], WIFSIGNALED(st) ? st : 3 << 8, csv, done);
+    }
+    w.run = -1;
+}
+
+// One worker process per slot, each running its runs one after another
+// (SweepOptions::pool); false when interrupted.
+bool dispatch_pool(std::vector<Worker>& ws, std::vector<RunSpec>& runs, const SweepOptions& o, SweepCsv& csv,
+                   const std::atomic<bool>& stop, double t0, const std::string& out_abs) {
+    // A write to a worker that has just died must fail (EPIPE), not kill the sweep.
+    struct sigaction ign {}, old {};
+    ign.sa_handler = SIG_IGN;
+    ::sigaction(SIGPIPE, &ign, &old);
+    std::deque<int> queue;
+    for (int i = 0; i < static_cast<int>(runs.size()); ++i) queue.push_back(i);
+    std::size_t done = 0;
+    double next_progress = clock::monotonic_s() + 2;
+    bool interrupted = false;
+    for (;;) {
+        if (stop.load() && !interrupted) {
+            interrupted = true;
+            for (auto& w : ws) {
+                if (w.c.pid > 0) ::kill(w.c.pid, SIGTERM);
+                w.close_jobs();
+            }
+        }
+        for (std::size_t slot = 0; slot < ws.size() && !interrupted; ++slot) {
+            Worker& w = ws[slot];
+            if (w.run >= 0 || queue.empty()) continue;
+            const int i = queue.front();
+            queue.pop_front();
+            RunSpec& r = runs[static_cast<std::size_t>(i)];
+            r.iface = o.ifaces[slot % o.ifaces.size()];
+            if (!give(w, r, i, o, out_abs)) {
+                std::fprintf(stderr, "hilbench sweep: cannot start %s sweep-worker\n", o.hilbench_exe.c_str());
+                finish(r, 3 << 8, csv, done);
+            }
+            r.pid = w.c.pid;
+        }
+        std::vector<pollfd> fds;
+        std::vector<Worker*> of;
+        long running = 0;
+        for (auto& w : ws) {
+            if (w.run < 0 && queue.empty()) w.close_jobs();  // nothing left for it: it exits
+            if (w.c.pid <= 0) continue;
+            running += w.run >= 0;
+            fds.push_back({w.c.from_child, POLLIN, 0});
+            of.push_back(&w);
+        }
+        // Once every run has answered, the workers' exits are not waited for
+        // here (run_sweep reaps them after the summary is written).
+        if (interrupted ? fds.empty() : done == runs.size()) break;
+        progress_line(o, done, runs.size(), running, t0, next_progress);
+        // Until a worker answers or ends (or 0.5 s, for the progress line and a stop).
+        if (::poll(fds.data(), fds.size(), 500) <= 0) continue;
+        for (std::size_t k = 0; k < fds.size(); ++k) {
+            if (fds[k].revents != 0) read_answers(*of[k], runs, queue, csv, done);
+        }
+    }
+    ::sigaction(SIGPIPE, &old, nullptr);
     return !interrupted;
 }
 
@@ -264,8 +465,15 @@ void print_table(const Sweep& sw, const json& j, const RunSpec* worst, const std
                 j["verdict"].get<std::string>().c_str(), j["exit_code"].get<int>(), out_abs.c_str(), out_abs.c_str());
 }
 
+// Where a sweep's wall time went: writing and checking every run's inputs
+// (and starting the pooled workers), then running them; wall_s less both is
+// the summary.
+struct Phases {
+    double prepare_s = 0, runs_s = 0;
+};
+
 int aggregate(const Sweep& sw, const SweepOptions& o, const std::vector<RunSpec>& runs, bool interrupted,
-              const std::string& out_abs, double t0) {
+              const std::string& out_abs, double t0, const Phases& ph) {
     int passed = 0, failed = 0, infra = 0, incomplete = 0;
     const RunSpec* worst = nullptr;
     for (const auto& r : runs) {
@@ -282,6 +490,8 @@ int aggregate(const Sweep& sw, const SweepOptions& o, const std::vector<RunSpec>
               {"runs", total}, {"passed", passed}, {"failed", failed}, {"infrastructure_errors", infra},
               {"not_run", incomplete}, {"pass_rate", total ? static_cast<double>(passed) / total : 0.0},
               {"workers", std::max(1, o.workers)}, {"interfaces", o.ifaces}, {"wall_s", clock::monotonic_s() - t0},
+              {"workers_kind", o.pool ? "pool" : "process per run"},
+              {"phases", {{"prepare_s", ph.prepare_s}, {"runs_s", ph.runs_s}}},
               {"per_parameter", per_parameter(sw, runs)}};
     if (worst != nullptr) {
         json params = json::object();
@@ -296,9 +506,9 @@ int aggregate(const Sweep& sw, const SweepOptions& o, const std::vector<RunSpec>
         for (const auto& p : sw.parameters) names.push_back(p.name);
         std::vector<SweepRunRow> rows;
         for (const auto& r : runs) {
-            std::error_code ec;
-            const std::string rel = fs::relative(r.dir, out_abs, ec).string();
-            rows.push_back({r.index, r.values, r.seed, r.iface, ec ? r.dir : rel, r.summary ? &*r.summary : nullptr});
+            // r.dir is out_abs/runs/NNNN (prepare_runs)
+            const std::string rel = r.dir.substr(out_abs.size() + 1);
+            rows.push_back({r.index, r.values, r.seed, r.iface, rel, r.summary ? &*r.summary : nullptr});
         }
         std::sort(rows.begin(), rows.end(), [](const SweepRunRow& a, const SweepRunRow& b) { return a.index < b.index; });
         std::error_code ec;
@@ -317,36 +527,11 @@ void validate_sweep_runs(const Sweep& sw) {
     char tmpl[] = "/tmp/hilbench-sweep-check.XXXXXX";
     const char* scratch = ::mkdtemp(tmpl);
     if (scratch == nullptr) throw config::ConfigError(sw.path, 0, 0, "", "cannot create a scratch folder to validate the runs");
-    struct Cleanup {
-        std::string dir;
-        ~Cleanup() {
-            std::error_code ec;
-            fs::remove_all(dir, ec);
-        }
-    } cleanup{scratch};
+    const RemoveOnExit cleanup({scratch});
     for (const auto& p : plan(sw, base)) {
-        const std::string dir = cleanup.dir + "/" + std::to_string(p.index);
+        const std::string dir = std::string(scratch) + "/" + std::to_string(p.index);
         if (!write_run_inputs(sw, base, p, dir)) throw config::ConfigError(sw.path, 0, 0, "", "cannot write scratch inputs");
-        try {
-            (void)load_scenario(dir + "/scenario.yaml");
-        } catch (const config::ConfigError& e) {
-            // Point at what made this run: the first parameter's value, or
-            // the monte_carlo entry.
-            FileMark at = sw.mc_mark;
-            std::string key = "monte_carlo";
-            if (!sw.parameters.empty()) {
-                const auto& p0 = sw.parameters[0];
-                const auto k = static_cast<std::size_t>(
-                    std::find(p0.values.begin(), p0.values.end(), p.values[0]) - p0.values.begin());
-                at = p0.value_marks.at(k);
-                key = "values";
-            }
-            std::string inner = e.what();
-            if (const auto slash = inner.find(dir); slash != std::string::npos) inner.replace(slash, dir.size(), "run");
-            throw config::ConfigError(sw.path, at.line, at.column, key,
-                                      "run " + std::to_string(p.index) + " (" + run_label(sw, p) +
-                                          ") is not a valid scenario: " + inner);
-        }
+        check_run(sw, p, dir);
     }
 }
 
@@ -357,17 +542,32 @@ int run_sweep(const Sweep& sw, const SweepOptions& o, const std::atomic<bool>& s
         std::fprintf(stderr, "hilbench sweep: %s already holds a sweep; choose another --out\n", o.out_dir.c_str());
         return 2;
     }
-    // Every run is valid before anything is written (throws ConfigError).
-    validate_sweep_runs(sw);
-    fs::create_directories(fs::path(o.out_dir) / "runs", ec);
-    if (ec) {
-        std::fprintf(stderr, "hilbench sweep: cannot create %s: %s\n", o.out_dir.c_str(), ec.message().c_str());
+    const std::string out_abs = fs::absolute(o.out_dir).lexically_normal().string();
+    if (o.pool && out_abs.find_first_of("\t\n") != std::string::npos) {
+        // The pooled workers take their jobs as tab-separated lines.
+        std::fprintf(stderr, "hilbench sweep: --out %s: a tab or a newline in the path is not supported\n", o.out_dir.c_str());
         return 2;
     }
-    const std::string out_abs = fs::absolute(o.out_dir).lexically_normal().string();
-    const Scenario base = load_scenario(sw.scenario_path);
+    if (!fs::is_empty(out_abs + "/runs", ec) && !ec) {
+        std::fprintf(stderr, "hilbench sweep: %s/runs already holds runs; choose another --out\n", o.out_dir.c_str());
+        return 2;
+    }
+    // The workers start (exec, dynamic linking: 10-20 ms each) while the
+    // runs are written and checked; they wait for their first job.
+    std::vector<Worker> ws(o.pool ? static_cast<std::size_t>(std::max(1, o.workers)) : 0);
+    for (auto& w : ws) w.c = start_worker(o, out_abs);
+    struct ReapWorkers {
+        std::vector<Worker>& ws;
+        ~ReapWorkers() {
+            for (auto& w : ws) {
+                if (w.c.pid > 0) (void)w.reap();  // EOF on its job pipe ends it
+            }
+        }
+    } reap_workers{ws};
+    // Every run is written and valid before any starts; a bad one throws
+    // ConfigError and leaves nothing behind.
     std::vector<RunSpec> runs;
-    if (const std::string err = write_runs(sw, base, out_abs, runs); !err.empty()) {
+    if (const std::string err = prepare_runs(sw, out_abs, runs); !err.empty()) {
         std::fprintf(stderr, "hilbench sweep: %s\n", err.c_str());
         return 2;
     }
@@ -378,8 +578,10 @@ int run_sweep(const Sweep& sw, const SweepOptions& o, const std::atomic<bool>& s
     }
     const json running = {{"sweep", sw.name}, {"verdict", "incomplete"}, {"cause", "running"}, {"runs", runs.size()}};
     std::ofstream(out_abs + "/sweep_summary.json") << running.dump(2) << "\n";
-    const bool complete = dispatch(runs, o, csv, stop, t0);
-    return aggregate(sw, o, runs, !complete, out_abs, t0);
+    const double t_dispatch = clock::monotonic_s();
+    const bool complete = o.pool ? dispatch_pool(ws, runs, o, csv, stop, t0, out_abs) : dispatch_spawn(runs, o, csv, stop, t0);
+    const Phases ph{t_dispatch - t0, clock::monotonic_s() - t_dispatch};
+    return aggregate(sw, o, runs, !complete, out_abs, t0, ph);
 }
 
 }  // namespace hilbench::bench

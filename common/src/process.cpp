@@ -44,6 +44,59 @@ SpawnResult spawn(const std::vector<std::string>& args, const std::string& stdou
     return r;
 }
 
+PipedChild spawn_piped(const std::vector<std::string>& args) {
+    PipedChild c;
+    if (args.empty()) {
+        c.error = EINVAL;
+        return c;
+    }
+    int in[2], out[2];
+    if (::pipe2(in, O_CLOEXEC) != 0) {
+        c.error = errno;
+        return c;
+    }
+    if (::pipe2(out, O_CLOEXEC) != 0) {
+        c.error = errno;
+        ::close(in[0]);
+        ::close(in[1]);
+        return c;
+    }
+    std::vector<std::string> copy = args;
+    std::vector<char*> argv;
+    argv.reserve(copy.size() + 1);
+    for (auto& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    // dup2 clears close-on-exec on the copy; the originals close at exec.
+    posix_spawn_file_actions_adddup2(&fa, in[0], 0);
+    posix_spawn_file_actions_adddup2(&fa, out[1], 1);
+    // The parent ignores SIGPIPE while it writes to workers that may have
+    // died; the child starts with the default, as any `hilbench run` does.
+    posix_spawnattr_t at;
+    posix_spawnattr_init(&at);
+    sigset_t def;
+    sigemptyset(&def);
+    sigaddset(&def, SIGPIPE);
+    posix_spawnattr_setsigdefault(&at, &def);
+    posix_spawnattr_setflags(&at, POSIX_SPAWN_SETSIGDEF);
+    const int rc = posix_spawn(&c.pid, copy[0].c_str(), &fa, &at, argv.data(), environ);
+    posix_spawnattr_destroy(&at);
+    posix_spawn_file_actions_destroy(&fa);
+    ::close(in[0]);
+    ::close(out[1]);
+    if (rc != 0) {
+        ::close(in[1]);
+        ::close(out[0]);
+        c.pid = -1;
+        c.error = rc;
+        return c;
+    }
+    c.to_child = in[1];
+    c.from_child = out[0];
+    return c;
+}
+
 bool exited(pid_t pid, int& status) {
     if (pid <= 0) return false;
     int st = 0;

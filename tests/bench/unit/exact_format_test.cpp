@@ -74,7 +74,7 @@ TEST(ExactFormat, G9RoundsExactTiesToEvenAndCarriesIntoTheNextDecade) {
     }
 }
 
-TEST(ExactFormat, SpecialValuesFallBackToToChars) {
+TEST(ExactFormat, SpecialValuesMatchToChars) {
     for (double v : {0.0, -0.0, std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
                      std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max(), 1e300, -1e-300}) {
         EXPECT_EQ(ours_g9(v), ref_g9(v)) << v;

@@ -56,7 +56,11 @@ struct SweepOptions {
     std::string out_dir;
     std::vector<std::string> ifaces{"virtual"};  // one per worker; "virtual" may repeat
     int workers = 1;
-    std::string hilbench_exe;  // this program, run once per grid point
+    std::string hilbench_exe;  // this program: its `sweep-worker`s, or a `run` per grid point
+    // true: one `hilbench sweep-worker` process per worker runs its share of
+    // the runs one after another; false: a `hilbench run` process per run
+    // (the path before 2026-12-17, kept for the comparison in `hilbench perf`).
+    bool pool = true;
     bool progress = true;
 };
 

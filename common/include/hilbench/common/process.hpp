@@ -16,6 +16,17 @@ struct SpawnResult {
 // the child's stdout and stderr go to that file (created or truncated).
 SpawnResult spawn(const std::vector<std::string>& args, const std::string& stdout_file = {});
 
+// A child that talks over two pipes: `to_child` is its stdin, `from_child`
+// its stdout (both close-on-exec on this side); its stderr is this
+// process's. The sweep's pooled workers (bench/src/sweep.cpp).
+struct PipedChild {
+    pid_t pid = -1;
+    int to_child = -1;
+    int from_child = -1;
+    int error = 0;  // errno-style; 0 on success
+};
+PipedChild spawn_piped(const std::vector<std::string>& args);
+
 // Non-blocking: true and the wait status when the child has exited.
 bool exited(pid_t pid, int& status);
 
