@@ -7,10 +7,12 @@
 #include <sys/utsname.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <thread>
 #include <vector>
@@ -51,7 +53,8 @@ std::string fmt(double v, int digits = 1) {
     std::snprintf(b, sizeof b, "%.*f", digits, v);
     return b;
 }
-std::string fmt(const json& v, int digits = 1) { return fmt(v.get<double>(), digits); }
+// A figure that was not measured (null: its run failed) shows as "n/a".
+std::string fmt(const json& v, int digits = 1) { return v.is_number() ? fmt(v.get<double>(), digits) : "n/a"; }
 
 // One period of the protocol's exact frame pattern against the peer:
 // returns its wall cost in us, or a negative value when the peer stopped.
@@ -287,24 +290,58 @@ json bus_load_json() {
                         {"max_loop_hz_at_70pct", 0.7 / fd_period_s}}}};
 }
 
+// The 20-run sweep with 1 and 2 pooled workers and, beside them, with a
+// process per run (the path before 2026-12-17), three rounds interleaved;
+// each figure is the median of its three. Wall times are run_sweep's own,
+// from its start to its summary (prepare + runs + summary).
 json measure_sweeps(const PerfOptions& o, int& rc, const std::atomic<bool>& stop) {
     json sw = json::object();
     try {
         const Sweep s = load_sweep(o.source_dir + "/scenarios/sweeps/gust_seeds_20.yaml");
-        for (int w : {1, 2}) {
-            std::fprintf(stderr, "[perf] sweep of 20 runs with %d worker(s), in process\n", w);
-            SweepOptions so;
-            so.out_dir = o.out_dir + "/sweep_" + std::to_string(w) + "w";
-            so.workers = w;
-            so.ifaces = {"virtual"};
-            so.hilbench_exe = o.self_exe;
-            so.progress = false;
-            const double t0 = clock::monotonic_s();
-            const int src = run_sweep(s, so, stop);
-            sw["wall_s_" + std::to_string(w) + "_workers"] = clock::monotonic_s() - t0;
-            if (src != 0) sw["exit_" + std::to_string(w) + "_workers"] = src;
+        constexpr int kRounds = 3;
+        std::map<std::string, std::vector<double>> wall, prepare, runs;
+        for (int round = 0; round < kRounds && !stop.load(); ++round) {
+            for (const bool pool : {true, false}) {
+                for (int w : {1, 2}) {
+                    const std::string key = std::string(pool ? "" : "process_per_run_") + std::to_string(w) + "_workers";
+                    std::fprintf(stderr, "[perf] sweep of 20 runs, %d worker(s), %s, round %d of %d\n", w,
+                                 pool ? "pooled" : "a process per run", round + 1, kRounds);
+                    SweepOptions so;
+                    so.out_dir = o.out_dir + "/sweep_" + key + "_" + std::to_string(round);
+                    so.workers = w;
+                    so.ifaces = {"virtual"};
+                    so.hilbench_exe = o.self_exe;
+                    so.pool = pool;
+                    so.progress = false;
+                    const int src = run_sweep(s, so, stop);
+                    if (src != 0) sw["exit_" + key] = src;
+                    std::ifstream f(so.out_dir + "/sweep_summary.json");
+                    const json j = json::parse(f, nullptr, false);
+                    if (j.is_discarded() || !j.contains("phases")) continue;
+                    wall[key].push_back(j["wall_s"].get<double>());
+                    prepare[key].push_back(j["phases"]["prepare_s"].get<double>());
+                    runs[key].push_back(j["phases"]["runs_s"].get<double>());
+                }
+            }
         }
-        sw["speedup"] = sw["wall_s_1_workers"].get<double>() / sw["wall_s_2_workers"].get<double>();
+        const auto median = [](std::vector<double> v) {
+            std::sort(v.begin(), v.end());
+            return v.empty() ? 0.0 : v[v.size() / 2];
+        };
+        for (const auto& [key, v] : wall) {
+            sw["wall_s_" + key] = median(v);
+            sw["prepare_s_" + key] = median(prepare[key]);
+            sw["runs_s_" + key] = median(runs[key]);
+        }
+        sw["rounds"] = kRounds;
+        const auto ratio = [&](const std::string& a, const std::string& b) {
+            return sw.contains(a) && sw.contains(b) && sw[b].get<double>() > 0 ? json(sw[a].get<double>() / sw[b].get<double>()) : json();
+        };
+        sw["speedup"] = ratio("wall_s_1_workers", "wall_s_2_workers");
+        sw["speedup_runs_phase"] = ratio("runs_s_1_workers", "runs_s_2_workers");
+        sw["speedup_process_per_run"] = ratio("wall_s_process_per_run_1_workers", "wall_s_process_per_run_2_workers");
+        sw["pool_over_process_per_run_1_worker"] = ratio("wall_s_process_per_run_1_workers", "wall_s_1_workers");
+        sw["pool_over_process_per_run_2_workers"] = ratio("wall_s_process_per_run_2_workers", "wall_s_2_workers");
     } catch (const config::ConfigError& e) {
         sw["error"] = e.what();
         rc = 2;
@@ -407,11 +444,16 @@ std::string perf_markdown(const json& res, const std::string& iface) {
               " periods each (--lockstep-periods; the figures in docs/performance.md use the scenarios' 2000).\n\n";
     }
     md += loops_md(loops, iface) + realtime_md(res["realtime"]) + bus_load_md(res["bus_load"]);
-    if (res.contains("sweep_scaling") && res["sweep_scaling"].contains("speedup")) {
+    if (res.contains("sweep_scaling") && res["sweep_scaling"].contains("wall_s_1_workers")) {
         const auto& s = res["sweep_scaling"];
-        md += "\nSweep of 20 runs (scenarios/sweeps/gust_seeds_20.yaml, in process): " + fmt(s["wall_s_1_workers"]) +
-              " s with 1 worker, " + fmt(s["wall_s_2_workers"]) + " s with 2: speed-up " + fmt(s["speedup"], 2) +
-              "x (target >= 1.7x).\n";
+        md += "\nSweep of 20 runs (scenarios/sweeps/gust_seeds_20.yaml, in process, medians of " + fmt(s["rounds"], 0) +
+              " interleaved rounds): pooled workers " + fmt(s["wall_s_1_workers"], 3) + " s with 1 worker, " +
+              fmt(s["wall_s_2_workers"], 3) + " s with 2: speed-up " + fmt(s["speedup"], 2) +
+              "x (target >= 1.7x; the runs alone " + fmt(s["speedup_runs_phase"], 2) + "x). A process per run: " +
+              fmt(s["wall_s_process_per_run_1_workers"], 3) + " s and " + fmt(s["wall_s_process_per_run_2_workers"], 3) +
+              " s (" + fmt(s["speedup_process_per_run"], 2) + "x); the pool is " +
+              fmt(s["pool_over_process_per_run_1_worker"], 2) + "x and " + fmt(s["pool_over_process_per_run_2_workers"], 2) +
+              "x faster.\n";
     }
     return md;
 }

@@ -109,6 +109,14 @@ add_test(NAME bench_sweep_virtual COMMAND bash ${ACCEPT} sweep $<TARGET_FILE:hil
 add_test(NAME bench_sweep_montecarlo_virtual COMMAND bash ${ACCEPT} sweep $<TARGET_FILE:hilbench> virtual 2 20 ${SC}/sweeps/gust_seeds_20.yaml)
 add_test(NAME bench_sweep_vcan COMMAND bash ${ACCEPT} sweep $<TARGET_FILE:hilbench> vcan0,vcan1 2 4
   ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_two_interfaces.yaml)
+# Pooled workers (the default): the same runs as a process per run; a
+# worker that dies costs its run (exit 3) and no other; a SIGTERM ends the
+# sweep with its runs in flight marked incomplete and no worker left.
+add_test(NAME bench_sweep_pool_virtual COMMAND bash ${ACCEPT} sweep-pool $<TARGET_FILE:hilbench> ${SC}/paper/table3_k1_sweep.yaml)
+add_test(NAME bench_sweep_crash_virtual COMMAND bash ${ACCEPT} sweep-crash $<TARGET_FILE:hilbench> ${SC}/paper/table3_k1_sweep.yaml)
+add_test(NAME bench_sweep_signal_virtual COMMAND bash ${ACCEPT} sweep-signal $<TARGET_FILE:hilbench>
+  ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_long_runs.yaml)
+set_tests_properties(bench_sweep_pool_virtual bench_sweep_crash_virtual bench_sweep_signal_virtual PROPERTIES TIMEOUT 300)
 add_test(NAME bench_sweep_bad COMMAND bash ${ACCEPT} sweep-bad $<TARGET_FILE:hilbench> ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_sweep_target.yaml
   ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_sweep_run.yaml)
 # Inputs nobody shipped (directories, FIFOs, oversized files, contradicting

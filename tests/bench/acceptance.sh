@@ -9,6 +9,10 @@
 #   acceptance.sh bench-killed HILBENCH IFACE SCENARIO   the bench SIGKILLed mid-run: outputs intact to the last period, incomplete
 #   acceptance.sh sweep HILBENCH IFACES WORKERS RUNS SWEEP  a sweep: exit 0, RUNS rows, every run's summary agrees with the CSV
 #   acceptance.sh sweep-bad HILBENCH SWEEP               a bad sweep file: exit 2 with file:line:column, nothing run
+#   acceptance.sh sweep-pool HILBENCH SWEEP              pooled workers and a process per run: the same runs, byte for byte
+#   acceptance.sh sweep-crash HILBENCH SWEEP             a pooled worker dies holding run 2: that run exit 3, the rest run
+#   acceptance.sh sweep-signal HILBENCH SWEEP            SIGTERM to a sweep of long runs: exit 1, incomplete, runs in flight
+#                                                        marked incomplete, nothing started after, no worker left
 #   acceptance.sh netem HILBENCH IFACE DELAY SCENARIO    a realtime scenario under `tc ... netem delay DELAY` on IFACE
 #   acceptance.sh node-stop HILBENCH NODE IFACE SCENARIO GAINS     the node SIGSTOPped for 0.5 s mid-run, then SIGCONT
 #   acceptance.sh node-restart HILBENCH NODE IFACE SCENARIO GAINS  the node SIGKILLed mid-run and started again
@@ -286,6 +290,96 @@ PY
     then ok "sweep.csv, sweep_summary.json and the runs agree"
     else bad "sweep outputs disagree"; fi
     if [[ $ifaces != virtual ]]; then for i in ${ifaces//,/ }; do proof "BenchSweep.$i" "$i"; done; fi
+    ;;
+sweep-pool)
+    exe=$1 sw=$2
+    "$exe" sweep "$sw" --workers 2 --out "$work/pool" --quiet >"$work/pool.txt" 2>&1
+    rc1=$?
+    "$exe" sweep "$sw" --workers 2 --out "$work/exec" --quiet --process-per-run >"$work/exec.txt" 2>&1
+    rc2=$?
+    [[ $rc1 == 0 && $rc2 == 0 ]] && ok "both sweeps exit 0" || { bad "sweep exits $rc1 (pool) and $rc2 (process per run)"; cat "$work/pool.txt" "$work/exec.txt"; }
+    if [[ $(json "$work/pool/sweep_summary.json" .workers_kind) == pool && \
+          $(json "$work/exec/sweep_summary.json" .workers_kind) == "process per run" ]]; then
+        ok "sweep_summary.json names the kind of workers"
+    else bad "workers_kind: $(json "$work/pool/sweep_summary.json" .workers_kind) / $(json "$work/exec/sweep_summary.json" .workers_kind)"; fi
+    # Every column but the wall time, and each run's logs: signals.csv byte
+    # for byte, bus.log without its wall-clock timestamps.
+    if "$py" - "$work/pool" "$work/exec" <<'PY'
+import sys, csv
+rows = [sorted(csv.DictReader(open(d + "/sweep.csv")), key=lambda r: int(r["run"])) for d in sys.argv[1:]]
+assert len(rows[0]) == len(rows[1]) > 0, [len(r) for r in rows]
+for a, b in zip(*rows):
+    for k in a:
+        assert k == "wall_s" or a[k] == b[k], (a["run"], k, a[k], b[k])
+print(f"{len(rows[0])} rows agree")
+PY
+    then ok "sweep.csv: the same rows (wall time aside)"; else bad "sweep.csv differs between the two kinds of workers"; fi
+    same=0 differ=0
+    for d in "$work"/pool/runs/*/; do
+        n=$(basename "$d")
+        if cmp -s "$d/signals.csv" "$work/exec/runs/$n/signals.csv" &&
+           cmp -s <(cut -d' ' -f2- "$d/bus.log") <(cut -d' ' -f2- "$work/exec/runs/$n/bus.log"); then
+            same=$((same + 1))
+        else differ=$((differ + 1)); echo "differs: run $n"; fi
+    done
+    [[ $same -gt 0 && $differ == 0 ]] && ok "each run's signals.csv and bus.log payloads identical ($same runs)" || bad "$differ of $((same + differ)) runs differ"
+    ;;
+sweep-crash)
+    exe=$1 sw=$2
+    HILBENCH_TEST_SWEEP_WORKER_CRASH=/runs/0002/ "$exe" sweep "$sw" --workers 2 --out "$work/crash" --quiet >"$work/crash.txt" 2>&1
+    rc=$?
+    [[ $rc == 3 ]] && ok "sweep exit 3 (an infrastructure error)" || { bad "sweep exit $rc, want 3"; cat "$work/crash.txt"; }
+    grep -q "ended without an answer" "$work/crash.txt" && ok "the sweep names the lost worker: $(grep -m1 'ended without' "$work/crash.txt")" \
+        || bad "no message about the lost worker"
+    if "$py" - "$work/crash" <<'PY'
+import sys, csv, json
+out = sys.argv[1]
+rows = {int(r["run"]): r for r in csv.DictReader(open(out + "/sweep.csv"))}
+s = json.load(open(out + "/sweep_summary.json"))
+assert len(rows) == s["runs"], (len(rows), s["runs"])
+assert rows[2]["exit_code"] == "3" and rows[2]["verdict"] == "incomplete", rows[2]
+others = [r for i, r in rows.items() if i != 2]
+assert all(r["exit_code"] == "0" and r["verdict"] == "pass" for r in others), [(r["run"], r["exit_code"]) for r in others]
+assert s["infrastructure_errors"] == 1 and s["passed"] == s["runs"] - 1, s
+print(f"run 2: exit 3, incomplete; the other {len(others)} passed")
+PY
+    then ok "the crashed run is an infrastructure error, every other run ran and passed"; else bad "crash outcome"; fi
+    ;;
+sweep-signal)
+    exe=$1 sw=$2
+    out=$work/sig
+    "$exe" sweep "$sw" --workers 2 --out "$out" --quiet >"$work/sig.txt" 2>&1 &
+    pid=$!
+    # Both workers hold a run (its console.txt opens when it starts).
+    for _ in $(seq 600); do
+        [[ $(ls "$out"/runs/*/console.txt 2>/dev/null | wc -l) -ge 2 ]] && break
+        sleep 0.1
+    done
+    kill -TERM "$pid"
+    wait "$pid"
+    rc=$?
+    cat "$work/sig.txt"
+    [[ $rc == 1 ]] && ok "interrupted sweep exit 1" || bad "interrupted sweep exit $rc, want 1"
+    if "$py" - "$out" <<'PY'
+import sys, csv, json, glob
+out = sys.argv[1]
+s = json.load(open(out + "/sweep_summary.json"))
+assert s["verdict"] == "incomplete" and s["cause"] == "interrupted", s
+rows = list(csv.DictReader(open(out + "/sweep.csv")))
+assert len(rows) + s["not_run"] == s["runs"] and s["not_run"] >= 1, (len(rows), s)
+inflight = [r for r in rows if r["verdict"] == "incomplete"]
+assert inflight, "no run was in flight"
+for r in inflight:
+    d = json.load(open(f"{out}/runs/{int(r['run']):04d}/summary.json"))
+    assert r["exit_code"] == "1" and d["verdict"] == "incomplete" and d["cause"].startswith("interrupted"), (r, d["cause"])
+started = len(glob.glob(out + "/runs/*/console.txt"))
+assert started == len(rows), f"{started} runs started, {len(rows)} recorded"
+print(f"{len(inflight)} runs in flight marked incomplete, {s['not_run']} not started")
+PY
+    then ok "runs in flight ended incomplete and recorded; none started after the signal"; else bad "interrupted sweep outputs"; fi
+    sleep 0.2
+    left=$(pgrep -f "sweep-worker --for $out" | wc -l)
+    [[ $left == 0 ]] && ok "no worker left running" || bad "$left workers left running"
     ;;
 sweep-bad)
     exe=$1
@@ -631,7 +725,11 @@ for r in d["realtime"]:
     assert set(r["realtime_options"]) == {"sched_fifo", "mlockall", "cpu_affinity"}, r
 assert len(d["bus_load"]["rows"]) == 8 and d["bus_load"]["can_fd"]["frames_per_period"] == 2
 if iface == "virtual":
-    assert d["sweep_scaling"]["speedup"] > 0, d["sweep_scaling"]
+    sw = d["sweep_scaling"]
+    for k in ("speedup", "speedup_runs_phase", "speedup_process_per_run", "pool_over_process_per_run_1_worker",
+              "pool_over_process_per_run_2_workers"):
+        assert sw[k] > 0, (k, sw)
+    assert not any(k.startswith("exit_") for k in sw), sw
 print("perf.json complete: " + ", ".join(f"{r['rate']} ratio {r.get('ratio_loop_to_floor', 0):.2f}, in process {r['realtime_factor_inprocess']:.0f}x" for r in loops))
 PY
     then ok "hilbench perf on $iface: every section measured; perf.md has $(wc -l <"$work/perf/perf.md") lines"
