@@ -319,10 +319,17 @@ bool give(Worker& w, const RunSpec& r, int index, const SweepOptions& o, const s
     return false;
 }
 
+// A run a worker has ended, and its wait status; finished (its summary read,
+// its sweep.csv row written) after the worker has its next job.
+struct Ended {
+    int run;
+    int status;
+};
+
 // Reads what w has answered: each line ends its run. At EOF the worker has
 // ended: a run it held without answering crashed with it (exit 3), unless it
 // ended cleanly on a stop before starting the run (back to the queue).
-void read_answers(Worker& w, std::vector<RunSpec>& runs, std::deque<int>& queue, SweepCsv& csv, std::size_t& done) {
+void read_answers(Worker& w, const std::vector<RunSpec>& runs, std::deque<int>& queue, std::vector<Ended>& ended) {
     char buf[256];
     const ssize_t n = ::read(w.c.from_child, buf, sizeof buf);
     if (n < 0 && errno == EINTR) return;
@@ -331,7 +338,7 @@ void read_answers(Worker& w, std::vector<RunSpec>& runs, std::deque<int>& queue,
         for (std::size_t nl; (nl = w.answer.find('\n')) != std::string::npos; w.answer.erase(0, nl + 1)) {
             if (w.run < 0) continue;  // an answer without a job: cannot happen, but is not a run
             const int code = std::clamp(std::atoi(w.answer.substr(0, nl).c_str()), 0, 255);
-            finish(runs[static_cast<std::size_t>(w.run)], code << 8, csv, done);
+            ended.push_back({w.run, code << 8});
             w.run = -1;
         }
         return;
@@ -344,7 +351,7 @@ void read_answers(Worker& w, std::vector<RunSpec>& runs, std::deque<int>& queue,
         std::fprintf(stderr, "hilbench sweep: the worker running %s ended without an answer (%s %d)\n",
                      runs[static_cast<std::size_t>(w.run)].dir.c_str(), WIFSIGNALED(st) ? "signal" : "exit",
                      WIFSIGNALED(st) ? WTERMSIG(st) : WEXITSTATUS(st));
-        finish(runs[static_cast<std::size_t>(w.run)], WIFSIGNALED(st) ? st : 3 << 8, csv, done);
+        ended.push_back({w.run, WIFSIGNALED(st) ? st : 3 << 8});
     }
     w.run = -1;
 }
@@ -362,6 +369,7 @@ bool dispatch_pool(std::vector<Worker>& ws, std::vector<RunSpec>& runs, const Sw
     std::size_t done = 0;
     double next_progress = clock::monotonic_s() + 2;
     bool interrupted = false;
+    std::vector<Ended> ended;
     for (;;) {
         if (stop.load() && !interrupted) {
             interrupted = true;
@@ -383,6 +391,8 @@ bool dispatch_pool(std::vector<Worker>& ws, std::vector<RunSpec>& runs, const Sw
             }
             r.pid = w.c.pid;
         }
+        for (const Ended& e : ended) finish(runs[static_cast<std::size_t>(e.run)], e.status, csv, done);
+        ended.clear();
         std::vector<pollfd> fds;
         std::vector<Worker*> of;
         long running = 0;
@@ -400,7 +410,7 @@ bool dispatch_pool(std::vector<Worker>& ws, std::vector<RunSpec>& runs, const Sw
         // Until a worker answers or ends (or 0.5 s, for the progress line and a stop).
         if (::poll(fds.data(), fds.size(), 500) <= 0) continue;
         for (std::size_t k = 0; k < fds.size(); ++k) {
-            if (fds[k].revents != 0) read_answers(*of[k], runs, queue, csv, done);
+            if (fds[k].revents != 0) read_answers(*of[k], runs, queue, ended);
         }
     }
     ::sigaction(SIGPIPE, &old, nullptr);

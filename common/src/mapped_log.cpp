@@ -81,6 +81,10 @@ struct Keeper {
     bool running = false;
     int write_fd = -1;  // the bench's end of the keeper's pipe: closed when it dies; a byte wakes the keeper
     std::mutex mu;  // slot allocation (sweep workers open logs from several threads)
+    // Rings whose pages this process has made present (below): a pooled
+    // sweep worker opens two logs a run, and populating a present megabyte
+    // again still walks its page table (1.6 % of a 100-run sweep).
+    bool populated[kRings] = {};
 };
 
 Keeper& keeper() {
@@ -251,6 +255,7 @@ bool start_keeper() {
     ::close(fds[0]);
     k.slots = sh->slots;
     k.rings = sh->rings;
+    for (bool& p : k.populated) p = false;
     k.running = true;
     k.write_fd = fds[1];
     // A process forked from this one (and not exec'd) must not hold the pipe:
@@ -347,9 +352,9 @@ std::unique_ptr<Log> Log::create(const std::string& path, bool overwrite, std::s
                             // run's loop: a first store to each is otherwise
                             // a page fault there (costly on this machine kind,
                             // see kPopulate). Best effort.
-                            {
+                            if (!k.populated[j]) {
                                 const int saved = errno;
-                                (void)::madvise(r.data, kRingBytes, MADV_POPULATE_WRITE);
+                                k.populated[j] = ::madvise(r.data, kRingBytes, MADV_POPULATE_WRITE) == 0;
                                 errno = saved;
                             }
 #endif
