@@ -100,20 +100,38 @@ char* format_g9(char* p, char* end, double v) {
             break;
         }
     }
-    // %g's style f with 8 - x decimals, trailing zeros removed.
+    // %g's style f with 8 - x decimals, trailing zeros removed. q's nine
+    // digits are written two at a time with constant divisors (not q split
+    // at a variable power of ten, then trimmed a division at a time): the
+    // keeper formats about 40 000 of these per 10 s of flight.
+    const auto q32 = static_cast<std::uint32_t>(q);  // < 10^9
+    const std::uint32_t lead = q32 / 100000000u;
+    const std::uint32_t rest = q32 - lead * 100000000u;
+    const std::uint32_t hi = rest / 10000u, lo = rest % 10000u;
+    char d[9];
+    d[0] = static_cast<char>('0' + lead);
+    std::memcpy(d + 1, decimal::kPairs + 2 * (hi / 100u), 2);
+    std::memcpy(d + 3, decimal::kPairs + 2 * (hi % 100u), 2);
+    std::memcpy(d + 5, decimal::kPairs + 2 * (lo / 100u), 2);
+    std::memcpy(d + 7, decimal::kPairs + 2 * (lo % 100u), 2);
+    int n = 9;  // significant digits left once trailing zeros go
+    while (n > 1 && d[n - 1] == '0') --n;
     if (v < 0) *p++ = '-';
-    const int decimals = 8 - x;
-    std::uint64_t frac = q % kPow10[decimals];
-    const std::uint64_t whole = q / kPow10[decimals];
-    p = decimal::put(p, whole);
-    int kept = decimals;
-    while (kept > 0 && frac % 10 == 0) {
-        frac /= 10;
-        --kept;
-    }
-    if (kept > 0) {
+    if (x >= 0) {
+        const int whole = x + 1;  // the integer part: q's first x + 1 digits
+        std::memcpy(p, d, static_cast<std::size_t>(whole));
+        p += whole;
+        if (n > whole) {
+            *p++ = '.';
+            std::memcpy(p, d + whole, static_cast<std::size_t>(n - whole));
+            p += n - whole;
+        }
+    } else {
+        *p++ = '0';
         *p++ = '.';
-        p = decimal::put(p, frac, kept);
+        for (int z = 0; z < -x - 1; ++z) *p++ = '0';
+        std::memcpy(p, d, static_cast<std::size_t>(n));
+        p += n;
     }
     return p;
 }

@@ -74,6 +74,21 @@ TEST(ExactFormat, G9RoundsExactTiesToEvenAndCarriesIntoTheNextDecade) {
     }
 }
 
+// Short numbers (a flight log's 0.5, 12.25, 0.0006, 455.172): the
+// trailing zeros of the nine digits go, on both sides of the point.
+TEST(ExactFormat, G9MatchesToCharsOnShortNumbersInEveryDecade) {
+    int checked = 0;
+    for (int k = 1; k < 10000; ++k) {
+        for (int e = -8; e <= 9; ++e) {
+            const double v = k * std::pow(10.0, e);
+            ASSERT_EQ(ours_g9(v), ref_g9(v)) << "v = " << v;
+            ASSERT_EQ(ours_g9(-v), ref_g9(-v)) << "v = " << -v;
+            ++checked;
+        }
+    }
+    EXPECT_EQ(checked, 9999 * 18);
+}
+
 TEST(ExactFormat, SpecialValuesMatchToChars) {
     for (double v : {0.0, -0.0, std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
                      std::numeric_limits<double>::denorm_min(), std::numeric_limits<double>::max(), 1e300, -1e-300}) {
