@@ -252,6 +252,8 @@ std::string sweep_plot(const std::string& dir, const std::string& name, const nl
     const std::string dat = dir + "/plots/sweep_" + name + ".dat";
     const std::string png = dir + "/plots/sweep_" + name + ".png";
     bool any_sigma = false;
+    double x_lo = 0, x_hi = 0;
+    bool any_x = false;
     {
         std::ofstream d(dat);
         d << "# value mse_mean sigma min max runs\n";
@@ -259,6 +261,10 @@ std::string sweep_plot(const std::string& dir, const std::string& name, const nl
             const bool sd = r.contains("mse_attitude_deg2_sd") && r["mse_attitude_deg2_sd"].is_number();
             any_sigma = any_sigma || sd;
             if (!r["mse_attitude_deg2_mean"].is_number()) continue;
+            const double x = r["value"].get<double>();
+            x_lo = any_x ? std::min(x_lo, x) : x;
+            x_hi = any_x ? std::max(x_hi, x) : x;
+            any_x = true;
             d << r["value"].get<double>() << " " << r["mse_attitude_deg2_mean"].get<double>() << " "
               << (sd ? r["mse_attitude_deg2_sd"].get<double>() : 0.0) << " " << r["mse_attitude_deg2_min"].get<double>()
               << " " << r["mse_attitude_deg2_max"].get<double>() << " " << r["runs"].get<int>() << "\n";
@@ -269,8 +275,15 @@ std::string sweep_plot(const std::string& dir, const std::string& name, const nl
         std::ofstream g(gp);
         g << "set terminal pngcairo size 1000,500 noenhanced\nset output '" << png << "'\nset grid\nset key outside\n"
           << "set title 'attitude MSE against " << name << ": " << sweep << "'\nset xlabel '" << name
-          << "'\nset ylabel 'attitude MSE [deg^2]'\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n"
-          << "plot '" << dat << "' using 1:2:3 with yerrorlines lw 2 pt 7 lc '#0072B2' title '"
+          << "'\nset ylabel 'attitude MSE [deg^2]'\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n";
+        // A parameter swept over one value (a Monte Carlo sweep at one
+        // setting): gnuplot cannot size an empty x range and warns on the
+        // user's terminal, so the range is given.
+        if (any_x && x_lo == x_hi) {
+            const double pad = std::max(1.0, 0.1 * std::fabs(x_lo));
+            g << "set xrange [" << x_lo - pad << ":" << x_hi + pad << "]\n";
+        }
+        g << "plot '" << dat << "' using 1:2:3 with yerrorlines lw 2 pt 7 lc '#0072B2' title '"
           << (any_sigma ? "mean +- sigma over the runs at this value" : "one run per value (no sigma)") << "', '" << dat
           << "' using 1:4 with points pt 6 lc '#D55E00' title 'min', '" << dat
           << "' using 1:5 with points pt 4 lc '#D55E00' title 'max'\n";
