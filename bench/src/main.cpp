@@ -381,8 +381,8 @@ int worker_job(const std::vector<std::string>& fields) {
 // `hilbench sweep-worker`: runs jobs from stdin, one a line (the console
 // file, then the `run` arguments, tab-separated), and answers each with its
 // exit code on stdout, until stdin ends or a stop signal. A sweep starts one
-// per worker instead of a process per run (issue #16: the start-up of a
-// process per run kept a 2-worker sweep at 1.4x). An exception ends the
+// per worker instead of a process per run (issue #16: starting a process
+// was two thirds of a 10 s run's cost, docs/performance.md). An exception ends the
 // worker after it has answered, so that no run inherits a half-torn state;
 // a crash ends it without an answer, and the sweep records the run as an
 // infrastructure error and starts another worker.
