@@ -320,6 +320,11 @@ CLI::App* add_perf(CLI::App& app, PerfArgs& a) {
         ->check(CLI::Range(100, 1000000));
     perf->add_option("--source-dir", a.po.source_dir, "the hilbench checkout (for scenarios/perf)")->capture_default_str();
     perf->add_flag("--no-sweeps", a.no_sweeps, "skip the sweep-scaling measurement");
+    perf->add_option("--sweep-rounds", a.po.sweep_rounds,
+                     "interleaved rounds of the sweep measurement (pooled and a process per run, 1 and 2 workers); "
+                     "medians; a smoke test needs one")
+        ->check(CLI::Range(1, 99))
+        ->capture_default_str();
     perf->add_option("--rt-priority", a.po.rt_priority, "realtime runs under SCHED_FIFO at this priority")->check(CLI::Range(1, 99));
     perf->add_flag("--mlockall", a.po.mlock, "realtime runs with mlockall");
     perf->add_option("--cpu", a.po.cpu, "realtime runs pinned to this CPU")->check(CLI::Range(0, 1023));

@@ -291,14 +291,14 @@ json bus_load_json() {
 }
 
 // The 20-run sweep with 1 and 2 pooled workers and, beside them, with a
-// process per run (the path before 2026-12-17), three rounds interleaved;
-// each figure is the median of its three. Wall times are run_sweep's own,
+// process per run (the path before 2026-12-17), PerfOptions::sweep_rounds
+// rounds interleaved; each figure is the median of its rounds. Wall times are run_sweep's own,
 // from its start to its summary (prepare + runs + summary).
 json measure_sweeps(const PerfOptions& o, int& rc, const std::atomic<bool>& stop) {
     json sw = json::object();
     try {
         const Sweep s = load_sweep(o.source_dir + "/scenarios/sweeps/gust_seeds_20.yaml");
-        constexpr int kRounds = 3;
+        const int kRounds = std::max(1, o.sweep_rounds);
         std::map<std::string, std::vector<double>> wall, prepare, runs;
         for (int round = 0; round < kRounds && !stop.load(); ++round) {
             for (const bool pool : {true, false}) {

@@ -701,7 +701,7 @@ perf)
     # A smoke test of the mechanism: 250 periods per lockstep run are enough
     # to check that every section is measured (issue #16: CI time; in the VM
     # the scenarios' 2000 periods took a minute).
-    "$exe" perf --iface "$iface" --out "$work/perf" --realtime-s 1 --floor-periods 200 --lockstep-periods 250 \
+    "$exe" perf --iface "$iface" --out "$work/perf" --realtime-s 1 --floor-periods 200 --lockstep-periods 250 --sweep-rounds 1 \
         "${extra[@]}" >"$work/perf.txt" 2>&1
     rc=$?
     if [[ $rc == 0 ]] && "$py" - "$work/perf/perf.json" "$iface" <<'PY'
@@ -730,6 +730,7 @@ if iface == "virtual":
               "pool_over_process_per_run_2_workers"):
         assert sw[k] > 0, (k, sw)
     assert not any(k.startswith("exit_") for k in sw), sw
+    assert sw["rounds"] == 1, sw  # --sweep-rounds 1
 print("perf.json complete: " + ", ".join(f"{r['rate']} ratio {r.get('ratio_loop_to_floor', 0):.2f}, in process {r['realtime_factor_inprocess']:.0f}x" for r in loops))
 PY
     then ok "hilbench perf on $iface: every section measured; perf.md has $(wc -l <"$work/perf/perf.md") lines"

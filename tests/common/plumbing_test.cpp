@@ -1,5 +1,6 @@
 // Clocks, child processes, output folders and percentiles.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -75,6 +76,34 @@ TEST(Process, WaitAnyExitReturnsWhenTheFirstChildEnds) {
     std::system(("echo go > " + fifo).c_str());
     EXPECT_EQ(WEXITSTATUS(process::wait_for(held.pid)), 0);
     std::system(("rm -rf " + dir).c_str());
+}
+
+// The sweep's pooled workers: what the parent writes is the child's stdin,
+// what the child prints comes back; the child starts with SIGPIPE at its
+// default although the parent ignores it (a `hilbench run` in a worker
+// must see the signals a `hilbench run` of its own would); closing the
+// parent's end is the child's EOF.
+TEST(Process, SpawnPipedTalksBothWaysAndResetsSigpipe) {
+    struct sigaction ign {}, old {};
+    ign.sa_handler = SIG_IGN;
+    ASSERT_EQ(::sigaction(SIGPIPE, &ign, &old), 0);
+    // SigIgn's bit 12 is SIGPIPE (13); the child prints it, then echoes its stdin.
+    auto c = process::spawn_piped(
+        {"/bin/sh", "-c", "m=$(sed -n 's/^SigIgn:[[:space:]]*//p' /proc/self/status); echo $(( 0x$m >> 12 & 1 )); cat"});
+    ::sigaction(SIGPIPE, &old, nullptr);
+    ASSERT_GT(c.pid, 0);
+    ASSERT_GE(c.to_child, 0);
+    ASSERT_GE(c.from_child, 0);
+    const std::string line = "job\tone\n";
+    ASSERT_EQ(::write(c.to_child, line.data(), line.size()), static_cast<ssize_t>(line.size()));
+    ::close(c.to_child);  // EOF: cat ends, then the shell
+    std::string got;
+    char buf[256];
+    for (ssize_t n; (n = ::read(c.from_child, buf, sizeof buf)) > 0;) got.append(buf, static_cast<std::size_t>(n));
+    ::close(c.from_child);
+    EXPECT_EQ(got, "0\n" + line);
+    const int st = process::wait_for(c.pid);
+    EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0);
 }
 
 TEST(RunDir, HoldsRunAndCreate) {

@@ -26,6 +26,9 @@ struct PerfOptions {
     // 0 keeps the scenario's own length (2000 periods at either rate).
     int lockstep_periods = 0;
     bool sweeps = true;
+    // Interleaved rounds of the sweep measurement (each: pooled and a
+    // process per run, 1 and 2 workers); the figures are their medians.
+    int sweep_rounds = 3;
     int rt_priority = 0;
     bool mlock = false;
     int cpu = -1;
