@@ -41,7 +41,7 @@ struct RunSpec {
     std::string dir;
     std::vector<double> values;  // one per parameter
     long long seed = -1;         // Monte Carlo base seed, -1 without
-    pid_t pid = -1;
+    pid_t pid = -1;  // its `hilbench run` process (a process per run)
     std::string iface;
     int exit_code = -1;  // -1: not run
     std::optional<Summary> summary;
@@ -389,7 +389,6 @@ bool dispatch_pool(std::vector<Worker>& ws, std::vector<RunSpec>& runs, const Sw
                 std::fprintf(stderr, "hilbench sweep: cannot start %s sweep-worker\n", o.hilbench_exe.c_str());
                 finish(r, 3 << 8, csv, done);
             }
-            r.pid = w.c.pid;
         }
         for (const Ended& e : ended) finish(runs[static_cast<std::size_t>(e.run)], e.status, csv, done);
         ended.clear();
@@ -533,15 +532,14 @@ int aggregate(const Sweep& sw, const SweepOptions& o, const std::vector<RunSpec>
 }  // namespace
 
 void validate_sweep_runs(const Sweep& sw) {
-    const Scenario base = load_scenario(sw.scenario_path);
     char tmpl[] = "/tmp/hilbench-sweep-check.XXXXXX";
     const char* scratch = ::mkdtemp(tmpl);
     if (scratch == nullptr) throw config::ConfigError(sw.path, 0, 0, "", "cannot create a scratch folder to validate the runs");
     const RemoveOnExit cleanup({scratch});
-    for (const auto& p : plan(sw, base)) {
-        const std::string dir = std::string(scratch) + "/" + std::to_string(p.index);
-        if (!write_run_inputs(sw, base, p, dir)) throw config::ConfigError(sw.path, 0, 0, "", "cannot write scratch inputs");
-        check_run(sw, p, dir);
+    // The sweep's own preparation, into the scratch folder.
+    std::vector<RunSpec> runs;
+    if (const std::string err = prepare_runs(sw, scratch, runs); !err.empty()) {
+        throw config::ConfigError(sw.path, 0, 0, "", "cannot write scratch inputs: " + err);
     }
 }
 
