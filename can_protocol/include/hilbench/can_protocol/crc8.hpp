@@ -10,8 +10,6 @@ inline constexpr std::uint8_t kCrc8J1850Poly = 0x1D;
 inline constexpr std::uint8_t kCrc8J1850Init = 0xFF;
 inline constexpr std::uint8_t kCrc8J1850XorOut = 0xFF;
 
-// Continues a CRC over `len` bytes. `crc` is the running register value
-// (start from kCrc8J1850Init; apply kCrc8J1850XorOut once at the end).
 // One byte's eight polynomial steps, MSB first: what the table holds for
 // each byte value (crc8.cpp), and what constexpr code can use directly.
 constexpr std::uint8_t crc8_j1850_shift8(std::uint8_t c) {
@@ -21,6 +19,8 @@ constexpr std::uint8_t crc8_j1850_shift8(std::uint8_t c) {
     return c;
 }
 
+// Continues a CRC over `len` bytes. `crc` is the running register value
+// (start from kCrc8J1850Init; apply kCrc8J1850XorOut once at the end).
 std::uint8_t crc8_j1850_update(std::uint8_t crc, const std::uint8_t* data, std::size_t len) noexcept;
 
 // The complete AUTOSAR Crc_CalculateCRC8 over one buffer.
