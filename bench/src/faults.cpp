@@ -219,7 +219,7 @@ can::TransportStatus FaultInjector::read_bus(can::Frame& f, can::RxMeta& m, Lazy
     fell_due = false;
     // A frame already waiting on the bus (the in-process node's answers,
     // nearly always) is taken without a clock read.
-    if (rx_delayed_.empty() && tx_delayed_.empty() && inner_.frame_waiting()) {
+    if (nothing_delayed() && inner_.frame_waiting()) {
         return inner_.receive(f, m, std::chrono::microseconds(0));
     }
     const auto now = Clock::now();

@@ -35,7 +35,7 @@ public:
     // A frame to read at once: one queued here, or one on the bus while
     // nothing is held back (a fault may still drop or hold it).
     [[nodiscard]] bool frame_waiting() const override {
-        return !pending_.empty() || (rx_delayed_.empty() && tx_delayed_.empty() && !tx_held_ && inner_.frame_waiting());
+        return !pending_.empty() || (nothing_delayed() && !tx_held_ && inner_.frame_waiting());
     }
     // Frames of a foreign ID to flood the bus with this period.
     [[nodiscard]] int flood_frames() const;
@@ -65,6 +65,8 @@ public:
 
 private:
     using Clock = std::chrono::steady_clock;
+    // No frame held back with a due time, either way.
+    [[nodiscard]] bool nothing_delayed() const { return rx_delayed_.empty() && tx_delayed_.empty(); }
     // A receive's deadline, read from the clock only when first needed:
     // before the first wait that could block, or when a frame is held back.
     // Frames already waiting are taken before it is read, so it starts later

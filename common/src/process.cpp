@@ -15,6 +15,24 @@
 extern char** environ;
 
 namespace hilbench::process {
+namespace {
+
+// posix_spawn wants char*, not const char*: a copy of the arguments and the
+// null-terminated array that points into it (not copyable: the pointers
+// are into this object's strings).
+struct Argv {
+    explicit Argv(const std::vector<std::string>& args) : copy(args) {
+        ptrs.reserve(copy.size() + 1);
+        for (auto& a : copy) ptrs.push_back(a.data());
+        ptrs.push_back(nullptr);
+    }
+    Argv(const Argv&) = delete;
+    Argv& operator=(const Argv&) = delete;
+    std::vector<std::string> copy;
+    std::vector<char*> ptrs;
+};
+
+}  // namespace
 
 SpawnResult spawn(const std::vector<std::string>& args, const std::string& stdout_file) {
     SpawnResult r;
@@ -22,11 +40,7 @@ SpawnResult spawn(const std::vector<std::string>& args, const std::string& stdou
         r.error = EINVAL;
         return r;
     }
-    std::vector<std::string> copy = args;  // posix_spawn wants char*, not const char*
-    std::vector<char*> argv;
-    argv.reserve(copy.size() + 1);
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
+    Argv argv(args);
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_t* fap = nullptr;
     if (!stdout_file.empty()) {
@@ -35,7 +49,7 @@ SpawnResult spawn(const std::vector<std::string>& args, const std::string& stdou
         posix_spawn_file_actions_adddup2(&fa, 1, 2);
         fap = &fa;
     }
-    const int rc = posix_spawn(&r.pid, copy[0].c_str(), fap, nullptr, argv.data(), environ);
+    const int rc = posix_spawn(&r.pid, argv.ptrs[0], fap, nullptr, argv.ptrs.data(), environ);
     if (fap != nullptr) posix_spawn_file_actions_destroy(fap);
     if (rc != 0) {
         r.pid = -1;
@@ -61,11 +75,7 @@ PipedChild spawn_piped(const std::vector<std::string>& args) {
         ::close(in[1]);
         return c;
     }
-    std::vector<std::string> copy = args;
-    std::vector<char*> argv;
-    argv.reserve(copy.size() + 1);
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
+    Argv argv(args);
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     // dup2 clears close-on-exec on the copy; the originals close at exec.
@@ -80,7 +90,7 @@ PipedChild spawn_piped(const std::vector<std::string>& args) {
     sigaddset(&def, SIGPIPE);
     posix_spawnattr_setsigdefault(&at, &def);
     posix_spawnattr_setflags(&at, POSIX_SPAWN_SETSIGDEF);
-    const int rc = posix_spawn(&c.pid, copy[0].c_str(), &fa, &at, argv.data(), environ);
+    const int rc = posix_spawn(&c.pid, argv.ptrs[0], &fa, &at, argv.ptrs.data(), environ);
     posix_spawnattr_destroy(&at);
     posix_spawn_file_actions_destroy(&fa);
     ::close(in[0]);
