@@ -173,6 +173,9 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
             // summary's counts match it.
             report.record().frames_tx = loop.frames_tx();
             report.record().frames_rx = loop.frames_rx();
+            // The link's end state (controller state, error counters, full
+            // TX queue waits) is what explains such a failure: kept too.
+            link_finish(report.link(), *host, o, report.record());
             host->stop();
             return infra(loop.cause());
         }

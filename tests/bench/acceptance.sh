@@ -661,6 +661,11 @@ iface-down)
     else
         bad "$iface down mid-run: exit $rc, verdict '$verdict', cause '$cause'"; cat "$work/down.txt"
     fi
+    # The summary keeps the link's end state: taken when the bench stopped,
+    # while the interface was still down.
+    end_up=$(json "$out/summary.json" ".link.end.up" 2>/dev/null)
+    [[ $end_up == false ]] && ok "summary.json's link.end says $iface was down" \
+        || bad "link.end.up is '$end_up' after $iface went down (want false)"
     nothing_lost "$out" iface-down
     proof BenchInterfaceDown.detected "$iface"
     ;;
