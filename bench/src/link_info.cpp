@@ -30,6 +30,13 @@ json snapshot(const std::string& iface) {
     put(j, "bus_off", info->bus_off);
     put(j, "arbitration_lost", info->arbitration_lost);
     put(j, "restarts", info->restarts);
+    put(j, "tx_packets", info->tx_packets);
+    put(j, "rx_packets", info->rx_packets);
+    put(j, "tx_errors", info->tx_errors);
+    put(j, "rx_errors", info->rx_errors);
+    put(j, "tx_dropped", info->tx_dropped);
+    put(j, "rx_dropped", info->rx_dropped);
+    put(j, "rx_over_errors", info->rx_over_errors);
     return j;
 }
 

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstddef>
 #include <cstring>
 
 namespace hilbench::can {
@@ -180,6 +181,22 @@ bool read_link(const std::string& name, unsigned index, InterfaceInfo& info, std
                     case IFLA_MTU: attr_value(a, info.mtu); break;
                     case IFLA_TXQLEN: attr_value(a, info.tx_queue_len); break;
                     case IFLA_LINKINFO: parse_linkinfo(a, info); break;
+                    case IFLA_STATS64: {
+                        // The struct has grown over kernel versions: take
+                        // what the kernel sent, if it reaches the fields used.
+                        rtnl_link_stats64 st{};
+                        if (a.len >= offsetof(rtnl_link_stats64, rx_over_errors) + sizeof st.rx_over_errors) {
+                            std::memcpy(&st, a.data, a.len < sizeof st ? a.len : sizeof st);
+                            info.tx_packets = st.tx_packets;
+                            info.rx_packets = st.rx_packets;
+                            info.tx_errors = st.tx_errors;
+                            info.rx_errors = st.rx_errors;
+                            info.tx_dropped = st.tx_dropped;
+                            info.rx_dropped = st.rx_dropped;
+                            info.rx_over_errors = st.rx_over_errors;
+                        }
+                        break;
+                    }
                     default: break;
                 }
             });

@@ -1,4 +1,5 @@
 #include "hilbench/can_protocol/socketcan.hpp"
+#include "hilbench/can_protocol/interface_info.hpp"
 
 #include <linux/can.h>
 #include <linux/can/error.h>
@@ -16,6 +17,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <optional>
 
 namespace hilbench::can {
 
@@ -248,6 +250,34 @@ std::unique_ptr<SocketCan> SocketCan::open(const SocketCanOptions& o, TransportS
     return sock;
 }
 
+namespace {
+
+// What the driver did while the bench's TX queue stayed full, for the send
+// timeout's message: whether it completed frames at all (a stalled
+// controller or a bus where nobody acknowledges completes none), and the
+// controller's state and error counters.
+std::string full_queue_diagnosis(const std::string& iface, std::optional<std::uint64_t> tx_packets_before,
+                                 std::int64_t before_ns, std::int64_t now_ns) {
+    std::string err;
+    const auto info = query_interface(iface, err);
+    if (!info) return "interface state unreadable: " + err;
+    std::string d;
+    if (tx_packets_before && info->tx_packets) {
+        d = "the driver completed " + std::to_string(*info->tx_packets - *tx_packets_before) + " frames in the last " +
+            std::to_string((now_ns - before_ns) / 1'000'000) + " ms";
+    }
+    if (info->state) {
+        d += (d.empty() ? "" : "; ") + ("controller " + *info->state);
+        if (info->tx_error_counter && info->rx_error_counter) {
+            d += ", error counters tx " + std::to_string(*info->tx_error_counter) + " rx " +
+                 std::to_string(*info->rx_error_counter);
+        }
+    }
+    return d.empty() ? "interface " + std::string(info->up ? "up" : "down") : d;
+}
+
+}  // namespace
+
 TransportStatus SocketCan::send(const Frame& f) {
     const bool fd_frame = f.fd || f.len > kClassicMaxLen;
     if (f.len > (fd_frame ? kFdMaxLen : kClassicMaxLen) || (fd_frame && !fd_enabled_) ||
@@ -264,6 +294,8 @@ TransportStatus SocketCan::send(const Frame& f) {
     std::memcpy(out.data, f.data.data(), f.len);
     const std::size_t size = fd_frame ? CANFD_MTU : CAN_MTU;
     std::int64_t waited_since_ns = -1;
+    std::int64_t probed_ns = -1;  // when the driver's TX count was read during a long wait
+    std::optional<std::uint64_t> tx_packets_probed;
     for (;;) {
         const ssize_t n = ::write(fd_, &out, size);
         if (n == static_cast<ssize_t>(size)) {
@@ -283,14 +315,27 @@ TransportStatus SocketCan::send(const Frame& f) {
                 waited_since_ns = now;
                 ++tx_.frames_delayed;
             }
-            if (now - waited_since_ns <= tx_full_timeout_.count() * 1000) {
+            const std::int64_t timeout_ns = tx_full_timeout_.count() * 1000;
+            if (now - waited_since_ns <= timeout_ns) {
+                if (probed_ns < 0 && 8 * (now - waited_since_ns) >= timeout_ns) {
+                    // An eighth of the timeout is already far longer than a
+                    // queue takes to drain at 1 Mbit/s (10 frames, 1.3 ms):
+                    // note the driver's progress once, so that a timeout can
+                    // say what it did meanwhile (one netlink query).
+                    std::string ignored;
+                    if (const auto info = query_interface(name_, ignored)) tx_packets_probed = info->tx_packets;
+                    probed_ns = monotonic_ns();
+                }
                 ++tx_.full_waits;
                 const timespec pause{0, static_cast<long>(tx_full_backoff_.count() * 1000)};
                 nanosleep(&pause, nullptr);
                 continue;
             }
+            const int full_errno = errno;
             ++tx_.frames_refused;
-            return fail("write (TX queue still full after the send timeout)", errno);
+            const TransportStatus st = fail("write (TX queue still full after the send timeout)", full_errno);
+            last_error_ += " (" + full_queue_diagnosis(name_, tx_packets_probed, probed_ns, now) + ")";
+            return st;
         }
         if (n < 0) {
             return fail("write", errno);

@@ -33,6 +33,17 @@ std::unique_ptr<SocketCan> open_on(const std::string& iface) {
     return s;
 }
 
+// One counter of /sys/class/net/IFACE/statistics; 0 when unreadable.
+std::uint64_t sysfs_stat(const char* iface, const char* stat) {
+    const std::string path = std::string("/sys/class/net/") + iface + "/statistics/" + stat;
+    unsigned long long v = 0;
+    if (std::FILE* f = std::fopen(path.c_str(), "r")) {
+        if (std::fscanf(f, "%llu", &v) != 1) v = 0;
+        std::fclose(f);
+    }
+    return v;
+}
+
 }  // namespace
 
 TEST(Sja1000, InterfaceInfoNamesTheDriverAndTheControllerState) {
@@ -53,6 +64,9 @@ TEST(Sja1000, InterfaceInfoNamesTheDriverAndTheControllerState) {
     EXPECT_EQ(*info->restart_ms, 100u);
     EXPECT_TRUE(info->tx_error_counter.has_value() && info->rx_error_counter.has_value());
     EXPECT_TRUE(info->bus_off.has_value());
+    // The netdev's traffic counters, as /sys/class/net/can0/statistics has them.
+    ASSERT_TRUE(info->tx_packets && info->rx_packets && info->rx_over_errors && info->tx_dropped);
+    EXPECT_EQ(*info->rx_over_errors, sysfs_stat("can0", "rx_over_errors"));
     // vcan, for contrast: no controller state, and its own kind.
     const auto v = hilbench::can::query_interface("vcan0", err);
     ASSERT_TRUE(v.has_value()) << err;
@@ -76,12 +90,7 @@ struct FloodResult {
 std::uint64_t rx_losses_reported(const char* iface) {
     std::uint64_t sum = 0;
     for (const char* stat : {"rx_over_errors", "rx_fifo_errors", "rx_dropped", "rx_missed_errors"}) {
-        const std::string path = std::string("/sys/class/net/") + iface + "/statistics/" + stat;
-        if (std::FILE* f = std::fopen(path.c_str(), "r")) {
-            unsigned long long v = 0;
-            if (std::fscanf(f, "%llu", &v) == 1) sum += v;
-            std::fclose(f);
-        }
+        sum += sysfs_stat(iface, stat);
     }
     return sum;
 }
@@ -188,4 +197,40 @@ TEST(Sja1000, AFullQueueIsWaitedOutAndTheSenderLosesNothing) {
     std::printf("300 frames through netem (limit 10, 20 ms): %llu met a full queue, %llu waits, longest %lld us\n",
                 static_cast<unsigned long long>(t.frames_delayed), static_cast<unsigned long long>(t.full_waits),
                 static_cast<long long>(t.max_wait_us));
+}
+
+TEST(Sja1000, ASendTimeoutSaysWhatTheDriverDidMeanwhile) {
+    HILBENCH_REQUIRE_CAN_INTERFACE("can0");
+    // netem holding every frame 2 s with room for 10: the driver completes
+    // nothing for 2 s, so the 11th frame meets a full queue and the 100 ms
+    // send timeout, as on a bus where nobody acknowledges or a stalled
+    // controller. The error must say so: no frame completed meanwhile.
+    Qdisc q("netem delay 2s limit 10");
+    ASSERT_TRUE(q.ok) << "tc qdisc replace dev can0 root netem failed (needs CAP_NET_ADMIN and sch_netem)";
+    SocketCanOptions o;
+    o.interface_name = "can0";
+    o.filters = {{0x300, 0x7F0}};
+    o.tx_full_timeout = 100ms;
+    TransportStatus st{};
+    std::string err;
+    auto tx = SocketCan::open(o, st, err);
+    ASSERT_TRUE(tx) << err;
+    TransportStatus last = TransportStatus::kOk;
+    int sent = 0;
+    for (; sent < 20; ++sent) {
+        Frame f;
+        f.id = 0x302;
+        f.len = 1;
+        f.data[0] = static_cast<std::uint8_t>(sent);
+        last = tx->send(f);
+        if (last != TransportStatus::kOk) break;
+    }
+    ASSERT_NE(last, TransportStatus::kOk) << "20 frames went into a queue of 10 held for 2 s";
+    EXPECT_GE(sent, 10);
+    EXPECT_EQ(tx->tx_stats().frames_refused, 1u);
+    const std::string& e = tx->last_error();
+    EXPECT_NE(e.find("TX queue still full after the send timeout"), std::string::npos) << e;
+    EXPECT_NE(e.find("the driver completed 0 frames in the last"), std::string::npos) << e;
+    EXPECT_NE(e.find("controller error-active, error counters tx 0 rx 0"), std::string::npos) << e;
+    std::printf("after %d frames: %s\n", sent, e.c_str());
 }

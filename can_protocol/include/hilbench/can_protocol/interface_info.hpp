@@ -27,6 +27,11 @@ struct InterfaceInfo {
     std::optional<std::uint16_t> tx_error_counter, rx_error_counter;
     // struct can_device_stats, since the interface was created.
     std::optional<std::uint32_t> bus_errors, error_warning, error_passive, bus_off, arbitration_lost, restarts;
+    // The netdev's traffic counters (IFLA_STATS64), every interface kind:
+    // frames the driver completed and received, and what it lost (an RX
+    // overrun of the controller's FIFO is rx_over_errors).
+    std::optional<std::uint64_t> tx_packets, rx_packets, tx_errors, rx_errors, tx_dropped, rx_dropped,
+        rx_over_errors;
 };
 
 // Reads the interface's description. Returns nullopt and sets `error` (the
