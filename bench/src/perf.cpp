@@ -2,6 +2,7 @@
 // typed summary (summary.hpp) or from the floor's own timing.
 #include "hilbench/bench/perf.hpp"
 
+#include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/utsname.h>
@@ -14,6 +15,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 #include <vector>
 
@@ -290,10 +292,82 @@ json bus_load_json() {
                         {"max_loop_hz_at_70pct", 0.7 / fd_period_s}}}};
 }
 
+// Holds this thread, and so every process it starts (the sweep's workers
+// and their log keepers inherit it), to one CPU for its lifetime; a no-op
+// where the affinity cannot be read or set.
+class OneCpu {
+public:
+    OneCpu() {
+        held_ = sched_getaffinity(0, sizeof before_, &before_) == 0;
+        if (!held_) return;
+        cpu_set_t one;
+        CPU_ZERO(&one);
+        for (std::size_t c = 0; c < CPU_SETSIZE; ++c) {
+            if (CPU_ISSET(c, &before_)) {
+                CPU_SET(c, &one);
+                break;
+            }
+        }
+        held_ = sched_setaffinity(0, sizeof one, &one) == 0;
+    }
+    ~OneCpu() {
+        if (held_) (void)sched_setaffinity(0, sizeof before_, &before_);
+    }
+    OneCpu(const OneCpu&) = delete;
+    OneCpu& operator=(const OneCpu&) = delete;
+    [[nodiscard]] bool held() const { return held_; }
+
+private:
+    cpu_set_t before_{};
+    bool held_ = false;
+};
+
 // The 20-run sweep with 1 and 2 pooled workers and, beside them, with a
-// process per run (the path before 2026-12-17), PerfOptions::sweep_rounds
-// rounds interleaved; each figure is the median of its rounds. Wall times are run_sweep's own,
-// from its start to its summary (prepare + runs + summary).
+// process per run (the path before 2026-12-17), and with 1 pooled worker
+// held to one CPU (the sweep, its worker and the worker's log keeper: the
+// pool's scaling per CPU, since a free worker's keeper takes a share of the
+// second CPU); PerfOptions::sweep_rounds rounds interleaved, each figure the
+// median of its rounds. Wall times are run_sweep's own, from its start to
+// its summary (prepare + runs + summary).
+struct SweepKind {
+    bool pool;
+    int workers;
+    bool one_cpu;  // the sweep and every process it starts held to one CPU
+    [[nodiscard]] std::string key() const {
+        return std::string(pool ? "" : "process_per_run_") + std::to_string(workers) + "_workers" +
+               (one_cpu ? "_one_cpu" : "");
+    }
+};
+
+// One sweep of the measurement; its sweep_summary.json, or a discarded
+// json when it left none (sw then says why).
+json one_sweep(const Sweep& s, const PerfOptions& o, const SweepKind& k, int round, json& sw,
+               const std::atomic<bool>& stop) {
+    const std::string key = k.key();
+    std::fprintf(stderr, "[perf] sweep of 20 runs, %d worker(s), %s%s, round %d of %d\n", k.workers,
+                 k.pool ? "pooled" : "a process per run", k.one_cpu ? ", held to one CPU" : "", round + 1,
+                 std::max(1, o.sweep_rounds));
+    std::optional<OneCpu> one;
+    if (k.one_cpu) {
+        one.emplace();
+        if (!one->held()) {
+            sw["one_cpu_error"] = "sched_setaffinity refused";
+            return json(json::value_t::discarded);
+        }
+    }
+    SweepOptions so;
+    so.out_dir = o.out_dir + "/sweep_" + key + "_" + std::to_string(round);
+    so.workers = k.workers;
+    so.ifaces = {"virtual"};
+    so.hilbench_exe = o.self_exe;
+    so.pool = k.pool;
+    so.progress = false;
+    const int src = run_sweep(s, so, stop);
+    if (src != 0) sw["exit_" + key] = src;
+    std::ifstream f(so.out_dir + "/sweep_summary.json");
+    return json::parse(f, nullptr, false);
+}
+
 json measure_sweeps(const PerfOptions& o, int& rc, const std::atomic<bool>& stop) {
     json sw = json::object();
     try {
@@ -301,27 +375,13 @@ json measure_sweeps(const PerfOptions& o, int& rc, const std::atomic<bool>& stop
         const int kRounds = std::max(1, o.sweep_rounds);
         std::map<std::string, std::vector<double>> wall, prepare, runs;
         for (int round = 0; round < kRounds && !stop.load(); ++round) {
-            for (const bool pool : {true, false}) {
-                for (int w : {1, 2}) {
-                    const std::string key = std::string(pool ? "" : "process_per_run_") + std::to_string(w) + "_workers";
-                    std::fprintf(stderr, "[perf] sweep of 20 runs, %d worker(s), %s, round %d of %d\n", w,
-                                 pool ? "pooled" : "a process per run", round + 1, kRounds);
-                    SweepOptions so;
-                    so.out_dir = o.out_dir + "/sweep_" + key + "_" + std::to_string(round);
-                    so.workers = w;
-                    so.ifaces = {"virtual"};
-                    so.hilbench_exe = o.self_exe;
-                    so.pool = pool;
-                    so.progress = false;
-                    const int src = run_sweep(s, so, stop);
-                    if (src != 0) sw["exit_" + key] = src;
-                    std::ifstream f(so.out_dir + "/sweep_summary.json");
-                    const json j = json::parse(f, nullptr, false);
-                    if (j.is_discarded() || !j.contains("phases")) continue;
-                    wall[key].push_back(j["wall_s"].get<double>());
-                    prepare[key].push_back(j["phases"]["prepare_s"].get<double>());
-                    runs[key].push_back(j["phases"]["runs_s"].get<double>());
-                }
+            for (const SweepKind k : {SweepKind{true, 1, false}, SweepKind{true, 2, false}, SweepKind{false, 1, false},
+                                      SweepKind{false, 2, false}, SweepKind{true, 1, true}}) {
+                const json j = one_sweep(s, o, k, round, sw, stop);
+                if (j.is_discarded() || !j.contains("phases")) continue;
+                wall[k.key()].push_back(j["wall_s"].get<double>());
+                prepare[k.key()].push_back(j["phases"]["prepare_s"].get<double>());
+                runs[k.key()].push_back(j["phases"]["runs_s"].get<double>());
             }
         }
         const auto median = [](std::vector<double> v) {
@@ -342,6 +402,9 @@ json measure_sweeps(const PerfOptions& o, int& rc, const std::atomic<bool>& stop
         sw["speedup_process_per_run"] = ratio("wall_s_process_per_run_1_workers", "wall_s_process_per_run_2_workers");
         sw["pool_over_process_per_run_1_worker"] = ratio("wall_s_process_per_run_1_workers", "wall_s_1_workers");
         sw["pool_over_process_per_run_2_workers"] = ratio("wall_s_process_per_run_2_workers", "wall_s_2_workers");
+        // From one CPU to two: the pool's scaling per CPU (target 0.85 x 2).
+        sw["speedup_per_cpu"] = ratio("wall_s_1_workers_one_cpu", "wall_s_2_workers");
+        sw["speedup_per_cpu_runs_phase"] = ratio("runs_s_1_workers_one_cpu", "runs_s_2_workers");
     } catch (const config::ConfigError& e) {
         sw["error"] = e.what();
         rc = 2;
@@ -453,7 +516,9 @@ std::string perf_markdown(const json& res, const std::string& iface) {
               fmt(s["wall_s_process_per_run_1_workers"], 3) + " s and " + fmt(s["wall_s_process_per_run_2_workers"], 3) +
               " s (" + fmt(s["speedup_process_per_run"], 2) + "x); the pool is " +
               fmt(s["pool_over_process_per_run_1_worker"], 2) + "x and " + fmt(s["pool_over_process_per_run_2_workers"], 2) +
-              "x faster.\n";
+              "x faster. One pooled worker with the sweep held to one CPU: " + fmt(s["wall_s_1_workers_one_cpu"], 3) +
+              " s, so from one CPU to two the pool gives " + fmt(s["speedup_per_cpu"], 2) + "x (the runs alone " +
+              fmt(s["speedup_per_cpu_runs_phase"], 2) + "x).\n";
     }
     return md;
 }

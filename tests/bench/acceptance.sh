@@ -732,7 +732,7 @@ assert len(d["bus_load"]["rows"]) == 8 and d["bus_load"]["can_fd"]["frames_per_p
 if iface == "virtual":
     sw = d["sweep_scaling"]
     for k in ("speedup", "speedup_runs_phase", "speedup_process_per_run", "pool_over_process_per_run_1_worker",
-              "pool_over_process_per_run_2_workers"):
+              "pool_over_process_per_run_2_workers", "speedup_per_cpu", "speedup_per_cpu_runs_phase"):
         assert sw[k] > 0, (k, sw)
     assert not any(k.startswith("exit_") for k in sw), sw
     assert sw["rounds"] == 1, sw  # --sweep-rounds 1
