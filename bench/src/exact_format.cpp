@@ -57,6 +57,59 @@ bool scaled_round(double a, int k, std::uint64_t& q) {
     return true;
 }
 
+// 10^k, exact, for k <= 38.
+constexpr u128 pow10_wide(int k) {
+    u128 p = 1;
+    for (int i = 0; i < k; ++i) p *= 10;
+    return p;
+}
+
+// scaled_round for the small numbers of %g's exponent form (1e-22 <= a <
+// 1e-4: 10^k up to 10^30, beyond 64 bits): the product m * 10^k, up to 2^153,
+// is kept as hi * 2^64 + lo, and a's binary exponent puts the point at
+// 2^shift with 64 <= shift <= 127, so the remainder fits in 128 bits. False
+// outside that.
+bool scaled_round_wide(double a, int k, std::uint64_t& q) {
+    std::uint64_t bits;
+    std::memcpy(&bits, &a, sizeof bits);
+    const int biased = static_cast<int>((bits >> 52) & 0x7FF);
+    if (biased == 0 || biased == 0x7FF || k < 0 || k > 30) return false;
+    const int shift = 1075 - biased;  // a = m * 2^-shift
+    if (shift < 64 || shift > 127) return false;
+    const std::uint64_t m = (bits & ((1ull << 52) - 1)) | (1ull << 52);
+    const u128 p = pow10_wide(k);
+    const u128 low = static_cast<u128>(m) * static_cast<std::uint64_t>(p);                // < 2^117
+    const u128 hi = static_cast<u128>(m) * static_cast<std::uint64_t>(p >> 64) + (low >> 64);  // < 2^90
+    const auto lo = static_cast<std::uint64_t>(low);
+    const int up = shift - 64;  // the point's place in hi
+    u128 whole = hi >> up;
+    const u128 rest = ((hi & ((static_cast<u128>(1) << up) - 1)) << 64) | lo;  // < 2^shift
+    const u128 half = static_cast<u128>(1) << (shift - 1);
+    if (rest > half || (rest == half && (whole & 1) != 0)) ++whole;
+    if (whole > static_cast<u128>(UINT64_MAX)) return false;
+    q = static_cast<std::uint64_t>(whole);
+    return true;
+}
+
+// q's nine digits (10^8 <= q < 10^9) written two at a time with constant
+// divisors (not q split at a variable power of ten, then trimmed a division
+// at a time): the keeper formats about 40 000 of these per 10 s of flight.
+// Returns how many are significant once trailing zeros go.
+[[gnu::always_inline]] inline int nine_digits(std::uint64_t q, char* d) {
+    const auto q32 = static_cast<std::uint32_t>(q);
+    const std::uint32_t lead = q32 / 100000000u;
+    const std::uint32_t rest = q32 - lead * 100000000u;
+    const std::uint32_t hi = rest / 10000u, lo = rest % 10000u;
+    d[0] = static_cast<char>('0' + lead);
+    std::memcpy(d + 1, decimal::kPairs + 2 * (hi / 100u), 2);
+    std::memcpy(d + 3, decimal::kPairs + 2 * (hi % 100u), 2);
+    std::memcpy(d + 5, decimal::kPairs + 2 * (lo / 100u), 2);
+    std::memcpy(d + 7, decimal::kPairs + 2 * (lo % 100u), 2);
+    int n = 9;
+    while (n > 1 && d[n - 1] == '0') --n;
+    return n;
+}
+
 // floor(log10(a)) or one less, from a's binary exponent alone (1233 / 4096
 // is log10(2) to 4 digits): format_g9 corrects the guess from the digits.
 int decimal_exponent_guess(double a) {
@@ -74,6 +127,38 @@ char* fallback(char* p, char* end, double v, std::chars_format format, int preci
     return r.ec == std::errc{} ? r.ptr : end;
 }
 
+// %.9g's exponent form for 1e-22 <= a < 1e-4 ("d.dddddddde-XX", trailing
+// zeros removed): a tenth of a 1 kHz log's numbers, which std::to_chars
+// took at about 600 instructions each. nullptr when a value rounds out of
+// the form (up to 1e-4) or scaled_round_wide cannot take it.
+char* small_g9(char* p, double v, double a) {
+    int x = std::clamp(decimal_exponent_guess(a), -22, -5);
+    std::uint64_t q = 0;
+    for (int tries = 0;; ++tries) {
+        if (tries == 3 || x < -22 || x > -5 || !scaled_round_wide(a, 8 - x, q)) return nullptr;
+        if (q >= kPow10[9]) {
+            ++x;
+        } else if (q < kPow10[8]) {
+            --x;
+        } else {
+            break;
+        }
+    }
+    char d[9];
+    const int n = nine_digits(q, d);
+    if (v < 0) *p++ = '-';
+    *p++ = d[0];
+    if (n > 1) {
+        *p++ = '.';
+        std::memcpy(p, d + 1, static_cast<std::size_t>(n - 1));
+        p += n - 1;
+    }
+    *p++ = 'e';
+    *p++ = '-';
+    std::memcpy(p, decimal::kPairs + 2 * (-x), 2);  // 5 <= -x <= 22: always two digits
+    return p + 2;
+}
+
 }  // namespace
 
 char* format_g9(char* p, char* end, double v) {
@@ -84,6 +169,9 @@ char* format_g9(char* p, char* end, double v) {
         if (std::signbit(v)) *p++ = '-';
         *p++ = '0';
         return p;
+    }
+    if (a >= 1e-22 && a < 1e-4 && end - p >= kFastRoom) {
+        if (char* e = small_g9(p, v, a)) return e;
     }
     if (!(a >= 1e-4 && a < 1e9) || end - p < kFastRoom) return fallback(p, end, v, std::chars_format::general, 9);
     // X = floor(log10(a)) of the value rounded to 9 digits: guessed from
@@ -100,22 +188,9 @@ char* format_g9(char* p, char* end, double v) {
             break;
         }
     }
-    // %g's style f with 8 - x decimals, trailing zeros removed. q's nine
-    // digits are written two at a time with constant divisors (not q split
-    // at a variable power of ten, then trimmed a division at a time): the
-    // keeper formats about 40 000 of these per 10 s of flight.
-    const auto q32 = static_cast<std::uint32_t>(q);  // < 10^9
-    const std::uint32_t lead = q32 / 100000000u;
-    const std::uint32_t rest = q32 - lead * 100000000u;
-    const std::uint32_t hi = rest / 10000u, lo = rest % 10000u;
+    // %g's style f with 8 - x decimals, trailing zeros removed.
     char d[9];
-    d[0] = static_cast<char>('0' + lead);
-    std::memcpy(d + 1, decimal::kPairs + 2 * (hi / 100u), 2);
-    std::memcpy(d + 3, decimal::kPairs + 2 * (hi % 100u), 2);
-    std::memcpy(d + 5, decimal::kPairs + 2 * (lo / 100u), 2);
-    std::memcpy(d + 7, decimal::kPairs + 2 * (lo % 100u), 2);
-    int n = 9;  // significant digits left once trailing zeros go
-    while (n > 1 && d[n - 1] == '0') --n;
+    const int n = nine_digits(q, d);  // significant digits left once trailing zeros go
     if (v < 0) *p++ = '-';
     if (x >= 0) {
         const int whole = x + 1;  // the integer part: q's first x + 1 digits

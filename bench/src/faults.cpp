@@ -167,6 +167,7 @@ bool FaultInjector::still_decodes(const can::Frame& f) {
 }
 
 can::TransportStatus FaultInjector::send(const can::Frame& in) {
+    if (pass_through()) return inner_.send(in);
     if (const auto st = release_due_tx(); st != can::TransportStatus::kOk) return st;
     can::Frame f = in;
     const std::uint64_t corrupted_before = corrupted;
@@ -240,6 +241,7 @@ can::TransportStatus FaultInjector::read_bus(can::Frame& f, can::RxMeta& m, Lazy
 }
 
 can::TransportStatus FaultInjector::receive(can::Frame& f, can::RxMeta& m, std::chrono::microseconds timeout) {
+    if (pass_through()) return inner_.receive(f, m, timeout);
     // The period's frames to the controller are all sent: a held one goes now.
     if (tx_held_) {
         const can::Frame held = *tx_held_;

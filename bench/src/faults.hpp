@@ -27,7 +27,11 @@ namespace hilbench::bench {
 class FaultInjector final : public can::Transport {
 public:
     FaultInjector(can::Transport& inner, const std::vector<CanFault>& faults);
-    void set_time(double t_s) { t_s_ = t_s; }
+    // Also decides, once a period, whether any fault can touch a frame now.
+    void set_time(double t_s) {
+        t_s_ = t_s;
+        none_active_ = !any_active();
+    }
     can::TransportStatus send(const can::Frame& f) override;
     can::TransportStatus receive(can::Frame& f, can::RxMeta& m, std::chrono::microseconds timeout) override;
     [[nodiscard]] const std::string& last_error() const override { return inner_.last_error(); }
@@ -67,6 +71,15 @@ private:
     using Clock = std::chrono::steady_clock;
     // No frame held back with a due time, either way.
     [[nodiscard]] bool nothing_delayed() const { return rx_delayed_.empty() && tx_delayed_.empty(); }
+    // No fault active now and nothing held, delayed or queued here: a frame
+    // either way passes untouched, so it goes straight through. This is the
+    // general path's outcome, without its copies and bookkeeping (1 kHz:
+    // about 1 400 instructions a period, docs/performance.md); a fault's
+    // generator advances only for frames it sees while active, so the draws
+    // are the same.
+    [[nodiscard]] bool pass_through() const {
+        return none_active_ && nothing_delayed() && !tx_held_ && !rx_held_ && pending_.empty();
+    }
     // A receive's deadline, read from the clock only when first needed:
     // before the first wait that could block, or when a frame is held back.
     // Frames already waiting are taken before it is read, so it starts later
@@ -104,6 +117,7 @@ private:
     can::Transport& inner_;
     std::vector<Active> faults_;
     double t_s_ = 0;
+    bool none_active_ = false;  // set_time's finding; false until it is first called
     std::deque<std::pair<can::Frame, can::RxMeta>> pending_;  // ready for the bench: duplicates, passed-over frames
     std::deque<Timed> tx_delayed_, rx_delayed_;
     std::optional<can::Frame> tx_held_;

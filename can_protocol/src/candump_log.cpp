@@ -4,8 +4,10 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <type_traits>
@@ -18,6 +20,16 @@ namespace hilbench::can {
 namespace {
 
 constexpr char kHex[] = "0123456789ABCDEF";
+// Each byte's two hex digits, for a frame's data: a copy a byte, not two
+// lookups and shifts.
+constexpr std::array<char, 512> kHexPairs = [] {
+    std::array<char, 512> t{};
+    for (std::size_t b = 0; b < 256; ++b) {
+        t[2 * b] = kHex[b >> 4];
+        t[2 * b + 1] = kHex[b & 0xF];
+    }
+    return t;
+}();
 
 int hex_value(char c) {
     if (c >= '0' && c <= '9') return c - '0';
@@ -51,9 +63,15 @@ std::size_t format_line(std::int64_t timestamp_us, const char* name, std::size_t
         k = static_cast<std::size_t>(decimal::put(out + k, v, width) - out);
     };
     out[k++] = '(';
-    digits(static_cast<std::uint64_t>(us / 1'000'000), 10);
+    const auto seconds = static_cast<std::uint64_t>(us / 1'000'000);
+    if (seconds <= UINT32_MAX) {
+        // Until the year 2106: 32-bit divisions, cheaper than 64-bit ones.
+        k = static_cast<std::size_t>(decimal::put_fixed(out + k, static_cast<std::uint32_t>(seconds), 10) - out);
+    } else {
+        digits(seconds, 10);
+    }
     out[k++] = '.';
-    digits(static_cast<std::uint64_t>(us % 1'000'000), 6);
+    k = static_cast<std::size_t>(decimal::put_fixed(out + k, static_cast<std::uint32_t>(us % 1'000'000), 6) - out);
     out[k++] = ')';
     out[k++] = ' ';
     std::memcpy(out + k, name, name_len);
@@ -63,15 +81,29 @@ std::size_t format_line(std::int64_t timestamp_us, const char* name, std::size_t
     const std::uint32_t id = error_frame ? ((frame.id & 0x1FFFFFFFu) | kCanErrFlag)
                              : frame.extended ? (frame.id & kExtIdMask)
                                                 : (frame.id & kStdIdMask);
-    for (int shift = wide ? 28 : 8; shift >= 0; shift -= 4) out[k++] = kHex[(id >> shift) & 0xFu];
+    if (wide) {
+        for (int shift = 24; shift >= 0; shift -= 8) {
+            std::memcpy(out + k, kHexPairs.data() + 2 * ((id >> shift) & 0xFFu), 2);
+            k += 2;
+        }
+    } else {
+        out[k++] = kHex[(id >> 8) & 0xFu];
+        std::memcpy(out + k, kHexPairs.data() + 2 * (id & 0xFFu), 2);
+        k += 2;
+    }
     out[k++] = '#';
     if (frame.fd) {
         out[k++] = '#';
         out[k++] = '1';  // flags: BRS; hilbench sends FD frames with bit-rate switching
     }
-    for (std::size_t i = 0; i < n; ++i) {
-        out[k++] = kHex[frame.data[i] >> 4];
-        out[k++] = kHex[frame.data[i] & 0xF];
+    const auto hex_bytes = [&](std::size_t count) {
+        for (std::size_t i = 0; i < count; ++i) std::memcpy(out + k + 2 * i, kHexPairs.data() + 2 * frame.data[i], 2);
+        k += 2 * count;
+    };
+    if (n == 8) {
+        hex_bytes(8);  // nearly every frame: a loop of known length, unrolled
+    } else {
+        hex_bytes(n);
     }
     return k;
 }
@@ -261,22 +293,39 @@ std::unique_ptr<CandumpWriter> CandumpWriter::create(const std::string& path, bo
 CandumpWriter::~CandumpWriter() { log_->close(); }
 
 bool CandumpWriter::write(const LogEntry& e) {
+    return write(e.timestamp_us, e.interface_name, e.frame, e.error_frame);
+}
+
+bool CandumpWriter::write(std::int64_t timestamp_us, const std::string& interface_name, const Frame& frame,
+                          bool error_frame) {
     bool ok = false;
-    if (e.interface_name.size() <= sizeof(CandumpRecord::name)) {
+    if (interface_name.size() <= sizeof(CandumpRecord::name)) {
         // As a record: the keeper formats it, off this thread (kKeeper), or
-        // append_record formats it here (the other paths).
-        CandumpRecord r{};
-        r.timestamp_us = e.timestamp_us;
-        r.id = e.frame.id;
-        r.len = e.frame.len > kFdMaxLen ? static_cast<std::uint8_t>(kFdMaxLen) : e.frame.len;
-        r.flags = static_cast<std::uint8_t>((e.frame.extended ? 1u : 0u) | (e.frame.fd ? 2u : 0u) |
-                                            (e.error_frame ? 4u : 0u));
-        r.name_len = static_cast<std::uint8_t>(e.interface_name.size());
-        std::memcpy(r.name, e.interface_name.data(), e.interface_name.size());
-        std::memcpy(r.data, e.frame.data.data(), r.len);
-        ok = log_->append_record(&format_record, &r, offsetof(CandumpRecord, data) + r.len);
+        // append_record formats it here (the other paths). Under kKeeper it
+        // is built in the ring itself, not built here and then copied there
+        // (1 kHz: 16 frames a period).
+        const std::uint8_t len = frame.len > kFdMaxLen ? static_cast<std::uint8_t>(kFdMaxLen) : frame.len;
+        const std::size_t n = offsetof(CandumpRecord, data) + len;
+        CandumpRecord local;
+        void* in_ring = log_->record_space(&format_record, n);
+        auto* r = static_cast<unsigned char*>(in_ring != nullptr ? in_ring : &local);
+        CandumpRecord head;  // the fields before the name, then the name's bytes in place
+        head.timestamp_us = timestamp_us;
+        head.id = frame.id;
+        head.len = len;
+        head.flags = static_cast<std::uint8_t>((frame.extended ? 1u : 0u) | (frame.fd ? 2u : 0u) |
+                                               (error_frame ? 4u : 0u));
+        head.name_len = static_cast<std::uint8_t>(interface_name.size());
+        head.pad = 0;
+        std::memcpy(r, &head, offsetof(CandumpRecord, name));
+        std::memcpy(r + offsetof(CandumpRecord, name), interface_name.data(), interface_name.size());
+        std::memset(r + offsetof(CandumpRecord, name) + interface_name.size(), 0,
+                    sizeof(CandumpRecord::name) - interface_name.size());
+        std::memcpy(r + offsetof(CandumpRecord, data), frame.data.data(), len);
+        ok = in_ring != nullptr || log_->append_record(&format_record, &local, n);
     } else {
-        ok = log_->append(format_candump_line(e) + '\n');  // an unusually long interface name
+        ok = log_->append(format_candump_line(LogEntry{timestamp_us, interface_name, frame, error_frame}) +
+                          '\n');  // an unusually long interface name
     }
     if (ok) ++lines_;
     return ok;
@@ -349,7 +398,7 @@ TransportStatus LoggedTransport::send(const Frame& frame) {
     if (st == TransportStatus::kOk) {
         ++tx_;
         count(frame);
-        log_ok_ = log_.write(LogEntry{t, inner_.name(), frame, false}) && log_ok_;
+        log_ok_ = log_.write(t, inner_.name(), frame) && log_ok_;
     }
     return st;
 }
@@ -360,7 +409,7 @@ TransportStatus LoggedTransport::receive(Frame& frame, RxMeta& meta, std::chrono
     if (st == TransportStatus::kOk) {
         ++rx_;
         count(frame);
-        log_ok_ = log_.write(LogEntry{t, inner_.name(), frame, false}) && log_ok_;
+        log_ok_ = log_.write(t, inner_.name(), frame) && log_ok_;
     } else if (st == TransportStatus::kErrorFrame) {
         ++err_;
         Frame ef;
@@ -368,7 +417,7 @@ TransportStatus LoggedTransport::receive(Frame& frame, RxMeta& meta, std::chrono
         ef.len = 8;
         ef.data[6] = meta.error.tx_error_count;
         ef.data[7] = meta.error.rx_error_count;
-        log_ok_ = log_.write(LogEntry{t, inner_.name(), ef, true}) && log_ok_;
+        log_ok_ = log_.write(t, inner_.name(), ef, true) && log_ok_;
     }
     return st;
 }

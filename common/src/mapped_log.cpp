@@ -8,6 +8,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdlib>
@@ -122,13 +123,14 @@ void keeper_write(Ring& r, KeeperFile& f, const char* buf, std::size_t n) {
     f.written += n;
 }
 
-// Formats and writes what the ring's writer has committed. After an error
-// the records are still consumed (and dropped), so the writer never waits
-// on a file that cannot be written; it fails at its next commit instead.
-void drain(Shared* sh, int i, KeeperFile& f, bool writer_gone) {
+// Formats and writes what the ring's writer has committed; true when there
+// was any. After an error the records are still consumed (and dropped), so
+// the writer never waits on a file that cannot be written; it fails at its
+// next commit instead.
+bool drain(Shared* sh, int i, KeeperFile& f, bool writer_gone) {
     Ring& r = sh->rings[i];
     const std::uint32_t st = r.state.load(std::memory_order_acquire);
-    if (st != 1 && st != 2) return;
+    if (st != 1 && st != 2) return false;
     const std::uint32_t slot = r.slot.load(std::memory_order_relaxed);
     if (f.fd < 0 && r.error.load(std::memory_order_relaxed) == 0) {
         f.fd = ::open(sh->slots[slot].path, O_WRONLY | O_CLOEXEC);
@@ -137,7 +139,8 @@ void drain(Shared* sh, int i, KeeperFile& f, bool writer_gone) {
     }
     // The head is read after the state: a ring seen closed has its final head.
     const std::uint64_t head = r.head.load(std::memory_order_acquire);
-    std::uint64_t p = r.tail.load(std::memory_order_relaxed);
+    const std::uint64_t tail0 = r.tail.load(std::memory_order_relaxed);
+    std::uint64_t p = tail0;
     static char buf[64 * 1024];  // the keeper is single-threaded
     std::size_t used = 0;
     while (p < head) {
@@ -168,12 +171,18 @@ void drain(Shared* sh, int i, KeeperFile& f, bool writer_gone) {
     keeper_write(r, f, buf, used);
     sh->slots[slot].committed.store(f.written, std::memory_order_release);
     r.tail.store(p, std::memory_order_release);
+    const bool found = p != tail0;
     if ((st == 2 || writer_gone) && p == head) {
         if (f.fd >= 0) ::close(f.fd);
         f.fd = -1;
         r.state.store(3, std::memory_order_release);
     }
+    return found;
 }
+
+// The keeper's naps between looks while a ring is open (keeper_main).
+constexpr long kNapMin_ns = 100'000;
+constexpr long kNapMax_ns = 1'000'000;
 
 // Runs in the forked child: only async-signal-safe calls from here on (and
 // the formatters, which are plain computation).
@@ -197,27 +206,35 @@ void drain(Shared* sh, int i, KeeperFile& f, bool writer_gone) {
     }
     KeeperFile files[kRings];
     bool gone = false;
+    long nap_ns = kNapMax_ns;
     while (!gone) {
         bool active = false;
         for (int i = 0; i < kRings; ++i) {
             const std::uint32_t st = sh->rings[i].state.load(std::memory_order_acquire);
             active = active || st == 1 || st == 2;
         }
-        // While a ring is open the keeper looks every millisecond (about
-        // 0.5 % of a core); the writer wakes it at once when it waits on it
+        // While a ring is open the keeper looks again after a nap: 0.1 ms
+        // after a look that found records (a fast lockstep run commits
+        // continuously, and what is left at its end is what its last sync
+        // waits for: about 2 ms at 1 kHz with 1 ms naps, docs/performance.md),
+        // doubling to 1 ms while it finds none (a realtime run; about 0.5 %
+        // of a core). The writer also wakes it at once when it waits on it
         // (sync, close, a full ring). With no ring open it sleeps until a
         // byte or EOF.
         pollfd pfd{read_fd, POLLIN, 0};
-        const int rc = ::poll(&pfd, 1, active ? 1 : -1);
+        const timespec nap{0, nap_ns};
+        const int rc = ::ppoll(&pfd, 1, active ? &nap : nullptr, nullptr);
         if (rc > 0) {
             char b[256];
             const ssize_t n = ::read(read_fd, b, sizeof b);
             if (n == 0 || (n < 0 && errno != EINTR && errno != EAGAIN)) gone = true;  // the bench is gone
         }
-        for (int i = 0; i < kRings; ++i) drain(sh, i, files[i], false);
+        bool found = false;
+        for (int i = 0; i < kRings; ++i) found = drain(sh, i, files[i], false) || found;
+        nap_ns = found ? kNapMin_ns : std::min(2 * nap_ns, kNapMax_ns);
     }
     // Everything the writers committed is in the rings: write it out.
-    for (int i = 0; i < kRings; ++i) drain(sh, i, files[i], true);
+    for (int i = 0; i < kRings; ++i) (void)drain(sh, i, files[i], true);
     for (int i = 0; i < kSlots; ++i) {
         if (sh->slots[i].state.load(std::memory_order_acquire) != 1) continue;
         const int fd = ::open(sh->slots[i].path, O_WRONLY | O_CLOEXEC);
@@ -450,22 +467,25 @@ bool Log::ring_put(std::uint32_t kind, Formatter format, const void* data, std::
     return true;
 }
 
-void Log::ring_store(std::uint32_t kind, Formatter format, const void* data, std::size_t n) {
+unsigned char* Log::ring_claim(std::uint32_t kind, Formatter format, std::size_t n) {
     unsigned char* ring = keeper().rings[ring_].data;
-    const std::uint64_t off = ring_pos_ % kRingBytes;
+    std::uint64_t off = ring_pos_ % kRingBytes;
     if (kRingBytes - off < kHeaderBytes + round8(n)) {
         if (kRingBytes - off >= kHeaderBytes) {
             const RecordHeader wrap{0, kRecordWrap, nullptr};
             std::memcpy(ring + off, &wrap, sizeof wrap);
         }
         ring_pos_ += kRingBytes - off;
-        ring_store(kind, format, data, n);
-        return;
+        off = 0;
     }
     const RecordHeader h{static_cast<std::uint32_t>(n), kind, format};
     std::memcpy(ring + off, &h, sizeof h);
-    std::memcpy(ring + off + kHeaderBytes, data, n);
     ring_pos_ += kHeaderBytes + round8(n);
+    return ring + off + kHeaderBytes;
+}
+
+void Log::ring_store(std::uint32_t kind, Formatter format, const void* data, std::size_t n) {
+    std::memcpy(ring_claim(kind, format, n), data, n);
 }
 
 bool Log::append_record(Formatter format, const void* record, std::size_t n) {
@@ -481,6 +501,16 @@ bool Log::append_record(Formatter format, const void* record, std::size_t n) {
     if (!ring_put(kRecordFormatted, format, record, n)) return false;
     size_ += n;
     return true;
+}
+
+void* Log::record_space(Formatter format, std::size_t n) {
+    if (io_ != Io::kKeeper || fd_ < 0 || !error_.empty() || n > kMaxRecord || format == nullptr ||
+        keeper().rings == nullptr) {
+        return nullptr;
+    }
+    if (!ring_room(2 * (kHeaderBytes + round8(n)))) return nullptr;  // failed: error() says why
+    size_ += n;
+    return ring_claim(kRecordFormatted, format, n);
 }
 
 bool Log::append(const char* data, std::size_t n) {

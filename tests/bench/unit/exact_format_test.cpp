@@ -59,6 +59,39 @@ TEST(ExactFormat, G9MatchesToCharsOnRandomValuesInEveryDecade) {
     EXPECT_EQ(checked, 200000);
 }
 
+// The exponent form's fast path (1e-22 <= |v| < 1e-4): random values in
+// each of its decades and just outside, short numbers, and its edges.
+TEST(ExactFormat, G9MatchesToCharsOnSmallNumbersInTheExponentForm) {
+    std::mt19937_64 rng(17);
+    std::uniform_real_distribution<double> mant(1.0, 10.0);
+    std::uniform_int_distribution<int> dec(-24, -4);
+    for (int i = 0; i < 200000; ++i) {
+        const double v = (i % 2 ? -1 : 1) * mant(rng) * std::pow(10.0, dec(rng));
+        ASSERT_EQ(ours_g9(v), ref_g9(v)) << "v = " << std::hexfloat << v;
+    }
+    for (int k = 1; k < 10000; ++k) {
+        for (int e = -26; e <= -8; ++e) {
+            const double v = k * std::pow(10.0, e);
+            ASSERT_EQ(ours_g9(v), ref_g9(v)) << "v = " << v;
+        }
+    }
+    // The edges: 1e-4 (where a value may round up out of the form), 1e-22,
+    // and values whose nine digits round up into the next decade.
+    for (double v : {1e-4, 1e-22, 9.9999999995e-5, 9.99999999949e-5, 9.9999999995e-10, 1.00000000005e-12,
+                     5e-324, 2.2250738585072014e-308, 1.5e-23, 2.5e-21}) {
+        for (double w : {std::nextafter(v, 0.0), v, std::nextafter(v, 1.0)}) {
+            EXPECT_EQ(ours_g9(w), ref_g9(w)) << std::hexfloat << w;
+            EXPECT_EQ(ours_g9(-w), ref_g9(-w)) << std::hexfloat << -w;
+        }
+    }
+    // Exact binary fractions with many digits: powers of two, whose decimal
+    // expansions end in ...5 and make ties in the ninth digit rare but real.
+    for (int e = -75; e <= -14; ++e) {
+        const double v = std::ldexp(1.0, e);
+        for (double w : {v, 3 * v, 5 * v, 7 * v}) EXPECT_EQ(ours_g9(w), ref_g9(w)) << std::hexfloat << w;
+    }
+}
+
 TEST(ExactFormat, G9RoundsExactTiesToEvenAndCarriesIntoTheNextDecade) {
     // Exactly representable values half-way between two 9-digit results.
     for (double v : {100000000.5, 100000001.5, 123456788.5, 123456789.5, 0.5, 2.5, 1.25, 1.375, 0.0001220703125,

@@ -45,6 +45,10 @@ public:
     CandumpWriter& operator=(const CandumpWriter&) = delete;
 
     bool write(const LogEntry& e);
+    // The same line from its parts, with no LogEntry to build (the bench's
+    // transports log every frame through this).
+    bool write(std::int64_t timestamp_us, const std::string& interface_name, const Frame& frame,
+               bool error_frame = false);
     // Commits the lines written so far: they are the log's even if the
     // process is killed next (mapped_log.hpp: a memory store, no system call,
     // unless the log is on the write(2) path). The bench calls this once per

@@ -34,4 +34,17 @@ inline char* put(char* p, std::uint64_t v, int min_width = 1) {
     return p + (20 - d);
 }
 
+// Exactly `digits` decimal digits of v (v < 10^digits, digits even),
+// zero-padded, written a pair at a time from the right with constant
+// divisors; returns the end. For fixed-width fields (bus.log's
+// timestamps), where put's general loop cost about 100 instructions each.
+template <class U>
+inline char* put_fixed(char* p, U v, int digits) {
+    for (int d = digits; d > 0; d -= 2) {
+        std::memcpy(p + d - 2, kPairs + 2 * (v % 100u), 2);
+        v /= 100u;
+    }
+    return p + digits;
+}
+
 }  // namespace hilbench::decimal

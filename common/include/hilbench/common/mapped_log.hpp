@@ -63,6 +63,13 @@ public:
     // Appends what `format` makes of the record's n bytes (n <= kMaxRecord):
     // formatted by the keeper (kKeeper), or here at once (kMapped, kWrite).
     bool append_record(Formatter format, const void* record, std::size_t n);
+    // The same, for a record the caller writes where it will lie (no copy
+    // of it on the writer's thread): under kKeeper, the place for its n
+    // bytes in the ring, to be filled before the next call on this log; the
+    // record counts as appended. nullptr on every other path, in a forked
+    // copy of the writer, and once the log has failed: append_record then
+    // does what it would have done.
+    [[nodiscard]] void* record_space(Formatter format, std::size_t n);
     // Everything appended so far is part of the file even if the writer is
     // killed next. No system call on the mapped path.
     bool commit();
@@ -92,6 +99,9 @@ private:
     // kKeeper: waits for room, then stores a record (ring_store); true, and
     // nothing stored, in a forked copy of the writer.
     bool ring_put(std::uint32_t kind, Formatter format, const void* data, std::size_t n);
+    // Writes a record's header at the ring's head (after a wrap mark when it
+    // would not fit before the ring's end) and returns where its n bytes go.
+    unsigned char* ring_claim(std::uint32_t kind, Formatter format, std::size_t n);
     void ring_store(std::uint32_t kind, Formatter format, const void* data, std::size_t n);
     bool fail(const std::string& what);
 
