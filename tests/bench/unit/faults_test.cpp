@@ -217,3 +217,41 @@ TEST(PlantFaultSchedule, AppliesEachFaultOnceWhenItsTimeComes) {
     sched.apply_due(2.0, p, sensors);
     EXPECT_DOUBLE_EQ(sensors.parameters().angle_bias_rad(0), 0.01);
 }
+
+// Once a delay's window closes, frames go straight through again, but never
+// past a frame the delay still holds: in both directions the order stays.
+TEST(FaultInjector, AFrameStillDelayedWhenTheWindowClosesKeepsItsPlace) {
+    RecordingBus bus;
+    auto d = fault(CanFault::Kind::kDelay, 1.0, 2.0);
+    d.delay_s = 0.05;
+    const std::vector<CanFault> faults{d};
+    FaultInjector inj(bus, faults);
+    inj.set_time(0.5);
+    ASSERT_EQ(inj.send(frame(0x101, 1)), can::TransportStatus::kOk);
+    EXPECT_EQ(bus.sent.size(), 1u);  // before the window: at once
+    inj.set_time(1.5);
+    ASSERT_EQ(inj.send(frame(0x101, 2)), can::TransportStatus::kOk);
+    EXPECT_EQ(bus.sent.size(), 1u);  // held for 50 ms
+    inj.set_time(2.5);
+    ASSERT_EQ(inj.send(frame(0x101, 3)), can::TransportStatus::kOk);
+    EXPECT_EQ(bus.sent.size(), 1u) << "a frame after the window overtook the one still delayed";
+    ASSERT_EQ(inj.flush(), can::TransportStatus::kOk);
+    ASSERT_EQ(bus.sent.size(), 3u);
+    EXPECT_EQ(bus.sent[1].data[0], 2);
+    EXPECT_EQ(bus.sent[2].data[0], 3);
+    inj.set_time(3.0);
+    ASSERT_EQ(inj.send(frame(0x101, 4)), can::TransportStatus::kOk);
+    EXPECT_EQ(bus.sent.size(), 4u);  // nothing held any more: at once
+    // Towards the bench: a frame delayed in the window, then one after it.
+    inj.set_time(1.5);
+    bus.inbox.push_back(frame(0x110, 5));
+    can::Frame f;
+    can::RxMeta m;
+    EXPECT_EQ(inj.receive(f, m, 0us), can::TransportStatus::kTimeout);  // held
+    inj.set_time(2.5);
+    bus.inbox.push_back(frame(0x110, 6));
+    ASSERT_EQ(inj.receive(f, m, 200ms), can::TransportStatus::kOk);
+    EXPECT_EQ(f.data[0], 5) << "the frame after the window came first";
+    ASSERT_EQ(inj.receive(f, m, 200ms), can::TransportStatus::kOk);
+    EXPECT_EQ(f.data[0], 6);
+}
