@@ -110,13 +110,24 @@ bool scaled_round_wide(double a, int k, std::uint64_t& q) {
     return n;
 }
 
-// floor(log10(a)) or one less, from a's binary exponent alone (1233 / 4096
-// is log10(2) to 4 digits): format_g9 corrects the guess from the digits.
+// 10^e as the nearest double, -23 <= e <= 9.
+constexpr double kPow10Double[] = {1e-23, 1e-22, 1e-21, 1e-20, 1e-19, 1e-18, 1e-17, 1e-16, 1e-15, 1e-14, 1e-13,
+                                   1e-12, 1e-11, 1e-10, 1e-9,  1e-8,  1e-7,  1e-6,  1e-5,  1e-4,  1e-3,  1e-2,
+                                   1e-1,  1e0,   1e1,   1e2,   1e3,   1e4,   1e5,   1e6,   1e7,   1e8,   1e9};
+
+// floor(log10(a)), nearly always: from a's binary exponent (1233 / 4096 is
+// log10(2) to 4 digits), which gives it or one less, then one comparison
+// with the next power of ten. Near a power of ten the double comparison can
+// still be one off, and rounding to nine digits can carry into the next
+// decade: format_g9 corrects the guess from the digits, but with the
+// comparison it rarely has to (a second scaled_round was half the values).
 int decimal_exponent_guess(double a) {
     std::uint64_t bits;
     std::memcpy(&bits, &a, sizeof bits);
     const int e2 = static_cast<int>((bits >> 52) & 0x7FF) - 1023;
-    return (e2 * 1233) >> 12;  // arithmetic shift (C++20): floor for negative e2 too
+    int x = (e2 * 1233) >> 12;  // arithmetic shift (C++20): floor for negative e2 too
+    if (x >= -23 && x <= 8 && a >= kPow10Double[x + 1 + 23]) ++x;
+    return x;
 }
 
 constexpr long kFastRoom = 24;  // sign, 9 digits, point, up to 12 decimals
