@@ -16,6 +16,7 @@
 #include "hilbench/bench/scenario.hpp"
 #include "hilbench/bench/smoke.hpp"
 #include "hilbench/bench/sweep.hpp"
+#include "hilbench/common/mapped_log.hpp"
 #include "hilbench/common/run_dir.hpp"
 #include "hilbench/common/stop_signal.hpp"
 #include "hilbench/config/config_error.hpp"
@@ -459,7 +460,9 @@ int main(int argc, char** argv) {
     // Hidden: started by `hilbench sweep` (bench/src/sweep.cpp), one per worker.
     auto* sweep_worker = app.add_subcommand("sweep-worker", "")->group("");
     std::string worker_of;
+    bool frugal_logs = false;
     sweep_worker->add_option("--for", worker_of, "the sweep's output folder (shown by ps; nothing else)");
+    sweep_worker->add_flag("--frugal-logs", frugal_logs, "the log keeper naps 1 ms after records (workers take every CPU)");
     auto* run = add_run(app, ra);
     auto* sweep = add_sweep(app, sa);
     auto* perf = add_perf(app, pa);
@@ -476,7 +479,10 @@ int main(int argc, char** argv) {
         return 0;
     }
     if (*run) return cmd_run(ra);
-    if (*sweep_worker) return cmd_sweep_worker();
+    if (*sweep_worker) {
+        if (frugal_logs) mapped_log::Log::set_keeper_pace(mapped_log::Log::Pace::kFrugal);
+        return cmd_sweep_worker();
+    }
     if (*sweep) return cmd_sweep(sa);
     if (*perf_peer) return bench::perf_peer(pp.iface, pp.idle_ms, pp.parent);
     if (*perf) return cmd_perf(pa);

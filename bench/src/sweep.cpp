@@ -7,6 +7,7 @@
 #include "hilbench/bench/sweep.hpp"
 
 #include <poll.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -290,7 +291,23 @@ struct Worker {
     }
 };
 
+// CPUs this sweep may run on (its affinity; hardware_concurrency when that
+// cannot be read).
+int usable_cpus() {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+    return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+// Workers that take every CPU run their log keepers frugally (mapped_log's
+// Pace::kFrugal): there a keeper's wake preempts another worker's run, and
+// with prompt keepers two workers on two CPUs were 8 % slower
+// (docs/performance.md). Fewer workers than CPUs leave the keepers a CPU.
+bool frugal_keepers(const SweepOptions& o) { return std::max(1, o.workers) >= usable_cpus(); }
+
 process::PipedChild start_worker(const SweepOptions& o, const std::string& out_abs) {
+    if (frugal_keepers(o)) return process::spawn_piped({o.hilbench_exe, "sweep-worker", "--for", out_abs, "--frugal-logs"});
     return process::spawn_piped({o.hilbench_exe, "sweep-worker", "--for", out_abs});
 }
 
@@ -500,6 +517,7 @@ int aggregate(const Sweep& sw, const SweepOptions& o, const std::vector<RunSpec>
               {"not_run", incomplete}, {"pass_rate", total ? static_cast<double>(passed) / total : 0.0},
               {"workers", std::max(1, o.workers)}, {"interfaces", o.ifaces}, {"wall_s", clock::monotonic_s() - t0},
               {"workers_kind", o.pool ? "pool" : "process per run"},
+              {"keeper_pace", o.pool && frugal_keepers(o) ? "frugal" : "prompt"}, {"cpus", usable_cpus()},
               {"phases", {{"prepare_s", ph.prepare_s}, {"runs_s", ph.runs_s}}},
               {"per_parameter", per_parameter(sw, runs)}};
     if (worst != nullptr) {

@@ -180,9 +180,12 @@ bool drain(Shared* sh, int i, KeeperFile& f, bool writer_gone) {
     return found;
 }
 
-// The keeper's naps between looks while a ring is open (keeper_main).
-constexpr long kNapMin_ns = 100'000;
+// The keeper's naps between looks while a ring is open (keeper_main): after
+// a look that found records, then doubling up to the longest while it finds
+// none. The shortest is set_keeper_pace's, read by the keeper when forked.
+constexpr long kNapPrompt_ns = 100'000;
 constexpr long kNapMax_ns = 1'000'000;
+std::atomic<long> g_nap_after_records_ns{kNapPrompt_ns};
 
 // Runs in the forked child: only async-signal-safe calls from here on (and
 // the formatters, which are plain computation).
@@ -206,6 +209,7 @@ constexpr long kNapMax_ns = 1'000'000;
     }
     KeeperFile files[kRings];
     bool gone = false;
+    const long nap_after_records_ns = g_nap_after_records_ns.load(std::memory_order_relaxed);
     long nap_ns = kNapMax_ns;
     while (!gone) {
         bool active = false;
@@ -214,13 +218,13 @@ constexpr long kNapMax_ns = 1'000'000;
             active = active || st == 1 || st == 2;
         }
         // While a ring is open the keeper looks again after a nap: 0.1 ms
-        // after a look that found records (a fast lockstep run commits
-        // continuously, and what is left at its end is what its last sync
-        // waits for: about 2 ms at 1 kHz with 1 ms naps, docs/performance.md),
-        // doubling to 1 ms while it finds none (a realtime run; about 0.5 %
-        // of a core). The writer also wakes it at once when it waits on it
-        // (sync, close, a full ring). With no ring open it sleeps until a
-        // byte or EOF.
+        // after a look that found records (Pace::kPrompt: a fast lockstep
+        // run commits continuously, and what is left at its end is what its
+        // last sync waits for: about 2 ms at 1 kHz with 1 ms naps,
+        // docs/performance.md), doubling to 1 ms while it finds none (a
+        // realtime run; about 0.5 % of a core). The writer also wakes it at
+        // once when it waits on it (sync, close, a full ring). With no ring
+        // open it sleeps until a byte or EOF.
         pollfd pfd{read_fd, POLLIN, 0};
         const timespec nap{0, nap_ns};
         const int rc = ::ppoll(&pfd, 1, active ? &nap : nullptr, nullptr);
@@ -231,7 +235,7 @@ constexpr long kNapMax_ns = 1'000'000;
         }
         bool found = false;
         for (int i = 0; i < kRings; ++i) found = drain(sh, i, files[i], false) || found;
-        nap_ns = found ? kNapMin_ns : std::min(2 * nap_ns, kNapMax_ns);
+        nap_ns = found ? nap_after_records_ns : std::min(2 * nap_ns, kNapMax_ns);
     }
     // Everything the writers committed is in the rings: write it out.
     for (int i = 0; i < kRings; ++i) (void)drain(sh, i, files[i], true);
@@ -501,6 +505,10 @@ bool Log::append_record(Formatter format, const void* record, std::size_t n) {
     if (!ring_put(kRecordFormatted, format, record, n)) return false;
     size_ += n;
     return true;
+}
+
+void Log::set_keeper_pace(Pace p) {
+    g_nap_after_records_ns.store(p == Pace::kFrugal ? kNapMax_ns : kNapPrompt_ns, std::memory_order_relaxed);
 }
 
 void* Log::record_space(Formatter format, std::size_t n) {

@@ -88,6 +88,15 @@ public:
     // kKeeper unless HILBENCH_LOG_IO=flush (kWrite) or =mapped (kMapped).
     static Io default_io();
 
+    // How soon the keeper looks again after a look that found records:
+    // kPrompt 0.1 ms (a run's last sync then waits for little: at 1 kHz
+    // about 0.3 ms against 2 ms), kFrugal 1 ms (ten times fewer wakes, for
+    // sweep workers that take every CPU, where each wake preempts a run:
+    // docs/performance.md). Idle, it naps up to 1 ms either way. For a
+    // keeper started after the call (the first log a process opens).
+    enum class Pace : std::uint8_t { kPrompt, kFrugal };
+    static void set_keeper_pace(Pace p);
+
 private:
     Log() = default;
     bool grow(std::uint64_t need);
