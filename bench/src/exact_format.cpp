@@ -138,23 +138,34 @@ char* fallback(char* p, char* end, double v, std::chars_format format, int preci
     return r.ec == std::errc{} ? r.ptr : end;
 }
 
-// %.9g's exponent form for 1e-22 <= a < 1e-4 ("d.dddddddde-XX", trailing
-// zeros removed): a tenth of a 1 kHz log's numbers, which std::to_chars
-// took at about 600 instructions each. nullptr when a value rounds out of
-// the form (up to 1e-4) or scaled_round_wide cannot take it.
-char* small_g9(char* p, double v, double a) {
-    int x = std::clamp(decimal_exponent_guess(a), -22, -5);
-    std::uint64_t q = 0;
-    for (int tries = 0;; ++tries) {
-        if (tries == 3 || x < -22 || x > -5 || !scaled_round_wide(a, 8 - x, q)) return nullptr;
+// X = floor(log10(a)) of a rounded to nine digits, lo <= X <= hi, and
+// q = round(a * 10^(8 - X)), 10^8 <= q < 10^9: X guessed from a's binary
+// exponent, then corrected by q itself. False when X leaves [lo, hi] or
+// `round` cannot take the scale.
+template <class Round>
+bool nine_digit_q(double a, int lo, int hi, Round round, int& x, std::uint64_t& q) {
+    x = std::clamp(decimal_exponent_guess(a), lo, hi);
+    for (int tries = 0; tries < 3; ++tries) {
+        if (x < lo || x > hi || !round(a, 8 - x, q)) return false;
         if (q >= kPow10[9]) {
             ++x;
         } else if (q < kPow10[8]) {
             --x;
         } else {
-            break;
+            return true;
         }
     }
+    return false;
+}
+
+// %.9g's exponent form for 1e-22 <= a < 1e-4 ("d.dddddddde-XX", trailing
+// zeros removed): a tenth of a 1 kHz log's numbers, which std::to_chars
+// took at about 600 instructions each. nullptr when a value rounds out of
+// the form (up to 1e-4) or scaled_round_wide cannot take it.
+char* small_g9(char* p, double v, double a) {
+    int x = 0;
+    std::uint64_t q = 0;
+    if (!nine_digit_q(a, -22, -5, scaled_round_wide, x, q)) return nullptr;
     char d[9];
     const int n = nine_digits(q, d);
     if (v < 0) *p++ = '-';
@@ -185,20 +196,9 @@ char* format_g9(char* p, char* end, double v) {
         if (char* e = small_g9(p, v, a)) return e;
     }
     if (!(a >= 1e-4 && a < 1e9) || end - p < kFastRoom) return fallback(p, end, v, std::chars_format::general, 9);
-    // X = floor(log10(a)) of the value rounded to 9 digits: guessed from
-    // a's binary exponent, then corrected by the integer result itself.
-    int x = std::clamp(decimal_exponent_guess(a), -4, 8);
+    int x = 0;
     std::uint64_t q = 0;
-    for (int tries = 0;; ++tries) {
-        if (tries == 3 || x < -4 || x > 8 || !scaled_round(a, 8 - x, q)) return fallback(p, end, v, std::chars_format::general, 9);
-        if (q >= kPow10[9]) {
-            ++x;
-        } else if (q < kPow10[8]) {
-            --x;
-        } else {
-            break;
-        }
-    }
+    if (!nine_digit_q(a, -4, 8, scaled_round, x, q)) return fallback(p, end, v, std::chars_format::general, 9);
     // %g's style f with 8 - x decimals, trailing zeros removed.
     char d[9];
     const int n = nine_digits(q, d);  // significant digits left once trailing zeros go
