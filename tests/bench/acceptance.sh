@@ -390,7 +390,9 @@ sweep-bad)
         rc=$?
         # The message is located in the sweep file itself, and nothing at all
         # is written (no runs/NNNN left behind).
-        if [[ $rc == 2 && $msg =~ $(basename "$sw"):[0-9]+:[0-9]+:\ key\ \' && ! -e $work/sb ]]; then
+        # A file may name what the message must say ("# expect: TEXT").
+        expect=$(sed -n 's/^# expect: //p' "$sw")
+        if [[ $rc == 2 && $msg =~ $(basename "$sw"):[0-9]+:[0-9]+:\ key\ \' && ! -e $work/sb && $msg == *"$expect"* ]]; then
             ok "bad sweep $(basename "$sw"): exit 2, nothing written: $msg"
         else
             bad "bad sweep $(basename "$sw"): exit $rc, $(ls "$work/sb" 2>/dev/null | tr '\n' ' '): $msg"
