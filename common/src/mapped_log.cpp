@@ -381,7 +381,7 @@ std::unique_ptr<Log> Log::create(const std::string& path, bool overwrite, std::s
 #endif
                             log->ring_ = j;
                             log->io_ = Io::kKeeper;
-                            wake_keeper();  // it looks every millisecond while a ring is open
+                            wake_keeper();  // it looks at most a millisecond apart while a ring is open
                             break;
                         }
                     }
