@@ -6,6 +6,7 @@
 #include <signal.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -80,6 +81,7 @@ struct Keeper {
     Slot* slots = nullptr;
     Ring* rings = nullptr;
     bool running = false;
+    pid_t pid = -1;     // the keeper, this process's child
     int write_fd = -1;  // the bench's end of the keeper's pipe: closed when it dies; a byte wakes the keeper
     std::mutex mu;  // slot allocation (sweep workers open logs from several threads)
     // Rings whose pages this process has made present (below): a pooled
@@ -251,6 +253,28 @@ std::atomic<long> g_nap_after_records_ns{kNapPrompt_ns};
     ::_exit(0);
 }
 
+// At a normal exit (atexit): the keeper is told, by its pipe closing, and
+// waited for, up to kReapWait_s. What the logs committed is then in their
+// files once the process has gone, and no keeper is left behind it as an
+// orphan (which an init that reaps late, as on our CI machines, showed as a
+// zombie per run). A killed process skips this: its keeper outlives it and
+// writes what it had committed.
+constexpr int kReapWait_s = 5;
+void reap_keeper_at_exit() {
+    Keeper& k = keeper();
+    if (!k.running || k.pid <= 0) return;  // none, or a forked copy (atfork below)
+    if (k.write_fd >= 0) ::close(k.write_fd);
+    k.write_fd = -1;
+    const timespec nap{0, 200'000};
+    for (int i = 0; i < kReapWait_s * 5000; ++i) {
+        const pid_t r = ::waitpid(k.pid, nullptr, WNOHANG);
+        if (r == k.pid || (r < 0 && errno != EINTR)) break;  // gone (ECHILD: reaped elsewhere)
+        ::nanosleep(&nap, nullptr);
+    }
+    k.running = false;
+    k.pid = -1;
+}
+
 bool start_keeper() {
     Keeper& k = keeper();
     if (k.running) return true;
@@ -278,6 +302,7 @@ bool start_keeper() {
     k.rings = sh->rings;
     for (bool& p : k.populated) p = false;
     k.running = true;
+    k.pid = pid;
     k.write_fd = fds[1];
     // A process forked from this one (and not exec'd) must not hold the pipe:
     // the keeper would then wait for it too. It starts a keeper of its own
@@ -292,7 +317,9 @@ bool start_keeper() {
             kc.slots = nullptr;
             kc.rings = nullptr;
             kc.running = false;
+            kc.pid = -1;
         });
+        std::atexit(reap_keeper_at_exit);
     }
     return true;
 }

@@ -2,6 +2,7 @@
 // closes it, is killed, or writes the old way.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -329,4 +330,38 @@ TEST(MappedLog, LogsOpenedAndClosedFromTwoThreadsKeepTheirOwnRings) {
     b.join();
     EXPECT_EQ(failures_a, 0);
     EXPECT_EQ(failures_b, 0);
+}
+
+// A writer that exits normally leaves no keeper behind it: at exit it
+// closes the keeper's pipe and waits for it, so the file is complete when
+// the writer has gone. A child process is made a subreaper and forks the
+// writer; a keeper that outlived the writer would be reparented to that
+// child, which would then have a child left to wait for.
+TEST(MappedLog, AWriterThatExitsLeavesNoKeeperBehind) {
+    const std::string path = temp_path("exit.log");
+    const pid_t reaper = ::fork();
+    ASSERT_GE(reaper, 0);
+    if (reaper == 0) {
+        if (::prctl(PR_SET_CHILD_SUBREAPER, 1) != 0) ::_exit(20);
+        const pid_t writer = ::fork();
+        if (writer < 0) ::_exit(21);
+        if (writer == 0) {
+            std::string err;
+            auto log = Log::create(path, false, err, Io::kKeeper);
+            if (!log || log->io() != Io::kKeeper) ::_exit(22);
+            log->append("committed\n");
+            log->commit();
+            (void)log.release();  // not closed: the exit itself must see the line written
+            std::exit(0);
+        }
+        int st = 0;
+        if (::waitpid(writer, &st, 0) != writer || !WIFEXITED(st) || WEXITSTATUS(st) != 0) ::_exit(23);
+        // Nothing else may be left to wait for: the keeper was the writer's.
+        if (::waitpid(-1, nullptr, WNOHANG) != -1 || errno != ECHILD) ::_exit(24);
+        ::_exit(slurp(path) == "committed\n" ? 0 : 25);
+    }
+    int st = 0;
+    ASSERT_EQ(::waitpid(reaper, &st, 0), reaper);
+    ASSERT_TRUE(WIFEXITED(st));
+    EXPECT_EQ(WEXITSTATUS(st), 0) << "20-23: set-up; 24: a keeper outlived its writer; 25: the file was not complete";
 }
