@@ -13,7 +13,9 @@
 //    bytes of the file are those the writer would have produced itself,
 //    whatever the scheduling. When the writer dies, however it dies, the
 //    keeper's pipe reads EOF: it writes everything committed, then exits. So
-//    a SIGKILLed writer loses nothing it had committed, as with kMapped.
+//    a SIGKILLed writer loses nothing it had committed, as with kMapped. A
+//    writer that exits normally (atexit) closes the pipe and waits for the
+//    keeper: its files are complete when it has gone, and no keeper is left.
 //  - kMapped: the writer formats and stores into a shared file mapping (a
 //    memcpy, no system call); the file is grown ahead in chunks, and on the
 //    writer's death the keeper cuts it back to the length last committed.
