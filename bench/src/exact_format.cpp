@@ -3,6 +3,7 @@
 #include "hilbench/common/decimal.hpp"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <system_error>
 #include <cmath>
@@ -57,12 +58,17 @@ bool scaled_round(double a, int k, std::uint64_t& q) {
     return true;
 }
 
-// 10^k, exact, for k <= 38.
-constexpr u128 pow10_wide(int k) {
+// 10^k, exact, 0 <= k <= 30: a table, not a loop of k multiplications at
+// every call (scaled_round_wide runs for a tenth of a 1 kHz log's numbers).
+constexpr std::array<u128, 31> kPow10Wide = [] {
+    std::array<u128, 31> t{};
     u128 p = 1;
-    for (int i = 0; i < k; ++i) p *= 10;
-    return p;
-}
+    for (auto& e : t) {
+        e = p;
+        p *= 10;
+    }
+    return t;
+}();
 
 // scaled_round for the small numbers of %g's exponent form (1e-22 <= a <
 // 1e-4: 10^k up to 10^30, beyond 64 bits): the product m * 10^k, up to 2^153,
@@ -77,7 +83,7 @@ bool scaled_round_wide(double a, int k, std::uint64_t& q) {
     const int shift = 1075 - biased;  // a = m * 2^-shift
     if (shift < 64 || shift > 127) return false;
     const std::uint64_t m = (bits & ((1ull << 52) - 1)) | (1ull << 52);
-    const u128 p = pow10_wide(k);
+    const u128 p = kPow10Wide[static_cast<std::size_t>(k)];
     const u128 low = static_cast<u128>(m) * static_cast<std::uint64_t>(p);                // < 2^117
     const u128 hi = static_cast<u128>(m) * static_cast<std::uint64_t>(p >> 64) + (low >> 64);  // < 2^90
     const auto lo = static_cast<std::uint64_t>(low);
