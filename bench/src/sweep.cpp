@@ -307,8 +307,9 @@ int usable_cpus() {
 bool frugal_keepers(const SweepOptions& o) { return std::max(1, o.workers) >= usable_cpus(); }
 
 process::PipedChild start_worker(const SweepOptions& o, const std::string& out_abs) {
-    if (frugal_keepers(o)) return process::spawn_piped({o.hilbench_exe, "sweep-worker", "--for", out_abs, "--frugal-logs"});
-    return process::spawn_piped({o.hilbench_exe, "sweep-worker", "--for", out_abs});
+    std::vector<std::string> args{o.hilbench_exe, "sweep-worker", "--for", out_abs};
+    if (frugal_keepers(o)) args.emplace_back("--frugal-logs");
+    return process::spawn_piped(args);
 }
 
 // Hands run r to w, starting a worker process when w has none (or its
