@@ -323,7 +323,7 @@ CLI::App* add_perf(CLI::App& app, PerfArgs& a) {
     perf->add_flag("--no-sweeps", a.no_sweeps, "skip the sweep-scaling measurement");
     perf->add_option("--sweep-rounds", a.po.sweep_rounds,
                      "interleaved rounds of the sweep measurement (pooled and a process per run, 1 and 2 workers, "
-                     "and 1 pooled worker held to one CPU); "
+                     "and 1 pooled worker held to each of the first two CPUs in turn); "
                      "medians; a smoke test needs one")
         ->check(CLI::Range(1, 99))
         ->capture_default_str();

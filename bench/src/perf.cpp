@@ -293,22 +293,25 @@ json bus_load_json() {
 }
 
 // Holds this thread, and so every process it starts (the sweep's workers
-// and their log keepers inherit it), to one CPU for its lifetime; a no-op
-// where the affinity cannot be read or set.
+// and their log keepers inherit it), to the nth CPU it may run on, for its
+// lifetime; held() is false where the affinity cannot be read or set, or
+// there is no nth CPU.
 class OneCpu {
 public:
-    OneCpu() {
+    explicit OneCpu(int nth) {
         held_ = sched_getaffinity(0, sizeof before_, &before_) == 0;
         if (!held_) return;
         cpu_set_t one;
         CPU_ZERO(&one);
-        for (std::size_t c = 0; c < CPU_SETSIZE; ++c) {
-            if (CPU_ISSET(c, &before_)) {
+        int seen = 0;
+        bool found = false;
+        for (std::size_t c = 0; c < CPU_SETSIZE && !found; ++c) {
+            if (CPU_ISSET(c, &before_) && seen++ == nth) {
                 CPU_SET(c, &one);
-                break;
+                found = true;
             }
         }
-        held_ = sched_setaffinity(0, sizeof one, &one) == 0;
+        held_ = found && sched_setaffinity(0, sizeof one, &one) == 0;
     }
     ~OneCpu() {
         if (held_) (void)sched_setaffinity(0, sizeof before_, &before_);
@@ -324,20 +327,23 @@ private:
 
 // The 20-run sweep with 1 and 2 pooled workers and, beside them, with a
 // process per run (the path before 2026-12-17), and with 1 pooled worker
-// held to one CPU (the sweep, its worker and the worker's log keeper: the
-// pool's scaling per CPU, since a free worker's keeper takes a share of the
-// second CPU); PerfOptions::sweep_rounds rounds interleaved, each figure the
-// median of its rounds. Wall times are run_sweep's own, from its start to
-// its summary (prepare + runs + summary).
+// held to each of the first two CPUs in turn (the sweep, its worker and the
+// worker's log keeper: the pool's scaling per CPU, since a free worker's
+// keeper takes a share of the second CPU, and the CPUs' own speeds, which
+// this machine kind's vCPUs do not share: docs/performance.md);
+// PerfOptions::sweep_rounds rounds interleaved, each figure the median of
+// its rounds. Wall times are run_sweep's own, from its start to its summary
+// (prepare + runs + summary).
 struct SweepKind {
     bool pool;
     int workers;
-    bool one_cpu;  // the sweep and every process it starts held to one CPU
+    int cpu = -1;  // >= 0: the sweep and every process it starts held to this (nth allowed) CPU
     [[nodiscard]] std::string key() const {
         return std::string(pool ? "" : "process_per_run_") + std::to_string(workers) + "_workers" +
-               (one_cpu ? "_one_cpu" : "");
+               (cpu >= 0 ? "_cpu" + std::to_string(cpu) : "");
     }
 };
+constexpr int kOneCpuSweeps = 2;  // one-CPU sweeps on CPUs 0 and 1 of the allowed set
 
 // One sweep of the measurement; its sweep_summary.json, or a discarded
 // json when it left none (sw then says why).
@@ -345,13 +351,14 @@ json one_sweep(const Sweep& s, const PerfOptions& o, const SweepKind& k, int rou
                const std::atomic<bool>& stop) {
     const std::string key = k.key();
     std::fprintf(stderr, "[perf] sweep of 20 runs, %d worker(s), %s%s, round %d of %d\n", k.workers,
-                 k.pool ? "pooled" : "a process per run", k.one_cpu ? ", held to one CPU" : "", round + 1,
+                 k.pool ? "pooled" : "a process per run",
+                 k.cpu >= 0 ? (", held to CPU " + std::to_string(k.cpu) + " of those allowed").c_str() : "", round + 1,
                  std::max(1, o.sweep_rounds));
     std::optional<OneCpu> one;
-    if (k.one_cpu) {
-        one.emplace();
+    if (k.cpu >= 0) {
+        one.emplace(k.cpu);
         if (!one->held()) {
-            sw["one_cpu_error"] = "sched_setaffinity refused";
+            sw["one_cpu_error_" + key] = "no such CPU, or sched_setaffinity refused";
             return json(json::value_t::discarded);
         }
     }
@@ -368,6 +375,38 @@ json one_sweep(const Sweep& s, const PerfOptions& o, const SweepKind& k, int rou
     return json::parse(f, nullptr, false);
 }
 
+// From one CPU to two, from the one-CPU sweeps' medians (sw's
+// wall_s_1_workers_cpuN): the faster CPU's sweep over the 2-worker one
+// (speedup_per_cpu, the conservative reading), and how much of the two
+// CPUs' summed one-CPU throughput the 2-worker pool delivers
+// (pool_efficiency: 1 / (1/T0 + 1/T1) over T2; 1 is a perfect pool on these
+// two CPUs, whatever their speeds).
+void per_cpu_scaling(json& sw) {
+    double fastest = 0, fastest_runs = 0, slowest = 0, rate = 0;
+    int measured = 0;
+    for (int c = 0; c < kOneCpuSweeps; ++c) {
+        const std::string key = "wall_s_1_workers_cpu" + std::to_string(c);
+        if (!sw.contains(key) || !(sw[key].get<double>() > 0)) continue;
+        const double t = sw[key].get<double>();
+        if (measured++ == 0 || t < fastest) {
+            fastest = t;
+            fastest_runs = sw.value("runs_s_1_workers_cpu" + std::to_string(c), 0.0);
+        }
+        slowest = std::max(slowest, t);
+        rate += 1.0 / t;
+    }
+    const double t2 = sw.value("wall_s_2_workers", 0.0);
+    const double r2 = sw.value("runs_s_2_workers", 0.0);
+    if (measured == 0 || !(t2 > 0)) return;
+    sw["speedup_per_cpu"] = fastest / t2;
+    if (r2 > 0 && fastest_runs > 0) sw["speedup_per_cpu_runs_phase"] = fastest_runs / r2;
+    if (measured == kOneCpuSweeps) {
+        sw["cpu_speed_spread"] = slowest / fastest;  // 1: the two CPUs are equally fast for a sweep
+        sw["pool_ideal_s"] = 1.0 / rate;
+        sw["pool_efficiency"] = (1.0 / rate) / t2;
+    }
+}
+
 json measure_sweeps(const PerfOptions& o, int& rc, const std::atomic<bool>& stop) {
     json sw = json::object();
     try {
@@ -375,8 +414,8 @@ json measure_sweeps(const PerfOptions& o, int& rc, const std::atomic<bool>& stop
         const int kRounds = std::max(1, o.sweep_rounds);
         std::map<std::string, std::vector<double>> wall, prepare, runs;
         for (int round = 0; round < kRounds && !stop.load(); ++round) {
-            for (const SweepKind k : {SweepKind{true, 1, false}, SweepKind{true, 2, false}, SweepKind{false, 1, false},
-                                      SweepKind{false, 2, false}, SweepKind{true, 1, true}}) {
+            for (const SweepKind k : {SweepKind{true, 1}, SweepKind{true, 2}, SweepKind{false, 1}, SweepKind{false, 2},
+                                      SweepKind{true, 1, 0}, SweepKind{true, 1, 1}}) {
                 const json j = one_sweep(s, o, k, round, sw, stop);
                 if (j.is_discarded() || !j.contains("phases")) continue;
                 wall[k.key()].push_back(j["wall_s"].get<double>());
@@ -402,9 +441,7 @@ json measure_sweeps(const PerfOptions& o, int& rc, const std::atomic<bool>& stop
         sw["speedup_process_per_run"] = ratio("wall_s_process_per_run_1_workers", "wall_s_process_per_run_2_workers");
         sw["pool_over_process_per_run_1_worker"] = ratio("wall_s_process_per_run_1_workers", "wall_s_1_workers");
         sw["pool_over_process_per_run_2_workers"] = ratio("wall_s_process_per_run_2_workers", "wall_s_2_workers");
-        // From one CPU to two: the pool's scaling per CPU (target 0.85 x 2).
-        sw["speedup_per_cpu"] = ratio("wall_s_1_workers_one_cpu", "wall_s_2_workers");
-        sw["speedup_per_cpu_runs_phase"] = ratio("runs_s_1_workers_one_cpu", "runs_s_2_workers");
+        per_cpu_scaling(sw);
     } catch (const config::ConfigError& e) {
         sw["error"] = e.what();
         rc = 2;
@@ -516,9 +553,13 @@ std::string perf_markdown(const json& res, const std::string& iface) {
               fmt(s["wall_s_process_per_run_1_workers"], 3) + " s and " + fmt(s["wall_s_process_per_run_2_workers"], 3) +
               " s (" + fmt(s["speedup_process_per_run"], 2) + "x); the pool is " +
               fmt(s["pool_over_process_per_run_1_worker"], 2) + "x and " + fmt(s["pool_over_process_per_run_2_workers"], 2) +
-              "x faster. One pooled worker with the sweep held to one CPU: " + fmt(s["wall_s_1_workers_one_cpu"], 3) +
-              " s, so from one CPU to two the pool gives " + fmt(s["speedup_per_cpu"], 2) + "x (the runs alone " +
-              fmt(s["speedup_per_cpu_runs_phase"], 2) + "x).\n";
+              "x faster. One pooled worker with the sweep held to one CPU: " + fmt(s.value("wall_s_1_workers_cpu0", json()), 3) +
+              " s on the first CPU, " + fmt(s.value("wall_s_1_workers_cpu1", json()), 3) +
+              " s on the second; from the faster to both, the pool gives " + fmt(s.value("speedup_per_cpu", json()), 2) +
+              "x (the runs alone " + fmt(s.value("speedup_per_cpu_runs_phase", json()), 2) +
+              "x), and it delivers " + fmt(s.value("pool_efficiency", json()), 2) +
+              " of the two CPUs' summed one-CPU throughput (target 0.85; the slower CPU takes " +
+              fmt(s.value("cpu_speed_spread", json()), 2) + "x as long).\n";
     }
     return md;
 }

@@ -738,6 +738,14 @@ if iface == "virtual":
         assert sw[k] > 0, (k, sw)
     assert not any(k.startswith("exit_") for k in sw), sw
     assert sw["rounds"] == 1, sw  # --sweep-rounds 1
+    # One-CPU sweeps on each of the first two CPUs (where there are two),
+    # and what they give: the pool's share of their summed throughput.
+    import os
+    if len(os.sched_getaffinity(0)) >= 2:
+        assert not any(k.startswith("one_cpu_error") for k in sw), sw
+        assert sw["wall_s_1_workers_cpu0"] > 0 and sw["wall_s_1_workers_cpu1"] > 0, sw
+        assert sw["cpu_speed_spread"] >= 1 and 0 < sw["pool_ideal_s"] < min(sw["wall_s_1_workers_cpu0"], sw["wall_s_1_workers_cpu1"]), sw
+        assert abs(sw["pool_efficiency"] - sw["pool_ideal_s"] / sw["wall_s_2_workers"]) < 1e-9, sw
 print("perf.json complete: " + ", ".join(f"{r['rate']} ratio {r.get('ratio_loop_to_floor', 0):.2f}, in process {r['realtime_factor_inprocess']:.0f}x" for r in loops))
 PY
     then ok "hilbench perf on $iface: every section measured; perf.md has $(wc -l <"$work/perf/perf.md") lines"
