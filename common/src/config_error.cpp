@@ -273,8 +273,9 @@ void reject_duplicate_keys(const YAML::Node& n, const std::string& path) {
 
 }  // namespace
 
-YAML::Node load_yaml_file(const std::string& path) {
-    const std::string text = read_regular_file(path);
+std::string read_config_file(const std::string& path) { return read_regular_file(path); }
+
+YAML::Node load_yaml_text(const std::string& text, const std::string& path) {
     YAML::Node root;
     try {
         root = YAML::Load(text);
@@ -288,5 +289,7 @@ YAML::Node load_yaml_file(const std::string& path) {
     reject_duplicate_keys(root, path);
     return root;
 }
+
+YAML::Node load_yaml_file(const std::string& path) { return load_yaml_text(read_regular_file(path), path); }
 
 }  // namespace hilbench::config

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "hilbench/config/file_memo.hpp"
+
 namespace hilbench::plant {
 namespace {
 
@@ -147,7 +149,11 @@ const std::vector<config::NumberSpec>& vehicle_schema() {
     return s;
 }
 
-VehicleParameters load_vehicle(const std::string& path) { return parse(config::load_yaml_file(path), path); }
+VehicleParameters load_vehicle(const std::string& path) {
+    // A run loads its vehicle twice, a sweep once per run: parsed once per text.
+    static config::FileMemo<VehicleParameters> memo;
+    return memo.load(path, [](const YAML::Node& root, const std::string& p) { return parse(root, p); });
+}
 
 VehicleParameters load_vehicle_from_string(const std::string& text, const std::string& display_name) {
     YAML::Node root;

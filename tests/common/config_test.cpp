@@ -6,8 +6,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "hilbench/config/config_error.hpp"
+#include "hilbench/config/file_memo.hpp"
 
 using namespace hilbench::config;
 
@@ -91,4 +94,78 @@ TEST(ConfigText, PrintableUtf8Only) {
     EXPECT_NE(printable_text_problem("bad \xc3").find("invalid UTF-8"), std::string::npos);  // truncated
     EXPECT_NE(printable_text_problem("bad \xff").find("invalid UTF-8"), std::string::npos);
     EXPECT_NE(printable_text_problem("over \xc0\xaf").find("invalid UTF-8"), std::string::npos);  // overlong
+}
+
+// FileMemo (file_memo.hpp): a loader's result kept with the text it came
+// from. The same text is not parsed again, wherever it lies; a changed text
+// or a parse that threw is.
+TEST(FileMemo, ParsesEachTextOnceAndAnEditedFileAgain) {
+    TempDir d;
+    const auto a = d.file("a.yaml", "k: 1\n");
+    const auto b = d.file("b.yaml", "k: 1\n");
+    FileMemo<int> memo;
+    int parses = 0;
+    const auto parse = [&parses](const YAML::Node& root, const std::string&) {
+        ++parses;
+        return root["k"].as<int>();
+    };
+    EXPECT_EQ(memo.load(a, parse), 1);
+    EXPECT_EQ(memo.load(a, parse), 1);
+    EXPECT_EQ(parses, 1) << "the same text was parsed again";
+    EXPECT_EQ(memo.hits(), 1);
+    EXPECT_EQ(memo.load(b, parse), 1);
+    EXPECT_EQ(parses, 1) << "the same text in another file was parsed again";
+    d.file("a.yaml", "k: 2\n");
+    EXPECT_EQ(memo.load(a, parse), 2) << "an edited file must be parsed again";
+    EXPECT_EQ(parses, 2);
+    EXPECT_EQ(memo.load(b, parse), 1) << "the other file still has the first text";
+    EXPECT_EQ(parses, 2);
+}
+
+TEST(FileMemo, KeepsNothingOfAFailedParseAndReportsReadErrors) {
+    TempDir d;
+    const auto a = d.file("a.yaml", "k: x\n");
+    FileMemo<int> memo;
+    int parses = 0;
+    const auto parse = [&parses](const YAML::Node& root, const std::string& p) {
+        ++parses;
+        if (!root["k"].IsScalar() || root["k"].as<std::string>() == "x") throw ConfigError(p, 1, 4, "k", "not a number");
+        return 0;
+    };
+    for (int i = 0; i < 2; ++i) EXPECT_THROW(memo.load(a, parse), ConfigError);
+    EXPECT_EQ(parses, 2) << "a failed parse was kept";
+    EXPECT_EQ(memo.hits(), 0);
+    const auto b = d.file("b.yaml", "k: x\n");
+    try {
+        memo.load(b, parse);
+        FAIL() << "a bad file loaded";
+    } catch (const ConfigError& e) {
+        EXPECT_EQ(e.file(), b) << "the error of the same bad text elsewhere must name its own file";
+    }
+    try {
+        memo.load(d.path + "/missing.yaml", parse);
+        FAIL() << "a missing file loaded";
+    } catch (const ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find("missing.yaml"), std::string::npos) << e.what();
+    }
+    d.file("dup.yaml", "k: 1\nk: 2\n");
+    EXPECT_THROW(memo.load(d.path + "/dup.yaml", parse), ConfigError) << "load_yaml_file's rules apply";
+}
+
+TEST(FileMemo, HoldsAFewEntriesAndDropsTheOldest) {
+    TempDir d;
+    FileMemo<int> memo;
+    int parses = 0;
+    const auto parse = [&parses](const YAML::Node& root, const std::string&) {
+        ++parses;
+        return root["k"].as<int>();
+    };
+    std::vector<std::string> paths;
+    for (int i = 0; i < 6; ++i) paths.push_back(d.file("f" + std::to_string(i) + ".yaml", "k: " + std::to_string(i) + "\n"));
+    for (const auto& p : paths) (void)memo.load(p, parse);
+    EXPECT_EQ(parses, 6);
+    EXPECT_EQ(memo.load(paths[5], parse), 5);  // the newest is kept
+    EXPECT_EQ(parses, 6);
+    EXPECT_EQ(memo.load(paths[0], parse), 0);  // the oldest was dropped
+    EXPECT_EQ(parses, 7);
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "hilbench/config/config_error.hpp"
+#include "hilbench/config/file_memo.hpp"
 #include "hilbench/controller/mixer.hpp"
 
 namespace hilbench::node {
@@ -170,7 +171,11 @@ GainsFile parse(const YAML::Node& root, const std::string& file) {
 
 }  // namespace
 
-GainsFile load_gains(const std::string& path) { return parse(config::load_yaml_file(path), path); }
+GainsFile load_gains(const std::string& path) {
+    // A run loads its gains twice (the scenario's check, then the run): parsed once per text.
+    static config::FileMemo<GainsFile> memo;
+    return memo.load(path, [](const YAML::Node& root, const std::string& p) { return parse(root, p); });
+}
 
 GainsFile load_gains_from_string(const std::string& text, const std::string& name) {
     YAML::Node root;

@@ -70,6 +70,10 @@ inline constexpr long long kMaxConfigFileBytes = 16LL * 1024 * 1024;
 // twice (the error names both lines). Syntax errors become ConfigError with
 // the parser's mark.
 YAML::Node load_yaml_file(const std::string& path);
+// load_yaml_file in its two halves: the file's text, with the same checks
+// and errors, and the document parsed from that text (errors name path).
+std::string read_config_file(const std::string& path);
+YAML::Node load_yaml_text(const std::string& text, const std::string& path);
 
 // The regular-file check alone, for paths a file names: "" when usable,
 // else what it is instead ("a directory", "a FIFO", "missing").
