@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <deque>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -147,33 +148,74 @@ void check_run(const Sweep& sw, const PlannedRun& p, const std::string& dir) {
     }
 }
 
-// Every planned run's inputs written into runs/NNNN and checked, in one
-// pass. A run that cannot be written returns an error, a bad one throws
-// ConfigError (check_run); either way nothing written is left behind: the
-// runs folder goes, and the output folder too when this call made it.
-std::string prepare_runs(const Sweep& sw, const std::string& out_abs, std::vector<RunSpec>& runs) {
-    std::error_code ec;
-    const bool made_out = !fs::exists(out_abs, ec);
-    RemoveOnExit undo({out_abs + "/runs"});
-    if (made_out) undo.paths.push_back(out_abs);
-    fs::create_directories(out_abs + "/runs", ec);
-    if (ec) return "cannot create " + out_abs + "/runs: " + ec.message();
-    const Scenario base = load_scenario(sw.scenario_path);
-    std::string same_gains;
-    std::string* gains_text = sweeps_gains(sw) ? nullptr : &same_gains;
-    for (const auto& p : plan(sw, base)) {
+// A sweep's runs written into runs/NNNN and checked, one at a time. A bad
+// run throws ConfigError (check_run), a run that cannot be written returns
+// an error; either way, unless keep() was called, what the preparation
+// wrote goes when it is dropped: the runs folder, the output folder too
+// when this preparation made it, and what also_remove names.
+class RunPreparer {
+public:
+    // Plans the runs; the base scenario's errors throw ConfigError, and a
+    // runs folder that cannot be made is error().
+    RunPreparer(const Sweep& sw, const std::string& out_abs) : sw_(sw), undo_({out_abs + "/runs"}) {
+        std::error_code ec;
+        if (!fs::exists(out_abs, ec)) undo_.paths.push_back(out_abs);
+        fs::create_directories(out_abs + "/runs", ec);
+        if (ec) {
+            error_ = "cannot create " + out_abs + "/runs: " + ec.message();
+            return;
+        }
+        out_abs_ = out_abs;
+        base_ = load_scenario(sw.scenario_path);
+        planned_ = plan(sw, base_);
+        if (!sweeps_gains(sw)) gains_text_ = &same_gains_;
+    }
+    [[nodiscard]] const std::string& error() const { return error_; }
+    [[nodiscard]] std::size_t total() const { return planned_.size(); }
+    [[nodiscard]] bool done() const { return next_ == planned_.size(); }
+    // Writes and checks the next run and appends it to runs: "" when done,
+    // else why it could not be written (a bad run throws).
+    std::string next(std::vector<RunSpec>& runs) {
+        const PlannedRun& p = planned_[next_];
         RunSpec r;
         r.index = p.index;
         char dir[32];
         std::snprintf(dir, sizeof dir, "%04d", p.index);
-        r.dir = out_abs + "/runs/" + dir;
+        r.dir = out_abs_ + "/runs/" + dir;
         r.values = p.values;
         r.seed = p.seed;
-        if (!write_run_inputs(sw, base, p, r.dir, gains_text)) return "cannot write the inputs in " + r.dir;
-        check_run(sw, p, r.dir);
+        if (!write_run_inputs(sw_, base_, p, r.dir, gains_text_)) return "cannot write the inputs in " + r.dir;
+        check_run(sw_, p, r.dir);
         runs.push_back(std::move(r));
+        ++next_;
+        return "";
     }
-    undo.keep = true;
+    void also_remove(const std::string& path) { undo_.paths.push_back(path); }
+    void keep() { undo_.keep = true; }
+
+private:
+    const Sweep& sw_;
+    RemoveOnExit undo_;
+    std::string out_abs_;
+    Scenario base_;
+    std::vector<PlannedRun> planned_;
+    std::size_t next_ = 0;
+    std::string same_gains_;
+    std::string* gains_text_ = nullptr;  // &same_gains_ when every run's gains text is the same
+    std::string error_;
+};
+
+// Every planned run's inputs written into runs/NNNN and checked, in one
+// pass (--validate-only, --process-per-run). A run that cannot be written
+// returns an error, a bad one throws ConfigError (check_run); either way
+// nothing written is left behind (RunPreparer).
+std::string prepare_runs(const Sweep& sw, const std::string& out_abs, std::vector<RunSpec>& runs) {
+    RunPreparer prep(sw, out_abs);
+    if (!prep.error().empty()) return prep.error();
+    while (!prep.done()) {
+        if (std::string err = prep.next(runs); !err.empty()) return err;
+    }
+    prep.keep();
     return "";
 }
 
@@ -373,7 +415,10 @@ struct Ended {
 // Reads what w has answered: each line ends its run. At EOF the worker has
 // ended: a run it held without answering crashed with it (exit 3), unless it
 // ended cleanly on a stop before starting the run (back to the queue).
-void read_answers(Worker& w, const std::vector<RunSpec>& runs, std::deque<int>& queue, std::vector<Ended>& ended) {
+// quiet: the sweep is stopping them for a bad run (no word of a worker that
+// died of the stop before it began its run).
+void read_answers(Worker& w, const std::vector<RunSpec>& runs, std::deque<int>& queue, std::vector<Ended>& ended,
+                  bool quiet = false) {
     char buf[256];
     const ssize_t n = ::read(w.c.from_child, buf, sizeof buf);
     if (n < 0 && errno == EINTR) return;
@@ -392,7 +437,7 @@ void read_answers(Worker& w, const std::vector<RunSpec>& runs, std::deque<int>& 
     if (WIFEXITED(st) && WEXITSTATUS(st) == 0) {
         queue.push_front(w.run);
     } else {
-        std::fprintf(stderr, "hilbench sweep: the worker running %s ended without an answer (%s %d)\n",
+        if (!quiet) std::fprintf(stderr, "hilbench sweep: the worker running %s ended without an answer (%s %d)\n",
                      runs[static_cast<std::size_t>(w.run)].dir.c_str(), WIFSIGNALED(st) ? "signal" : "exit",
                      WIFSIGNALED(st) ? WTERMSIG(st) : WEXITSTATUS(st));
         ended.push_back({w.run, WIFSIGNALED(st) ? st : 3 << 8});
@@ -400,27 +445,52 @@ void read_answers(Worker& w, const std::vector<RunSpec>& runs, std::deque<int>& 
     w.run = -1;
 }
 
+// How a pooled sweep's dispatch ended.
+struct PoolEnd {
+    bool complete = false;       // every run answered, and no stop
+    std::exception_ptr bad_run;  // the preparation met a bad run (its ConfigError)
+    std::string write_error;     // or could not write one
+    double t_first_s = 0;        // when the first run was handed out (clock::monotonic_s)
+    std::size_t handed_out = 0;  // runs given to a worker
+};
+
 // One worker process per slot, each running its runs one after another
-// (SweepOptions::pool); false when interrupted.
-bool dispatch_pool(std::vector<Worker>& ws, std::vector<RunSpec>& runs, const SweepOptions& o, SweepCsv& csv,
-                   const std::atomic<bool>& stop, double t0, const std::string& out_abs) {
+// (SweepOptions::pool). The runs are prepared here too, one between two
+// looks at the workers, so that the workers start on the first runs while
+// the later ones are written and checked (the preparation was a seventh of
+// a 2-worker sweep's wall time: docs/performance.md). A bad run stops the
+// sweep as a signal does: the runs in flight are stopped (SIGTERM), the
+// workers end, and run_sweep removes everything.
+PoolEnd dispatch_pool(std::vector<Worker>& ws, RunPreparer& prep, std::vector<RunSpec>& runs, const SweepOptions& o,
+                      SweepCsv& csv, const std::atomic<bool>& stop, double t0, const std::string& out_abs) {
     // A write to a worker that has just died must fail (EPIPE), not kill the sweep.
     struct sigaction ign {}, old {};
     ign.sa_handler = SIG_IGN;
     ::sigaction(SIGPIPE, &ign, &old);
+    PoolEnd end;
     std::deque<int> queue;
-    for (int i = 0; i < static_cast<int>(runs.size()); ++i) queue.push_back(i);
     std::size_t done = 0;
+    const std::size_t total = prep.total();
     double next_progress = clock::monotonic_s() + 2;
     bool interrupted = false;
     std::vector<Ended> ended;
+    const auto stop_workers = [&] {
+        interrupted = true;
+        for (auto& w : ws) {
+            if (w.c.pid > 0) ::kill(w.c.pid, SIGTERM);
+            w.close_jobs();
+        }
+    };
     for (;;) {
-        if (stop.load() && !interrupted) {
-            interrupted = true;
-            for (auto& w : ws) {
-                if (w.c.pid > 0) ::kill(w.c.pid, SIGTERM);
-                w.close_jobs();
+        if (stop.load() && !interrupted) stop_workers();
+        if (!interrupted && !prep.done()) {
+            try {
+                end.write_error = prep.next(runs);
+                if (end.write_error.empty()) queue.push_back(static_cast<int>(runs.size()) - 1);
+            } catch (const config::ConfigError&) {
+                end.bad_run = std::current_exception();
             }
+            if (end.bad_run || !end.write_error.empty()) stop_workers();
         }
         for (std::size_t slot = 0; slot < ws.size() && !interrupted; ++slot) {
             Worker& w = ws[slot];
@@ -429,6 +499,8 @@ bool dispatch_pool(std::vector<Worker>& ws, std::vector<RunSpec>& runs, const Sw
             queue.pop_front();
             RunSpec& r = runs[static_cast<std::size_t>(i)];
             r.iface = o.ifaces[slot % o.ifaces.size()];
+            if (end.t_first_s == 0) end.t_first_s = clock::monotonic_s();
+            ++end.handed_out;
             if (!give(w, r, i, o, out_abs)) {
                 std::fprintf(stderr, "hilbench sweep: cannot start %s sweep-worker\n", o.hilbench_exe.c_str());
                 finish(r, 3 << 8, csv, done);
@@ -440,7 +512,8 @@ bool dispatch_pool(std::vector<Worker>& ws, std::vector<RunSpec>& runs, const Sw
         std::vector<Worker*> of;
         long running = 0;
         for (auto& w : ws) {
-            if (w.run < 0 && queue.empty()) w.close_jobs();  // nothing left for it: it exits
+            // Nothing left for it: it exits.
+            if (w.run < 0 && queue.empty() && prep.done()) w.close_jobs();
             if (w.c.pid <= 0) continue;
             running += w.run >= 0;
             fds.push_back({w.c.from_child, POLLIN, 0});
@@ -448,16 +521,20 @@ bool dispatch_pool(std::vector<Worker>& ws, std::vector<RunSpec>& runs, const Sw
         }
         // Once every run has answered, the workers' exits are not waited for
         // here (run_sweep reaps them after the summary is written).
-        if (interrupted ? fds.empty() : done == runs.size()) break;
-        progress_line(o, done, runs.size(), running, t0, next_progress);
-        // Until a worker answers or ends (or 0.5 s, for the progress line and a stop).
-        if (::poll(fds.data(), fds.size(), 500) <= 0) continue;
+        if (interrupted ? fds.empty() : done == total) break;
+        progress_line(o, done, total, running, t0, next_progress);
+        // Until a worker answers or ends (or 0.5 s, for the progress line and
+        // a stop); only a look while runs are still to be prepared.
+        const int wait_ms = !interrupted && !prep.done() ? 0 : 500;
+        if (::poll(fds.data(), fds.size(), wait_ms) <= 0) continue;
         for (std::size_t k = 0; k < fds.size(); ++k) {
-            if (fds[k].revents != 0) read_answers(*of[k], runs, queue, ended);
+            if (fds[k].revents != 0) read_answers(*of[k], runs, queue, ended, end.bad_run || !end.write_error.empty());
         }
     }
     ::sigaction(SIGPIPE, &old, nullptr);
-    return !interrupted;
+    end.complete = !interrupted;
+    if (end.t_first_s == 0) end.t_first_s = clock::monotonic_s();
+    return end;
 }
 
 // Per parameter value: runs, passes, and the attitude MSE's mean, min and max.
@@ -518,9 +595,11 @@ void print_table(const Sweep& sw, const json& j, const RunSpec* worst, const std
                 j["verdict"].get<std::string>().c_str(), j["exit_code"].get<int>(), out_abs.c_str(), out_abs.c_str());
 }
 
-// Where a sweep's wall time went: writing and checking every run's inputs
-// (and starting the pooled workers), then running them; wall_s less both is
-// the summary.
+// Where a sweep's wall time went: until the first run started (a process
+// per run: writing and checking every run's inputs; pooled: starting the
+// workers, planning, and the first run's inputs), then the runs (pooled:
+// with the later runs' inputs written and checked between them); wall_s
+// less both is the summary.
 struct Phases {
     double prepare_s = 0, runs_s = 0;
 };
@@ -606,7 +685,7 @@ int run_sweep(const Sweep& sw, const SweepOptions& o, const std::atomic<bool>& s
         return 2;
     }
     // The workers start (exec, dynamic linking: 10-20 ms each) while the
-    // runs are written and checked; they wait for their first job.
+    // runs are planned; they wait for their first job.
     std::vector<Worker> ws(o.pool ? static_cast<std::size_t>(std::max(1, o.workers)) : 0);
     for (auto& w : ws) w.c = start_worker(o, out_abs);
     struct ReapWorkers {
@@ -617,24 +696,56 @@ int run_sweep(const Sweep& sw, const SweepOptions& o, const std::atomic<bool>& s
             }
         }
     } reap_workers{ws};
-    // Every run is written and valid before any starts; a bad one throws
-    // ConfigError and leaves nothing behind.
     std::vector<RunSpec> runs;
-    if (const std::string err = prepare_runs(sw, out_abs, runs); !err.empty()) {
+    std::optional<RunPreparer> prep;
+    if (o.pool) {
+        // The pool prepares its runs as it hands them out (dispatch_pool); a
+        // bad one stops the runs already started and leaves nothing behind.
+        prep.emplace(sw, out_abs);
+        if (!prep->error().empty()) {
+            std::fprintf(stderr, "hilbench sweep: %s\n", prep->error().c_str());
+            return 2;
+        }
+        prep->also_remove(out_abs + "/sweep.csv");
+        prep->also_remove(out_abs + "/sweep_summary.json");
+        runs.reserve(prep->total());
+    } else if (const std::string err = prepare_runs(sw, out_abs, runs); !err.empty()) {
+        // A process per run: every run is written and valid before any
+        // starts; a bad one throws ConfigError and leaves nothing behind.
         std::fprintf(stderr, "hilbench sweep: %s\n", err.c_str());
         return 2;
     }
+    const std::size_t total = prep ? prep->total() : runs.size();
     SweepCsv csv(out_abs + "/sweep.csv", sw);
     if (!csv.ok()) {
         std::fprintf(stderr, "hilbench sweep: cannot write %s/sweep.csv\n", out_abs.c_str());
         return 2;
     }
-    const json running = {{"sweep", sw.name}, {"verdict", "incomplete"}, {"cause", "running"}, {"runs", runs.size()}};
+    const json running = {{"sweep", sw.name}, {"verdict", "incomplete"}, {"cause", "running"}, {"runs", total}};
     std::ofstream(out_abs + "/sweep_summary.json") << running.dump(2) << "\n";
-    const double t_dispatch = clock::monotonic_s();
-    const bool complete = o.pool ? dispatch_pool(ws, runs, o, csv, stop, t0, out_abs) : dispatch_spawn(runs, o, csv, stop, t0);
-    const Phases ph{t_dispatch - t0, clock::monotonic_s() - t_dispatch};
-    return aggregate(sw, o, runs, !complete, out_abs, t0, ph);
+    if (!prep) {
+        const double t_dispatch = clock::monotonic_s();
+        const bool complete = dispatch_spawn(runs, o, csv, stop, t0);
+        return aggregate(sw, o, runs, !complete, out_abs, t0, Phases{t_dispatch - t0, clock::monotonic_s() - t_dispatch});
+    }
+    const PoolEnd end = dispatch_pool(ws, *prep, runs, o, csv, stop, t0, out_abs);
+    if (end.bad_run || !end.write_error.empty()) {
+        // Every worker has ended (dispatch_pool waits for them, and each
+        // waits for its log keeper): nothing writes into the runs any more,
+        // and prep removes them as it goes.
+        try {
+            if (end.bad_run) std::rethrow_exception(end.bad_run);
+            std::fprintf(stderr, "hilbench sweep: %s\n", end.write_error.c_str());
+        } catch (const config::ConfigError& e) {
+            std::fprintf(stderr, "hilbench sweep: %s\n", e.what());
+        }
+        std::fprintf(stderr, "hilbench sweep: %zu run%s had been handed to the workers before that; stopped, and the "
+                     "sweep's outputs removed\n", end.handed_out, end.handed_out == 1 ? "" : "s");
+        return 2;
+    }
+    prep->keep();
+    return aggregate(sw, o, runs, !end.complete, out_abs, t0,
+                     Phases{end.t_first_s - t0, clock::monotonic_s() - end.t_first_s});
 }
 
 }  // namespace hilbench::bench

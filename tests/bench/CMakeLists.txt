@@ -118,7 +118,8 @@ add_test(NAME bench_sweep_signal_virtual COMMAND bash ${ACCEPT} sweep-signal $<T
   ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_long_runs.yaml)
 set_tests_properties(bench_sweep_pool_virtual bench_sweep_crash_virtual bench_sweep_signal_virtual PROPERTIES TIMEOUT 300)
 add_test(NAME bench_sweep_bad COMMAND bash ${ACCEPT} sweep-bad $<TARGET_FILE:hilbench> ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_sweep_target.yaml
-  ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_sweep_run.yaml ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_sweep_runs.yaml)
+  ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_sweep_run.yaml ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_sweep_runs.yaml
+  ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_sweep_late_run.yaml)
 # Inputs nobody shipped (directories, FIFOs, oversized files, contradicting
 # options, a missing interface, a refused --out, a long recorded reference).
 add_test(NAME bench_bad_inputs COMMAND bash ${ACCEPT} inputs $<TARGET_FILE:hilbench> ${SC}/paper/attitude_steps.yaml)

@@ -388,14 +388,19 @@ sweep-bad)
         rm -rf "$work/sb"
         msg=$("$exe" sweep "$sw" --out "$work/sb" --quiet 2>&1)
         rc=$?
-        # The message is located in the sweep file itself, and nothing at all
-        # is written (no runs/NNNN left behind).
-        # A file may name what the message must say ("# expect: TEXT").
+        # The message is located in the sweep file itself, nothing at all is
+        # written (no runs/NNNN left behind), and no worker (or log keeper)
+        # of it is left.
+        # A file may name what the message must say ("# expect: TEXT") and
+        # a pattern it must match ("# expect-match: ERE").
         expect=$(sed -n 's/^# expect: //p' "$sw")
-        if [[ $rc == 2 && $msg =~ $(basename "$sw"):[0-9]+:[0-9]+:\ key\ \' && ! -e $work/sb && $msg == *"$expect"* ]]; then
-            ok "bad sweep $(basename "$sw"): exit 2, nothing written: $msg"
+        match=$(sed -n 's/^# expect-match: //p' "$sw")
+        left=$(pgrep -f -- "--for $work/sb" || true)
+        if [[ $rc == 2 && $msg =~ $(basename "$sw"):[0-9]+:[0-9]+:\ key\ \' && ! -e $work/sb && $msg == *"$expect"* \
+              && $msg =~ $match && -z $left ]]; then
+            ok "bad sweep $(basename "$sw"): exit 2, nothing written, no worker left: $msg"
         else
-            bad "bad sweep $(basename "$sw"): exit $rc, $(ls "$work/sb" 2>/dev/null | tr '\n' ' '): $msg"
+            bad "bad sweep $(basename "$sw"): exit $rc, $(ls "$work/sb" 2>/dev/null | tr '\n' ' '), left: ${left:-none}: $msg"
         fi
         msg=$("$exe" sweep "$sw" --validate-only 2>&1)
         [[ $? == 2 ]] && ok "bad sweep $(basename "$sw"): --validate-only exit 2" || bad "bad sweep $(basename "$sw"): --validate-only did not refuse it"
