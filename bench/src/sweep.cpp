@@ -177,6 +177,23 @@ public:
     // else why it could not be written (a bad run throws).
     std::string next(std::vector<RunSpec>& runs) {
         const PlannedRun& p = planned_[next_];
+        RunSpec r = spec(p);
+        if (!write_run_inputs(sw_, base_, p, r.dir, gains_text_)) return "cannot write the inputs in " + r.dir;
+        check_run(sw_, p, r.dir);
+        runs.push_back(std::move(r));
+        ++next_;
+        return "";
+    }
+    // The runs a stop left unprepared, appended as not run (nothing written),
+    // so that the sweep's summary still counts every planned run.
+    void not_prepared(std::vector<RunSpec>& runs) const {
+        for (std::size_t k = next_; k < planned_.size(); ++k) runs.push_back(spec(planned_[k]));
+    }
+    void also_remove(const std::string& path) { undo_.paths.push_back(path); }
+    void keep() { undo_.keep = true; }
+
+private:
+    [[nodiscard]] RunSpec spec(const PlannedRun& p) const {
         RunSpec r;
         r.index = p.index;
         char dir[32];
@@ -184,16 +201,8 @@ public:
         r.dir = out_abs_ + "/runs/" + dir;
         r.values = p.values;
         r.seed = p.seed;
-        if (!write_run_inputs(sw_, base_, p, r.dir, gains_text_)) return "cannot write the inputs in " + r.dir;
-        check_run(sw_, p, r.dir);
-        runs.push_back(std::move(r));
-        ++next_;
-        return "";
+        return r;
     }
-    void also_remove(const std::string& path) { undo_.paths.push_back(path); }
-    void keep() { undo_.keep = true; }
-
-private:
     const Sweep& sw_;
     RemoveOnExit undo_;
     std::string out_abs_;
@@ -744,6 +753,7 @@ int run_sweep(const Sweep& sw, const SweepOptions& o, const std::atomic<bool>& s
         return 2;
     }
     prep->keep();
+    if (!end.complete) prep->not_prepared(runs);
     return aggregate(sw, o, runs, !end.complete, out_abs, t0,
                      Phases{end.t_first_s - t0, clock::monotonic_s() - end.t_first_s});
 }
