@@ -546,6 +546,19 @@ PoolEnd dispatch_pool(std::vector<Worker>& ws, RunPreparer& prep, std::vector<Ru
     return end;
 }
 
+// A pooled sweep that met a bad run (or could not write one): what was
+// wrong, and what became of the runs already handed out.
+void report_bad_run(const PoolEnd& end) {
+    try {
+        if (end.bad_run) std::rethrow_exception(end.bad_run);
+        std::fprintf(stderr, "hilbench sweep: %s\n", end.write_error.c_str());
+    } catch (const config::ConfigError& e) {
+        std::fprintf(stderr, "hilbench sweep: %s\n", e.what());
+    }
+    std::fprintf(stderr, "hilbench sweep: %zu run%s had been handed to the workers before that; stopped, and the "
+                 "sweep's outputs removed\n", end.handed_out, end.handed_out == 1 ? "" : "s");
+}
+
 // Per parameter value: runs, passes, and the attitude MSE's mean, min and max.
 json per_parameter(const Sweep& sw, const std::vector<RunSpec>& runs) {
     json per = json::object();
@@ -742,14 +755,7 @@ int run_sweep(const Sweep& sw, const SweepOptions& o, const std::atomic<bool>& s
         // Every worker has ended (dispatch_pool waits for them, and each
         // waits for its log keeper): nothing writes into the runs any more,
         // and prep removes them as it goes.
-        try {
-            if (end.bad_run) std::rethrow_exception(end.bad_run);
-            std::fprintf(stderr, "hilbench sweep: %s\n", end.write_error.c_str());
-        } catch (const config::ConfigError& e) {
-            std::fprintf(stderr, "hilbench sweep: %s\n", e.what());
-        }
-        std::fprintf(stderr, "hilbench sweep: %zu run%s had been handed to the workers before that; stopped, and the "
-                     "sweep's outputs removed\n", end.handed_out, end.handed_out == 1 ? "" : "s");
+        report_bad_run(end);
         return 2;
     }
     prep->keep();
