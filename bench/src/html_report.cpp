@@ -244,6 +244,11 @@ void metrics_table(std::ostringstream& h, const Summary& s) {
     }
 }
 
+// True when some value of the parameter has runs with an attitude MSE.
+bool any_mse(const nlohmann::json& rows) {
+    return std::any_of(rows.begin(), rows.end(), [](const nlohmann::json& r) { return r["mse_attitude_deg2_mean"].is_number(); });
+}
+
 // gnuplot: MSE mean +- sigma against each parameter, with min and max.
 std::string sweep_plot(const std::string& dir, const std::string& name, const nlohmann::json& rows,
                        const std::string& sweep) {
@@ -252,7 +257,7 @@ std::string sweep_plot(const std::string& dir, const std::string& name, const nl
     const std::string dat = dir + "/plots/sweep_" + name + ".dat";
     const std::string png = dir + "/plots/sweep_" + name + ".png";
     bool any_sigma = false;
-    double x_lo = 0, x_hi = 0;
+    double x_lo = 0, x_hi = 0, y_lo = 0, y_hi = 0, max_sd = 0;
     bool any_x = false;
     {
         std::ofstream d(dat);
@@ -262,8 +267,13 @@ std::string sweep_plot(const std::string& dir, const std::string& name, const nl
             any_sigma = any_sigma || sd;
             if (!r["mse_attitude_deg2_mean"].is_number()) continue;
             const double x = r["value"].get<double>();
+            const double y_min = r["mse_attitude_deg2_min"].get<double>();
+            if (sd) max_sd = std::max(max_sd, r["mse_attitude_deg2_sd"].get<double>());
+            const double y_max = r["mse_attitude_deg2_max"].get<double>();
             x_lo = any_x ? std::min(x_lo, x) : x;
             x_hi = any_x ? std::max(x_hi, x) : x;
+            y_lo = any_x ? std::min(y_lo, y_min) : y_min;
+            y_hi = any_x ? std::max(y_hi, y_max) : y_max;
             any_x = true;
             d << r["value"].get<double>() << " " << r["mse_attitude_deg2_mean"].get<double>() << " "
               << (sd ? r["mse_attitude_deg2_sd"].get<double>() : 0.0) << " " << r["mse_attitude_deg2_min"].get<double>()
@@ -282,6 +292,12 @@ std::string sweep_plot(const std::string& dir, const std::string& name, const nl
         if (any_x && x_lo == x_hi) {
             const double pad = std::max(1.0, 0.1 * std::fabs(x_lo));
             g << "set xrange [" << x_lo - pad << ":" << x_hi + pad << "]\n";
+        }
+        // The same for the MSE: one run in all (a sweep stopped early), or
+        // runs that all came out alike.
+        if (any_x && y_lo == y_hi && max_sd == 0) {
+            const double pad = std::max(1e-3, 0.1 * std::fabs(y_lo));
+            g << "set yrange [" << y_lo - pad << ":" << y_hi + pad << "]\n";
         }
         g << "plot '" << dat << "' using 1:2:3 with yerrorlines lw 2 pt 7 lc '#0072B2' title '"
           << (any_sigma ? "mean +- sigma over the runs at this value" : "one run per value (no sigma)") << "', '" << dat
@@ -328,13 +344,19 @@ bool write_sweep_report(const std::string& dir, const nlohmann::json& j, const s
               << "</td><td class=\"n\">" << f("mse_attitude_deg2_max") << "</td></tr>\n";
         }
         h << "</table>\n";
-        const std::string png = want_plots ? sweep_plot(dir, name, per[name], sweep) : std::string();
+        // No run with an MSE (a sweep stopped before any finished): nothing to
+        // plot, and gnuplot would only warn about the empty data.
+        const bool plottable = any_mse(per[name]);
+        const std::string png = want_plots && plottable ? sweep_plot(dir, name, per[name], sweep) : std::string();
         if (!png.empty()) {
             h << "<figure><img id=\"plot-sweep-" << html_escape(name) << "\" alt=\"MSE against " << html_escape(name)
               << "\" src=\"data:image/png;base64," << base64(png) << "\"></figure>\n";
         } else {
             h << "<p class=\"note\">no plot of " << html_escape(name)
-              << (want_plots ? " (gnuplot not installed or failed)" : " (plots not requested)") << "</p>\n";
+              << (!want_plots  ? " (plots not requested)"
+                  : !plottable ? " (no run has an attitude MSE yet)"
+                               : " (gnuplot not installed or failed)")
+              << "</p>\n";
         }
     }
     h << "<h2>Runs</h2>\n<table id=\"runs-table\"><tr><th>run</th>";

@@ -182,7 +182,7 @@ set_tests_properties(bench_perf_smoke_vcan PROPERTIES LABELS vcan TIMEOUT 600 RE
 # plant and sensor faults, sweep expansion, the typed summary), fed
 # synthetic input; they link only the bench library.
 hilbench_gtest(bench_unit_tests SOURCES unit/checks_test.cpp unit/faults_test.cpp unit/sweep_plan_test.cpp
-  unit/summary_test.cpp unit/exchange_test.cpp unit/replay_test.cpp unit/exact_format_test.cpp
+  unit/summary_test.cpp unit/exchange_test.cpp unit/replay_test.cpp unit/exact_format_test.cpp unit/sweep_report_test.cpp
   LIBS hilbench::bench hilbench_test_support)
 target_include_directories(bench_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench/src)
 

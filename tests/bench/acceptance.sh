@@ -360,6 +360,10 @@ sweep-signal)
     rc=$?
     cat "$work/sig.txt"
     [[ $rc == 1 ]] && ok "interrupted sweep exit 1" || bad "interrupted sweep exit $rc, want 1"
+    # The report of a stopped sweep plots what there is, without gnuplot's
+    # warnings about empty data or ranges on the user's terminal.
+    if grep -Eq '^Warning:|\.gp" line [0-9]+' "$work/sig.txt"; then bad "gnuplot warned while the report was written"
+    else ok "the stopped sweep's report was written without gnuplot warnings"; fi
     if "$py" - "$out" <<'PY'
 import sys, csv, json, glob
 out = sys.argv[1]
