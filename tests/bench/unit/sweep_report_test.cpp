@@ -51,9 +51,9 @@ TEST(SweepReport, OneRunAtOneValueIsPlottedWithoutGnuplotWarnings) {
     if (!have_gnuplot()) GTEST_SKIP() << "gnuplot is not installed (Debian: gnuplot-nox; ./hil installs it)";
     TempDir d;
     std::string error;
-    testing::internal::CaptureStderr();  // gnuplot inherits the descriptor
+    ::testing::internal::CaptureStderr();  // gnuplot inherits the descriptor
     const bool ok = write_sweep_report(d.path, summary_with(0.2, nullptr, 0.2, 0.2, 1), {"length"}, {}, true, error);
-    const std::string err = testing::internal::GetCapturedStderr();
+    const std::string err = ::testing::internal::GetCapturedStderr();
     ASSERT_TRUE(ok) << error;
     EXPECT_EQ(err, "") << "gnuplot warned";
     EXPECT_EQ(::access((d.path + "/plots/sweep_length.png").c_str(), R_OK), 0) << "no plot";
@@ -64,9 +64,9 @@ TEST(SweepReport, NoRunWithAnMseGivesANoteAndNoPlot) {
     if (!have_gnuplot()) GTEST_SKIP() << "gnuplot is not installed (Debian: gnuplot-nox; ./hil installs it)";
     TempDir d;
     std::string error;
-    testing::internal::CaptureStderr();
+    ::testing::internal::CaptureStderr();
     const bool ok = write_sweep_report(d.path, summary_with(nullptr, nullptr, nullptr, nullptr, 0), {"length"}, {}, true, error);
-    const std::string err = testing::internal::GetCapturedStderr();
+    const std::string err = ::testing::internal::GetCapturedStderr();
     ASSERT_TRUE(ok) << error;
     EXPECT_EQ(err, "") << "gnuplot warned";
     EXPECT_NE(::access((d.path + "/plots/sweep_length.png").c_str(), R_OK), 0) << "a plot of nothing";
