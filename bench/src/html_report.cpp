@@ -267,17 +267,17 @@ std::string sweep_plot(const std::string& dir, const std::string& name, const nl
             any_sigma = any_sigma || sd;
             if (!r["mse_attitude_deg2_mean"].is_number()) continue;
             const double x = r["value"].get<double>();
+            const double sigma = sd ? r["mse_attitude_deg2_sd"].get<double>() : 0.0;
             const double y_min = r["mse_attitude_deg2_min"].get<double>();
-            if (sd) max_sd = std::max(max_sd, r["mse_attitude_deg2_sd"].get<double>());
             const double y_max = r["mse_attitude_deg2_max"].get<double>();
             x_lo = any_x ? std::min(x_lo, x) : x;
             x_hi = any_x ? std::max(x_hi, x) : x;
             y_lo = any_x ? std::min(y_lo, y_min) : y_min;
             y_hi = any_x ? std::max(y_hi, y_max) : y_max;
+            max_sd = std::max(max_sd, sigma);
             any_x = true;
-            d << r["value"].get<double>() << " " << r["mse_attitude_deg2_mean"].get<double>() << " "
-              << (sd ? r["mse_attitude_deg2_sd"].get<double>() : 0.0) << " " << r["mse_attitude_deg2_min"].get<double>()
-              << " " << r["mse_attitude_deg2_max"].get<double>() << " " << r["runs"].get<int>() << "\n";
+            d << x << " " << r["mse_attitude_deg2_mean"].get<double>() << " " << sigma << " " << y_min << " " << y_max
+              << " " << r["runs"].get<int>() << "\n";
         }
     }
     const std::string gp = dir + "/plots/sweep_" + name + ".gp";
