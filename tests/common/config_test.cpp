@@ -11,26 +11,11 @@
 
 #include "hilbench/config/config_error.hpp"
 #include "hilbench/config/file_memo.hpp"
+#include "hilbench/testing/temp_dir.hpp"
 
 using namespace hilbench::config;
 
-namespace {
-
-struct TempDir {
-    std::string path;
-    TempDir() {
-        char t[] = "/tmp/hil-config.XXXXXX";
-        path = ::mkdtemp(t);
-    }
-    ~TempDir() { std::system(("rm -rf " + path).c_str()); }
-    std::string file(const std::string& name, const std::string& text) const {
-        const std::string p = path + "/" + name;
-        std::ofstream(p) << text;
-        return p;
-    }
-};
-
-}  // namespace
+using TempDir = hilbench::testing::TempDir;
 
 TEST(ConfigLoad, DuplicateKeysNameBothLines) {
     TempDir d;

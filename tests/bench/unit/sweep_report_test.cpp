@@ -5,12 +5,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
+#include "hilbench/testing/temp_dir.hpp"
 #include "html_report.hpp"
 
 using hilbench::bench::write_sweep_report;
@@ -18,14 +19,9 @@ using nlohmann::json;
 
 namespace {
 
-struct TempDir {
-    std::string path;
-    TempDir() {
-        char t[] = "/tmp/hil-sweep-report.XXXXXX";
-        path = ::mkdtemp(t);
-        std::system(("mkdir -p " + path + "/plots").c_str());
-    }
-    ~TempDir() { std::system(("rm -rf " + path).c_str()); }
+// The sweep's output folder, with the plots folder run_sweep makes.
+struct SweepDir : hilbench::testing::TempDir {
+    SweepDir() : TempDir("hil-sweep-report") { std::filesystem::create_directory(path + "/plots"); }
 };
 
 // One value of "length" with the given MSE statistics (null: no run had one).
@@ -49,7 +45,7 @@ bool have_gnuplot() { return ::access("/usr/bin/gnuplot", X_OK) == 0; }
 
 TEST(SweepReport, OneRunAtOneValueIsPlottedWithoutGnuplotWarnings) {
     if (!have_gnuplot()) GTEST_SKIP() << "gnuplot is not installed (Debian: gnuplot-nox; ./hil installs it)";
-    TempDir d;
+    SweepDir d;
     std::string error;
     ::testing::internal::CaptureStderr();  // gnuplot inherits the descriptor
     const bool ok = write_sweep_report(d.path, summary_with(0.2, nullptr, 0.2, 0.2, 1), {"length"}, {}, true, error);
@@ -62,7 +58,7 @@ TEST(SweepReport, OneRunAtOneValueIsPlottedWithoutGnuplotWarnings) {
 
 TEST(SweepReport, NoRunWithAnMseGivesANoteAndNoPlot) {
     if (!have_gnuplot()) GTEST_SKIP() << "gnuplot is not installed (Debian: gnuplot-nox; ./hil installs it)";
-    TempDir d;
+    SweepDir d;
     std::string error;
     ::testing::internal::CaptureStderr();
     const bool ok = write_sweep_report(d.path, summary_with(nullptr, nullptr, nullptr, nullptr, 0), {"length"}, {}, true, error);
