@@ -68,11 +68,13 @@ struct PerfPeerArgs {
 };
 struct TuneArgs {
     double kp = 0, delay = 0, beta = 4;
+    double kc = 0, taui = 0, taud = 0;  // gains to judge beside eq. (23)'s; 0: none given
 };
 struct CalibrateArgs {
     bench::CalibrateOptions co;
     double re = -0.1029, im = -0.3324;
     std::vector<std::string> fit;
+    long long first_seed = 1;
     bool quiet = false;
 };
 
@@ -169,13 +171,31 @@ int cmd_perf(PerfArgs& a) {
     return bench::run_perf(a.po, stop_signal::install());
 }
 
+nlohmann::json margin_json(const controller::IpdModel& m, const controller::PidTuning& g) {
+    const auto pm = controller::phase_margin(m, g);
+    nlohmann::json j = {{"Kc", g.Kc}, {"tauI_s", g.tauI_s}, {"tauD_s", g.tauD_s}};
+    if (pm.found) {
+        j["phase_margin_deg"] = pm.phase_margin_deg;
+        j["crossover_radps"] = pm.crossover_radps;
+    } else {
+        j["phase_margin_deg"] = nullptr;
+    }
+    return j;
+}
+
 int cmd_tune(const TuneArgs& a) {
     if (!std::isfinite(a.kp) || !std::isfinite(a.delay) || !std::isfinite(a.beta)) {
         std::fprintf(stderr, "hilbench tune: --kp, --delay and --beta must be finite\n");
         return 2;
     }
-    const auto g = controller::tune_from_ipd(controller::IpdModel{a.kp, a.delay}, a.beta);
-    const nlohmann::json out = {{"Kc", g.Kc}, {"tauI_s", g.tauI_s}, {"tauD_s", g.tauD_s}};
+    const bool given = a.kc != 0.0 || a.taui != 0.0 || a.taud != 0.0;
+    if (given && !(a.kc > 0.0 && a.taui > 0.0 && a.taud >= 0.0 && std::isfinite(a.kc + a.taui + a.taud))) {
+        std::fprintf(stderr, "hilbench tune: --kc and --taui must be > 0 and --taud >= 0, all three given together\n");
+        return 2;
+    }
+    const controller::IpdModel m{a.kp, a.delay};
+    nlohmann::json out = margin_json(m, controller::tune_from_ipd(m, a.beta));
+    if (given) out["given"] = margin_json(m, controller::PidTuning{a.kc, a.taui, a.taud});
     std::printf("%s\n", out.dump().c_str());
     return 0;
 }
@@ -183,6 +203,11 @@ int cmd_tune(const TuneArgs& a) {
 int cmd_calibrate(CalibrateArgs& a) {
     a.co.target_G = {a.re, a.im};
     a.co.progress = !a.quiet;
+    if (a.first_seed < 0) {
+        std::fprintf(stderr, "hilbench calibrate: --first-seed must be >= 0\n");
+        return 2;
+    }
+    a.co.first_seed = static_cast<std::uint64_t>(a.first_seed);
     for (const auto& f : a.fit) {
         bench::FitParameter p;
         std::string err;
@@ -198,17 +223,25 @@ int cmd_calibrate(CalibrateArgs& a) {
 
 CLI::App* add_calibrate(CLI::App& app, CalibrateArgs& a) {
     auto* c = app.add_subcommand("calibrate",
-        "Fit vehicle parameters so the scenario's relay test identifies a target G(jw1) and period; writes a vehicle file");
-    c->add_option("scenario", a.co.scenario, "a scenario with control: relay_autotune; its vehicle is the base")->required();
-    c->add_option("--out", a.co.out_vehicle, "vehicle file to write")->required();
+        "Fit vehicle keys so that a scenario, flown over many seeds, reproduces a target (the relay test's G(jw1) "
+        "and period, or an attitude MSE); reports the interval each key is pinned to, and writes a vehicle file");
+    c->add_option("scenario", a.co.scenario, "the experiment: a relay_autotune scenario, or with --target-mse one with attitude references")->required();
+    c->add_option("--out", a.co.out_vehicle, "vehicle file to write (its folder must exist; an existing file needs --force)")->required();
+    c->add_flag("--force", a.co.force, "replace an existing --out");
     c->add_option("--vehicle", a.co.base_vehicle, "base vehicle file (default: the scenario's)");
+    c->add_option("--name", a.co.name, "the written vehicle's name (default: the base's)");
+    c->add_option("--provenance", a.co.provenance, "how to regenerate the fit, for the written file's comment (default: this command as typed)");
     c->add_option("--target-re", a.re, "Re G(jw1) (default: the paper's, section 4.2)")->capture_default_str();
     c->add_option("--target-im", a.im, "Im G(jw1)")->capture_default_str();
     c->add_option("--target-period", a.co.target_period_s, "oscillation period, s")->capture_default_str()->check(CLI::Range(1e-3, 1e3));
-    c->add_option("--fit", a.fit, "key=lo:hi, repeatable (default: attitude_estimator_lag_s, gyro_lpf_cutoff_hz, motor_time_constant_s)");
-    c->add_option("--grid", a.co.grid_points, "coarse grid points per parameter")->check(CLI::Range(2, 20))->capture_default_str();
+    c->add_option("--target-mse", a.co.target_mse_deg2, "an attitude MSE target, deg^2, instead of the relay test's (e.g. Table 1's PID: 21.42)")
+        ->check(CLI::Range(1e-9, 1e6));
+    c->add_option("--fit", a.fit, "key=lo:hi, repeatable (default: attitude_path_lag_s=0:0.15)");
+    c->add_option("--grid", a.co.grid_points, "grid points per parameter (default: 9 for one key, 6 for two, 4 for more)")->check(CLI::Range(2, 50));
+    c->add_option("--scan", a.co.scan_points, "points per parameter of the profile after the search")->check(CLI::Range(2, 200))->capture_default_str();
     c->add_option("--max-evaluations", a.co.max_evaluations, "candidates at most")->check(CLI::Range(1, 100000))->capture_default_str();
-    c->add_option("--seeds", a.co.seeds, "relay runs per candidate (vibration seeds), averaged")->check(CLI::Range(1, 100))->capture_default_str();
+    c->add_option("--seeds", a.co.seeds, "runs per candidate, averaged; their spread is the noise the fit is judged by")->check(CLI::Range(2, 1000))->capture_default_str();
+    c->add_option("--first-seed", a.first_seed, "the candidates' seeds are first .. first + seeds - 1 (predictions should use others)")->capture_default_str();
     c->add_option("--work-dir", a.co.work_dir, "scratch directory for the runs and calibration.json (must not exist); default out/calibrate-TIME");
     c->add_flag("--quiet", a.quiet, "no line per evaluation");
     return c;
@@ -347,12 +380,16 @@ CLI::App* add_small(CLI::App& app, SmokeArgs& sm, PeerArgs& pe, PerfPeerArgs& pp
     (*perf_peer)->add_option("--idle-timeout-ms", pp.idle_ms, "exit after this long without a SYNC")->check(CLI::Range(1, 600000));
     (*perf_peer)->add_option("--parent", pp.parent, "exit when this process dies");
     *tune = app.add_subcommand("tune",
-        "PID gains from an integrator-plus-delay model G(s) = Kp e^(-ds)/s by the paper's eq. (23); prints JSON");
+        "PID gains from an integrator-plus-delay model G(s) = Kp e^(-ds)/s by the paper's eq. (23), and the phase "
+        "margin of those (and of --kc/--taui/--taud) on that model; prints JSON");
     (*tune)->add_option("--kp", tu.kp, "integrator gain Kp (dimensionless)")->required()->check(CLI::Range(1e-9, 1e9));
     (*tune)->add_option("--delay", tu.delay, "delay d, s")->required()->check(CLI::Range(1e-9, 1e9));
     (*tune)->add_option("--beta", tu.beta, "performance parameter beta (closed-loop time constant beta*d)")
         ->capture_default_str()
         ->check(CLI::Range(1e-9, 1e9));
+    (*tune)->add_option("--kc", tu.kc, "a PID's Kc to judge against the model too (with --taui, --taud)")->check(CLI::Range(1e-9, 1e9));
+    (*tune)->add_option("--taui", tu.taui, "its integral time, s")->check(CLI::Range(1e-9, 1e9));
+    (*tune)->add_option("--taud", tu.taud, "its derivative time, s")->check(CLI::Range(0.0, 1e9));
     return smoke;
 }
 
@@ -469,6 +506,17 @@ int main(int argc, char** argv) {
     auto* perf = add_perf(app, pa);
     CalibrateArgs ca;
     auto* calibrate = add_calibrate(app, ca);
+    // The command as typed, for the written file's comment, without the
+    // options that change where or how loudly it ran and not what it fitted.
+    for (int i = 0; i < argc; ++i) {
+        const std::string word = i == 0 ? std::string("hilbench") : std::string(argv[i]);
+        if (word == "--work-dir") {
+            ++i;
+            continue;
+        }
+        if (word == "--quiet" || word == "--force" || word.rfind("--work-dir=", 0) == 0) continue;
+        ca.co.command_line += (i == 0 ? "" : " ") + word;
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

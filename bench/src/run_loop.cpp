@@ -67,7 +67,13 @@ RunLoop::RunLoop(const Scenario& s, const plant::VehicleParameters& vp, const no
     const plant::State x0 = plant::hover_state(vp);
     plant_.reset(x0);
     path_.reset(x0, 0.0);
-    for (const auto& [axis, c] : s.disturbances) dist_.add(axis, c);
+    for (std::size_t i = 0; i < s.disturbances.size(); ++i) {
+        plant::DisturbanceComponent c = s.disturbances[i].second;
+        for (const std::size_t k : s.vehicle_sigma_disturbances) {
+            if (k == i) c.sigma_Nm = vp.turbulence_sigma_Nm;
+        }
+        dist_.add(s.disturbances[i].first, c);
+    }
     hover_cmd_ = plant_.model().cmd_for_speed(vp.hover_speed_radps());
     in_.esc_cmd = plant::RotorVec::Constant(hover_cmd_);
     // The mixer's box |u_bar| <= u_max around the base throttle (mixer.hpp).

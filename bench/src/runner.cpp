@@ -81,6 +81,10 @@ std::string load_inputs(const Scenario& s, Inputs& in) {
                node::kind_name(in.gains.kind) + ")";
     }
     if (std::abs(in.gains.common().dt_s - s.dt_s) > 1e-12) return s.path + ": control_period_s differs from the gains file's dt_s";
+    if (!s.vehicle_sigma_disturbances.empty() && !(in.vehicle.turbulence_sigma_Nm > 0.0)) {
+        return s.path + ": a dryden disturbance has sigma_Nm: vehicle, but " + s.vehicle_path +
+               " states no turbulence_sigma_Nm";
+    }
     if (!(in.vehicle.esc_delay_s < s.dt_s)) {
         return s.vehicle_path + ": esc_delay_s (" + std::to_string(in.vehicle.esc_delay_s) +
                " s) must be shorter than the scenario's control period (" + std::to_string(s.dt_s) + " s)";

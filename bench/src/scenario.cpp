@@ -139,7 +139,11 @@ void read_disturbances(const YAML::Node& root, const std::string& file, Scenario
             c.duration_s = read_number(d, NumberSpec{"duration_s", "s", 1e-3, 1e4, true, 0}, file);
         } else if (kind == "dryden") {
             c.kind = plant::DisturbanceKind::kDryden;
-            c.sigma_Nm = read_number(d, NumberSpec{"sigma_Nm", "N*m", 0, 10, true, 0}, file);
+            if (d["sigma_Nm"] && d["sigma_Nm"].IsScalar() && d["sigma_Nm"].Scalar() == "vehicle") {
+                s.vehicle_sigma_disturbances.push_back(s.disturbances.size());
+            } else {
+                c.sigma_Nm = read_number(d, NumberSpec{"sigma_Nm", "N*m, or vehicle", 0, 10, true, 0}, file);
+            }
             c.length_scale_m = read_number(d, NumberSpec{"length_scale_m", "m", 0.01, 1e4, true, 0}, file);
             c.airspeed_mps = read_number(d, NumberSpec{"airspeed_mps", "m/s", 0.01, 100, true, 0}, file);
             const std::string form = config::read_string(d, "form", "longitudinal", false, file);
@@ -484,7 +488,9 @@ std::string read_run_name(const YAML::Node& map, const char* key, const std::str
     return name;
 }
 
-Scenario load_scenario(const std::string& path) {
+Scenario load_scenario(const std::string& path) { return load_scenario(path, ""); }
+
+Scenario load_scenario(const std::string& path, const std::string& vehicle_path) {
     const YAML::Node root = config::load_yaml_file(path);
     if (!root.IsMap()) throw error_at(root, path, "", "expected a mapping at the top level");
     static const char* const keys[] = {"name", "description", "expect", "vehicle", "controller", "mode", "duration_s",
@@ -499,6 +505,7 @@ Scenario load_scenario(const std::string& path) {
     s.description = config::read_string(root, "description", "", false, path);
     s.expect_pass = read_pass_fail(root, path);
     s.vehicle_path = resolve_file(root, "vehicle", path);
+    if (!vehicle_path.empty()) s.vehicle_path = vehicle_path;
     const YAML::Node ctrl = root["controller"];
     if (!ctrl || !ctrl.IsMap()) throw error_at(ctrl ? ctrl : root, path, "controller", "expected {kind, gains}");
     static const char* const ckeys[] = {"kind", "gains", nullptr};
@@ -541,7 +548,7 @@ Scenario load_scenario(const std::string& path) {
     read_sensors(root, path, s);
     // The files the scenario names are validated too, before anything starts;
     // their own errors name their own file and line.
-    (void)plant::load_vehicle(s.vehicle_path);
+    const plant::VehicleParameters vehicle = plant::load_vehicle(s.vehicle_path);
     const node::GainsFile gains = node::load_gains(s.gains_path);
     if (s.controller_kind != node::kind_name(gains.kind)) {
         throw error_at(ctrl["kind"], path, "kind",
@@ -552,6 +559,11 @@ Scenario load_scenario(const std::string& path) {
                        "must equal the gains file's dt_s (" + std::to_string(gains.common().dt_s) + " s)");
     }
     read_disturbances(root, path, s);
+    if (!s.vehicle_sigma_disturbances.empty() && !(vehicle.turbulence_sigma_Nm > 0.0)) {
+        const YAML::Node d = root["disturbances"][s.vehicle_sigma_disturbances.front()];
+        throw error_at(d["sigma_Nm"], path, "sigma_Nm",
+                       "is 'vehicle', but the vehicle file " + s.vehicle_path + " states no turbulence_sigma_Nm");
+    }
     read_faults(root, path, s);
     read_can_faults(root, path, s);
     read_checks(root, path, s);

@@ -43,7 +43,7 @@ SensorPath::SensorPath(const VehicleParameters& p, std::uint64_t seed) : p_(p) {
     sample_s_ = 1.0 / p.imu_rate_hz;
     gyro_ = LowPass3(p.gyro_lpf_order, p.gyro_lpf_cutoff_hz, p.imu_rate_hz);
     attitude_ = LowPass3(p.attitude_lpf_order, p.attitude_lpf_cutoff_hz, p.imu_rate_hz);
-    est_alpha_ = p.attitude_estimator_lag_s > 0.0 ? 1.0 - std::exp(-sample_s_ / p.attitude_estimator_lag_s) : 1.0;
+    est_alpha_ = p.attitude_path_lag_s > 0.0 ? 1.0 - std::exp(-sample_s_ / p.attitude_path_lag_s) : 1.0;
     hover_speed_radps_ = p.hover_speed_radps();
     // Each rotor's phase is its own: seeded, so a Monte Carlo over seeds
     // also varies how the rotor lines beat.

@@ -49,10 +49,11 @@ const std::vector<Field>& fields() {
         {{"imu_rate_hz", "Hz", 0.0, 100000.0, false, 0.0}, &VehicleParameters::imu_rate_hz},
         {{"gyro_lpf_cutoff_hz", "Hz", 0.0, 10000.0, false, 0.0}, &VehicleParameters::gyro_lpf_cutoff_hz},
         {{"attitude_lpf_cutoff_hz", "Hz", 0.0, 10000.0, false, 0.0}, &VehicleParameters::attitude_lpf_cutoff_hz},
-        {{"attitude_estimator_lag_s", "s", 0.0, 1.0, false, 0.0}, &VehicleParameters::attitude_estimator_lag_s},
+        {{"attitude_path_lag_s", "s", 0.0, 1.0, false, 0.0}, &VehicleParameters::attitude_path_lag_s},
         {{"vibration_gyro_radps", "rad/s", 0.0, 10.0, false, 0.0}, &VehicleParameters::vibration_gyro_radps},
         {{"vibration_ripple_radps_per_cmd", "rad/s per ESC unit", 0.0, 100.0, false, 0.0},
          &VehicleParameters::vibration_ripple_radps_per_cmd},
+        {{"turbulence_sigma_Nm", "N*m", 0.0, 10.0, false, 0.0}, &VehicleParameters::turbulence_sigma_Nm},
     };
     return f;
 }
@@ -97,7 +98,7 @@ VehicleParameters parse(const YAML::Node& root, const std::string& file) {
         // The sensor path's keys mean nothing without an IMU rate.
         for (const auto& [k, v] : {std::pair{"gyro_lpf_cutoff_hz", p.gyro_lpf_cutoff_hz},
                                    std::pair{"attitude_lpf_cutoff_hz", p.attitude_lpf_cutoff_hz},
-                                   std::pair{"attitude_estimator_lag_s", p.attitude_estimator_lag_s},
+                                   std::pair{"attitude_path_lag_s", p.attitude_path_lag_s},
                                    std::pair{"sensor_delay_samples", static_cast<double>(p.sensor_delay_samples)},
                                    std::pair{"vibration_gyro_radps", p.vibration_gyro_radps},
                                    std::pair{"vibration_ripple_radps_per_cmd", p.vibration_ripple_radps_per_cmd}}) {

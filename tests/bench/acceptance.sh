@@ -587,14 +587,14 @@ calibrate)
     # one pattern step. What is asserted is the mechanism: the runs happen,
     # the best is written as a vehicle file that loads, with the target, the
     # fit and the residuals in its comment, and a trace of every run.
-    "$exe" calibrate "$sc" --vehicle "$vehicle" --fit attitude_estimator_lag_s=0.05:0.1 --grid 2 \
+    "$exe" calibrate "$sc" --vehicle "$vehicle" --fit attitude_path_lag_s=0.05:0.1 --grid 2 \
         --max-evaluations 3 --seeds 2 --out "$work/v.yaml" --work-dir "$work/cal" --quiet >"$work/cal.txt" 2>&1
     rc=$?
     evals=$(json "$work/cal/calibration.json" '.evaluations | length' 2>/dev/null)
     done_n=$(json "$work/cal/calibration.json" '[.evaluations[] | select(.done)] | length' 2>/dev/null)
     runs=$(ls -d "$work"/cal/eval_*/run_* 2>/dev/null | wc -l)
     if [[ $rc == 0 && ${evals:-0} == 3 && ${done_n:-0} -ge 1 && $runs -ge 4 ]] && grep -q '^# residuals: |G - G_target| / |G_target| = ' "$work/v.yaml" \
-        && grep -q '^attitude_estimator_lag_s: ' "$work/v.yaml" && grep -q '^# target: G(jw1) = -0.1029 - 0.3324i at period 2.26 s' "$work/v.yaml"; then
+        && grep -q '^attitude_path_lag_s: ' "$work/v.yaml" && grep -q '^# target: G(jw1) = -0.1029 - 0.3324i at period 2.26 s' "$work/v.yaml"; then
         ok "calibrate: exit 0, $evals candidates of 2 seeds ($runs runs; $done_n completed), $(grep '^# fitted' "$work/v.yaml")"
     else
         bad "calibrate: exit $rc, evaluations '$evals', completed '$done_n'"; cat "$work/cal.txt"; tail -8 "$work/v.yaml" 2>/dev/null
@@ -604,7 +604,7 @@ calibrate)
     sed -i "s|gains: \.\./\.\./|gains: $(cd "$(dirname "$sc")/../.." && pwd)/|" "$work/sc.yaml"
     if "$exe" run "$work/sc.yaml" --validate-only >"$work/val.txt" 2>&1; then ok "calibrate: the written vehicle loads"
     else bad "calibrate: the written vehicle does not load"; cat "$work/val.txt"; fi
-    for bad_args in "--fit mass_kg" "--fit sensor_delay_samples=0:4" "--fit nonsense_key=0:1" "--fit attitude_estimator_lag_s=0.2:0.1" "--fit gyro_lpf_cutoff_hz=0:1e9"; do
+    for bad_args in "--fit mass_kg" "--fit sensor_delay_samples=0:4" "--fit nonsense_key=0:1" "--fit attitude_path_lag_s=0.2:0.1" "--fit gyro_lpf_cutoff_hz=0:1e9"; do
         "$exe" calibrate "$sc" $bad_args --out "$work/x.yaml" --work-dir "$work/x" --quiet >"$work/b.txt" 2>&1
         rc=$?
         if [[ $rc == 2 && ! -e $work/x && ! -e $work/x.yaml ]]; then ok "calibrate $bad_args: exit 2 before any run ($(head -c 120 "$work/b.txt"))"

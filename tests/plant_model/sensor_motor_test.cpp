@@ -99,7 +99,7 @@ TEST(SensorPath, TransportDelayIsExactlyItsSamples) {
 
 TEST(SensorPath, EstimatorLagIsAFirstOrderLag) {
     VehicleParameters p = with_path();
-    p.attitude_estimator_lag_s = 0.05;
+    p.attitude_path_lag_s = 0.05;
     SensorPath path(p, 1);
     State s = level();
     path.reset(s, 0.0);

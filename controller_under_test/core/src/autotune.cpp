@@ -38,6 +38,43 @@ IpdModel ipd_from_response(const Complex& G, Scalar w) {
     return m;
 }
 
+namespace {
+Scalar loop_gain(const IpdModel& m, const PidTuning& pid, Scalar w) {
+    const Scalar im = w * pid.tauD_s - Scalar(1) / (w * pid.tauI_s);
+    return pid.Kc * m.Kp * std::sqrt(Scalar(1) + im * im) / w;
+}
+}  // namespace
+
+LoopMargin phase_margin(const IpdModel& m, const PidTuning& pid) {
+    LoopMargin r;
+    if (!(pid.Kc > Scalar(0) && pid.tauI_s > Scalar(0) && pid.tauD_s >= Scalar(0) && m.Kp > Scalar(0) &&
+          m.delay_s >= Scalar(0))) {
+        return r;
+    }
+    // The first downward crossing on a log grid (40 points a decade), then
+    // bisection in log w.
+    Scalar lo = Scalar(1e-3);
+    for (int k = 1; k <= 280; ++k) {
+        const Scalar hi = Scalar(1e-3) * std::pow(Scalar(10), Scalar(k) / Scalar(40));
+        if (loop_gain(m, pid, lo) >= Scalar(1) && loop_gain(m, pid, hi) < Scalar(1)) {
+            Scalar a = lo, b = hi;
+            for (int i = 0; i < 60; ++i) {
+                const Scalar mid = std::sqrt(a * b);
+                (loop_gain(m, pid, mid) >= Scalar(1) ? a : b) = mid;
+            }
+            const Scalar w = std::sqrt(a * b);
+            // arg C = atan(w tauD - 1/(w tauI)); arg G = -pi/2 - w d.
+            const Scalar arg = std::atan(w * pid.tauD_s - Scalar(1) / (w * pid.tauI_s)) - kPi / Scalar(2) - w * m.delay_s;
+            r.found = true;
+            r.crossover_radps = w;
+            r.phase_margin_deg = (kPi + arg) * Scalar(180) / kPi;
+            return r;
+        }
+        lo = hi;
+    }
+    return r;
+}
+
 void RelayAutotuner::configure(const RelayConfig& c) {
     cfg_ = c;
     reset();

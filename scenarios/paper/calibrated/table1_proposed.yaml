@@ -23,8 +23,8 @@ references:
   pitch_deg: [[0, 0], [12, 10], [16, -10], [20, 0], [26, -5], [28, 0]]
   yaw_rate_dps: [[0, 0], [4, 20], [8, 0], [22, -20], [25, 0]]
 disturbances:
-  - {axis: roll,  kind: dryden, sigma_Nm: 0.04, length_scale_m: 2.0, airspeed_mps: 6.0, form: transverse, seed: 1350}
-  - {axis: pitch, kind: dryden, sigma_Nm: 0.04, length_scale_m: 2.0, airspeed_mps: 6.0, form: transverse, seed: 1351}
+  - {axis: roll,  kind: dryden, sigma_Nm: vehicle, length_scale_m: 2.0, airspeed_mps: 6.0, form: transverse, seed: 1350}
+  - {axis: pitch, kind: dryden, sigma_Nm: vehicle, length_scale_m: 2.0, airspeed_mps: 6.0, form: transverse, seed: 1351}
   - {axis: yaw,   kind: dryden, sigma_Nm: 0.005, length_scale_m: 2.0, airspeed_mps: 6.0, seed: 1352}
 sensors: {angle_noise_deg: 0.05, rate_noise_dps: 0.3, seed: 11}
 checks:

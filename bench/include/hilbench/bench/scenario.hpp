@@ -113,6 +113,11 @@ struct Scenario {
     bool throttle_hover = true;  // throttle from the vehicle's hover speed
     double reference_limit_rad = 0.2617993877991494;
     std::vector<std::pair<int, plant::DisturbanceComponent>> disturbances;  // axis, component
+    // Indices into disturbances of the dryden ones whose sigma_Nm is
+    // `vehicle`: they fly the vehicle file's turbulence_sigma_Nm (resolved
+    // when the run's vehicle is loaded, so a calibration's candidate vehicle
+    // brings its own).
+    std::vector<std::size_t> vehicle_sigma_disturbances;
     plant::SensorParameters sensors;
     std::vector<PlantFault> plant_faults;
     std::vector<CanFault> can_faults;
@@ -132,6 +137,9 @@ const char* to_string(PlantFault::Kind k);
 // key, expectation). Relative paths resolve against the scenario's folder;
 // they must name existing regular files.
 Scenario load_scenario(const std::string& path);
+// The same with another vehicle file in place of the scenario's (`hilbench
+// calibrate --vehicle`): every check that involves the vehicle uses it.
+Scenario load_scenario(const std::string& path, const std::string& vehicle_path);
 
 // The reference value at time t of a step sequence (held from each point on).
 double reference_at(const std::vector<StepPoint>& seq, double t_s);

@@ -68,10 +68,21 @@ struct VehicleParameters {
     int gyro_lpf_order = 2;                    // 1 or 2
     double attitude_lpf_cutoff_hz = 0.0;       // attitude low-pass (Butterworth) cutoff, Hz; 0 = none
     int attitude_lpf_order = 1;                // 1 or 2
-    double attitude_estimator_lag_s = 0.0;     // first-order lag of the attitude estimate, s; 0 = none
+    // First-order lag on the attitude the controller sees, s; 0 = none. A
+    // lumped stand-in for every lag of the outer (angle) path that the model
+    // does not have as a part of its own: the estimator's, and whatever of
+    // the airframe (frame flexing, aerodynamic damping, the pilot's attitude
+    // source) slows the angle's response. Not an estimator delay: a flight
+    // controller's EKF plus its gyro filter is 5-15 ms (docs/plant_model.md).
+    double attitude_path_lag_s = 0.0;
     int sensor_delay_samples = 0;              // IMU samples between a sample and its frame (transport)
     double vibration_gyro_radps = 0.0;         // rotor-synchronous gyro vibration per rotor at hover speed, rad/s
     double vibration_ripple_radps_per_cmd = 0.0;  // added per rotor per ESC unit of mean |d cmd| per period, rad/s
+
+    // The environment the vehicle was calibrated in: the roll and pitch
+    // torque standard deviation of its turbulence, N*m; 0 = not stated. A
+    // scenario's dryden disturbance with `sigma_Nm: vehicle` flies it.
+    double turbulence_sigma_Nm = 0.0;
 
     [[nodiscard]] Mat3 inertia_kgm2() const;
     // Drag-to-thrust ratio d = k_m / k_f of eq. (1), in metres.

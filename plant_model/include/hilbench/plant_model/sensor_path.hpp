@@ -5,8 +5,9 @@
 // (the plant samples for it, plant.hpp SampleSink):
 //
 //   gyro:     omega_B + rotor vibration -> Butterworth low-pass (order 1|2)
-//   attitude: euler -> Butterworth low-pass (order 1|2) -> estimator lag
-//             (first order, time constant attitude_estimator_lag_s)
+//   attitude: euler -> Butterworth low-pass (order 1|2) -> attitude-path
+//             lag (first order, time constant attitude_path_lag_s: the
+//             estimator's lag and the outer path's unmodelled lags, lumped)
 //   both:     -> transport delay of sensor_delay_samples IMU samples
 //
 // The controller gets the newest delayed sample at the control instant.
@@ -73,7 +74,7 @@ private:
     double t0_s_ = 0.0;
     long n_ = 0;  // samples taken since reset; the next is at t0 + (n + 1) T
     LowPass3 gyro_, attitude_;
-    double est_alpha_ = 1.0;  // estimator lag, per sample
+    double est_alpha_ = 1.0;  // attitude-path lag, per sample
     Vec3 estimate_ = Vec3::Zero();
     std::array<Vec3, kMaxDelaySamples + 1> euler_line_{}, omega_line_{};
     int head_ = 0;

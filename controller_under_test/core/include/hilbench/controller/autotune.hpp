@@ -41,6 +41,17 @@ Complex open_loop_from_closed(const Complex& T, Scalar Kt);
 // Eqs. (21)-(22): the integrator-plus-delay model through G(jw).
 IpdModel ipd_from_response(const Complex& G, Scalar omega_radps);
 
+// The loop of an ideal PID C(s) = Kc (1 + 1/(tauI s) + tauD s) on
+// G(s) = Kp e^(-ds)/s: where |C G| first falls through 1 and how far its
+// phase is from -180 deg there. The controller's sampling is not in it
+// (a hold adds about dt/2 of delay: 4 ms, 1 deg at 5 rad/s for dt 8 ms).
+struct LoopMargin {
+    bool found = false;          // false: |C G| does not cross 1 in 1e-3 .. 1e4 rad/s
+    Scalar crossover_radps = 0;
+    Scalar phase_margin_deg = 0;
+};
+LoopMargin phase_margin(const IpdModel& m, const PidTuning& pid);
+
 struct RelayConfig {
     Scalar Kt = Scalar(1);                                  // known loop gain, (rad/s)/rad
     Scalar amplitude_rad = Scalar(0.5235987755982988);      // 30 deg
