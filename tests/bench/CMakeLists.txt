@@ -39,7 +39,8 @@ add_test(NAME bench_table1_ordering_virtual COMMAND bash ${ACCEPT} order $<TARGE
 add_test(NAME bench_table1_ordering_calibrated_virtual COMMAND bash ${ACCEPT} order $<TARGET_FILE:hilbench>
   ${SC}/paper/calibrated/table1_proposed.yaml ${SC}/paper/calibrated/table1_pid.yaml)
 add_test(NAME bench_calibrate_virtual COMMAND bash ${ACCEPT} calibrate $<TARGET_FILE:hilbench>
-  ${SC}/paper/relay_autotune.yaml ${PROJECT_SOURCE_DIR}/plant_model/vehicles/f550_sensor_path.yaml)
+  ${SC}/paper/relay_autotune.yaml ${PROJECT_SOURCE_DIR}/plant_model/vehicles/f550_sensor_path.yaml
+  ${SC}/paper/calibrated/table1_pid.yaml)
 set_tests_properties(bench_calibrate_virtual PROPERTIES TIMEOUT 300)
 # In process only: the interface adds nothing to what these assert (the
 # calibrated relay test's fit to the paper's Kp and d).

@@ -582,34 +582,78 @@ node-stop|node-restart)
     [[ $iface != virtual ]] && proof "BenchController.$cmd" "$iface"
     ;;
 calibrate)
-    exe=$1 sc=$2 vehicle=$3
-    # Three runs of the relay test: a 2-point grid over one parameter, then
-    # one pattern step. What is asserted is the mechanism: the runs happen,
-    # the best is written as a vehicle file that loads, with the target, the
-    # fit and the residuals in its comment, and a trace of every run.
-    "$exe" calibrate "$sc" --vehicle "$vehicle" --fit attitude_path_lag_s=0.05:0.1 --grid 2 \
-        --max-evaluations 3 --seeds 2 --out "$work/v.yaml" --work-dir "$work/cal" --quiet >"$work/cal.txt" 2>&1
+    exe=$1 sc=$2 vehicle=$3 pid=$4
+    # What is asserted is the mechanism, on fits small enough to run here:
+    # the runs happen, every fitted key gets its pinned interval, a key the
+    # relay test cannot see is reported as not identified (the planted case
+    # the profile must catch), the written vehicle loads, and bad input is
+    # refused before any run.
+    # 1. The lag, which the relay test pins, beside esc_delay_s over a
+    #    range too small to move anything.
+    "$exe" calibrate "$sc" --vehicle "$vehicle" --fit attitude_path_lag_s=0:0.15 --fit esc_delay_s=0:0.0001 \
+        --grid 3 --scan 3 --seeds 3 --out "$work/v.yaml" --work-dir "$work/cal" --quiet >"$work/cal.txt" 2>&1
     rc=$?
+    lag=$(json "$work/cal/calibration.json" '.profile[] | select(.key == "attitude_path_lag_s") | .status' 2>/dev/null)
+    esc=$(json "$work/cal/calibration.json" '.profile[] | select(.key == "esc_delay_s") | .status' 2>/dev/null)
+    complete=$(json "$work/cal/calibration.json" '.complete' 2>/dev/null)
     evals=$(json "$work/cal/calibration.json" '.evaluations | length' 2>/dev/null)
-    done_n=$(json "$work/cal/calibration.json" '[.evaluations[] | select(.done)] | length' 2>/dev/null)
-    runs=$(ls -d "$work"/cal/eval_*/run_* 2>/dev/null | wc -l)
-    if [[ $rc == 0 && ${evals:-0} == 3 && ${done_n:-0} -ge 1 && $runs -ge 4 ]] && grep -q '^# residuals: |G - G_target| / |G_target| = ' "$work/v.yaml" \
-        && grep -q '^attitude_path_lag_s: ' "$work/v.yaml" && grep -q '^# target: G(jw1) = -0.1029 - 0.3324i at period 2.26 s' "$work/v.yaml"; then
-        ok "calibrate: exit 0, $evals candidates of 2 seeds ($runs runs; $done_n completed), $(grep '^# fitted' "$work/v.yaml")"
+    runs=$(ls -d "$work"/cal/eval_*/seed_* 2>/dev/null | wc -l)
+    if [[ $rc == 0 && $complete == true && $lag == identified && $esc == "not identified" && $runs -ge $((3 * evals)) ]] \
+        && grep -q '^#   esc_delay_s: not identified' "$work/v.yaml" && grep -q '^attitude_path_lag_s: ' "$work/v.yaml" \
+        && grep -q 'warning: the target does not pin esc_delay_s' "$work/cal.txt" \
+        && grep -q '^# target: G(jw1) = -0.1029 - 0.3324i at period 2.26 s' "$work/v.yaml"; then
+        ok "calibrate: exit 0, $evals candidates of 3 seeds; attitude_path_lag_s $lag, esc_delay_s $esc, with the warning ($(grep '^#   attitude' "$work/v.yaml" | head -c 140))"
     else
-        bad "calibrate: exit $rc, evaluations '$evals', completed '$done_n'"; cat "$work/cal.txt"; tail -8 "$work/v.yaml" 2>/dev/null
+        bad "calibrate: exit $rc, complete '$complete', lag '$lag', esc_delay_s '$esc', $evals candidates, $runs runs"; cat "$work/cal.txt"; tail -12 "$work/v.yaml" 2>/dev/null
     fi
     # The written vehicle must load: a run of the relay scenario validates it.
     sed "s|^vehicle: .*|vehicle: $work/v.yaml|" "$sc" >"$work/sc.yaml"
     sed -i "s|gains: \.\./\.\./|gains: $(cd "$(dirname "$sc")/../.." && pwd)/|" "$work/sc.yaml"
     if "$exe" run "$work/sc.yaml" --validate-only >"$work/val.txt" 2>&1; then ok "calibrate: the written vehicle loads"
     else bad "calibrate: the written vehicle does not load"; cat "$work/val.txt"; fi
-    for bad_args in "--fit mass_kg" "--fit sensor_delay_samples=0:4" "--fit nonsense_key=0:1" "--fit attitude_path_lag_s=0.2:0.1" "--fit gyro_lpf_cutoff_hz=0:1e9"; do
-        "$exe" calibrate "$sc" $bad_args --out "$work/x.yaml" --work-dir "$work/x" --quiet >"$work/b.txt" 2>&1
+    # 2. An MSE target: turbulence_sigma_Nm against Table 1's PID MSE.
+    "$exe" calibrate "$pid" --vehicle "$vehicle" --target-mse 21.42 --fit turbulence_sigma_Nm=0.005:0.04 --grid 3 --scan 2 \
+        --seeds 2 --max-evaluations 8 --out "$work/m.yaml" --work-dir "$work/mcal" --quiet >"$work/m.txt" 2>&1
+    rc=$?
+    kind=$(json "$work/mcal/calibration.json" '.target_kind' 2>/dev/null)
+    if [[ $rc == 0 && $kind == mse ]] && grep -q '^turbulence_sigma_Nm: ' "$work/m.yaml" && grep -q '^# target: attitude MSE 21.42 deg^2' "$work/m.yaml"; then
+        ok "calibrate --target-mse: exit 0, $(grep '^turbulence_sigma_Nm' "$work/m.yaml")"
+    else bad "calibrate --target-mse: exit $rc, target kind '$kind'"; cat "$work/m.txt"; fi
+    # 3. A candidate that cannot complete says why, and keeps its run: the
+    #    relay test cut to 5 s never finishes.
+    sed "s|^duration_s: .*|duration_s: 5|" "$work/sc.yaml" >"$work/short.yaml"
+    sed -i '/kind: autotune_/d' "$work/short.yaml"
+    "$exe" calibrate "$work/short.yaml" --vehicle "$vehicle" --grid 2 --scan 2 --seeds 2 --out "$work/s.yaml" \
+        --work-dir "$work/scal" --quiet >"$work/s.txt" 2>&1
+    rc=$?
+    why=$(cat "$work"/scal/eval_0/console.txt 2>/dev/null)
+    complete=$(json "$work/scal/calibration.json" '.complete' 2>/dev/null)
+    if [[ $rc == 1 && ! -e $work/s.yaml && $complete == false && $why == *"relay test is running"* && -f $work/scal/eval_0/seed_1/summary.json ]]; then
+        ok "calibrate: a relay test that cannot finish: exit 1, nothing written, the trace marked incomplete, console.txt says '$(head -c 100 <<<"$why")'"
+    else bad "calibrate: short relay: exit $rc, complete '$complete', console.txt '$why'"; cat "$work/s.txt"; fi
+    # 4. Bad input: exit 2 before any run, nothing written.
+    echo "# a hand-written vehicle" >"$work/keep.yaml"
+    f550=$(dirname "$vehicle")/f550.yaml
+    for bad_args in "--fit mass_kg" "--fit sensor_delay_samples=0:4" "--fit nonsense_key=0:1" "--fit attitude_path_lag_s=0.2:0.1" \
+        "--fit gyro_lpf_cutoff_hz=0:1e9" "--vehicle $f550 --fit gyro_lpf_cutoff_hz=10:50" "--fit turbulence_sigma_Nm=0.01:0.02" \
+        "--seeds 1" "--fit attitude_path_lag_s=0:0.1 --fit attitude_path_lag_s=0:0.1" "--target-mse 21.42" \
+        "--grid 50 --fit attitude_path_lag_s=0:0.1 --fit motor_time_constant_s=0.02:0.04" \
+        "--out $work/keep.yaml" "--out $work/no/such/folder/v.yaml" "--out $work"; do
+        out=$work/x.yaml base=$vehicle
+        [[ $bad_args == *--out* ]] && out=
+        [[ $bad_args == *--vehicle* ]] && base=
+        "$exe" calibrate "$sc" ${base:+--vehicle "$base"} $bad_args ${out:+--out "$out"} --work-dir "$work/x" --quiet >"$work/b.txt" 2>&1
         rc=$?
-        if [[ $rc == 2 && ! -e $work/x && ! -e $work/x.yaml ]]; then ok "calibrate $bad_args: exit 2 before any run ($(head -c 120 "$work/b.txt"))"
+        if [[ $rc == 2 && ! -e $work/x && ! -e $work/x.yaml && $(cat "$work/keep.yaml") == "# a hand-written vehicle" ]]; then
+            ok "calibrate $bad_args: exit 2 before any run ($(head -c 150 "$work/b.txt"))"
         else bad "calibrate $bad_args: exit $rc"; cat "$work/b.txt"; fi
     done
+    # An existing --out is replaced when asked.
+    "$exe" calibrate "$sc" --vehicle "$vehicle" --fit attitude_path_lag_s=0.06:0.08 --grid 2 --scan 2 --seeds 2 --max-evaluations 4 \
+        --out "$work/keep.yaml" --force --work-dir "$work/fcal" --quiet >"$work/f.txt" 2>&1
+    rc=$?
+    if [[ $rc == 0 ]] && grep -q '^attitude_path_lag_s: ' "$work/keep.yaml"; then ok "calibrate --force: exit 0, the existing --out replaced"
+    else bad "calibrate --force: exit $rc"; cat "$work/f.txt"; fi
     "$exe" calibrate "$(dirname "$sc")/table1_proposed.yaml" --out "$work/x.yaml" --work-dir "$work/x" --quiet >"$work/b.txt" 2>&1
     rc=$?
     if [[ $rc == 2 && ! -e $work/x ]] && grep -q relay_autotune "$work/b.txt"; then ok "calibrate on a scenario without the relay test: exit 2"

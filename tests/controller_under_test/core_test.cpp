@@ -320,6 +320,44 @@ TEST(Tune, PaperFrequencyResponsesHaveTheirLabelsSwapped) {
     EXPECT_NEAR(m.delay_s, 0.108, 0.108 * 0.01);  // 1 %
 }
 
+// Phase margin against closed forms and independent figures.
+TEST(PhaseMargin, ProportionalOnAnIntegratorCrossesAtKcKpWithNinetyDegreesLessTheDelay) {
+    // tauI very long and tauD 0: C = Kc, L = Kc Kp e^(-jwd) / (jw), so
+    // |L| = 1 at w = Kc Kp and the phase is -90 deg - w d.
+    const IpdModel m{0.9675, 0.108};
+    const LoopMargin r = phase_margin(m, PidTuning{2.0, 1e9, 0.0});
+    constexpr double kTolDeg = 1e-6, kTolRadps = 1e-9;
+    ASSERT_TRUE(r.found);
+    EXPECT_NEAR(r.crossover_radps, 2.0 * 0.9675, kTolRadps);
+    EXPECT_NEAR(r.phase_margin_deg, 90.0 - 2.0 * 0.9675 * 0.108 * 180.0 / 3.14159265358979323846, kTolDeg);
+}
+
+TEST(PhaseMargin, TableTwoAgainstEquationTwentyThreeOnThePapersModel) {
+    // Independent reference: |L(jw)| = 1 solved by bisection in Python's
+    // complex arithmetic on the same loop (Kc (1 + 1/(jw tauI) + jw tauD)
+    // Kp e^(-jwd) / (jw)), not by this code: 14.3514 deg at 4.9441 rad/s for
+    // Table 2's tauI 0.2 s, tauD 0.0019 s; 55.6856 deg at 3.5716 rad/s for
+    // eq. (23)'s gains rounded to Kc 3.608, tauI 0.991 s, tauD 0.0185 s.
+    constexpr double kTolDeg = 1e-3, kTolRadps = 1e-3;
+    const IpdModel m{0.9675, 0.108};
+    const LoopMargin t2 = phase_margin(m, PidTuning{3.61, 0.2, 0.0019});
+    ASSERT_TRUE(t2.found);
+    EXPECT_NEAR(t2.phase_margin_deg, 14.3514, kTolDeg);
+    EXPECT_NEAR(t2.crossover_radps, 4.9441, kTolRadps);
+    const LoopMargin e23 = phase_margin(m, PidTuning{3.608, 0.991, 0.0185});
+    ASSERT_TRUE(e23.found);
+    EXPECT_NEAR(e23.phase_margin_deg, 55.6856, kTolDeg);
+    EXPECT_NEAR(e23.crossover_radps, 3.5716, kTolRadps);
+}
+
+TEST(PhaseMargin, NoCrossingAndInvalidGainsAreReportedAsNotFound) {
+    const IpdModel m{1.0, 0.1};
+    // |L| -> Kc Kp tauD = 2 at high frequency: it never falls through 1.
+    EXPECT_FALSE(phase_margin(m, PidTuning{20.0, 1.0, 0.1}).found);
+    EXPECT_FALSE(phase_margin(m, PidTuning{0.0, 1.0, 0.0}).found);
+    EXPECT_FALSE(phase_margin(m, PidTuning{1.0, 0.0, 0.0}).found);
+}
+
 TEST(Autotuner, RecoversIntegratorPlusDelayWithin5Percent) {
     // Simulated plant G(s) = Kp e^{-ds}/s, run at 1 ms with the controller's
     // 8 ms zero-order hold on its input.

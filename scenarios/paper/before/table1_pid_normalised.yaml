@@ -1,4 +1,4 @@
-# table1_pid.yaml with Table 2's gains read as normalised (gain_units: normalised): issue #14.
+# table1_pid.yaml with Table 2's gains read as normalised (gain_units: normalised).
 # Paper Table 1, "Traditional PID": the same programmed steps
 # and the same seeded turbulence as table1_proposed.yaml, with the cascade PID.
 # The paper's turbulence came from a floor fan at 1350 RPM; here seeded

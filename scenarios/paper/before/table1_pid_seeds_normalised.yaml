@@ -1,6 +1,6 @@
-# Held-out prediction (issue #14): Table 1, traditional cascade PID, on the
+# Held-out prediction: Table 1, traditional cascade PID, on the
 # vehicle before calibration (f550.yaml), over 8 turbulence and sensor seeds. Nothing here is
-# fitted. scenarios/paper/predictions.sh runs it.
+# fitted. scenarios/paper/predictions.py runs it.
 sweep: table1_pid_seeds_before_normalised
 description: Table 1 PID MSE over seeds, vehicle before calibration (f550.yaml), gains read normalised
 scenario: table1_pid_normalised.yaml

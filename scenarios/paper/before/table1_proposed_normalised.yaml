@@ -1,4 +1,4 @@
-# table1_proposed.yaml with Table 2's gains read as normalised (gain_units: normalised): issue #14.
+# table1_proposed.yaml with Table 2's gains read as normalised (gain_units: normalised).
 # Paper Table 1, "Proposed Method": programmed roll, pitch and yaw steps
 # under turbulence, with the SMC-DOB inner loop and the PID outer loop.
 # The paper's turbulence came from a floor fan at 1350 RPM; here seeded

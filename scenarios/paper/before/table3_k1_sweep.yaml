@@ -1,6 +1,6 @@
-# Held-out prediction (issue #14): Table 3, the SMC gain K1 on roll and
+# Held-out prediction: Table 3, the SMC gain K1 on roll and
 # pitch, on the vehicle before calibration (f550.yaml), 8 turbulence and sensor seeds per value.
-# Nothing here is fitted. scenarios/paper/predictions.sh runs it.
+# Nothing here is fitted. scenarios/paper/predictions.py runs it.
 sweep: table3_k1_sweep_before
 description: Table 3, K1 on roll and pitch, vehicle before calibration (f550.yaml), 8 seeds
 scenario: ../table1_proposed.yaml

@@ -1,5 +1,5 @@
 # Calibrated vehicle (plant_model/vehicles/paper_calibrated.yaml); a held-out
-# prediction: scenarios/paper/predictions.sh reads the limit cycle from
+# prediction: scenarios/paper/predictions.py reads the limit cycle from
 # signals.csv (docs/paper_reproduction.md). The rate MSE checks are guards.
 # Paper section 4.1, Figs. 3-5: the inner loop alone (SMC with disturbance
 # observer, K1 = 0.5, K2 = 0.2 on roll and pitch; 2.44 / 0.92 on yaw)

@@ -1,6 +1,6 @@
-# Held-out prediction (issue #14): the rate steps of Figs. 3-5 on the
+# Held-out prediction: the rate steps of Figs. 3-5 on the
 # calibrated vehicle over 8 sensor seeds (noise and the rotors' vibration
-# phases). scenarios/paper/predictions.sh reads the limit-cycle amplitude
+# phases). scenarios/paper/predictions.py reads the limit-cycle amplitude
 # from each run's signals.csv.
 sweep: rate_steps_seeds_calibrated
 description: rate steps over seeds, calibrated vehicle

@@ -1,4 +1,4 @@
-# calibrated/table1_pid.yaml with Table 2's gains read as normalised (gain_units: normalised): issue #14.
+# calibrated/table1_pid.yaml with Table 2's gains read as normalised (gain_units: normalised).
 # Calibrated vehicle (plant_model/vehicles/paper_calibrated.yaml); a held-out
 # prediction: docs/paper_reproduction.md. The paper's figure is a check that
 # is expected to fail, because that is what the bench predicts.

@@ -1,6 +1,6 @@
-# Held-out prediction (issue #14): Table 1, proposed controller, on the
+# Held-out prediction: Table 1, proposed controller, on the
 # calibrated vehicle, over 8 turbulence and sensor seeds. Nothing here is
-# fitted. scenarios/paper/predictions.sh runs it.
+# fitted. scenarios/paper/predictions.py runs it.
 sweep: table1_proposed_seeds
 description: Table 1 proposed MSE over seeds, calibrated vehicle
 scenario: table1_proposed.yaml

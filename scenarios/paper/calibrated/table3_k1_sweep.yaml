@@ -1,6 +1,6 @@
-# Held-out prediction (issue #14): Table 3, the SMC gain K1 on roll and
+# Held-out prediction: Table 3, the SMC gain K1 on roll and
 # pitch, on the calibrated vehicle, 8 turbulence and sensor seeds per value.
-# Nothing here is fitted. scenarios/paper/predictions.sh runs it.
+# Nothing here is fitted. scenarios/paper/predictions.py runs it.
 sweep: table3_k1_sweep_calibrated
 description: Table 3, K1 on roll and pitch, calibrated vehicle, 8 seeds
 scenario: table1_proposed.yaml
