@@ -1,6 +1,8 @@
-# Calibrated vehicle (plant_model/vehicles/paper_calibrated.yaml); a held-out
-# prediction: docs/paper_reproduction.md. The paper's figure is a check that
-# is expected to fail, because that is what the bench predicts.
+# Calibrated vehicle (plant_model/vehicles/paper_calibrated.yaml), its
+# turbulence the vehicle's fitted turbulence_sigma_Nm (sigma_Nm: vehicle).
+# One seed is one draw: the prediction against the paper's 21.42 deg^2 is the
+# mean over unseen seeds in docs/paper_reproduction.md
+# (scenarios/paper/predictions.py); the MSE check here is a guard.
 # Paper Table 1, "Traditional PID": the same programmed steps
 # and the same seeded turbulence as table1_proposed.yaml, with the cascade PID.
 # The paper's turbulence came from a floor fan at 1350 RPM; here seeded
@@ -29,7 +31,6 @@ disturbances:
 sensors: {angle_noise_deg: 0.05, rate_noise_dps: 0.3, seed: 11}
 checks:
   - {kind: motor_limit, name: motor commands within ESC range, max: 1.0}
-  - {kind: mse, name: "attitude MSE at most the paper's 21.42 deg^2 (predicted 101 +- 26 over 8 seeds: a miss)", axis: attitude, max: 21.42, window_s: [1, 30], expect: fail}
   - {kind: mse, name: attitude MSE below 400 deg^2 (a guard against a broken run), axis: attitude, max: 400, window_s: [1, 30]}
   - {kind: deadline_misses, name: every step answered, max: 0}
   - {kind: consecutive_lost, name: no lost answers, max: 0}

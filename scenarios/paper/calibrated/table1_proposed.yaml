@@ -1,6 +1,8 @@
-# Calibrated vehicle (plant_model/vehicles/paper_calibrated.yaml); a held-out
-# prediction: docs/paper_reproduction.md. The paper's figure is a check that
-# is expected to fail, because that is what the bench predicts.
+# Calibrated vehicle (plant_model/vehicles/paper_calibrated.yaml), its
+# turbulence the vehicle's fitted turbulence_sigma_Nm (sigma_Nm: vehicle).
+# One seed is one draw: the prediction against the paper's 9.17 deg^2 is the
+# mean over unseen seeds in docs/paper_reproduction.md
+# (scenarios/paper/predictions.py); the MSE check here is a guard.
 # Paper Table 1, "Proposed Method": programmed roll, pitch and yaw steps
 # under turbulence, with the SMC-DOB inner loop and the PID outer loop.
 # The paper's turbulence came from a floor fan at 1350 RPM; here seeded
@@ -29,7 +31,6 @@ disturbances:
 sensors: {angle_noise_deg: 0.05, rate_noise_dps: 0.3, seed: 11}
 checks:
   - {kind: motor_limit, name: motor commands within ESC range, max: 1.0}
-  - {kind: mse, name: "attitude MSE at most the paper's 9.17 deg^2 (predicted 25.0 +- 3.4 over 8 seeds: a miss)", axis: attitude, max: 9.17, window_s: [1, 30], expect: fail}
   - {kind: mse, name: attitude MSE below 60 deg^2 (a guard against a broken run), axis: attitude, max: 60, window_s: [1, 30]}
   - {kind: motor_ripple, name: motor ripple below 0.3 ESC units per period (guard), max: 0.3}
   - {kind: deadline_misses, name: every step answered, max: 0}
