@@ -107,7 +107,19 @@ plant::Vec3 read_vec3(const YAML::Node& map, const char* key, double lo, double 
     return v;
 }
 
-void read_disturbances(const YAML::Node& root, const std::string& file, Scenario& s) {
+// A dryden disturbance's sigma_Nm: vehicle flies the vehicle's own
+// turbulence_sigma_Nm, which must then be stated.
+void check_vehicle_sigma(const YAML::Node& root, const std::string& file, const Scenario& s,
+                         const plant::VehicleParameters& vehicle) {
+    if (!s.vehicle_sigma_disturbances.empty() && !(vehicle.turbulence_sigma_Nm > 0.0)) {
+        const YAML::Node d = root["disturbances"][s.vehicle_sigma_disturbances.front()];
+        throw error_at(d["sigma_Nm"], file, "sigma_Nm",
+                       "is 'vehicle', but the vehicle file " + s.vehicle_path + " states no turbulence_sigma_Nm");
+    }
+}
+
+void read_disturbances(const YAML::Node& root, const std::string& file, Scenario& s,
+                       const plant::VehicleParameters& vehicle) {
     const YAML::Node list = root["disturbances"];
     if (!list) return;
     if (!list.IsSequence()) throw error_at(list, file, "disturbances", "expected a list");
@@ -157,6 +169,7 @@ void read_disturbances(const YAML::Node& root, const std::string& file, Scenario
         }
         s.disturbances.emplace_back(axis, c);
     }
+    check_vehicle_sigma(root, file, s, vehicle);
 }
 
 void read_faults(const YAML::Node& root, const std::string& file, Scenario& s) {
@@ -488,6 +501,19 @@ std::string read_run_name(const YAML::Node& map, const char* key, const std::str
     return name;
 }
 
+// protocol, bitrate_bps and data_bitrate_bps.
+static void read_protocol(const YAML::Node& root, const std::string& path, Scenario& s) {
+    const std::string protocol = config::read_string(root, "protocol", "classic", false, path);
+    if (protocol == "classic") s.protocol = Scenario::Protocol::kClassic;
+    else if (protocol == "fd") s.protocol = Scenario::Protocol::kFd;
+    else throw error_at(root["protocol"], path, "protocol", "expected classic or fd");
+    s.bitrate_bps = read_number(root, NumberSpec{"bitrate_bps", "bit/s", 1e4, 1e6, false, 1e6}, path);
+    s.data_bitrate_bps = read_number(root, NumberSpec{"data_bitrate_bps", "bit/s", 1e5, 1.2e7, false, 5e6}, path);
+    if (root["data_bitrate_bps"] && s.protocol != Scenario::Protocol::kFd) {
+        throw error_at(root["data_bitrate_bps"], path, "data_bitrate_bps", "only with protocol: fd (the CAN FD data phase)");
+    }
+}
+
 Scenario load_scenario(const std::string& path) { return load_scenario(path, ""); }
 
 Scenario load_scenario(const std::string& path, const std::string& vehicle_path) {
@@ -519,15 +545,7 @@ Scenario load_scenario(const std::string& path, const std::string& vehicle_path)
     if (mode == "lockstep") s.mode = Scenario::Mode::kLockstep;
     else if (mode == "realtime") s.mode = Scenario::Mode::kRealtime;
     else throw error_at(root["mode"], path, "mode", "expected lockstep or realtime");
-    const std::string protocol = config::read_string(root, "protocol", "classic", false, path);
-    if (protocol == "classic") s.protocol = Scenario::Protocol::kClassic;
-    else if (protocol == "fd") s.protocol = Scenario::Protocol::kFd;
-    else throw error_at(root["protocol"], path, "protocol", "expected classic or fd");
-    s.bitrate_bps = read_number(root, NumberSpec{"bitrate_bps", "bit/s", 1e4, 1e6, false, 1e6}, path);
-    s.data_bitrate_bps = read_number(root, NumberSpec{"data_bitrate_bps", "bit/s", 1e5, 1.2e7, false, 5e6}, path);
-    if (root["data_bitrate_bps"] && s.protocol != Scenario::Protocol::kFd) {
-        throw error_at(root["data_bitrate_bps"], path, "data_bitrate_bps", "only with protocol: fd (the CAN FD data phase)");
-    }
+    read_protocol(root, path, s);
     const std::string control = config::read_string(root, "control", "attitude", false, path);
     if (control == "attitude") s.control = Scenario::Control::kAttitude;
     else if (control == "rate") s.control = Scenario::Control::kRate;
@@ -558,12 +576,7 @@ Scenario load_scenario(const std::string& path, const std::string& vehicle_path)
         throw error_at(root["control_period_s"] ? root["control_period_s"] : root, path, "control_period_s",
                        "must equal the gains file's dt_s (" + std::to_string(gains.common().dt_s) + " s)");
     }
-    read_disturbances(root, path, s);
-    if (!s.vehicle_sigma_disturbances.empty() && !(vehicle.turbulence_sigma_Nm > 0.0)) {
-        const YAML::Node d = root["disturbances"][s.vehicle_sigma_disturbances.front()];
-        throw error_at(d["sigma_Nm"], path, "sigma_Nm",
-                       "is 'vehicle', but the vehicle file " + s.vehicle_path + " states no turbulence_sigma_Nm");
-    }
+    read_disturbances(root, path, s, vehicle);
     read_faults(root, path, s);
     read_can_faults(root, path, s);
     read_checks(root, path, s);

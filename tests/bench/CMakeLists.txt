@@ -8,7 +8,14 @@ hilbench_gtest(bench_smoke_payload_tests SOURCES smoke_payload_test.cpp LIBS hil
 # beta 4 -> Kc 3.61 (Table 2); tauI and tauD by the same eq. (23).
 add_test(NAME bench_tune_worked_check COMMAND hilbench tune --kp 0.9675 --delay 0.108 --beta 4)
 set_tests_properties(bench_tune_worked_check PROPERTIES
-  PASS_REGULAR_EXPRESSION "\"Kc\":3\\.60[0-9]*,\"tauD_s\":0\\.0185[0-9]*,\"tauI_s\":0\\.991[0-9]*")
+  PASS_REGULAR_EXPRESSION "\"Kc\":3\\.60[0-9]*,\"crossover_radps\":3\\.57[0-9]*,\"phase_margin_deg\":55\\.6[0-9]*,\"tauD_s\":0\\.0185[0-9]*,\"tauI_s\":0\\.991[0-9]*")
+# Table 2's printed outer PID on the paper's model: 14.35 deg of phase margin
+# (docs/paper_reproduction.md; the core test has the independent reference).
+add_test(NAME bench_tune_given_gains COMMAND hilbench tune --kp 0.9675 --delay 0.108 --kc 3.61 --taui 0.2 --taud 0.0019)
+set_tests_properties(bench_tune_given_gains PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"given\":{\"Kc\":3\\.61,\"crossover_radps\":4\\.94[0-9]*,\"phase_margin_deg\":14\\.35[0-9]*")
+add_test(NAME bench_tune_rejects_partial_gains COMMAND hilbench tune --kp 0.9675 --delay 0.108 --kc 3.61)
+set_tests_properties(bench_tune_rejects_partial_gains PROPERTIES WILL_FAIL TRUE)
 add_test(NAME bench_tune_rejects_bad_input COMMAND hilbench tune --kp -1 --delay 0.1)
 set_tests_properties(bench_tune_rejects_bad_input PROPERTIES WILL_FAIL TRUE)
 
