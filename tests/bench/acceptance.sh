@@ -619,6 +619,16 @@ calibrate)
     if [[ $rc == 0 && $kind == mse ]] && grep -q '^turbulence_sigma_Nm: ' "$work/m.yaml" && grep -q '^# target: attitude MSE 21.42 deg^2' "$work/m.yaml"; then
         ok "calibrate --target-mse: exit 0, $(grep '^turbulence_sigma_Nm' "$work/m.yaml")"
     else bad "calibrate --target-mse: exit $rc, target kind '$kind'"; cat "$work/m.txt"; fi
+    # sigma_Nm: vehicle flies the vehicle's turbulence_sigma_Nm: the same
+    # run as the number written out.
+    sigma=$(sed -n 's/^turbulence_sigma_Nm: *\([0-9.eE+-]*\).*/\1/p' "$work/m.yaml")
+    sed "s|^vehicle: .*|vehicle: $work/m.yaml|; s|gains: \.\./\.\./\.\./|gains: $(cd "$(dirname "$pid")/../../.." && pwd)/|" "$pid" >"$work/pv.yaml"
+    sed "s|sigma_Nm: vehicle|sigma_Nm: $sigma|" "$work/pv.yaml" >"$work/pn.yaml"
+    for v in pv pn; do "$exe" run "$work/$v.yaml" --iface virtual --out "$work/run_$v" --quiet --no-plots >/dev/null 2>&1; done
+    if [[ -n $sigma ]] && grep -q 'sigma_Nm: vehicle' "$work/pv.yaml" && ! grep -q 'sigma_Nm: vehicle' "$work/pn.yaml" \
+        && [[ -s $work/run_pv/signals.csv ]] && cmp -s "$work/run_pv/signals.csv" "$work/run_pn/signals.csv"; then
+        ok "sigma_Nm: vehicle flies the vehicle's turbulence_sigma_Nm ($sigma N*m): signals.csv identical to the number's"
+    else bad "sigma_Nm: vehicle and the number $sigma differ"; fi
     # 3. A candidate that cannot complete says why, and keeps its run: the
     #    relay test cut to 5 s never finishes.
     sed "s|^duration_s: .*|duration_s: 5|" "$work/sc.yaml" >"$work/short.yaml"
