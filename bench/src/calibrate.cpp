@@ -288,28 +288,7 @@ public:
         }
         set_seed_noise();
         if (best() < 0) return -1;
-        // Pattern search on chi^2: one coordinate at a time, both
-        // directions, the step halving when nothing improves.
-        std::vector<double> step(n);
-        for (std::size_t i = 0; i < n; ++i) step[i] = (o_.params[i].hi - o_.params[i].lo) / (g - 1) / 2.0;
-        for (int round = 0; round < 6 && room() && !stop_.load(); ++round) {
-            bool improved = false;
-            for (std::size_t i = 0; i < n && room() && !stop_.load(); ++i) {
-                for (const double dir : {-1.0, 1.0}) {
-                    std::vector<double> x = evals_[static_cast<std::size_t>(best())].x;
-                    const double before = evals_[static_cast<std::size_t>(best())].chi2;
-                    x[i] = std::clamp(x[i] + dir * step[i], o_.params[i].lo, o_.params[i].hi);
-                    if (!room() || stop_.load()) break;
-                    if (evaluate(x).chi2 < before) {
-                        improved = true;
-                        break;
-                    }
-                }
-            }
-            if (!improved) {
-                for (double& st : step) st /= 2.0;
-            }
-        }
+        pattern_search(evals_[static_cast<std::size_t>(best())].x, n, 6, g);
         // The profile: each parameter at scan points across its range, the
         // others minimised for each (a pattern search from the best point;
         // with one parameter, the scan itself).
@@ -318,20 +297,22 @@ public:
             for (int j = 0; j < o_.scan_points && room() && !stop_.load(); ++j) {
                 std::vector<double> x = at;
                 x[i] = o_.params[i].lo + (o_.params[i].hi - o_.params[i].lo) * j / (o_.scan_points - 1);
-                profile_min(i, x, g);
+                if (n > 1) pattern_search(x, i, 4, g);
+                else (void)evaluate(x);
             }
         }
         return best();
     }
 
-    // Minimises chi^2 over every coordinate but `fixed`, from x: halving
-    // coordinate steps, three times at most.
-    void profile_min(std::size_t fixed, std::vector<double> x, int g) {
+    // Minimises chi^2 over every coordinate but `fixed` (n: none), from x:
+    // one coordinate at a time, both directions, moving on at the first
+    // improvement; the steps halve after a round without one.
+    void pattern_search(std::vector<double> x, std::size_t fixed, int rounds, int g) {
         double cur = evaluate(x).chi2;
         const std::size_t n = o_.params.size();
         std::vector<double> step(n);
         for (std::size_t i = 0; i < n; ++i) step[i] = (o_.params[i].hi - o_.params[i].lo) / (g - 1) / 2.0;
-        for (int round = 0; round < 4 && n > 1 && room() && !stop_.load(); ++round) {
+        for (int round = 0; round < rounds && room() && !stop_.load(); ++round) {
             bool improved = false;
             for (std::size_t i = 0; i < n && room() && !stop_.load(); ++i) {
                 if (i == fixed) continue;
