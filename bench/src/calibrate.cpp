@@ -206,6 +206,13 @@ public:
                 break;
             }
             e.obs.push_back(std::move(y));
+            // A run that gave its observation keeps its summary (and
+            // junit.xml, autotune.json); its logs and plots go, or a fit of
+            // thousands of runs would fill the disk (2.5 MB a run).
+            for (const char* f : {"bus.log", "signals.csv", "report.html", "plots"}) {
+                std::error_code ec;
+                std::filesystem::remove_all(ro.out_dir + "/" + f, ec);
+            }
         }
         if (static_cast<int>(e.obs.size()) == o_.seeds) {
             e.done = true;

@@ -41,7 +41,7 @@ struct Metrics {
     double mse_roll_rate_dps2 = 0, mse_pitch_rate_dps2 = 0, mse_yaw_rate_dps2 = 0;
     double max_motor_cmd = 0;
     double motor_cmd_limit = 1.0;
-    // Motor chatter (issue #14): RMS of the period-to-period command change,
+    // Motor chatter: RMS of the period-to-period command change,
     // all motors and per motor (ESC units), and the fraction of motor samples
     // at the mixer's band edges.
     double motor_ripple_rms = 0;

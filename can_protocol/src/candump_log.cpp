@@ -155,9 +155,10 @@ std::string format_candump_line(const LogEntry& e) {
     return big;
 }
 
-bool parse_candump_line(const std::string& line, LogEntry& out, std::string& error) {
-    LogEntry e;
-    std::size_t p = 0;
+namespace {
+
+// "(seconds.micros)" at the start of the line, then its space; p after it.
+bool parse_timestamp(const std::string& line, LogEntry& e, std::size_t& p, std::string& error) {
     if (line.empty() || line[0] != '(') {
         error = "expected '(' starting a timestamp '(seconds.micros)'";
         return false;
@@ -201,6 +202,11 @@ bool parse_candump_line(const std::string& line, LogEntry& out, std::string& err
         return false;
     }
     ++p;
+    return true;
+}
+
+// "iface " from p; p after the space.
+bool parse_interface(const std::string& line, LogEntry& e, std::size_t& p, std::string& error) {
     const std::size_t sp = line.find(' ', p);
     if (sp == std::string::npos || sp == p || sp - p > 15) {
         error = "expected an interface name (1-15 characters) followed by a space";
@@ -208,6 +214,12 @@ bool parse_candump_line(const std::string& line, LogEntry& out, std::string& err
     }
     e.interface_name = line.substr(p, sp - p);
     p = sp + 1;
+    return true;
+}
+
+// "ID#" or "ID##F" from p (3 or 8 hex digits, the error flag in the 8-digit
+// form); p at the payload's first digit.
+bool parse_id(const std::string& line, LogEntry& e, std::size_t& p, std::string& error) {
     const std::size_t hash = line.find('#', p);
     if (hash == std::string::npos) {
         error = "expected ID#DATA";
@@ -256,6 +268,11 @@ bool parse_candump_line(const std::string& line, LogEntry& out, std::string& err
         error = "remote frames are not used by this protocol";
         return false;
     }
+    return true;
+}
+
+// The payload's hex pairs from p to the end of the line.
+bool parse_payload(const std::string& line, LogEntry& e, std::size_t p, std::string& error) {
     std::size_t end = line.size();
     while (end > p && (line[end - 1] == '\r' || line[end - 1] == ' ')) {
         --end;  // tolerate trailing whitespace from other tools
@@ -277,6 +294,19 @@ bool parse_candump_line(const std::string& line, LogEntry& out, std::string& err
         e.frame.data[i] = static_cast<std::uint8_t>((hi << 4) | lo);
     }
     e.frame.len = static_cast<std::uint8_t>(digits / 2);
+    return true;
+}
+
+}  // namespace
+
+bool parse_candump_line(const std::string& line, LogEntry& out, std::string& error) {
+    // "(sec.usec) iface ID#DATA" (candump -L), field by field.
+    LogEntry e;
+    std::size_t p = 0;
+    if (!parse_timestamp(line, e, p, error) || !parse_interface(line, e, p, error) || !parse_id(line, e, p, error) ||
+        !parse_payload(line, e, p, error)) {
+        return false;
+    }
     out = e;
     return true;
 }

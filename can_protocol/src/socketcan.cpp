@@ -345,6 +345,34 @@ TransportStatus SocketCan::send(const Frame& f) {
     }
 }
 
+namespace {
+
+// A received frame's time from its control messages: the kernel's software
+// stamp, replaced by the raw hardware stamp when the driver gives one.
+RxMeta receive_stamps(msghdr& msg) {
+    RxMeta meta{};
+    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+        if (c->cmsg_level != SOL_SOCKET) {
+            continue;
+        }
+        if (c->cmsg_type == SO_TIMESTAMPNS && meta.timestamp_ns == 0) {
+            timespec t{};
+            std::memcpy(&t, CMSG_DATA(c), sizeof t);
+            meta.timestamp_ns = t.tv_sec * 1'000'000'000LL + t.tv_nsec;
+        } else if (c->cmsg_type == SO_TIMESTAMPING) {
+            timespec t[3]{};
+            std::memcpy(t, CMSG_DATA(c), sizeof t);
+            if (t[2].tv_sec != 0 || t[2].tv_nsec != 0) {  // [2] = raw hardware stamp
+                meta.timestamp_ns = t[2].tv_sec * 1'000'000'000LL + t[2].tv_nsec;
+                meta.hardware_timestamp = true;
+            }
+        }
+    }
+    return meta;
+}
+
+}  // namespace
+
 TransportStatus SocketCan::receive(Frame& f, RxMeta& meta, std::chrono::microseconds timeout) {
     // Absolute deadline so that EINTR retries do not stretch the wait.
     timespec now{};
@@ -405,24 +433,7 @@ TransportStatus SocketCan::receive(Frame& f, RxMeta& meta, std::chrono::microsec
             last_error_ = "recvmsg on " + name_ + " returned " + std::to_string(n) + " bytes, not a whole frame";
             return TransportStatus::kShortRead;
         }
-        meta = RxMeta{};
-        for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-            if (c->cmsg_level != SOL_SOCKET) {
-                continue;
-            }
-            if (c->cmsg_type == SO_TIMESTAMPNS && meta.timestamp_ns == 0) {
-                timespec t{};
-                std::memcpy(&t, CMSG_DATA(c), sizeof t);
-                meta.timestamp_ns = t.tv_sec * 1'000'000'000LL + t.tv_nsec;
-            } else if (c->cmsg_type == SO_TIMESTAMPING) {
-                timespec t[3]{};
-                std::memcpy(t, CMSG_DATA(c), sizeof t);
-                if (t[2].tv_sec != 0 || t[2].tv_nsec != 0) {  // [2] = raw hardware stamp
-                    meta.timestamp_ns = t[2].tv_sec * 1'000'000'000LL + t[2].tv_nsec;
-                    meta.hardware_timestamp = true;
-                }
-            }
-        }
+        meta = receive_stamps(msg);
         if ((in.can_id & CAN_ERR_FLAG) != 0) {
             can_frame ef{};
             std::memcpy(&ef, &in, sizeof ef);

@@ -1,4 +1,4 @@
-# baseline_cascade_pid.yaml with the same numbers read as normalised gains (issue #14).
+# baseline_cascade_pid.yaml with the same numbers read as normalised gains.
 # The "traditional cascade PID" baseline of the reference paper, Table 2.
 # Yaw has no outer loop; its rate PID uses the inner-loop gains (the paper
 # gives no separate yaw values).

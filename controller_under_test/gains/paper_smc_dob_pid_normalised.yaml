@@ -1,4 +1,4 @@
-# paper_smc_dob_pid.yaml with the same numbers read as normalised gains (issue #14).
+# paper_smc_dob_pid.yaml with the same numbers read as normalised gains.
 # The proposed controller of the reference paper (Table 2, "Proposed Method"):
 # inner SMC with disturbance observer (eqs. 8-18), outer autotuned PID.
 # All values SI; the vehicle model is the controller's own (F550 class),

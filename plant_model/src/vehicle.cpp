@@ -157,16 +157,9 @@ VehicleParameters load_vehicle(const std::string& path) {
 }
 
 VehicleParameters load_vehicle_from_string(const std::string& text, const std::string& display_name) {
-    YAML::Node root;
-    try {
-        root = YAML::Load(text);
-    } catch (const YAML::Exception& e) {
-        throw config::ConfigError(display_name, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax error: " + e.msg);
-    }
-    if (!root || root.IsNull()) {
-        throw config::ConfigError(display_name, 1, 1, "", "file is empty; expected a mapping");
-    }
-    return parse(root, display_name);
+    // The same reader as a file's: syntax errors, an empty text and duplicate
+    // keys are refused with the name and the place.
+    return parse(config::load_yaml_text(text, display_name), display_name);
 }
 
 }  // namespace hilbench::plant

@@ -107,6 +107,10 @@ class Bench:
             # A sweep whose runs fail their guard checks still measured them.
             if rc not in (0, 1):
                 fail(f"hilbench sweep {sweep_file} exited {rc}: {out}.txt")
+            # Nothing here reads the bus logs, the bulk of a run's outputs.
+            for rd in run_dirs(out):
+                if os.path.exists(os.path.join(rd, "bus.log")):
+                    os.remove(os.path.join(rd, "bus.log"))
         return out
 
     def calibrate(self, base, out, work, lag=None):

@@ -115,6 +115,7 @@ TEST(GainsFile, BadFilesNameLineAndKey) {
         {base + "dt_s: .nan\n", 9, "dt_s"},
         {base + "dt_s: 5\n", 9, "dt_s"},
         {"controller: smc_dob_pid\nsmc: {}\n", 1, "model"},
+        {base + "controller: cascade_pid\n", 9, "controller"},  // a duplicate key, as a file's loader refuses it
     };
     for (const auto& c : cases) {
         try {

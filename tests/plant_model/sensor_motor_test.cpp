@@ -1,4 +1,4 @@
-// The sensor path (sensor_path.hpp) and the motor/ESC realism of issue #14,
+// The sensor path (sensor_path.hpp) and the motor/ESC stage (hexacopter.hpp),
 // each against an independent reference: the analytic gain of a Butterworth
 // filter, the exact delay line, the closed-form first-order lag, and the
 // inverse of the thrust curve. Tolerances are named where they are used.
@@ -270,6 +270,14 @@ TEST(VehicleFile, SensorPathKeysNeedAnImuRate) {
         ADD_FAILURE() << "order 3 was accepted";
     } catch (const hilbench::config::ConfigError& e) {
         EXPECT_EQ(e.line(), 13);
+    }
+    try {
+        // A duplicate key, as a file's loader refuses it.
+        load_vehicle_from_string(base + "mass_kg: 2\n", "v.yaml");
+        ADD_FAILURE() << "a duplicate key was accepted";
+    } catch (const hilbench::config::ConfigError& e) {
+        EXPECT_EQ(e.line(), 12);
+        EXPECT_NE(std::string(e.what()).find("duplicate key"), std::string::npos) << e.what();
     }
     const VehicleParameters ok = load_vehicle_from_string(base + "imu_rate_hz: 1000\ngyro_lpf_cutoff_hz: 30\n", "v.yaml");
     EXPECT_EQ(ok.gyro_lpf_cutoff_hz, 30.0);

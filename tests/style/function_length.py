@@ -15,6 +15,15 @@ import re
 import sys
 
 
+def digit_separator(text, i):
+    # The ' of 1'000'000 or 0xFF'FF: inside a token that starts with a digit
+    # (a char literal's prefix, u8'a' or L'a', starts with a letter).
+    j = i
+    while j > 0 and (text[j - 1].isalnum() or text[j - 1] in "_'"):
+        j -= 1
+    return j < i and text[j].isdigit() and i + 1 < len(text) and text[i + 1].isalnum()
+
+
 def blank(text):
     # Comments, string and char literals become spaces (newlines kept).
     out, i, n = [], 0, len(text)
@@ -33,6 +42,8 @@ def blank(text):
             end = text.find(")" + m.group(1) + '"', i)
             j = end + len(m.group(1)) + 2
             out.append(re.sub(r"[^\n]", " ", text[i:j])); i = j
+        elif c == "'" and digit_separator(text, i):
+            out.append(c); i += 1
         elif c in "\"'":
             j = i + 1
             while j < n and text[j] != c:

@@ -80,7 +80,7 @@ controller::SmcDobGains read_smc(const YAML::Node& parent, const char* key, cons
     return g;
 }
 
-// gain_units: normalised (issue #14). The paper gives its gains without
+// gain_units: normalised. The paper gives its gains without
 // units; this reading takes the inner loop's torque gains as fractions of the
 // axis's reachable torque (Mixer::torque_limits at u_max: 2 sqrt(3) l u,
 // 4 l u, 6 d u) and converts them to SI here, so that everything past the
@@ -178,13 +178,9 @@ GainsFile load_gains(const std::string& path) {
 }
 
 GainsFile load_gains_from_string(const std::string& text, const std::string& name) {
-    YAML::Node root;
-    try {
-        root = YAML::Load(text);
-    } catch (const YAML::Exception& e) {
-        throw config::ConfigError(name, e.mark.line + 1, e.mark.column + 1, "", "YAML syntax error: " + e.msg);
-    }
-    return parse(root, name);
+    // The same reader as a file's: syntax errors, an empty text and duplicate
+    // keys are refused with the name and the place.
+    return parse(config::load_yaml_text(text, name), name);
 }
 
 }  // namespace hilbench::node

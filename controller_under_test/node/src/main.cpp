@@ -20,79 +20,60 @@ namespace {
 namespace can = hilbench::can;
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop.store(true); }
-}  // namespace
 
-int main(int argc, char** argv) {
-    CLI::App app{"hilbench controller node: runs the controller under test on a CAN interface"};
+struct Args {
     std::string iface = "vcan0";
     std::string gains_path;
     std::string mode = "lockstep";
     long max_steps = -1;
-    app.add_option("--iface", iface, "CAN interface")->capture_default_str();
-    app.add_option("--gains", gains_path, "gains file (controller_under_test/gains/*.yaml)")->required();
-    app.add_option("--mode", mode, "lockstep: answer each sensor set; free: own timer at dt_s")
+    std::string protocol = "classic";
+    std::string params_out;
+    long raise_after = 0;
+    std::string raise_signal = "STOP";
+    pid_t parent = 0;
+};
+
+void add_options(CLI::App& app, Args& a) {
+    app.add_option("--iface", a.iface, "CAN interface")->capture_default_str();
+    app.add_option("--gains", a.gains_path, "gains file (controller_under_test/gains/*.yaml)")->required();
+    app.add_option("--mode", a.mode, "lockstep: answer each sensor set; free: own timer at dt_s")
         ->check(CLI::IsMember({"lockstep", "free"}))
         ->capture_default_str();
-    app.add_option("--max-steps", max_steps, "stop after this many replies (default: run until signalled)");
-    std::string protocol = "classic";
-    app.add_option("--protocol", protocol,
+    app.add_option("--max-steps", a.max_steps, "stop after this many replies (default: run until signalled)");
+    app.add_option("--protocol", a.protocol,
                    "classic, or fd: CAN FD frames enabled on the socket (the interface needs MTU 72); the node then "
                    "answers CAN FD containers with containers")
         ->check(CLI::IsMember({"classic", "fd"}))
         ->capture_default_str();
-    std::string params_out;
-    app.add_option("--write-params", params_out,
+    app.add_option("--write-params", a.params_out,
                    "write the gains as a firmware parameter image (controller_binding/params.hpp) to FILE and exit");
-    long raise_after = 0;
-    std::string raise_signal = "STOP";
-    app.add_option("--raise-after", raise_after,
+    app.add_option("--raise-after", a.raise_after,
                    "fault injection: right after this many replies, raise --raise-signal on this process (0: never)")
         ->check(CLI::Range(0L, 1L << 40));
-    app.add_option("--raise-signal", raise_signal, "STOP (stopped until SIGCONT) or KILL")
+    app.add_option("--raise-signal", a.raise_signal, "STOP (stopped until SIGCONT) or KILL")
         ->check(CLI::IsMember({"STOP", "KILL"}))
         ->capture_default_str();
-    pid_t parent = 0;
-    app.add_option("--exit-with-parent", parent,
+    app.add_option("--exit-with-parent", a.parent,
                    "stop when process PID (the bench that spawned this node) dies, even by SIGKILL");
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        return app.exit(e) == 0 ? 0 : 2;
-    }
+}
 
-    hilbench::node::GainsFile gains;
-    try {
-        gains = hilbench::node::load_gains(gains_path);
-    } catch (const hilbench::config::ConfigError& e) {
-        std::fprintf(stderr, "hilbench_controller_node: bad gains file: %s\n", e.what());
-        return 2;
-    }
-
-    if (!params_out.empty()) {
-        std::uint8_t image[hilbench::binding::kParamsMaxBytes];
-        const std::size_t n = hilbench::binding::write_params(gains, image, sizeof image);
-        std::FILE* f = n > 0 ? std::fopen(params_out.c_str(), "wb") : nullptr;
-        const bool ok = f != nullptr && std::fwrite(image, 1, n, f) == n;
-        if (f == nullptr || std::fclose(f) != 0 || !ok) {
-            std::fprintf(stderr, "hilbench_controller_node: cannot write %s: %s\n", params_out.c_str(),
-                         n == 0 ? "image too large" : std::strerror(errno));
-            return 3;
-        }
-        return 0;
-    }
-
-    hilbench::can::SocketCanOptions o;
-    o.interface_name = iface;
-    o.filters = {{can::kBenchIdBase, can::kIdGroupMask}};  // 0x100-0x107: the bench's frames only
-    o.enable_fd = protocol == "fd";
-    hilbench::can::TransportStatus st{};
-    std::string err;
-    auto sock = hilbench::can::SocketCan::open(o, st, err);
-    if (!sock) {
-        std::fprintf(stderr, "hilbench_controller_node: %s\n", err.c_str());
+// --write-params: the gains as a firmware parameter image. Exit code.
+int write_params_image(const hilbench::node::GainsFile& gains, const std::string& path) {
+    std::uint8_t image[hilbench::binding::kParamsMaxBytes];
+    const std::size_t n = hilbench::binding::write_params(gains, image, sizeof image);
+    std::FILE* f = n > 0 ? std::fopen(path.c_str(), "wb") : nullptr;
+    const bool ok = f != nullptr && std::fwrite(image, 1, n, f) == n;
+    if (f == nullptr || std::fclose(f) != 0 || !ok) {
+        std::fprintf(stderr, "hilbench_controller_node: cannot write %s: %s\n", path.c_str(),
+                     n == 0 ? "image too large" : std::strerror(errno));
         return 3;
     }
+    return 0;
+}
 
+// SIGINT and SIGTERM stop the loop; with a parent, its death sends SIGTERM.
+// False when the parent is already gone or the kernel refused.
+bool install_signals(pid_t parent) {
     struct sigaction sa {};
     sa.sa_handler = on_signal;
     if (parent > 0) {
@@ -102,24 +83,22 @@ int main(int argc, char** argv) {
         // check closes the race where it died before the prctl.
         if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0) {
             std::perror("hilbench_controller_node: prctl(PR_SET_PDEATHSIG)");
-            return 3;
+            return false;
         }
         if (getppid() != parent) {
             std::fprintf(stderr, "hilbench_controller_node: parent %d is gone; not starting\n", static_cast<int>(parent));
-            return 3;
+            return false;
         }
     }
     sigemptyset(&sa.sa_mask);
     sa.sa_flags = 0;  // no SA_RESTART: blocking calls return EINTR and the loop sees the flag
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
+    return true;
+}
 
-    std::fprintf(stderr, "hilbench_controller_node: %s on %s, %s mode, dt %.4f s\n",
-                 hilbench::node::kind_name(gains.kind), iface.c_str(), mode.c_str(), gains.common().dt_s);
-    hilbench::node::ControllerNode node(gains);
-    if (raise_after > 0) node.raise_after(static_cast<std::uint64_t>(raise_after), raise_signal == "KILL" ? SIGKILL : SIGSTOP);
-    const int rc = mode == "lockstep" ? node.run_lockstep(*sock, g_stop, max_steps)
-                                      : node.run_free(*sock, g_stop, max_steps);
+// The closing line: steps, frames, every codec error by name, the TX queue.
+void print_stats(const hilbench::node::ControllerNode& node, const can::SocketCan& sock, int rc) {
     const auto s = node.stats();
     const auto n = [](std::uint64_t v) { return static_cast<unsigned long long>(v); };
     std::fprintf(stderr, "hilbench_controller_node: stopped after %llu steps (%llu stale), rx %llu, tx %llu, foreign %llu",
@@ -137,12 +116,56 @@ int main(int argc, char** argv) {
                          n(s.container_errors[code]));
         }
     }
-    const auto& t = sock->tx_stats();
+    const auto& t = sock.tx_stats();
     std::fprintf(stderr, "; TX queue full %llu times (%llu frames delayed, longest %lld us)%s%s\n", n(t.full_waits),
                  n(t.frames_delayed), static_cast<long long>(t.max_wait_us), rc != 0 ? ": " : "",
                  rc != 0 ? node.last_error() : "");
     if (rc != 0) {
-        std::fprintf(stderr, "hilbench_controller_node: transport error: %s\n", sock->last_error().c_str());
+        std::fprintf(stderr, "hilbench_controller_node: transport error: %s\n", sock.last_error().c_str());
     }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"hilbench controller node: runs the controller under test on a CAN interface"};
+    Args a;
+    add_options(app, a);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e) == 0 ? 0 : 2;
+    }
+    hilbench::node::GainsFile gains;
+    try {
+        gains = hilbench::node::load_gains(a.gains_path);
+    } catch (const hilbench::config::ConfigError& e) {
+        std::fprintf(stderr, "hilbench_controller_node: bad gains file: %s\n", e.what());
+        return 2;
+    }
+    if (!a.params_out.empty()) return write_params_image(gains, a.params_out);
+
+    hilbench::can::SocketCanOptions o;
+    o.interface_name = a.iface;
+    o.filters = {{can::kBenchIdBase, can::kIdGroupMask}};  // 0x100-0x107: the bench's frames only
+    o.enable_fd = a.protocol == "fd";
+    hilbench::can::TransportStatus st{};
+    std::string err;
+    auto sock = hilbench::can::SocketCan::open(o, st, err);
+    if (!sock) {
+        std::fprintf(stderr, "hilbench_controller_node: %s\n", err.c_str());
+        return 3;
+    }
+    if (!install_signals(a.parent)) return 3;
+
+    std::fprintf(stderr, "hilbench_controller_node: %s on %s, %s mode, dt %.4f s\n",
+                 hilbench::node::kind_name(gains.kind), a.iface.c_str(), a.mode.c_str(), gains.common().dt_s);
+    hilbench::node::ControllerNode node(gains);
+    if (a.raise_after > 0) {
+        node.raise_after(static_cast<std::uint64_t>(a.raise_after), a.raise_signal == "KILL" ? SIGKILL : SIGSTOP);
+    }
+    const int rc = a.mode == "lockstep" ? node.run_lockstep(*sock, g_stop, a.max_steps)
+                                        : node.run_free(*sock, g_stop, a.max_steps);
+    print_stats(node, *sock, rc);
     return rc;
 }

@@ -29,6 +29,11 @@
 // exactly; the SE term: when it cannot, the cost itself is noisy). An
 // interval that reaches both ends of the range is "not identified": the
 // target cannot tell its values apart.
+//
+// The work folder keeps calibration.json (every candidate, its per-seed
+// observations, the profile), and per candidate its vehicle file and each
+// run's summary.json; a run that gave no observation keeps all its outputs
+// and the candidate's console.txt says why.
 #include <atomic>
 #include <complex>
 #include <cstdint>

@@ -49,10 +49,9 @@ struct VehicleParameters {
     double rotor_speed_limit_radps = 820.0;          // hard rotor speed limit
     double gravity_mps2 = 9.80665;
 
-    // Motor and ESC realism (issue #14). Each default gives the plant as it
-    // was before (a symmetric lag, no delay, rotor speed linear in the
-    // command, a stiff battery); vehicle files set measured or sourced
-    // values (docs/plant_model.md).
+    // Motor and ESC. Each default gives the simplest plant (a symmetric
+    // lag, no delay, rotor speed linear in the command, a stiff battery);
+    // vehicle files set measured or sourced values (docs/plant_model.md).
     double motor_time_constant_down_s = 0.0;  // spin-down lag, s; 0 = motor_time_constant_s
     double esc_delay_s = 0.0;                 // command received to ESC output, s; shorter than the control period
     // f of relative thrust = (1 - f) u + f u^2 for command u in [0, 1] (the
@@ -60,9 +59,9 @@ struct VehicleParameters {
     double thrust_curve_quadratic_fraction = 1.0;
     double battery_sag_at_full_cmd = 0.0;  // fraction of rotor speed lost at mean command 1 (pack resistance); 0 = none
 
-    // Sensor path (issue #14): what the flight controller hands the attitude
+    // Sensor path: what the flight controller hands the attitude
     // controller. imu_rate_hz = 0 turns the whole path off: the controller
-    // then sees the state at the control instant, as before.
+    // then sees the state at the control instant.
     double imu_rate_hz = 0.0;                  // IMU sample rate, Hz
     double gyro_lpf_cutoff_hz = 0.0;           // gyro low-pass (Butterworth) cutoff, Hz; 0 = none
     int gyro_lpf_order = 2;                    // 1 or 2

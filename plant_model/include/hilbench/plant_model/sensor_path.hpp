@@ -1,5 +1,5 @@
 #pragma once
-// The flight controller's sensor path (issue #14): what stands between the
+// The flight controller's sensor path: what stands between the
 // airframe's true attitude and rates and the values the attitude controller
 // is given. All of it runs at the IMU's own rate, inside the control period
 // (the plant samples for it, plant.hpp SampleSink):
