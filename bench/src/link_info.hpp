@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "controller_host.hpp"
-#include "hilbench/bench/runner.hpp"
+#include "hilbench/bench/run_options.hpp"
 #include "run_record.hpp"
 
 namespace hilbench::bench {

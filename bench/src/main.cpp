@@ -114,7 +114,7 @@ int cmd_run(RunArgs& a) {
     a.ro.inproc_threaded = a.inproc == "threaded";
     a.ro.plots = !a.no_plots;
     const auto r = bench::run_scenario(sc, a.ro, stop_signal::install());
-    bench::print_verdict(sc, a.ro, r);
+    bench::print_verdict(sc, a.ro.out_dir, a.ro.iface, r);
     return r.exit_code;
 }
 

@@ -10,7 +10,7 @@
 
 #include "exchange.hpp"
 #include "faults.hpp"
-#include "hilbench/bench/runner.hpp"
+#include "hilbench/bench/run_options.hpp"
 #include "hilbench/bench/scenario.hpp"
 #include "hilbench/can_protocol/candump_log.hpp"
 #include "hilbench/controller_node/gains.hpp"

@@ -7,15 +7,15 @@
 
 namespace hilbench::bench {
 
-void print_verdict(const Scenario& s, const RunOptions& o, const RunResult& r) {
+void print_verdict(const Scenario& s, const std::string& out_dir, const std::string& iface, const RunResult& r) {
     // A refused run wrote nothing: what is in --out (another run's outputs,
     // say) is not this run's and is not shown.
-    const auto sum = r.wrote_outputs ? read_summary(o.out_dir + "/summary.json") : std::nullopt;
+    const auto sum = r.wrote_outputs ? read_summary(out_dir + "/summary.json") : std::nullopt;
     if (!sum) {
         std::printf("\nscenario %s: %s (exit %d), no outputs written\n", s.name.c_str(), r.cause.c_str(), r.exit_code);
         return;
     }
-    std::printf("\nscenario %s (%s, %s)\n", s.name.c_str(), s.controller_kind.c_str(), o.iface.c_str());
+    std::printf("\nscenario %s (%s, %s)\n", s.name.c_str(), s.controller_kind.c_str(), iface.c_str());
     if (!sum->checks.empty()) {
         std::printf("  %-28s %-7s %14s %14s  %s\n", "check", "result", "value", "limit", "unit");
         for (const auto& c : sum->checks) {
@@ -38,8 +38,8 @@ void print_verdict(const Scenario& s, const RunOptions& o, const RunResult& r) {
     for (const auto& w : sum->warnings) std::printf("  WARNING: %s\n", w.c_str());
     std::printf("  verdict: %s (exit %d)%s%s\n", r.verdict.c_str(), r.exit_code, r.cause.empty() ? "" : " - ",
                 r.cause.c_str());
-    std::printf("  outputs: %s/{summary.json,junit.xml,signals.csv,bus.log,plots/}\n", o.out_dir.c_str());
-    std::printf("  report: %s/report.html\n", o.out_dir.c_str());
+    std::printf("  outputs: %s/{summary.json,junit.xml,signals.csv,bus.log,plots/}\n", out_dir.c_str());
+    std::printf("  report: %s/report.html\n", out_dir.c_str());
 }
 
 }  // namespace hilbench::bench

@@ -28,4 +28,13 @@ else echo "FAIL checker lost a function with digit separators: $("$py" "$here/fu
 if "$py" "$here/function_length.py" 80 "$tmp/cycle" >/dev/null; then echo "FAIL checker accepted an include cycle"; fails=1
 else echo "ok   checker refuses an include cycle"; fi
 "$py" "$here/function_length.py" 80 "$root/bench/src" "$root/can_protocol/src" "$root/controller_under_test/node/src" || fails=1
+# Layering: the runner's entry point (runner.hpp) sits above the loop and the
+# link report; no header of bench/src includes it (they take RunOptions from
+# run_options.hpp). Shown to catch a planted header first.
+up_includes() { grep -l '#include "hilbench/bench/runner.hpp"' "$1"/*.hpp 2>/dev/null; }
+mkdir -p "$tmp/up"; printf '#include "hilbench/bench/runner.hpp"\n' >"$tmp/up/loop.hpp"
+if [[ -n $(up_includes "$tmp/up") ]]; then echo "ok   checker finds a header that includes runner.hpp"
+else echo "FAIL checker missed a header that includes runner.hpp"; fails=1; fi
+if [[ -n $(up_includes "$root/bench/src") ]]; then echo "FAIL headers of bench/src include runner.hpp: $(up_includes "$root/bench/src" | tr '\n' ' ')"; fails=1
+else echo "ok   no header of bench/src includes runner.hpp"; fi
 exit $fails
