@@ -26,11 +26,10 @@ constexpr int kPeriods = 250;     // 2 s trajectory for the accuracy figures
 // period like the sampled Dryden turbulence.
 enum Profile : int { kSmooth = 0, kSwitching = 1 };
 // kContinuous (the default: the body rate's and the Euler angles' held
-// parts in closed form), kRestart (before issue #16), kContinuous with
+// parts in closed form), kRestart (CVODE re-initialised every period), kContinuous with
 // SUNDIALS' serial vector operations instead of the fixed-length ones
 // (plant_model/src/fixed_nvector.hpp; the same numbers, more instructions),
-// and kContinuous with the body rate's split alone (split_angles = false:
-// the default of 2026-12-15/16).
+// and kContinuous with the body rate's split alone (split_angles = false).
 enum PathArg : int { kPathContinuous = 0, kPathRestart = 1, kPathSerialOps = 2, kPathRateSplit = 3 };
 
 Inputs inputs_at(int k, int profile) {
@@ -203,7 +202,7 @@ void BM_PlantPeriod_Rk4_1kHz(benchmark::State& st) {
 }  // namespace
 
 // Args: {tolerance, profile, path}. Each continuous case is listed beside
-// its restart case (the path before issue #16) and its rate-split-only case
+// its restart case and its rate-split-only case
 // and, at the default tolerance, beside the continuous path with SUNDIALS'
 // serial vector ops.
 BENCHMARK(BM_PlantPeriod_CvodeAdams)

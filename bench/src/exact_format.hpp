@@ -1,6 +1,6 @@
 // Decimal formatting of doubles for signals.csv, exactly as std::to_chars
 // formats them (%.9g and %.6f semantics, correctly rounded, ties to even),
-// at a fraction of the cost (issue #16: to_chars with a precision went
+// at a fraction of the cost (to_chars with a precision went
 // through a general multi-precision path, about 500 instructions a number,
 // 31 numbers a row; docs/performance.md).
 //

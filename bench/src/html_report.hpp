@@ -1,6 +1,6 @@
 #pragma once
-// report.html: one self-contained page per run for the person reviewing it
-// (issue #17): the verdict table with each check's value and limit, the
+// report.html: one self-contained page per run for the person reviewing
+// it: the verdict table with each check's value and limit, the
 // plots (gnuplot's PNGs, embedded as data: URIs), the injected faults on a
 // timeline, the latency histogram, the bus and link statistics and the
 // plant's integrator figures. No network, no scripts: it opens from disk,

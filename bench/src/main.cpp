@@ -290,8 +290,8 @@ CLI::App* add_run(CLI::App& app, RunArgs& a) {
         ->capture_default_str();
     run->add_option("--plant-integration", a.ro.plant_integration,
                     "continuous (held inputs, and the body rate and Euler angles they build up, in closed form; CVODE "
-                    "across periods), continuous-rate (the same with the body rate's held part alone: the default "
-                    "until 2026-12-17) or restart (CVODE re-initialised every period: the path before issue #16)")
+                    "across periods), continuous-rate (the same with the body rate's held part alone) or restart "
+                    "(CVODE re-initialised every period; slower, kept to compare against)")
         ->check(CLI::IsMember({"continuous", "continuous-rate", "restart"}))
         ->capture_default_str();
     run->add_option("--plant-vector-ops", a.ro.plant_vector_ops,
@@ -332,7 +332,7 @@ CLI::App* add_sweep(CLI::App& app, SweepArgs& a) {
         "'virtual', or a comma-separated list of CAN interfaces, one per worker (vcan0,vcan1)")->capture_default_str();
     sweep->add_flag("--quiet", a.quiet, "no progress line");
     sweep->add_flag_callback("--process-per-run", [&a] { a.so.pool = false; },
-                             "start a `hilbench run` process per run (the path before 2026-12-17) instead of one "
+                             "start a `hilbench run` process per run (slower, kept to compare against) instead of one "
                              "worker process per worker that runs its runs one after another");
     sweep->add_flag("--validate-only", a.validate_only, "only check the sweep file and every run it generates (exit 0 or 2)");
     return sweep;
@@ -425,8 +425,8 @@ int worker_job(const std::vector<std::string>& fields) {
 // `hilbench sweep-worker`: runs jobs from stdin, one a line (the console
 // file, then the `run` arguments, tab-separated), and answers each with its
 // exit code on stdout, until stdin ends or a stop signal. A sweep starts one
-// per worker instead of a process per run (issue #16: starting a process
-// was two thirds of a 10 s run's cost, docs/performance.md). An exception ends the
+// per worker instead of a process per run (starting a process costs two
+// thirds of a 10 s run, docs/performance.md). An exception ends the
 // worker after it has answered, so that no run inherits a half-torn state;
 // a crash ends it without an answer, and the sweep records the run as an
 // infrastructure error and starts another worker.

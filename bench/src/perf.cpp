@@ -126,8 +126,8 @@ struct PerfRun {
 enum class Path : std::uint8_t {
     kNow,            // the defaults
     kThreaded,       // the node on its own thread behind the virtual bus
-    kBefore17,       // as on 2026-12-16: the body rate's split alone, the logs formatted in the bench's thread
-    kBeforeIssue16,  // node thread, CVODE re-initialised every period, a write(2) per log per period
+    kRateSplit,      // the body rate's split alone, the logs formatted in the bench's thread
+    kRestart,        // node thread, CVODE re-initialised every period, a write(2) per log per period
 };
 
 PerfRun run_one(const PerfOptions& o, const std::string& file, const std::string& iface, const std::string& out,
@@ -150,14 +150,14 @@ PerfRun run_one(const PerfOptions& o, const std::string& file, const std::string
     ro.rt_priority = o.rt_priority;
     ro.mlock = o.mlock;
     ro.cpu = o.cpu;
-    ro.inproc_threaded = path == Path::kThreaded || path == Path::kBeforeIssue16;
+    ro.inproc_threaded = path == Path::kThreaded || path == Path::kRestart;
     const char* log_io = nullptr;
-    if (path == Path::kBefore17) {
+    if (path == Path::kRateSplit) {
         ro.plant_integration = "continuous-rate";
         log_io = "mapped";
-    } else if (path == Path::kBeforeIssue16) {
-        // Everything as it was before issue #16: CVODE re-initialised every
-        // period and the logs written with write(2) at every period.
+    } else if (path == Path::kRestart) {
+        // The slowest baseline: CVODE re-initialised every period and the
+        // logs written with write(2) at every period.
         ro.plant_integration = "restart";
         log_io = "flush";
     }
@@ -171,27 +171,28 @@ PerfRun run_one(const PerfOptions& o, const std::string& file, const std::string
 }
 
 // The in-process throughput, inline (the node in the bench's thread) beside
-// the node on its own thread behind the virtual bus, and beside the whole
-// path before issue #16 (node thread, CVODE restarted every period, a
-// write(2) per log per period), one run each, into row. False when a run
+// the node on its own thread behind the virtual bus, beside the body rate's
+// split alone with the logs formatted in the loop, and beside the restart
+// baseline (node thread, CVODE restarted every period, a write(2) per log
+// per period), one run each, into row. False when a run
 // failed.
 bool measure_inprocess(const PerfOptions& o, const std::string& sc, const std::string& base, double duration_s,
                        json& row, const std::atomic<bool>& stop) {
     const PerfRun li = run_one(o, sc, "virtual", base + "virtual", duration_s, stop);
     const PerfRun lt = run_one(o, sc, "virtual", base + "virtual_threaded", duration_s, stop, Path::kThreaded);
-    const PerfRun lp = run_one(o, sc, "virtual", base + "virtual_before17", duration_s, stop, Path::kBefore17);
-    const PerfRun lb = run_one(o, sc, "virtual", base + "virtual_before16", duration_s, stop, Path::kBeforeIssue16);
-    row["realtime_factor_inprocess_before17"] = lp.realtime_factor();
-    row["inprocess_before17_period_us"] = lp.period_us();
-    row["verdicts"]["inprocess_before17"] = lp.verdict();
+    const PerfRun lp = run_one(o, sc, "virtual", base + "virtual_rate_split", duration_s, stop, Path::kRateSplit);
+    const PerfRun lb = run_one(o, sc, "virtual", base + "virtual_restart", duration_s, stop, Path::kRestart);
+    row["realtime_factor_inprocess_rate_split"] = lp.realtime_factor();
+    row["inprocess_rate_split_period_us"] = lp.period_us();
+    row["verdicts"]["inprocess_rate_split"] = lp.verdict();
     if (li.has_metrics() && lp.has_metrics() && li.period_us() > 0) {
-        row["speedup_over_before17"] = lp.period_us() / li.period_us();
+        row["speedup_over_rate_split"] = lp.period_us() / li.period_us();
     }
-    row["realtime_factor_inprocess_before16"] = lb.realtime_factor();
-    row["inprocess_before16_period_us"] = lb.period_us();
-    row["verdicts"]["inprocess_before16"] = lb.verdict();
+    row["realtime_factor_inprocess_restart"] = lb.realtime_factor();
+    row["inprocess_restart_period_us"] = lb.period_us();
+    row["verdicts"]["inprocess_restart"] = lb.verdict();
     if (li.has_metrics() && lb.has_metrics() && lb.period_us() > 0) {
-        row["speedup_over_before16"] = lb.period_us() / li.period_us();
+        row["speedup_over_restart"] = lb.period_us() / li.period_us();
     }
     row["cycles_inprocess"] = li.has_metrics() ? li.m().cycles : 0;
     row["realtime_factor_inprocess"] = li.realtime_factor();
@@ -326,7 +327,7 @@ private:
 };
 
 // The 20-run sweep with 1 and 2 pooled workers and, beside them, with a
-// process per run (the path before 2026-12-17), and with 1 pooled worker
+// process per run (the slower path --process-per-run keeps), and with 1 pooled worker
 // held to each of the first two CPUs in turn (the sweep, its worker and the
 // worker's log keeper: the pool's scaling per CPU, since a free worker's
 // keeper takes a share of the second CPU, and the CPUs' own speeds, which
@@ -465,7 +466,7 @@ json machine_json(const std::string& iface) {
 
 std::string loops_md(const json& loops, const std::string& iface) {
     std::string md = "| loop | floor per period (mean / p50 / p99) | lockstep loop per period | ratio (target <= 1.3) | realtime factor over " +
-                     iface + " | in process, inline (target >= 1000x at 125 Hz, >= 200x at 1 kHz) | in process, node thread | in process as on 2026-12-16 (rate split only, logs formatted in the loop) | in process as before issue #16 (node thread, CVODE restarts, write per period) |\n|---|---|---|---|---|---|---|---|---|\n";
+                     iface + " | in process, inline (target >= 1000x at 125 Hz, >= 200x at 1 kHz) | in process, node thread | in process, rate split only, logs formatted in the loop | in process, restart baseline (node thread, CVODE restarts, a write per period) |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& r : loops) {
         const std::string rate = r["rate"].get<std::string>();
         if (r.contains("error")) {
@@ -475,11 +476,11 @@ std::string loops_md(const json& loops, const std::string& iface) {
         const std::string inproc = fmt(r["realtime_factor_inprocess"]) + "x (" + fmt(r["inprocess_period_us"]) +
                                    " us per period) | " + fmt(r["realtime_factor_inprocess_threaded"]) + "x (" +
                                    fmt(r["inprocess_threaded_period_us"]) + " us per period) | " +
-                                   fmt(r.value("realtime_factor_inprocess_before17", json(0.0))) + "x (" +
-                                   fmt(r.value("inprocess_before17_period_us", json(0.0))) + " us per period; now " +
-                                   fmt(r.value("speedup_over_before17", json(0.0)), 2) + "x faster) | " +
-                                   fmt(r.value("realtime_factor_inprocess_before16", json(0.0))) + "x (" +
-                                   fmt(r.value("inprocess_before16_period_us", json(0.0))) + " us per period) |\n";
+                                   fmt(r.value("realtime_factor_inprocess_rate_split", json(0.0))) + "x (" +
+                                   fmt(r.value("inprocess_rate_split_period_us", json(0.0))) + " us per period; now " +
+                                   fmt(r.value("speedup_over_rate_split", json(0.0)), 2) + "x faster) | " +
+                                   fmt(r.value("realtime_factor_inprocess_restart", json(0.0))) + "x (" +
+                                   fmt(r.value("inprocess_restart_period_us", json(0.0))) + " us per period) |\n";
         if (!r.contains("floor_period_us")) {
             md += "| " + rate + " | (in process: no transport) | | | | " + inproc;
             continue;

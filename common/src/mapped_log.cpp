@@ -24,7 +24,7 @@ namespace {
 constexpr std::uint64_t kChunk = 4u << 20;  // the file grows ahead by 4 MiB: one fallocate + mremap per 4 MiB
 // Pages written are handed back every 1 MiB (MADV_DONTNEED: on a shared file
 // mapping the dirty pages stay in the page cache and are written back), so
-// the process's RSS does not grow with the length of the run (issue #16).
+// the process's RSS does not grow with the length of the run.
 constexpr std::uint64_t kRelease = 1u << 20;
 // Pages ahead of the writer are made present 256 KiB at a time
 // (MADV_POPULATE_WRITE, Linux 5.14): a first store to each page of a shared

@@ -1,4 +1,4 @@
-// Fixed-length vector operations for CVODE's serial N_Vector (issue #16).
+// Fixed-length vector operations for CVODE's serial N_Vector.
 //
 // The body state CVODE integrates has 6 entries (plant.hpp, kBodyStates).
 // At that length the serial N_Vector's operations cost far more than their

@@ -1,4 +1,4 @@
-# The paper's question of a faster inner loop (issue #17): the SMC-DOB/PID
+# The paper's question of a faster inner loop: the SMC-DOB/PID
 # cascade at 1 kHz, which the classic protocol cannot carry (8 frames a
 # period: 108 % of a 1 Mbit/s bus, docs/protocol.md). In CAN FD each period
 # is 2 frames, one container each way (can_protocol/container.hpp); at

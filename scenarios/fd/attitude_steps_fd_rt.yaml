@@ -1,4 +1,4 @@
-# CAN FD containers in realtime (issue #17): the paper's 125 Hz loop in
+# CAN FD containers in realtime: the paper's 125 Hz loop in
 # 2 CAN FD frames a period, against the wall clock. 125 Hz, not 1 kHz: a
 # realtime 1 kHz loop needs a machine that keeps a 1 ms period, which the
 # emulated CI VM does not (docs/performance.md, real time); the 1 kHz FD

@@ -4,8 +4,8 @@
 #
 # The gate asserts what the bench measures and reports, not how fast the
 # machine is: on a shared, emulated CI machine deadline misses, latency and
-# even tracking depend on the load (issue #13: 163 misses and a 4.7 deg roll
-# error under one busy process). The checks below hold on any machine that
+# even tracking depend on the load (163 misses and a 4.7 deg roll error
+# have been seen under one busy process). The checks below hold on any machine that
 # runs the loop at all; acceptance.sh (mode realtime) checks the counts for
 # consistency: every period recorded, the latency histogram holding every
 # answered period, overruns counted. Budgets (deadline misses, latency) are
@@ -25,5 +25,5 @@ checks:
   - {kind: motor_limit, name: motor commands within ESC range, max: 1.0}
   # Above 0: measured, from the timestamps. Not a speed budget: in process
   # the median is about 4 us in real time and 0.9 us in lockstep on the CI
-  # machine kind (2026-12-17), so the floor is 0.1 us, not 1.
+  # machine kind, so the floor is 0.1 us, not 1.
   - {kind: latency_p50, name: latency measured from socket timestamps (above 0), min: 0.1}

@@ -8,7 +8,7 @@
 # under any load: answers that come after their period are measured too
 # (late_answers), and a controller that answers late is not "silent". Tracking and deadline budgets are not asserted: under
 # 4-6 ms of added latency and the emulated VM's jitter the SMC loop has been
-# seen both tracking within 2 deg and oscillating at 17 deg (CI /tmp/ci17),
+# seen both tracking within 2 deg and oscillating at 17 deg in CI,
 # the physics of added delay, not the bench.
 name: netem_delay_rt
 description: realtime loop under netem delay 2 ms on vcan0

@@ -56,7 +56,7 @@ add_test(NAME bench_scenarios_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_
   ${ACCEPT_SCENARIOS_A} ${ACCEPT_SCENARIOS_B} ${ACCEPT_SCENARIOS_VIRTUAL})
 add_test(NAME bench_bad_scenarios COMMAND bash ${ACCEPT} bad $<TARGET_FILE:hilbench> ${BAD_SCENARIOS})
 add_test(NAME bench_rerun_identical_virtual COMMAND bash ${ACCEPT} rerun $<TARGET_FILE:hilbench> virtual ${SC}/paper/attitude_steps.yaml)
-# Over CAN (issue #16: CI time), the scenarios where the kernel path adds to
+# Over CAN (CI time), the scenarios where the kernel path adds to
 # what bench_scenarios_virtual asserts for every scenario: each message kind
 # (DOB; AUTOTUNE in mode relay_autotune; RATE_SETPOINT in mode rate),
 # corruption and duplicates through a real socket to a separate node
@@ -211,13 +211,13 @@ add_test(NAME bench_sja1000_adapters_vcan COMMAND bash ${ACCEPT} adapters $<TARG
   ${SC}/paper/table1_proposed_short.yaml ${SC}/realtime/attitude_steps_rt.yaml can0 can1)
 set_tests_properties(bench_sja1000_adapters_vcan PROPERTIES LABELS vcan TIMEOUT 900 RESOURCE_LOCK "can0;can1")
 
-# report.html in headless Chromium (issue #17): DOM and screenshot checks on a
+# report.html in headless Chromium: DOM and screenshot checks on a
 # run with an injected fault, with and without plots.
 add_test(NAME bench_report_browser_virtual COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_test.sh
   $<TARGET_FILE:hilbench> ${SC}/faults/corrupt_bits.yaml ${SC}/paper/table3_k1_seeds.yaml)
 set_tests_properties(bench_report_browser_virtual PROPERTIES TIMEOUT 180)
 
-# protocol: fd (issue #17): the 1 kHz scenario in CAN FD containers, in
+# protocol: fd: the 1 kHz scenario in CAN FD containers, in
 # process and over a real vcan0 (MTU 72) in lockstep and realtime, with its
 # bus load in summary.json; the classic counterpart must fail its bus-load
 # check.

@@ -88,7 +88,7 @@ wait_rows() {  # dir n: until dir/signals.csv has more than n lines (at most 60 
 nothing_lost() {  # out_dir name
     # bus.log holds every frame sent and received, and the error frames the
     # interface reported (a real or emulated adapter under load: RX
-    # overruns, ci22).
+    # overruns).
     local out=$1 name=$2 lines tx rx err
     lines=$(wc -l <"$out/bus.log")
     tx=$(json "$out/summary.json" ".metrics.frames_tx")
@@ -518,8 +518,7 @@ node-stop|node-restart)
     # 200th reply (--raise-after), so the fault lands mid-run (the scenario
     # has 1000 steps) whatever the machine's speed. It used to be sent from
     # here once signals.csv had 200 rows; under load that poll once saw them
-    # only after the run had ended, and the restart never happened (ci4,
-    # docs/ci.md).
+    # only after the run had ended, and the restart never happened.
     signal=STOP
     [[ $cmd == node-restart ]] && signal=KILL
     "$node" --iface "$iface" --gains "$gains" --raise-after 200 --raise-signal "$signal" >"$work/node1.txt" 2>&1 &
@@ -769,7 +768,7 @@ perf)
     extra=(--no-sweeps)
     [[ $iface == virtual ]] && extra=()
     # A smoke test of the mechanism: 250 periods per lockstep run are enough
-    # to check that every section is measured (issue #16: CI time; in the VM
+    # to check that every section is measured (CI time; in the VM
     # the scenarios' 2000 periods took a minute).
     "$exe" perf --iface "$iface" --out "$work/perf" --realtime-s 1 --floor-periods 200 --lockstep-periods 250 --sweep-rounds 1 \
         "${extra[@]}" >"$work/perf.txt" 2>&1
@@ -784,9 +783,9 @@ for r in loops:
     assert r["inprocess_period_us"] > 0 and r["realtime_factor_inprocess"] > 0, r
     assert r["lockstep_periods"] == 250 and r["cycles_inprocess"] == 250, r
     # Each older path measured beside the default by the same binary.
-    for k in ("before17", "before16"):
+    for k in ("rate_split", "restart"):
         assert r[f"realtime_factor_inprocess_{k}"] > 0 and r["verdicts"][f"inprocess_{k}"] != "error", (k, r)
-    assert r["speedup_over_before17"] > 0 and r["speedup_over_before16"] > 0, r
+    assert r["speedup_over_rate_split"] > 0 and r["speedup_over_restart"] > 0, r
     if iface != "virtual":
         assert r["floor_period_us"]["periods"] == 200 and r["floor_period_us"]["mean"] > 0, r
         assert r["loop_period_us"] > 0 and r["ratio_loop_to_floor"] > 0, r
@@ -831,7 +830,7 @@ inproc-paths)
         || bad "link.driver: '$d1' / '$d2'"
     ;;
 fd)
-    # protocol: fd (issue #17): every period is one CAN FD container each way.
+    # protocol: fd: every period is one CAN FD container each way.
     exe=$1 iface=$2 sc=$3 rt=$4 classic=$5
     # The lockstep run is the 1 kHz scenario with its timing checks; the
     # realtime one a 125 Hz scenario without them (a realtime loop's timing
@@ -847,7 +846,7 @@ fd)
         nothing_lost "$out" "fd $mode"
         fd_checked+=("$out" "$mode")
     done
-    # Both runs' frames in one Python (issue #16: importing python-can takes
+    # Both runs' frames in one Python (importing python-can takes
     # seconds in the VM): one line per run, "ok|bad MODE: what".
     if ((${#fd_checked[@]})); then
         verdicts=0
@@ -888,7 +887,7 @@ PY
         ((verdicts == ${#fd_checked[@]} / 2)) || bad "fd: the frame check gave $verdicts verdicts for $((${#fd_checked[@]} / 2)) runs (its output is above)"
     fi
     # The classic counterpart's bus load is computed from its frames, which
-    # are the same in process: it runs there (issue #16: CI time).
+    # are the same in process: it runs there (CI time).
     out=$work/classic
     "$exe" run "$classic" --iface virtual --out "$out" --quiet --no-plots >"$work/classic.txt" 2>&1
     rc=$?
@@ -905,7 +904,7 @@ firmware)
     # Measured 0.83 deg (roll) on table1_proposed_short (docs/controller.md):
     # the switching law amplifies float rounding near the sliding surface.
     max_diff=${FW_MAX_DIFF_DEG:-1.5}
-    # The rerun flies the first 2 s only (issue #16: CI time): in lockstep its
+    # The rerun flies the first 2 s only (CI time): in lockstep its
     # 250 periods must equal the first 250 of the full run, to the byte.
     dir=$(cd "$(dirname "$sc")" && pwd)
     sed "s/^duration_s: .*/duration_s: 2/; s/\[1, 7\]/[1, 2]/g; s#\.\./\.\./#$dir/../../#g" "$sc" >"$work/short2.yaml"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# report.html in a real browser (issue #17): headless Chromium loads a run's
+# report.html in a real browser: headless Chromium loads a run's
 # report from disk, its DOM must hold the verdict table (one row per check
 # in summary.json), every plot as an embedded image, the fault timeline (one
 # bar per injected fault), the bus statistics and the latency histogram, and

@@ -97,7 +97,7 @@ TEST(NodeProcessVcan, AnswersInLockstepReportsStatusAndStopsOnSigterm) {
         bool status_ok = false;
         while (frames < 4 && bench->receive(f, m, 1s) == can::TransportStatus::kOk) {
             // An answer to a warm-up step can still be on its way after the
-            // drain above on a loaded machine (ci20): it carries an older
+            // drain above on a loaded machine: it carries an older
             // counter, and only the first set may meet one.
             can::Message any;
             if (can::decode(f, any) == can::CodecStatus::kOk && any.counter != can::counter_for_step(step)) {

@@ -12,7 +12,7 @@
 # findings per harness. A crash, leak or timeout fails the run; its input is
 # kept in REPORT_DIR/<harness>/ to be added to tests/fuzz/regressions/<harness>/
 # with the fix. A slow unit or a timeout is a statement about time, which a
-# busy machine can make alone (ci36: a 92-byte input "took" 16 s in the
+# busy machine can make alone (a 92-byte input has "taken" 16 s in the
 # campaign and 0.13 s when run again), so each is run again once, alone,
 # with the same 10 s limit: only one that fails or is slow again is a
 # finding; the others are listed as not reproduced, in

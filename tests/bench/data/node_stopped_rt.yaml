@@ -3,7 +3,7 @@
 # 62 periods (0.5 s / 8 ms) go unanswered; the test asserts that the bench
 # counts them (a lower bound: a loaded machine only stretches the stop).
 # Five seconds of silence end the run. The stop is meant to be 0.5 s, but
-# on a loaded machine the test's SIGCONT can come late (ci30, one core under
+# on a loaded machine the test's SIGCONT can come late (with one core under
 # stress-ng beside the VM: no answer for 2 s, when the limit was 250
 # periods), and the run must still finish and count what went missing.
 name: node_stopped_rt

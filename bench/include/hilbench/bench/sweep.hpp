@@ -59,7 +59,7 @@ struct SweepOptions {
     std::string hilbench_exe;  // this program: its `sweep-worker`s, or a `run` per grid point
     // true: one `hilbench sweep-worker` process per worker runs its share of
     // the runs one after another; false: a `hilbench run` process per run
-    // (the path before 2026-12-17, kept for the comparison in `hilbench perf`).
+    // (slower, kept for the comparison in `hilbench perf`).
     bool pool = true;
     bool progress = true;
 };

@@ -1,5 +1,5 @@
 #pragma once
-// CAN FD containers (issue #17): one CAN FD frame carries a whole direction
+// CAN FD containers: one CAN FD frame carries a whole direction
 // of a control period, so a period takes 2 frames instead of 8 and a 1 kHz
 // loop fits a 1 Mbit/s / 5 Mbit/s FD bus (docs/protocol.md, bus load).
 //

@@ -8,7 +8,7 @@
 //    keeper formats the records and writes the file with write(2), on the
 //    machine's other core: a control period's signals.csv row and candump
 //    lines cost the writer a memcpy each instead of their formatting
-//    (issue #16). commit() publishes what was appended with one atomic
+//    commit() publishes what was appended with one atomic
 //    store; the keeper writes only what was committed, in order, so the
 //    bytes of the file are those the writer would have produced itself,
 //    whatever the scheduling. When the writer dies, however it dies, the
@@ -19,7 +19,7 @@
 //  - kMapped: the writer formats and stores into a shared file mapping (a
 //    memcpy, no system call); the file is grown ahead in chunks, and on the
 //    writer's death the keeper cuts it back to the length last committed.
-//  - kWrite: write(2) at every commit, the way it was before issue #16.
+//  - kWrite: write(2) at every commit (kept to compare against).
 //
 // Without a keeper (fork refused), on a file system that cannot map the
 // file (kMapped; 9p without a page cache), or with HILBENCH_LOG_IO=flush,
@@ -36,7 +36,7 @@ namespace hilbench::mapped_log {
 enum class Io : std::uint8_t {
     kKeeper,  // lines and records copied into a ring; the keeper formats and writes them
     kMapped,  // memcpy into a shared mapping, the keeper fixes the length
-    kWrite,   // write(2) at every commit (the path before issue #16)
+    kWrite,   // write(2) at every commit (kept to compare against)
 };
 
 // Formats one record into out (at most cap bytes, cap >= kMaxFormatted) and

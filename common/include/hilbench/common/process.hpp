@@ -34,7 +34,7 @@ bool exited(pid_t pid, int& status);
 // does not reap (exited() does). A pidfd per child (Linux 5.3+) wakes it as
 // soon as one exits; where pidfds are missing it polls every millisecond.
 // Sweeps of runs lasting tens of milliseconds lost a fifth of their time to
-// a 20 ms polling sleep (issue #16, docs/performance.md).
+// a 20 ms polling sleep (docs/performance.md).
 void wait_any_exit(const std::vector<pid_t>& pids, double timeout_s);
 
 // Waits for the child and returns its wait status.

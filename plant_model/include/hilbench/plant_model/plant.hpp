@@ -23,7 +23,7 @@
 //    the kinks put errors into the multistep history that the error test
 //    does not see (8e-3 rad against 2.4e-4, docs/performance.md).
 //  - kRestart: the twelve-state system, CVODE re-initialised at every input
-//    change (order-1 restart). The path before issue #16, kept to compare.
+//    change (order-1 restart): slower, kept to compare against.
 #include <array>
 #include <limits>
 #include <memory>
@@ -60,7 +60,7 @@ struct SolverOptions {
     // kContinuous: the Euler angles' held part, theta_held = int
     // omega_held dt, in closed form too, CVODE integrating xi = euler -
     // theta_held (HexacopterModel::body_derivative_split_angle). false keeps
-    // the Euler angles themselves in CVODE (the path of 2026-12-15).
+    // the Euler angles themselves in CVODE (the rate-split path).
     bool split_angles = true;
     // split_angles: largest |theta_held| component, rad, before a re-base.
     double rebase_held_angle_rad = 0.5;
