@@ -14,7 +14,9 @@ of stage 1's own interval for the lag. The script also re-runs the
 calibration of the shipped vehicle and says whether it gives the same file.
 
 Prints the markdown tables; writes docs/img/table3_k1_calibrated.png and
-docs/img/rate_steps_calibrated.png (or into --img). Stdlib only.
+docs/img/rate_steps_calibrated.png (or into --img). Stdlib only. Exit codes:
+0 done, 2 bad input (nothing run), 3 a run or a calibration failed (its log
+named).
 """
 import argparse
 import csv
@@ -42,8 +44,10 @@ FAMILY = [
 ]
 
 
-def fail(msg):
-    sys.exit(f"predictions.py: {msg}")
+def fail(msg, code=3):
+    """Exit 2 for bad input, 3 when a run or a calibration failed."""
+    print(f"predictions.py: {msg}", file=sys.stderr)
+    sys.exit(code)
 
 
 def set_keys(text, values):
@@ -71,7 +75,7 @@ def retarget_scenario(src, dst, vehicle=None, gains=None, scale=None):
     v = re.search(r"^vehicle: *(\S+)", text, re.M)
     g = re.search(r"gains: *([^\s,}]+)", text)
     if not v or not g:
-        fail(f"{src}: no vehicle or gains line to retarget")
+        fail(f"{src}: no vehicle or gains line to retarget", 2)
     text = text.replace(v.group(0), "vehicle: " + (vehicle or resolve(v.group(1), src)), 1)
     text = text.replace(g.group(0), "gains: " + (gains or resolve(g.group(1), src)), 1)
     if scale is not None:
@@ -210,11 +214,11 @@ def main():
     ap.add_argument("--no-family", action="store_true", help="the shipped vehicle only")
     a = ap.parse_args()
     if not os.access(a.hilbench, os.X_OK):
-        fail(f"{a.hilbench} is not an executable (build first: ./hil setup)")
+        fail(f"{a.hilbench} is not an executable (build first: ./hil setup)", 2)
     if not os.path.isdir(a.img):
-        fail(f"--img {a.img}: no such folder")
+        fail(f"--img {a.img}: no such folder", 2)
     if a.jobs < 1:
-        fail("--jobs must be at least 1")
+        fail("--jobs must be at least 1", 2)
     work = a.work or subprocess.run(["mktemp", "-d", "/tmp/hil-predictions.XXXXXX"], capture_output=True, text=True,
                                      check=True).stdout.strip()
     os.makedirs(work, exist_ok=True)
