@@ -31,10 +31,6 @@ constexpr double kProfileDeltaChi2 = 3.84;
 // The stride between seed keys of one run: a sweep's monte_carlo convention.
 constexpr std::uint64_t kSeedKeyStride = 1'000'003;
 
-// The keys of the flight controller's sensor path: they do nothing when the
-// vehicle has no IMU rate (imu_rate_hz: 0).
-constexpr const char* kSensorPathKeys[] = {"gyro_lpf_cutoff_hz", "attitude_lpf_cutoff_hz", "attitude_path_lag_s",
-                                           "vibration_gyro_radps", "vibration_ripple_radps_per_cmd"};
 
 struct Evaluation {
     std::vector<double> x;
@@ -101,6 +97,12 @@ std::string vehicle_text(const std::string& base, const std::map<std::string, do
     out += header;
     for (const auto& [k, v] : values) out += k + ": " + number(v) + "\n";
     return out;
+}
+
+// Grid points per parameter: --grid, or 9 for one key, 6 for two, 4 for more.
+int grid_points_of(const CalibrateOptions& o) {
+    if (o.grid_points > 0) return o.grid_points;
+    return o.params.size() == 1 ? 9 : o.params.size() == 2 ? 6 : 4;
 }
 
 // Every seed key of the scenario, set for seed index k: dryden disturbances
@@ -415,10 +417,7 @@ public:
         return b;
     }
 
-    [[nodiscard]] int grid_points() const {
-        if (o_.grid_points > 0) return o_.grid_points;
-        return o_.params.size() == 1 ? 9 : o_.params.size() == 2 ? 6 : 4;
-    }
+    [[nodiscard]] int grid_points() const { return grid_points_of(o_); }
     [[nodiscard]] bool room() const { return static_cast<int>(evals_.size()) < o_.max_evaluations; }
     [[nodiscard]] bool relay() const { return relay_; }
     [[nodiscard]] const std::vector<Evaluation>& evaluations() const { return evals_; }
@@ -477,6 +476,15 @@ bool fits_as_well(const Evaluation& e, const Evaluation& best) {
 }
 
 std::vector<Profile> profiles(const CalibrateOptions& o, const std::vector<Evaluation>& evals, const Evaluation& best) {
+    // The candidates on the fit's seeds, and which of them fit as well as
+    // the reference.
+    std::vector<const Evaluation*> fit;
+    std::vector<bool> accepted;
+    for (const auto& e : evals) {
+        if (e.first_seed != o.first_seed) continue;
+        fit.push_back(&e);
+        accepted.push_back(fits_as_well(e, best));
+    }
     std::vector<Profile> out;
     for (std::size_t i = 0; i < o.params.size(); ++i) {
         Profile p;
@@ -485,18 +493,16 @@ std::vector<Profile> profiles(const CalibrateOptions& o, const std::vector<Evalu
         p.range_hi = o.params[i].hi;
         p.lo = kInf;
         p.hi = -kInf;
-        for (const auto& e : evals) {
-            if (e.first_seed == o.first_seed && fits_as_well(e, best)) {
-                p.lo = std::min(p.lo, e.x[i]);
-                p.hi = std::max(p.hi, e.x[i]);
+        for (std::size_t k = 0; k < fit.size(); ++k) {
+            if (accepted[k]) {
+                p.lo = std::min(p.lo, fit[k]->x[i]);
+                p.hi = std::max(p.hi, fit[k]->x[i]);
             }
         }
-        for (const auto& e : evals) {
-            if (e.first_seed != o.first_seed) continue;
-            const bool rejected = !fits_as_well(e, best);
-            if (!rejected) continue;
-            if (e.x[i] < p.lo) p.bracket_lo = std::max(p.bracket_lo, e.x[i]);
-            if (e.x[i] > p.hi) p.bracket_hi = std::min(p.bracket_hi, e.x[i]);
+        for (std::size_t k = 0; k < fit.size(); ++k) {
+            if (accepted[k]) continue;
+            if (fit[k]->x[i] < p.lo) p.bracket_lo = std::max(p.bracket_lo, fit[k]->x[i]);
+            if (fit[k]->x[i] > p.hi) p.bracket_hi = std::min(p.bracket_hi, fit[k]->x[i]);
         }
         const double tol = 1e-9 * (p.range_hi - p.range_lo);
         const bool at_lo = p.lo <= p.range_lo + tol, at_hi = p.hi >= p.range_hi - tol;
@@ -605,16 +611,6 @@ nlohmann::json trace(const CalibrateOptions& o, const Calibrator& c, long best, 
     return j;
 }
 
-bool write_atomically(const std::string& path, const std::string& text) {
-    const std::string tmp = path + ".partial";
-    {
-        std::ofstream out(tmp);
-        out << text;
-        if (!out.flush()) return false;
-    }
-    return std::rename(tmp.c_str(), path.c_str()) == 0;
-}
-
 // Every input checked before the first run; "" when usable.
 std::string check_inputs(const CalibrateOptions& o, const Scenario& s, const plant::VehicleParameters& bp,
                          const std::string& base_text) {
@@ -631,7 +627,7 @@ std::string check_inputs(const CalibrateOptions& o, const Scenario& s, const pla
     }
     if (!relay && !std::isfinite(o.target_mse_deg2)) return "--target-mse must be a finite number of deg^2";
     if (o.seeds < 2) return "--seeds must be at least 2: the seed noise that judges the fit needs them";
-    const int g = o.grid_points > 0 ? o.grid_points : o.params.size() == 1 ? 9 : o.params.size() == 2 ? 6 : 4;
+    const int g = grid_points_of(o);
     const double grid = std::pow(static_cast<double>(g), static_cast<double>(o.params.size()));
     if (grid > o.max_evaluations) {
         return "the grid alone is " + number(grid) + " candidates, more than --max-evaluations " +
@@ -642,16 +638,9 @@ std::string check_inputs(const CalibrateOptions& o, const Scenario& s, const pla
             if (o.params[k].key == o.params[i].key) return "--fit " + o.params[i].key + " is given twice";
         }
     }
+    // (Sensor-path keys on a base without an IMU rate are refused below:
+    // a corner of their box does not load, by the vehicle loader's own rule.)
     for (const auto& p : o.params) {
-        if (bp.imu_rate_hz == 0.0) {
-            for (const char* k : kSensorPathKeys) {
-                if (p.key == k) {
-                    return "--fit " + p.key + ": the base vehicle " + s.vehicle_path +
-                           " has no sensor path (imu_rate_hz: 0), so this key changes nothing; give a base with one "
-                           "(--vehicle plant_model/vehicles/f550_sensor_path.yaml)";
-                }
-            }
-        }
         if (p.key == "turbulence_sigma_Nm" && s.vehicle_sigma_disturbances.empty()) {
             return "--fit turbulence_sigma_Nm: no disturbance of " + o.scenario +
                    " has sigma_Nm: vehicle, so this key changes nothing";
@@ -754,10 +743,10 @@ int run_calibrate(const CalibrateOptions& opt, const std::atomic<bool>& stop) {
     }
     const std::string trace_path = o.work_dir + "/calibration.json";
     Calibrator c(o, s, base, bp, stop);
-    (void)write_atomically(trace_path, trace(o, c, -1, nullptr, {}, false).dump(1) + "\n");
+    (void)write_file_atomic(trace_path, trace(o, c, -1, nullptr, {}, false).dump(1) + "\n");
     const long b = c.search();
     if (b < 0 || stop.load()) {
-        (void)write_atomically(trace_path, trace(o, c, b, nullptr, {}, false).dump(1) + "\n");
+        (void)write_file_atomic(trace_path, trace(o, c, b, nullptr, {}, false).dump(1) + "\n");
         std::fprintf(stderr, "hilbench calibrate: %s (trace, marked incomplete: %s)\n",
                      stop.load() ? "stopped before the fit ended; nothing written"
                                  : "no candidate completed every seed; each candidate's console.txt says why",
@@ -766,14 +755,14 @@ int run_calibrate(const CalibrateOptions& opt, const std::atomic<bool>& stop) {
     }
     const Calibrator::Choice ch = c.choose(b);
     if (!c.evaluations()[ch.fit].done || !c.evaluations()[ch.reference].done || stop.load()) {
-        (void)write_atomically(trace_path, trace(o, c, b, nullptr, {}, false).dump(1) + "\n");
+        (void)write_file_atomic(trace_path, trace(o, c, b, nullptr, {}, false).dump(1) + "\n");
         std::fprintf(stderr, "hilbench calibrate: the written point did not complete every seed (%s); nothing written (trace, "
                      "marked incomplete: %s)\n", (c.evaluations()[ch.fit].why + c.evaluations()[ch.reference].why).c_str(),
                      trace_path.c_str());
         return 1;
     }
     const auto prof = profiles(o, c.evaluations(), c.evaluations()[ch.reference]);
-    if (!write_atomically(trace_path, trace(o, c, b, &ch, prof, true).dump(1) + "\n")) {
+    if (!write_file_atomic(trace_path, trace(o, c, b, &ch, prof, true).dump(1) + "\n")) {
         std::fprintf(stderr, "hilbench calibrate: cannot write %s\n", trace_path.c_str());
         return 3;
     }
@@ -785,7 +774,7 @@ int run_calibrate(const CalibrateOptions& opt, const std::atomic<bool>& stop) {
         std::fprintf(stderr, "hilbench calibrate: internal: the fitted vehicle does not load: %s\n", e.what());
         return 3;
     }
-    if (!write_atomically(o.out_vehicle, text)) {
+    if (!write_file_atomic(o.out_vehicle, text)) {
         std::fprintf(stderr, "hilbench calibrate: cannot write %s\n", o.out_vehicle.c_str());
         return 3;
     }

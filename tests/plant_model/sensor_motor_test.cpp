@@ -252,33 +252,25 @@ TEST(VehicleFile, SensorPathKeysNeedAnImuRate) {
         "name: t\nmass_kg: 1.8\narm_length_m: 0.275\nIxx_kgm2: 0.0227\nIyy_kgm2: 0.0227\nIzz_kgm2: 0.0443\n"
         "thrust_coeff_N_per_radps2: 1.42e-5\ntorque_coeff_Nm_per_radps2: 2.36e-7\nmotor_time_constant_s: 0.04\n"
         "rotor_speed_per_cmd_radps: 800\nrotor_speed_limit_radps: 820\n";
-    try {
-        load_vehicle_from_string(base + "gyro_lpf_cutoff_hz: 30\n", "v.yaml");
-        ADD_FAILURE() << "a filter without an IMU rate was accepted";
-    } catch (const hilbench::config::ConfigError& e) {
-        EXPECT_EQ(e.line(), 12);
-        EXPECT_NE(std::string(e.what()).find("imu_rate_hz"), std::string::npos) << e.what();
-    }
-    try {
-        load_vehicle_from_string(base + "imu_rate_hz: 100\ngyro_lpf_cutoff_hz: 60\n", "v.yaml");
-        ADD_FAILURE() << "a cutoff above Nyquist was accepted";
-    } catch (const hilbench::config::ConfigError& e) {
-        EXPECT_NE(std::string(e.what()).find("Nyquist"), std::string::npos) << e.what();
-    }
-    try {
-        load_vehicle_from_string(base + "imu_rate_hz: 1000\ngyro_lpf_order: 3\n", "v.yaml");
-        ADD_FAILURE() << "order 3 was accepted";
-    } catch (const hilbench::config::ConfigError& e) {
-        EXPECT_EQ(e.line(), 13);
-    }
-    try {
-        // A duplicate key, as a file's loader refuses it.
-        load_vehicle_from_string(base + "mass_kg: 2\n", "v.yaml");
-        ADD_FAILURE() << "a duplicate key was accepted";
-    } catch (const hilbench::config::ConfigError& e) {
-        EXPECT_EQ(e.line(), 12);
-        EXPECT_NE(std::string(e.what()).find("duplicate key"), std::string::npos) << e.what();
-    }
+    // The text must be refused, at `line` (0: any) with `needle` in the
+    // message ("": any).
+    const auto refused = [&](const std::string& extra, int line, const std::string& needle, const char* what) {
+        try {
+            load_vehicle_from_string(base + extra, "v.yaml");
+            ADD_FAILURE() << what << " was accepted";
+        } catch (const hilbench::config::ConfigError& e) {
+            if (line > 0) {
+                EXPECT_EQ(e.line(), line) << e.what();
+            }
+            if (!needle.empty()) {
+                EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+            }
+        }
+    };
+    refused("gyro_lpf_cutoff_hz: 30\n", 12, "imu_rate_hz", "a filter without an IMU rate");
+    refused("imu_rate_hz: 100\ngyro_lpf_cutoff_hz: 60\n", 0, "Nyquist", "a cutoff above Nyquist");
+    refused("imu_rate_hz: 1000\ngyro_lpf_order: 3\n", 13, "", "order 3");
+    refused("mass_kg: 2\n", 12, "duplicate key", "a duplicate key (as a file's loader refuses it)");
     const VehicleParameters ok = load_vehicle_from_string(base + "imu_rate_hz: 1000\ngyro_lpf_cutoff_hz: 30\n", "v.yaml");
     EXPECT_EQ(ok.gyro_lpf_cutoff_hz, 30.0);
 }
