@@ -8,12 +8,14 @@
 #include <iterator>
 #include <chrono>
 #include <thread>
+#include <vector>
 
 #include "hilbench/can_protocol/codec.hpp"
 #include "hilbench/can_protocol/virtual_bus.hpp"
 #include "hilbench/controller_node/gains.hpp"
 #include "hilbench/controller_node/inline_node.hpp"
 #include "hilbench/controller_node/node.hpp"
+#include "hilbench/common/clock.hpp"
 #include "hilbench/config/config_error.hpp"
 
 using namespace hilbench;
@@ -319,43 +321,73 @@ TEST_F(NodeOnVirtualBus, DuplicatesAndCorruptionAreCountedNotUsed) {
 
 TEST(NodeFreeRunning, AnswersOnItsOwnTimerAndGoesStaleWithoutSensors) {
     auto gains = node::load_gains(std::string(HILBENCH_GAINS_DIR) + "/paper_smc_dob_pid.yaml");
+    // A window of 10 periods in a run of 40: a thread that starts up to 70 ms
+    // late still answers inside the window, one that stalls up to 0.2 s
+    // still answers after it.
+    gains.stale_periods = 10;
     auto bus = can::VirtualBus::create();
     auto node_port = bus->attach({{can::kBenchIdBase, can::kIdGroupMask}});
     auto bench = bus->attach({{0x112, 0x7FF}});  // STATUS only
     node::ControllerNode n(gains);
     std::atomic<bool> stop{false};
     int rc = -1;
+    constexpr int kReplies = 40;
+    const std::int64_t period_ns = static_cast<std::int64_t>(gains.common().dt_s * 1e9);
+    const std::int64_t stale_ns = gains.stale_periods * period_ns;
+    // The node judges freshness on CLOCK_MONOTONIC, the virtual bus stamps on
+    // CLOCK_REALTIME: the two may differ by a slew over a run of 0.3 s.
+    constexpr std::int64_t kClockSkewTolNs = 1'000'000;
+    const std::int64_t sent_ns = clock::realtime_ns();
     send_set(*bench, 7, can::Mode::kRun, 0.0, 0.0);
-    std::thread t([&] { rc = n.run_free(*node_port, stop, 30); });
+    std::thread t([&] { rc = n.run_free(*node_port, stop, kReplies); });
     {
         can::Frame boot;
         can::RxMeta bm;
         ASSERT_EQ(bench->receive(boot, bm, 1s), can::TransportStatus::kOk);
         EXPECT_TRUE(is_boot_frame(boot)) << "the free-running node announces its boot too";
     }
-    // 30 periods of 8 ms on the node's own clock, with no further sensor sets.
-    int replies = 0, fresh = 0, stale = 0;
+    // 40 periods on the node's own clock, with no further sensor sets.
+    std::vector<std::int64_t> stamp_ns;
+    std::vector<bool> fresh;
     can::Frame f;
     can::RxMeta m;
-    std::int64_t first_ns = 0, last_ns = 0;
-    while (replies < 30 && bench->receive(f, m, 1s) == can::TransportStatus::kOk) {
+    while (static_cast<int>(stamp_ns.size()) < kReplies && bench->receive(f, m, 1s) == can::TransportStatus::kOk) {
         can::Status s;
         std::uint8_t c = 0;
         ASSERT_EQ(can::decode(f, s, c), can::CodecStatus::kOk);
         EXPECT_EQ(s.step_echo, 7u) << "the latest sensor set answered";
-        ((s.faults & controller::kFlagInputStale) ? stale : fresh)++;
-        first_ns = first_ns == 0 ? m.timestamp_ns : first_ns;
-        last_ns = m.timestamp_ns;
-        ++replies;
+        fresh.push_back((s.faults & controller::kFlagInputStale) == 0);
+        stamp_ns.push_back(m.timestamp_ns);
     }
     t.join();
     EXPECT_EQ(rc, 0);
-    EXPECT_EQ(replies, 30);
-    EXPECT_GE(fresh, 1);
-    EXPECT_LE(fresh, gains.stale_periods + 1) << "fresh only within stale_periods of the last SYNC";
-    EXPECT_GE(stale, 30 - gains.stale_periods - 1);
-    // 29 intervals of 8 ms: paced by the node's timer, not by the bench.
-    EXPECT_GE(last_ns - first_ns, 29LL * 8'000'000 * 9 / 10);
+    ASSERT_EQ(static_cast<int>(stamp_ns.size()), kReplies);
+    // Freshness is wall time since the node read the SYNC, not a count of
+    // ticks: a late thread catches up on its absolute deadlines, and those
+    // bunched answers are all within the window. What holds on any load: the
+    // node read the SYNC after it was sent and before its first answer, and
+    // it checks each answer's age after the previous answer went out and
+    // before this one does.
+    int fresh_seen = 0, stale_seen = 0;
+    for (int i = 0; i < kReplies; ++i) {
+        if (i > 0 && fresh[i]) {
+            EXPECT_TRUE(fresh[i - 1]) << "answer " << i << ": fresh again with no new SYNC";
+        }
+        if (stamp_ns[i] - sent_ns + kClockSkewTolNs <= stale_ns) {
+            ++fresh_seen;
+            EXPECT_TRUE(fresh[i]) << "answer " << i << " went out " << (stamp_ns[i] - sent_ns) / 1000
+                                  << " us after the SYNC, inside the " << stale_ns / 1000 << " us window";
+        }
+        if (i > 0 && stamp_ns[i - 1] - stamp_ns[0] > stale_ns + kClockSkewTolNs) {
+            EXPECT_FALSE(fresh[i]) << "answer " << i << " is past the window and still fresh";
+            ++stale_seen;
+        }
+    }
+    // Paced by the node's timer, not by the bench: the Nth answer is due at
+    // N periods after the node started, which was after the SYNC was sent.
+    EXPECT_GE(stamp_ns.back() - sent_ns + kClockSkewTolNs, kReplies * period_ns);
+    EXPECT_GE(fresh_seen, 1) << "no answer came inside the window: the node's thread started late";
+    EXPECT_GE(stale_seen, 1) << "no answer came after the window: the node answered in one burst";
 }
 
 namespace {
