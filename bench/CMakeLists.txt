@@ -6,7 +6,7 @@ hilbench_library(bench SOURCES src/smoke.cpp src/scenario.cpp
   src/runner.cpp src/run_loop.cpp src/controller_host.cpp src/exchange.cpp src/replay.cpp src/faults.cpp
   src/checks.cpp src/report.cpp src/signals_csv.cpp src/exact_format.cpp src/summary.cpp src/junit.cpp src/plots.cpp
   src/verdict_table.cpp src/link_info.cpp src/sweep_file.cpp src/sweep_plan.cpp src/sweep.cpp src/perf.cpp src/calibrate.cpp
-  src/html_report.cpp)
+  src/html_report.cpp src/schemas.cpp)
 target_link_libraries(hilbench_bench PUBLIC hilbench::can_transport hilbench::plant_model hilbench::controller_node
   hilbench::common PRIVATE nlohmann_json::nlohmann_json)
 target_include_directories(hilbench_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -124,8 +124,8 @@ std::string why_not(const RunResult& r, const std::optional<Summary>& sum) {
         for (const auto& c : sum->checks) {
             if (!c.as_expected) w += "; check '" + c.name + "' " + (c.passed ? "passed" : "failed") + " (" + number(c.value) + ")";
         }
-        if (sum->metrics.autotune && sum->metrics.autotune->state != "done") {
-            w += "; the relay test is " + sum->metrics.autotune->state + " at the end of the run";
+        if (sum->metrics->autotune && sum->metrics->autotune->state != "done") {
+            w += "; the relay test is " + sum->metrics->autotune->state + " at the end of the run";
         }
     } else if (!r.wrote_outputs) {
         w += "; the run was refused before it wrote anything";
@@ -188,16 +188,16 @@ public:
             const RunResult r = run_scenario(s, ro, stop_);
             const auto sum = read_summary(ro.out_dir + "/summary.json");
             std::vector<double> y;
-            if (r.wrote_outputs && sum && relay_ && sum->metrics.autotune && sum->metrics.autotune->state == "done") {
-                const auto& a = *sum->metrics.autotune;
+            if (r.wrote_outputs && sum && relay_ && sum->metrics->autotune && sum->metrics->autotune->state == "done") {
+                const auto& a = *sum->metrics->autotune;
                 const auto G = ipd_response(a.Kp, a.delay_s, 2.0 * std::numbers::pi / a.period_s);
                 y = {G.real(), G.imag(), a.period_s};
                 e.Kp += a.Kp / o_.seeds;
                 e.delay_s += a.delay_s / o_.seeds;
-            } else if (r.wrote_outputs && sum && !relay_ && r.exit_code <= 1 && sum->has_metrics &&
-                       std::isfinite(sum->metrics.mse_attitude_deg2) && sum->metrics.cycles > 0 &&
+            } else if (r.wrote_outputs && sum && !relay_ && r.exit_code <= 1 && sum->metrics &&
+                       std::isfinite(sum->metrics->mse_attitude_deg2) && sum->metrics->cycles > 0 &&
                        r.verdict != "incomplete") {
-                y = {sum->metrics.mse_attitude_deg2};
+                y = {sum->metrics->mse_attitude_deg2};
             }
             if (y.empty()) {
                 // Every seed must give an observation, or the point is not a

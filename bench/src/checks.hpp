@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "hilbench/bench/scenario.hpp"
+#include "fields.hpp"
 #include "run_record.hpp"
 
 namespace hilbench::bench {
@@ -20,6 +21,19 @@ struct CheckOutcome {
     double limit = 0;
     std::string unit;
     std::string detail;
+
+    static constexpr bool kDescribed = true;
+    template <class Self, class V>
+    static void fields(Self& s, V&& v) {
+        using fields::Field;
+        v(Field{"name", "", "the check's name in the scenario"}, s.name);
+        v(Field{"passed", "", "the check's own condition held"}, s.passed);
+        v(Field{"as_expected", "", "passed, or failed where the scenario expects it to"}, s.as_expected);
+        v(Field{"value", "", "the measured value, in unit"}, s.value);
+        v(Field{"limit", "", "the limit it is judged against, in unit"}, s.limit);
+        v(Field{"unit", "", "the unit of value and limit"}, s.unit);
+        v(Field{"detail", "", "what the value is, in words"}, s.detail);
+    }
 };
 
 // The running state of one row-based check.

@@ -108,8 +108,14 @@ void verdict_table(std::ostringstream& h, const Summary& s) {
 
 // The injected faults on the run's time axis, drawn as SVG bars (one lane
 // per fault), with the same list as a table under it.
+// A summary's metrics; all zero when it has none (a file written before them).
+const Metrics& metrics_of(const Summary& s) {
+    static const Metrics kNone;
+    return s.metrics ? *s.metrics : kNone;
+}
+
 void fault_timeline(std::ostringstream& h, const Summary& s) {
-    const double T = std::max(s.metrics.sim_s, 1e-3);
+    const double T = std::max(metrics_of(s).sim_s, 1e-3);
     h << "<h2>Injected faults</h2>\n";
     const int lanes = static_cast<int>(s.injected_faults.size());
     const int w = 1000, lane_h = 22, top = 20;
@@ -140,7 +146,7 @@ void fault_timeline(std::ostringstream& h, const Summary& s) {
         h << "<text x=\"190\" y=\"" << top + 14 << "\" font-size=\"12\">none: this scenario injects no faults</text>\n";
     }
     h << "</svg>\n";
-    const auto& in = s.metrics.injected;
+    const auto& in = metrics_of(s).injected;
     h << "<table id=\"injected-counts\"><tr><th>frames dropped</th><th>duplicated</th><th>corrupted</th><th>silenced</th>"
          "<th>delayed</th><th>reordered</th></tr><tr><td class=\"n\">"
       << in.dropped << "</td><td class=\"n\">" << in.duplicated << "</td><td class=\"n\">" << in.corrupted
@@ -149,7 +155,7 @@ void fault_timeline(std::ostringstream& h, const Summary& s) {
 }
 
 void bus_stats(std::ostringstream& h, const Summary& s) {
-    const auto& m = s.metrics;
+    const auto& m = metrics_of(s);
     h << "<h2>Bus</h2>\n<table id=\"bus-stats\">\n";
     table_row(h, "frames sent by the bench", std::to_string(m.frames_tx));
     table_row(h, "frames received", std::to_string(m.frames_rx));
@@ -172,17 +178,18 @@ void bus_stats(std::ostringstream& h, const Summary& s) {
     }
     table_row(h, "latency p50 / p99 / p99.9 / max", num(m.latency_us.p50) + " / " + num(m.latency_us.p99) + " / " +
                                                           num(m.latency_us.p999) + " / " + num(m.latency_us.max) + " us");
-    if (!s.protocol.empty()) {
-        const auto& p = s.protocol;
-        table_row(h, "protocol", p.value("kind", "") + ", " + num(p.value("frames_per_period", 0.0)) + " frames per period");
+    if (s.protocol) {
+        const auto& p = *s.protocol;
+        table_row(h, "protocol", p.kind + ", " + num(p.frames_per_period) + " frames per period");
         table_row(h, "bus load (worst-case stuffing)",
-                  num(p.value("bus_load_percent", 0.0), 3) + " % at " + num(p.value("bitrate_bps", 0.0) / 1e6) + " Mbit/s" +
-                      (p.contains("data_bitrate_bps") ? " / " + num(p["data_bitrate_bps"].get<double>() / 1e6) + " Mbit/s data" : ""));
+                  num(p.bus_load_percent, 3) + " % at " + num(p.bitrate_bps / 1e6) + " Mbit/s" +
+                      (p.data_bitrate_bps ? " / " + num(*p.data_bitrate_bps / 1e6) + " Mbit/s data" : ""));
     }
     h << "</table>\n";
-    if (!s.link.empty()) {
+    if (s.link) {
         h << "<table id=\"link\">\n";
-        for (const auto& [k, v] : s.link.items()) table_row(h, "link: " + k, v.is_string() ? v.get<std::string>() : v.dump(), false);
+        const nlohmann::json link = fields::write(*s.link);
+        for (const auto& [k, v] : link.items()) table_row(h, "link: " + k, v.is_string() ? v.get<std::string>() : v.dump(), false);
         h << "</table>\n";
     }
 }
@@ -191,8 +198,8 @@ void latency_histogram(std::ostringstream& h, const Summary& s) {
     h << "<h2>Latency (SYNC sent to the last motor frame back)</h2>\n<table id=\"latency-histogram\">\n"
          "<tr><th>up to</th><th>periods</th><th></th></tr>\n";
     std::uint64_t most = 1;
-    for (const auto& b : s.metrics.latency_histogram) most = std::max(most, b.count);
-    for (const auto& b : s.metrics.latency_histogram) {
+    for (const auto& b : metrics_of(s).latency_histogram) most = std::max(most, b.count);
+    for (const auto& b : metrics_of(s).latency_histogram) {
         const double w = 400.0 * static_cast<double>(b.count) / static_cast<double>(most);
         h << "<tr><td class=\"n\">" << (std::isinf(b.le_us) ? std::string("more") : num(b.le_us) + " us")
           << "</td><td class=\"n\">" << b.count << "</td><td><span class=\"bar\" style=\"width:" << num(w, 4)
@@ -223,21 +230,22 @@ void plots(std::ostringstream& h, const std::string& dir, const Summary& s) {
 }
 
 void metrics_table(std::ostringstream& h, const Summary& s) {
-    const auto& m = s.metrics;
+    const auto& m = metrics_of(s);
     h << "<h2>Tracking and motors</h2>\n<table id=\"metrics\">\n";
     table_row(h, "attitude MSE (roll / pitch / both)", num(m.mse_roll_deg2) + " / " + num(m.mse_pitch_deg2) + " / " +
                                                              num(m.mse_attitude_deg2) + " deg^2");
     table_row(h, "rate MSE (p / q / r)", num(m.mse_roll_rate_dps2) + " / " + num(m.mse_pitch_rate_dps2) + " / " +
                                              num(m.mse_yaw_rate_dps2) + " (deg/s)^2");
     table_row(h, "largest motor command (limit)", num(m.max_motor_cmd) + " (" + num(m.motor_cmd_limit) + ")");
-    table_row(h, "mixer band", "[" + num(m.motor_band_lo) + ", " + num(m.motor_band_hi) + "]");
+    table_row(h, "mixer band", "[" + num(m.motor_band[0]) + ", " + num(m.motor_band[1]) + "]");
     table_row(h, "motor ripple (RMS period-to-period change)", num(m.motor_ripple_rms) + " ESC units");
     table_row(h, "motor samples at the band's edges", num(100.0 * m.motor_band_edge_fraction, 3) + " %");
     table_row(h, "simulated / wall time", num(m.sim_s) + " s / " + num(m.wall_s) + " s (" + num(m.realtime_factor) + "x)");
     h << "</table>\n";
-    if (!s.plant_solver.empty()) {
+    if (s.plant_solver) {
         h << "<table id=\"plant-solver\">\n";
-        for (const auto& [k, v] : s.plant_solver.items()) {
+        const nlohmann::json solver = fields::write(*s.plant_solver);
+        for (const auto& [k, v] : solver.items()) {
             table_row(h, "plant: " + k, v.is_string() ? v.get<std::string>() : v.is_number_float() ? num(v.get<double>()) : v.dump());
         }
         h << "</table>\n";
@@ -370,8 +378,8 @@ bool write_sweep_report(const std::string& dir, const nlohmann::json& j, const s
         for (const double x : r.values) h << "<td class=\"n\">" << num(x) << "</td>";
         h << "<td class=\"n\">" << (r.seed >= 0 ? std::to_string(r.seed) : std::string("-")) << "</td><td>"
           << html_escape(r.iface) << "</td><td>" << html_escape(v) << "</td>";
-        if (r.summary && r.summary->has_metrics) {
-            const auto& m = r.summary->metrics;
+        if (r.summary && r.summary->metrics) {
+            const auto& m = *r.summary->metrics;
             h << "<td class=\"n\">" << num(m.mse_attitude_deg2) << "</td><td class=\"n\">" << num(m.max_motor_cmd)
               << "</td><td class=\"n\">" << m.lost_frames << "</td>";
         } else {
@@ -401,10 +409,10 @@ bool write_run_report(const std::string& dir, const Summary& s, std::string& err
     h << "<p class=\"meta\">outputs beside this file: <a href=\"summary.json\">summary.json</a>, <a href=\"junit.xml\">"
          "junit.xml</a>, <a href=\"signals.csv\">signals.csv</a>, <a href=\"bus.log\">bus.log</a></p>\n";
     verdict_table(h, s);
-    if (s.has_metrics) metrics_table(h, s);
+    if (s.metrics) metrics_table(h, s);
     plots(h, dir, s);
     fault_timeline(h, s);
-    if (s.has_metrics) {
+    if (s.metrics) {
         bus_stats(h, s);
         latency_histogram(h, s);
     }

@@ -5,8 +5,6 @@
 // driver it used and whether the bus went error-passive or bus-off), the
 // bench socket's waits for a full driver TX queue, and, for --controller
 // firmware, the emulated board and its compute time per update.
-#include <nlohmann/json.hpp>
-
 #include "controller_host.hpp"
 #include "hilbench/bench/run_options.hpp"
 #include "run_record.hpp"
@@ -16,8 +14,9 @@ namespace hilbench::bench {
 // Virtual time per emulated instruction under QEMU's -icount shift=s.
 constexpr double emulated_ns_per_instruction(int icount_shift) { return static_cast<double>(1 << icount_shift); }
 
-nlohmann::json link_start(ControllerHost& host, const RunOptions& o);
-// Adds the end snapshot, the TX-queue waits and the emulated compute time.
-void link_finish(nlohmann::json& link, ControllerHost& host, const RunOptions& o, const RunRecord& rec);
+LinkSummary link_start(ControllerHost& host, const RunOptions& o);
+// Adds to rec.link the end snapshot, the TX-queue waits and the emulated
+// compute time.
+void link_finish(ControllerHost& host, const RunOptions& o, RunRecord& rec);
 
 }  // namespace hilbench::bench

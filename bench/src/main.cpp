@@ -13,6 +13,7 @@
 #include "hilbench/bench/calibrate.hpp"
 #include "hilbench/bench/perf.hpp"
 #include "hilbench/bench/runner.hpp"
+#include "hilbench/bench/schemas.hpp"
 #include "hilbench/bench/scenario.hpp"
 #include "hilbench/bench/smoke.hpp"
 #include "hilbench/bench/sweep.hpp"
@@ -482,6 +483,19 @@ int cmd_sweep_worker() {
 
 }  // namespace
 
+int cmd_schema(const std::string& kind) {
+    const auto text = bench::schema_text(kind);
+    if (!text) return 2;  // the option's check admits only known kinds
+    std::fputs(text->c_str(), stdout);
+    return 0;
+}
+
+CLI::App* add_schema(CLI::App& app, std::string& kind) {
+    auto* c = app.add_subcommand("schema", "Print the JSON Schema of a file the bench writes (summary: summary.json)");
+    c->add_option("kind", kind, "which file")->required()->check(CLI::IsMember(bench::schema_kinds()));
+    return c;
+}
+
 int main(int argc, char** argv) {
     CLI::App app{"hilbench: hardware-in-the-loop bench for multirotor attitude controllers over CAN"};
     app.require_subcommand(1);
@@ -506,6 +520,8 @@ int main(int argc, char** argv) {
     auto* perf = add_perf(app, pa);
     CalibrateArgs ca;
     auto* calibrate = add_calibrate(app, ca);
+    std::string schema_kind;
+    auto* schema = add_schema(app, schema_kind);
     // The command as typed, for the written file's comment, without the
     // options that change where or how loudly it ran and not what it fitted.
     for (int i = 0; i < argc; ++i) {
@@ -537,6 +553,7 @@ int main(int argc, char** argv) {
     if (*perf) return cmd_perf(pa);
     if (*tune) return cmd_tune(tu);
     if (*calibrate) return cmd_calibrate(ca);
+    if (*schema) return cmd_schema(schema_kind);
     if (*peer) return bench::smoke_peer(pe.iface, pe.frames, pe.idle_ms);
     if (*smoke) return cmd_smoke(sm);
     return 2;

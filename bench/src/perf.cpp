@@ -113,8 +113,8 @@ struct PerfRun {
     std::optional<Summary> summary;
     std::string error;  // bad input or infrastructure
     [[nodiscard]] std::string verdict() const { return summary ? summary->verdict : "error"; }
-    [[nodiscard]] bool has_metrics() const { return summary && summary->has_metrics; }
-    [[nodiscard]] const Metrics& m() const { return summary->metrics; }
+    [[nodiscard]] bool has_metrics() const { return summary && summary->metrics; }
+    [[nodiscard]] const Metrics& m() const { return *summary->metrics; }
     [[nodiscard]] double period_us() const {
         return has_metrics() && m().cycles > 0 ? m().wall_s / static_cast<double>(m().cycles) * 1e6 : 0.0;
     }
@@ -251,14 +251,14 @@ json measure_realtime(const PerfOptions& o, const Rate& rate, int& rc, const std
     json row = {{"rate", rate.label}, {"duration_s", o.realtime_s}};
     if (r.has_metrics()) {
         const Metrics& m = r.m();
-        row["latency_us"] = to_json(m.latency_us);
-        row["latency_histogram"] = to_json(m.latency_histogram);
+        row["latency_us"] = fields::write(m.latency_us);
+        row["latency_histogram"] = fields::write(m.latency_histogram);
         row["deadline_misses"] = m.deadline_misses;
         row["missing_answers"] = m.missing_answers;
         row["late_frames"] = m.late_frames;
         row["cycles"] = m.cycles;
-        row["period_lateness_us"] = m.period_lateness_us ? to_json(*m.period_lateness_us) : json::object();
-        row["realtime_options"] = to_json(m.realtime_options);
+        row["period_lateness_us"] = m.period_lateness_us ? fields::write(*m.period_lateness_us) : json::object();
+        row["realtime_options"] = fields::write(m.realtime_options);
     }
     if (!r.error.empty()) {
         row["error"] = r.error;

@@ -54,12 +54,11 @@ Summary Report::base_summary() const {
     for (const auto& f : s_.can_faults) {
         j.injected_faults.push_back({std::string("can_") + to_string(f.kind), f.start_s, f.end_s, to_string(f.direction)});
     }
-    j.has_metrics = true;
     j.metrics = summarise(rec_);
     j.warnings = rec_.warnings;
-    j.link = link_;
-    j.plant_solver = plant_solver_;
-    j.protocol = protocol_;
+    j.link = rec_.link;
+    j.plant_solver = rec_.plant_solver;
+    j.protocol = rec_.protocol;
     return j;
 }
 

@@ -29,12 +29,9 @@ public:
     void add_row(const Row& r);
     // Returns once signals.csv holds every row added (its keeper writes it).
     void sync_signals() { csv_.sync(); }
+    // The run's record: the loop fills its counters and its solver and
+    // protocol blocks, the runner its link block.
     [[nodiscard]] RunRecord& record() { return rec_; }
-    // summary.json's "link" block (see Summary::link), set by the runner.
-    [[nodiscard]] nlohmann::json& link() { return link_; }
-    // summary.json's "plant_solver" block (see Summary::plant_solver).
-    [[nodiscard]] nlohmann::json& plant_solver() { return plant_solver_; }
-    [[nodiscard]] nlohmann::json& protocol() { return protocol_; }
     // Evaluates the checks and writes every output.
     Verdict finish(const std::string& early_stop_cause);
     // The run did not finish (interrupted, infrastructure): outputs say so.
@@ -49,9 +46,6 @@ private:
     RunRecord rec_;
     SignalsCsv csv_;
     CheckSet checks_;
-    nlohmann::json link_ = nlohmann::json::object();
-    nlohmann::json plant_solver_ = nlohmann::json::object();
-    nlohmann::json protocol_ = nlohmann::json::object();
 };
 
 }  // namespace hilbench::bench

@@ -375,41 +375,40 @@ void RunLoop::finish() {
         const auto& t = plant_.total_stats();
         const auto& so = plant_.options();
         const double periods = static_cast<double>(std::max<long>(periods_stepped_, 1));
-        report_.plant_solver() = {
-            {"integrator", "CVODE Adams"},
-            {"integration", so.integration == plant::Integration::kRestart ? "restart"
-                            : so.split_angles                                ? "continuous"
-                                                                             : "continuous-rate"},
-            {"vector_ops", so.integration == plant::Integration::kRestart || !so.fixed_length_vector_ops ? "serial" : "fixed"},
-            {"rtol", so.rtol},
-            {"atol", so.atol},
-            {"periods", periods_stepped_},
-            {"steps", t.steps},
-            {"rhs_evals", t.rhs_evals},
-            {"error_test_failures", t.error_test_failures},
-            {"restarts", t.restarts},
-            {"steps_per_period", static_cast<double>(t.steps) / periods},
-            {"rhs_evals_per_period", static_cast<double>(t.rhs_evals) / periods},
-        };
+        PlantSolverSummary ps;
+        ps.integrator = "CVODE Adams";
+        ps.integration = so.integration == plant::Integration::kRestart ? "restart"
+                         : so.split_angles                                ? "continuous"
+                                                                          : "continuous-rate";
+        ps.vector_ops = so.integration == plant::Integration::kRestart || !so.fixed_length_vector_ops ? "serial" : "fixed";
+        ps.rtol = so.rtol;
+        ps.atol = so.atol;
+        ps.periods = periods_stepped_;
+        ps.steps = t.steps;
+        ps.rhs_evals = t.rhs_evals;
+        ps.error_test_failures = t.error_test_failures;
+        ps.restarts = t.restarts;
+        ps.steps_per_period = static_cast<double>(t.steps) / periods;
+        ps.rhs_evals_per_period = static_cast<double>(t.rhs_evals) / periods;
+        rec_.plant_solver = ps;
     }
     {
         const bool fd = s_.protocol == Scenario::Protocol::kFd;
         const double sim_s = static_cast<double>(periods_stepped_) * s_.dt_s;
         const double wire_s = logged_.wire_seconds(s_.bitrate_bps, s_.data_bitrate_bps);
-        const double frames = static_cast<double>(logged_.frames_tx() + logged_.frames_rx());
-        nlohmann::json p = {
-            {"kind", fd ? "fd" : "classic"},
-            {"bitrate_bps", s_.bitrate_bps},
-            {"frames", logged_.frames_tx() + logged_.frames_rx()},
-            {"fd_frames", logged_.fd_frames()},
-            {"frames_per_period", periods_stepped_ > 0 ? frames / static_cast<double>(periods_stepped_) : 0.0},
-            {"wire_s", wire_s},
-            {"bus_load_percent", sim_s > 0 ? 100.0 * wire_s / sim_s : 0.0},
-            {"stuffing", "worst case"},
-        };
-        if (fd) p["data_bitrate_bps"] = s_.data_bitrate_bps;
-        rec_.bus_load_percent = p["bus_load_percent"].get<double>();
-        report_.protocol() = p;
+        ProtocolSummary p;
+        p.kind = fd ? "fd" : "classic";
+        p.bitrate_bps = s_.bitrate_bps;
+        if (fd) p.data_bitrate_bps = s_.data_bitrate_bps;
+        p.frames = logged_.frames_tx() + logged_.frames_rx();
+        p.fd_frames = logged_.fd_frames();
+        p.frames_per_period =
+            periods_stepped_ > 0 ? static_cast<double>(p.frames) / static_cast<double>(periods_stepped_) : 0.0;
+        p.wire_s = wire_s;
+        p.bus_load_percent = sim_s > 0 ? 100.0 * wire_s / sim_s : 0.0;
+        p.stuffing = "worst case";
+        rec_.bus_load_percent = p.bus_load_percent;
+        rec_.protocol = p;
     }
     if (rec_.controller_restarts > 0) {
         std::string w = "the controller restarted " + std::to_string(rec_.controller_restarts) + " time(s)";

@@ -8,10 +8,12 @@
 #include <cstdint>
 #include <iterator>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "fields.hpp"
 #include "hilbench/can_protocol/codec.hpp"
 #include "hilbench/common/quantiles.hpp"
 
@@ -97,6 +99,201 @@ struct CodecErrorCounts {
 // What the fault injector did to the bus.
 struct InjectedCounts {
     std::uint64_t dropped = 0, duplicated = 0, corrupted = 0, silenced = 0, delayed = 0, reordered = 0;
+
+    static constexpr bool kDescribed = true;
+    template <class Self, class V>
+    static void fields(Self& s, V&& v) {
+        using fields::Field;
+        v(Field{"dropped", "frames", "frames the fault injector dropped"}, s.dropped);
+        v(Field{"duplicated", "frames", "frames it sent twice"}, s.duplicated);
+        v(Field{"corrupted", "frames", "frames it sent with a flipped payload bit"}, s.corrupted);
+        v(Field{"silenced", "frames", "frames it withheld while a link was silenced"}, s.silenced);
+        v(Field{"delayed", "frames", "frames it held back by a delay"}, s.delayed);
+        v(Field{"reordered", "frames", "frames it sent out of order"}, s.reordered);
+    }
+};
+
+// The plant's integrator and what it cost over the run (summary.json
+// plant_solver): CVODE's counts are deterministic, so a golden comparison
+// keeps them.
+struct PlantSolverSummary {
+    std::string integrator;   // CVODE Adams
+    std::string integration;  // restart | continuous | continuous-rate
+    std::string vector_ops;   // serial | fixed
+    double rtol = 0, atol = 0;
+    long periods = 0, steps = 0, rhs_evals = 0, error_test_failures = 0, restarts = 0;
+    double steps_per_period = 0, rhs_evals_per_period = 0;
+
+    static constexpr bool kDescribed = true;
+    template <class Self, class V>
+    static void fields(Self& s, V&& v) {
+        using fields::Field;
+        v(Field{"integrator", "", "the ODE integrator"}, s.integrator);
+        v(Field{"integration", "", "how the integrator crosses control periods: restart, continuous or continuous-rate"},
+          s.integration);
+        v(Field{"vector_ops", "", "the N_Vector operations: serial or fixed (fixed-length)"}, s.vector_ops);
+        v(Field{"rtol", "1", "relative tolerance"}, s.rtol);
+        v(Field{"atol", "state units", "absolute tolerance"}, s.atol);
+        v(Field{"periods", "periods", "control periods integrated"}, s.periods);
+        v(Field{"steps", "steps", "CVODE internal steps"}, s.steps);
+        v(Field{"rhs_evals", "evaluations", "right-hand-side evaluations"}, s.rhs_evals);
+        v(Field{"error_test_failures", "failures", "local error test failures"}, s.error_test_failures);
+        v(Field{"restarts", "restarts", "CVodeReInit calls"}, s.restarts);
+        v(Field{"steps_per_period", "steps", "internal steps per control period"}, s.steps_per_period);
+        v(Field{"rhs_evals_per_period", "evaluations", "right-hand-side evaluations per control period"},
+          s.rhs_evals_per_period);
+    }
+};
+
+// The protocol on the bus and the load it made (summary.json protocol): the
+// frames' time on the wire with worst-case stuffing, every frame sent and
+// received (foreign ones included), over the simulated time.
+struct ProtocolSummary {
+    std::string kind;  // classic | fd
+    double bitrate_bps = 0;
+    std::optional<double> data_bitrate_bps;  // fd only
+    std::uint64_t frames = 0, fd_frames = 0;
+    double frames_per_period = 0;
+    double wire_s = 0;
+    double bus_load_percent = 0;
+    std::string stuffing;  // "worst case"
+
+    static constexpr bool kDescribed = true;
+    template <class Self, class V>
+    static void fields(Self& s, V&& v) {
+        using fields::Field;
+        v(Field{"kind", "", "the bench protocol: classic (8-byte frames) or fd (one container a period each way)"}, s.kind);
+        v(Field{"bitrate_bps", "bit/s", "nominal (arbitration) bit rate the load is computed at"}, s.bitrate_bps);
+        v(Field{"data_bitrate_bps", "bit/s", "CAN FD data-phase bit rate"}, s.data_bitrate_bps);
+        v(Field{"frames", "frames", "frames on the bus, sent and received"}, s.frames);
+        v(Field{"fd_frames", "frames", "of them CAN FD frames"}, s.fd_frames);
+        v(Field{"frames_per_period", "frames", "frames per control period"}, s.frames_per_period);
+        v(Field{"wire_s", "s", "the frames' time on the wire"}, s.wire_s);
+        v(Field{"bus_load_percent", "%", "time on the wire over the simulated time"}, s.bus_load_percent);
+        v(Field{"stuffing", "", "the bit-stuffing assumption of wire_s"}, s.stuffing);
+    }
+};
+
+// The kernel's view of a CAN interface at one moment; only `error` when it
+// could not be read. Controller-only figures are absent on a vcan.
+struct LinkSnapshot {
+    std::optional<std::string> error;
+    std::optional<bool> up;
+    std::optional<std::uint32_t> mtu, tx_queue_len;
+    std::optional<std::string> state;
+    std::optional<std::uint32_t> bitrate_bps, restart_ms;
+    std::optional<std::uint16_t> tx_error_counter, rx_error_counter;
+    std::optional<std::uint32_t> bus_errors, error_warning, error_passive, bus_off, arbitration_lost, restarts;
+    std::optional<std::uint64_t> tx_packets, rx_packets, tx_errors, rx_errors, tx_dropped, rx_dropped, rx_over_errors;
+
+    static constexpr bool kDescribed = true;
+    template <class Self, class V>
+    static void fields(Self& s, V&& v) {
+        using fields::Field;
+        v(Field{"error", "", "why the interface could not be read"}, s.error);
+        v(Field{"up", "", "the interface is up"}, s.up);
+        v(Field{"mtu", "bytes", "16 classic, 72 CAN FD"}, s.mtu);
+        v(Field{"tx_queue_len", "frames", "the netdev's TX queue length"}, s.tx_queue_len);
+        v(Field{"state", "", "controller state: error-active, error-warning, error-passive, bus-off, stopped, sleeping"},
+          s.state);
+        v(Field{"bitrate_bps", "bit/s", "the controller's bit rate"}, s.bitrate_bps);
+        v(Field{"restart_ms", "ms", "automatic bus-off restart delay"}, s.restart_ms);
+        v(Field{"tx_error_counter", "1", "transmit error counter"}, s.tx_error_counter);
+        v(Field{"rx_error_counter", "1", "receive error counter"}, s.rx_error_counter);
+        v(Field{"bus_errors", "1", "bus errors since the interface was created"}, s.bus_errors);
+        v(Field{"error_warning", "1", "entries into error-warning"}, s.error_warning);
+        v(Field{"error_passive", "1", "entries into error-passive"}, s.error_passive);
+        v(Field{"bus_off", "1", "entries into bus-off"}, s.bus_off);
+        v(Field{"arbitration_lost", "1", "arbitrations lost"}, s.arbitration_lost);
+        v(Field{"restarts", "1", "controller restarts"}, s.restarts);
+        v(Field{"tx_packets", "frames", "frames the driver completed"}, s.tx_packets);
+        v(Field{"rx_packets", "frames", "frames the driver received"}, s.rx_packets);
+        v(Field{"tx_errors", "frames", "transmit errors"}, s.tx_errors);
+        v(Field{"rx_errors", "frames", "receive errors"}, s.rx_errors);
+        v(Field{"tx_dropped", "frames", "frames dropped on transmit"}, s.tx_dropped);
+        v(Field{"rx_dropped", "frames", "frames dropped on receive"}, s.rx_dropped);
+        v(Field{"rx_over_errors", "frames", "RX FIFO overruns of the controller"}, s.rx_over_errors);
+    }
+};
+
+// The bench socket's TX-queue waits, counted from the socket's opening (the
+// readiness probes included).
+struct BenchTxSummary {
+    std::uint64_t frames_sent = 0, frames_delayed_by_full_queue = 0, full_queue_waits = 0, frames_refused = 0;
+    std::int64_t max_wait_us = 0;
+
+    static constexpr bool kDescribed = true;
+    template <class Self, class V>
+    static void fields(Self& s, V&& v) {
+        using fields::Field;
+        v(Field{"frames_sent", "frames", "frames the bench socket sent", fields::kMachine}, s.frames_sent);
+        v(Field{"frames_delayed_by_full_queue", "frames", "frames that met a full TX queue at least once", fields::kMachine},
+          s.frames_delayed_by_full_queue);
+        v(Field{"full_queue_waits", "1", "ENOBUFS/EAGAIN answers waited out", fields::kMachine}, s.full_queue_waits);
+        v(Field{"frames_refused", "frames", "frames still refused after the TX timeout", fields::kMachine},
+          s.frames_refused);
+        v(Field{"max_wait_us", "us", "the longest a frame waited for the queue", fields::kMachine}, s.max_wait_us);
+    }
+};
+
+// --controller firmware: the emulated board, and its compute time in
+// instructions (STATUS carries whole microseconds of the board's cycle
+// counter; under -icount every instruction is 2^shift ns).
+struct EmulatedBoardSummary {
+    std::string machine, link;
+    int icount_shift = 0;
+    double virtual_ns_per_instruction = 0;
+    std::optional<double> compute_us_mean;
+    std::optional<std::uint16_t> compute_us_max;
+    std::optional<double> instructions_per_update_mean, instructions_per_update_max, instructions_resolution;
+    std::optional<std::string> label;
+
+    static constexpr bool kDescribed = true;
+    template <class Self, class V>
+    static void fields(Self& s, V&& v) {
+        using fields::Field;
+        v(Field{"machine", "", "the emulated machine"}, s.machine);
+        v(Field{"link", "", "how the board reaches the bus"}, s.link);
+        v(Field{"icount_shift", "1", "QEMU -icount shift: 2^shift ns of virtual time per instruction"}, s.icount_shift);
+        v(Field{"virtual_ns_per_instruction", "ns", "virtual time per instruction"}, s.virtual_ns_per_instruction);
+        v(Field{"compute_us_mean", "us", "mean compute time the board reported"}, s.compute_us_mean);
+        v(Field{"compute_us_max", "us", "largest compute time the board reported"}, s.compute_us_max);
+        v(Field{"instructions_per_update_mean", "instructions", "mean instructions per controller update"},
+          s.instructions_per_update_mean);
+        v(Field{"instructions_per_update_max", "instructions", "most instructions of one update"},
+          s.instructions_per_update_max);
+        v(Field{"instructions_resolution", "instructions", "half a microsecond's worth of instructions"},
+          s.instructions_resolution);
+        v(Field{"label", "", "what the instruction counts are and are not"}, s.label);
+    }
+};
+
+// What carried the run (summary.json link): the interface as the kernel
+// describes it at the start and the end, the bench socket's TX waits and,
+// for --controller firmware, the emulated board.
+struct LinkSummary {
+    std::string interface;
+    std::optional<std::string> kind;  // virtual, vcan, can, ...
+    std::optional<unsigned> arphrd;
+    std::optional<std::string> driver, bus_info;
+    std::optional<LinkSnapshot> start, end;
+    std::optional<BenchTxSummary> bench_tx;
+    std::optional<EmulatedBoardSummary> emulated_board;
+
+    static constexpr bool kDescribed = true;
+    template <class Self, class V>
+    static void fields(Self& s, V&& v) {
+        using fields::Field;
+        v(Field{"interface", "", "the bus the run used"}, s.interface);
+        v(Field{"kind", "", "link kind: virtual (in process), vcan, can, ..."}, s.kind);
+        v(Field{"arphrd", "1", "link type (280: ARPHRD_CAN)"}, s.arphrd);
+        v(Field{"driver", "", "the driver, or how an in-process bus runs the controller"}, s.driver);
+        v(Field{"bus_info", "", "ethtool bus info"}, s.bus_info);
+        v(Field{"start", "", "the interface at the start of the run"}, s.start);
+        v(Field{"end", "", "the interface at the end of the run"}, s.end);
+        v(Field{"bench_tx", "", "the bench socket's TX-queue waits"}, s.bench_tx);
+        v(Field{"emulated_board", "", "the emulated flight board (--controller firmware)"}, s.emulated_board);
+    }
 };
 
 // The relay identification as the controller reported it (CTRL_AUTOTUNE).
@@ -157,6 +354,10 @@ struct RunRecord {
     // stuffing; set at the end of the run: summary.json protocol block).
     double bus_load_percent = 0;
     RowStats rows;
+    // The blocks of summary.json the loop and the runner fill at the end.
+    std::optional<PlantSolverSummary> plant_solver;
+    std::optional<ProtocolSummary> protocol;
+    std::optional<LinkSummary> link;
 
     // Loop counters.
     std::uint64_t frames_tx = 0, frames_rx = 0;

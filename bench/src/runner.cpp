@@ -142,7 +142,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
     RunResult res;
     res.wrote_outputs = true;
     Report report(s, OutputContext{o.out_dir, o.iface, o.controller, o.plots});
-    report.link() = link_start(*host, o);
+    report.record().link = link_start(*host, o);
     report.write_incomplete_summary();
     // Infrastructure failures: exit 3, outputs kept and marked incomplete.
     auto infra = [&](const std::string& why) {
@@ -179,14 +179,14 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
             report.record().frames_rx = loop.frames_rx();
             // The link's end state (controller state, error counters, full
             // TX queue waits) is what explains such a failure: kept too.
-            link_finish(report.link(), *host, o, report.record());
+            link_finish(*host, o, report.record());
             host->stop();
             return infra(loop.cause());
         }
         if (out == RunLoop::Outcome::kStop) break;
     }
     loop.finish();
-    link_finish(report.link(), *host, o, report.record());
+    link_finish(*host, o, report.record());
     host->stop();
     log.reset();
     if (interrupted) {

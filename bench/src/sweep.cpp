@@ -50,7 +50,7 @@ struct RunSpec {
     std::optional<Summary> summary;
     [[nodiscard]] std::string verdict() const { return summary ? summary->verdict : "incomplete"; }
     [[nodiscard]] double mse() const {
-        return summary && summary->has_metrics ? summary->metrics.mse_attitude_deg2 : std::nan("");
+        return summary && summary->metrics ? summary->metrics->mse_attitude_deg2 : std::nan("");
     }
 };
 
@@ -235,8 +235,12 @@ public:
         if (f_ == nullptr) return;
         std::fprintf(f_, "run");
         for (const auto& p : sw.parameters) std::fprintf(f_, ",%s", p.name.c_str());
-        std::fprintf(f_, ",seed,iface,exit_code,verdict,mse_roll_deg2,mse_pitch_deg2,mse_attitude_deg2,max_motor_cmd,"
-                         "motor_ripple_rms,motor_band_edge_fraction,deadline_misses,lost_frames,cycles,wall_s,cause\n");
+        std::fprintf(f_, ",seed,iface,exit_code,verdict");
+        // The metric columns: the fields of summary.json's table marked so.
+        for_each_column(Metrics{}, [this](std::string_view name, double) {
+            std::fprintf(f_, ",%.*s", static_cast<int>(name.size()), name.data());
+        });
+        std::fprintf(f_, ",cause\n");
         std::fflush(f_);
     }
     ~SweepCsv() {
@@ -252,20 +256,17 @@ private:
 };
 
 void SweepCsv::row(const RunSpec& r) {
-    const bool m = r.summary && r.summary->has_metrics;
-    const Metrics& x = m ? r.summary->metrics : Metrics{};
-    auto num = [&](double v) { return m ? sweep_number(v) : std::string(); };
+    const bool m = r.summary && r.summary->metrics;
+    const Metrics x = m ? *r.summary->metrics : Metrics{};
     std::string cause = r.summary ? r.summary->cause : "";
     std::replace(cause.begin(), cause.end(), ',', ';');
     std::replace(cause.begin(), cause.end(), '\n', ' ');
     std::fprintf(f_, "%d", r.index);
     for (double v : r.values) std::fprintf(f_, ",%s", sweep_number(v).c_str());
-    std::fprintf(f_, ",%s,%s,%d,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s,%s\n", r.seed >= 0 ? std::to_string(r.seed).c_str() : "",
-                 r.iface.c_str(), r.exit_code, r.verdict().c_str(), num(x.mse_roll_deg2).c_str(),
-                 num(x.mse_pitch_deg2).c_str(), num(x.mse_attitude_deg2).c_str(), num(x.max_motor_cmd).c_str(),
-                 num(x.motor_ripple_rms).c_str(), num(x.motor_band_edge_fraction).c_str(),
-                 num(static_cast<double>(x.deadline_misses)).c_str(), num(static_cast<double>(x.lost_frames)).c_str(),
-                 num(static_cast<double>(x.cycles)).c_str(), num(x.wall_s).c_str(), cause.c_str());
+    std::fprintf(f_, ",%s,%s,%d,%s", r.seed >= 0 ? std::to_string(r.seed).c_str() : "", r.iface.c_str(), r.exit_code,
+                 r.verdict().c_str());
+    for_each_column(x, [&](std::string_view, double v) { std::fprintf(f_, ",%s", m ? sweep_number(v).c_str() : ""); });
+    std::fprintf(f_, ",%s\n", cause.c_str());
     std::fflush(f_);
 }
 
@@ -575,9 +576,9 @@ json per_parameter(const Sweep& sw, const std::vector<RunSpec>& runs) {
                 if (!std::isfinite(x)) continue;
                 sum += x;
                 sum2 += x * x;
-                if (r.summary && r.summary->has_metrics) {
-                    ripple += r.summary->metrics.motor_ripple_rms;
-                    edge += r.summary->metrics.motor_band_edge_fraction;
+                if (r.summary && r.summary->metrics) {
+                    ripple += r.summary->metrics->motor_ripple_rms;
+                    edge += r.summary->metrics->motor_band_edge_fraction;
                 }
                 lo = std::min(lo, x);
                 hi = std::max(hi, x);

@@ -186,6 +186,12 @@ add_test(NAME bench_perf_smoke_vcan COMMAND bash ${ACCEPT} perf $<TARGET_FILE:hi
 set_tests_properties(bench_perf_smoke_virtual PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
 set_tests_properties(bench_perf_smoke_vcan PROPERTIES LABELS vcan TIMEOUT 600 RESOURCE_LOCK "vcan0;vcan1" COST 37)
 
+# summary.json's published schema: generated from the field tables, accepted
+# by an independent validator for every shipped scenario, refusing planted faults.
+add_test(NAME bench_summary_schema COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/schema_test.sh $<TARGET_FILE:hilbench>
+  ${PROJECT_SOURCE_DIR}/bench/schema/summary.schema.json)
+set_tests_properties(bench_summary_schema PROPERTIES TIMEOUT 300)
+
 # Unit tests of the bench's parts (checks and verdicts, the fault injector,
 # plant and sensor faults, sweep expansion, the typed summary), fed
 # synthetic input; they link only the bench library.

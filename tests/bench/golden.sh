@@ -39,13 +39,15 @@ scenarios() {
 }
 
 normalise_summary() {  # summary.json -> stdout
-    "$py" - "$1" <<'PY'
-import json, sys
+    GOLDEN_SCHEMA=$root/bench/schema/summary.schema.json "$py" - "$@" <<'PY'
+import json, os, sys
 d = json.load(open(sys.argv[1]))
 m = d.get("metrics", {})
-for k in ("wall_s", "realtime_factor", "max_rss_kB", "latency_us", "latency_histogram", "period_lateness_us",
-          "realtime_options", "controller_compute_us_max", "late_answers"):
-    m.pop(k, None)
+# The fields that measure the machine are marked so in summary.json's schema.
+schema = json.load(open(os.environ["GOLDEN_SCHEMA"]))
+for k, v in schema["properties"]["metrics"]["properties"].items():
+    if v.get("x-measures-machine"):
+        m.pop(k, None)
 d.pop("scenario_file", None)  # absolute path of the checkout
 if len(sys.argv) > 2:
     json.dump(d.pop("plant_solver", {}), open(sys.argv[2], "w"), indent=1, sort_keys=True)

@@ -1,11 +1,16 @@
-// summary.json: what the writer puts in, the reader gets back; metrics from
-// a record, worked out by hand.
+// summary.json: every field the writer puts in, the reader gets back; metrics
+// from a record, worked out by hand.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <iterator>
+#include <limits>
+#include <string>
+#include <vector>
 
+#include "hilbench/testing/temp_dir.hpp"
 #include "summary.hpp"
 
 using namespace hilbench::bench;
@@ -39,63 +44,162 @@ TEST(Summary, MetricsFromARecord) {
     EXPECT_TRUE(std::isinf(m.latency_histogram[9].le_us));
 }
 
-TEST(Summary, WriteThenReadGivesTheSameFields) {
+namespace {
+
+using hilbench::bench::fields::Described;
+using hilbench::bench::fields::Field;
+using hilbench::bench::fields::IsArray;
+using hilbench::bench::fields::IsOptional;
+using hilbench::bench::fields::IsVector;
+using hilbench::bench::fields::StringPairs;
+
+// Gives every field of a described type a value of its own (numbers count
+// up, strings name their number, optionals are set, lists get two entries),
+// so that a reader that drops or swaps a field cannot give the same record.
+struct Filler {
+    int next = 1;
+    template <class T>
+    void fill(T& v) {
+        if constexpr (IsOptional<T>::value) {
+            typename T::value_type x{};
+            fill(x);
+            v = x;
+        } else if constexpr (Described<T>) {
+            T::fields(v, [this](const Field&, auto& x) { fill(x); });
+        } else if constexpr (std::is_same_v<T, StringPairs>) {
+            v = {{"k" + std::to_string(next), "v" + std::to_string(next)}, {"z" + std::to_string(next + 1), "w"}};
+            next += 2;
+        } else if constexpr (IsArray<T>::value) {
+            for (auto& e : v) fill(e);
+        } else if constexpr (IsVector<T>::value) {
+            v.resize(2);
+            for (auto& e : v) fill(e);
+        } else if constexpr (std::is_same_v<T, bool>) {
+            v = (next++ % 2) == 0;
+        } else if constexpr (std::is_same_v<T, std::string>) {
+            v = "s" + std::to_string(next++);
+        } else if constexpr (std::is_floating_point_v<T>) {
+            v = 0.25 * next++;  // exact in binary, so equality is the test
+        } else {
+            v = static_cast<T>(next++ % 250);  // fits every integer kind the tables use
+        }
+    }
+};
+
+// Every leaf of a record as "key = value" (numbers in hex float, exact), in
+// the table's order: two records are equal field by field when their lists are.
+struct Flattener {
+    std::vector<std::string> leaves;
+    template <class T>
+    void walk(const std::string& key, const T& v) {
+        if constexpr (IsOptional<T>::value) {
+            if (v) walk(key, *v);
+            else leaves.push_back(key + " absent");
+        } else if constexpr (Described<T>) {
+            T::fields(v, [&](const Field& f, const auto& x) { walk(key + "/" + std::string(f.key), x); });
+        } else if constexpr (std::is_same_v<T, StringPairs>) {
+            for (const auto& [k, s] : v) leaves.push_back(key + "/" + k + " = " + s);
+        } else if constexpr (IsArray<T>::value || IsVector<T>::value) {
+            leaves.push_back(key + " size " + std::to_string(v.size()));
+            for (std::size_t i = 0; i < v.size(); ++i) walk(key + "/" + std::to_string(i), v[i]);
+        } else if constexpr (std::is_same_v<T, std::string>) {
+            leaves.push_back(key + " = " + v);
+        } else {
+            char buf[64];
+            std::snprintf(buf, sizeof buf, "%a", static_cast<double>(v));
+            leaves.push_back(key + " = " + buf);
+        }
+    }
+};
+
+template <class T>
+std::vector<std::string> flat(const T& v) {
+    Flattener f;
+    f.walk("", v);
+    return f.leaves;
+}
+
+// The number of leaves the table of T has, with every optional set.
+template <class T>
+int leaves() {
+    Filler f;
+    T t{};
+    f.fill(t);
+    return f.next - 1;
+}
+
+}  // namespace
+
+TEST(Summary, EveryFieldOfTheTableRoundTrips) {
     Summary s;
-    s.scenario = "t";
-    s.verdict = "fail";
-    s.exit_code = 1;
-    s.cause = "check 'x' failed";
-    s.mode = "lockstep";
-    s.interface = "virtual";
-    s.controller_kind = "smc_dob_pid";
-    s.injected_faults.push_back({"can_drop", 1.0, 2.0, std::string("to_bench")});
-    s.checks.push_back({"x", false, false, 3.5, 2, "deg", "detail"});
-    s.has_metrics = true;
-    s.metrics.mse_attitude_deg2 = 9.17;
-    s.metrics.cycles = 3750;
-    s.metrics.codec_errors.count(hilbench::can::CodecStatus::kBadCrc);
-    s.metrics.latency_us = {1, 2, 3, 4};
-    s.metrics.realtime_options = {{"mlockall", "used"}};
-    s.metrics.period_lateness_us = Percentiles{5, 6, 7, 8};
-    s.warnings = {"w"};
-    char dir[] = "/tmp/hil-summary.XXXXXX";
-    ASSERT_NE(::mkdtemp(dir), nullptr);
-    const std::string path = std::string(dir) + "/summary.json";
+    Filler{}.fill(s);
+    // Values the fill cannot give by counting: the infinite last histogram
+    // edge is written as "inf" and must come back as infinity.
+    s.metrics->latency_histogram.back().le_us = std::numeric_limits<double>::infinity();
+    hilbench::testing::TempDir dir("hil-summary");
+    const std::string path = dir.path + "/summary.json";
     ASSERT_TRUE(write_summary(path, s));
     const auto back = read_summary(path);
     ASSERT_TRUE(back.has_value());
-    EXPECT_EQ(back->verdict, "fail");
-    EXPECT_EQ(back->exit_code, 1);
-    EXPECT_EQ(back->cause, s.cause);
-    ASSERT_EQ(back->injected_faults.size(), 1u);
-    EXPECT_EQ(back->injected_faults[0].direction.value_or(""), "to_bench");
-    ASSERT_EQ(back->checks.size(), 1u);
-    EXPECT_DOUBLE_EQ(back->checks[0].value, 3.5);
-    EXPECT_EQ(back->checks[0].detail, "detail");
-    EXPECT_TRUE(back->has_metrics);
-    EXPECT_DOUBLE_EQ(back->metrics.mse_attitude_deg2, 9.17);
-    EXPECT_EQ(back->metrics.cycles, 3750u);
-    EXPECT_EQ(back->metrics.codec_errors.of(hilbench::can::CodecStatus::kBadCrc), 1u);
-    EXPECT_DOUBLE_EQ(back->metrics.latency_us.p999, 3);
-    ASSERT_TRUE(back->metrics.period_lateness_us.has_value());
-    EXPECT_DOUBLE_EQ(back->metrics.period_lateness_us->max, 8);
-    ASSERT_EQ(back->metrics.realtime_options.size(), 1u);
-    EXPECT_EQ(back->warnings, s.warnings);
-    // crc_errors is written for readers of the file, from the counts.
+    const auto want = flat(s), got = flat(*back);
+    ASSERT_EQ(want.size(), got.size());
+    for (std::size_t i = 0; i < want.size(); ++i) EXPECT_EQ(want[i], got[i]);
+    // The walk reached every member: a count far above the handful a
+    // hand-written test checks, and the nested blocks among them.
+    EXPECT_GT(leaves<Summary>(), 150);
+    EXPECT_TRUE(std::isinf(back->metrics->latency_histogram.back().le_us));
+    EXPECT_EQ(back->link->start->rx_over_errors, s.link->start->rx_over_errors);
+}
+
+TEST(Summary, AbsentOptionalsAndEmptyListsAreLeftOutAndReadBackAbsent) {
+    Summary s;
+    s.metrics = Metrics{};
+    hilbench::testing::TempDir dir("hil-summary");
+    const std::string path = dir.path + "/summary.json";
+    ASSERT_TRUE(write_summary(path, s));
     std::ifstream in(path);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    EXPECT_NE(text.find("\"crc_errors\": 1"), std::string::npos);
-    std::remove(path.c_str());
-    ::rmdir(dir);
+    for (const char* key : {"\"warnings\"", "\"plots_note\"", "\"link\"", "\"autotune\"", "\"period_lateness_us\"",
+                            "\"realtime_options\"", "\"first_unencodable_s\""}) {
+        EXPECT_EQ(text.find(key), std::string::npos) << key << " written though absent or empty";
+    }
+    EXPECT_NE(text.find("\"injected_faults\": []"), std::string::npos) << "an empty list that is not optional is written";
+    const auto back = read_summary(path);
+    ASSERT_TRUE(back.has_value());
+    EXPECT_FALSE(back->link.has_value());
+    EXPECT_FALSE(back->metrics->autotune.has_value());
+    EXPECT_TRUE(back->metrics.has_value());
+}
+
+TEST(Summary, AValueOfTheWrongShapeMakesTheFileUnreadable) {
+    hilbench::testing::TempDir dir("hil-summary");
+    EXPECT_FALSE(read_summary(dir.file("a.json", R"({"verdict": 3})")).has_value());
+    EXPECT_FALSE(read_summary(dir.file("b.json", R"({"metrics": {"motor_band": [0.1]}})")).has_value());
+    EXPECT_FALSE(read_summary(dir.file("c.json", R"({"metrics": []})")).has_value());
+    EXPECT_FALSE(read_summary(dir.file("d.json", R"({"checks": {"name": "x"}})")).has_value());
+    const auto ok = read_summary(dir.file("e.json", R"({"verdict": "pass", "metrics": {"mse_deg2": {"roll": null}}})"));
+    ASSERT_TRUE(ok.has_value()) << "a non-finite number (written as null) reads back";
+    EXPECT_TRUE(std::isnan(ok->metrics->mse_roll_deg2));
+}
+
+TEST(Summary, SweepColumnsComeFromTheTable) {
+    std::vector<std::string> names;
+    Metrics m;
+    m.cycles = 7;
+    double cycles = -1;
+    for_each_column(m, [&](std::string_view n, double v) {
+        names.emplace_back(n);
+        if (n == "cycles") cycles = v;
+    });
+    const std::vector<std::string> want = {"mse_roll_deg2", "mse_pitch_deg2", "mse_attitude_deg2", "max_motor_cmd",
+                                           "motor_ripple_rms", "motor_band_edge_fraction", "cycles", "deadline_misses",
+                                           "lost_frames", "wall_s"};
+    EXPECT_EQ(names, want);
+    EXPECT_EQ(cycles, 7);
 }
 
 TEST(Summary, MissingOrMalformedFilesReadAsNothing) {
     EXPECT_FALSE(read_summary("/nonexistent/summary.json").has_value());
-    char dir[] = "/tmp/hil-summary.XXXXXX";
-    ASSERT_NE(::mkdtemp(dir), nullptr);
-    const std::string path = std::string(dir) + "/summary.json";
-    std::ofstream(path) << "{\"verdict\": ";
-    EXPECT_FALSE(read_summary(path).has_value());
-    std::remove(path.c_str());
-    ::rmdir(dir);
+    hilbench::testing::TempDir dir("hil-summary");
+    EXPECT_FALSE(read_summary(dir.file("summary.json", "{\"verdict\": ")).has_value());
 }
