@@ -181,7 +181,7 @@ public:
             s.vehicle_path = vehicle;
             apply_seed(s, first + static_cast<std::uint64_t>(k));
             RunOptions ro;
-            ro.iface = "virtual";
+            ro.iface = kVirtualIface;
             ro.out_dir = dir + "/seed_" + std::to_string(first + static_cast<std::uint64_t>(k));
             ro.progress = false;
             ro.plots = false;

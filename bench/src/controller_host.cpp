@@ -15,13 +15,13 @@ using namespace std::chrono_literals;
 
 std::unique_ptr<ControllerHost> ControllerHost::open(const HostConfig& c, std::string& error) {
     std::unique_ptr<ControllerHost> h(new ControllerHost());
-    if (c.iface == "virtual" && !c.inproc_threaded) {
+    if (c.iface == kVirtualIface && !c.inproc_threaded) {
         h->bus_name_ = "vbus0";  // the virtual bus, whichever path carries it: bus.log names it so
         h->bus_ = std::make_unique<node::InlineNode>(*c.gains, h->bus_name_);
         h->inline_ = true;
         return h;
     }
-    if (c.iface == "virtual") {
+    if (c.iface == kVirtualIface) {
         h->bus_name_ = "vbus0";
         h->vbus_ = can::VirtualBus::create("vbus0");
         h->bus_ = h->vbus_->attach({{can::kControllerIdBase, can::kIdGroupMask}});

@@ -13,13 +13,14 @@
 
 #include "hilbench/can_protocol/transport.hpp"
 #include "hilbench/can_protocol/virtual_bus.hpp"
+#include "hilbench/bench/run_options.hpp"
 #include "hilbench/controller_node/gains.hpp"
 #include "hilbench/controller_node/node.hpp"
 
 namespace hilbench::bench {
 
 struct HostConfig {
-    std::string iface;                    // "virtual", or a CAN interface
+    std::string iface;                    // kVirtualIface, or a CAN interface
     const node::GainsFile* gains = nullptr;  // virtual: the in-process node's gains
     // virtual: the node on its own thread behind the virtual bus (the path
     // before the inline one, kept for comparison: --inproc threaded), or

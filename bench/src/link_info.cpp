@@ -43,7 +43,7 @@ LinkSnapshot snapshot(const std::string& iface) {
 
 LinkSummary link_start(ControllerHost& host, const RunOptions& o) {
     LinkSummary j;
-    if (o.iface == "virtual") {
+    if (o.in_process()) {
         j.interface = host.bus_name();
         j.kind = "virtual";
         j.driver = o.inproc_threaded ? "in-process, node thread" : "in-process, inline";
@@ -57,11 +57,11 @@ LinkSummary link_start(ControllerHost& host, const RunOptions& o) {
         // Without a driver name of its own, ethtool answers with the link kind
         // ("can"); slcan, a tty line discipline, is such a case.
         const bool named = !info->driver.empty() && info->driver != info->kind;
-        j.driver = named ? info->driver : o.controller == "firmware" ? "slcan" : info->kind;
+        j.driver = named ? info->driver : o.firmware() ? "slcan" : info->kind;
         if (!info->bus.empty()) j.bus_info = info->bus;
     }
     j.start = snapshot(o.iface);
-    if (o.controller == "firmware") {
+    if (o.firmware()) {
         EmulatedBoardSummary b;
         b.machine = "QEMU netduinoplus2: STM32F405 (Cortex-M4F), float build";
         b.link = "SLCAN over USART1, kernel slcan driver via slcand";
@@ -73,7 +73,7 @@ LinkSummary link_start(ControllerHost& host, const RunOptions& o) {
 }
 
 void link_finish(ControllerHost& host, const RunOptions& o, RunRecord& rec) {
-    if (o.iface == "virtual" || !rec.link) return;
+    if (o.in_process() || !rec.link) return;
     LinkSummary& link = *rec.link;
     link.end = snapshot(o.iface);
     if (const auto* s = dynamic_cast<const can::SocketCan*>(&host.bus())) {
@@ -81,7 +81,7 @@ void link_finish(ControllerHost& host, const RunOptions& o, RunRecord& rec) {
         // Counted from the socket's opening: the readiness probes are included.
         link.bench_tx = BenchTxSummary{t.frames_sent, t.frames_delayed, t.full_waits, t.frames_refused, t.max_wait_us};
     }
-    if (o.controller == "firmware" && rec.compute_reports > 0 && link.emulated_board) {
+    if (o.firmware() && rec.compute_reports > 0 && link.emulated_board) {
         // STATUS carries whole microseconds of the board's cycle counter; under
         // -icount every instruction is 2^shift ns, so the count follows, to
         // within half a microsecond's worth of instructions.

@@ -26,6 +26,19 @@
 
 namespace {
 
+// An option whose values are an enum's names: checked against the table,
+// listed in --help, parsed by it.
+template <class E, std::size_t N>
+CLI::Option* add_enum_option(CLI::App* app, const std::string& name, E& target, const hilbench::EnumName<E> (&table)[N],
+                             const std::string& help) {
+    auto* o = app->add_option_function<std::string>(
+        name, [&target, &table](const std::string& s) { target = *hilbench::enum_parse(table, s); }, help);
+    o->check(CLI::IsMember(hilbench::enum_names(table)));
+    o->default_str(hilbench::enum_name(table, target));
+    return o;
+}
+
+
 using namespace hilbench;
 
 std::string self_executable() {
@@ -48,7 +61,7 @@ struct PeerArgs {
 struct RunArgs {
     std::string scenario;
     bench::RunOptions ro;
-    std::string mode_override;
+    std::optional<bench::Scenario::Mode> mode_override;
     bool quiet = false, no_plots = false, validate_only = false;
     std::string iface;  // --iface as given; empty: the default for the controller (below)
     std::string inproc = "inline";
@@ -56,7 +69,7 @@ struct RunArgs {
 struct SweepArgs {
     std::string file;
     bench::SweepOptions so;
-    std::string ifaces = "virtual";
+    std::string ifaces = bench::kVirtualIface;
     bool quiet = false, validate_only = false;
 };
 struct PerfArgs {
@@ -83,15 +96,15 @@ int cmd_run(RunArgs& a) {
     // --iface's default depends on the controller: the bench's vcan0, or a
     // new SLCAN interface per bench process for the emulated board (runs in
     // parallel do not collide).
-    if (a.iface.empty()) a.iface = a.ro.controller == "firmware" ? "hbfw" + std::to_string(::getpid()) : "vcan0";
+    if (a.iface.empty()) a.iface = a.ro.firmware() ? "hbfw" + std::to_string(::getpid()) : "vcan0";
     a.ro.iface = a.iface;
-    if (a.ro.controller == "firmware") {
-        if (a.ro.iface == "virtual") {
+    if (a.ro.firmware()) {
+        if (a.ro.in_process()) {
             std::fprintf(stderr, "hilbench run: --controller firmware needs a CAN interface name for the board's SLCAN link, not 'virtual'\n");
             return 2;
         }
     }
-    if (a.ro.iface == "virtual" && a.ro.controller == "external") {
+    if (a.ro.in_process() && a.ro.controller == bench::ControllerProcess::kExternal) {
         // The virtual bus lives in this process: nothing external can be on it.
         std::fprintf(stderr, "hilbench run: --controller external needs a CAN interface; --iface virtual runs the node in process\n");
         return 2;
@@ -107,8 +120,8 @@ int cmd_run(RunArgs& a) {
         std::printf("hilbench run: %s is a valid scenario\n", a.scenario.c_str());
         return 0;
     }
-    if (!a.mode_override.empty()) {
-        sc.mode = a.mode_override == "realtime" ? bench::Scenario::Mode::kRealtime : bench::Scenario::Mode::kLockstep;
+    if (a.mode_override) {
+        sc.mode = *a.mode_override;
     }
     if (a.ro.out_dir.empty()) a.ro.out_dir = run_dir::default_name(sc.name);
     a.ro.progress = !a.quiet;
@@ -148,7 +161,7 @@ int cmd_sweep(SweepArgs& a) {
         return 0;
     }
     a.so.ifaces = split_commas(a.ifaces);
-    const bool all_virtual = a.so.ifaces.size() == 1 && a.so.ifaces[0] == "virtual";
+    const bool all_virtual = a.so.ifaces.size() == 1 && a.so.ifaces[0] == bench::kVirtualIface;
     if (!all_virtual && static_cast<int>(a.so.ifaces.size()) < a.so.workers) {
         std::fprintf(stderr, "hilbench sweep: %d workers need %d CAN interfaces (one each), got %zu\n", a.so.workers,
                      a.so.workers, a.so.ifaces.size());
@@ -272,13 +285,13 @@ CLI::App* add_run(CLI::App& app, RunArgs& a) {
     run->add_option("--iface", a.iface,
                     "CAN interface, or 'virtual' for the in-process bus (default vcan0); with --controller firmware, "
                     "the name of the SLCAN interface the emulated board creates (default hbfwPID)");
-    run->add_option("--mode", a.mode_override, "lockstep | realtime (overrides the scenario)")
-        ->check(CLI::IsMember({"lockstep", "realtime"}));
-    run->add_option("--controller", a.ro.controller,
+    run->add_option_function<std::string>(
+           "--mode", [&a](const std::string& m) { a.mode_override = enum_parse(bench::kModeNames, m); },
+           "overrides the scenario's mode")
+        ->check(CLI::IsMember(enum_names(bench::kModeNames)));
+    add_enum_option(run, "--controller", a.ro.controller, bench::kControllerProcessNames,
                     "spawn: start the controller node; firmware: start the controller firmware on the emulated "
-                    "board (QEMU netduinoplus2, SLCAN); external: a board on the bus")
-        ->check(CLI::IsMember({"spawn", "firmware", "external"}))
-        ->capture_default_str();
+                    "board (QEMU netduinoplus2, SLCAN); external: a board on the bus");
     a.ro.firmware_elf = HILBENCH_FIRMWARE_ELF_DEFAULT;
     a.ro.board_launcher = HILBENCH_BOARD_LAUNCHER_DEFAULT;
     run->add_option("--firmware-elf", a.ro.firmware_elf, "firmware image for --controller firmware")->capture_default_str();
@@ -289,17 +302,13 @@ CLI::App* add_run(CLI::App& app, RunArgs& a) {
                                           "threaded (the node on its own thread behind the virtual bus)")
         ->check(CLI::IsMember({"inline", "threaded"}))
         ->capture_default_str();
-    run->add_option("--plant-integration", a.ro.plant_integration,
+    add_enum_option(run, "--plant-integration", a.ro.plant_integration, bench::kPlantIntegrationNames,
                     "continuous (held inputs, and the body rate and Euler angles they build up, in closed form; CVODE "
                     "across periods), continuous-rate (the same with the body rate's held part alone) or restart "
-                    "(CVODE re-initialised every period; slower, kept to compare against)")
-        ->check(CLI::IsMember({"continuous", "continuous-rate", "restart"}))
-        ->capture_default_str();
-    run->add_option("--plant-vector-ops", a.ro.plant_vector_ops,
+                    "(CVODE re-initialised every period; slower, kept to compare against)");
+    add_enum_option(run, "--plant-vector-ops", a.ro.plant_vector_ops, bench::kVectorOpsNames,
                     "continuous: CVODE's vector operations at the state's fixed length (fixed) or SUNDIALS' serial "
-                    "ones (serial: the baseline; the results are bit-identical)")
-        ->check(CLI::IsMember({"fixed", "serial"}))
-        ->capture_default_str();
+                    "ones (serial: the baseline; the results are bit-identical)");
     run->add_option("--plant-rtol", a.ro.plant_rtol, "the plant's CVODE relative tolerance (absolute: rtol * 1e-3)")
         ->check(CLI::Range(1e-13, 1e-2))
         ->capture_default_str();

@@ -153,12 +153,12 @@ PerfRun run_one(const PerfOptions& o, const std::string& file, const std::string
     ro.inproc_threaded = path == Path::kThreaded || path == Path::kRestart;
     const char* log_io = nullptr;
     if (path == Path::kRateSplit) {
-        ro.plant_integration = "continuous-rate";
+        ro.plant_integration = PlantIntegration::kContinuousRate;
         log_io = "mapped";
     } else if (path == Path::kRestart) {
         // The slowest baseline: CVODE re-initialised every period and the
         // logs written with write(2) at every period.
-        ro.plant_integration = "restart";
+        ro.plant_integration = PlantIntegration::kRestart;
         log_io = "flush";
     }
     // The log path is read when a log is created (mapped_log.hpp).
@@ -178,10 +178,10 @@ PerfRun run_one(const PerfOptions& o, const std::string& file, const std::string
 // failed.
 bool measure_inprocess(const PerfOptions& o, const std::string& sc, const std::string& base, double duration_s,
                        json& row, const std::atomic<bool>& stop) {
-    const PerfRun li = run_one(o, sc, "virtual", base + "virtual", duration_s, stop);
-    const PerfRun lt = run_one(o, sc, "virtual", base + "virtual_threaded", duration_s, stop, Path::kThreaded);
-    const PerfRun lp = run_one(o, sc, "virtual", base + "virtual_rate_split", duration_s, stop, Path::kRateSplit);
-    const PerfRun lb = run_one(o, sc, "virtual", base + "virtual_restart", duration_s, stop, Path::kRestart);
+    const PerfRun li = run_one(o, sc, kVirtualIface, base + "virtual", duration_s, stop);
+    const PerfRun lt = run_one(o, sc, kVirtualIface, base + "virtual_threaded", duration_s, stop, Path::kThreaded);
+    const PerfRun lp = run_one(o, sc, kVirtualIface, base + "virtual_rate_split", duration_s, stop, Path::kRateSplit);
+    const PerfRun lb = run_one(o, sc, kVirtualIface, base + "virtual_restart", duration_s, stop, Path::kRestart);
     row["realtime_factor_inprocess_rate_split"] = lp.realtime_factor();
     row["inprocess_rate_split_period_us"] = lp.period_us();
     row["verdicts"]["inprocess_rate_split"] = lp.verdict();
@@ -213,7 +213,7 @@ json measure_loop(const PerfOptions& o, const Rate& rate, int& rc, const std::at
     // The scenario's own length unless --lockstep-periods shortens it.
     const double duration_s = o.lockstep_periods > 0 ? o.lockstep_periods * rate.dt_s : 0.0;
     if (duration_s > 0) row["lockstep_periods"] = o.lockstep_periods;
-    if (o.iface == "virtual") {
+    if (o.iface == kVirtualIface) {
         // No kernel transport to measure a floor on: only the in-process loop.
         progress(std::string("lockstep loop at ") + rate.label + " in process (inline, then node thread)");
         if (!measure_inprocess(o, sc, base, duration_s, row, stop)) rc = 3;
@@ -366,7 +366,7 @@ json one_sweep(const Sweep& s, const PerfOptions& o, const SweepKind& k, int rou
     SweepOptions so;
     so.out_dir = o.out_dir + "/sweep_" + key + "_" + std::to_string(round);
     so.workers = k.workers;
-    so.ifaces = {"virtual"};
+    so.ifaces = {kVirtualIface};
     so.hilbench_exe = o.self_exe;
     so.pool = k.pool;
     so.progress = false;

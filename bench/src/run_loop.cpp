@@ -32,13 +32,13 @@ can::Mode mode_for(Scenario::Control c) {
 
 plant::SolverOptions solver_options(const RunOptions& o) {
     plant::SolverOptions so;
-    so.integration = o.plant_integration == "restart" ? plant::Integration::kRestart : plant::Integration::kContinuous;
+    so.integration = o.plant_integration == PlantIntegration::kRestart ? plant::Integration::kRestart : plant::Integration::kContinuous;
     // continuous-rate: the split of the body rate alone (the default until
     // the Euler angles' held part was split off too).
-    so.split_angles = o.plant_integration != "continuous-rate";
+    so.split_angles = o.plant_integration != PlantIntegration::kContinuousRate;
     so.rtol = o.plant_rtol;
     so.atol = o.plant_rtol * 1e-3;
-    so.fixed_length_vector_ops = o.plant_vector_ops != "serial";
+    so.fixed_length_vector_ops = o.plant_vector_ops != VectorOps::kSerial;
     return so;
 }
 

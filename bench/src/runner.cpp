@@ -98,12 +98,12 @@ HostConfig host_config(const Scenario& s, const RunOptions& o, const Inputs& in)
     c.gains = &in.gains;
     c.inproc_threaded = o.inproc_threaded;
     c.enable_fd = s.protocol == Scenario::Protocol::kFd;
-    if (o.iface != "virtual" && o.controller == "spawn") {
+    if (!o.in_process() && o.controller == ControllerProcess::kSpawn) {
         c.spawn_args = {o.node_exe, "--iface", o.node_iface.empty() ? o.iface : o.node_iface, "--gains", s.gains_path,
                         "--mode", "lockstep", "--protocol", s.protocol == Scenario::Protocol::kFd ? "fd" : "classic",
                         "--exit-with-parent", std::to_string(::getpid())};
     }
-    if (o.controller == "firmware") {
+    if (o.firmware()) {
         c.spawn_args = {o.board_launcher, "--elf", o.firmware_elf, "--gains", s.gains_path, "--iface", o.iface,
                         "--node-exe", o.node_exe, "--icount-shift", std::to_string(o.firmware_icount_shift),
                         "--exit-with-parent", std::to_string(::getpid())};
@@ -126,7 +126,7 @@ RunResult refused(int exit_code, const std::string& why) {
 RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic<bool>& stop) {
     Inputs in;
     std::string err = load_inputs(s, in);
-    if (err.empty() && s.protocol == Scenario::Protocol::kFd && o.controller == "firmware") {
+    if (err.empty() && s.protocol == Scenario::Protocol::kFd && o.firmware()) {
         // The firmware's binding and containers build for the board, but its
         // link is SLCAN, which carries classic frames only.
         err = s.path + ": protocol: fd is not available with --controller firmware (the emulated board's SLCAN link "
@@ -141,7 +141,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
     if (!run_dir::create(o.out_dir, err) || !run_dir::create(o.out_dir, err, "plots")) return refused(2, err);
     RunResult res;
     res.wrote_outputs = true;
-    Report report(s, OutputContext{o.out_dir, o.iface, o.controller, o.plots});
+    Report report(s, OutputContext{o.out_dir, o.iface, enum_name(kControllerProcessNames, o.controller), o.plots});
     report.record().link = link_start(*host, o);
     report.write_incomplete_summary();
     // Infrastructure failures: exit 3, outputs kept and marked incomplete.

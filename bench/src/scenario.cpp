@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
+#include "hilbench/common/enum_table.hpp"
 #include "hilbench/controller_node/gains.hpp"
 #include "hilbench/config/config_error.hpp"
 #include "hilbench/plant_model/vehicle.hpp"
@@ -23,6 +25,51 @@ using config::read_number;
 using config::reject_unknown_keys;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+
+// The names of every enum a scenario file spells out: each table gives the
+// parse, the print (to_string) and the "expected ..." list.
+constexpr EnumName<Scenario::Protocol> kProtocolNames[] = {{Scenario::Protocol::kClassic, "classic"},
+                                                           {Scenario::Protocol::kFd, "fd"}};
+constexpr EnumName<Scenario::Control> kControlNames[] = {{Scenario::Control::kAttitude, "attitude"},
+                                                         {Scenario::Control::kRate, "rate"},
+                                                         {Scenario::Control::kRelayAutotune, "relay_autotune"}};
+constexpr EnumName<Scenario::OnMissingAnswer> kOnMissingNames[] = {{Scenario::OnMissingAnswer::kWait, "wait"},
+                                                                   {Scenario::OnMissingAnswer::kHold, "hold"}};
+constexpr EnumName<Check::Axis> kAxisNames[] = {{Check::Axis::kRoll, "roll"},          {Check::Axis::kPitch, "pitch"},
+                                                {Check::Axis::kYawRate, "yaw_rate"},   {Check::Axis::kAttitude, "attitude"},
+                                                {Check::Axis::kRollRate, "roll_rate"}, {Check::Axis::kPitchRate, "pitch_rate"}};
+constexpr EnumName<CanFault::Direction> kDirectionNames[] = {{CanFault::Direction::kBoth, "both"},
+                                                             {CanFault::Direction::kToController, "to_controller"},
+                                                             {CanFault::Direction::kToBench, "to_bench"}};
+constexpr EnumName<CanFault::Kind> kCanFaultNames[] = {
+    {CanFault::Kind::kDrop, "drop"},       {CanFault::Kind::kDuplicate, "duplicate"},
+    {CanFault::Kind::kCorrupt, "corrupt"}, {CanFault::Kind::kDelay, "delay"},
+    {CanFault::Kind::kReorder, "reorder"}, {CanFault::Kind::kSilence, "silence"},
+    {CanFault::Kind::kForeignFlood, "foreign_flood"}};
+constexpr EnumName<PlantFault::Kind> kPlantFaultNames[] = {
+    {PlantFault::Kind::kRotorEfficiency, "rotor_efficiency"}, {PlantFault::Kind::kRotorFailure, "rotor_failure"},
+    {PlantFault::Kind::kPayload, "payload"},                  {PlantFault::Kind::kSensorBias, "sensor_bias"},
+    {PlantFault::Kind::kSensorNan, "sensor_nan"},             {PlantFault::Kind::kSensorFreeze, "sensor_freeze"}};
+constexpr EnumName<plant::DisturbanceKind> kDisturbanceNames[] = {
+    {plant::DisturbanceKind::kStep, "step"},
+    {plant::DisturbanceKind::kRamp, "ramp"},
+    {plant::DisturbanceKind::kSine, "sine"},
+    {plant::DisturbanceKind::kOneMinusCosine, "one_minus_cosine"},
+    {plant::DisturbanceKind::kDryden, "dryden"}};
+constexpr EnumName<plant::DrydenForm> kDrydenFormNames[] = {{plant::DrydenForm::kLongitudinal, "longitudinal"},
+                                                            {plant::DrydenForm::kTransverse, "transverse"}};
+constexpr EnumName<bool> kExpectNames[] = {{true, "pass"}, {false, "fail"}};
+// sensor_nan's signal: the index into the sensed (roll, pitch, yaw, p, q, r).
+constexpr EnumName<int> kSignalNames[] = {{0, "roll"}, {1, "pitch"}, {2, "yaw"}, {3, "p"}, {4, "q"}, {5, "r"}};
+
+// map[key] by one of the table's names; a missing optional key is `fallback`.
+template <class E, std::size_t N>
+E read_enum(const YAML::Node& map, const char* key, const EnumName<E> (&table)[N], std::optional<E> fallback,
+            const std::string& file) {
+    const std::string text = config::read_string(map, key, fallback ? enum_name(table, *fallback) : "", !fallback, file);
+    if (const auto e = enum_parse(table, text)) return *e;
+    throw error_at(map[key], file, key, enum_expected(table));
+}
 
 std::string dir_of(const std::string& path) {
     const auto slash = path.rfind('/');
@@ -130,42 +177,37 @@ void read_disturbances(const YAML::Node& root, const std::string& file, Scenario
         reject_unknown_keys(d, keys, file, "a disturbance");
         plant::DisturbanceComponent c;
         const int axis = axis_index(d, file);
-        const std::string kind = config::read_string(d, "kind", "", true, file);
+        c.kind = read_enum(d, "kind", kDisturbanceNames, {}, file);
         c.start_s = read_number(d, NumberSpec{"start_s", "s", 0, 1e6, false, 0}, file);
         c.end_s = read_number(d, NumberSpec{"end_s", "s", 0, 1e6, false, 1e6}, file);
         if (c.end_s < c.start_s) throw error_at(d, file, "end_s", "must be >= start_s");
-        if (kind == "step" || kind == "sine" || kind == "one_minus_cosine") {
+        using DK = plant::DisturbanceKind;
+        if (c.kind == DK::kStep || c.kind == DK::kSine || c.kind == DK::kOneMinusCosine) {
             c.amplitude_Nm = read_number(d, NumberSpec{"amplitude_Nm", "N*m", -10, 10, true, 0}, file);
         }
-        if (kind == "step") {
-            c.kind = plant::DisturbanceKind::kStep;
-        } else if (kind == "ramp") {
-            c.kind = plant::DisturbanceKind::kRamp;
-            c.rate_Nm_per_s = read_number(d, NumberSpec{"rate_Nm_per_s", "N*m/s", -10, 10, true, 0}, file);
-        } else if (kind == "sine") {
-            c.kind = plant::DisturbanceKind::kSine;
-            c.frequency_hz = read_number(d, NumberSpec{"frequency_hz", "Hz", 0, 100, true, 0}, file);
-            c.phase_rad = read_number(d, NumberSpec{"phase_deg", "deg", -360, 360, false, 0}, file) * kDeg;
-        } else if (kind == "one_minus_cosine") {
-            c.kind = plant::DisturbanceKind::kOneMinusCosine;
-            c.duration_s = read_number(d, NumberSpec{"duration_s", "s", 1e-3, 1e4, true, 0}, file);
-        } else if (kind == "dryden") {
-            c.kind = plant::DisturbanceKind::kDryden;
-            if (d["sigma_Nm"] && d["sigma_Nm"].IsScalar() && d["sigma_Nm"].Scalar() == "vehicle") {
-                s.vehicle_sigma_disturbances.push_back(s.disturbances.size());
-            } else {
-                c.sigma_Nm = read_number(d, NumberSpec{"sigma_Nm", "N*m, or vehicle", 0, 10, true, 0}, file);
-            }
-            c.length_scale_m = read_number(d, NumberSpec{"length_scale_m", "m", 0.01, 1e4, true, 0}, file);
-            c.airspeed_mps = read_number(d, NumberSpec{"airspeed_mps", "m/s", 0.01, 100, true, 0}, file);
-            const std::string form = config::read_string(d, "form", "longitudinal", false, file);
-            if (form != "longitudinal" && form != "transverse") {
-                throw error_at(d["form"], file, "form", "expected longitudinal or transverse");
-            }
-            c.form = form == "transverse" ? plant::DrydenForm::kTransverse : plant::DrydenForm::kLongitudinal;
-            c.seed = static_cast<std::uint64_t>(read_integer(d, NumberSpec{"seed", "", 0, 4e9, false, 1}, file));
-        } else {
-            throw error_at(d["kind"], file, "kind", "expected step, ramp, sine, one_minus_cosine or dryden");
+        switch (c.kind) {
+            case DK::kStep: break;
+            case DK::kRamp:
+                c.rate_Nm_per_s = read_number(d, NumberSpec{"rate_Nm_per_s", "N*m/s", -10, 10, true, 0}, file);
+                break;
+            case DK::kSine:
+                c.frequency_hz = read_number(d, NumberSpec{"frequency_hz", "Hz", 0, 100, true, 0}, file);
+                c.phase_rad = read_number(d, NumberSpec{"phase_deg", "deg", -360, 360, false, 0}, file) * kDeg;
+                break;
+            case DK::kOneMinusCosine:
+                c.duration_s = read_number(d, NumberSpec{"duration_s", "s", 1e-3, 1e4, true, 0}, file);
+                break;
+            case DK::kDryden:
+                if (d["sigma_Nm"] && d["sigma_Nm"].IsScalar() && d["sigma_Nm"].Scalar() == "vehicle") {
+                    s.vehicle_sigma_disturbances.push_back(s.disturbances.size());
+                } else {
+                    c.sigma_Nm = read_number(d, NumberSpec{"sigma_Nm", "N*m, or vehicle", 0, 10, true, 0}, file);
+                }
+                c.length_scale_m = read_number(d, NumberSpec{"length_scale_m", "m", 0.01, 1e4, true, 0}, file);
+                c.airspeed_mps = read_number(d, NumberSpec{"airspeed_mps", "m/s", 0.01, 100, true, 0}, file);
+                c.form = read_enum(d, "form", kDrydenFormNames, std::optional{plant::DrydenForm::kLongitudinal}, file);
+                c.seed = static_cast<std::uint64_t>(read_integer(d, NumberSpec{"seed", "", 0, 4e9, false, 1}, file));
+                break;
         }
         s.disturbances.emplace_back(axis, c);
     }
@@ -181,41 +223,34 @@ void read_faults(const YAML::Node& root, const std::string& file, Scenario& s) {
                                            "angle_bias_deg", "rate_bias_dps", "duration_s", "signal", nullptr};
         reject_unknown_keys(f, keys, file, "a fault");
         PlantFault pf{};
-        const std::string kind = config::read_string(f, "kind", "", true, file);
+        pf.kind = read_enum(f, "kind", kPlantFaultNames, {}, file);
+        using PK = PlantFault::Kind;
         pf.at_s = read_number(f, NumberSpec{"at_s", "s", 0, 1e6, true, 0}, file);
         if (pf.at_s >= s.duration_s) {
             throw error_at(f["at_s"], file, "at_s", "the fault would start at or after the end of the run (duration_s " +
                                                         config::number_text(s.duration_s) + " s)");
         }
-        if (kind == "rotor_efficiency" || kind == "rotor_failure") {
-            pf.kind = kind == "rotor_failure" ? PlantFault::Kind::kRotorFailure : PlantFault::Kind::kRotorEfficiency;
-            pf.rotor = static_cast<int>(read_integer(f, NumberSpec{"rotor", "1..6", 1, 6, true, 0}, file)) - 1;
-            if (kind == "rotor_efficiency") {
-                pf.efficiency = read_number(f, NumberSpec{"efficiency", "1", 0, 1, true, 0}, file);
-            }
-        } else if (kind == "payload") {
-            pf.kind = PlantFault::Kind::kPayload;
-            pf.mass_kg = read_number(f, NumberSpec{"mass_kg", "kg", 0, 10, true, 0}, file);
-            pf.offset_m = read_vec3(f, "offset_m", -1, 1, 1.0, file);
-        } else if (kind == "sensor_bias") {
-            pf.kind = PlantFault::Kind::kSensorBias;
-            pf.angle_bias_rad = read_vec3(f, "angle_bias_deg", -90, 90, kDeg, file);
-            pf.rate_bias_radps = read_vec3(f, "rate_bias_dps", -1000, 1000, kDeg, file);
-        } else if (kind == "sensor_nan" || kind == "sensor_freeze") {
-            pf.kind = kind == "sensor_nan" ? PlantFault::Kind::kSensorNan : PlantFault::Kind::kSensorFreeze;
-            pf.duration_s = read_number(f, NumberSpec{"duration_s", "s", 1e-6, 1e6, false, 1e6}, file);
-            if (pf.kind == PlantFault::Kind::kSensorNan) {
-                static const char* const names[] = {"roll", "pitch", "yaw", "p", "q", "r"};
-                const std::string sig = config::read_string(f, "signal", "", true, file);
-                pf.signal = -1;
-                for (int i = 0; i < 6; ++i) {
-                    if (sig == names[i]) pf.signal = i;
+        switch (pf.kind) {
+            case PK::kRotorEfficiency:
+            case PK::kRotorFailure:
+                pf.rotor = static_cast<int>(read_integer(f, NumberSpec{"rotor", "1..6", 1, 6, true, 0}, file)) - 1;
+                if (pf.kind == PK::kRotorEfficiency) {
+                    pf.efficiency = read_number(f, NumberSpec{"efficiency", "1", 0, 1, true, 0}, file);
                 }
-                if (pf.signal < 0) throw error_at(f["signal"], file, "signal", "expected roll, pitch, yaw, p, q or r");
-            }
-        } else {
-            throw error_at(f["kind"], file, "kind",
-                           "expected rotor_efficiency, rotor_failure, payload, sensor_bias, sensor_nan or sensor_freeze");
+                break;
+            case PK::kPayload:
+                pf.mass_kg = read_number(f, NumberSpec{"mass_kg", "kg", 0, 10, true, 0}, file);
+                pf.offset_m = read_vec3(f, "offset_m", -1, 1, 1.0, file);
+                break;
+            case PK::kSensorBias:
+                pf.angle_bias_rad = read_vec3(f, "angle_bias_deg", -90, 90, kDeg, file);
+                pf.rate_bias_radps = read_vec3(f, "rate_bias_dps", -1000, 1000, kDeg, file);
+                break;
+            case PK::kSensorNan:
+            case PK::kSensorFreeze:
+                pf.duration_s = read_number(f, NumberSpec{"duration_s", "s", 1e-6, 1e6, false, 1e6}, file);
+                if (pf.kind == PK::kSensorNan) pf.signal = read_enum(f, "signal", kSignalNames, {}, file);
+                break;
         }
         if ((f["duration_s"] || f["signal"]) && pf.kind != PlantFault::Kind::kSensorNan &&
             pf.kind != PlantFault::Kind::kSensorFreeze) {
@@ -228,9 +263,7 @@ void read_faults(const YAML::Node& root, const std::string& file, Scenario& s) {
 
 // expect: pass | fail (default pass).
 bool read_pass_fail(const YAML::Node& map, const std::string& file) {
-    const std::string e = config::read_string(map, "expect", "pass", false, file);
-    if (e != "pass" && e != "fail") throw error_at(map["expect"], file, "expect", "expected pass or fail");
-    return e == "pass";
+    return read_enum(map, "expect", kExpectNames, std::optional{true}, file);
 }
 
 bool safe_name(const std::string& n) {
@@ -252,7 +285,7 @@ void read_can_faults(const YAML::Node& root, const std::string& file, Scenario& 
                                            "direction", "seed", "delay_s", "burst_frames", nullptr};
         reject_unknown_keys(f, keys, file, "a CAN fault");
         CanFault cf{};
-        const std::string kind = config::read_string(f, "kind", "", true, file);
+        cf.kind = read_enum(f, "kind", kCanFaultNames, {}, file);
         cf.start_s = read_number(f, NumberSpec{"start_s", "s", 0, 1e6, true, 0}, file);
         cf.end_s = read_number(f, NumberSpec{"end_s", "s", 0, 1e6, true, 0}, file);
         if (cf.end_s < cf.start_s) throw error_at(f, file, "end_s", "must be >= start_s");
@@ -266,20 +299,7 @@ void read_can_faults(const YAML::Node& root, const std::string& file, Scenario& 
         cf.seed = static_cast<std::uint64_t>(read_integer(f, NumberSpec{"seed", "", 0, 4e9, false, 1}, file));
         cf.delay_s = read_number(f, NumberSpec{"delay_s", "s", 0, 1, false, 0.001}, file);
         cf.burst_frames = static_cast<int>(read_integer(f, NumberSpec{"burst_frames", "frames", 0, 1e6, false, 0}, file));
-        const std::string dir = config::read_string(f, "direction", "both", false, file);
-        if (dir == "both") cf.direction = CanFault::Direction::kBoth;
-        else if (dir == "to_controller") cf.direction = CanFault::Direction::kToController;
-        else if (dir == "to_bench") cf.direction = CanFault::Direction::kToBench;
-        else throw error_at(f["direction"], file, "direction", "expected both, to_controller or to_bench");
-        if (kind == "drop") cf.kind = CanFault::Kind::kDrop;
-        else if (kind == "duplicate") cf.kind = CanFault::Kind::kDuplicate;
-        else if (kind == "corrupt") cf.kind = CanFault::Kind::kCorrupt;
-        else if (kind == "silence") cf.kind = CanFault::Kind::kSilence;
-        else if (kind == "foreign_flood") cf.kind = CanFault::Kind::kForeignFlood;
-        else if (kind == "delay") cf.kind = CanFault::Kind::kDelay;
-        else if (kind == "reorder") cf.kind = CanFault::Kind::kReorder;
-        else throw error_at(f["kind"], file, "kind",
-                            "expected drop, duplicate, corrupt, delay, reorder, silence or foreign_flood");
+        cf.direction = read_enum(f, "direction", kDirectionNames, std::optional{CanFault::Direction::kBoth}, file);
         if (cf.burst_frames > 0 && cf.kind != CanFault::Kind::kDrop) {
             throw error_at(f["burst_frames"], file, "burst_frames", "only a drop fault takes burst_frames");
         }
@@ -288,12 +308,7 @@ void read_can_faults(const YAML::Node& root, const std::string& file, Scenario& 
 }
 
 Check::Axis read_axis(const YAML::Node& c, const std::string& file) {
-    const std::string axis = config::read_string(c, "axis", "attitude", false, file);
-    for (const auto a : {Check::Axis::kRoll, Check::Axis::kPitch, Check::Axis::kYawRate, Check::Axis::kRollRate,
-                         Check::Axis::kPitchRate, Check::Axis::kAttitude}) {
-        if (axis == to_string(a)) return a;
-    }
-    throw error_at(c["axis"], file, "axis", "expected roll, pitch, yaw_rate, attitude, roll_rate or pitch_rate");
+    return read_enum(c, "axis", kAxisNames, std::optional{Check::Axis::kAttitude}, file);
 }
 
 // The check's kind and its one bound: max (at most) or min (at least).
@@ -332,10 +347,11 @@ void read_kind_and_bound(const YAML::Node& c, const std::string& file, Check& ch
         ch.limit = read_number(c, NumberSpec{ch.lower_bound ? "min" : "max", k.unit, 0, k.hi, true, 0}, file);
         return;
     }
-    throw error_at(c["kind"], file, "kind",
-                   "expected motor_limit, mse, max_abs_error, overshoot, settling_time, steady_state_error, "
-                   "deadline_misses, consecutive_lost, latency_p99, latency_p50, fault_detected, autotune_completed, "
-                   "autotune_kp, autotune_delay, motor_ripple, motor_band_edge_fraction or bus_load");
+    std::string expected = "expected ";
+    for (std::size_t i = 0; i < std::size(kinds); ++i) {
+        expected += (i == 0 ? "" : i + 1 == std::size(kinds) ? " or " : ", ") + std::string(kinds[i].name);
+    }
+    throw error_at(c["kind"], file, "kind", expected);
 }
 
 void read_window(const YAML::Node& w, const std::string& file, const Scenario& s, Check& ch) {
@@ -377,10 +393,8 @@ void read_checks(const YAML::Node& root, const std::string& file, Scenario& s) {
 }
 
 void read_lockstep_policy(const YAML::Node& root, const std::string& path, Scenario& s) {
-    const std::string m = config::read_string(root, "on_missing_answer", "wait", false, path);
-    if (m == "wait") s.on_missing_answer = Scenario::OnMissingAnswer::kWait;
-    else if (m == "hold") s.on_missing_answer = Scenario::OnMissingAnswer::kHold;
-    else throw error_at(root["on_missing_answer"], path, "on_missing_answer", "expected wait or hold");
+    s.on_missing_answer =
+        read_enum(root, "on_missing_answer", kOnMissingNames, std::optional{Scenario::OnMissingAnswer::kWait}, path);
     const bool hold = s.on_missing_answer == Scenario::OnMissingAnswer::kHold;
     // Each timeout belongs to one policy: giving the other is a contradiction
     // the file should not carry silently.
@@ -444,43 +458,12 @@ void read_sensors(const YAML::Node& root, const std::string& path, Scenario& s) 
 
 }  // namespace
 
-const char* to_string(Scenario::Mode m) { return m == Scenario::Mode::kRealtime ? "realtime" : "lockstep"; }
-const char* to_string(Scenario::Control c) {
-    switch (c) {
-        case Scenario::Control::kAttitude: return "attitude";
-        case Scenario::Control::kRate: return "rate";
-        case Scenario::Control::kRelayAutotune: return "relay_autotune";
-    }
-    return "?";
-}
-const char* to_string(Check::Axis a) {
-    switch (a) {
-        case Check::Axis::kRoll: return "roll";
-        case Check::Axis::kPitch: return "pitch";
-        case Check::Axis::kYawRate: return "yaw_rate";
-        case Check::Axis::kRollRate: return "roll_rate";
-        case Check::Axis::kPitchRate: return "pitch_rate";
-        case Check::Axis::kAttitude: return "attitude";
-    }
-    return "?";
-}
-const char* to_string(CanFault::Direction d) {
-    switch (d) {
-        case CanFault::Direction::kBoth: return "both";
-        case CanFault::Direction::kToController: return "to_controller";
-        case CanFault::Direction::kToBench: return "to_bench";
-    }
-    return "?";
-}
-const char* to_string(CanFault::Kind k) {
-    static const char* const names[] = {"drop", "duplicate", "corrupt", "delay", "reorder", "silence", "foreign_flood"};
-    return names[static_cast<int>(k)];
-}
-const char* to_string(PlantFault::Kind k) {
-    static const char* const names[] = {"rotor_efficiency", "rotor_failure", "payload", "sensor_bias", "sensor_nan",
-                                        "sensor_freeze"};
-    return names[static_cast<int>(k)];
-}
+const char* to_string(Scenario::Mode m) { return enum_name(kModeNames, m); }
+const char* to_string(Scenario::Control c) { return enum_name(kControlNames, c); }
+const char* to_string(Check::Axis a) { return enum_name(kAxisNames, a); }
+const char* to_string(CanFault::Direction d) { return enum_name(kDirectionNames, d); }
+const char* to_string(CanFault::Kind k) { return enum_name(kCanFaultNames, k); }
+const char* to_string(PlantFault::Kind k) { return enum_name(kPlantFaultNames, k); }
 
 double reference_at(const std::vector<StepPoint>& seq, double t) {
     // Times increase strictly (the loader checks): the last point at or
@@ -503,10 +486,7 @@ std::string read_run_name(const YAML::Node& map, const char* key, const std::str
 
 // protocol, bitrate_bps and data_bitrate_bps.
 static void read_protocol(const YAML::Node& root, const std::string& path, Scenario& s) {
-    const std::string protocol = config::read_string(root, "protocol", "classic", false, path);
-    if (protocol == "classic") s.protocol = Scenario::Protocol::kClassic;
-    else if (protocol == "fd") s.protocol = Scenario::Protocol::kFd;
-    else throw error_at(root["protocol"], path, "protocol", "expected classic or fd");
+    s.protocol = read_enum(root, "protocol", kProtocolNames, std::optional{Scenario::Protocol::kClassic}, path);
     s.bitrate_bps = read_number(root, NumberSpec{"bitrate_bps", "bit/s", 1e4, 1e6, false, 1e6}, path);
     s.data_bitrate_bps = read_number(root, NumberSpec{"data_bitrate_bps", "bit/s", 1e5, 1.2e7, false, 5e6}, path);
     if (root["data_bitrate_bps"] && s.protocol != Scenario::Protocol::kFd) {
@@ -541,16 +521,9 @@ Scenario load_scenario(const std::string& path, const std::string& vehicle_path)
         throw error_at(ctrl["kind"], path, "kind", "expected smc_dob_pid or cascade_pid");
     }
     s.gains_path = resolve_file(ctrl, "gains", path);
-    const std::string mode = config::read_string(root, "mode", "lockstep", false, path);
-    if (mode == "lockstep") s.mode = Scenario::Mode::kLockstep;
-    else if (mode == "realtime") s.mode = Scenario::Mode::kRealtime;
-    else throw error_at(root["mode"], path, "mode", "expected lockstep or realtime");
+    s.mode = read_enum(root, "mode", kModeNames, std::optional{Scenario::Mode::kLockstep}, path);
     read_protocol(root, path, s);
-    const std::string control = config::read_string(root, "control", "attitude", false, path);
-    if (control == "attitude") s.control = Scenario::Control::kAttitude;
-    else if (control == "rate") s.control = Scenario::Control::kRate;
-    else if (control == "relay_autotune") s.control = Scenario::Control::kRelayAutotune;
-    else throw error_at(root["control"], path, "control", "expected attitude, rate or relay_autotune");
+    s.control = read_enum(root, "control", kControlNames, std::optional{Scenario::Control::kAttitude}, path);
     if (const YAML::Node at = root["autotune"]) {
         static const char* const akeys[] = {"beta", nullptr};
         reject_unknown_keys(at, akeys, path, "autotune");

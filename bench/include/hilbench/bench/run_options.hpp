@@ -4,30 +4,51 @@
 // read it without depending on the runner.
 #include <string>
 
+#include "hilbench/common/enum_table.hpp"
+
 namespace hilbench::bench {
+
+// spawn: start hilbench_controller_node; firmware: start the firmware on the
+// emulated board (controller_under_test/firmware/emulated-board), whose SLCAN
+// link becomes the interface; external: a board already on the bus.
+enum class ControllerProcess { kSpawn, kFirmware, kExternal };
+inline constexpr EnumName<ControllerProcess> kControllerProcessNames[] = {{ControllerProcess::kSpawn, "spawn"},
+                                                                          {ControllerProcess::kFirmware, "firmware"},
+                                                                          {ControllerProcess::kExternal, "external"}};
+
+// The plant's integrator (plant.hpp): continuous (closed-form held inputs,
+// CVODE across periods), continuous-rate (the same without the Euler angles'
+// split) or restart (CVODE re-initialised every period, kept to compare
+// against).
+enum class PlantIntegration { kContinuous, kContinuousRate, kRestart };
+inline constexpr EnumName<PlantIntegration> kPlantIntegrationNames[] = {
+    {PlantIntegration::kContinuous, "continuous"},
+    {PlantIntegration::kContinuousRate, "continuous-rate"},
+    {PlantIntegration::kRestart, "restart"}};
+
+// CVODE's vector operations: at the state's fixed length
+// (plant_model/src/fixed_nvector.hpp) or SUNDIALS' serial ones.
+enum class VectorOps { kFixed, kSerial };
+inline constexpr EnumName<VectorOps> kVectorOpsNames[] = {{VectorOps::kFixed, "fixed"}, {VectorOps::kSerial, "serial"}};
+
+// The interface name of the in-process bus.
+inline constexpr const char* kVirtualIface = "virtual";
 
 struct RunOptions {
     std::string out_dir;               // must not exist, or be empty
-    std::string iface = "vcan0";       // a CAN interface, or "virtual" (in-process bus, controller in a thread)
-    // spawn: start hilbench_controller_node; firmware: start the firmware on
-    // the emulated board (controller_under_test/firmware/emulated-board),
-    // whose SLCAN link becomes the interface `iface`; external: a board
-    // already on the bus.
-    std::string controller = "spawn";
+    std::string iface = "vcan0";       // a CAN interface, or kVirtualIface (in-process bus)
+    ControllerProcess controller = ControllerProcess::kSpawn;
     std::string node_exe;              // the node executable (spawn; firmware: writes the parameter image)
     std::string firmware_elf;          // firmware: the image to run
     std::string board_launcher;        // firmware: the emulated-board script
     int firmware_icount_shift = 3;     // firmware: QEMU -icount shift (2^shift ns of virtual time per instruction)
     std::string node_iface;            // spawn: the node's interface when not iface (two adapters on one bus)
     bool inproc_threaded = false;      // virtual: the node on its own thread (the older path), not inline
-    // The plant's integrator (plant.hpp): "continuous" (closed-form held
-    // inputs, CVODE across periods), "continuous-rate" (the same without the
-    // Euler angles' split) or "restart" (CVODE re-initialised every period,
-    // kept to compare against), at this relative tolerance (absolute:
+    // The plant's integrator, at this relative tolerance (absolute:
     // rtol * 1e-3, rad and rad/s).
-    std::string plant_integration = "continuous";
+    PlantIntegration plant_integration = PlantIntegration::kContinuous;
     double plant_rtol = 1e-6;
-    std::string plant_vector_ops = "fixed";  // fixed (src/fixed_nvector.hpp) or serial (SUNDIALS' own)
+    VectorOps plant_vector_ops = VectorOps::kFixed;
     double ready_timeout_s = 20;       // how long to wait for the controller's first answer
     // firmware: how long the emulated board may take to bring its SLCAN link
     // up (QEMU starting, the image loading, slcand attaching). In the CI VM
@@ -41,6 +62,9 @@ struct RunOptions {
     int rt_priority = 0;               // > 0: SCHED_FIFO at this priority
     bool mlock = false;                // mlockall(MCL_CURRENT | MCL_FUTURE)
     int cpu = -1;                      // >= 0: pin the bench to this CPU
+
+    [[nodiscard]] bool in_process() const { return iface == kVirtualIface; }
+    [[nodiscard]] bool firmware() const { return controller == ControllerProcess::kFirmware; }
 };
 
 }  // namespace hilbench::bench

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "hilbench/common/enum_table.hpp"
+
 #include "hilbench/plant_model/disturbances.hpp"
 #include "hilbench/plant_model/hexacopter.hpp"
 #include "hilbench/plant_model/sensors.hpp"
@@ -126,6 +128,10 @@ struct Scenario {
 };
 
 // The scenario-file spellings, for outputs and messages.
+// The names of the modes (the scenario's mode: and run --mode).
+inline constexpr EnumName<Scenario::Mode> kModeNames[] = {{Scenario::Mode::kLockstep, "lockstep"},
+                                                          {Scenario::Mode::kRealtime, "realtime"}};
+
 const char* to_string(Scenario::Mode m);
 const char* to_string(Scenario::Control c);
 const char* to_string(Check::Axis a);
