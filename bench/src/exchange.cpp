@@ -44,12 +44,12 @@ void AnswerCollector::measure_late(std::uint32_t step_echo, std::uint8_t counter
     rec_.late_answers++;
 }
 
-bool AnswerCollector::collect(const StepRequest& req, plant::RotorVec& esc_cmd, StepAnswer& a, std::string& error) {
+bool AnswerCollector::collect(const StepRequest& req, const plant::RotorVec& applied, StepAnswer& a, std::string& error) {
     // 24-bit step echoes: the ring's index agrees with step_echo % kSentSteps.
     static_assert((0x1000000u % kSentSteps) == 0);
     sent_[req.step % kSentSteps] = {req.step, req.t_send_ns};
     if (!a.got_a && !a.got_b) {
-        for (int i = 0; i < 6; ++i) a.motors[i] = esc_cmd(i);
+        for (int i = 0; i < 6; ++i) a.motors[i] = a.held(i, applied);
     }
     const bool pure = p_.pure_lockstep();
     if (pure && bus_.take_sync_lost()) {
@@ -110,14 +110,14 @@ bool AnswerCollector::collect(const StepRequest& req, plant::RotorVec& esc_cmd, 
             error = "receive failed on " + bus_.name() + ": " + bus_.last_error();
             return false;
         }
-        take_frame(req, f, m, esc_cmd, a);
+        take_frame(req, f, m, applied, a);
         if (a.restarted) break;
     }
     return true;
 }
 
 void AnswerCollector::take_frame(const StepRequest& req, const can::Frame& f, const can::RxMeta& m,
-                                 plant::RotorVec& esc_cmd, StepAnswer& a) {
+                                 const plant::RotorVec& applied, StepAnswer& a) {
     // protocol: fd: one CAN FD container holds the controller's whole
     // answer; its PDUs are checked one by one as classic frames are.
     const can::CodecStatus us = can::for_each_pdu(f, [&](const can::Frame& pdu) {
@@ -129,13 +129,13 @@ void AnswerCollector::take_frame(const StepRequest& req, const can::Frame& f, co
         } else if (cs != can::CodecStatus::kOk) {
             rec_.codec_errors.count(cs);
         } else {
-            on_message(req, msg, m, esc_cmd, a);
+            on_message(req, msg, m, applied, a);
         }
     });
     if (us != can::CodecStatus::kOk) rec_.codec_errors.count(us);
 }
 
-void AnswerCollector::on_late(const can::Message& msg, const can::RxMeta& m, plant::RotorVec& esc_cmd, StepAnswer& a) {
+void AnswerCollector::on_late(const can::Message& msg, const can::RxMeta& m, StepAnswer& a) {
     rec_.late_frames++;  // an answer to an earlier step
     const bool motors = msg.msg == can::Msg::kCtrlMotorsA || msg.msg == can::Msg::kCtrlMotorsB;
     const int base = msg.msg == can::Msg::kCtrlMotorsA ? 0 : 3;
@@ -149,12 +149,15 @@ void AnswerCollector::on_late(const can::Message& msg, const can::RxMeta& m, pla
     }
     if (motors && p_.applies_late_commands()) {
         for (int i = 0; i < 3; ++i) a.motors[base + i] = msg.motors.cmd[i];
-        for (int i = 0; i < 3; ++i) esc_cmd(base + i) = msg.motors.cmd[i];
+        for (int i = 0; i < 3; ++i) {
+            a.late_motors[base + i] = msg.motors.cmd[i];
+            a.late_set[base + i] = true;
+        }
     }
 }
 
 void AnswerCollector::on_message(const StepRequest& req, const can::Message& msg, const can::RxMeta& m,
-                                 plant::RotorVec& esc_cmd, StepAnswer& a) {
+                                 const plant::RotorVec& applied, StepAnswer& a) {
     if (msg.msg == can::Msg::kCtrlStatus && can::is_boot_announcement(msg.status)) {
         // A fresh controller, without its predecessor's state. Pure lockstep
         // rebuilds that state (replay.hpp); the other policies go on, and
@@ -172,7 +175,7 @@ void AnswerCollector::on_message(const StepRequest& req, const can::Message& msg
     // cannot answer it.
     const bool before_send = m.timestamp_ns > 0 && m.timestamp_ns < req.t_send_ns;
     if (msg.counter != req.counter || before_send) {
-        on_late(msg, m, esc_cmd, a);
+        on_late(msg, m, a);
         return;
     }
     if (a.older_answer_open && (msg.msg == can::Msg::kCtrlDob || msg.msg == can::Msg::kCtrlAutotune)) {
@@ -202,7 +205,7 @@ void AnswerCollector::on_message(const StepRequest& req, const can::Message& msg
                 measure_late(msg.status.step_echo, msg.counter, LateAnswer{msg.counter, a.got_a, a.got_b, a.t_answer_ns});
                 a.got_a = a.got_b = false;
                 a.got = 0;
-                for (int i = 0; i < 6; ++i) a.motors[i] = esc_cmd(i);
+                for (int i = 0; i < 6; ++i) a.motors[i] = a.held(i, applied);
                 a.t_answer_ns = 0;
                 a.older_answer_open = true;
                 return;

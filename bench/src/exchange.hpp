@@ -119,28 +119,37 @@ struct StepAnswer {
     // STATUS, then DOB and AUTOTUNE, so the DOB and AUTOTUNE frames that
     // follow it, until the next motor frame, are that older answer's too.
     bool older_answer_open = false;
+    // Realtime: commands of a late answer to an earlier step, per motor.
+    // They are what the plant gets if this step stays unanswered (RunLoop::
+    // settle applies them; nothing else writes the plant's input).
+    double late_motors[6] = {0, 0, 0, 0, 0, 0};
+    bool late_set[6] = {false, false, false, false, false, false};
     [[nodiscard]] bool answered() const { return got_a && got_b; }
+    // The command motor i holds now: the applied one, or a late one since.
+    [[nodiscard]] double held(int i, const plant::RotorVec& applied) const {
+        return late_set[i] ? late_motors[i] : applied(i);
+    }
 };
 
 class AnswerCollector {
 public:
     AnswerCollector(const ExchangePolicy& policy, FaultInjector& bus, RunRecord& rec) : p_(policy), bus_(bus), rec_(rec) {}
-    // Waits for req's answer. esc_cmd holds the commands applied now; under
-    // the realtime policy late commands are written into it at once. False
+    // Waits for req's answer. `applied` holds the commands applied now;
+    // under the realtime policy late commands are kept in a.late_motors. False
     // with `error` set when the transport fails. Returns early with
     // a.restarted set when pure lockstep sees a boot announcement; a second
     // call with the same `a` resumes the wait, keeping what had arrived.
-    bool collect(const StepRequest& req, plant::RotorVec& esc_cmd, StepAnswer& a, std::string& error);
+    bool collect(const StepRequest& req, const plant::RotorVec& applied, StepAnswer& a, std::string& error);
 
 private:
-    void on_message(const StepRequest& req, const can::Message& msg, const can::RxMeta& m, plant::RotorVec& esc_cmd,
+    void on_message(const StepRequest& req, const can::Message& msg, const can::RxMeta& m, const plant::RotorVec& applied,
                     StepAnswer& a);
     // A frame answering an earlier step: counted, its answer's latency
     // measured once its STATUS arrives, and (realtime) its commands applied.
-    void on_late(const can::Message& msg, const can::RxMeta& m, plant::RotorVec& esc_cmd, StepAnswer& a);
+    void on_late(const can::Message& msg, const can::RxMeta& m, StepAnswer& a);
     // One frame read from the bus: its PDUs decoded and taken (or counted as
     // foreign or as codec errors).
-    void take_frame(const StepRequest& req, const can::Frame& f, const can::RxMeta& m, plant::RotorVec& esc_cmd,
+    void take_frame(const StepRequest& req, const can::Frame& f, const can::RxMeta& m, const plant::RotorVec& applied,
                     StepAnswer& a);
     // Pure lockstep: records the injector's losses of this step's frames.
     void absorb_losses(const StepRequest& req, StepAnswer& a);

@@ -260,8 +260,11 @@ void RunLoop::settle(const StepAnswer& a, double t) {
         silent_periods_ = 0;
         return;
     }
-    // Zero-order hold: the previous (or, in realtime, the latest late)
-    // commands stay applied.
+    // Zero-order hold: the previous commands stay applied, or, in realtime,
+    // the latest late ones where they came.
+    for (int i = 0; i < 6; ++i) {
+        if (a.late_set[i]) in_.esc_cmd(i) = a.late_motors[i];
+    }
     rec_.missing_answers++;
     if (!realtime_) rec_.deadline_misses++;
     rec_.max_consecutive_lost = std::max(rec_.max_consecutive_lost, ++consecutive_);

@@ -298,7 +298,7 @@ struct LinkSummary {
 
 // The relay identification as the controller reported it (CTRL_AUTOTUNE).
 struct AutotuneRecord {
-    int state = -1;  // -1 none seen; then can::AutotuneState
+    std::optional<can::AutotuneState> state;  // the last one reported; none before the first report
     double Kp = 0, delay_s = 0, period_s = 0, done_at_s = -1, failed_at_s = -1;
     std::uint64_t frames = 0;
     void on_report(double t_s, const can::AutotuneReport& r);
@@ -425,7 +425,7 @@ struct RunRecord {
 
 inline void AutotuneRecord::on_report(double t_s, const can::AutotuneReport& r) {
     ++frames;
-    state = static_cast<int>(r.state);
+    state = r.state;
     if (r.state == can::AutotuneState::kDone && done_at_s < 0) {
         done_at_s = t_s;
         Kp = r.Kp;

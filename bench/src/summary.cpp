@@ -70,7 +70,10 @@ Metrics summarise(const RunRecord& r) {
     if (r.unencodable_frames > 0) m.first_unencodable_s = r.first_unencodable_s;
     if (r.autotune.frames > 0) {
         const auto& a = r.autotune;
-        m.autotune = AutotuneSummary{a.state == 1 ? "done" : a.state == 2 ? "failed" : "running", a.Kp, a.delay_s,
+        m.autotune = AutotuneSummary{a.state == can::AutotuneState::kDone     ? "done"
+                                     : a.state == can::AutotuneState::kFailed ? "failed"
+                                                                              : "running",
+                                     a.Kp, a.delay_s,
                                      a.period_s, a.done_at_s};
     }
     m.sim_s = rs.last_t_s;

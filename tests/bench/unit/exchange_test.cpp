@@ -176,6 +176,16 @@ TEST(HoldLockstep, TheOldPolicyGivesUpAfterItsAnswerTimeoutAndHolds) {
     EXPECT_FALSE(r.a.answered());
 }
 
+TEST(HoldLockstep, ALateAnswerIsCountedButNotKeptForThePlant) {
+    Rig<LockstepPolicy> r({}, 0.05);
+    answer(r.bus, 3, 0.77);  // step 3's answer arrives while step 4 waits
+    ASSERT_TRUE(r.collect(request(4)));
+    EXPECT_FALSE(r.a.answered());
+    EXPECT_EQ(r.rec.late_frames, 4u);
+    for (int i = 0; i < 6; ++i) EXPECT_FALSE(r.a.late_set[i]) << "lockstep holds the step's own commands";
+    EXPECT_DOUBLE_EQ(r.a.held(0, r.esc), 0.4);
+}
+
 TEST(Realtime, ABenchBehindItsDeadlineStillReadsWhatArrived) {
     Rig<RealtimePolicy> r({});
     answer(r.bus, 4, 0.66);
@@ -209,7 +219,9 @@ TEST(Realtime, ALateAnswerIsAppliedHeardAndItsLatencyMeasured) {
     ASSERT_TRUE(r.collect(s11));
     EXPECT_FALSE(r.a.answered()) << "an answer to step 10 does not answer step 11";
     EXPECT_TRUE(r.a.heard);
-    EXPECT_DOUBLE_EQ(r.esc(0), 0.71) << "realtime applies the late commands at once";
+    EXPECT_TRUE(r.a.late_set[0] && r.a.late_set[5]) << "realtime keeps the late commands for the plant";
+    EXPECT_DOUBLE_EQ(r.a.held(0, r.esc), 0.71);
+    EXPECT_DOUBLE_EQ(r.esc(0), 0.4) << "the collector does not write the plant's input: RunLoop::settle does";
     EXPECT_EQ(r.rec.late_answers, 1u);
     EXPECT_EQ(r.rec.late_frames, 4u);
     ASSERT_FALSE(r.rec.latency_us.empty());
