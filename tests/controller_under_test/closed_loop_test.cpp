@@ -71,13 +71,34 @@ Trace run_step(Ctrl& ctrl, int axis, double step, double seconds) {
 
 }  // namespace
 
-TEST(ClosedLoop, SmcDobPidSettlesRollPitchAndYawRateSteps) {
+// Both controllers of the paper, one test: the proposal settles within 4 s,
+// the slower cascade PID within 6 s; both keep every motor command in range.
+template <class Ctrl>
+struct Settling;
+template <>
+struct Settling<c::SmcDobPidController> {
+    static constexpr double kSeconds = 4.0;
+    static constexpr const char* kName = "SMC-DOB/PID";
+};
+template <>
+struct Settling<c::CascadePidController> {
+    static constexpr double kSeconds = 6.0;
+    static constexpr const char* kName = "cascade PID";
+};
+
+template <class Ctrl>
+class ClosedLoopSteps : public ::testing::Test {};
+using Controllers = ::testing::Types<c::SmcDobPidController, c::CascadePidController>;
+TYPED_TEST_SUITE(ClosedLoopSteps, Controllers);
+
+TYPED_TEST(ClosedLoopSteps, SettleRollPitchAndYawRateStepsWithMotorsInRange) {
+    using S = Settling<TypeParam>;
     for (int axis = 0; axis < 3; ++axis) {
-        c::SmcDobPidController ctrl;
-        ctrl.configure(c::SmcDobPidConfig{});
+        TypeParam ctrl;
+        ctrl.configure(typename TypeParam::Config{});
         const double step = axis == 2 ? 0.5 : 10 * kDeg;
-        const Trace t = run_step(ctrl, axis, step, 4.0);
-        std::printf("SMC-DOB/PID axis %d: late max |e| %.4f, mean |e| %.4f (%s), motors [%.3f, %.3f]\n", axis,
+        const Trace t = run_step(ctrl, axis, step, S::kSeconds);
+        std::printf("%s axis %d: late max |e| %.4f, mean |e| %.4f (%s), motors [%.3f, %.3f]\n", S::kName, axis,
                     t.max_abs_err_late, t.mean_abs_err_late, axis == 2 ? "rad/s" : "rad", t.min_motor, t.max_motor);
         EXPECT_TRUE(t.finite);
         // Settled: within 1 deg (attitude) or 0.05 rad/s (yaw rate) on
@@ -85,19 +106,6 @@ TEST(ClosedLoop, SmcDobPidSettlesRollPitchAndYawRateSteps) {
         EXPECT_LT(t.mean_abs_err_late, axis == 2 ? 0.05 : 1.0 * kDeg) << "axis " << axis;
         EXPECT_GE(t.min_motor, 0.0);
         EXPECT_LE(t.max_motor, 1.0);
-    }
-}
-
-TEST(ClosedLoop, CascadePidSettlesRollPitchAndYawRateSteps) {
-    for (int axis = 0; axis < 3; ++axis) {
-        c::CascadePidController ctrl;
-        ctrl.configure(c::CascadePidConfig{});
-        const double step = axis == 2 ? 0.5 : 10 * kDeg;
-        const Trace t = run_step(ctrl, axis, step, 6.0);
-        std::printf("cascade PID axis %d: late max |e| %.4f, mean |e| %.4f (%s), motors [%.3f, %.3f]\n", axis,
-                    t.max_abs_err_late, t.mean_abs_err_late, axis == 2 ? "rad/s" : "rad", t.min_motor, t.max_motor);
-        EXPECT_TRUE(t.finite);
-        EXPECT_LT(t.mean_abs_err_late, axis == 2 ? 0.05 : 1.0 * kDeg) << "axis " << axis;
     }
 }
 

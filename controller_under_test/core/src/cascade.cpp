@@ -39,66 +39,55 @@ void finish(const Mixer& mixer, const Setpoint& sp, Command& out, int (&sat)[3])
 
 }  // namespace
 
-void SmcDobPidController::configure(const SmcDobPidConfig& c) {
-    c_ = c;
+void SmcDobInnerLoop::configure(const Config& c) {
     const Scalar inertia[3] = {c.common.model.Ixx_kgm2, c.common.model.Iyy_kgm2, c.common.model.Izz_kgm2};
     const SmcDobGains* g[3] = {&c.roll, &c.pitch, &c.yaw};
     for (int a = 0; a < 3; ++a) {
-        inner_[a].set_gains(*g[a]);
-        inner_[a].set_b(Scalar(1) / inertia[a]);  // b = 1/I (eq. 8)
-        inner_[a].set_dt(c.common.dt_s);
+        axis_[a].set_gains(*g[a]);
+        axis_[a].set_b(Scalar(1) / inertia[a]);  // b = 1/I (eq. 8)
+        axis_[a].set_dt(c.common.dt_s);
     }
-    for (auto& o : outer_) {
-        o.set_gains(c.outer);
-        o.set_dt(c.common.dt_s);
-    }
-    mixer_.set_model(c.common.model.mixer);
-    reset(Measurement{});
 }
 
-void SmcDobPidController::reset(const Measurement& m) {
+void SmcDobInnerLoop::reset(const Measurement& m) {
     const Scalar rates[3] = {m.p_radps, m.q_radps, m.r_radps};
+    for (int a = 0; a < 3; ++a) axis_[a].reset(rates[a]);
+}
+
+void SmcDobInnerLoop::update(const Scalar (&rates_radps)[3], const int (&)[3], Command& out) {
     for (int a = 0; a < 3; ++a) {
-        inner_[a].reset(rates[a]);
-        sat_[a] = 0;
-    }
-    for (auto& o : outer_) {
-        o.reset(0);
-    }
-}
-
-Command SmcDobPidController::update(const Measurement& m, const Setpoint& sp) { return step(m, sp, nullptr, 0); }
-
-Command SmcDobPidController::update_with_roll_rate_ref(const Measurement& m, const Setpoint& sp, Scalar p_ref) {
-    return step(m, sp, &p_ref, 1);
-}
-
-Command SmcDobPidController::update_with_rate_ref(const Measurement& m, const Setpoint& sp, const Scalar (&rate_ref_radps)[3]) {
-    return step(m, sp, rate_ref_radps, 3);
-}
-
-Command SmcDobPidController::step(const Measurement& m, const Setpoint& sp, const Scalar* rate_override, int n_override) {
-    Command out;
-    outer_loop(outer_, c_.common, m, sp, sat_, rate_override, n_override, out);
-    const Scalar rates[3] = {m.p_radps, m.q_radps, m.r_radps};
-    for (int a = 0; a < 3; ++a) {
-        const SmcDobOutput o = inner_[a].update(rates[a], out.rate_ref_radps[a]);
+        const SmcDobOutput o = axis_[a].update(rates_radps[a], out.rate_ref_radps[a]);
         out.tau_request_Nm[a] = o.u;
         out.d_hat_Nm[a] = o.d_hat;
     }
-    finish(mixer_, sp, out, sat_);
-    for (int a = 0; a < 3; ++a) {
-        inner_[a].applied(out.tau_applied_Nm[a]);  // the observer sees what the plant got
-    }
-    return out;
 }
 
-void CascadePidController::configure(const CascadePidConfig& c) {
-    c_ = c;
+void SmcDobInnerLoop::applied(const Command& out) {
+    for (int a = 0; a < 3; ++a) axis_[a].applied(out.tau_applied_Nm[a]);
+}
+
+void PidInnerLoop::configure(const Config& c) {
     for (int a = 0; a < 3; ++a) {
-        inner_[a].set_gains(a == 2 ? c.yaw : c.inner);
-        inner_[a].set_dt(c.common.dt_s);
+        axis_[a].set_gains(a == 2 ? c.yaw : c.inner);
+        axis_[a].set_dt(c.common.dt_s);
     }
+}
+
+void PidInnerLoop::reset(const Measurement&) {
+    for (auto& p : axis_) p.reset(0);
+}
+
+void PidInnerLoop::update(const Scalar (&rates_radps)[3], const int (&sat)[3], Command& out) {
+    for (int a = 0; a < 3; ++a) {
+        axis_[a].set_downstream_saturation(sat[a]);
+        out.tau_request_Nm[a] = axis_[a].update(out.rate_ref_radps[a] - rates_radps[a]);
+    }
+}
+
+template <class InnerLoop>
+void CascadeController<InnerLoop>::configure(const Config& c) {
+    c_ = c;
+    inner_.configure(c);
     for (auto& o : outer_) {
         o.set_gains(c.outer);
         o.set_dt(c.common.dt_s);
@@ -107,36 +96,42 @@ void CascadePidController::configure(const CascadePidConfig& c) {
     reset(Measurement{});
 }
 
-void CascadePidController::reset(const Measurement&) {
-    for (int a = 0; a < 3; ++a) {
-        inner_[a].reset(0);
-        sat_[a] = 0;
-    }
-    for (auto& o : outer_) {
-        o.reset(0);
-    }
+template <class InnerLoop>
+void CascadeController<InnerLoop>::reset(const Measurement& m) {
+    inner_.reset(m);
+    for (int& s : sat_) s = 0;
+    for (auto& o : outer_) o.reset(0);
 }
 
-Command CascadePidController::update(const Measurement& m, const Setpoint& sp) { return step(m, sp, nullptr, 0); }
+template <class InnerLoop>
+Command CascadeController<InnerLoop>::update(const Measurement& m, const Setpoint& sp) {
+    return step(m, sp, nullptr, 0);
+}
 
-Command CascadePidController::update_with_roll_rate_ref(const Measurement& m, const Setpoint& sp, Scalar p_ref) {
+template <class InnerLoop>
+Command CascadeController<InnerLoop>::update_with_roll_rate_ref(const Measurement& m, const Setpoint& sp, Scalar p_ref) {
     return step(m, sp, &p_ref, 1);
 }
 
-Command CascadePidController::update_with_rate_ref(const Measurement& m, const Setpoint& sp, const Scalar (&rate_ref_radps)[3]) {
+template <class InnerLoop>
+Command CascadeController<InnerLoop>::update_with_rate_ref(const Measurement& m, const Setpoint& sp,
+                                                           const Scalar (&rate_ref_radps)[3]) {
     return step(m, sp, rate_ref_radps, 3);
 }
 
-Command CascadePidController::step(const Measurement& m, const Setpoint& sp, const Scalar* rate_override, int n_override) {
+template <class InnerLoop>
+Command CascadeController<InnerLoop>::step(const Measurement& m, const Setpoint& sp, const Scalar* rate_override,
+                                           int n_override) {
     Command out;
-    outer_loop(outer_, c_.common, m, sp, sat_, rate_override, n_override, out);
+    outer_loop(outer_, c_.common, m, sp, sat_, rate_override, n_override, out);  // -> p*, q*, r*
     const Scalar rates[3] = {m.p_radps, m.q_radps, m.r_radps};
-    for (int a = 0; a < 3; ++a) {
-        inner_[a].set_downstream_saturation(sat_[a]);
-        out.tau_request_Nm[a] = inner_[a].update(out.rate_ref_radps[a] - rates[a]);
-    }
-    finish(mixer_, sp, out, sat_);
+    inner_.update(rates, sat_, out);  // p*, q*, r*, rates -> torque requests
+    finish(mixer_, sp, out, sat_);    // torque requests -> motors, applied torques, saturation
+    inner_.applied(out);              // applied torques -> the inner loop's observer
     return out;
 }
+
+template class CascadeController<SmcDobInnerLoop>;
+template class CascadeController<PidInnerLoop>;
 
 }  // namespace hilbench::controller

@@ -67,9 +67,43 @@ struct CascadePidConfig {
     PidGains outer{Scalar(1.9), Scalar(0.7037), Scalar(0.0526), Scalar(10), Scalar(-3), Scalar(3)};
 };
 
-class SmcDobPidController {
+// The inner loop of the proposal: SMC with a disturbance observer on p, q
+// and r (eqs. 8-18), b = 1/I from the controller's vehicle model.
+class SmcDobInnerLoop {
 public:
-    void configure(const SmcDobPidConfig& c);
+    using Config = SmcDobPidConfig;
+    void configure(const Config& c);
+    void reset(const Measurement& m);
+    // Torque requests (and disturbance estimates) for out.rate_ref_radps.
+    void update(const Scalar (&rates_radps)[3], const int (&sat)[3], Command& out);
+    // The observer sees what the plant got: the mixer's applied torques.
+    void applied(const Command& out);
+
+private:
+    SmcDob axis_[3];
+};
+
+// The baseline's inner loop: a velocity-form PID per body rate.
+class PidInnerLoop {
+public:
+    using Config = CascadePidConfig;
+    void configure(const Config& c);
+    void reset(const Measurement& m);
+    void update(const Scalar (&rates_radps)[3], const int (&sat)[3], Command& out);
+    void applied(const Command&) {}
+
+private:
+    VelocityPid axis_[3];
+};
+
+// The cascade of Fig. 2 over an inner loop: the outer velocity-form PID on
+// roll and pitch gives p*, q*; the inner loop turns p*, q*, r* into torque
+// requests; the mixer applies them within its constraints.
+template <class InnerLoop>
+class CascadeController {
+public:
+    using Config = typename InnerLoop::Config;
+    void configure(const Config& c);
     void reset(const Measurement& m);
     Command update(const Measurement& m, const Setpoint& sp);
     // As update(), with the roll outer loop replaced by a given rate
@@ -78,33 +112,20 @@ public:
     // The inner loop alone on given p*, q*, r* (rate mode; paper Figs. 3-5).
     // sp.roll_rad, pitch_rad and yaw_rate_radps are ignored; sp.throttle is used.
     Command update_with_rate_ref(const Measurement& m, const Setpoint& sp, const Scalar (&rate_ref_radps)[3]);
-    [[nodiscard]] const SmcDobPidConfig& config() const { return c_; }
+    [[nodiscard]] const Config& config() const { return c_; }
 
 private:
     Command step(const Measurement& m, const Setpoint& sp, const Scalar* rate_override, int n_override);
-    SmcDobPidConfig c_;
+    Config c_;
     VelocityPid outer_[2];
-    SmcDob inner_[3];
+    InnerLoop inner_;
     Mixer mixer_;
     int sat_[3] = {0, 0, 0};
 };
 
-class CascadePidController {
-public:
-    void configure(const CascadePidConfig& c);
-    void reset(const Measurement& m);
-    Command update(const Measurement& m, const Setpoint& sp);
-    Command update_with_roll_rate_ref(const Measurement& m, const Setpoint& sp, Scalar p_ref_radps);
-    Command update_with_rate_ref(const Measurement& m, const Setpoint& sp, const Scalar (&rate_ref_radps)[3]);
-    [[nodiscard]] const CascadePidConfig& config() const { return c_; }
-
-private:
-    Command step(const Measurement& m, const Setpoint& sp, const Scalar* rate_override, int n_override);
-    CascadePidConfig c_;
-    VelocityPid outer_[2];
-    VelocityPid inner_[3];
-    Mixer mixer_;
-    int sat_[3] = {0, 0, 0};
-};
+extern template class CascadeController<SmcDobInnerLoop>;
+extern template class CascadeController<PidInnerLoop>;
+using SmcDobPidController = CascadeController<SmcDobInnerLoop>;
+using CascadePidController = CascadeController<PidInnerLoop>;
 
 }  // namespace hilbench::controller
