@@ -210,7 +210,7 @@ signal)
     else
         bad "SIG$sig: exit $rc, verdict '$verdict', cause '$cause'"; cat "$work/sig.txt"
     fi
-    grep -q 'status="incomplete"\|incomplete' "$out/junit.xml" && ok "junit.xml marks the run incomplete" \
+    grep -q 'name="run completed"><failure message="incomplete: ' "$out/junit.xml" && ok "junit.xml marks the run incomplete" \
         || bad "junit.xml does not say incomplete"
     nothing_lost "$out" "SIG$sig"
     [[ $iface != virtual ]] && proof "BenchSignal.$sig" "$iface"

@@ -18,25 +18,14 @@
 #include <thread>
 
 #include "hilbench/common/mapped_log.hpp"
+#include "hilbench/testing/temp_dir.hpp"
 
 using hilbench::mapped_log::Io;
 using hilbench::mapped_log::Log;
 
 namespace {
 
-std::string temp_path(const char* tag) {
-    char tmpl[] = "/tmp/hilbench-mapped-log-XXXXXX";
-    const char* dir = ::mkdtemp(tmpl);
-    EXPECT_NE(dir, nullptr);
-    return std::string(dir) + "/" + tag;
-}
-
-std::string slurp(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-}
+using hilbench::testing::slurp;
 
 long file_size(const std::string& path) {
     struct stat st {};
@@ -126,7 +115,8 @@ char kill_writer(const std::string& path, std::size_t want_size, const std::func
 
 TEST(MappedLog, ClosedLogIsExactlyWhatWasAppended) {
     for (const Io io : {Io::kKeeper, Io::kMapped, Io::kWrite}) {
-        const std::string path = temp_path("a.log");
+        const hilbench::testing::TempDir tmp("hil-mapped-log");
+    const std::string path = tmp.path + "/a.log";
         std::string error;
         auto log = Log::create(path, false, error, io);
         ASSERT_TRUE(log) << error;
@@ -146,7 +136,8 @@ TEST(MappedLog, ClosedLogIsExactlyWhatWasAppended) {
 }
 
 TEST(MappedLog, GrowsPastItsFirstChunk) {
-    const std::string path = temp_path("big.log");
+    const hilbench::testing::TempDir tmp("hil-mapped-log");
+    const std::string path = tmp.path + "/big.log";
     std::string error;
     auto log = Log::create(path, false, error, Io::kMapped);
     ASSERT_TRUE(log) << error;
@@ -163,7 +154,8 @@ TEST(MappedLog, GrowsPastItsFirstChunk) {
 }
 
 TEST(MappedLog, RefusesAnExistingFileUnlessOverwriting) {
-    const std::string path = temp_path("x.log");
+    const hilbench::testing::TempDir tmp("hil-mapped-log");
+    const std::string path = tmp.path + "/x.log";
     std::ofstream(path) << "old\n";
     std::string error;
     EXPECT_FALSE(Log::create(path, false, error));
@@ -180,7 +172,8 @@ TEST(MappedLog, RefusesAnExistingFileUnlessOverwriting) {
 // Where the file system cannot map the file (9p in the CI VM), the log has
 // fallen back to write(2) and the same must hold without a keeper.
 TEST(MappedLog, KilledWriterLeavesExactlyTheCommittedLines) {
-    const std::string path = temp_path("killed.log");
+    const hilbench::testing::TempDir tmp("hil-mapped-log");
+    const std::string path = tmp.path + "/killed.log";
     std::string want;
     for (int i = 0; i < 500; ++i) want += line(i);
     const auto write = [&]() -> char {
@@ -210,7 +203,8 @@ TEST(MappedLog, KilledWriterLeavesExactlyTheCommittedLines) {
 // writer waiting for the keeper when it is full.
 TEST(MappedLog, RecordsAreFormattedInOrderOnEveryPath) {
     for (const Io io : {Io::kKeeper, Io::kMapped, Io::kWrite}) {
-        const std::string path = temp_path("records.log");
+        const hilbench::testing::TempDir tmp("hil-mapped-log");
+    const std::string path = tmp.path + "/records.log";
         std::string error;
         auto log = Log::create(path, false, error, io);
         ASSERT_TRUE(log) << error;
@@ -236,7 +230,8 @@ TEST(MappedLog, RecordsAreFormattedInOrderOnEveryPath) {
 // sync() returns once the file holds everything committed: a reader during
 // the run (the bench replaying bus.log to a restarted controller) reads it all.
 TEST(MappedLog, SyncPutsEverythingCommittedInTheFile) {
-    const std::string path = temp_path("sync.log");
+    const hilbench::testing::TempDir tmp("hil-mapped-log");
+    const std::string path = tmp.path + "/sync.log";
     std::string error;
     auto log = Log::create(path, false, error, Io::kKeeper);
     ASSERT_TRUE(log) << error;
@@ -274,7 +269,8 @@ TEST(MappedLog, AKeeperWriteErrorReachesTheWriter) {
 // the keeper, which outlives it, formats and writes every committed record
 // and nothing else.
 TEST(MappedLog, KilledWriterKeepsEveryCommittedRecord) {
-    const std::string path = temp_path("killed-records.log");
+    const hilbench::testing::TempDir tmp("hil-mapped-log");
+    const std::string path = tmp.path + "/killed-records.log";
     std::string want;
     for (int i = 0; i < 20000; ++i) want += record_text(i);
     const auto write = [&]() -> char {
@@ -301,7 +297,8 @@ TEST(MappedLog, KilledWriterKeepsEveryCommittedRecord) {
 // again, each closing writer frees its ring only once it has seen it
 // drained, and every file is whole and every close succeeds.
 TEST(MappedLog, LogsOpenedAndClosedFromTwoThreadsKeepTheirOwnRings) {
-    const std::string dir = temp_path("two-threads");
+    const hilbench::testing::TempDir tmp("hil-mapped-log");
+    const std::string dir = tmp.path + "/two-threads";
     ASSERT_EQ(::mkdir(dir.c_str(), 0755), 0);
     std::string want;
     for (int i = 0; i < 300; ++i) want += record_text(i);
@@ -338,7 +335,8 @@ TEST(MappedLog, LogsOpenedAndClosedFromTwoThreadsKeepTheirOwnRings) {
 // writer; a keeper that outlived the writer would be reparented to that
 // child, which would then have a child left to wait for.
 TEST(MappedLog, AWriterThatExitsLeavesNoKeeperBehind) {
-    const std::string path = temp_path("exit.log");
+    const hilbench::testing::TempDir tmp("hil-mapped-log");
+    const std::string path = tmp.path + "/exit.log";
     const pid_t reaper = ::fork();
     ASSERT_GE(reaper, 0);
     if (reaper == 0) {

@@ -11,6 +11,7 @@
 #include "hilbench/common/process.hpp"
 #include "hilbench/common/run_dir.hpp"
 #include "hilbench/common/stats.hpp"
+#include "hilbench/testing/temp_dir.hpp"
 
 using namespace hilbench;
 
@@ -32,8 +33,8 @@ TEST(Clock, MonotonicDoesNotGoBack) {
 }
 
 TEST(Process, SpawnExitStatusAndOutputFile) {
-    char t[] = "/tmp/hil-proc.XXXXXX";
-    const std::string dir = ::mkdtemp(t);
+    const hilbench::testing::TempDir tmp("hil-proc");
+    const std::string& dir = tmp.path;
     const auto r = process::spawn({"/bin/sh", "-c", "echo out; echo err >&2; exit 3"}, dir + "/log.txt");
     ASSERT_GT(r.pid, 0);
     const int st = process::wait_for(r.pid);
@@ -45,7 +46,6 @@ TEST(Process, SpawnExitStatusAndOutputFile) {
     const auto missing = process::spawn({"/nonexistent/program"});
     EXPECT_EQ(missing.pid, -1);
     EXPECT_NE(missing.error, 0);
-    std::system(("rm -rf " + dir).c_str());
 }
 
 TEST(Process, StopEndsAChildThatIgnoresSigterm) {
@@ -61,8 +61,8 @@ TEST(Process, StopEndsAChildThatIgnoresSigterm) {
 // reaps nothing (exited() does). The long child is a FIFO read that only
 // this test ends, so "still running" is not a matter of timing.
 TEST(Process, WaitAnyExitReturnsWhenTheFirstChildEnds) {
-    char t[] = "/tmp/hil-wait.XXXXXX";
-    const std::string dir = ::mkdtemp(t);
+    const hilbench::testing::TempDir tmp("hil-wait");
+    const std::string& dir = tmp.path;
     const std::string fifo = dir + "/hold";
     ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
     const auto held = process::spawn({"/bin/sh", "-c", "read x < " + fifo});
@@ -75,7 +75,6 @@ TEST(Process, WaitAnyExitReturnsWhenTheFirstChildEnds) {
     EXPECT_FALSE(process::exited(held.pid, st));
     std::system(("echo go > " + fifo).c_str());
     EXPECT_EQ(WEXITSTATUS(process::wait_for(held.pid)), 0);
-    std::system(("rm -rf " + dir).c_str());
 }
 
 // The sweep's pooled workers: what the parent writes is the child's stdin,
@@ -107,8 +106,8 @@ TEST(Process, SpawnPipedTalksBothWaysAndResetsSigpipe) {
 }
 
 TEST(RunDir, HoldsRunAndCreate) {
-    char t[] = "/tmp/hil-rundir.XXXXXX";
-    const std::string dir = ::mkdtemp(t);
+    const hilbench::testing::TempDir tmp("hil-rundir");
+    const std::string& dir = tmp.path;
     const char* markers[] = {"summary.json", "signals.csv", nullptr};
     EXPECT_FALSE(run_dir::holds_run(dir, markers));
     std::ofstream(dir + "/signals.csv") << "t_s\n";
@@ -121,5 +120,4 @@ TEST(RunDir, HoldsRunAndCreate) {
     const std::string name = run_dir::default_name("demo");
     EXPECT_EQ(name.rfind("out/demo-", 0), 0u);
     EXPECT_EQ(name.size(), std::string("out/demo-20261215-001500").size());
-    std::system(("rm -rf " + dir).c_str());
 }

@@ -157,8 +157,7 @@ TEST(Summary, AbsentOptionalsAndEmptyListsAreLeftOutAndReadBackAbsent) {
     hilbench::testing::TempDir dir("hil-summary");
     const std::string path = dir.path + "/summary.json";
     ASSERT_TRUE(write_summary(path, s));
-    std::ifstream in(path);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string text = hilbench::testing::slurp(path);
     for (const char* key : {"\"warnings\"", "\"plots_note\"", "\"link\"", "\"autotune\"", "\"period_lateness_us\"",
                             "\"realtime_options\"", "\"first_unencodable_s\""}) {
         EXPECT_EQ(text.find(key), std::string::npos) << key << " written though absent or empty";

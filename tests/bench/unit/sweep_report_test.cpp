@@ -32,12 +32,7 @@ json summary_with(const json& mean, const json& sd, const json& lo, const json& 
             {"cause", "interrupted"}, {"per_parameter", {{"length", json::array({row})}}}};
 }
 
-std::string slurp(const std::string& p) {
-    std::ifstream f(p);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
+using hilbench::testing::slurp;
 
 bool have_gnuplot() { return ::access("/usr/bin/gnuplot", X_OK) == 0; }
 

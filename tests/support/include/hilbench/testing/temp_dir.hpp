@@ -1,10 +1,11 @@
 #pragma once
 // A scratch folder for one test under /tmp, removed with everything in it
-// when the test ends.
+// when the test ends, and reading a file back whole.
 #include <stdlib.h>
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 namespace hilbench::testing {
@@ -28,5 +29,11 @@ struct TempDir {
         return p;
     }
 };
+
+// A file's whole content ("" when it cannot be read).
+inline std::string slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 }  // namespace hilbench::testing
