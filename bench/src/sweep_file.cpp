@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "hilbench/bench/scenario.hpp"
-#include "hilbench/bench/sweep.hpp"
+#include "hilbench/bench/sweep_file.hpp"
 #include "run_name.hpp"
 #include "hilbench/config/config_error.hpp"
 #include "sweep_plan.hpp"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "hilbench/bench/sweep.hpp"
+#include "hilbench/bench/sweep_spec.hpp"
 
 namespace hilbench::bench {
 

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# The structure rules: no function in bench/src, can_protocol/src or
-# controller_under_test/node/src longer than 80 lines, no include cycle
-# inside a folder. First the checker is shown to fail on a tree that breaks
-# each rule, and on a long function whose digit separators (1'000) once hid
-# its braces from it.
+# The structure rules: no function in the project's C++ (every library
+# folder and the tests) longer than 80 lines, no include cycle between the
+# units (a .cpp and its header) of a folder. First the checker is shown to
+# fail on a tree that breaks each rule, on a 92-line function whose digit
+# separators (1'000) once hid its braces from it, and on one whose raw
+# string holds unbalanced braces.
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -11,8 +12,11 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$tmp/long" "$tmp/cycle" "$tmp/sep"
 { echo "int f(int x) {"; for i in $(seq 90); do echo "    x += $i;"; done; echo "    return x;"; echo "}"; } >"$tmp/long/a.cpp"
-{ echo "long f(long x) {"; echo "    if (x > 999'999'999LL) { x = 0x7F'FF; }"; for i in $(seq 90); do echo "    x += $i;"; done
+{ echo "long f(long x) {"; echo "    if (x > 999'999'999LL) { x = 0x7F'FF; }"; for i in $(seq 88); do echo "    x += $i;"; done
   echo "    return x + u8'a' + L'b';"; echo "}"; echo "int g() { return 1; }"; } >"$tmp/sep/a.cpp"
+mkdir -p "$tmp/raw"
+{ echo "const char* f() {"; echo '    const char* j = R"({"a": {"b": [)";'; echo '    const char* k = R"x(}}) )" {)x";'
+  for i in $(seq 87); do echo "    (void)$i;"; done; echo "    return j;"; echo "}"; echo "int g() { return 1; }"; } >"$tmp/raw/a.cpp"
 printf '#include "b.hpp"\n' >"$tmp/cycle/a.hpp"
 printf '#include "a.hpp"\n' >"$tmp/cycle/b.hpp"
 fails=0
@@ -22,12 +26,17 @@ py=/usr/bin/python3
 [[ -x $py ]] || py=python3
 if "$py" "$here/function_length.py" 80 "$tmp/long" >/dev/null; then echo "FAIL checker accepted a 92-line function"; fails=1
 else echo "ok   checker refuses a 92-line function"; fi
-if "$py" "$here/function_length.py" 80 "$tmp/sep" | grep -q 'a.cpp:1: function of 94 lines'; then
-    echo "ok   checker counts a function with digit separators and prefixed char literals (94 lines)"
+if "$py" "$here/function_length.py" 80 "$tmp/sep" | grep -q 'a.cpp:1: function of 92 lines'; then
+    echo "ok   checker counts a function with digit separators and prefixed char literals (92 lines)"
 else echo "FAIL checker lost a function with digit separators: $("$py" "$here/function_length.py" 80 "$tmp/sep" 2>&1 | head -3)"; fails=1; fi
+if "$py" "$here/function_length.py" 80 "$tmp/raw" | grep -q 'a.cpp:1: function of 92 lines'; then
+    echo "ok   checker counts a function whose raw strings hold unbalanced braces (92 lines)"
+else echo "FAIL checker lost a function with raw strings: $("$py" "$here/function_length.py" 80 "$tmp/raw" 2>&1 | head -3)"; fails=1; fi
 if "$py" "$here/function_length.py" 80 "$tmp/cycle" >/dev/null; then echo "FAIL checker accepted an include cycle"; fails=1
 else echo "ok   checker refuses an include cycle"; fi
-"$py" "$here/function_length.py" 80 "$root/bench/src" "$root/can_protocol/src" "$root/controller_under_test/node/src" || fails=1
+# Every C++ folder of the project (each is one library target, or the tests).
+"$py" "$here/function_length.py" 80 "$root/bench" "$root/can_protocol" "$root/common" "$root/plant_model" \
+    "$root/controller_under_test" "$root/tests" || fails=1
 # Layering: the runner's entry point (runner.hpp) sits above the loop and the
 # link report; no header of bench/src includes it (they take RunOptions from
 # run_options.hpp). Shown to catch a planted header first.
