@@ -1,12 +1,19 @@
 # bench: the closed-loop runner and the hilbench CLI.
-# One control period flows runner.cpp -> run_loop.cpp (faults.cpp,
-# exchange.cpp, controller_host.cpp) -> report.cpp (checks.cpp and the
-# writers: signals_csv.cpp, summary.cpp, junit.cpp, plots.cpp); docs/bench.md.
-hilbench_library(bench SOURCES src/smoke.cpp src/scenario.cpp
-  src/runner.cpp src/run_loop.cpp src/controller_host.cpp src/exchange.cpp src/replay.cpp src/faults.cpp
-  src/checks.cpp src/report.cpp src/signals_csv.cpp src/exact_format.cpp src/summary.cpp src/junit.cpp src/plots.cpp
-  src/verdict_table.cpp src/link_info.cpp src/sweep_file.cpp src/sweep_plan.cpp src/sweep.cpp src/perf.cpp src/calibrate.cpp
-  src/html_report.cpp src/schemas.cpp)
+# One control period flows run/runner.cpp -> run/run_loop.cpp (faults,
+# exchange, controller_host) -> report/report.cpp (checks and the writers:
+# signals_csv, summary, junit, plots); docs/bench.md.
+# Rooms: run/ (one run: the runner, the loop and what it drives), report/
+# (the checks and every output file), sweep/ (many runs), tools/ (perf,
+# calibrate, smoke); the scenario, the run record and the CLI at the top. A
+# room includes only the top and the rooms before it (tests/style checks).
+hilbench_library(bench SOURCES src/scenario.cpp
+  src/run/runner.cpp src/run/run_loop.cpp src/run/controller_host.cpp src/run/exchange.cpp src/run/replay.cpp
+  src/run/faults.cpp src/run/link_info.cpp
+  src/report/checks.cpp src/report/report.cpp src/report/signals_csv.cpp src/report/exact_format.cpp
+  src/report/summary.cpp src/report/junit.cpp src/report/plots.cpp src/report/verdict_table.cpp
+  src/report/html_report.cpp src/report/schemas.cpp
+  src/sweep/sweep_file.cpp src/sweep/sweep_plan.cpp src/sweep/sweep.cpp
+  src/tools/smoke.cpp src/tools/perf.cpp src/tools/calibrate.cpp)
 target_link_libraries(hilbench_bench PUBLIC hilbench::can_transport hilbench::plant_model hilbench::controller_node
   hilbench::common PRIVATE nlohmann_json::nlohmann_json)
 target_include_directories(hilbench_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -28,4 +35,6 @@ if(HILBENCH_BUILD_BENCHMARKS)
   target_link_libraries(hilbench_loop_parts_benchmark PRIVATE hilbench::bench hilbench::controller_node
     benchmark::benchmark hilbench_warnings)
   target_compile_definitions(hilbench_loop_parts_benchmark PRIVATE HILBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # It times the loop's parts, private headers of bench/src included.
+  target_include_directories(hilbench_loop_parts_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 endif()

@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <string>
 
-#include "../src/signals_csv.hpp"
+#include "report/signals_csv.hpp"
 #include "hilbench/can_protocol/candump_log.hpp"
 #include "hilbench/can_protocol/codec.hpp"
 #include "hilbench/can_protocol/e2e.hpp"

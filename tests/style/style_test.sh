@@ -40,10 +40,34 @@ else echo "ok   checker refuses an include cycle"; fi
 # Layering: the runner's entry point (runner.hpp) sits above the loop and the
 # link report; no header of bench/src includes it (they take RunOptions from
 # run_options.hpp). Shown to catch a planted header first.
-up_includes() { grep -l '#include "hilbench/bench/runner.hpp"' "$1"/*.hpp 2>/dev/null; }
+up_includes() { grep -rl --include='*.hpp' '#include "hilbench/bench/runner.hpp"' "$1" 2>/dev/null; }
 mkdir -p "$tmp/up"; printf '#include "hilbench/bench/runner.hpp"\n' >"$tmp/up/loop.hpp"
 if [[ -n $(up_includes "$tmp/up") ]]; then echo "ok   checker finds a header that includes runner.hpp"
 else echo "FAIL checker missed a header that includes runner.hpp"; fails=1; fi
 if [[ -n $(up_includes "$root/bench/src") ]]; then echo "FAIL headers of bench/src include runner.hpp: $(up_includes "$root/bench/src" | tr '\n' ' ')"; fails=1
 else echo "ok   no header of bench/src includes runner.hpp"; fi
+# bench/src in rooms, in layers: the top (scenario, run record, fields, the
+# CLI) includes no room; a room includes the top and the rooms before it in
+# report < run < sweep < tools. Shown to catch a planted upward include first.
+rooms_up() {  # bench/src-like folder -> the includes that point up, one a line
+    local order=(report run sweep tools) i j f
+    for f in "$1"/*.cpp "$1"/*.hpp; do
+        [[ -f $f ]] && grep -Ho '#include "\(report\|run\|sweep\|tools\)/[^"]*"' "$f"
+    done
+    for ((i = 0; i < ${#order[@]}; i++)); do
+        for ((j = i + 1; j < ${#order[@]}; j++)); do
+            for f in "$1/${order[i]}"/*; do
+                [[ -f $f ]] && grep -Ho "#include \"${order[j]}/[^\"]*\"" "$f"
+            done
+        done
+    done
+}
+mkdir -p "$tmp/rooms/report" "$tmp/rooms/run"
+printf '#include "run/run_loop.hpp"\n' >"$tmp/rooms/report/summary.hpp"
+printf '#include "report/summary.hpp"\n' >"$tmp/rooms/run/run_loop.hpp"
+if [[ $(rooms_up "$tmp/rooms") == *report/summary.hpp:*run/run_loop.hpp* && $(rooms_up "$tmp/rooms" | wc -l) == 1 ]]; then
+    echo "ok   checker finds a room that includes a later one (and passes one that includes an earlier one)"
+else echo "FAIL checker missed or misjudged a room include: $(rooms_up "$tmp/rooms" | tr '\n' ' ')"; fails=1; fi
+if [[ -n $(rooms_up "$root/bench/src") ]]; then echo "FAIL includes of bench/src point up a layer: $(rooms_up "$root/bench/src" | tr '\n' ' ')"; fails=1
+else echo "ok   no include of bench/src points up a layer (top < report < run < sweep < tools)"; fi
 exit $fails

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "checks.hpp"
-#include "summary.hpp"
+#include "report/checks.hpp"
+#include "report/summary.hpp"
 
 using namespace hilbench::bench;
 

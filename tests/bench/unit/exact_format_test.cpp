@@ -13,7 +13,7 @@
 #include <random>
 #include <string>
 
-#include "exact_format.hpp"
+#include "report/exact_format.hpp"
 
 using hilbench::bench::format_fixed6;
 using hilbench::bench::format_g9;

@@ -7,7 +7,7 @@
 
 #include <deque>
 
-#include "exchange.hpp"
+#include "run/exchange.hpp"
 #include "hilbench/common/clock.hpp"
 #include "hilbench/testing/fake_bus.hpp"
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <deque>
 
-#include "faults.hpp"
+#include "run/faults.hpp"
 #include "hilbench/testing/fake_bus.hpp"
 #include "hilbench/plant_model/vehicle.hpp"
 

@@ -11,7 +11,7 @@
 #include "hilbench/can_protocol/candump_log.hpp"
 #include "hilbench/can_protocol/codec.hpp"
 #include "hilbench/testing/fake_bus.hpp"
-#include "replay.hpp"
+#include "run/replay.hpp"
 
 using namespace hilbench;
 using namespace hilbench::bench;

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "hilbench/testing/temp_dir.hpp"
-#include "summary.hpp"
+#include "report/summary.hpp"
 
 using namespace hilbench::bench;
 

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
-#include "sweep_plan.hpp"
+#include "sweep/sweep_plan.hpp"
 
 using namespace hilbench::bench;
 

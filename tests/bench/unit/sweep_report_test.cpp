@@ -12,7 +12,7 @@
 #include <string>
 
 #include "hilbench/testing/temp_dir.hpp"
-#include "html_report.hpp"
+#include "report/html_report.hpp"
 
 using hilbench::bench::write_sweep_report;
 using nlohmann::json;

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "checks.hpp"
+#include "report/checks.hpp"
 
 namespace hilbench::bench {
 

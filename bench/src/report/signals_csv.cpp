@@ -1,10 +1,10 @@
-#include "signals_csv.hpp"
+#include "report/signals_csv.hpp"
 
 #include <charconv>
 #include <cstring>
 #include <type_traits>
 
-#include "exact_format.hpp"
+#include "report/exact_format.hpp"
 
 namespace hilbench::bench {
 

@@ -21,7 +21,7 @@
 
 #include "hilbench/can_protocol/codec.hpp"
 #include "hilbench/can_protocol/transport.hpp"
-#include "faults.hpp"
+#include "run/faults.hpp"
 #include "hilbench/plant_model/hexacopter.hpp"
 #include "run_record.hpp"
 

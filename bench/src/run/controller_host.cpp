@@ -1,4 +1,4 @@
-#include "controller_host.hpp"
+#include "run/controller_host.hpp"
 
 #include <cstdio>
 #include <cstring>

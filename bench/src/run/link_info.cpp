@@ -1,4 +1,4 @@
-#include "link_info.hpp"
+#include "run/link_info.hpp"
 
 #include "hilbench/can_protocol/interface_info.hpp"
 #include "hilbench/can_protocol/socketcan.hpp"

@@ -1,4 +1,4 @@
-#include "replay.hpp"
+#include "run/replay.hpp"
 
 #include <fstream>
 

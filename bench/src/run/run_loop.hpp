@@ -8,8 +8,8 @@
 #include <memory>
 #include <string>
 
-#include "exchange.hpp"
-#include "faults.hpp"
+#include "run/exchange.hpp"
+#include "run/faults.hpp"
 #include "hilbench/bench/run_options.hpp"
 #include "hilbench/bench/scenario.hpp"
 #include "hilbench/can_protocol/candump_log.hpp"
@@ -19,7 +19,7 @@
 #include "hilbench/plant_model/sensor_path.hpp"
 #include "hilbench/plant_model/sensors.hpp"
 #include "hilbench/plant_model/vehicle.hpp"
-#include "report.hpp"
+#include "report/report.hpp"
 
 namespace hilbench::bench {
 

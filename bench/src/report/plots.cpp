@@ -1,4 +1,4 @@
-#include "plots.hpp"
+#include "report/plots.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>

@@ -3,7 +3,7 @@
 #include <cstdio>
 
 #include "hilbench/bench/runner.hpp"
-#include "summary.hpp"
+#include "report/summary.hpp"
 
 namespace hilbench::bench {
 

@@ -19,7 +19,7 @@
 #include <thread>
 #include <vector>
 
-#include "controller_host.hpp"
+#include "run/controller_host.hpp"
 #include "hilbench/bench/runner.hpp"
 #include "hilbench/bench/scenario.hpp"
 #include "hilbench/bench/sweep.hpp"
@@ -29,7 +29,7 @@
 #include "hilbench/common/clock.hpp"
 #include "hilbench/common/stats.hpp"
 #include "hilbench/config/config_error.hpp"
-#include "summary.hpp"
+#include "report/summary.hpp"
 
 namespace hilbench::bench {
 namespace {

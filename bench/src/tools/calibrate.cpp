@@ -19,7 +19,7 @@
 #include "hilbench/common/run_dir.hpp"
 #include "hilbench/config/config_error.hpp"
 #include "hilbench/plant_model/vehicle.hpp"
-#include "summary.hpp"
+#include "report/summary.hpp"
 
 namespace hilbench::bench {
 namespace {

@@ -5,7 +5,7 @@
 // driver it used and whether the bus went error-passive or bus-off), the
 // bench socket's waits for a full driver TX queue, and, for --controller
 // firmware, the emulated board and its compute time per update.
-#include "controller_host.hpp"
+#include "run/controller_host.hpp"
 #include "hilbench/bench/run_options.hpp"
 #include "run_record.hpp"
 

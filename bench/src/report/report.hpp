@@ -5,11 +5,11 @@
 // has its own writer. The loop fills record() and calls add_row each period.
 #include <string>
 
-#include "checks.hpp"
+#include "report/checks.hpp"
 #include "hilbench/bench/scenario.hpp"
 #include "run_record.hpp"
-#include "signals_csv.hpp"
-#include "summary.hpp"
+#include "report/signals_csv.hpp"
+#include "report/summary.hpp"
 
 namespace hilbench::bench {
 

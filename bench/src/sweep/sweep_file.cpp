@@ -9,7 +9,7 @@
 #include "hilbench/bench/sweep_file.hpp"
 #include "run_name.hpp"
 #include "hilbench/config/config_error.hpp"
-#include "sweep_plan.hpp"
+#include "sweep/sweep_plan.hpp"
 
 namespace hilbench::bench {
 namespace {

@@ -10,15 +10,15 @@
 #include <cmath>
 #include <cstring>
 
-#include "controller_host.hpp"
+#include "run/controller_host.hpp"
 #include "hilbench/can_protocol/candump_log.hpp"
 #include "hilbench/common/run_dir.hpp"
 #include "hilbench/config/config_error.hpp"
 #include "hilbench/controller_node/gains.hpp"
 #include "hilbench/plant_model/vehicle.hpp"
-#include "link_info.hpp"
-#include "report.hpp"
-#include "run_loop.hpp"
+#include "run/link_info.hpp"
+#include "report/report.hpp"
+#include "run/run_loop.hpp"
 
 namespace hilbench::bench {
 namespace {

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "checks.hpp"
+#include "report/checks.hpp"
 #include "fields.hpp"
 #include "run_record.hpp"
 

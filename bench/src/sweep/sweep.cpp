@@ -3,7 +3,7 @@
 // sweep_summary.json at the end. A worker is a `hilbench sweep-worker`
 // process that runs its runs one after another, each as `hilbench run`
 // would; or (SweepOptions::pool false) a `hilbench run` process per run.
-#include "html_report.hpp"
+#include "report/html_report.hpp"
 #include "hilbench/bench/sweep.hpp"
 
 #include <poll.h>
@@ -30,8 +30,8 @@
 #include "hilbench/common/clock.hpp"
 #include "hilbench/common/process.hpp"
 #include "hilbench/config/config_error.hpp"
-#include "summary.hpp"
-#include "sweep_plan.hpp"
+#include "report/summary.hpp"
+#include "sweep/sweep_plan.hpp"
 
 namespace hilbench::bench {
 namespace {

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "summary.hpp"
+#include "report/summary.hpp"
 
 namespace hilbench::bench {
 

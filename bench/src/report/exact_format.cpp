@@ -1,4 +1,4 @@
-#include "exact_format.hpp"
+#include "report/exact_format.hpp"
 
 #include "hilbench/common/decimal.hpp"
 

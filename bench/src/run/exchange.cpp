@@ -1,5 +1,5 @@
 #include "hilbench/can_protocol/container.hpp"
-#include "exchange.hpp"
+#include "run/exchange.hpp"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "checks.hpp"
+#include "report/checks.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,5 +1,5 @@
 #include "hilbench/can_protocol/container.hpp"
-#include "faults.hpp"
+#include "run/faults.hpp"
 
 #include <algorithm>
 #include <limits>

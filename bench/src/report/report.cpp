@@ -1,4 +1,4 @@
-#include "report.hpp"
+#include "report/report.hpp"
 
 #include <sys/resource.h>
 
@@ -7,9 +7,9 @@
 #include <numbers>
 
 #include "hilbench/controller/autotune.hpp"
-#include "html_report.hpp"
-#include "junit.hpp"
-#include "plots.hpp"
+#include "report/html_report.hpp"
+#include "report/junit.hpp"
+#include "report/plots.hpp"
 
 namespace hilbench::bench {
 

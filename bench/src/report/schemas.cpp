@@ -2,7 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "summary.hpp"
+#include "report/summary.hpp"
 
 namespace hilbench::bench {
 namespace {

@@ -1,5 +1,5 @@
 #include "hilbench/can_protocol/container.hpp"
-#include "run_loop.hpp"
+#include "run/run_loop.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "hilbench/common/clock.hpp"
-#include "replay.hpp"
+#include "run/replay.hpp"
 
 namespace hilbench::bench {
 namespace {
