@@ -1,7 +1,6 @@
 // hilbench: the bench's command-line entry point. main() declares the
 // subcommands; each one runs in its own small function below.
 #include <fcntl.h>
-#include <signal.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -432,66 +431,6 @@ int worker_job(const std::vector<std::string>& fields) {
     return code;
 }
 
-// `hilbench sweep-worker`: runs jobs from stdin, one a line (the console
-// file, then the `run` arguments, tab-separated), and answers each with its
-// exit code on stdout, until stdin ends or a stop signal. A sweep starts one
-// per worker instead of a process per run (starting a process costs two
-// thirds of a 10 s run, docs/performance.md). An exception ends the
-// worker after it has answered, so that no run inherits a half-torn state;
-// a crash ends it without an answer, and the sweep records the run as an
-// infrastructure error and starts another worker.
-int cmd_sweep_worker() {
-    const int jobs = ::fcntl(0, F_DUPFD_CLOEXEC, 3);
-    const int answers = ::fcntl(1, F_DUPFD_CLOEXEC, 3);
-    const int diag = ::fcntl(2, F_DUPFD_CLOEXEC, 3);
-    const int null = ::open("/dev/null", O_RDWR | O_CLOEXEC);
-    if (jobs < 0 || answers < 0 || diag < 0 || null < 0) return 3;
-    ::dup2(null, 0);  // a run's children (the node) do not hold the job pipe
-    const auto& stop = stop_signal::install();
-    const char* crash_on = std::getenv("HILBENCH_TEST_SWEEP_WORKER_CRASH");  // the sweep's crash test
-    std::string buf;
-    char chunk[4096];
-    while (!stop.load()) {
-        const std::size_t nl = buf.find('\n');
-        if (nl == std::string::npos) {
-            const ssize_t n = ::read(jobs, chunk, sizeof chunk);
-            if (n < 0 && errno == EINTR) continue;
-            if (n <= 0) break;
-            buf.append(chunk, static_cast<std::size_t>(n));
-            continue;
-        }
-        const std::vector<std::string> fields = [&] {
-            std::vector<std::string> f;
-            for (std::size_t a = 0; a <= nl;) {
-                const std::size_t t = std::min(buf.find('\t', a), nl);
-                f.push_back(buf.substr(a, t - a));
-                a = t + 1;
-            }
-            return f;
-        }();
-        buf.erase(0, nl + 1);
-        if (fields.size() < 2) return 3;
-        if (crash_on != nullptr && fields[0].find(crash_on) != std::string::npos) ::raise(SIGKILL);
-        int code = 3;
-        bool fatal = false;
-        try {
-            code = worker_job(fields);
-        } catch (const std::exception& e) {
-            std::fprintf(stderr, "hilbench run: %s\n", e.what());
-            std::fflush(stderr);
-            fatal = true;
-        }
-        ::dup2(null, 1);
-        ::dup2(diag, 2);
-        const std::string line = std::to_string(code) + "\n";
-        if (::write(answers, line.data(), line.size()) != static_cast<ssize_t>(line.size())) return 3;
-        if (fatal) return 3;
-    }
-    return 0;
-}
-
-}  // namespace
-
 int cmd_schema(const std::string& kind) {
     const auto text = bench::schema_text(kind);
     if (!text) return 2;  // the option's check admits only known kinds
@@ -504,6 +443,8 @@ CLI::App* add_schema(CLI::App& app, std::string& kind) {
     c->add_option("kind", kind, "which file")->required()->check(CLI::IsMember(bench::schema_kinds()));
     return c;
 }
+
+}  // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"hilbench: hardware-in-the-loop bench for multirotor attitude controllers over CAN"};
@@ -555,7 +496,7 @@ int main(int argc, char** argv) {
     if (*run) return cmd_run(ra);
     if (*sweep_worker) {
         if (frugal_logs) mapped_log::Log::set_keeper_pace(mapped_log::Log::Pace::kFrugal);
-        return cmd_sweep_worker();
+        return bench::run_sweep_worker(worker_job);
     }
     if (*sweep) return cmd_sweep(sa);
     if (*perf_peer) return bench::perf_peer(pp.iface, pp.idle_ms, pp.parent);

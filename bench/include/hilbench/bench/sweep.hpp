@@ -4,6 +4,7 @@
 // (or each on its own in-process bus with --iface virtual). The sweep file's
 // format is in sweep_spec.hpp, its loader in sweep_file.hpp.
 #include <atomic>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -33,5 +34,16 @@ int run_sweep(const Sweep& sw, const SweepOptions& o, const std::atomic<bool>& s
 // config::ConfigError located in the sweep file (the value or the
 // monte_carlo entry that made the run), quoting the run's own error.
 void validate_sweep_runs(const Sweep& sw);
+
+// `hilbench sweep-worker`: runs jobs from stdin, one a line (the console
+// file, then the `run` arguments, tab-separated) through `job`, and answers
+// each with its exit code on stdout, until stdin ends or a stop signal. A
+// sweep starts one per worker instead of a process per run (starting a
+// process costs two thirds of a 10 s run, docs/performance.md). An
+// exception ends the worker after it has answered, so that no run inherits a
+// half-torn state; a crash ends it without an answer, and the sweep records
+// the run as an infrastructure error and starts another worker. Returns the
+// process's exit code.
+int run_sweep_worker(const std::function<int(const std::vector<std::string>&)>& job);
 
 }  // namespace hilbench::bench
