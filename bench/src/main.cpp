@@ -64,6 +64,7 @@ struct RunArgs {
     bool quiet = false, no_plots = false, validate_only = false;
     std::string iface;  // --iface as given; empty: the default for the controller (below)
     std::string inproc = "inline";
+    mapped_log::Io log_io = mapped_log::Io::kKeeper;
 };
 struct SweepArgs {
     std::string file;
@@ -126,6 +127,7 @@ int cmd_run(RunArgs& a) {
     a.ro.progress = !a.quiet;
     a.ro.inproc_threaded = a.inproc == "threaded";
     a.ro.plots = !a.no_plots;
+    mapped_log::Log::set_default_io(a.log_io);
     const auto r = bench::run_scenario(sc, a.ro, stop_signal::install());
     bench::print_verdict(sc, a.ro.out_dir, a.ro.iface, r);
     return r.exit_code;
@@ -308,6 +310,10 @@ CLI::App* add_run(CLI::App& app, RunArgs& a) {
     add_enum_option(run, "--plant-vector-ops", a.ro.plant_vector_ops, bench::kVectorOpsNames,
                     "continuous: CVODE's vector operations at the state's fixed length (fixed) or SUNDIALS' serial "
                     "ones (serial: the baseline; the results are bit-identical)");
+    add_enum_option(run, "--log-io", a.log_io, mapped_log::kIoNames,
+                    "how signals.csv and bus.log are written: keeper (a forked keeper formats and writes them), "
+                    "mapped (formatted in the loop into a shared mapping) or write (write(2) at every commit); the "
+                    "last two to compare against, the files are the same");
     run->add_option("--plant-rtol", a.ro.plant_rtol, "the plant's CVODE relative tolerance (absolute: rtol * 1e-3)")
         ->check(CLI::Range(1e-13, 1e-2))
         ->capture_default_str();

@@ -352,12 +352,13 @@ bool wait_for_keeper(const Ring& r, Done done) {
 
 }  // namespace
 
-Io Log::default_io() {
-    const char* v = std::getenv("HILBENCH_LOG_IO");
-    if (v != nullptr && std::strcmp(v, "flush") == 0) return Io::kWrite;
-    if (v != nullptr && std::strcmp(v, "mapped") == 0) return Io::kMapped;
-    return Io::kKeeper;
-}
+namespace {
+std::atomic<Io> g_default_io{Io::kKeeper};
+}  // namespace
+
+Io Log::default_io() { return g_default_io.load(std::memory_order_relaxed); }
+
+void Log::set_default_io(Io io) { g_default_io.store(io, std::memory_order_relaxed); }
 
 std::unique_ptr<Log> Log::create(const std::string& path, bool overwrite, std::string& error, Io io) {
     const int flags = O_RDWR | O_CREAT | O_CLOEXEC | (overwrite ? O_TRUNC : O_EXCL);

@@ -27,6 +27,7 @@
 #include "hilbench/can_protocol/codec.hpp"
 #include "hilbench/can_protocol/socketcan.hpp"
 #include "hilbench/common/clock.hpp"
+#include "hilbench/common/mapped_log.hpp"
 #include "hilbench/common/stats.hpp"
 #include "hilbench/config/config_error.hpp"
 #include "report/summary.hpp"
@@ -151,20 +152,21 @@ PerfRun run_one(const PerfOptions& o, const std::string& file, const std::string
     ro.mlock = o.mlock;
     ro.cpu = o.cpu;
     ro.inproc_threaded = path == Path::kThreaded || path == Path::kRestart;
-    const char* log_io = nullptr;
+    mapped_log::Io log_io = mapped_log::Io::kKeeper;
     if (path == Path::kRateSplit) {
         ro.plant_integration = PlantIntegration::kContinuousRate;
-        log_io = "mapped";
+        log_io = mapped_log::Io::kMapped;
     } else if (path == Path::kRestart) {
         // The slowest baseline: CVODE re-initialised every period and the
         // logs written with write(2) at every period.
         ro.plant_integration = PlantIntegration::kRestart;
-        log_io = "flush";
+        log_io = mapped_log::Io::kWrite;
     }
     // The log path is read when a log is created (mapped_log.hpp).
-    if (log_io != nullptr) ::setenv("HILBENCH_LOG_IO", log_io, 1);
+    const mapped_log::Io before = mapped_log::Log::default_io();
+    mapped_log::Log::set_default_io(log_io);
     const RunResult r = run_scenario(s, ro, stop);
-    if (log_io != nullptr) ::unsetenv("HILBENCH_LOG_IO");
+    mapped_log::Log::set_default_io(before);
     pr.summary = read_summary(out + "/summary.json");
     if (r.exit_code >= 2) pr.error = r.cause;
     return pr;

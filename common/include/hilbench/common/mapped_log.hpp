@@ -21,15 +21,17 @@
 //    writer's death the keeper cuts it back to the length last committed.
 //  - kWrite: write(2) at every commit (kept to compare against).
 //
-// Without a keeper (fork refused), on a file system that cannot map the
-// file (kMapped; 9p without a page cache), or with HILBENCH_LOG_IO=flush,
-// a log is written with write(2). HILBENCH_LOG_IO=mapped selects kMapped
-// (the comparison's baseline). kKeeper falls back to kMapped when all of
-// its rings are taken.
+// Without a keeper (fork refused), or on a file system that cannot map the
+// file (kMapped; 9p without a page cache), a log is written with write(2).
+// kKeeper falls back to kMapped when all of its rings are taken. The other
+// two are chosen explicitly (set_default_io; `hilbench run --log-io`), to
+// compare against.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
+
+#include "hilbench/common/enum_table.hpp"
 
 namespace hilbench::mapped_log {
 
@@ -38,6 +40,7 @@ enum class Io : std::uint8_t {
     kMapped,  // memcpy into a shared mapping, the keeper fixes the length
     kWrite,   // write(2) at every commit (kept to compare against)
 };
+inline constexpr EnumName<Io> kIoNames[] = {{Io::kKeeper, "keeper"}, {Io::kMapped, "mapped"}, {Io::kWrite, "write"}};
 
 // Formats one record into out (at most cap bytes, cap >= kMaxFormatted) and
 // returns the length written. Under kKeeper it runs in the keeper, a process
@@ -87,8 +90,9 @@ public:
     [[nodiscard]] Io io() const { return io_; }
     [[nodiscard]] const std::string& error() const { return error_; }
 
-    // kKeeper unless HILBENCH_LOG_IO=flush (kWrite) or =mapped (kMapped).
+    // kKeeper unless set_default_io chose another, for the logs created after it.
     static Io default_io();
+    static void set_default_io(Io io);
 
     // How soon the keeper looks again after a look that found records:
     // kPrompt 0.1 ms (a run's last sync then waits for little: at 1 kHz
