@@ -192,6 +192,12 @@ add_test(NAME bench_summary_schema COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sche
   ${PROJECT_SOURCE_DIR}/bench/schema/summary.schema.json)
 set_tests_properties(bench_summary_schema PROPERTIES TIMEOUT 300)
 
+# The README's example verdict table is a real run's (compared by shape where
+# it measures the machine).
+add_test(NAME bench_readme_virtual COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.sh $<TARGET_FILE:hilbench>
+  ${PROJECT_SOURCE_DIR}/README.md)
+set_tests_properties(bench_readme_virtual PROPERTIES TIMEOUT 120)
+
 # Unit tests of the bench's parts (checks and verdicts, the fault injector,
 # plant and sensor faults, sweep expansion, the typed summary), fed
 # synthetic input; they link only the bench library.
