@@ -5,7 +5,7 @@
 #   hilbench::common  Linux plumbing: clocks, child processes, stop signals,
 #                     output directories, percentiles, mapped logs
 #                     (header-light, no YAML)
-hilbench_library(config SOURCES src/config_error.cpp)
+hilbench_library(config SOURCES src/config_error.cpp src/key_table.cpp)
 target_link_libraries(hilbench_config PUBLIC yaml-cpp)
 
 hilbench_library(common SOURCES src/process.cpp src/stop_signal.cpp src/run_dir.cpp src/stats.cpp src/quantiles.cpp

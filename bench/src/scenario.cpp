@@ -13,6 +13,7 @@
 #include "hilbench/common/enum_table.hpp"
 #include "hilbench/controller_node/gains.hpp"
 #include "hilbench/config/config_error.hpp"
+#include "hilbench/config/key_table.hpp"
 #include "hilbench/plant_model/vehicle.hpp"
 
 namespace hilbench::bench {
@@ -61,6 +62,156 @@ constexpr EnumName<plant::DrydenForm> kDrydenFormNames[] = {{plant::DrydenForm::
 constexpr EnumName<bool> kExpectNames[] = {{true, "pass"}, {false, "fail"}};
 // sensor_nan's signal: the index into the sensed (roll, pitch, yaw, p, q, r).
 constexpr EnumName<int> kSignalNames[] = {{0, "roll"}, {1, "pitch"}, {2, "yaw"}, {3, "p"}, {4, "q"}, {5, "r"}};
+
+// The keys of every mapping of a scenario file: the loader reads through
+// these tables and `hilbench schema scenario` publishes them. `required`
+// means required whatever the other keys say; a key that only some kinds
+// need is read with required = true where they do (and its meaning says so).
+using config::Key;
+using config::KeyTable;
+using config::ValueKind;
+std::vector<std::string> mode_words() { return enum_names(kModeNames); }
+std::vector<std::string> protocol_words() { return enum_names(kProtocolNames); }
+std::vector<std::string> control_words() { return enum_names(kControlNames); }
+std::vector<std::string> on_missing_words() { return enum_names(kOnMissingNames); }
+std::vector<std::string> axis_words() { return enum_names(kAxisNames); }
+std::vector<std::string> direction_words() { return enum_names(kDirectionNames); }
+std::vector<std::string> can_fault_words() { return enum_names(kCanFaultNames); }
+std::vector<std::string> plant_fault_words() { return enum_names(kPlantFaultNames); }
+std::vector<std::string> disturbance_words() { return enum_names(kDisturbanceNames); }
+std::vector<std::string> dryden_form_words() { return enum_names(kDrydenFormNames); }
+std::vector<std::string> expect_words() { return enum_names(kExpectNames); }
+std::vector<std::string> signal_words() { return enum_names(kSignalNames); }
+std::vector<std::string> torque_axis_words() { return {"roll", "pitch", "yaw", "x", "y", "z"}; }
+std::vector<std::string> vehicle_word() { return {"vehicle"}; }
+std::vector<std::string> hover_word() { return {"hover"}; }
+std::vector<std::string> controller_kind_words() { return {"smc_dob_pid", "cascade_pid"}; }
+std::vector<std::string> check_kind_words();
+
+constexpr Key kControllerKeys[] = {
+    {"kind", ValueKind::kWord, "", 0, 0, true, 0, "the controller under test (must match the gains file's kind)",
+     controller_kind_words},
+    {"gains", ValueKind::kFile, "", 0, 0, true, 0, "its gains file (controller_under_test/gains/)"},
+};
+constexpr KeyTable kControllerTable = config::key_table("controller", kControllerKeys);
+constexpr Key kAutotuneKeys[] = {
+    {"beta", ValueKind::kNumber, "1", 0.01, 100, false, 4, "eq. (23)'s beta for the gains from the identified model"},
+};
+constexpr KeyTable kAutotuneTable = config::key_table("autotune", kAutotuneKeys);
+constexpr Key kReferenceKeys[] = {
+    {"roll_deg", ValueKind::kSteps, "deg", -90, 90, false, 0, "roll reference steps [time_s, deg]"},
+    {"pitch_deg", ValueKind::kSteps, "deg", -90, 90, false, 0, "pitch reference steps [time_s, deg]"},
+    {"yaw_rate_dps", ValueKind::kSteps, "deg/s", -500, 500, false, 0, "yaw-rate reference steps [time_s, deg/s]"},
+    {"throttle", ValueKind::kSteps, "ESC units", 0, 1, false, 0,
+     "collective steps [time_s, ESC units], or hover (the default)", hover_word},
+    {"limit_deg", ValueKind::kNumber, "deg", 0, 30, false, 15, "attitude references are limited to +-limit_deg"},
+    {"roll_rate_dps", ValueKind::kSteps, "deg/s", -570, 570, false, 0, "control: rate: p* steps [time_s, deg/s]"},
+    {"pitch_rate_dps", ValueKind::kSteps, "deg/s", -570, 570, false, 0, "control: rate: q* steps [time_s, deg/s]"},
+};
+constexpr KeyTable kReferenceTable = config::key_table("references", kReferenceKeys);
+constexpr Key kDisturbanceKeys[] = {
+    {"axis", ValueKind::kWord, "", 0, 0, true, 0, "the body axis the torque acts on", torque_axis_words},
+    {"kind", ValueKind::kWord, "", 0, 0, true, 0, "the disturbance's shape", disturbance_words},
+    {"start_s", ValueKind::kNumber, "s", 0, 1e6, false, 0, "when it starts"},
+    {"end_s", ValueKind::kNumber, "s", 0, 1e6, false, 1e6, "when it ends"},
+    {"amplitude_Nm", ValueKind::kNumber, "N*m", -10, 10, false, 0, "step, sine, one_minus_cosine: the amplitude"},
+    {"rate_Nm_per_s", ValueKind::kNumber, "N*m/s", -10, 10, false, 0, "ramp: the slope"},
+    {"frequency_hz", ValueKind::kNumber, "Hz", 0, 100, false, 0, "sine: the frequency"},
+    {"phase_deg", ValueKind::kNumber, "deg", -360, 360, false, 0, "sine: the phase"},
+    {"duration_s", ValueKind::kNumber, "s", 1e-3, 1e4, false, 0, "one_minus_cosine: the gust's length"},
+    {"sigma_Nm", ValueKind::kNumberOrWord, "N*m, or vehicle", 0, 10, false, 0,
+     "dryden: the torque's standard deviation, or vehicle (the vehicle file's turbulence_sigma_Nm)", vehicle_word},
+    {"length_scale_m", ValueKind::kNumber, "m", 0.01, 1e4, false, 0, "dryden: the turbulence length scale"},
+    {"airspeed_mps", ValueKind::kNumber, "m/s", 0.01, 100, false, 0, "dryden: the airspeed through it"},
+    {"form", ValueKind::kWord, "", 0, 0, false, 0, "dryden: the spectrum's form (default longitudinal)",
+     dryden_form_words},
+    {"seed", ValueKind::kInteger, "", 0, 4e9, false, 1, "dryden: the noise seed"},
+};
+constexpr KeyTable kDisturbanceTable = config::key_table("a disturbance", kDisturbanceKeys);
+constexpr Key kPlantFaultKeys[] = {
+    {"kind", ValueKind::kWord, "", 0, 0, true, 0, "what fails", plant_fault_words},
+    {"at_s", ValueKind::kNumber, "s", 0, 1e6, true, 0, "when it fails"},
+    {"rotor", ValueKind::kInteger, "1..6", 1, 6, false, 0, "rotor_efficiency, rotor_failure: which rotor"},
+    {"efficiency", ValueKind::kNumber, "1", 0, 1, false, 0, "rotor_efficiency: the thrust fraction left"},
+    {"mass_kg", ValueKind::kNumber, "kg", 0, 10, false, 0, "payload: the mass added"},
+    {"offset_m", ValueKind::kVec3, "m", -1, 1, false, 0, "payload: its offset from the centre of mass"},
+    {"angle_bias_deg", ValueKind::kVec3, "deg", -90, 90, false, 0, "sensor_bias: roll, pitch, yaw bias"},
+    {"rate_bias_dps", ValueKind::kVec3, "deg/s", -1000, 1000, false, 0, "sensor_bias: p, q, r bias"},
+    {"duration_s", ValueKind::kNumber, "s", 1e-6, 1e6, false, 1e6, "sensor_nan, sensor_freeze: how long"},
+    {"signal", ValueKind::kWord, "", 0, 0, false, 0, "sensor_nan: which sensed signal", signal_words},
+};
+constexpr KeyTable kPlantFaultTable = config::key_table("a fault", kPlantFaultKeys);
+constexpr Key kSensorKeys[] = {
+    {"angle_noise_deg", ValueKind::kNumber, "deg", 0, 30, false, 0, "white noise on the sensed angles (sd)"},
+    {"rate_noise_dps", ValueKind::kNumber, "deg/s", 0, 300, false, 0, "white noise on the sensed rates (sd)"},
+    {"angle_lsb_deg", ValueKind::kNumber, "deg", 0, 10, false, 0, "quantisation step of the sensed angles"},
+    {"rate_lsb_dps", ValueKind::kNumber, "deg/s", 0, 100, false, 0, "quantisation step of the sensed rates"},
+    {"seed", ValueKind::kInteger, "", 0, 4e9, false, 1, "the noise seed"},
+};
+constexpr KeyTable kSensorTable = config::key_table("sensors", kSensorKeys);
+constexpr Key kCanFaultKeys[] = {
+    {"kind", ValueKind::kWord, "", 0, 0, true, 0, "what the bus does to frames", can_fault_words},
+    {"start_s", ValueKind::kNumber, "s", 0, 1e6, true, 0, "when it starts"},
+    {"end_s", ValueKind::kNumber, "s", 0, 1e6, true, 0, "when it ends"},
+    {"probability", ValueKind::kNumber, "1", 0, 1, false, 1, "the share of frames it acts on"},
+    {"bits", ValueKind::kInteger, "bits", 1, 8, false, 1, "corrupt: bits flipped a frame"},
+    {"frames_per_period", ValueKind::kInteger, "frames", 0, 64, false, 8, "foreign_flood: frames a period"},
+    {"direction", ValueKind::kWord, "", 0, 0, false, 0, "which frames (default both)", direction_words},
+    {"seed", ValueKind::kInteger, "", 0, 4e9, false, 1, "the fault's own seed"},
+    {"delay_s", ValueKind::kNumber, "s", 0, 1, false, 0.001, "delay: how long frames are held"},
+    {"burst_frames", ValueKind::kInteger, "frames", 0, 1e6, false, 0, "drop: consecutive frames dropped a burst"},
+};
+constexpr KeyTable kCanFaultTable = config::key_table("a CAN fault", kCanFaultKeys);
+constexpr Key kCheckKeys[] = {
+    {"kind", ValueKind::kWord, "", 0, 0, true, 0, "what is checked", check_kind_words},
+    {"name", ValueKind::kString, "", 0, 0, false, 0, "its name in the verdict table and junit.xml (default: kind)"},
+    {"axis", ValueKind::kWord, "", 0, 0, false, 0, "the axis of a tracking check (default attitude)", axis_words},
+    {"max", ValueKind::kNumber, "the kind's unit", 0, 1e9, false, 0, "the value must be at most this"},
+    {"min", ValueKind::kNumber, "the kind's unit", 0, 1e9, false, 0, "the value must be at least this"},
+    {"window_s", ValueKind::kPair, "s", 0, 1e6, false, 0, "[start_s, end_s]: the rows the check looks at"},
+    {"band_percent", ValueKind::kNumber, "percent", 0.1, 100, false, 5, "settling_time: the band around the step"},
+    {"expect", ValueKind::kWord, "", 0, 0, false, 0, "pass (default) or fail: a check expected to fail",
+     expect_words},
+};
+constexpr KeyTable kCheckTable = config::key_table("a check", kCheckKeys);
+constexpr Key kScenarioKeys[] = {
+    {"name", ValueKind::kString, "", 0, 0, true, 0, "1-64 characters from A-Z a-z 0-9 _ - . (the output folder's name)"},
+    {"description", ValueKind::kString, "", 0, 0, false, 0, "what the scenario shows"},
+    {"expect", ValueKind::kWord, "", 0, 0, false, 0, "pass (default) or fail", expect_words},
+    {"vehicle", ValueKind::kFile, "", 0, 0, true, 0, "the vehicle file (plant_model/vehicles/)"},
+    {"controller", ValueKind::kMapping, "", 0, 0, true, 0, "the controller under test", nullptr, &kControllerTable},
+    {"mode", ValueKind::kWord, "", 0, 0, false, 0, "lockstep (default) or realtime", mode_words},
+    {"duration_s", ValueKind::kNumber, "s", 0.01, 86400, true, 0, "simulated time"},
+    {"control_period_s", ValueKind::kNumber, "s", 1e-4, 0.1, false, 0.008, "must equal the gains file's dt_s"},
+    {"answer_timeout_s", ValueKind::kNumber, "s", 1e-3, 60, false, 0.5, "on_missing_answer: hold: the wait a step"},
+    {"silence_limit_periods", ValueKind::kInteger, "periods", 1, 1e6, false, 50,
+     "periods without any frame from the controller that end the run"},
+    {"references", ValueKind::kMapping, "", 0, 0, false, 0, "the reference profile", nullptr, &kReferenceTable},
+    {"disturbances", ValueKind::kList, "", 0, 0, false, 0, "torque disturbances", nullptr, &kDisturbanceTable},
+    {"faults", ValueKind::kList, "", 0, 0, false, 0, "plant and sensor faults", nullptr, &kPlantFaultTable},
+    {"sensors", ValueKind::kMapping, "", 0, 0, false, 0, "the sensor model's noise", nullptr, &kSensorTable},
+    {"can_faults", ValueKind::kList, "", 0, 0, false, 0, "bus faults", nullptr, &kCanFaultTable},
+    {"checks", ValueKind::kList, "", 0, 0, true, 0, "the verdict's checks (at least one)", nullptr, &kCheckTable},
+    {"control", ValueKind::kWord, "", 0, 0, false, 0, "attitude (default), rate or relay_autotune", control_words},
+    {"autotune", ValueKind::kMapping, "", 0, 0, false, 0, "control: relay_autotune: its settings", nullptr,
+     &kAutotuneTable},
+    {"on_missing_answer", ValueKind::kWord, "", 0, 0, false, 0, "lockstep: wait (default) or hold", on_missing_words},
+    {"silence_timeout_s", ValueKind::kNumber, "s", 0.1, 3600, false, 10,
+     "on_missing_answer: wait: wall time without an answer that ends the run"},
+    {"metrics_window_s", ValueKind::kPair, "s", 0, 1e6, false, 0, "[start_s, end_s] of the whole-run MSEs"},
+    {"protocol", ValueKind::kWord, "", 0, 0, false, 0, "classic (default) or fd", protocol_words},
+    {"bitrate_bps", ValueKind::kNumber, "bit/s", 1e4, 1e6, false, 1e6, "nominal bit rate for the bus load"},
+    {"data_bitrate_bps", ValueKind::kNumber, "bit/s", 1e5, 1.2e7, false, 5e6, "protocol: fd: the data phase's bit rate"},
+};
+constexpr KeyTable kScenarioTable = config::key_table("the scenario", kScenarioKeys);
+
+NumberSpec spec(const KeyTable& t, const char* key) { return config::number_spec(t, key); }
+// A key that the mapping's kind makes required.
+NumberSpec needed(const KeyTable& t, const char* key) {
+    NumberSpec n = config::number_spec(t, key);
+    n.required = true;
+    return n;
+}
 
 // map[key] by one of the table's names; a missing optional key is `fallback`.
 template <class E, std::size_t N>
@@ -171,42 +322,39 @@ void read_disturbances(const YAML::Node& root, const std::string& file, Scenario
     if (!list) return;
     if (!list.IsSequence()) throw error_at(list, file, "disturbances", "expected a list");
     for (const auto& d : list) {
-        static const char* const keys[] = {"axis", "kind", "start_s", "end_s", "amplitude_Nm", "rate_Nm_per_s",
-                                           "frequency_hz", "phase_deg", "duration_s", "sigma_Nm", "length_scale_m",
-                                           "airspeed_mps", "form", "seed", nullptr};
-        reject_unknown_keys(d, keys, file, "a disturbance");
+        reject_unknown_keys(d, kDisturbanceTable, file);
         plant::DisturbanceComponent c;
         const int axis = axis_index(d, file);
         c.kind = read_enum(d, "kind", kDisturbanceNames, {}, file);
-        c.start_s = read_number(d, NumberSpec{"start_s", "s", 0, 1e6, false, 0}, file);
-        c.end_s = read_number(d, NumberSpec{"end_s", "s", 0, 1e6, false, 1e6}, file);
+        c.start_s = read_number(d, spec(kDisturbanceTable, "start_s"), file);
+        c.end_s = read_number(d, spec(kDisturbanceTable, "end_s"), file);
         if (c.end_s < c.start_s) throw error_at(d, file, "end_s", "must be >= start_s");
         using DK = plant::DisturbanceKind;
         if (c.kind == DK::kStep || c.kind == DK::kSine || c.kind == DK::kOneMinusCosine) {
-            c.amplitude_Nm = read_number(d, NumberSpec{"amplitude_Nm", "N*m", -10, 10, true, 0}, file);
+            c.amplitude_Nm = read_number(d, needed(kDisturbanceTable, "amplitude_Nm"), file);
         }
         switch (c.kind) {
             case DK::kStep: break;
             case DK::kRamp:
-                c.rate_Nm_per_s = read_number(d, NumberSpec{"rate_Nm_per_s", "N*m/s", -10, 10, true, 0}, file);
+                c.rate_Nm_per_s = read_number(d, needed(kDisturbanceTable, "rate_Nm_per_s"), file);
                 break;
             case DK::kSine:
-                c.frequency_hz = read_number(d, NumberSpec{"frequency_hz", "Hz", 0, 100, true, 0}, file);
-                c.phase_rad = read_number(d, NumberSpec{"phase_deg", "deg", -360, 360, false, 0}, file) * kDeg;
+                c.frequency_hz = read_number(d, needed(kDisturbanceTable, "frequency_hz"), file);
+                c.phase_rad = read_number(d, spec(kDisturbanceTable, "phase_deg"), file) * kDeg;
                 break;
             case DK::kOneMinusCosine:
-                c.duration_s = read_number(d, NumberSpec{"duration_s", "s", 1e-3, 1e4, true, 0}, file);
+                c.duration_s = read_number(d, needed(kDisturbanceTable, "duration_s"), file);
                 break;
             case DK::kDryden:
                 if (d["sigma_Nm"] && d["sigma_Nm"].IsScalar() && d["sigma_Nm"].Scalar() == "vehicle") {
                     s.vehicle_sigma_disturbances.push_back(s.disturbances.size());
                 } else {
-                    c.sigma_Nm = read_number(d, NumberSpec{"sigma_Nm", "N*m, or vehicle", 0, 10, true, 0}, file);
+                    c.sigma_Nm = read_number(d, needed(kDisturbanceTable, "sigma_Nm"), file);
                 }
-                c.length_scale_m = read_number(d, NumberSpec{"length_scale_m", "m", 0.01, 1e4, true, 0}, file);
-                c.airspeed_mps = read_number(d, NumberSpec{"airspeed_mps", "m/s", 0.01, 100, true, 0}, file);
+                c.length_scale_m = read_number(d, needed(kDisturbanceTable, "length_scale_m"), file);
+                c.airspeed_mps = read_number(d, needed(kDisturbanceTable, "airspeed_mps"), file);
                 c.form = read_enum(d, "form", kDrydenFormNames, std::optional{plant::DrydenForm::kLongitudinal}, file);
-                c.seed = static_cast<std::uint64_t>(read_integer(d, NumberSpec{"seed", "", 0, 4e9, false, 1}, file));
+                c.seed = static_cast<std::uint64_t>(read_integer(d, spec(kDisturbanceTable, "seed"), file));
                 break;
         }
         s.disturbances.emplace_back(axis, c);
@@ -219,13 +367,11 @@ void read_faults(const YAML::Node& root, const std::string& file, Scenario& s) {
     if (!list) return;
     if (!list.IsSequence()) throw error_at(list, file, "faults", "expected a list");
     for (const auto& f : list) {
-        static const char* const keys[] = {"kind", "at_s", "rotor", "efficiency", "mass_kg", "offset_m",
-                                           "angle_bias_deg", "rate_bias_dps", "duration_s", "signal", nullptr};
-        reject_unknown_keys(f, keys, file, "a fault");
+        reject_unknown_keys(f, kPlantFaultTable, file);
         PlantFault pf{};
         pf.kind = read_enum(f, "kind", kPlantFaultNames, {}, file);
         using PK = PlantFault::Kind;
-        pf.at_s = read_number(f, NumberSpec{"at_s", "s", 0, 1e6, true, 0}, file);
+        pf.at_s = read_number(f, spec(kPlantFaultTable, "at_s"), file);
         if (pf.at_s >= s.duration_s) {
             throw error_at(f["at_s"], file, "at_s", "the fault would start at or after the end of the run (duration_s " +
                                                         config::number_text(s.duration_s) + " s)");
@@ -233,13 +379,13 @@ void read_faults(const YAML::Node& root, const std::string& file, Scenario& s) {
         switch (pf.kind) {
             case PK::kRotorEfficiency:
             case PK::kRotorFailure:
-                pf.rotor = static_cast<int>(read_integer(f, NumberSpec{"rotor", "1..6", 1, 6, true, 0}, file)) - 1;
+                pf.rotor = static_cast<int>(read_integer(f, needed(kPlantFaultTable, "rotor"), file)) - 1;
                 if (pf.kind == PK::kRotorEfficiency) {
-                    pf.efficiency = read_number(f, NumberSpec{"efficiency", "1", 0, 1, true, 0}, file);
+                    pf.efficiency = read_number(f, needed(kPlantFaultTable, "efficiency"), file);
                 }
                 break;
             case PK::kPayload:
-                pf.mass_kg = read_number(f, NumberSpec{"mass_kg", "kg", 0, 10, true, 0}, file);
+                pf.mass_kg = read_number(f, needed(kPlantFaultTable, "mass_kg"), file);
                 pf.offset_m = read_vec3(f, "offset_m", -1, 1, 1.0, file);
                 break;
             case PK::kSensorBias:
@@ -248,7 +394,7 @@ void read_faults(const YAML::Node& root, const std::string& file, Scenario& s) {
                 break;
             case PK::kSensorNan:
             case PK::kSensorFreeze:
-                pf.duration_s = read_number(f, NumberSpec{"duration_s", "s", 1e-6, 1e6, false, 1e6}, file);
+                pf.duration_s = read_number(f, spec(kPlantFaultTable, "duration_s"), file);
                 if (pf.kind == PK::kSensorNan) pf.signal = read_enum(f, "signal", kSignalNames, {}, file);
                 break;
         }
@@ -281,24 +427,22 @@ void read_can_faults(const YAML::Node& root, const std::string& file, Scenario& 
     if (!list) return;
     if (!list.IsSequence()) throw error_at(list, file, "can_faults", "expected a list");
     for (const auto& f : list) {
-        static const char* const keys[] = {"kind", "start_s", "end_s", "probability", "bits", "frames_per_period",
-                                           "direction", "seed", "delay_s", "burst_frames", nullptr};
-        reject_unknown_keys(f, keys, file, "a CAN fault");
+        reject_unknown_keys(f, kCanFaultTable, file);
         CanFault cf{};
         cf.kind = read_enum(f, "kind", kCanFaultNames, {}, file);
-        cf.start_s = read_number(f, NumberSpec{"start_s", "s", 0, 1e6, true, 0}, file);
-        cf.end_s = read_number(f, NumberSpec{"end_s", "s", 0, 1e6, true, 0}, file);
+        cf.start_s = read_number(f, spec(kCanFaultTable, "start_s"), file);
+        cf.end_s = read_number(f, spec(kCanFaultTable, "end_s"), file);
         if (cf.end_s < cf.start_s) throw error_at(f, file, "end_s", "must be >= start_s");
         if (cf.start_s >= s.duration_s) {
             throw error_at(f["start_s"], file, "start_s", "the fault would start at or after the end of the run (duration_s " +
                                                               config::number_text(s.duration_s) + " s)");
         }
-        cf.probability = read_number(f, NumberSpec{"probability", "1", 0, 1, false, 1}, file);
-        cf.bits = static_cast<int>(read_integer(f, NumberSpec{"bits", "bits", 1, 8, false, 1}, file));
-        cf.frames_per_period = static_cast<int>(read_integer(f, NumberSpec{"frames_per_period", "frames", 0, 64, false, 8}, file));
-        cf.seed = static_cast<std::uint64_t>(read_integer(f, NumberSpec{"seed", "", 0, 4e9, false, 1}, file));
-        cf.delay_s = read_number(f, NumberSpec{"delay_s", "s", 0, 1, false, 0.001}, file);
-        cf.burst_frames = static_cast<int>(read_integer(f, NumberSpec{"burst_frames", "frames", 0, 1e6, false, 0}, file));
+        cf.probability = read_number(f, spec(kCanFaultTable, "probability"), file);
+        cf.bits = static_cast<int>(read_integer(f, spec(kCanFaultTable, "bits"), file));
+        cf.frames_per_period = static_cast<int>(read_integer(f, spec(kCanFaultTable, "frames_per_period"), file));
+        cf.seed = static_cast<std::uint64_t>(read_integer(f, spec(kCanFaultTable, "seed"), file));
+        cf.delay_s = read_number(f, spec(kCanFaultTable, "delay_s"), file);
+        cf.burst_frames = static_cast<int>(read_integer(f, spec(kCanFaultTable, "burst_frames"), file));
         cf.direction = read_enum(f, "direction", kDirectionNames, std::optional{CanFault::Direction::kBoth}, file);
         if (cf.burst_frames > 0 && cf.kind != CanFault::Kind::kDrop) {
             throw error_at(f["burst_frames"], file, "burst_frames", "only a drop fault takes burst_frames");
@@ -311,35 +455,43 @@ Check::Axis read_axis(const YAML::Node& c, const std::string& file) {
     return read_enum(c, "axis", kAxisNames, std::optional{Check::Axis::kAttitude}, file);
 }
 
+// Each check kind, its unit and the largest limit it takes.
+struct CheckKindInfo {
+    const char* name;
+    Check::Kind kind;
+    const char* unit;
+    double hi;
+};
+constexpr CheckKindInfo kCheckKinds[] = {
+    {"motor_limit", Check::Kind::kMotorLimit, "ESC units", 1},
+    {"mse", Check::Kind::kMse, "deg^2", 1e6},
+    {"max_abs_error", Check::Kind::kMaxAbsError, "deg or deg/s", 1e4},
+    {"overshoot", Check::Kind::kOvershoot, "percent", 1e4},
+    {"settling_time", Check::Kind::kSettlingTime, "s", 1e4},
+    {"steady_state_error", Check::Kind::kSteadyStateError, "deg or deg/s", 1e4},
+    {"deadline_misses", Check::Kind::kDeadlineMisses, "periods", 1e9},
+    {"consecutive_lost", Check::Kind::kConsecutiveLost, "periods", 1e9},
+    {"latency_p99", Check::Kind::kLatencyP99, "us", 1e9},
+    {"latency_p50", Check::Kind::kLatencyP50, "us", 1e9},
+    {"fault_detected", Check::Kind::kFaultDetected, "periods", 1e6},
+    {"autotune_completed", Check::Kind::kAutotuneCompleted, "s", 1e6},
+    {"autotune_kp", Check::Kind::kAutotuneKp, "", 100},
+    {"autotune_delay", Check::Kind::kAutotuneDelay, "s", 10},
+    {"motor_ripple", Check::Kind::kMotorRipple, "ESC units", 1},
+    {"motor_band_edge_fraction", Check::Kind::kMotorBandEdge, "", 1},
+    {"bus_load", Check::Kind::kBusLoad, "percent", 1e4},
+};
+
+std::vector<std::string> check_kind_words() {
+    std::vector<std::string> names;
+    for (const auto& k : kCheckKinds) names.emplace_back(k.name);
+    return names;
+}
+
 // The check's kind and its one bound: max (at most) or min (at least).
 void read_kind_and_bound(const YAML::Node& c, const std::string& file, Check& ch) {
-    struct K {
-        const char* name;
-        Check::Kind kind;
-        const char* unit;
-        double hi;
-    };
-    static const K kinds[] = {
-        {"motor_limit", Check::Kind::kMotorLimit, "ESC units", 1},
-        {"mse", Check::Kind::kMse, "deg^2", 1e6},
-        {"max_abs_error", Check::Kind::kMaxAbsError, "deg or deg/s", 1e4},
-        {"overshoot", Check::Kind::kOvershoot, "percent", 1e4},
-        {"settling_time", Check::Kind::kSettlingTime, "s", 1e4},
-        {"steady_state_error", Check::Kind::kSteadyStateError, "deg or deg/s", 1e4},
-        {"deadline_misses", Check::Kind::kDeadlineMisses, "periods", 1e9},
-        {"consecutive_lost", Check::Kind::kConsecutiveLost, "periods", 1e9},
-        {"latency_p99", Check::Kind::kLatencyP99, "us", 1e9},
-        {"latency_p50", Check::Kind::kLatencyP50, "us", 1e9},
-        {"fault_detected", Check::Kind::kFaultDetected, "periods", 1e6},
-        {"autotune_completed", Check::Kind::kAutotuneCompleted, "s", 1e6},
-        {"autotune_kp", Check::Kind::kAutotuneKp, "", 100},
-        {"autotune_delay", Check::Kind::kAutotuneDelay, "s", 10},
-        {"motor_ripple", Check::Kind::kMotorRipple, "ESC units", 1},
-        {"motor_band_edge_fraction", Check::Kind::kMotorBandEdge, "", 1},
-        {"bus_load", Check::Kind::kBusLoad, "percent", 1e4},
-    };
     const std::string kind = config::read_string(c, "kind", "", true, file);
-    for (const auto& k : kinds) {
+    for (const auto& k : kCheckKinds) {
         if (kind != k.name) continue;
         ch.kind = k.kind;
         if (c["max"] && c["min"]) throw error_at(c["min"], file, "min", "give max or min, not both");
@@ -348,8 +500,8 @@ void read_kind_and_bound(const YAML::Node& c, const std::string& file, Check& ch
         return;
     }
     std::string expected = "expected ";
-    for (std::size_t i = 0; i < std::size(kinds); ++i) {
-        expected += (i == 0 ? "" : i + 1 == std::size(kinds) ? " or " : ", ") + std::string(kinds[i].name);
+    for (std::size_t i = 0; i < std::size(kCheckKinds); ++i) {
+        expected += (i == 0 ? "" : i + 1 == std::size(kCheckKinds) ? " or " : ", ") + std::string(kCheckKinds[i].name);
     }
     throw error_at(c["kind"], file, "kind", expected);
 }
@@ -374,9 +526,7 @@ void read_checks(const YAML::Node& root, const std::string& file, Scenario& s) {
         throw error_at(list ? list : root, file, "checks", "expected a non-empty list of checks");
     }
     for (const auto& c : list) {
-        static const char* const keys[] = {"kind", "name", "axis", "max", "min", "window_s", "band_percent", "expect",
-                                           nullptr};
-        reject_unknown_keys(c, keys, file, "a check");
+        reject_unknown_keys(c, kCheckTable, file);
         Check ch{};
         read_kind_and_bound(c, file, ch);
         ch.name = config::read_string(c, "name", config::read_string(c, "kind", "", true, file), false, file);
@@ -387,7 +537,7 @@ void read_checks(const YAML::Node& root, const std::string& file, Scenario& s) {
         ch.axis = read_axis(c, file);
         ch.expect_pass = read_pass_fail(c, file);
         if (const YAML::Node w = c["window_s"]) read_window(w, file, s, ch);
-        ch.band_fraction = read_number(c, NumberSpec{"band_percent", "percent", 0.1, 100, false, 5}, file) / 100.0;
+        ch.band_fraction = read_number(c, spec(kCheckTable, "band_percent"), file) / 100.0;
         s.checks.push_back(ch);
     }
 }
@@ -405,17 +555,15 @@ void read_lockstep_policy(const YAML::Node& root, const std::string& path, Scena
     if (root["silence_timeout_s"] && hold) {
         throw error_at(root["silence_timeout_s"], path, "silence_timeout_s", "applies only with on_missing_answer: wait");
     }
-    s.answer_timeout_s = read_number(root, NumberSpec{"answer_timeout_s", "s", 1e-3, 60, false, 0.5}, path);
-    s.silence_timeout_s = read_number(root, NumberSpec{"silence_timeout_s", "s", 0.1, 3600, false, 10}, path);
+    s.answer_timeout_s = read_number(root, spec(kScenarioTable, "answer_timeout_s"), path);
+    s.silence_timeout_s = read_number(root, spec(kScenarioTable, "silence_timeout_s"), path);
 }
 
 void read_references(const YAML::Node& root, const std::string& path, Scenario& s) {
     const YAML::Node refs = root["references"];
     if (!refs) return;
     {
-        static const char* const rkeys[] = {"roll_deg", "pitch_deg", "yaw_rate_dps", "throttle", "limit_deg",
-                                            "roll_rate_dps", "pitch_rate_dps", nullptr};
-        reject_unknown_keys(refs, rkeys, path, "references");
+        reject_unknown_keys(refs, kReferenceTable, path);
         s.roll_ref = read_steps(refs, "roll_deg", kDeg, -90, 90, "deg", path);
         s.pitch_ref = read_steps(refs, "pitch_deg", kDeg, -90, 90, "deg", path);
         s.yaw_rate_ref = read_steps(refs, "yaw_rate_dps", kDeg, -500, 500, "deg/s", path);
@@ -439,20 +587,18 @@ void read_references(const YAML::Node& root, const std::string& path, Scenario& 
             s.throttle_hover = false;
             s.throttle_ref = read_steps(refs, "throttle", 1.0, 0, 1, "ESC units", path);
         }
-        s.reference_limit_rad = read_number(refs, NumberSpec{"limit_deg", "deg", 0, 30, false, 15}, path) * kDeg;
+        s.reference_limit_rad = read_number(refs, spec(kReferenceTable, "limit_deg"), path) * kDeg;
     }
 }
 
 void read_sensors(const YAML::Node& root, const std::string& path, Scenario& s) {
     if (const YAML::Node sn = root["sensors"]) {
-        static const char* const skeys[] = {"angle_noise_deg", "rate_noise_dps", "angle_lsb_deg", "rate_lsb_dps",
-                                            "seed", nullptr};
-        reject_unknown_keys(sn, skeys, path, "sensors");
-        s.sensors.angle_noise_std_rad = read_number(sn, NumberSpec{"angle_noise_deg", "deg", 0, 30, false, 0}, path) * kDeg;
-        s.sensors.rate_noise_std_radps = read_number(sn, NumberSpec{"rate_noise_dps", "deg/s", 0, 300, false, 0}, path) * kDeg;
-        s.sensors.angle_lsb_rad = read_number(sn, NumberSpec{"angle_lsb_deg", "deg", 0, 10, false, 0}, path) * kDeg;
-        s.sensors.rate_lsb_radps = read_number(sn, NumberSpec{"rate_lsb_dps", "deg/s", 0, 100, false, 0}, path) * kDeg;
-        s.sensors.seed = static_cast<std::uint64_t>(read_integer(sn, NumberSpec{"seed", "", 0, 4e9, false, 1}, path));
+        reject_unknown_keys(sn, kSensorTable, path);
+        s.sensors.angle_noise_std_rad = read_number(sn, spec(kSensorTable, "angle_noise_deg"), path) * kDeg;
+        s.sensors.rate_noise_std_radps = read_number(sn, spec(kSensorTable, "rate_noise_dps"), path) * kDeg;
+        s.sensors.angle_lsb_rad = read_number(sn, spec(kSensorTable, "angle_lsb_deg"), path) * kDeg;
+        s.sensors.rate_lsb_radps = read_number(sn, spec(kSensorTable, "rate_lsb_dps"), path) * kDeg;
+        s.sensors.seed = static_cast<std::uint64_t>(read_integer(sn, spec(kSensorTable, "seed"), path));
     }
 }
 
@@ -487,24 +633,21 @@ std::string read_run_name(const YAML::Node& map, const char* key, const std::str
 // protocol, bitrate_bps and data_bitrate_bps.
 static void read_protocol(const YAML::Node& root, const std::string& path, Scenario& s) {
     s.protocol = read_enum(root, "protocol", kProtocolNames, std::optional{Scenario::Protocol::kClassic}, path);
-    s.bitrate_bps = read_number(root, NumberSpec{"bitrate_bps", "bit/s", 1e4, 1e6, false, 1e6}, path);
-    s.data_bitrate_bps = read_number(root, NumberSpec{"data_bitrate_bps", "bit/s", 1e5, 1.2e7, false, 5e6}, path);
+    s.bitrate_bps = read_number(root, spec(kScenarioTable, "bitrate_bps"), path);
+    s.data_bitrate_bps = read_number(root, spec(kScenarioTable, "data_bitrate_bps"), path);
     if (root["data_bitrate_bps"] && s.protocol != Scenario::Protocol::kFd) {
         throw error_at(root["data_bitrate_bps"], path, "data_bitrate_bps", "only with protocol: fd (the CAN FD data phase)");
     }
 }
+
+const config::KeyTable& scenario_keys() { return kScenarioTable; }
 
 Scenario load_scenario(const std::string& path) { return load_scenario(path, ""); }
 
 Scenario load_scenario(const std::string& path, const std::string& vehicle_path) {
     const YAML::Node root = config::load_yaml_file(path);
     if (!root.IsMap()) throw error_at(root, path, "", "expected a mapping at the top level");
-    static const char* const keys[] = {"name", "description", "expect", "vehicle", "controller", "mode", "duration_s",
-                                       "control_period_s", "answer_timeout_s", "silence_limit_periods", "references",
-                                       "disturbances", "faults", "sensors", "can_faults", "checks", "control",
-                                       "autotune", "on_missing_answer", "silence_timeout_s", "metrics_window_s",
-                                       "protocol", "bitrate_bps", "data_bitrate_bps", nullptr};
-    reject_unknown_keys(root, keys, path, "the scenario");
+    reject_unknown_keys(root, kScenarioTable, path);
     Scenario s;
     s.path = path;
     s.name = read_run_name(root, "name", path);
@@ -514,8 +657,7 @@ Scenario load_scenario(const std::string& path, const std::string& vehicle_path)
     if (!vehicle_path.empty()) s.vehicle_path = vehicle_path;
     const YAML::Node ctrl = root["controller"];
     if (!ctrl || !ctrl.IsMap()) throw error_at(ctrl ? ctrl : root, path, "controller", "expected {kind, gains}");
-    static const char* const ckeys[] = {"kind", "gains", nullptr};
-    reject_unknown_keys(ctrl, ckeys, path, "controller");
+    reject_unknown_keys(ctrl, kControllerTable, path);
     s.controller_kind = config::read_string(ctrl, "kind", "", true, path);
     if (s.controller_kind != "smc_dob_pid" && s.controller_kind != "cascade_pid") {
         throw error_at(ctrl["kind"], path, "kind", "expected smc_dob_pid or cascade_pid");
@@ -525,15 +667,14 @@ Scenario load_scenario(const std::string& path, const std::string& vehicle_path)
     read_protocol(root, path, s);
     s.control = read_enum(root, "control", kControlNames, std::optional{Scenario::Control::kAttitude}, path);
     if (const YAML::Node at = root["autotune"]) {
-        static const char* const akeys[] = {"beta", nullptr};
-        reject_unknown_keys(at, akeys, path, "autotune");
-        s.autotune_beta = read_number(at, NumberSpec{"beta", "1", 0.01, 100, false, 4}, path);
+        reject_unknown_keys(at, kAutotuneTable, path);
+        s.autotune_beta = read_number(at, spec(kAutotuneTable, "beta"), path);
     }
-    s.duration_s = read_number(root, NumberSpec{"duration_s", "s", 0.01, 86400, true, 0}, path);
-    s.dt_s = read_number(root, NumberSpec{"control_period_s", "s", 1e-4, 0.1, false, 0.008}, path);
+    s.duration_s = read_number(root, spec(kScenarioTable, "duration_s"), path);
+    s.dt_s = read_number(root, spec(kScenarioTable, "control_period_s"), path);
     read_lockstep_policy(root, path, s);
     s.silence_limit_periods =
-        static_cast<int>(read_integer(root, NumberSpec{"silence_limit_periods", "periods", 1, 1e6, false, 50}, path));
+        static_cast<int>(read_integer(root, spec(kScenarioTable, "silence_limit_periods"), path));
 
     read_references(root, path, s);
     read_sensors(root, path, s);

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # Every check type twice: once with a bound the run meets (expect: pass) and
 # once with a bound it cannot meet (expect: fail). The scenario passes only
 # when each check comes out as expected, so a check that cannot fail, or

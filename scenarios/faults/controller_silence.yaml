@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # The controller falls silent at 2 s (all its frames lost): the bench detects
 # it after silence_limit_periods, names the cause and the time, and fails.
 name: fault_controller_silence

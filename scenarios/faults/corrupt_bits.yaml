@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # Single-bit corruption of 30 % of the bench's frames for 1 s: the node's CRC
 # check rejects them and reports e2e_error in its next status.
 name: fault_corrupt_bits

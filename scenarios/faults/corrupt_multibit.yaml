@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # Three-bit corruption of 5 % of the frames both ways for 1 s. The node
 # reports e2e_error and the bench counts bad CRCs. CRC-8 SAE J1850 catches
 # every 1- and 2-bit error of a frame, but not every 3-bit one: 198 of the

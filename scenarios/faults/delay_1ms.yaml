@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # Every frame to the controller held 1 ms for the whole run: lockstep waits,
 # so tracking is unchanged, and every step is still answered.
 name: fault_delay_1ms

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # Every frame in both directions held 4 ms for 2 s. Lockstep waits for the
 # answer, so the loop is unchanged; the sensor-to-command latency the bench
 # measures grows by the two delays (> 8 ms), which the latency check sees.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # 10 % of the controller's frames lost for 2 s: steps go unanswered and the
 # plant holds the last commands; the loop still tracks.
 name: fault_drop_10pct

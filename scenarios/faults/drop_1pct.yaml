@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # 1 % of the controller's frames lost for the whole run: a few steps go
 # unanswered (the plant holds the last commands) and the loop tracks as if
 # nothing happened.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # A burst of 50 consecutive controller frames lost at t = 2 s (about 13
 # periods of 4 frames): the plant holds the last commands, the bench counts
 # the run of unanswered steps, and the loop recovers.

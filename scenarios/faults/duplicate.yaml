@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # Every frame in both directions duplicated for 1 s: counters catch the
 # repeats on both sides; nothing is used twice.
 name: fault_duplicate

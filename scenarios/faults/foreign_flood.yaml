@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # 32 frames of foreign IDs per period for 2 s: kernel filters keep them from
 # both the node and the bench; the loop is unaffected.
 name: fault_foreign_flood

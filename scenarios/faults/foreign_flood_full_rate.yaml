@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # Foreign-ID flood at the full rate of a 1 Mbit/s bus for 2 s: 56 foreign
 # frames per 8 ms period, which with the protocol's own 7-8 frames is about
 # 8000 frames/s, more than a 1 Mbit/s bus carries (about 7400 worst-case

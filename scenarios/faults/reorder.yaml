@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # 20 % of the bench's frames overtaken by the next one for 1 s. A SYNC that
 # overtakes its SETPOINT closes an incomplete set: the node flags the input
 # stale and holds (failsafe), and its status says so within 2 periods.

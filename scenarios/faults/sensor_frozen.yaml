@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # The whole sensor set freezes for 1 s at t = 1.2 s, in the middle of a 10
 # deg roll step: frames keep coming with fresh counters but the same values.
 # Neither the node nor the bench detects a frozen value (a still, noise-free

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # The roll angle becomes NaN for 0.2 s at t = 2 s. The bench cannot encode a
 # NaN (the codec refuses it, kNonFinite), so that period's ATTITUDE frame is
 # not sent and counted in metrics.unencodable_frames. The node sees an

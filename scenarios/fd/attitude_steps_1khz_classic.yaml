@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # The counterpart of attitude_steps_1khz_fd.yaml on the classic protocol:
 # the same 1 kHz loop in 8 classic frames a period needs 108 % of a
 # 1 Mbit/s bus (worst-case stuffing, docs/protocol.md), so its bus-load

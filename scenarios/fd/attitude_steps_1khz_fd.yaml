@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # The paper's question of a faster inner loop: the SMC-DOB/PID
 # cascade at 1 kHz, which the classic protocol cannot carry (8 frames a
 # period: 108 % of a 1 Mbit/s bus, docs/protocol.md). In CAN FD each period

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # CAN FD containers in realtime: the paper's 125 Hz loop in
 # 2 CAN FD frames a period, against the wall clock. 125 Hz, not 1 kHz: a
 # realtime 1 kHz loop needs a machine that keeps a 1 ms period, which the

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # Strong Dryden turbulence (twice Table 1's sigma) on the proposed
 # SMC-DOB/PID controller: attitude stays within 15 deg. The same wind on the
 # cascade-PID baseline is dryden_strong_pid.yaml (expected to fail).

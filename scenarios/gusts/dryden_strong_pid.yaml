@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # Strong Dryden turbulence (twice Table 1's sigma) on the cascade-PID
 # baseline: its weak inner loop (Table 2's gains taken in SI) lets roll and
 # pitch swing past 15 deg. This scenario expects that failure; the same wind

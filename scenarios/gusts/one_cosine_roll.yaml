@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # A discrete 1-cosine gust on roll while hovering level: 0.3 N·m peak over
 # 0.5 s (about a quarter of the roll authority). The disturbance observer
 # must take most of it: the roll excursion stays under 3 deg (signals.csv

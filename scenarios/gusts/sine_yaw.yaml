@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # A 0.5 Hz sinusoidal yaw torque (0.05 N·m): the yaw-rate loop holds r near 0.
 name: gust_sine_yaw
 expect: pass

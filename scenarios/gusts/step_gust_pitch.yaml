@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # A sustained step torque on pitch from t = 1 s (0.2 N·m, like a payload
 # shifted 2 cm): the observer's integral action removes the steady error.
 name: gust_step_pitch

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # Paper Figs. 7-8: roll and pitch step responses of the proposed cascade,
 # programmed steps without turbulence.
 name: attitude_steps

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # Paper section 4.1, Figs. 3-5: the inner loop alone (SMC with disturbance
 # observer, K1 = 0.5, K2 = 0.2 on roll and pitch; 2.44 / 0.92 on yaw)
 # tracking body-rate steps. The bench sends BENCH_RATE_SETPOINT in mode

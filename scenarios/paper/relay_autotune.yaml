@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # Paper section 4.2, Fig. 6: the outer-loop relay test on roll. The node runs
 # its relay autotuner (Kt = 1, relay +-30 deg, hysteresis 15 deg) over the
 # normal SMC-DOB inner loop, identifies G(s) = Kp e^(-ds)/s from the

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # The relay test of relay_autotune.yaml (paper section 4.2, Fig. 6) on the
 # calibrated vehicle (plant_model/vehicles/paper_calibrated.yaml, whose
 # attitude_path_lag_s was fitted to this test by scenarios/paper/calibrate.sh

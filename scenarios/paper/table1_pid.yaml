@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # Paper Table 1, "Traditional PID": the same programmed steps
 # and the same seeded turbulence as table1_proposed.yaml, with the cascade PID.
 # The paper's turbulence came from a floor fan at 1350 RPM; here seeded

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # Paper Table 1, "Proposed Method": programmed roll, pitch and yaw steps
 # under turbulence, with the SMC-DOB inner loop and the PID outer loop.
 # The paper's turbulence came from a floor fan at 1350 RPM; here seeded

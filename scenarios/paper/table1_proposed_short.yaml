@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # Paper Table 1, "Proposed Method", compressed to 7 s for the firmware on the
 # emulated board (its SLCAN link carries 8-19 periods per second inside
 # CI's VM, so the full 30 s would take minutes): the same controller,

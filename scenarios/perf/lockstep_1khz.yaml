@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # hilbench perf: the full lockstep loop at 1khz for 2000 periods (roll and
 # pitch steps, light turbulence), timed against the transport floor measured
 # in the same run. docs/performance.md.

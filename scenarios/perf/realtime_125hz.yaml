@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # hilbench perf: 60 s in real time at 125hz over the interface under test:
 # latency histogram, deadline misses, period jitter. docs/performance.md.
 name: perf_realtime_125hz

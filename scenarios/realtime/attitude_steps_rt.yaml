@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # Real-time mode: the bench paces itself on CLOCK_MONOTONIC deadlines at 8 ms
 # and applies the latest commands it has (zero-order hold), as it would with
 # a real flight board on can0.

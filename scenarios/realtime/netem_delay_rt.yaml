@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
 # Real time with a kernel-level delay: run with `tc qdisc add dev vcan0 root
 # netem delay 2ms` in place (the bench_realtime_netem_vcan test does this;
 # a scenario cannot run tc itself). Every frame on vcan0, both ways, waits

@@ -192,6 +192,13 @@ add_test(NAME bench_summary_schema COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sche
   ${PROJECT_SOURCE_DIR}/bench/schema/summary.schema.json)
 set_tests_properties(bench_summary_schema PROPERTIES TIMEOUT 300)
 
+# The scenario file's published schema: generated from the loader's key
+# tables, named by every shipped scenario, refusing what scenarios/bad/ holds
+# where a schema can say it.
+add_test(NAME bench_scenario_schema COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/input_schema_test.sh $<TARGET_FILE:hilbench>
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(bench_scenario_schema PROPERTIES TIMEOUT 120)
+
 # The README's example verdict table is a real run's (compared by shape where
 # it measures the machine).
 add_test(NAME bench_readme_virtual COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.sh $<TARGET_FILE:hilbench>

@@ -2,16 +2,92 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hilbench/bench/scenario.hpp"
+#include "hilbench/config/key_table.hpp"
 #include "report/summary.hpp"
 
 namespace hilbench::bench {
 namespace {
 
+using nlohmann::json;
+using config::ValueKind;
+
+json number_schema(const config::Key& k, bool integer) {
+    json n = {{"type", integer ? "integer" : "number"}, {"minimum", k.min}, {"maximum", k.max}};
+    return n;
+}
+
+json words_schema(const config::Key& k) {
+    json e = json::array();
+    for (const auto& w : k.words()) e.push_back(w);
+    return {{"enum", e}};
+}
+
+json mapping_schema(const config::KeyTable& t);
+
+// One key's value, as the loader reads it.
+json value_schema(const config::Key& k) {
+    switch (k.kind) {
+        case ValueKind::kNumber: return number_schema(k, false);
+        case ValueKind::kInteger: return number_schema(k, true);
+        case ValueKind::kString: return {{"type", "string"}};
+        case ValueKind::kBool: return {{"type", "boolean"}};
+        case ValueKind::kWord: return words_schema(k);
+        case ValueKind::kNumberOrWord:
+            return {{"oneOf", json::array({number_schema(k, false), {{"const", k.words().front()}}})}};
+        case ValueKind::kFile: return {{"type", "string"}, {"minLength", 1}};
+        case ValueKind::kMapping: return mapping_schema(*k.nested);
+        case ValueKind::kList: return {{"type", "array"}, {"items", mapping_schema(*k.nested)}};
+        case ValueKind::kSteps: {
+            const json pair = {{"type", "array"},
+                               {"prefixItems", json::array({{{"type", "number"}, {"minimum", 0}}, number_schema(k, false)})},
+                               {"minItems", 2},
+                               {"maxItems", 2}};
+            const json steps = {{"type", "array"}, {"items", pair}};
+            if (k.words == nullptr) return steps;
+            return {{"oneOf", json::array({steps, {{"const", k.words().front()}}})}};
+        }
+        case ValueKind::kVec3:
+        case ValueKind::kPair: {
+            const int n = k.kind == ValueKind::kVec3 ? 3 : 2;
+            return {{"type", "array"}, {"items", number_schema(k, false)}, {"minItems", n}, {"maxItems", n}};
+        }
+    }
+    return json::object();
+}
+
+json mapping_schema(const config::KeyTable& t) {
+    json s = {{"type", "object"}, {"properties", json::object()}, {"additionalProperties", false}};
+    json required = json::array();
+    for (const config::Key& k : t) {
+        json v = value_schema(k);
+        std::string d = k.meaning;
+        if (*k.unit != '\0') d += std::string(" [") + k.unit + "]";
+        v["description"] = d;
+        if (!k.required && (k.kind == ValueKind::kNumber || k.kind == ValueKind::kInteger)) v["default"] = k.default_value;
+        s["properties"][k.name] = v;
+        if (k.required) required.push_back(k.name);
+    }
+    if (!required.empty()) s["required"] = required;
+    return s;
+}
+
+json scenario_schema() {
+    json s = mapping_schema(scenario_keys());
+    s["$schema"] = "https://json-schema.org/draft/2020-12/schema";
+    s["title"] = "hilbench scenario file";
+    s["description"] =
+        "A scenario: vehicle, controller, references, disturbances, faults and checks (scenarios/README.md); "
+        "generated from the scenario loader's key tables. The loader checks more than the schema can say "
+        "(files exist, a key given twice, times that increase, keys that a kind needs).";
+    return s;
+}
+
 struct SchemaKind {
     const char* name;
     nlohmann::json (*make)();
 };
-constexpr SchemaKind kSchemas[] = {{"summary", summary_schema}};
+constexpr SchemaKind kSchemas[] = {{"summary", summary_schema}, {"scenario", scenario_schema}};
 
 }  // namespace
 

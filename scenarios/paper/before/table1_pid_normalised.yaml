@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../../bench/schema/scenario.schema.json
 # table1_pid.yaml with Table 2's gains read as normalised (gain_units: normalised).
 # Paper Table 1, "Traditional PID": the same programmed steps
 # and the same seeded turbulence as table1_proposed.yaml, with the cascade PID.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../../bench/schema/scenario.schema.json
 # table1_proposed.yaml with Table 2's gains read as normalised (gain_units: normalised).
 # Paper Table 1, "Proposed Method": programmed roll, pitch and yaw steps
 # under turbulence, with the SMC-DOB inner loop and the PID outer loop.

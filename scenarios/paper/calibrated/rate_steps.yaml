@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../../bench/schema/scenario.schema.json
 # Calibrated vehicle (plant_model/vehicles/paper_calibrated.yaml); a held-out
 # prediction: scenarios/paper/predictions.py reads the limit cycle from
 # signals.csv (docs/paper_reproduction.md). The rate MSE checks are guards.

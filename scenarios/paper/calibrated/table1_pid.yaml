@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../../bench/schema/scenario.schema.json
 # Calibrated vehicle (plant_model/vehicles/paper_calibrated.yaml), its
 # turbulence the vehicle's fitted turbulence_sigma_Nm (sigma_Nm: vehicle).
 # One seed is one draw: the prediction against the paper's 21.42 deg^2 is the

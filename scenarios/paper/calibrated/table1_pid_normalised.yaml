@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../../bench/schema/scenario.schema.json
 # calibrated/table1_pid.yaml with Table 2's gains read as normalised (gain_units: normalised).
 # Calibrated vehicle (plant_model/vehicles/paper_calibrated.yaml); a held-out
 # prediction: docs/paper_reproduction.md. The paper's figure is a check that

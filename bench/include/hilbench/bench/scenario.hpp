@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "hilbench/common/enum_table.hpp"
+#include "hilbench/config/key_table.hpp"
 
 #include "hilbench/plant_model/disturbances.hpp"
 #include "hilbench/plant_model/hexacopter.hpp"
@@ -128,6 +129,10 @@ struct Scenario {
 };
 
 // The scenario-file spellings, for outputs and messages.
+// The keys of a scenario file, every mapping in it (its JSON Schema is made
+// from them: `hilbench schema scenario`).
+const config::KeyTable& scenario_keys();
+
 // The names of the modes (the scenario's mode: and run --mode).
 inline constexpr EnumName<Scenario::Mode> kModeNames[] = {{Scenario::Mode::kLockstep, "lockstep"},
                                                           {Scenario::Mode::kRealtime, "realtime"}};
