@@ -198,6 +198,10 @@ set_tests_properties(bench_summary_schema PROPERTIES TIMEOUT 300)
 add_test(NAME bench_scenario_schema COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/input_schema_test.sh $<TARGET_FILE:hilbench>
   ${PROJECT_SOURCE_DIR})
 set_tests_properties(bench_scenario_schema PROPERTIES TIMEOUT 120)
+# And what an editor shows with it: yaml-language-server (npm), as VS Code runs it.
+add_test(NAME bench_scenario_schema_editor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/editor/run.sh ${PROJECT_SOURCE_DIR}
+  ${CMAKE_CURRENT_BINARY_DIR}/editor)
+set_tests_properties(bench_scenario_schema_editor PROPERTIES LABELS npm TIMEOUT 300)
 
 # The README's example verdict table is a real run's (compared by shape where
 # it measures the machine).
