@@ -150,6 +150,28 @@ const std::vector<config::NumberSpec>& vehicle_schema() {
     return s;
 }
 
+const config::KeyTable& vehicle_keys() {
+    // From the same field lists the loader reads, so the schema cannot
+    // name a key, range or default the loader does not.
+    static const std::vector<config::Key> keys = [] {
+        std::vector<config::Key> k;
+        k.push_back({"name", config::ValueKind::kString, "", 0, 0, true, 0, "the vehicle's name"});
+        k.push_back({"source", config::ValueKind::kText, "", 0, 0, false, 0,
+                     "where the figures come from (free text, a list or a mapping)"});
+        for (const auto& f : fields()) {
+            k.push_back({f.spec.key, config::ValueKind::kNumber, f.spec.unit, f.spec.min, f.spec.max, f.spec.required,
+                         f.spec.default_value, ""});
+        }
+        for (const auto& f : int_fields()) {
+            k.push_back({f.spec.key, config::ValueKind::kInteger, f.spec.unit, f.spec.min, f.spec.max,
+                         f.spec.required, f.spec.default_value, ""});
+        }
+        return k;
+    }();
+    static const config::KeyTable table{"the vehicle file", keys.data(), keys.size()};
+    return table;
+}
+
 VehicleParameters load_vehicle(const std::string& path) {
     // A run loads its vehicle twice, a sweep once per run: parsed once per text.
     static config::FileMemo<VehicleParameters> memo;

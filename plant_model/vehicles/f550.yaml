@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/vehicle.schema.json
 # F550-class hexacopter (DJI Flame Wheel F550 frame, 2212/920KV motors,
 # 10x3.8 in propellers, 3S-4S battery): the size class of the reference paper.
 # Units are in the key names. Derivations and sources: docs/plant_model.md.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/vehicle.schema.json
 # F550-class hexacopter with a flight controller's sensor path and a
 # motor/ESC stage: the base that `hilbench calibrate` fits to the paper's
 # relay test (scenarios/paper/calibrate.sh writes paper_calibrated.yaml from

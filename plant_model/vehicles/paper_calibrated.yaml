@@ -1,5 +1,6 @@
 # Written by hilbench calibrate: the base vehicle's text, then under each "# Fitted by" block the keys
 # that fit set. Do not edit by hand; re-run the commands the blocks name.
+# yaml-language-server: $schema=../../bench/schema/vehicle.schema.json
 # F550-class hexacopter with a flight controller's sensor path and a
 # motor/ESC stage: the base that `hilbench calibrate` fits to the paper's
 # relay test (scenarios/paper/calibrate.sh writes paper_calibrated.yaml from

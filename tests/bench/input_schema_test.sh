@@ -1,32 +1,52 @@
 #!/usr/bin/env bash
-# The scenario file's published schema: it is what the loader's key tables
-# generate; every shipped scenario names it on its first line (for
+# The input files' published schemas (scenario, vehicle): each is what its
+# loader's key table generates; every shipped file names it (for
 # yaml-language-server) and validates under an independent validator
-# (python3-jsonschema over python3-yaml); every file of scenarios/bad/ that
+# (python3-jsonschema over python3-yaml). Every file of scenarios/bad/ that
 # is bad by schema is refused by the schema and by the loader, and every
-# other bad file is refused by the loader (the checks a schema cannot say).
+# other bad file by the loader (the checks a schema cannot say); vehicle
+# files planted with what a schema can say are refused by both.
 #   input_schema_test.sh HILBENCH ROOT
 set -uo pipefail
 exe=$1 root=$2
 py=/usr/bin/python3
 [[ -x $py ]] || py=python3
 work=$(mktemp -d /tmp/hil-inschema.XXXXXX)
-trap 'rm -rf "$work"' EXIT
+trap '[[ -n ${KEEP:-} ]] || rm -rf "$work"' EXIT
 fails=0
 shipped=$root/bench/schema/scenario.schema.json
-if "$exe" schema scenario >"$work/gen.json" && cmp -s "$work/gen.json" "$shipped"; then
-    echo "ok   the shipped scenario schema is what 'hilbench schema scenario' generates"
-else
-    echo "FAIL $shipped differs from 'hilbench schema scenario' (regenerate: hilbench schema scenario > $shipped)"
-    fails=$((fails + 1))
-fi
+for kind in scenario vehicle; do
+    if "$exe" schema $kind >"$work/gen.json" && cmp -s "$work/gen.json" "$root/bench/schema/$kind.schema.json"; then
+        echo "ok   the shipped $kind schema is what 'hilbench schema $kind' generates"
+    else
+        echo "FAIL bench/schema/$kind.schema.json differs from 'hilbench schema $kind' (regenerate: hilbench schema $kind > bench/schema/$kind.schema.json)"
+        fails=$((fails + 1))
+    fi
+done
+# Vehicle files planted with what a schema can say, each flown by a scenario
+# that names it: the loader's verdict.
+f550=$root/plant_model/vehicles/f550.yaml
+mkdir -p "$work/vehicles"
+sed 's/^mass_kg:.*/mass_kg: 900/' "$f550" >"$work/vehicles/out_of_range.yaml"
+sed '/^mass_kg:/d' "$f550" >"$work/vehicles/missing_key.yaml"
+{ cat "$f550"; echo "mass_g: 2400"; } >"$work/vehicles/unknown_key.yaml"
+{ cat "$f550"; echo "gyro_lpf_order: 1.5"; } >"$work/vehicles/fractional_integer.yaml"
+{ cat "$f550"; echo "arm_length_m: [0.275]"; } | sed '0,/^arm_length_m:/{/^arm_length_m:/d}' >"$work/vehicles/wrong_type.yaml"
+for v in "$work"/vehicles/*.yaml; do
+    sed -e "s|^vehicle: .*|vehicle: $v|" -e "s|\.\./\.\./|$root/|g" "$root/scenarios/paper/table1_proposed_short.yaml" \
+        >"$work/fly_$(basename "$v")"
+    rc=0
+    "$exe" run "$work/fly_$(basename "$v")" --validate-only >"$work/fly_$(basename "$v").txt" 2>&1 || rc=$?
+    echo "$(basename "$v") $rc" >>"$work/vehicle_loader.txt"
+    cp "$work/fly_$(basename "$v").txt" "$work/vehicles/$(basename "$v" .yaml).err"
+done
 # The loader's verdict on each bad file.
 for f in "$root"/scenarios/bad/*.yaml; do
     rc=0
     "$exe" run "$f" --validate-only >/dev/null 2>&1 || rc=$?
     echo "$(basename "$f") $rc" >>"$work/loader.txt"
 done
-"$py" - "$root" "$shipped" "$work/loader.txt" <<'PY' || fails=$((fails + 1))
+"$py" - "$root" "$shipped" "$work/loader.txt" "$work" <<'PY' || fails=$((fails + 1))
 import glob, json, os, sys
 import jsonschema, yaml
 root, shipped, loader = sys.argv[1], sys.argv[2], sys.argv[3]
@@ -65,7 +85,25 @@ for name, code in sorted(codes.items()):
         say(refused, f"{name}: the schema refuses it too")
     else:
         print(f"     {name}: bad by the loader's own checks only; the schema {'refuses it too' if refused else 'accepts it'}")
+# The vehicle schema: shipped files name it and validate; planted ones are refused by both.
+vs = jsonschema.Draft202012Validator(json.load(open(root + "/bench/schema/vehicle.schema.json")))
+work = sys.argv[4]
+for f in sorted(glob.glob(root + "/plant_model/vehicles/*.yaml")):
+    rel = os.path.relpath(f, root)
+    want = "# yaml-language-server: $schema=" + os.path.relpath(root + "/bench/schema/vehicle.schema.json", os.path.dirname(f))
+    say(want in open(f).read().splitlines(), f"{rel} names the vehicle schema")
+    errs = list(vs.iter_errors(yaml.safe_load(open(f))))
+    say(not errs, f"{rel} validates" + (f": {errs[0].json_path}: {errs[0].message}" if errs else ""))
+vcodes = dict(line.split() for line in open(work + "/vehicle_loader.txt"))
+say(len(vcodes) == 5, f"{len(vcodes)} planted vehicle files")
+key_of = {"out_of_range.yaml": "mass_kg", "missing_key.yaml": "mass_kg", "unknown_key.yaml": "mass_g",
+          "fractional_integer.yaml": "gyro_lpf_order", "wrong_type.yaml": "arm_length_m"}
+for name, code in sorted(vcodes.items()):
+    err = open(work + "/vehicles/" + name[:-5] + ".err").read()
+    why = f"/vehicles/{name}:" in err and f"key '{key_of[name]}'" in err
+    say(code == "2" and why, f"vehicle {name}: the loader refuses it for its {key_of[name]} (exit {code}: {err.strip()[:150]})")
+    say(not vs.is_valid(yaml.safe_load(open(work + "/vehicles/" + name))), f"vehicle {name}: the schema refuses it")
 sys.exit(1 if fails else 0)
 PY
-if ((fails == 0)); then echo "scenario schema: every check holds"; else echo "scenario schema: $fails check(s) failed"; fi
+if ((fails == 0)); then echo "input schemas: every check holds"; else echo "input schemas: $fails check(s) failed"; fi
 ((fails == 0))

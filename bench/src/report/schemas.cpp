@@ -4,6 +4,7 @@
 
 #include "hilbench/bench/scenario.hpp"
 #include "hilbench/config/key_table.hpp"
+#include "hilbench/plant_model/vehicle.hpp"
 #include "report/summary.hpp"
 
 namespace hilbench::bench {
@@ -31,6 +32,7 @@ json value_schema(const config::Key& k) {
         case ValueKind::kNumber: return number_schema(k, false);
         case ValueKind::kInteger: return number_schema(k, true);
         case ValueKind::kString: return {{"type", "string"}};
+        case ValueKind::kText: return {{"type", {"string", "array", "object"}}};
         case ValueKind::kBool: return {{"type", "boolean"}};
         case ValueKind::kWord: return words_schema(k);
         case ValueKind::kNumberOrWord:
@@ -62,7 +64,7 @@ json mapping_schema(const config::KeyTable& t) {
     for (const config::Key& k : t) {
         json v = value_schema(k);
         std::string d = k.meaning;
-        if (*k.unit != '\0') d += std::string(" [") + k.unit + "]";
+        if (*k.unit != '\0') d += (d.empty() ? "[" : " [") + std::string(k.unit) + "]";
         v["description"] = d;
         if (!k.required && (k.kind == ValueKind::kNumber || k.kind == ValueKind::kInteger)) v["default"] = k.default_value;
         s["properties"][k.name] = v;
@@ -70,6 +72,21 @@ json mapping_schema(const config::KeyTable& t) {
     }
     if (!required.empty()) s["required"] = required;
     return s;
+}
+
+json file_schema(const config::KeyTable& t, const char* title, const char* description) {
+    json s = mapping_schema(t);
+    s["$schema"] = "https://json-schema.org/draft/2020-12/schema";
+    s["title"] = title;
+    s["description"] = description;
+    return s;
+}
+
+json vehicle_schema() {
+    return file_schema(plant::vehicle_keys(), "hilbench vehicle file",
+                       "The plant's parameters, SI (docs/plant_model.md); generated from the vehicle loader's field "
+                       "table. The loader checks more: a physical inertia tensor, esc_cmd_min < esc_cmd_max, "
+                       "sensor-path keys only with imu_rate_hz > 0, filter cutoffs below the IMU's Nyquist frequency.");
 }
 
 json scenario_schema() {
@@ -87,7 +104,8 @@ struct SchemaKind {
     const char* name;
     nlohmann::json (*make)();
 };
-constexpr SchemaKind kSchemas[] = {{"summary", summary_schema}, {"scenario", scenario_schema}};
+constexpr SchemaKind kSchemas[] = {
+    {"summary", summary_schema}, {"scenario", scenario_schema}, {"vehicle", vehicle_schema}};
 
 }  // namespace
 

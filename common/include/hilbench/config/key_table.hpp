@@ -29,6 +29,7 @@ enum class ValueKind : unsigned char {
     kSteps,         // a list of [time_s, value] pairs, the values in [min, max]
     kVec3,          // a list of 3 numbers in [min, max]
     kPair,          // a list of 2 numbers in [min, max]
+    kText,          // free text: a string, a list or a mapping of them
 };
 
 struct KeyTable;

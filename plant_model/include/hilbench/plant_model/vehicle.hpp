@@ -4,12 +4,15 @@
 #include <vector>
 
 #include "hilbench/config/config_error.hpp"
+#include "hilbench/config/key_table.hpp"
 #include "hilbench/plant_model/hexacopter.hpp"
 
 namespace hilbench::plant {
 
 // The schema: every numeric field with its unit, range and default.
 const std::vector<config::NumberSpec>& vehicle_schema();
+// The vehicle file's keys as a table (its JSON Schema: `hilbench schema vehicle`).
+const config::KeyTable& vehicle_keys();
 
 // Loads and validates a vehicle file. Throws config::ConfigError naming
 // file:line:column, the key and what was expected.
