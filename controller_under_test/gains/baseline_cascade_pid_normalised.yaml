@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/gains.schema.json
 # baseline_cascade_pid.yaml with the same numbers read as normalised gains.
 # The "traditional cascade PID" baseline of the reference paper, Table 2.
 # Yaw has no outer loop; its rate PID uses the inner-loop gains (the paper

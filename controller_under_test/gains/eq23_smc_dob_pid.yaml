@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/gains.schema.json
 # The proposed controller with the outer PID that eq. (23) gives for the paper's
 # own identified model; Table 2 prints tauI 0.2 and tauD 0.0019 instead
 # (docs/controller.md). Otherwise identical to paper_smc_dob_pid.yaml:

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/gains.schema.json
 # The proposed controller of the reference paper (Table 2, "Proposed Method"):
 # inner SMC with disturbance observer (eqs. 8-18), outer autotuned PID.
 # All values SI; the vehicle model is the controller's own (F550 class),

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/gains.schema.json
 # The proposed controller with the paper's gains (paper_smc_dob_pid.yaml),
 # sampled at 1 kHz instead of 8 ms: used by hilbench perf to measure the loop
 # at 1 kHz (docs/performance.md). Not a paper configuration.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/gains.schema.json
 # paper_smc_dob_pid.yaml with the same numbers read as normalised gains.
 # The proposed controller of the reference paper (Table 2, "Proposed Method"):
 # inner SMC with disturbance observer (eqs. 8-18), outer autotuned PID.

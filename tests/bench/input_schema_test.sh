@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
-# The input files' published schemas (scenario, vehicle): each is what its
+# The input files' published schemas (scenario, vehicle, gains): each is what its
 # loader's key table generates; every shipped file names it (for
 # yaml-language-server) and validates under an independent validator
 # (python3-jsonschema over python3-yaml). Every file of scenarios/bad/ that
 # is bad by schema is refused by the schema and by the loader, and every
 # other bad file by the loader (the checks a schema cannot say); vehicle
-# files planted with what a schema can say are refused by both.
+# and gains files planted with what a schema can say are refused by both,
+# the loader naming the planted key.
 #   input_schema_test.sh HILBENCH ROOT
 set -uo pipefail
 exe=$1 root=$2
@@ -15,7 +16,7 @@ work=$(mktemp -d /tmp/hil-inschema.XXXXXX)
 trap '[[ -n ${KEEP:-} ]] || rm -rf "$work"' EXIT
 fails=0
 shipped=$root/bench/schema/scenario.schema.json
-for kind in scenario vehicle; do
+for kind in scenario vehicle gains; do
     if "$exe" schema $kind >"$work/gen.json" && cmp -s "$work/gen.json" "$root/bench/schema/$kind.schema.json"; then
         echo "ok   the shipped $kind schema is what 'hilbench schema $kind' generates"
     else
@@ -32,6 +33,20 @@ sed '/^mass_kg:/d' "$f550" >"$work/vehicles/missing_key.yaml"
 { cat "$f550"; echo "mass_g: 2400"; } >"$work/vehicles/unknown_key.yaml"
 { cat "$f550"; echo "gyro_lpf_order: 1.5"; } >"$work/vehicles/fractional_integer.yaml"
 { cat "$f550"; echo "arm_length_m: [0.275]"; } | sed '0,/^arm_length_m:/{/^arm_length_m:/d}' >"$work/vehicles/wrong_type.yaml"
+# Gains files likewise, flown by the same scenario (smc_dob_pid).
+g0=$root/controller_under_test/gains/paper_smc_dob_pid.yaml
+mkdir -p "$work/gains"
+sed 's/^\(\s*roll:\s*{K1: \)[0-9.]*/\1900/' "$g0" >"$work/gains/out_of_range.yaml"
+{ cat "$g0"; echo "gain_unit: si"; } >"$work/gains/unknown_key.yaml"
+{ cat "$g0"; echo "failsafe: {hold_periods: 2.5}"; } | awk '!/^failsafe:/ || ++n == 2' >"$work/gains/fractional_integer.yaml"
+sed '/^outer_pid:/d' "$g0" >"$work/gains/missing_key.yaml"
+for g in "$work"/gains/*.yaml; do
+    sed -e "s|\.\./\.\./controller_under_test/gains/paper_smc_dob_pid.yaml|$g|" -e "s|\.\./\.\./|$root/|g" \
+        "$root/scenarios/paper/table1_proposed_short.yaml" >"$work/flyg_$(basename "$g")"
+    rc=0
+    "$exe" run "$work/flyg_$(basename "$g")" --validate-only >"$work/gains/$(basename "$g" .yaml).err" 2>&1 || rc=$?
+    echo "$(basename "$g") $rc" >>"$work/gains_loader.txt"
+done
 for v in "$work"/vehicles/*.yaml; do
     sed -e "s|^vehicle: .*|vehicle: $v|" -e "s|\.\./\.\./|$root/|g" "$root/scenarios/paper/table1_proposed_short.yaml" \
         >"$work/fly_$(basename "$v")"
@@ -103,6 +118,23 @@ for name, code in sorted(vcodes.items()):
     why = f"/vehicles/{name}:" in err and f"key '{key_of[name]}'" in err
     say(code == "2" and why, f"vehicle {name}: the loader refuses it for its {key_of[name]} (exit {code}: {err.strip()[:150]})")
     say(not vs.is_valid(yaml.safe_load(open(work + "/vehicles/" + name))), f"vehicle {name}: the schema refuses it")
+# The gains schema, the same way.
+gs = jsonschema.Draft202012Validator(json.load(open(root + "/bench/schema/gains.schema.json")))
+for f in sorted(glob.glob(root + "/controller_under_test/gains/*.yaml")):
+    rel = os.path.relpath(f, root)
+    want = "# yaml-language-server: $schema=" + os.path.relpath(root + "/bench/schema/gains.schema.json", os.path.dirname(f))
+    say(open(f).readline().strip() == want, f"{rel} names the gains schema on its first line")
+    errs = list(gs.iter_errors(yaml.safe_load(open(f))))
+    say(not errs, f"{rel} validates" + (f": {errs[0].message[:120]}" if errs else ""))
+gcodes = dict(line.split() for line in open(work + "/gains_loader.txt"))
+gkey = {"out_of_range.yaml": "K1", "unknown_key.yaml": "gain_unit", "fractional_integer.yaml": "hold_periods",
+        "missing_key.yaml": "outer_pid"}
+say(len(gcodes) == 4, f"{len(gcodes)} planted gains files")
+for name, code in sorted(gcodes.items()):
+    err = open(work + "/gains/" + name[:-5] + ".err").read()
+    why = f"/gains/{name}:" in err and f"key '{gkey[name]}'" in err
+    say(code == "2" and why, f"gains {name}: the loader refuses it for its {gkey[name]} (exit {code}: {err.strip()[:150]})")
+    say(not gs.is_valid(yaml.safe_load(open(work + "/gains/" + name))), f"gains {name}: the schema refuses it")
 sys.exit(1 if fails else 0)
 PY
 if ((fails == 0)); then echo "input schemas: every check holds"; else echo "input schemas: $fails check(s) failed"; fi

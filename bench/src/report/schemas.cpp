@@ -4,6 +4,7 @@
 
 #include "hilbench/bench/scenario.hpp"
 #include "hilbench/config/key_table.hpp"
+#include "hilbench/controller_node/gains.hpp"
 #include "hilbench/plant_model/vehicle.hpp"
 #include "report/summary.hpp"
 
@@ -66,7 +67,9 @@ json mapping_schema(const config::KeyTable& t) {
         std::string d = k.meaning;
         if (*k.unit != '\0') d += (d.empty() ? "[" : " [") + std::string(k.unit) + "]";
         v["description"] = d;
-        if (!k.required && (k.kind == ValueKind::kNumber || k.kind == ValueKind::kInteger)) v["default"] = k.default_value;
+        if (!k.required && k.has_default && (k.kind == ValueKind::kNumber || k.kind == ValueKind::kInteger)) {
+            v["default"] = k.default_value;
+        }
         s["properties"][k.name] = v;
         if (k.required) required.push_back(k.name);
     }
@@ -89,6 +92,18 @@ json vehicle_schema() {
                        "sensor-path keys only with imu_rate_hz > 0, filter cutoffs below the IMU's Nyquist frequency.");
 }
 
+json gains_schema() {
+    json s = {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
+              {"title", "hilbench gains file"},
+              {"description",
+               "The controller's gains and its own vehicle model (controller_under_test/gains/, docs/controller.md); "
+               "generated from the gains loader's key tables, one per controller kind. The loader checks more: "
+               "esc_min < esc_max."},
+              {"oneOf", json::array({mapping_schema(node::gains_keys(node::ControllerKind::kSmcDobPid)),
+                                     mapping_schema(node::gains_keys(node::ControllerKind::kCascadePid))})}};
+    return s;
+}
+
 json scenario_schema() {
     json s = mapping_schema(scenario_keys());
     s["$schema"] = "https://json-schema.org/draft/2020-12/schema";
@@ -105,7 +120,7 @@ struct SchemaKind {
     nlohmann::json (*make)();
 };
 constexpr SchemaKind kSchemas[] = {
-    {"summary", summary_schema}, {"scenario", scenario_schema}, {"vehicle", vehicle_schema}};
+    {"summary", summary_schema}, {"scenario", scenario_schema}, {"vehicle", vehicle_schema}, {"gains", gains_schema}};
 
 }  // namespace
 

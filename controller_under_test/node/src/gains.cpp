@@ -6,6 +6,7 @@
 
 #include "hilbench/config/config_error.hpp"
 #include "hilbench/config/file_memo.hpp"
+#include "hilbench/config/key_table.hpp"
 #include "hilbench/controller/mixer.hpp"
 
 namespace hilbench::node {
@@ -15,6 +16,89 @@ using config::NumberSpec;
 using config::read_number;
 using config::reject_unknown_keys;
 using Scalar = controller::Scalar;
+using config::Key;
+using config::KeyTable;
+using config::ValueKind;
+
+// The keys of every mapping of a gains file: the loader reads through these
+// tables and `hilbench schema gains` publishes them.
+std::vector<std::string> smc_kind_word() { return {"smc_dob_pid"}; }
+std::vector<std::string> cascade_kind_word() { return {"cascade_pid"}; }
+std::vector<std::string> dob_variant_words() { return {"consistent", "paper_eq17"}; }
+std::vector<std::string> gain_units_words() { return {"si", "normalised"}; }
+
+constexpr Key kModelKeys[] = {
+    {"Ixx_kgm2", ValueKind::kNumber, "kg*m^2", 1e-5, 10, true, 0, "the controller's roll inertia (b = 1/I, eq. 8)"},
+    {"Iyy_kgm2", ValueKind::kNumber, "kg*m^2", 1e-5, 10, true, 0, "the controller's pitch inertia"},
+    {"Izz_kgm2", ValueKind::kNumber, "kg*m^2", 1e-5, 10, true, 0, "the controller's yaw inertia"},
+    {"arm_length_m", ValueKind::kNumber, "m", 0.03, 2, true, 0, "the mixer's arm length"},
+    {"yaw_moment_arm_m", ValueKind::kNumber, "m", 1e-4, 1, true, 0, "rotor drag torque per thrust"},
+    {"thrust_per_esc_N", ValueKind::kNumber, "N per ESC unit", 0.01, 1e4, true, 0, "the mixer's thrust per ESC unit"},
+    {"u_max_N", ValueKind::kNumber, "N", 0.001, 1e3, true, 0, "the thrust a rotor may add or take for control"},
+    {"esc_min", ValueKind::kNumber, "ESC units", 0, 1, false, 0, "the lowest command"},
+    {"esc_max", ValueKind::kNumber, "ESC units", 0, 1, false, 1, "the highest command"},
+};
+constexpr KeyTable kModelTable = config::key_table("model", kModelKeys);
+constexpr Key kPidKeys[] = {
+    {"Kc", ValueKind::kNumber, "(output unit)/(error unit)", 0, 1e4, true, 0, "proportional gain"},
+    {"tauI_s", ValueKind::kNumber, "s (0 = no integral)", 0, 1e4, true, 0, "integral time"},
+    {"tauD_s", ValueKind::kNumber, "s", 0, 100, false, 0, "derivative time"},
+    {"deriv_filter_N", ValueKind::kNumber, "1", 1, 1000, false, 10, "derivative filter ratio"},
+    {"out_limit", ValueKind::kNumber, "rad/s (outer) or N*m (inner)", 1e-6, 1e6, false, 0,
+     "output limit (default: rate_ref_limit_radps for the outer PID, 10 N*m for the inner ones)", nullptr, nullptr,
+     false},
+};
+constexpr KeyTable kPidTable = config::key_table("a PID", kPidKeys);
+constexpr Key kSmcAxisKeys[] = {
+    {"K1", ValueKind::kNumber, "N*m", 0, 100, true, 0, "switching gain (eq. 11)"},
+    {"K2", ValueKind::kNumber, "kg*m^2/s", 0, 1e3, true, 0, "observer gain (eqs. 14-17)"},
+    {"boundary_layer_radps", ValueKind::kNumber, "rad/s (0 = sign(), paper)", 0, 100, false, 0,
+     "a boundary layer in place of sign()"},
+};
+constexpr KeyTable kSmcAxisTable = config::key_table("an SMC axis", kSmcAxisKeys);
+constexpr Key kSmcKeys[] = {
+    {"roll", ValueKind::kMapping, "", 0, 0, true, 0, "the roll rate's SMC-DOB", nullptr, &kSmcAxisTable},
+    {"pitch", ValueKind::kMapping, "", 0, 0, true, 0, "the pitch rate's SMC-DOB", nullptr, &kSmcAxisTable},
+    {"yaw", ValueKind::kMapping, "", 0, 0, true, 0, "the yaw rate's SMC-DOB", nullptr, &kSmcAxisTable},
+    {"dob_variant", ValueKind::kWord, "", 0, 0, false, 0,
+     "consistent (default) or paper_eq17 (eq. 17 as printed; docs/controller.md)", dob_variant_words},
+};
+constexpr KeyTable kSmcTable = config::key_table("smc", kSmcKeys);
+constexpr Key kFailsafeKeys[] = {
+    {"hold_periods", ValueKind::kInteger, "periods", 0, 1000, false, 3, "periods the last command is held"},
+    {"stale_periods", ValueKind::kInteger, "periods", 1, 1000, false, 3,
+     "periods without a complete sensor set before the input is stale"},
+};
+constexpr KeyTable kFailsafeTable = config::key_table("failsafe", kFailsafeKeys);
+#define HILBENCH_GAINS_COMMON_KEYS                                                                                   \
+    {"description", ValueKind::kString, "", 0, 0, false, 0, "what the gains are"},                                \
+        {"dt_s", ValueKind::kNumber, "s", 1e-4, 0.1, false, 0.008, "the control period"},                         \
+        {"attitude_ref_limit_rad", ValueKind::kNumber, "rad", 0.0, 1.0, false, 0.2617993877991494,               \
+         "attitude references are limited to +-this"},                                                            \
+        {"rate_ref_limit_radps", ValueKind::kNumber, "rad/s", 0.01, 30, false, 3.0, "the outer loop's output limit"}, \
+        {"model", ValueKind::kMapping, "", 0, 0, true, 0, "the controller's own vehicle model", nullptr, &kModelTable}, \
+        {"failsafe", ValueKind::kMapping, "", 0, 0, false, 0, "the node's failsafe", nullptr, &kFailsafeTable},    \
+        {"gain_units", ValueKind::kWord, "", 0, 0, false, 0,                                                      \
+         "si (default) or normalised (inner-loop gains as fractions of the reachable torque)", gain_units_words}
+constexpr Key kSmcGainsKeys[] = {
+    {"controller", ValueKind::kWord, "", 0, 0, true, 0, "the controller these gains are for", smc_kind_word},
+    HILBENCH_GAINS_COMMON_KEYS,
+    {"smc", ValueKind::kMapping, "", 0, 0, true, 0, "the inner loop (eqs. 8-18)", nullptr, &kSmcTable},
+    {"outer_pid", ValueKind::kMapping, "", 0, 0, true, 0, "the outer loop (rad/s per rad)", nullptr, &kPidTable},
+};
+constexpr Key kCascadeGainsKeys[] = {
+    {"controller", ValueKind::kWord, "", 0, 0, true, 0, "the controller these gains are for", cascade_kind_word},
+    HILBENCH_GAINS_COMMON_KEYS,
+    {"inner_pid", ValueKind::kMapping, "", 0, 0, true, 0, "roll and pitch rate PID (N*m per rad/s)", nullptr,
+     &kPidTable},
+    {"yaw_pid", ValueKind::kMapping, "", 0, 0, true, 0, "yaw rate PID (N*m per rad/s)", nullptr, &kPidTable},
+    {"outer_pid", ValueKind::kMapping, "", 0, 0, true, 0, "the outer loop (rad/s per rad)", nullptr, &kPidTable},
+};
+#undef HILBENCH_GAINS_COMMON_KEYS
+constexpr KeyTable kSmcGainsTable = config::key_table("the gains file", kSmcGainsKeys);
+constexpr KeyTable kCascadeGainsTable = config::key_table("the gains file", kCascadeGainsKeys);
+
+config::NumberSpec spec(const KeyTable& t, const char* key) { return config::number_spec(t, key); }
 
 YAML::Node require_map(const YAML::Node& parent, const char* key, const std::string& file) {
     const YAML::Node n = parent[key];
@@ -28,24 +112,22 @@ YAML::Node require_map(const YAML::Node& parent, const char* key, const std::str
 }
 
 void read_common(const YAML::Node& root, const std::string& file, controller::CommonConfig& c) {
-    c.dt_s = read_number(root, NumberSpec{"dt_s", "s", 1e-4, 0.1, false, 0.008}, file);
-    c.attitude_ref_limit_rad =
-        read_number(root, NumberSpec{"attitude_ref_limit_rad", "rad", 0.0, 1.0, false, 0.2617993877991494}, file);
-    c.rate_ref_limit_radps = read_number(root, NumberSpec{"rate_ref_limit_radps", "rad/s", 0.01, 30, false, 3.0}, file);
+    const KeyTable& t = kSmcGainsTable;  // the keys both kinds share
+    c.dt_s = read_number(root, spec(t, "dt_s"), file);
+    c.attitude_ref_limit_rad = read_number(root, spec(t, "attitude_ref_limit_rad"), file);
+    c.rate_ref_limit_radps = read_number(root, spec(t, "rate_ref_limit_radps"), file);
     const YAML::Node m = require_map(root, "model", file);
-    static const char* const keys[] = {"Ixx_kgm2", "Iyy_kgm2", "Izz_kgm2", "arm_length_m", "yaw_moment_arm_m",
-                                       "thrust_per_esc_N", "u_max_N", "esc_min", "esc_max", nullptr};
-    reject_unknown_keys(m, keys, file, "model");
+    reject_unknown_keys(m, kModelTable, file);
     auto& v = c.model;
-    v.Ixx_kgm2 = read_number(m, NumberSpec{"Ixx_kgm2", "kg*m^2", 1e-5, 10, true, 0}, file);
-    v.Iyy_kgm2 = read_number(m, NumberSpec{"Iyy_kgm2", "kg*m^2", 1e-5, 10, true, 0}, file);
-    v.Izz_kgm2 = read_number(m, NumberSpec{"Izz_kgm2", "kg*m^2", 1e-5, 10, true, 0}, file);
-    v.mixer.arm_length_m = read_number(m, NumberSpec{"arm_length_m", "m", 0.03, 2, true, 0}, file);
-    v.mixer.yaw_moment_arm_m = read_number(m, NumberSpec{"yaw_moment_arm_m", "m", 1e-4, 1, true, 0}, file);
-    v.mixer.thrust_per_esc_N = read_number(m, NumberSpec{"thrust_per_esc_N", "N per ESC unit", 0.01, 1e4, true, 0}, file);
-    v.mixer.u_max_N = read_number(m, NumberSpec{"u_max_N", "N", 0.001, 1e3, true, 0}, file);
-    v.mixer.esc_min = read_number(m, NumberSpec{"esc_min", "ESC units", 0, 1, false, 0}, file);
-    v.mixer.esc_max = read_number(m, NumberSpec{"esc_max", "ESC units", 0, 1, false, 1}, file);
+    v.Ixx_kgm2 = read_number(m, spec(kModelTable, "Ixx_kgm2"), file);
+    v.Iyy_kgm2 = read_number(m, spec(kModelTable, "Iyy_kgm2"), file);
+    v.Izz_kgm2 = read_number(m, spec(kModelTable, "Izz_kgm2"), file);
+    v.mixer.arm_length_m = read_number(m, spec(kModelTable, "arm_length_m"), file);
+    v.mixer.yaw_moment_arm_m = read_number(m, spec(kModelTable, "yaw_moment_arm_m"), file);
+    v.mixer.thrust_per_esc_N = read_number(m, spec(kModelTable, "thrust_per_esc_N"), file);
+    v.mixer.u_max_N = read_number(m, spec(kModelTable, "u_max_N"), file);
+    v.mixer.esc_min = read_number(m, spec(kModelTable, "esc_min"), file);
+    v.mixer.esc_max = read_number(m, spec(kModelTable, "esc_max"), file);
     if (v.mixer.esc_min >= v.mixer.esc_max) {
         throw config::error_at(m, file, "esc_max", "must be greater than esc_min");
     }
@@ -54,14 +136,17 @@ void read_common(const YAML::Node& root, const std::string& file, controller::Co
 controller::PidGains read_pid(const YAML::Node& parent, const char* key, const std::string& file, Scalar out_lim,
                               const char* out_unit) {
     const YAML::Node n = require_map(parent, key, file);
-    static const char* const keys[] = {"Kc", "tauI_s", "tauD_s", "deriv_filter_N", "out_limit", nullptr};
-    reject_unknown_keys(n, keys, file, key);
+    reject_unknown_keys(n, kPidTable, file);
     controller::PidGains g;
-    g.Kc = read_number(n, NumberSpec{"Kc", "(output unit)/(error unit)", 0, 1e4, true, 0}, file);
-    g.tauI_s = read_number(n, NumberSpec{"tauI_s", "s (0 = no integral)", 0, 1e4, true, 0}, file);
-    g.tauD_s = read_number(n, NumberSpec{"tauD_s", "s", 0, 100, false, 0}, file);
-    g.deriv_filter_N = read_number(n, NumberSpec{"deriv_filter_N", "1", 1, 1000, false, 10}, file);
-    const Scalar lim = read_number(n, NumberSpec{"out_limit", out_unit, 1e-6, 1e6, false, out_lim}, file);
+    g.Kc = read_number(n, spec(kPidTable, "Kc"), file);
+    g.tauI_s = read_number(n, spec(kPidTable, "tauI_s"), file);
+    g.tauD_s = read_number(n, spec(kPidTable, "tauD_s"), file);
+    g.deriv_filter_N = read_number(n, spec(kPidTable, "deriv_filter_N"), file);
+    // The limit's default and unit are those of the loop the PID is in.
+    NumberSpec out = spec(kPidTable, "out_limit");
+    out.unit = out_unit;
+    out.default_value = out_lim;
+    const Scalar lim = read_number(n, out, file);
     g.out_min = -lim;
     g.out_max = lim;
     return g;
@@ -70,12 +155,11 @@ controller::PidGains read_pid(const YAML::Node& parent, const char* key, const s
 controller::SmcDobGains read_smc(const YAML::Node& parent, const char* key, const std::string& file,
                                  controller::DobVariant variant) {
     const YAML::Node n = require_map(parent, key, file);
-    static const char* const keys[] = {"K1", "K2", "boundary_layer_radps", nullptr};
-    reject_unknown_keys(n, keys, file, key);
+    reject_unknown_keys(n, kSmcAxisTable, file);
     controller::SmcDobGains g;
-    g.K1 = read_number(n, NumberSpec{"K1", "N*m", 0, 100, true, 0}, file);
-    g.K2 = read_number(n, NumberSpec{"K2", "kg*m^2/s", 0, 1e3, true, 0}, file);
-    g.boundary_layer = read_number(n, NumberSpec{"boundary_layer_radps", "rad/s (0 = sign(), paper)", 0, 100, false, 0}, file);
+    g.K1 = read_number(n, spec(kSmcAxisTable, "K1"), file);
+    g.K2 = read_number(n, spec(kSmcAxisTable, "K2"), file);
+    g.boundary_layer = read_number(n, spec(kSmcAxisTable, "boundary_layer_radps"), file);
     g.variant = variant;
     return g;
 }
@@ -113,14 +197,10 @@ GainsFile parse(const YAML::Node& root, const std::string& file) {
     const std::string kind = config::read_string(root, "controller", "", true, file);
     if (kind == "smc_dob_pid") {
         g.kind = ControllerKind::kSmcDobPid;
-        static const char* const keys[] = {"controller", "description", "dt_s", "attitude_ref_limit_rad",
-                                           "rate_ref_limit_radps", "model", "smc", "outer_pid", "failsafe",
-                                           "gain_units", nullptr};
-        reject_unknown_keys(root, keys, file, "the gains file");
+        reject_unknown_keys(root, kSmcGainsTable, file);
         read_common(root, file, g.smc.common);
         const YAML::Node smc = require_map(root, "smc", file);
-        static const char* const smc_keys[] = {"roll", "pitch", "yaw", "dob_variant", nullptr};
-        reject_unknown_keys(smc, smc_keys, file, "smc");
+        reject_unknown_keys(smc, kSmcTable, file);
         const std::string var = config::read_string(smc, "dob_variant", "consistent", false, file);
         controller::DobVariant variant = controller::DobVariant::kConsistent;
         if (var == "paper_eq17") {
@@ -134,10 +214,7 @@ GainsFile parse(const YAML::Node& root, const std::string& file) {
         g.smc.outer = read_pid(root, "outer_pid", file, g.smc.common.rate_ref_limit_radps, "rad/s");
     } else if (kind == "cascade_pid") {
         g.kind = ControllerKind::kCascadePid;
-        static const char* const keys[] = {"controller", "description", "dt_s", "attitude_ref_limit_rad",
-                                           "rate_ref_limit_radps", "model", "inner_pid", "yaw_pid", "outer_pid",
-                                           "failsafe", "gain_units", nullptr};
-        reject_unknown_keys(root, keys, file, "the gains file");
+        reject_unknown_keys(root, kCascadeGainsTable, file);
         read_common(root, file, g.pid.common);
         g.pid.inner = read_pid(root, "inner_pid", file, 10, "N*m");
         g.pid.yaw = read_pid(root, "yaw_pid", file, 10, "N*m");
@@ -147,15 +224,9 @@ GainsFile parse(const YAML::Node& root, const std::string& file) {
                                                                            kind + "'");
     }
     if (const YAML::Node fs = root["failsafe"]) {
-        static const char* const keys[] = {"hold_periods", "stale_periods", nullptr};
-        reject_unknown_keys(fs, keys, file, "failsafe");
-        const double hold = read_number(fs, NumberSpec{"hold_periods", "periods", 0, 1000, false, 3}, file);
-        const double stale = read_number(fs, NumberSpec{"stale_periods", "periods", 1, 1000, false, 3}, file);
-        if (hold != std::floor(hold) || stale != std::floor(stale)) {
-            throw config::error_at(fs, file, "hold_periods", "expected whole numbers of periods");
-        }
-        g.failsafe.hold_periods = static_cast<std::uint16_t>(hold);
-        g.stale_periods = static_cast<int>(stale);
+        reject_unknown_keys(fs, kFailsafeTable, file);
+        g.failsafe.hold_periods = static_cast<std::uint16_t>(config::read_integer(fs, spec(kFailsafeTable, "hold_periods"), file));
+        g.stale_periods = static_cast<int>(config::read_integer(fs, spec(kFailsafeTable, "stale_periods"), file));
     }
     g.failsafe.idle_esc = g.common().model.mixer.esc_min;
     const std::string units = config::read_string(root, "gain_units", "si", false, file);
@@ -170,6 +241,10 @@ GainsFile parse(const YAML::Node& root, const std::string& file) {
 }
 
 }  // namespace
+
+const config::KeyTable& gains_keys(ControllerKind kind) {
+    return kind == ControllerKind::kSmcDobPid ? kSmcGainsTable : kCascadeGainsTable;
+}
 
 GainsFile load_gains(const std::string& path) {
     // A run loads its gains twice (the scenario's check, then the run): parsed once per text.

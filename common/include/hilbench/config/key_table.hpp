@@ -44,6 +44,7 @@ struct Key {
     const char* meaning = "";
     std::vector<std::string> (*words)() = nullptr;  // kWord, kNumberOrWord
     const KeyTable* nested = nullptr;               // kMapping, kList
+    bool has_default = true;  // false: the default depends on where the mapping is (the meaning says)
 };
 
 struct KeyTable {

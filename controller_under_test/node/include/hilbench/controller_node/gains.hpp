@@ -5,6 +5,8 @@
 // names file:line:column, the key and what was expected.
 #include <string>
 
+#include "hilbench/config/key_table.hpp"
+
 #include "hilbench/controller_binding/binding.hpp"
 
 namespace hilbench::node {
@@ -20,6 +22,8 @@ struct GainsFile : binding::BindingConfig {
 };
 
 GainsFile load_gains(const std::string& path);                        // throws config::ConfigError
+// The keys of a gains file of each kind (its JSON Schema: `hilbench schema gains`).
+const config::KeyTable& gains_keys(ControllerKind kind);
 GainsFile load_gains_from_string(const std::string& text, const std::string& name);
 
 }  // namespace hilbench::node
