@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/sweep.schema.json
 # Paper Table 3 as a curve with its spread: the inner SMC gain K1 over the
 # five values of table3_k1_sweep.yaml, each flown under 5 turbulence seeds
 # (roll, pitch and yaw Dryden streams), so that sweep_report.html shows the

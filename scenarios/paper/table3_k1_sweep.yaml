@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/sweep.schema.json
 # Paper Table 3 / section 4.4: the inner SMC gain K1 varied over five values
 # on roll and pitch together, on the Table 1 run (same steps, same seeded
 # turbulence). The paper's smallest MSE is at K1 = 0.5.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../bench/schema/sweep.schema.json
 # Monte Carlo: the strong-turbulence scenario under 20 different wind and
 # sensor-noise seeds. Gives the pass rate and the worst case; it is also the
 # 20-run sweep that docs/performance.md times with 1 and 2 workers.

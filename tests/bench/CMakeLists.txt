@@ -192,12 +192,12 @@ add_test(NAME bench_summary_schema COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sche
   ${PROJECT_SOURCE_DIR}/bench/schema/summary.schema.json)
 set_tests_properties(bench_summary_schema PROPERTIES TIMEOUT 300)
 
-# The scenario file's published schema: generated from the loader's key
-# tables, named by every shipped scenario, refusing what scenarios/bad/ holds
-# where a schema can say it.
-add_test(NAME bench_scenario_schema COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/input_schema_test.sh $<TARGET_FILE:hilbench>
+# The input files' published schemas (scenario, vehicle, gains, sweep):
+# generated from the loaders' key tables, named by every shipped file,
+# refusing what scenarios/bad/ and planted files hold where a schema can say it.
+add_test(NAME bench_input_schemas COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/input_schema_test.sh $<TARGET_FILE:hilbench>
   ${PROJECT_SOURCE_DIR})
-set_tests_properties(bench_scenario_schema PROPERTIES TIMEOUT 120)
+set_tests_properties(bench_input_schemas PROPERTIES TIMEOUT 180)
 # And what an editor shows with it: yaml-language-server (npm), as VS Code runs it.
 add_test(NAME bench_scenario_schema_editor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/editor/run.sh ${PROJECT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/editor)

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# The input files' published schemas (scenario, vehicle, gains): each is what its
+# The input files' published schemas (scenario, vehicle, gains, sweep): each is what its
 # loader's key table generates; every shipped file names it (for
 # yaml-language-server) and validates under an independent validator
 # (python3-jsonschema over python3-yaml). Every file of scenarios/bad/ that
 # is bad by schema is refused by the schema and by the loader, and every
 # other bad file by the loader (the checks a schema cannot say); vehicle
-# and gains files planted with what a schema can say are refused by both,
+# gains and sweep files planted with what a schema can say are refused by both,
 # the loader naming the planted key.
 #   input_schema_test.sh HILBENCH ROOT
 set -uo pipefail
@@ -16,7 +16,7 @@ work=$(mktemp -d /tmp/hil-inschema.XXXXXX)
 trap '[[ -n ${KEEP:-} ]] || rm -rf "$work"' EXIT
 fails=0
 shipped=$root/bench/schema/scenario.schema.json
-for kind in scenario vehicle gains; do
+for kind in scenario vehicle gains sweep; do
     if "$exe" schema $kind >"$work/gen.json" && cmp -s "$work/gen.json" "$root/bench/schema/$kind.schema.json"; then
         echo "ok   the shipped $kind schema is what 'hilbench schema $kind' generates"
     else
@@ -46,6 +46,19 @@ for g in "$work"/gains/*.yaml; do
     rc=0
     "$exe" run "$work/flyg_$(basename "$g")" --validate-only >"$work/gains/$(basename "$g" .yaml).err" 2>&1 || rc=$?
     echo "$(basename "$g") $rc" >>"$work/gains_loader.txt"
+done
+# Sweep files likewise, checked by `hilbench sweep --validate-only`.
+s0=$root/scenarios/sweeps/gust_seeds_20.yaml
+mkdir -p "$work/sweeps"
+sed "s|^scenario: \(.*\)|scenario: $root/scenarios/sweeps/\1|" "$s0" >"$work/sweeps/base.yaml"
+sed 's/runs: [0-9]*/runs: 0/' "$work/sweeps/base.yaml" >"$work/sweeps/out_of_range.yaml"
+{ cat "$work/sweeps/base.yaml"; echo "parameter: []"; } >"$work/sweeps/unknown_key.yaml"
+sed '/^scenario:/d' "$work/sweeps/base.yaml" >"$work/sweeps/missing_key.yaml"
+rm "$work/sweeps/base.yaml"
+for f in "$work"/sweeps/*.yaml; do
+    rc=0
+    "$exe" sweep "$f" --validate-only >"$work/sweeps/$(basename "$f" .yaml).err" 2>&1 || rc=$?
+    echo "$(basename "$f") $rc" >>"$work/sweeps_loader.txt"
 done
 for v in "$work"/vehicles/*.yaml; do
     sed -e "s|^vehicle: .*|vehicle: $v|" -e "s|\.\./\.\./|$root/|g" "$root/scenarios/paper/table1_proposed_short.yaml" \
@@ -135,6 +148,25 @@ for name, code in sorted(gcodes.items()):
     why = f"/gains/{name}:" in err and f"key '{gkey[name]}'" in err
     say(code == "2" and why, f"gains {name}: the loader refuses it for its {gkey[name]} (exit {code}: {err.strip()[:150]})")
     say(not gs.is_valid(yaml.safe_load(open(work + "/gains/" + name))), f"gains {name}: the schema refuses it")
+# The sweep schema, the same way.
+ss = jsonschema.Draft202012Validator(json.load(open(root + "/bench/schema/sweep.schema.json")))
+sweeps = [f for f in sorted(glob.glob(root + "/scenarios/**/*.yaml", recursive=True))
+          if "/bad/" not in f and "\nsweep:" in open(f).read()]
+say(len(sweeps) >= 10, f"{len(sweeps)} shipped sweep files found")
+for f in sweeps:
+    rel = os.path.relpath(f, root)
+    want = "# yaml-language-server: $schema=" + os.path.relpath(root + "/bench/schema/sweep.schema.json", os.path.dirname(f))
+    errs = list(ss.iter_errors(yaml.safe_load(open(f))))
+    say(open(f).readline().strip() == want and not errs,
+        f"{rel} names the sweep schema on its first line and validates" + (f": {errs[0].message[:120]}" if errs else ""))
+scodes = dict(line.split() for line in open(work + "/sweeps_loader.txt"))
+skey = {"out_of_range.yaml": "runs", "unknown_key.yaml": "parameter", "missing_key.yaml": "scenario"}
+say(len(scodes) == 3, f"{len(scodes)} planted sweep files")
+for name, code in sorted(scodes.items()):
+    err = open(work + "/sweeps/" + name[:-5] + ".err").read()
+    why = f"/sweeps/{name}:" in err and f"key '{skey[name]}'" in err
+    say(code == "2" and why, f"sweep {name}: the loader refuses it for its {skey[name]} (exit {code}: {err.strip()[:150]})")
+    say(not ss.is_valid(yaml.safe_load(open(work + "/sweeps/" + name))), f"sweep {name}: the schema refuses it")
 sys.exit(1 if fails else 0)
 PY
 if ((fails == 0)); then echo "input schemas: every check holds"; else echo "input schemas: $fails check(s) failed"; fi

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "hilbench/bench/scenario.hpp"
+#include "hilbench/bench/sweep_file.hpp"
 #include "hilbench/config/key_table.hpp"
 #include "hilbench/controller_node/gains.hpp"
 #include "hilbench/plant_model/vehicle.hpp"
@@ -34,6 +35,8 @@ json value_schema(const config::Key& k) {
         case ValueKind::kInteger: return number_schema(k, true);
         case ValueKind::kString: return {{"type", "string"}};
         case ValueKind::kText: return {{"type", {"string", "array", "object"}}};
+        case ValueKind::kStrings: return {{"type", "array"}, {"items", {{"type", "string"}}}, {"minItems", 1}};
+        case ValueKind::kNumbers: return {{"type", "array"}, {"items", {{"type", "number"}}}, {"minItems", 1}};
         case ValueKind::kBool: return {{"type", "boolean"}};
         case ValueKind::kWord: return words_schema(k);
         case ValueKind::kNumberOrWord:
@@ -104,6 +107,14 @@ json gains_schema() {
     return s;
 }
 
+json sweep_schema() {
+    return file_schema(sweep_keys(), "hilbench sweep file",
+                       "A base scenario over a parameter grid and/or Monte Carlo seeds (scenarios/README.md, Sweeps); "
+                       "generated from the sweep loader's key tables. The loader checks more: that the base scenario "
+                       "is valid, that every target names a number in it or its gains file, the grid's size, and "
+                       "every run the sweep generates.");
+}
+
 json scenario_schema() {
     json s = mapping_schema(scenario_keys());
     s["$schema"] = "https://json-schema.org/draft/2020-12/schema";
@@ -120,7 +131,8 @@ struct SchemaKind {
     nlohmann::json (*make)();
 };
 constexpr SchemaKind kSchemas[] = {
-    {"summary", summary_schema}, {"scenario", scenario_schema}, {"vehicle", vehicle_schema}, {"gains", gains_schema}};
+    {"summary", summary_schema}, {"scenario", scenario_schema}, {"vehicle", vehicle_schema}, {"gains", gains_schema},
+    {"sweep", sweep_schema}};
 
 }  // namespace
 

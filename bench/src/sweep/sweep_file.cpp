@@ -60,10 +60,38 @@ struct Bases {
     }
 };
 
+using config::Key;
+using config::KeyTable;
+using config::ValueKind;
+
+// The keys of a sweep file: the loader reads through these tables and
+// `hilbench schema sweep` publishes them.
+constexpr Key kParameterKeys[] = {
+    {"name", ValueKind::kString, "", 0, 0, true, 0, "the parameter's name (a column of sweep.csv)"},
+    {"set", ValueKind::kStrings, "", 0, 0, true, 0,
+     "the keys it sets: scenario:PATH or gains:PATH, dots between parts, numbers index lists"},
+    {"values", ValueKind::kNumbers, "", 0, 0, true, 0, "its values (the grid is the product of every parameter's)"},
+};
+constexpr KeyTable kParameterTable = config::key_table("a sweep parameter", kParameterKeys);
+constexpr Key kMonteCarloKeys[] = {
+    {"runs", ValueKind::kInteger, "runs", 1, 10000, true, 0, "runs per grid point"},
+    {"first_seed", ValueKind::kInteger, "", 0, 1e9, false, 1, "the first run's seed; run k gets first_seed + k"},
+    {"seeds", ValueKind::kStrings, "", 0, 0, true, 0,
+     "the seed keys it sets (scenario:PATH); key j gets the run's seed + 1000003 j"},
+};
+constexpr KeyTable kMonteCarloTable = config::key_table("monte_carlo", kMonteCarloKeys);
+constexpr Key kSweepKeys[] = {
+    {"sweep", ValueKind::kString, "", 0, 0, true, 0, "the sweep's name (its output folder's)"},
+    {"description", ValueKind::kString, "", 0, 0, false, 0, "what the sweep shows"},
+    {"scenario", ValueKind::kFile, "", 0, 0, true, 0, "the base scenario"},
+    {"parameters", ValueKind::kList, "", 0, 0, false, 0, "the grid", nullptr, &kParameterTable},
+    {"monte_carlo", ValueKind::kMapping, "", 0, 0, false, 0, "seeds per grid point", nullptr, &kMonteCarloTable},
+};
+constexpr KeyTable kSweepTable = config::key_table("a sweep file", kSweepKeys);
+
 SweepParameter read_parameter(const YAML::Node& p, const Bases& b) {
     const std::string& path = b.file;
-    static const char* const pkeys[] = {"name", "set", "values", nullptr};
-    config::reject_unknown_keys(p, pkeys, path, "a sweep parameter");
+    config::reject_unknown_keys(p, kParameterTable, path);
     SweepParameter sp;
     sp.name = config::read_string(p, "name", "", true, path);
     const YAML::Node set = p["set"];
@@ -90,10 +118,10 @@ SweepParameter read_parameter(const YAML::Node& p, const Bases& b) {
 
 void read_monte_carlo(const YAML::Node& mc, const Bases& b, Sweep& sw) {
     const std::string& path = b.file;
-    static const char* const mkeys[] = {"runs", "first_seed", "seeds", nullptr};
-    config::reject_unknown_keys(mc, mkeys, path, "monte_carlo");
-    sw.mc_runs = static_cast<int>(config::read_integer(mc, {"runs", "runs", 1, 10000, true, 0}, path));
-    sw.mc_first_seed = static_cast<long long>(config::read_integer(mc, {"first_seed", "", 0, 1e9, false, 1}, path));
+    config::reject_unknown_keys(mc, kMonteCarloTable, path);
+    sw.mc_runs = static_cast<int>(config::read_integer(mc, config::number_spec(kMonteCarloTable, "runs"), path));
+    sw.mc_first_seed =
+        static_cast<long long>(config::read_integer(mc, config::number_spec(kMonteCarloTable, "first_seed"), path));
     const YAML::Node seeds = mc["seeds"];
     if (!seeds || !seeds.IsSequence() || seeds.size() == 0) throw error_at(seeds ? seeds : mc, path, "seeds", "expected a non-empty list of seed targets");
     for (const auto& t : seeds) {
@@ -104,11 +132,12 @@ void read_monte_carlo(const YAML::Node& mc, const Bases& b, Sweep& sw) {
 
 }  // namespace
 
+const config::KeyTable& sweep_keys() { return kSweepTable; }
+
 Sweep load_sweep(const std::string& path) {
     const YAML::Node root = config::load_yaml_file(path);
     if (!root.IsMap()) throw error_at(root, path, "(top level)", "expected a mapping with sweep:, scenario: ...");
-    static const char* const keys[] = {"sweep", "description", "scenario", "parameters", "monte_carlo", nullptr};
-    config::reject_unknown_keys(root, keys, path, "a sweep file");
+    config::reject_unknown_keys(root, kSweepTable, path);
     Sweep sw;
     sw.path = path;
     sw.name = read_run_name(root, "sweep", path);

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../../bench/schema/sweep.schema.json
 # Held-out prediction: Table 1, traditional cascade PID, on the
 # vehicle before calibration (f550.yaml), over 8 turbulence and sensor seeds. Nothing here is
 # fitted. scenarios/paper/predictions.py runs it.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../../bench/schema/sweep.schema.json
 # Held-out prediction: the rate steps of Figs. 3-5 on the
 # calibrated vehicle over 8 sensor seeds (noise and the rotors' vibration
 # phases). scenarios/paper/predictions.py reads the limit-cycle amplitude

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../../bench/schema/sweep.schema.json
 # The fitted relay test (relay_autotune_calibrated.yaml) over 16 seeds of
 # the rotors' vibration phases that the calibration never used (it fitted on
 # seeds 1-64): whether the identified Kp and d hold on unseen seeds.

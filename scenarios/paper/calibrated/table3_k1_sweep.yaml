@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=../../../bench/schema/sweep.schema.json
 # Held-out prediction: Table 3, the SMC gain K1 on roll and
 # pitch, on the calibrated vehicle, 8 turbulence and sensor seeds per value.
 # Nothing here is fitted. scenarios/paper/predictions.py runs it.

@@ -30,6 +30,8 @@ enum class ValueKind : unsigned char {
     kVec3,          // a list of 3 numbers in [min, max]
     kPair,          // a list of 2 numbers in [min, max]
     kText,          // free text: a string, a list or a mapping of them
+    kStrings,       // a non-empty list of strings
+    kNumbers,       // a non-empty list of finite numbers
 };
 
 struct KeyTable;
