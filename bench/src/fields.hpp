@@ -13,6 +13,7 @@
 // nests: "mse_deg2/roll" is member roll of the object mse_deg2.
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -220,6 +221,96 @@ nlohmann::json schema(unsigned flags) {
         static_assert(std::is_same_v<T, std::string>, "a field of a type the table cannot describe");
         return {{"type", "string"}};
     }
+}
+
+// ---- lines of text from a record -------------------------------------------
+// A template such as "MSE {mse_attitude_deg2:.4f} deg^2 over {cycles:d} periods"
+// names fields by their flat name (or key), then '.'-separated members of a
+// nested record or indices of a list; after ':' a printf conversion for a
+// double (f, g, e) or an integer (d), and a trailing '%' to print the value
+// times 100. A name the table does not have prints as {?name} and clears
+// `resolved`, so a test can hold every template to the table.
+
+inline std::pair<std::string_view, std::string_view> split_path(std::string_view path) {
+    const std::size_t dot = path.find('.');
+    return dot == std::string_view::npos ? std::pair{path, std::string_view{}}
+                                         : std::pair{path.substr(0, dot), path.substr(dot + 1)};
+}
+
+template <class T>
+bool lookup(const T& v, std::string_view path, double& out) {
+    if constexpr (IsOptional<T>::value) {
+        return v.has_value() && lookup(*v, path, out);
+    } else if constexpr (Described<T>) {
+        const auto [head, rest] = split_path(path);
+        bool found = false, ok = false;
+        T::fields(v, [&, head = head, rest = rest](const Field& f, const auto& x) {
+            if (found || (head != f.flat_name() && head != f.key)) return;
+            found = true;
+            ok = lookup(x, rest, out);
+        });
+        return ok;
+    } else if constexpr (IsArray<T>::value || IsVector<T>::value) {
+        const auto [head, rest] = split_path(path);
+        std::size_t i = 0;
+        for (char c : head) {
+            if (c < '0' || c > '9') return false;
+            i = i * 10 + static_cast<std::size_t>(c - '0');
+        }
+        return !head.empty() && i < v.size() && lookup(v[i], rest, out);
+    } else if constexpr (std::is_arithmetic_v<T>) {
+        if (!path.empty()) return false;
+        out = static_cast<double>(v);
+        return true;
+    } else {
+        return false;
+    }
+}
+
+template <class T>
+std::string format_fields(std::string_view templ, const T& record, bool* resolved = nullptr) {
+    std::string out;
+    bool all = true;
+    for (std::size_t i = 0; i < templ.size();) {
+        const std::size_t open = templ.find('{', i);
+        if (open == std::string_view::npos) {
+            out.append(templ.substr(i));
+            break;
+        }
+        out.append(templ.substr(i, open - i));
+        const std::size_t close = templ.find('}', open);
+        if (close == std::string_view::npos) {
+            out.append(templ.substr(open));
+            all = false;
+            break;
+        }
+        const std::string_view inner = templ.substr(open + 1, close - open - 1);
+        const std::size_t colon = inner.find(':');
+        const std::string_view name = inner.substr(0, colon);
+        std::string conv(colon == std::string_view::npos ? std::string_view("g") : inner.substr(colon + 1));
+        const bool percent = !conv.empty() && conv.back() == '%';
+        if (percent) conv.pop_back();
+        double v = 0;
+        const char kind = conv.empty() ? 'g' : conv.back();
+        if (!lookup(record, name, v) || (kind != 'f' && kind != 'g' && kind != 'e' && kind != 'd')) {
+            out.append("{?").append(name).append("}");
+            all = false;
+        } else {
+            if (percent) v *= 100.0;
+            char buf[64];
+            if (kind == 'd') {
+                conv.back() = 'l';
+                conv += "ld";
+                std::snprintf(buf, sizeof buf, ("%" + conv).c_str(), static_cast<long long>(std::llround(v)));
+            } else {
+                std::snprintf(buf, sizeof buf, ("%" + conv).c_str(), v);
+            }
+            out.append(buf);
+        }
+        i = close + 1;
+    }
+    if (resolved != nullptr) *resolved = all;
+    return out;
 }
 
 }  // namespace hilbench::bench::fields

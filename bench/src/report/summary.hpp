@@ -224,6 +224,16 @@ struct Summary {
     }
 };
 
+// The verdict table's metric lines, from the field table (fields::format_fields).
+inline constexpr const char* kVerdictMetricLines[] = {
+    "MSE roll/pitch/attitude: {mse_roll_deg2:.4f} / {mse_pitch_deg2:.4f} / {mse_attitude_deg2:.4f} deg^2; max motor "
+    "{max_motor_cmd:.3f}; {cycles:d} cycles, {deadline_misses:d} deadline misses",
+    "motor ripple (RMS period-to-period change) {motor_ripple_rms:.4f} ESC units; {motor_band_edge_fraction:.1f%} % of "
+    "motor samples at the band's edges [{motor_band.0:.3f}, {motor_band.1:.3f}]",
+    "frames tx/rx {frames_tx:d}/{frames_rx:d}; latency p50/p99/max {latency_us.p50:.0f}/{latency_us.p99:.0f}/"
+    "{latency_us.max:.0f} us; {sim_s:.1f} s simulated in {wall_s:.1f} s ({realtime_factor:.1f}x)",
+};
+
 // The metric columns of sweep.csv: f(name, value) for each number field of
 // the table marked kColumn, in the table's order (header and rows alike).
 template <class F>

@@ -25,15 +25,7 @@ void print_verdict(const Scenario& s, const std::string& out_dir, const std::str
         }
     }
     if (sum->metrics) {
-        const auto& m = *sum->metrics;
-        std::printf("  MSE roll/pitch/attitude: %.4f / %.4f / %.4f deg^2; max motor %.3f; %llu cycles, %llu deadline misses\n",
-                    m.mse_roll_deg2, m.mse_pitch_deg2, m.mse_attitude_deg2, m.max_motor_cmd,
-                    static_cast<unsigned long long>(m.cycles), static_cast<unsigned long long>(m.deadline_misses));
-        std::printf("  motor ripple (RMS period-to-period change) %.4f ESC units; %.1f %% of motor samples at the band's edges [%.3f, %.3f]\n",
-                    m.motor_ripple_rms, 100.0 * m.motor_band_edge_fraction, m.motor_band[0], m.motor_band[1]);
-        std::printf("  frames tx/rx %llu/%llu; latency p50/p99/max %.0f/%.0f/%.0f us; %.1f s simulated in %.1f s (%.1fx)\n",
-                    static_cast<unsigned long long>(m.frames_tx), static_cast<unsigned long long>(m.frames_rx),
-                    m.latency_us.p50, m.latency_us.p99, m.latency_us.max, m.sim_s, m.wall_s, m.realtime_factor);
+        for (const char* line : kVerdictMetricLines) std::printf("  %s\n", fields::format_fields(line, *sum->metrics).c_str());
     }
     for (const auto& w : sum->warnings) std::printf("  WARNING: %s\n", w.c_str());
     std::printf("  verdict: %s (exit %d)%s%s\n", r.verdict.c_str(), r.exit_code, r.cause.empty() ? "" : " - ",

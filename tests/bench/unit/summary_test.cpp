@@ -202,3 +202,38 @@ TEST(Summary, MissingOrMalformedFilesReadAsNothing) {
     hilbench::testing::TempDir dir("hil-summary");
     EXPECT_FALSE(read_summary(dir.file("summary.json", "{\"verdict\": ")).has_value());
 }
+
+TEST(Summary, VerdictLinesNameOnlyFieldsOfTheTable) {
+    Metrics m;
+    m.mse_roll_deg2 = 1.5;
+    m.cycles = 3750;
+    m.motor_band = {0.279, 0.859};
+    m.motor_band_edge_fraction = 0.331;
+    m.latency_us.p99 = 6.4;
+    for (const char* line : kVerdictMetricLines) {
+        bool resolved = false;
+        const std::string text = hilbench::bench::fields::format_fields(line, m, &resolved);
+        EXPECT_TRUE(resolved) << text;
+    }
+    const std::string first = hilbench::bench::fields::format_fields(kVerdictMetricLines[0], m);
+    EXPECT_NE(first.find("MSE roll/pitch/attitude: 1.5000 / "), std::string::npos) << first;
+    EXPECT_NE(first.find("3750 cycles"), std::string::npos) << first;
+    const std::string second = hilbench::bench::fields::format_fields(kVerdictMetricLines[1], m);
+    EXPECT_NE(second.find("33.1 % of motor samples at the band's edges [0.279, 0.859]"), std::string::npos) << second;
+    EXPECT_NE(hilbench::bench::fields::format_fields(kVerdictMetricLines[2], m).find("p50/p99/max 0/6/0 us"),
+              std::string::npos);
+}
+
+TEST(Summary, ATemplateNamingWhatTheTableDoesNotHaveIsCaught) {
+    Metrics m;
+    bool resolved = true;
+    const std::string t = hilbench::bench::fields::format_fields("{mse_rol_deg2:.4f} and {latency_us.p42:.0f}", m, &resolved);
+    EXPECT_FALSE(resolved);
+    EXPECT_EQ(t, "{?mse_rol_deg2} and {?latency_us.p42}");
+    hilbench::bench::fields::format_fields("{motor_band.2:.3f}", m, &resolved);
+    EXPECT_FALSE(resolved) << "an index past the list";
+    hilbench::bench::fields::format_fields("{cycles:s}", m, &resolved);
+    EXPECT_FALSE(resolved) << "a conversion that is not a number's";
+    EXPECT_EQ(hilbench::bench::fields::format_fields("{cycles:d} of {mse_deg2/roll:.1f}", m, &resolved), "0 of 0.0");
+    EXPECT_TRUE(resolved) << "a field is found by its key as well as by its flat name";
+}
