@@ -40,13 +40,6 @@ sed 's/^\(\s*roll:\s*{K1: \)[0-9.]*/\1900/' "$g0" >"$work/gains/out_of_range.yam
 { cat "$g0"; echo "gain_unit: si"; } >"$work/gains/unknown_key.yaml"
 { cat "$g0"; echo "failsafe: {hold_periods: 2.5}"; } | awk '!/^failsafe:/ || ++n == 2' >"$work/gains/fractional_integer.yaml"
 sed '/^outer_pid:/d' "$g0" >"$work/gains/missing_key.yaml"
-for g in "$work"/gains/*.yaml; do
-    sed -e "s|\.\./\.\./controller_under_test/gains/paper_smc_dob_pid.yaml|$g|" -e "s|\.\./\.\./|$root/|g" \
-        "$root/scenarios/paper/table1_proposed_short.yaml" >"$work/flyg_$(basename "$g")"
-    rc=0
-    "$exe" run "$work/flyg_$(basename "$g")" --validate-only >"$work/gains/$(basename "$g" .yaml).err" 2>&1 || rc=$?
-    echo "$(basename "$g") $rc" >>"$work/gains_loader.txt"
-done
 # Sweep files likewise, checked by `hilbench sweep --validate-only`.
 s0=$root/scenarios/sweeps/gust_seeds_20.yaml
 mkdir -p "$work/sweeps"
@@ -55,18 +48,24 @@ sed 's/runs: [0-9]*/runs: 0/' "$work/sweeps/base.yaml" >"$work/sweeps/out_of_ran
 { cat "$work/sweeps/base.yaml"; echo "parameter: []"; } >"$work/sweeps/unknown_key.yaml"
 sed '/^scenario:/d' "$work/sweeps/base.yaml" >"$work/sweeps/missing_key.yaml"
 rm "$work/sweeps/base.yaml"
-for f in "$work"/sweeps/*.yaml; do
-    rc=0
-    "$exe" sweep "$f" --validate-only >"$work/sweeps/$(basename "$f" .yaml).err" 2>&1 || rc=$?
-    echo "$(basename "$f") $rc" >>"$work/sweeps_loader.txt"
-done
-for v in "$work"/vehicles/*.yaml; do
-    sed -e "s|^vehicle: .*|vehicle: $v|" -e "s|\.\./\.\./|$root/|g" "$root/scenarios/paper/table1_proposed_short.yaml" \
-        >"$work/fly_$(basename "$v")"
-    rc=0
-    "$exe" run "$work/fly_$(basename "$v")" --validate-only >"$work/fly_$(basename "$v").txt" 2>&1 || rc=$?
-    echo "$(basename "$v") $rc" >>"$work/vehicle_loader.txt"
-    cp "$work/fly_$(basename "$v").txt" "$work/vehicles/$(basename "$v" .yaml).err"
+# The loader's verdict on each planted file: KIND/NAME.err and KIND.codes.
+# A vehicle or gains file is flown by a scenario that names it.
+verdict() {  # kind file
+    local kind=$1 f=$2 name sc rc=0
+    name=$(basename "$f" .yaml)
+    case $kind in
+    sweeps) "$exe" sweep "$f" --validate-only >"$work/$kind/$name.err" 2>&1 || rc=$? ;;
+    *)
+        sc=$work/fly_${kind}_$name.yaml
+        sed -e "s|^vehicle: .*|vehicle: $([[ $kind == vehicles ]] && echo "$f" || echo "$f550")|" \
+            -e "s|\.\./\.\./controller_under_test/gains/paper_smc_dob_pid.yaml|$([[ $kind == gains ]] && echo "$f" || echo "$g0")|" \
+            -e "s|\.\./\.\./|$root/|g" "$root/scenarios/paper/table1_proposed_short.yaml" >"$sc"
+        "$exe" run "$sc" --validate-only >"$work/$kind/$name.err" 2>&1 || rc=$? ;;
+    esac
+    echo "$name.yaml $rc" >>"$work/$kind.codes"
+}
+for kind in vehicles gains sweeps; do
+    for f in "$work/$kind"/*.yaml; do verdict "$kind" "$f"; done
 done
 # The loader's verdict on each bad file.
 for f in "$root"/scenarios/bad/*.yaml; do
@@ -113,60 +112,37 @@ for name, code in sorted(codes.items()):
         say(refused, f"{name}: the schema refuses it too")
     else:
         print(f"     {name}: bad by the loader's own checks only; the schema {'refuses it too' if refused else 'accepts it'}")
-# The vehicle schema: shipped files name it and validate; planted ones are refused by both.
-vs = jsonschema.Draft202012Validator(json.load(open(root + "/bench/schema/vehicle.schema.json")))
 work = sys.argv[4]
-for f in sorted(glob.glob(root + "/plant_model/vehicles/*.yaml")):
-    rel = os.path.relpath(f, root)
-    want = "# yaml-language-server: $schema=" + os.path.relpath(root + "/bench/schema/vehicle.schema.json", os.path.dirname(f))
-    say(want in open(f).read().splitlines(), f"{rel} names the vehicle schema")
-    errs = list(vs.iter_errors(yaml.safe_load(open(f))))
-    say(not errs, f"{rel} validates" + (f": {errs[0].json_path}: {errs[0].message}" if errs else ""))
-vcodes = dict(line.split() for line in open(work + "/vehicle_loader.txt"))
-say(len(vcodes) == 5, f"{len(vcodes)} planted vehicle files")
-key_of = {"out_of_range.yaml": "mass_kg", "missing_key.yaml": "mass_kg", "unknown_key.yaml": "mass_g",
-          "fractional_integer.yaml": "gyro_lpf_order", "wrong_type.yaml": "arm_length_m"}
-for name, code in sorted(vcodes.items()):
-    err = open(work + "/vehicles/" + name[:-5] + ".err").read()
-    why = f"/vehicles/{name}:" in err and f"key '{key_of[name]}'" in err
-    say(code == "2" and why, f"vehicle {name}: the loader refuses it for its {key_of[name]} (exit {code}: {err.strip()[:150]})")
-    say(not vs.is_valid(yaml.safe_load(open(work + "/vehicles/" + name))), f"vehicle {name}: the schema refuses it")
-# The gains schema, the same way.
-gs = jsonschema.Draft202012Validator(json.load(open(root + "/bench/schema/gains.schema.json")))
-for f in sorted(glob.glob(root + "/controller_under_test/gains/*.yaml")):
-    rel = os.path.relpath(f, root)
-    want = "# yaml-language-server: $schema=" + os.path.relpath(root + "/bench/schema/gains.schema.json", os.path.dirname(f))
-    say(open(f).readline().strip() == want, f"{rel} names the gains schema on its first line")
-    errs = list(gs.iter_errors(yaml.safe_load(open(f))))
-    say(not errs, f"{rel} validates" + (f": {errs[0].message[:120]}" if errs else ""))
-gcodes = dict(line.split() for line in open(work + "/gains_loader.txt"))
-gkey = {"out_of_range.yaml": "K1", "unknown_key.yaml": "gain_unit", "fractional_integer.yaml": "hold_periods",
-        "missing_key.yaml": "outer_pid"}
-say(len(gcodes) == 4, f"{len(gcodes)} planted gains files")
-for name, code in sorted(gcodes.items()):
-    err = open(work + "/gains/" + name[:-5] + ".err").read()
-    why = f"/gains/{name}:" in err and f"key '{gkey[name]}'" in err
-    say(code == "2" and why, f"gains {name}: the loader refuses it for its {gkey[name]} (exit {code}: {err.strip()[:150]})")
-    say(not gs.is_valid(yaml.safe_load(open(work + "/gains/" + name))), f"gains {name}: the schema refuses it")
-# The sweep schema, the same way.
-ss = jsonschema.Draft202012Validator(json.load(open(root + "/bench/schema/sweep.schema.json")))
-sweeps = [f for f in sorted(glob.glob(root + "/scenarios/**/*.yaml", recursive=True))
-          if "/bad/" not in f and "\nsweep:" in open(f).read()]
-say(len(sweeps) >= 10, f"{len(sweeps)} shipped sweep files found")
-for f in sweeps:
-    rel = os.path.relpath(f, root)
-    want = "# yaml-language-server: $schema=" + os.path.relpath(root + "/bench/schema/sweep.schema.json", os.path.dirname(f))
-    errs = list(ss.iter_errors(yaml.safe_load(open(f))))
-    say(open(f).readline().strip() == want and not errs,
-        f"{rel} names the sweep schema on its first line and validates" + (f": {errs[0].message[:120]}" if errs else ""))
-scodes = dict(line.split() for line in open(work + "/sweeps_loader.txt"))
-skey = {"out_of_range.yaml": "runs", "unknown_key.yaml": "parameter", "missing_key.yaml": "scenario"}
-say(len(scodes) == 3, f"{len(scodes)} planted sweep files")
-for name, code in sorted(scodes.items()):
-    err = open(work + "/sweeps/" + name[:-5] + ".err").read()
-    why = f"/sweeps/{name}:" in err and f"key '{skey[name]}'" in err
-    say(code == "2" and why, f"sweep {name}: the loader refuses it for its {skey[name]} (exit {code}: {err.strip()[:150]})")
-    say(not ss.is_valid(yaml.safe_load(open(work + "/sweeps/" + name))), f"sweep {name}: the schema refuses it")
+def check_kind(kind, folder, shipped_files, first_line, planted_keys):
+    """Shipped files of a kind name its schema (on their first line, or on
+    any line) and validate; each planted file is refused by the loader,
+    which names the planted key, and by the schema."""
+    sv = jsonschema.Draft202012Validator(json.load(open(f"{root}/bench/schema/{kind}.schema.json")))
+    say(len(shipped_files) > 0, f"{len(shipped_files)} shipped {kind} files found")
+    for f in shipped_files:
+        rel = os.path.relpath(f, root)
+        want = "# yaml-language-server: $schema=" + os.path.relpath(f"{root}/bench/schema/{kind}.schema.json", os.path.dirname(f))
+        lines = open(f).read().splitlines()
+        named = (lines[0] == want) if first_line else (want in lines)
+        errs = list(sv.iter_errors(yaml.safe_load(open(f))))
+        say(named and not errs, f"{rel} names the {kind} schema and validates" + (f": {errs[0].message[:120]}" if errs else ""))
+    codes = dict(line.split() for line in open(f"{work}/{folder}.codes"))
+    say(set(codes) == set(planted_keys), f"{len(codes)} planted {kind} files")
+    for name, code in sorted(codes.items()):
+        err = open(f"{work}/{folder}/{name[:-5]}.err").read()
+        why = f"/{folder}/{name}:" in err and f"key '{planted_keys[name]}'" in err
+        say(code == "2" and why, f"{kind} {name}: the loader refuses it for its {planted_keys[name]} (exit {code}: {err.strip()[:120]})")
+        say(not sv.is_valid(yaml.safe_load(open(f"{work}/{folder}/{name}"))), f"{kind} {name}: the schema refuses it")
+
+check_kind("vehicle", "vehicles", sorted(glob.glob(root + "/plant_model/vehicles/*.yaml")), False,
+           {"out_of_range.yaml": "mass_kg", "missing_key.yaml": "mass_kg", "unknown_key.yaml": "mass_g",
+            "fractional_integer.yaml": "gyro_lpf_order", "wrong_type.yaml": "arm_length_m"})
+check_kind("gains", "gains", sorted(glob.glob(root + "/controller_under_test/gains/*.yaml")), True,
+           {"out_of_range.yaml": "K1", "unknown_key.yaml": "gain_unit", "fractional_integer.yaml": "hold_periods",
+            "missing_key.yaml": "outer_pid"})
+check_kind("sweep", "sweeps", [f for f in sorted(glob.glob(root + "/scenarios/**/*.yaml", recursive=True))
+                               if "/bad/" not in f and "\nsweep:" in open(f).read()], True,
+           {"out_of_range.yaml": "runs", "unknown_key.yaml": "parameter", "missing_key.yaml": "scenario"})
 sys.exit(1 if fails else 0)
 PY
 if ((fails == 0)); then echo "input schemas: every check holds"; else echo "input schemas: $fails check(s) failed"; fi
