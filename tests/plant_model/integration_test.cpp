@@ -111,7 +111,7 @@ INSTANTIATE_TEST_SUITE_P(Paths, PlantConvergence,
                                            Convergence{Integration::kContinuous, false, "continuous_rate", 3.0, 1e-6}),
                          [](const ::testing::TestParamInfo<Convergence>& tp) { return std::string(tp.param.name); });
 
-// Issue #16: the continuous path at the default tolerances is no less
+// The continuous path at the default tolerances is no less
 // accurate than the restart path at the same tolerances, against the same
 // independent reference, and it does not restart.
 TEST(PlantIntegration, ContinuousAtDefaultsIsAsAccurateAsRestart) {
