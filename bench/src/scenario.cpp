@@ -60,6 +60,8 @@ constexpr EnumName<plant::DisturbanceKind> kDisturbanceNames[] = {
 constexpr EnumName<plant::DrydenForm> kDrydenFormNames[] = {{plant::DrydenForm::kLongitudinal, "longitudinal"},
                                                             {plant::DrydenForm::kTransverse, "transverse"}};
 constexpr EnumName<bool> kExpectNames[] = {{true, "pass"}, {false, "fail"}};
+// A disturbance's body axis, by name or by x/y/z: the index into the torque.
+constexpr EnumName<int> kTorqueAxisNames[] = {{0, "roll"}, {1, "pitch"}, {2, "yaw"}, {0, "x"}, {1, "y"}, {2, "z"}};
 // sensor_nan's signal: the index into the sensed (roll, pitch, yaw, p, q, r).
 constexpr EnumName<int> kSignalNames[] = {{0, "roll"}, {1, "pitch"}, {2, "yaw"}, {3, "p"}, {4, "q"}, {5, "r"}};
 
@@ -70,22 +72,16 @@ constexpr EnumName<int> kSignalNames[] = {{0, "roll"}, {1, "pitch"}, {2, "yaw"},
 using config::Key;
 using config::KeyTable;
 using config::ValueKind;
-std::vector<std::string> mode_words() { return enum_names(kModeNames); }
-std::vector<std::string> protocol_words() { return enum_names(kProtocolNames); }
-std::vector<std::string> control_words() { return enum_names(kControlNames); }
-std::vector<std::string> on_missing_words() { return enum_names(kOnMissingNames); }
-std::vector<std::string> axis_words() { return enum_names(kAxisNames); }
-std::vector<std::string> direction_words() { return enum_names(kDirectionNames); }
-std::vector<std::string> can_fault_words() { return enum_names(kCanFaultNames); }
-std::vector<std::string> plant_fault_words() { return enum_names(kPlantFaultNames); }
-std::vector<std::string> disturbance_words() { return enum_names(kDisturbanceNames); }
-std::vector<std::string> dryden_form_words() { return enum_names(kDrydenFormNames); }
-std::vector<std::string> expect_words() { return enum_names(kExpectNames); }
-std::vector<std::string> signal_words() { return enum_names(kSignalNames); }
-std::vector<std::string> torque_axis_words() { return {"roll", "pitch", "yaw", "x", "y", "z"}; }
+// A key's words, from its enum's table.
+template <const auto& Table>
+std::vector<std::string> words() {
+    return enum_names(Table);
+}
 std::vector<std::string> vehicle_word() { return {"vehicle"}; }
 std::vector<std::string> hover_word() { return {"hover"}; }
-std::vector<std::string> controller_kind_words() { return {"smc_dob_pid", "cascade_pid"}; }
+std::vector<std::string> controller_kind_words() {
+    return {node::kind_name(node::ControllerKind::kSmcDobPid), node::kind_name(node::ControllerKind::kCascadePid)};
+}
 std::vector<std::string> check_kind_words();
 
 constexpr Key kControllerKeys[] = {
@@ -110,8 +106,8 @@ constexpr Key kReferenceKeys[] = {
 };
 constexpr KeyTable kReferenceTable = config::key_table("references", kReferenceKeys);
 constexpr Key kDisturbanceKeys[] = {
-    {"axis", ValueKind::kWord, "", 0, 0, true, 0, "the body axis the torque acts on", torque_axis_words},
-    {"kind", ValueKind::kWord, "", 0, 0, true, 0, "the disturbance's shape", disturbance_words},
+    {"axis", ValueKind::kWord, "", 0, 0, true, 0, "the body axis the torque acts on", words<kTorqueAxisNames>},
+    {"kind", ValueKind::kWord, "", 0, 0, true, 0, "the disturbance's shape", words<kDisturbanceNames>},
     {"start_s", ValueKind::kNumber, "s", 0, 1e6, false, 0, "when it starts"},
     {"end_s", ValueKind::kNumber, "s", 0, 1e6, false, 1e6, "when it ends"},
     {"amplitude_Nm", ValueKind::kNumber, "N*m", -10, 10, false, 0, "step, sine, one_minus_cosine: the amplitude"},
@@ -124,12 +120,12 @@ constexpr Key kDisturbanceKeys[] = {
     {"length_scale_m", ValueKind::kNumber, "m", 0.01, 1e4, false, 0, "dryden: the turbulence length scale"},
     {"airspeed_mps", ValueKind::kNumber, "m/s", 0.01, 100, false, 0, "dryden: the airspeed through it"},
     {"form", ValueKind::kWord, "", 0, 0, false, 0, "dryden: the spectrum's form (default longitudinal)",
-     dryden_form_words},
+     words<kDrydenFormNames>},
     {"seed", ValueKind::kInteger, "", 0, 4e9, false, 1, "dryden: the noise seed"},
 };
 constexpr KeyTable kDisturbanceTable = config::key_table("a disturbance", kDisturbanceKeys);
 constexpr Key kPlantFaultKeys[] = {
-    {"kind", ValueKind::kWord, "", 0, 0, true, 0, "what fails", plant_fault_words},
+    {"kind", ValueKind::kWord, "", 0, 0, true, 0, "what fails", words<kPlantFaultNames>},
     {"at_s", ValueKind::kNumber, "s", 0, 1e6, true, 0, "when it fails"},
     {"rotor", ValueKind::kInteger, "1..6", 1, 6, false, 0, "rotor_efficiency, rotor_failure: which rotor"},
     {"efficiency", ValueKind::kNumber, "1", 0, 1, false, 0, "rotor_efficiency: the thrust fraction left"},
@@ -138,7 +134,7 @@ constexpr Key kPlantFaultKeys[] = {
     {"angle_bias_deg", ValueKind::kVec3, "deg", -90, 90, false, 0, "sensor_bias: roll, pitch, yaw bias"},
     {"rate_bias_dps", ValueKind::kVec3, "deg/s", -1000, 1000, false, 0, "sensor_bias: p, q, r bias"},
     {"duration_s", ValueKind::kNumber, "s", 1e-6, 1e6, false, 1e6, "sensor_nan, sensor_freeze: how long"},
-    {"signal", ValueKind::kWord, "", 0, 0, false, 0, "sensor_nan: which sensed signal", signal_words},
+    {"signal", ValueKind::kWord, "", 0, 0, false, 0, "sensor_nan: which sensed signal", words<kSignalNames>},
 };
 constexpr KeyTable kPlantFaultTable = config::key_table("a fault", kPlantFaultKeys);
 constexpr Key kSensorKeys[] = {
@@ -150,13 +146,13 @@ constexpr Key kSensorKeys[] = {
 };
 constexpr KeyTable kSensorTable = config::key_table("sensors", kSensorKeys);
 constexpr Key kCanFaultKeys[] = {
-    {"kind", ValueKind::kWord, "", 0, 0, true, 0, "what the bus does to frames", can_fault_words},
+    {"kind", ValueKind::kWord, "", 0, 0, true, 0, "what the bus does to frames", words<kCanFaultNames>},
     {"start_s", ValueKind::kNumber, "s", 0, 1e6, true, 0, "when it starts"},
     {"end_s", ValueKind::kNumber, "s", 0, 1e6, true, 0, "when it ends"},
     {"probability", ValueKind::kNumber, "1", 0, 1, false, 1, "the share of frames it acts on"},
     {"bits", ValueKind::kInteger, "bits", 1, 8, false, 1, "corrupt: bits flipped a frame"},
     {"frames_per_period", ValueKind::kInteger, "frames", 0, 64, false, 8, "foreign_flood: frames a period"},
-    {"direction", ValueKind::kWord, "", 0, 0, false, 0, "which frames (default both)", direction_words},
+    {"direction", ValueKind::kWord, "", 0, 0, false, 0, "which frames (default both)", words<kDirectionNames>},
     {"seed", ValueKind::kInteger, "", 0, 4e9, false, 1, "the fault's own seed"},
     {"delay_s", ValueKind::kNumber, "s", 0, 1, false, 0.001, "delay: how long frames are held"},
     {"burst_frames", ValueKind::kInteger, "frames", 0, 1e6, false, 0, "drop: consecutive frames dropped a burst"},
@@ -165,22 +161,22 @@ constexpr KeyTable kCanFaultTable = config::key_table("a CAN fault", kCanFaultKe
 constexpr Key kCheckKeys[] = {
     {"kind", ValueKind::kWord, "", 0, 0, true, 0, "what is checked", check_kind_words},
     {"name", ValueKind::kString, "", 0, 0, false, 0, "its name in the verdict table and junit.xml (default: kind)"},
-    {"axis", ValueKind::kWord, "", 0, 0, false, 0, "the axis of a tracking check (default attitude)", axis_words},
+    {"axis", ValueKind::kWord, "", 0, 0, false, 0, "the axis of a tracking check (default attitude)", words<kAxisNames>},
     {"max", ValueKind::kNumber, "the kind's unit", 0, 1e9, false, 0, "the value must be at most this"},
     {"min", ValueKind::kNumber, "the kind's unit", 0, 1e9, false, 0, "the value must be at least this"},
     {"window_s", ValueKind::kPair, "s", 0, 1e6, false, 0, "[start_s, end_s]: the rows the check looks at"},
     {"band_percent", ValueKind::kNumber, "percent", 0.1, 100, false, 5, "settling_time: the band around the step"},
     {"expect", ValueKind::kWord, "", 0, 0, false, 0, "pass (default) or fail: a check expected to fail",
-     expect_words},
+     words<kExpectNames>},
 };
 constexpr KeyTable kCheckTable = config::key_table("a check", kCheckKeys);
 constexpr Key kScenarioKeys[] = {
     {"name", ValueKind::kString, "", 0, 0, true, 0, "1-64 characters from A-Z a-z 0-9 _ - . (the output folder's name)"},
     {"description", ValueKind::kString, "", 0, 0, false, 0, "what the scenario shows"},
-    {"expect", ValueKind::kWord, "", 0, 0, false, 0, "pass (default) or fail", expect_words},
+    {"expect", ValueKind::kWord, "", 0, 0, false, 0, "pass (default) or fail", words<kExpectNames>},
     {"vehicle", ValueKind::kFile, "", 0, 0, true, 0, "the vehicle file (plant_model/vehicles/)"},
     {"controller", ValueKind::kMapping, "", 0, 0, true, 0, "the controller under test", nullptr, &kControllerTable},
-    {"mode", ValueKind::kWord, "", 0, 0, false, 0, "lockstep (default) or realtime", mode_words},
+    {"mode", ValueKind::kWord, "", 0, 0, false, 0, "lockstep (default) or realtime", words<kModeNames>},
     {"duration_s", ValueKind::kNumber, "s", 0.01, 86400, true, 0, "simulated time"},
     {"control_period_s", ValueKind::kNumber, "s", 1e-4, 0.1, false, 0.008, "must equal the gains file's dt_s"},
     {"answer_timeout_s", ValueKind::kNumber, "s", 1e-3, 60, false, 0.5, "on_missing_answer: hold: the wait a step"},
@@ -192,20 +188,20 @@ constexpr Key kScenarioKeys[] = {
     {"sensors", ValueKind::kMapping, "", 0, 0, false, 0, "the sensor model's noise", nullptr, &kSensorTable},
     {"can_faults", ValueKind::kList, "", 0, 0, false, 0, "bus faults", nullptr, &kCanFaultTable},
     {"checks", ValueKind::kList, "", 0, 0, true, 0, "the verdict's checks (at least one)", nullptr, &kCheckTable},
-    {"control", ValueKind::kWord, "", 0, 0, false, 0, "attitude (default), rate or relay_autotune", control_words},
+    {"control", ValueKind::kWord, "", 0, 0, false, 0, "attitude (default), rate or relay_autotune", words<kControlNames>},
     {"autotune", ValueKind::kMapping, "", 0, 0, false, 0, "control: relay_autotune: its settings", nullptr,
      &kAutotuneTable},
-    {"on_missing_answer", ValueKind::kWord, "", 0, 0, false, 0, "lockstep: wait (default) or hold", on_missing_words},
+    {"on_missing_answer", ValueKind::kWord, "", 0, 0, false, 0, "lockstep: wait (default) or hold", words<kOnMissingNames>},
     {"silence_timeout_s", ValueKind::kNumber, "s", 0.1, 3600, false, 10,
      "on_missing_answer: wait: wall time without an answer that ends the run"},
     {"metrics_window_s", ValueKind::kPair, "s", 0, 1e6, false, 0, "[start_s, end_s] of the whole-run MSEs"},
-    {"protocol", ValueKind::kWord, "", 0, 0, false, 0, "classic (default) or fd", protocol_words},
+    {"protocol", ValueKind::kWord, "", 0, 0, false, 0, "classic (default) or fd", words<kProtocolNames>},
     {"bitrate_bps", ValueKind::kNumber, "bit/s", 1e4, 1e6, false, 1e6, "nominal bit rate for the bus load"},
     {"data_bitrate_bps", ValueKind::kNumber, "bit/s", 1e5, 1.2e7, false, 5e6, "protocol: fd: the data phase's bit rate"},
 };
 constexpr KeyTable kScenarioTable = config::key_table("the scenario", kScenarioKeys);
 
-NumberSpec spec(const KeyTable& t, const char* key) { return config::number_spec(t, key); }
+using config::number_spec;
 // A key that the mapping's kind makes required.
 NumberSpec needed(const KeyTable& t, const char* key) {
     NumberSpec n = config::number_spec(t, key);
@@ -243,8 +239,10 @@ std::string resolve_file(const YAML::Node& map, const char* key, const std::stri
     return full;
 }
 
-std::vector<StepPoint> read_steps(const YAML::Node& map, const char* key, double scale, double lo, double hi,
-                                  const char* unit, const std::string& file) {
+std::vector<StepPoint> read_steps(const YAML::Node& map, const config::Key& k, double scale, const std::string& file) {
+    const char* key = k.name;
+    const char* unit = k.unit;
+    const double lo = k.min, hi = k.max;
     std::vector<StepPoint> out;
     const YAML::Node n = map[key];
     if (!n) {
@@ -281,16 +279,9 @@ std::vector<StepPoint> read_steps(const YAML::Node& map, const char* key, double
     return out;
 }
 
-int axis_index(const YAML::Node& n, const std::string& file) {
-    const std::string a = config::read_string(n, "axis", "", true, file);
-    if (a == "roll" || a == "x") return 0;
-    if (a == "pitch" || a == "y") return 1;
-    if (a == "yaw" || a == "z") return 2;
-    throw error_at(n["axis"], file, "axis", "expected roll, pitch or yaw");
-}
-
-plant::Vec3 read_vec3(const YAML::Node& map, const char* key, double lo, double hi, double scale,
-                      const std::string& file) {
+plant::Vec3 read_vec3(const YAML::Node& map, const config::Key& k, double scale, const std::string& file) {
+    const char* key = k.name;
+    const double lo = k.min, hi = k.max;
     const YAML::Node n = map[key];
     if (!n) {
         return plant::Vec3::Zero();
@@ -324,10 +315,10 @@ void read_disturbances(const YAML::Node& root, const std::string& file, Scenario
     for (const auto& d : list) {
         reject_unknown_keys(d, kDisturbanceTable, file);
         plant::DisturbanceComponent c;
-        const int axis = axis_index(d, file);
+        const int axis = read_enum(d, "axis", kTorqueAxisNames, {}, file);
         c.kind = read_enum(d, "kind", kDisturbanceNames, {}, file);
-        c.start_s = read_number(d, spec(kDisturbanceTable, "start_s"), file);
-        c.end_s = read_number(d, spec(kDisturbanceTable, "end_s"), file);
+        c.start_s = read_number(d, number_spec(kDisturbanceTable, "start_s"), file);
+        c.end_s = read_number(d, number_spec(kDisturbanceTable, "end_s"), file);
         if (c.end_s < c.start_s) throw error_at(d, file, "end_s", "must be >= start_s");
         using DK = plant::DisturbanceKind;
         if (c.kind == DK::kStep || c.kind == DK::kSine || c.kind == DK::kOneMinusCosine) {
@@ -340,7 +331,7 @@ void read_disturbances(const YAML::Node& root, const std::string& file, Scenario
                 break;
             case DK::kSine:
                 c.frequency_hz = read_number(d, needed(kDisturbanceTable, "frequency_hz"), file);
-                c.phase_rad = read_number(d, spec(kDisturbanceTable, "phase_deg"), file) * kDeg;
+                c.phase_rad = read_number(d, number_spec(kDisturbanceTable, "phase_deg"), file) * kDeg;
                 break;
             case DK::kOneMinusCosine:
                 c.duration_s = read_number(d, needed(kDisturbanceTable, "duration_s"), file);
@@ -354,7 +345,7 @@ void read_disturbances(const YAML::Node& root, const std::string& file, Scenario
                 c.length_scale_m = read_number(d, needed(kDisturbanceTable, "length_scale_m"), file);
                 c.airspeed_mps = read_number(d, needed(kDisturbanceTable, "airspeed_mps"), file);
                 c.form = read_enum(d, "form", kDrydenFormNames, std::optional{plant::DrydenForm::kLongitudinal}, file);
-                c.seed = static_cast<std::uint64_t>(read_integer(d, spec(kDisturbanceTable, "seed"), file));
+                c.seed = static_cast<std::uint64_t>(read_integer(d, number_spec(kDisturbanceTable, "seed"), file));
                 break;
         }
         s.disturbances.emplace_back(axis, c);
@@ -371,7 +362,7 @@ void read_faults(const YAML::Node& root, const std::string& file, Scenario& s) {
         PlantFault pf{};
         pf.kind = read_enum(f, "kind", kPlantFaultNames, {}, file);
         using PK = PlantFault::Kind;
-        pf.at_s = read_number(f, spec(kPlantFaultTable, "at_s"), file);
+        pf.at_s = read_number(f, number_spec(kPlantFaultTable, "at_s"), file);
         if (pf.at_s >= s.duration_s) {
             throw error_at(f["at_s"], file, "at_s", "the fault would start at or after the end of the run (duration_s " +
                                                         config::number_text(s.duration_s) + " s)");
@@ -386,15 +377,15 @@ void read_faults(const YAML::Node& root, const std::string& file, Scenario& s) {
                 break;
             case PK::kPayload:
                 pf.mass_kg = read_number(f, needed(kPlantFaultTable, "mass_kg"), file);
-                pf.offset_m = read_vec3(f, "offset_m", -1, 1, 1.0, file);
+                pf.offset_m = read_vec3(f, config::key_of(kPlantFaultTable, "offset_m"), 1.0, file);
                 break;
             case PK::kSensorBias:
-                pf.angle_bias_rad = read_vec3(f, "angle_bias_deg", -90, 90, kDeg, file);
-                pf.rate_bias_radps = read_vec3(f, "rate_bias_dps", -1000, 1000, kDeg, file);
+                pf.angle_bias_rad = read_vec3(f, config::key_of(kPlantFaultTable, "angle_bias_deg"), kDeg, file);
+                pf.rate_bias_radps = read_vec3(f, config::key_of(kPlantFaultTable, "rate_bias_dps"), kDeg, file);
                 break;
             case PK::kSensorNan:
             case PK::kSensorFreeze:
-                pf.duration_s = read_number(f, spec(kPlantFaultTable, "duration_s"), file);
+                pf.duration_s = read_number(f, number_spec(kPlantFaultTable, "duration_s"), file);
                 if (pf.kind == PK::kSensorNan) pf.signal = read_enum(f, "signal", kSignalNames, {}, file);
                 break;
         }
@@ -430,19 +421,19 @@ void read_can_faults(const YAML::Node& root, const std::string& file, Scenario& 
         reject_unknown_keys(f, kCanFaultTable, file);
         CanFault cf{};
         cf.kind = read_enum(f, "kind", kCanFaultNames, {}, file);
-        cf.start_s = read_number(f, spec(kCanFaultTable, "start_s"), file);
-        cf.end_s = read_number(f, spec(kCanFaultTable, "end_s"), file);
+        cf.start_s = read_number(f, number_spec(kCanFaultTable, "start_s"), file);
+        cf.end_s = read_number(f, number_spec(kCanFaultTable, "end_s"), file);
         if (cf.end_s < cf.start_s) throw error_at(f, file, "end_s", "must be >= start_s");
         if (cf.start_s >= s.duration_s) {
             throw error_at(f["start_s"], file, "start_s", "the fault would start at or after the end of the run (duration_s " +
                                                               config::number_text(s.duration_s) + " s)");
         }
-        cf.probability = read_number(f, spec(kCanFaultTable, "probability"), file);
-        cf.bits = static_cast<int>(read_integer(f, spec(kCanFaultTable, "bits"), file));
-        cf.frames_per_period = static_cast<int>(read_integer(f, spec(kCanFaultTable, "frames_per_period"), file));
-        cf.seed = static_cast<std::uint64_t>(read_integer(f, spec(kCanFaultTable, "seed"), file));
-        cf.delay_s = read_number(f, spec(kCanFaultTable, "delay_s"), file);
-        cf.burst_frames = static_cast<int>(read_integer(f, spec(kCanFaultTable, "burst_frames"), file));
+        cf.probability = read_number(f, number_spec(kCanFaultTable, "probability"), file);
+        cf.bits = static_cast<int>(read_integer(f, number_spec(kCanFaultTable, "bits"), file));
+        cf.frames_per_period = static_cast<int>(read_integer(f, number_spec(kCanFaultTable, "frames_per_period"), file));
+        cf.seed = static_cast<std::uint64_t>(read_integer(f, number_spec(kCanFaultTable, "seed"), file));
+        cf.delay_s = read_number(f, number_spec(kCanFaultTable, "delay_s"), file);
+        cf.burst_frames = static_cast<int>(read_integer(f, number_spec(kCanFaultTable, "burst_frames"), file));
         cf.direction = read_enum(f, "direction", kDirectionNames, std::optional{CanFault::Direction::kBoth}, file);
         if (cf.burst_frames > 0 && cf.kind != CanFault::Kind::kDrop) {
             throw error_at(f["burst_frames"], file, "burst_frames", "only a drop fault takes burst_frames");
@@ -537,7 +528,7 @@ void read_checks(const YAML::Node& root, const std::string& file, Scenario& s) {
         ch.axis = read_axis(c, file);
         ch.expect_pass = read_pass_fail(c, file);
         if (const YAML::Node w = c["window_s"]) read_window(w, file, s, ch);
-        ch.band_fraction = read_number(c, spec(kCheckTable, "band_percent"), file) / 100.0;
+        ch.band_fraction = read_number(c, number_spec(kCheckTable, "band_percent"), file) / 100.0;
         s.checks.push_back(ch);
     }
 }
@@ -555,8 +546,8 @@ void read_lockstep_policy(const YAML::Node& root, const std::string& path, Scena
     if (root["silence_timeout_s"] && hold) {
         throw error_at(root["silence_timeout_s"], path, "silence_timeout_s", "applies only with on_missing_answer: wait");
     }
-    s.answer_timeout_s = read_number(root, spec(kScenarioTable, "answer_timeout_s"), path);
-    s.silence_timeout_s = read_number(root, spec(kScenarioTable, "silence_timeout_s"), path);
+    s.answer_timeout_s = read_number(root, number_spec(kScenarioTable, "answer_timeout_s"), path);
+    s.silence_timeout_s = read_number(root, number_spec(kScenarioTable, "silence_timeout_s"), path);
 }
 
 void read_references(const YAML::Node& root, const std::string& path, Scenario& s) {
@@ -564,12 +555,12 @@ void read_references(const YAML::Node& root, const std::string& path, Scenario& 
     if (!refs) return;
     {
         reject_unknown_keys(refs, kReferenceTable, path);
-        s.roll_ref = read_steps(refs, "roll_deg", kDeg, -90, 90, "deg", path);
-        s.pitch_ref = read_steps(refs, "pitch_deg", kDeg, -90, 90, "deg", path);
-        s.yaw_rate_ref = read_steps(refs, "yaw_rate_dps", kDeg, -500, 500, "deg/s", path);
+        s.roll_ref = read_steps(refs, config::key_of(kReferenceTable, "roll_deg"), kDeg, path);
+        s.pitch_ref = read_steps(refs, config::key_of(kReferenceTable, "pitch_deg"), kDeg, path);
+        s.yaw_rate_ref = read_steps(refs, config::key_of(kReferenceTable, "yaw_rate_dps"), kDeg, path);
         // Rate references: within the DBC's +-10 rad/s; the controller limits them further.
-        s.roll_rate_ref = read_steps(refs, "roll_rate_dps", kDeg, -570, 570, "deg/s", path);
-        s.pitch_rate_ref = read_steps(refs, "pitch_rate_dps", kDeg, -570, 570, "deg/s", path);
+        s.roll_rate_ref = read_steps(refs, config::key_of(kReferenceTable, "roll_rate_dps"), kDeg, path);
+        s.pitch_rate_ref = read_steps(refs, config::key_of(kReferenceTable, "pitch_rate_dps"), kDeg, path);
         const bool has_att = refs["roll_deg"] || refs["pitch_deg"];
         const bool has_rate = refs["roll_rate_dps"] || refs["pitch_rate_dps"];
         if (has_rate && s.control != Scenario::Control::kRate) {
@@ -585,20 +576,20 @@ void read_references(const YAML::Node& root, const std::string& path, Scenario& 
             s.throttle_hover = true;
         } else if (thr) {
             s.throttle_hover = false;
-            s.throttle_ref = read_steps(refs, "throttle", 1.0, 0, 1, "ESC units", path);
+            s.throttle_ref = read_steps(refs, config::key_of(kReferenceTable, "throttle"), 1.0, path);
         }
-        s.reference_limit_rad = read_number(refs, spec(kReferenceTable, "limit_deg"), path) * kDeg;
+        s.reference_limit_rad = read_number(refs, number_spec(kReferenceTable, "limit_deg"), path) * kDeg;
     }
 }
 
 void read_sensors(const YAML::Node& root, const std::string& path, Scenario& s) {
     if (const YAML::Node sn = root["sensors"]) {
         reject_unknown_keys(sn, kSensorTable, path);
-        s.sensors.angle_noise_std_rad = read_number(sn, spec(kSensorTable, "angle_noise_deg"), path) * kDeg;
-        s.sensors.rate_noise_std_radps = read_number(sn, spec(kSensorTable, "rate_noise_dps"), path) * kDeg;
-        s.sensors.angle_lsb_rad = read_number(sn, spec(kSensorTable, "angle_lsb_deg"), path) * kDeg;
-        s.sensors.rate_lsb_radps = read_number(sn, spec(kSensorTable, "rate_lsb_dps"), path) * kDeg;
-        s.sensors.seed = static_cast<std::uint64_t>(read_integer(sn, spec(kSensorTable, "seed"), path));
+        s.sensors.angle_noise_std_rad = read_number(sn, number_spec(kSensorTable, "angle_noise_deg"), path) * kDeg;
+        s.sensors.rate_noise_std_radps = read_number(sn, number_spec(kSensorTable, "rate_noise_dps"), path) * kDeg;
+        s.sensors.angle_lsb_rad = read_number(sn, number_spec(kSensorTable, "angle_lsb_deg"), path) * kDeg;
+        s.sensors.rate_lsb_radps = read_number(sn, number_spec(kSensorTable, "rate_lsb_dps"), path) * kDeg;
+        s.sensors.seed = static_cast<std::uint64_t>(read_integer(sn, number_spec(kSensorTable, "seed"), path));
     }
 }
 
@@ -633,8 +624,8 @@ std::string read_run_name(const YAML::Node& map, const char* key, const std::str
 // protocol, bitrate_bps and data_bitrate_bps.
 static void read_protocol(const YAML::Node& root, const std::string& path, Scenario& s) {
     s.protocol = read_enum(root, "protocol", kProtocolNames, std::optional{Scenario::Protocol::kClassic}, path);
-    s.bitrate_bps = read_number(root, spec(kScenarioTable, "bitrate_bps"), path);
-    s.data_bitrate_bps = read_number(root, spec(kScenarioTable, "data_bitrate_bps"), path);
+    s.bitrate_bps = read_number(root, number_spec(kScenarioTable, "bitrate_bps"), path);
+    s.data_bitrate_bps = read_number(root, number_spec(kScenarioTable, "data_bitrate_bps"), path);
     if (root["data_bitrate_bps"] && s.protocol != Scenario::Protocol::kFd) {
         throw error_at(root["data_bitrate_bps"], path, "data_bitrate_bps", "only with protocol: fd (the CAN FD data phase)");
     }
@@ -659,8 +650,9 @@ Scenario load_scenario(const std::string& path, const std::string& vehicle_path)
     if (!ctrl || !ctrl.IsMap()) throw error_at(ctrl ? ctrl : root, path, "controller", "expected {kind, gains}");
     reject_unknown_keys(ctrl, kControllerTable, path);
     s.controller_kind = config::read_string(ctrl, "kind", "", true, path);
-    if (s.controller_kind != "smc_dob_pid" && s.controller_kind != "cascade_pid") {
-        throw error_at(ctrl["kind"], path, "kind", "expected smc_dob_pid or cascade_pid");
+    if (const auto kinds = controller_kind_words();
+        std::find(kinds.begin(), kinds.end(), s.controller_kind) == kinds.end()) {
+        throw error_at(ctrl["kind"], path, "kind", "expected " + kinds[0] + " or " + kinds[1]);
     }
     s.gains_path = resolve_file(ctrl, "gains", path);
     s.mode = read_enum(root, "mode", kModeNames, std::optional{Scenario::Mode::kLockstep}, path);
@@ -668,13 +660,13 @@ Scenario load_scenario(const std::string& path, const std::string& vehicle_path)
     s.control = read_enum(root, "control", kControlNames, std::optional{Scenario::Control::kAttitude}, path);
     if (const YAML::Node at = root["autotune"]) {
         reject_unknown_keys(at, kAutotuneTable, path);
-        s.autotune_beta = read_number(at, spec(kAutotuneTable, "beta"), path);
+        s.autotune_beta = read_number(at, number_spec(kAutotuneTable, "beta"), path);
     }
-    s.duration_s = read_number(root, spec(kScenarioTable, "duration_s"), path);
-    s.dt_s = read_number(root, spec(kScenarioTable, "control_period_s"), path);
+    s.duration_s = read_number(root, number_spec(kScenarioTable, "duration_s"), path);
+    s.dt_s = read_number(root, number_spec(kScenarioTable, "control_period_s"), path);
     read_lockstep_policy(root, path, s);
     s.silence_limit_periods =
-        static_cast<int>(read_integer(root, spec(kScenarioTable, "silence_limit_periods"), path));
+        static_cast<int>(read_integer(root, number_spec(kScenarioTable, "silence_limit_periods"), path));
 
     read_references(root, path, s);
     read_sensors(root, path, s);

@@ -116,14 +116,10 @@ json sweep_schema() {
 }
 
 json scenario_schema() {
-    json s = mapping_schema(scenario_keys());
-    s["$schema"] = "https://json-schema.org/draft/2020-12/schema";
-    s["title"] = "hilbench scenario file";
-    s["description"] =
-        "A scenario: vehicle, controller, references, disturbances, faults and checks (scenarios/README.md); "
-        "generated from the scenario loader's key tables. The loader checks more than the schema can say "
-        "(files exist, a key given twice, times that increase, keys that a kind needs).";
-    return s;
+    return file_schema(scenario_keys(), "hilbench scenario file",
+                       "A scenario: vehicle, controller, references, disturbances, faults and checks (scenarios/README.md); "
+                       "generated from the scenario loader's key tables. The loader checks more than the schema can say "
+                       "(files exist, a key given twice, times that increase, keys that a kind needs).");
 }
 
 struct SchemaKind {

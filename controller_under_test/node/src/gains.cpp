@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "hilbench/common/enum_table.hpp"
 #include "hilbench/config/config_error.hpp"
 #include "hilbench/config/file_memo.hpp"
 #include "hilbench/config/key_table.hpp"
@@ -24,8 +25,19 @@ using config::ValueKind;
 // tables and `hilbench schema gains` publishes them.
 std::vector<std::string> smc_kind_word() { return {"smc_dob_pid"}; }
 std::vector<std::string> cascade_kind_word() { return {"cascade_pid"}; }
-std::vector<std::string> dob_variant_words() { return {"consistent", "paper_eq17"}; }
-std::vector<std::string> gain_units_words() { return {"si", "normalised"}; }
+constexpr EnumName<controller::DobVariant> kDobVariantNames[] = {{controller::DobVariant::kConsistent, "consistent"},
+                                                                 {controller::DobVariant::kPaperEq17, "paper_eq17"}};
+constexpr EnumName<bool> kNormalisedNames[] = {{false, "si"}, {true, "normalised"}};
+std::vector<std::string> dob_variant_words() { return enum_names(kDobVariantNames); }
+std::vector<std::string> gain_units_words() { return enum_names(kNormalisedNames); }
+
+// map[key] by one of the table's names (default: the first).
+template <class E, std::size_t N>
+E read_word(const YAML::Node& map, const char* key, const EnumName<E> (&table)[N], const std::string& file) {
+    const std::string text = config::read_string(map, key, table[0].name, false, file);
+    if (const auto e = enum_parse(table, text)) return *e;
+    throw config::error_at(map[key], file, key, enum_expected(table));
+}
 
 constexpr Key kModelKeys[] = {
     {"Ixx_kgm2", ValueKind::kNumber, "kg*m^2", 1e-5, 10, true, 0, "the controller's roll inertia (b = 1/I, eq. 8)"},
@@ -98,7 +110,7 @@ constexpr Key kCascadeGainsKeys[] = {
 constexpr KeyTable kSmcGainsTable = config::key_table("the gains file", kSmcGainsKeys);
 constexpr KeyTable kCascadeGainsTable = config::key_table("the gains file", kCascadeGainsKeys);
 
-config::NumberSpec spec(const KeyTable& t, const char* key) { return config::number_spec(t, key); }
+using config::number_spec;
 
 YAML::Node require_map(const YAML::Node& parent, const char* key, const std::string& file) {
     const YAML::Node n = parent[key];
@@ -113,21 +125,21 @@ YAML::Node require_map(const YAML::Node& parent, const char* key, const std::str
 
 void read_common(const YAML::Node& root, const std::string& file, controller::CommonConfig& c) {
     const KeyTable& t = kSmcGainsTable;  // the keys both kinds share
-    c.dt_s = read_number(root, spec(t, "dt_s"), file);
-    c.attitude_ref_limit_rad = read_number(root, spec(t, "attitude_ref_limit_rad"), file);
-    c.rate_ref_limit_radps = read_number(root, spec(t, "rate_ref_limit_radps"), file);
+    c.dt_s = read_number(root, number_spec(t, "dt_s"), file);
+    c.attitude_ref_limit_rad = read_number(root, number_spec(t, "attitude_ref_limit_rad"), file);
+    c.rate_ref_limit_radps = read_number(root, number_spec(t, "rate_ref_limit_radps"), file);
     const YAML::Node m = require_map(root, "model", file);
     reject_unknown_keys(m, kModelTable, file);
     auto& v = c.model;
-    v.Ixx_kgm2 = read_number(m, spec(kModelTable, "Ixx_kgm2"), file);
-    v.Iyy_kgm2 = read_number(m, spec(kModelTable, "Iyy_kgm2"), file);
-    v.Izz_kgm2 = read_number(m, spec(kModelTable, "Izz_kgm2"), file);
-    v.mixer.arm_length_m = read_number(m, spec(kModelTable, "arm_length_m"), file);
-    v.mixer.yaw_moment_arm_m = read_number(m, spec(kModelTable, "yaw_moment_arm_m"), file);
-    v.mixer.thrust_per_esc_N = read_number(m, spec(kModelTable, "thrust_per_esc_N"), file);
-    v.mixer.u_max_N = read_number(m, spec(kModelTable, "u_max_N"), file);
-    v.mixer.esc_min = read_number(m, spec(kModelTable, "esc_min"), file);
-    v.mixer.esc_max = read_number(m, spec(kModelTable, "esc_max"), file);
+    v.Ixx_kgm2 = read_number(m, number_spec(kModelTable, "Ixx_kgm2"), file);
+    v.Iyy_kgm2 = read_number(m, number_spec(kModelTable, "Iyy_kgm2"), file);
+    v.Izz_kgm2 = read_number(m, number_spec(kModelTable, "Izz_kgm2"), file);
+    v.mixer.arm_length_m = read_number(m, number_spec(kModelTable, "arm_length_m"), file);
+    v.mixer.yaw_moment_arm_m = read_number(m, number_spec(kModelTable, "yaw_moment_arm_m"), file);
+    v.mixer.thrust_per_esc_N = read_number(m, number_spec(kModelTable, "thrust_per_esc_N"), file);
+    v.mixer.u_max_N = read_number(m, number_spec(kModelTable, "u_max_N"), file);
+    v.mixer.esc_min = read_number(m, number_spec(kModelTable, "esc_min"), file);
+    v.mixer.esc_max = read_number(m, number_spec(kModelTable, "esc_max"), file);
     if (v.mixer.esc_min >= v.mixer.esc_max) {
         throw config::error_at(m, file, "esc_max", "must be greater than esc_min");
     }
@@ -138,12 +150,12 @@ controller::PidGains read_pid(const YAML::Node& parent, const char* key, const s
     const YAML::Node n = require_map(parent, key, file);
     reject_unknown_keys(n, kPidTable, file);
     controller::PidGains g;
-    g.Kc = read_number(n, spec(kPidTable, "Kc"), file);
-    g.tauI_s = read_number(n, spec(kPidTable, "tauI_s"), file);
-    g.tauD_s = read_number(n, spec(kPidTable, "tauD_s"), file);
-    g.deriv_filter_N = read_number(n, spec(kPidTable, "deriv_filter_N"), file);
+    g.Kc = read_number(n, number_spec(kPidTable, "Kc"), file);
+    g.tauI_s = read_number(n, number_spec(kPidTable, "tauI_s"), file);
+    g.tauD_s = read_number(n, number_spec(kPidTable, "tauD_s"), file);
+    g.deriv_filter_N = read_number(n, number_spec(kPidTable, "deriv_filter_N"), file);
     // The limit's default and unit are those of the loop the PID is in.
-    NumberSpec out = spec(kPidTable, "out_limit");
+    NumberSpec out = number_spec(kPidTable, "out_limit");
     out.unit = out_unit;
     out.default_value = out_lim;
     const Scalar lim = read_number(n, out, file);
@@ -157,9 +169,9 @@ controller::SmcDobGains read_smc(const YAML::Node& parent, const char* key, cons
     const YAML::Node n = require_map(parent, key, file);
     reject_unknown_keys(n, kSmcAxisTable, file);
     controller::SmcDobGains g;
-    g.K1 = read_number(n, spec(kSmcAxisTable, "K1"), file);
-    g.K2 = read_number(n, spec(kSmcAxisTable, "K2"), file);
-    g.boundary_layer = read_number(n, spec(kSmcAxisTable, "boundary_layer_radps"), file);
+    g.K1 = read_number(n, number_spec(kSmcAxisTable, "K1"), file);
+    g.K2 = read_number(n, number_spec(kSmcAxisTable, "K2"), file);
+    g.boundary_layer = read_number(n, number_spec(kSmcAxisTable, "boundary_layer_radps"), file);
     g.variant = variant;
     return g;
 }
@@ -201,13 +213,7 @@ GainsFile parse(const YAML::Node& root, const std::string& file) {
         read_common(root, file, g.smc.common);
         const YAML::Node smc = require_map(root, "smc", file);
         reject_unknown_keys(smc, kSmcTable, file);
-        const std::string var = config::read_string(smc, "dob_variant", "consistent", false, file);
-        controller::DobVariant variant = controller::DobVariant::kConsistent;
-        if (var == "paper_eq17") {
-            variant = controller::DobVariant::kPaperEq17;
-        } else if (var != "consistent") {
-            throw config::error_at(smc["dob_variant"], file, "dob_variant", "expected consistent or paper_eq17");
-        }
+        const controller::DobVariant variant = read_word(smc, "dob_variant", kDobVariantNames, file);
         g.smc.roll = read_smc(smc, "roll", file, variant);
         g.smc.pitch = read_smc(smc, "pitch", file, variant);
         g.smc.yaw = read_smc(smc, "yaw", file, variant);
@@ -225,18 +231,13 @@ GainsFile parse(const YAML::Node& root, const std::string& file) {
     }
     if (const YAML::Node fs = root["failsafe"]) {
         reject_unknown_keys(fs, kFailsafeTable, file);
-        g.failsafe.hold_periods = static_cast<std::uint16_t>(config::read_integer(fs, spec(kFailsafeTable, "hold_periods"), file));
-        g.stale_periods = static_cast<int>(config::read_integer(fs, spec(kFailsafeTable, "stale_periods"), file));
+        g.failsafe.hold_periods = static_cast<std::uint16_t>(config::read_integer(fs, number_spec(kFailsafeTable, "hold_periods"), file));
+        g.stale_periods = static_cast<int>(config::read_integer(fs, number_spec(kFailsafeTable, "stale_periods"), file));
     }
     g.failsafe.idle_esc = g.common().model.mixer.esc_min;
-    const std::string units = config::read_string(root, "gain_units", "si", false, file);
-    if (units == "normalised") {
-        apply_normalised_reading(g);
-    } else if (units != "si") {
-        throw config::error_at(root["gain_units"], file, "gain_units",
-                               "expected si or normalised (inner-loop gains as fractions of the reachable torque)");
-    }
-    g.gain_units = units;
+    const bool normalised = read_word(root, "gain_units", kNormalisedNames, file);
+    if (normalised) apply_normalised_reading(g);
+    g.gain_units = enum_name(kNormalisedNames, normalised);
     return g;
 }
 
