@@ -57,3 +57,17 @@ TEST(BinomialBounds, QuantileRanksMatchTheBinomialCdf) {
     EXPECT_EQ(stats::binomial_cdf(-1, 10, 0.5), 0.0);
     EXPECT_EQ(stats::binomial_cdf(10, 10, 0.5), 1.0);
 }
+
+TEST(BinomialBounds, TheTextbookExactIntervals) {
+    // Exact (Clopper-Pearson) two-sided 95 % intervals as binomial tables
+    // print them, to four decimals: each end is a one-sided 97.5 % bound.
+    constexpr double kPrinted = 5e-5;
+    struct Case {
+        long k, n;
+        double lo, hi;
+    } cases[] = {{5, 10, 0.1871, 0.8129}, {1, 10, 0.0025, 0.4450}, {0, 10, 0.0, 0.3085}};
+    for (const auto& c : cases) {
+        EXPECT_NEAR(stats::clopper_pearson_lower(c.k, c.n, 0.975), c.lo, kPrinted) << c.k << "/" << c.n;
+        EXPECT_NEAR(stats::clopper_pearson_upper(c.k, c.n, 0.975), c.hi, kPrinted) << c.k << "/" << c.n;
+    }
+}
