@@ -64,6 +64,8 @@ struct RunArgs {
     bool quiet = false, no_plots = false, validate_only = false;
     std::string iface;  // --iface as given; empty: the default for the controller (below)
     std::string inproc = "inline";
+    long fixed_runs = 0;  // > 0: --fixed-runs
+    long seed_run = -1;   // >= 0: --seed-run
     mapped_log::Io log_io = mapped_log::Io::kKeeper;
 };
 struct SweepArgs {
@@ -122,6 +124,24 @@ int cmd_run(RunArgs& a) {
     }
     if (a.mode_override) {
         sc.mode = *a.mode_override;
+    }
+    if ((a.fixed_runs > 0 || a.seed_run >= 0) && !sc.statistics) {
+        std::fprintf(stderr, "hilbench run: --fixed-runs and --seed-run need a scenario with a statistics block\n");
+        return 2;
+    }
+    if (a.fixed_runs > 0 && a.seed_run >= 0) {
+        std::fprintf(stderr, "hilbench run: --fixed-runs and --seed-run exclude each other\n");
+        return 2;
+    }
+    if (a.fixed_runs > 0) sc.statistics->max_runs = sc.statistics->batch = a.fixed_runs;
+    if (a.seed_run >= 0) {
+        if (a.seed_run >= sc.statistics->max_runs) {
+            std::fprintf(stderr, "hilbench run: --seed-run %ld: the scenario flies runs 0 to %ld\n", a.seed_run,
+                         sc.statistics->max_runs - 1);
+            return 2;
+        }
+        sc = bench::with_run_seeds(sc, a.seed_run);
+        sc.statistics.reset();
     }
     if (a.ro.out_dir.empty()) a.ro.out_dir = run_dir::default_name(sc.name);
     a.ro.progress = !a.quiet;
@@ -327,6 +347,14 @@ CLI::App* add_run(CLI::App& app, RunArgs& a) {
     run->add_option("--ready-timeout", a.ro.ready_timeout_s, "seconds to wait for the controller's first answer")
         ->check(CLI::Range(0.1, 600.0))
         ->capture_default_str();
+    run->add_option("--jobs", a.ro.jobs, "a statistical scenario on the virtual bus: runs flown at once (default: every usable CPU)")
+        ->check(CLI::Range(1, 256));
+    run->add_option("--fixed-runs", a.fixed_runs,
+                    "a statistical scenario: fly exactly this many seeds and judge once (one look), not sequentially")
+        ->check(CLI::Range(1, 100000));
+    run->add_option("--seed-run", a.seed_run,
+                    "a statistical scenario: fly only run I (0-based) of its seeds, as a plain run with every output")
+        ->check(CLI::Range(0, 99999));
     run->add_flag("--quiet", a.quiet, "no progress line");
     run->add_flag("--no-plots", a.no_plots, "skip the gnuplot PNGs");
     run->add_flag("--validate-only", a.validate_only, "only load and check the scenario and its files (exit 0 or 2); run nothing");

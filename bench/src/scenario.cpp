@@ -170,6 +170,26 @@ constexpr Key kCheckKeys[] = {
      words<kExpectNames>},
 };
 constexpr KeyTable kCheckTable = config::key_table("a check", kCheckKeys);
+constexpr Key kSeedsKeys[] = {
+    {"first", ValueKind::kInteger, "", 0, 1e9, false, 1000, "run i sets key j to first + i + 1000003 j"},
+    {"max_runs", ValueKind::kInteger, "runs", 1, 100000, false, 200, "the most runs; a check not settled by then is undecided"},
+    {"batch", ValueKind::kInteger, "runs", 1, 100000, false, 20, "runs between looks at the pass counts"},
+    {"keys", ValueKind::kStrings, "", 0, 0, true, 0,
+     "the seeds varied: disturbances.N.seed (a dryden one), sensors.seed, can_faults.N.seed"},
+};
+constexpr KeyTable kSeedsTable = config::key_table("seeds", kSeedsKeys);
+constexpr Key kRequireKeys[] = {
+    {"pass_probability", ValueKind::kNumber, "1", 0.5, 0.9999, true, 0, "the probability each check must pass with"},
+    {"confidence", ValueKind::kNumber, "1", 0.5, 0.9999, true, 0, "the confidence that is shown at"},
+};
+constexpr KeyTable kRequireTable = config::key_table("require", kRequireKeys);
+constexpr Key kStatisticsKeys[] = {
+    {"seeds", ValueKind::kMapping, "", 0, 0, true, 0, "which seeds vary, and how many runs", nullptr, &kSeedsTable},
+    {"require", ValueKind::kMapping, "", 0, 0, true, 0, "the claim each check is judged by", nullptr, &kRequireTable},
+    {"keep_failing_runs", ValueKind::kInteger, "runs", 0, 100000, false, 20,
+     "failing runs whose signals.csv, bus.log and plots are kept (the worst run of each check always is)"},
+};
+constexpr KeyTable kStatisticsTable = config::key_table("statistics", kStatisticsKeys);
 constexpr Key kScenarioKeys[] = {
     {"name", ValueKind::kString, "", 0, 0, true, 0, "1-64 characters from A-Z a-z 0-9 _ - . (the output folder's name)"},
     {"description", ValueKind::kString, "", 0, 0, false, 0, "what the scenario shows"},
@@ -198,6 +218,8 @@ constexpr Key kScenarioKeys[] = {
     {"protocol", ValueKind::kWord, "", 0, 0, false, 0, "classic (default) or fd", words<kProtocolNames>},
     {"bitrate_bps", ValueKind::kNumber, "bit/s", 1e4, 1e6, false, 1e6, "nominal bit rate for the bus load"},
     {"data_bitrate_bps", ValueKind::kNumber, "bit/s", 1e5, 1.2e7, false, 5e6, "protocol: fd: the data phase's bit rate"},
+    {"statistics", ValueKind::kMapping, "", 0, 0, false, 0,
+     "fly once per seed and judge each check by its pass probability", nullptr, &kStatisticsTable},
 };
 constexpr KeyTable kScenarioTable = config::key_table("the scenario", kScenarioKeys);
 
@@ -593,7 +615,93 @@ void read_sensors(const YAML::Node& root, const std::string& path, Scenario& s) 
     }
 }
 
+// One seed key: disturbances.N.seed (N a dryden disturbance), sensors.seed
+// or can_faults.N.seed.
+SeedKey read_seed_key(const YAML::Node& node, const std::string& file, const Scenario& s) {
+    const std::string text = node.IsScalar() ? node.Scalar() : "";
+    SeedKey k;
+    k.text = text;
+    const auto index_of = [&](const std::string& list, std::size_t size) {
+        const std::string head = list + ".", tail = ".seed";
+        if (text.size() <= head.size() + tail.size() || text.compare(0, head.size(), head) != 0 ||
+            text.compare(text.size() - tail.size(), tail.size(), tail) != 0) {
+            return false;
+        }
+        const std::string digits = text.substr(head.size(), text.size() - head.size() - tail.size());
+        if (digits.empty() || digits.size() > 6 || digits.find_first_not_of("0123456789") != std::string::npos) return false;
+        k.index = std::stoul(digits);
+        if (k.index >= size) {
+            throw error_at(node, file, "keys", text + ": the scenario has " + std::to_string(size) + " " + list);
+        }
+        return true;
+    };
+    if (text == "sensors.seed") {
+        k.kind = SeedKey::Kind::kSensors;
+    } else if (index_of("disturbances", s.disturbances.size())) {
+        k.kind = SeedKey::Kind::kDisturbance;
+        if (s.disturbances[k.index].second.kind != plant::DisturbanceKind::kDryden) {
+            throw error_at(node, file, "keys", text + ": only a dryden disturbance has a seed");
+        }
+    } else if (index_of("can_faults", s.can_faults.size())) {
+        k.kind = SeedKey::Kind::kCanFault;
+    } else {
+        throw error_at(node, file, "keys", "expected disturbances.N.seed, sensors.seed or can_faults.N.seed");
+    }
+    return k;
+}
+
+void read_statistics(const YAML::Node& root, const std::string& path, Scenario& s) {
+    const YAML::Node st = root["statistics"];
+    if (!st) return;
+    if (!st.IsMap()) throw error_at(st, path, "statistics", "expected a mapping {seeds, require}");
+    reject_unknown_keys(st, kStatisticsTable, path);
+    Statistics out;
+    const YAML::Node seeds = st["seeds"], req = st["require"];
+    if (!seeds || !seeds.IsMap()) throw error_at(seeds ? seeds : st, path, "seeds", "expected {keys, first, max_runs, batch}");
+    if (!req || !req.IsMap()) throw error_at(req ? req : st, path, "require", "expected {pass_probability, confidence}");
+    reject_unknown_keys(seeds, kSeedsTable, path);
+    reject_unknown_keys(req, kRequireTable, path);
+    out.first_seed = read_integer(seeds, number_spec(kSeedsTable, "first"), path);
+    out.max_runs = static_cast<long>(read_integer(seeds, number_spec(kSeedsTable, "max_runs"), path));
+    out.batch = static_cast<long>(read_integer(seeds, number_spec(kSeedsTable, "batch"), path));
+    if (out.batch > out.max_runs) throw error_at(seeds["batch"], path, "batch", "must be at most max_runs");
+    const YAML::Node keys = seeds["keys"];
+    if (!keys || !keys.IsSequence() || keys.size() == 0) {
+        throw error_at(keys ? keys : seeds, path, "keys", "expected a non-empty list of seed keys");
+    }
+    for (const auto& k : keys) {
+        out.keys.push_back(read_seed_key(k, path, s));
+        for (std::size_t j = 0; j + 1 < out.keys.size(); ++j) {
+            if (out.keys[j].text == out.keys.back().text) throw error_at(k, path, "keys", out.keys[j].text + " is listed twice");
+        }
+    }
+    out.pass_probability = read_number(req, number_spec(kRequireTable, "pass_probability"), path);
+    out.confidence = read_number(req, number_spec(kRequireTable, "confidence"), path);
+    out.keep_failing_runs = static_cast<long>(read_integer(st, number_spec(kStatisticsTable, "keep_failing_runs"), path));
+    s.statistics = out;
+}
+
 }  // namespace
+
+std::uint64_t run_seed(const Statistics& st, long run_index, std::size_t key) {
+    return static_cast<std::uint64_t>(st.first_seed) + static_cast<std::uint64_t>(run_index) +
+           1000003ULL * static_cast<std::uint64_t>(key);
+}
+
+Scenario with_run_seeds(const Scenario& s, long run_index) {
+    Scenario r = s;
+    if (!s.statistics) return r;
+    for (std::size_t j = 0; j < s.statistics->keys.size(); ++j) {
+        const SeedKey& k = s.statistics->keys[j];
+        const std::uint64_t seed = run_seed(*s.statistics, run_index, j);
+        switch (k.kind) {
+            case SeedKey::Kind::kDisturbance: r.disturbances[k.index].second.seed = seed; break;
+            case SeedKey::Kind::kSensors: r.sensors.seed = seed; break;
+            case SeedKey::Kind::kCanFault: r.can_faults[k.index].seed = seed; break;
+        }
+    }
+    return r;
+}
 
 const char* to_string(Scenario::Mode m) { return enum_name(kModeNames, m); }
 const char* to_string(Scenario::Control c) { return enum_name(kControlNames, c); }
@@ -693,6 +801,7 @@ Scenario load_scenario(const std::string& path, const std::string& vehicle_path)
         s.metrics_window_start_s = probe.window_start_s;
         s.metrics_window_end_s = probe.window_end_s;
     }
+    read_statistics(root, path, s);
     return s;
 }
 

@@ -428,7 +428,7 @@ TransportStatus LoggedTransport::send(const Frame& frame) {
     if (st == TransportStatus::kOk) {
         ++tx_;
         count(frame);
-        log_ok_ = log_.write(t, inner_.name(), frame) && log_ok_;
+        if (log_ != nullptr) log_ok_ = log_->write(t, inner_.name(), frame) && log_ok_;
     }
     return st;
 }
@@ -439,7 +439,7 @@ TransportStatus LoggedTransport::receive(Frame& frame, RxMeta& meta, std::chrono
     if (st == TransportStatus::kOk) {
         ++rx_;
         count(frame);
-        log_ok_ = log_.write(t, inner_.name(), frame) && log_ok_;
+        if (log_ != nullptr) log_ok_ = log_->write(t, inner_.name(), frame) && log_ok_;
     } else if (st == TransportStatus::kErrorFrame) {
         ++err_;
         Frame ef;
@@ -447,7 +447,7 @@ TransportStatus LoggedTransport::receive(Frame& frame, RxMeta& meta, std::chrono
         ef.len = 8;
         ef.data[6] = meta.error.tx_error_count;
         ef.data[7] = meta.error.rx_error_count;
-        log_ok_ = log_.write(t, inner_.name(), ef, true) && log_ok_;
+        if (log_ != nullptr) log_ok_ = log_->write(t, inner_.name(), ef, true) && log_ok_;
     }
     return st;
 }

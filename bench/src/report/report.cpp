@@ -14,7 +14,8 @@
 namespace hilbench::bench {
 
 Report::Report(const Scenario& s, OutputContext o)
-    : s_(s), o_(std::move(o)), csv_(o_.out_dir + "/signals.csv"), checks_(s) {
+    : s_(s), o_(std::move(o)), checks_(s) {
+    if (o_.files) csv_ = std::make_unique<SignalsCsv>(o_.out_dir + "/signals.csv");
     rec_.rows.mse_t0_s = s.metrics_window_start_s;
     rec_.rows.mse_t1_s = s.metrics_window_end_s;
 }
@@ -24,7 +25,7 @@ Report::Report(const Scenario& s, OutputContext o)
 void Report::add_row(const Row& r) {
     rec_.rows.add(r);
     checks_.add(r);
-    csv_.write(r);
+    if (csv_) csv_->write(r);
 }
 
 namespace {
@@ -95,7 +96,7 @@ void Report::write_autotune() const {
 }
 
 Verdict Report::finish(const std::string& early_stop_cause) {
-    csv_.close();
+    if (csv_) csv_->close();
     rec_.max_rss_kB = max_rss_kB();
     const auto checks = checks_.finish(rec_);
     const Verdict v = decide(checks, early_stop_cause);
@@ -120,8 +121,17 @@ Verdict Report::finish(const std::string& early_stop_cause) {
     return v;
 }
 
+Judged Report::judge(const std::string& early_stop_cause) {
+    rec_.max_rss_kB = max_rss_kB();
+    Judged j;
+    j.checks = checks_.finish(rec_);
+    j.verdict = decide(j.checks, early_stop_cause);
+    j.metrics = summarise(rec_);
+    return j;
+}
+
 void Report::finish_incomplete(int exit_code, const std::string& cause) {
-    csv_.close();
+    if (csv_) csv_->close();
     Summary j = base_summary();
     j.verdict = "incomplete";
     j.exit_code = exit_code;

@@ -3,6 +3,7 @@
 // (written "incomplete" first, replaced at the end), junit.xml, autotune.json
 // and the plots. The checks and the verdict come from checks.hpp; each file
 // has its own writer. The loop fills record() and calls add_row each period.
+#include <memory>
 #include <string>
 
 #include "report/checks.hpp"
@@ -19,6 +20,17 @@ struct OutputContext {
     std::string iface;               // as given to --iface
     std::string controller_process;  // spawn | external
     bool plots = true;
+    // false: no file at all (a seed of a statistical run whose outputs are
+    // not kept): the rows feed the checks and the metrics only, and judge()
+    // takes finish()'s place.
+    bool files = true;
+};
+
+// What a run came to, without its files.
+struct Judged {
+    std::vector<CheckOutcome> checks;
+    Metrics metrics;
+    Verdict verdict;
 };
 
 class Report {
@@ -28,7 +40,9 @@ public:
     void write_incomplete_summary();
     void add_row(const Row& r);
     // Returns once signals.csv holds every row added (its keeper writes it).
-    void sync_signals() { csv_.sync(); }
+    void sync_signals() {
+        if (csv_) csv_->sync();
+    }
     // The run's record: the loop fills its counters and its solver and
     // protocol blocks, the runner its link block.
     [[nodiscard]] RunRecord& record() { return rec_; }
@@ -36,6 +50,8 @@ public:
     Verdict finish(const std::string& early_stop_cause);
     // The run did not finish (interrupted, infrastructure): outputs say so.
     void finish_incomplete(int exit_code, const std::string& cause);
+    // Evaluates the checks and the metrics; writes nothing.
+    [[nodiscard]] Judged judge(const std::string& early_stop_cause);
 
 private:
     [[nodiscard]] Summary base_summary() const;
@@ -44,7 +60,7 @@ private:
     const Scenario& s_;
     OutputContext o_;
     RunRecord rec_;
-    SignalsCsv csv_;
+    std::unique_ptr<SignalsCsv> csv_;  // none without files
     CheckSet checks_;
 };
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "report/checks.hpp"
+#include "report/statistics.hpp"
 #include "fields.hpp"
 #include "run_record.hpp"
 
@@ -197,6 +198,7 @@ struct Summary {
     std::optional<LinkSummary> link;
     std::optional<PlantSolverSummary> plant_solver;
     std::optional<ProtocolSummary> protocol;
+    std::optional<StatisticsSummary> statistics;  // a statistical run
 
     static constexpr bool kDescribed = true;
     template <class Self, class V>
@@ -204,7 +206,7 @@ struct Summary {
         using fields::Field;
         v(Field{"scenario", "", "the scenario's name"}, s.scenario);
         v(Field{"scenario_file", "", "the scenario file, absolute"}, s.scenario_file);
-        v(Field{"verdict", "", "pass, fail or incomplete"}, s.verdict);
+        v(Field{"verdict", "", "pass, fail, undecided (a statistical run) or incomplete"}, s.verdict);
         v(Field{"exit_code", "", "the bench's exit code (-1 while the run is in progress)"}, s.exit_code);
         v(Field{"cause", "", "why the verdict is not pass"}, s.cause);
         v(Field{"mode", "", "lockstep or realtime"}, s.mode);
@@ -221,6 +223,8 @@ struct Summary {
         v(Field{"link", "", "what carried the run"}, s.link);
         v(Field{"plant_solver", "", "the plant's integrator and what it cost"}, s.plant_solver);
         v(Field{"protocol", "", "the protocol on the bus and the load it made"}, s.protocol);
+        v(Field{"statistics", "", "a statistical run: the seeds flown and each check's decision over them"},
+          s.statistics);
     }
 };
 

@@ -1,11 +1,40 @@
 // The verdict table printed at the end of a run, read back from summary.json
 // so that what is printed is exactly what was recorded.
+#include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "hilbench/bench/runner.hpp"
 #include "report/summary.hpp"
 
 namespace hilbench::bench {
+namespace {
+
+// A statistical run: each check's decision, its counts and bounds, then
+// its claim in words.
+void print_statistics(const Summary& sum, const RunResult& r) {
+    const StatisticsSummary& st = *sum.statistics;
+    std::printf("  %ld runs (seeds from %lld), %s; each check: pass probability >= %.4g at %.4g %% confidence\n",
+                static_cast<long>(st.runs), static_cast<long long>(st.first_seed), st.stopped.c_str(), st.pass_probability,
+                100 * st.confidence);
+    std::printf("  %-28s %-10s %7s %7s %9s %9s %14s  %s\n", "check", "decision", "runs", "passes", "lower", "upper",
+                "quantile bound", "unit");
+    for (const auto& c : st.checks) {
+        const std::string decision = c.as_expected ? c.decision : c.decision == "undecided" ? "UNDECIDED" : c.decision + "!";
+        std::printf("  %-28s %-10s %7ld %7ld %9.4f %9.4f %14.4g  %s\n", c.name.c_str(), decision.c_str(),
+                    static_cast<long>(c.runs), static_cast<long>(c.passes), c.lower_bound, c.upper_bound,
+                    c.quantile_bound.value_or(std::nan("")), c.unit.c_str());
+    }
+    for (const auto& c : st.checks) std::printf("  - %s\n", c.claim.c_str());
+    std::printf("  runs kept with full outputs: %zu (the worst of each check, %ld of %ld failing)%s\n", st.kept_runs.size(),
+                static_cast<long>(st.failing_runs - st.failing_runs_not_kept), static_cast<long>(st.failing_runs),
+                st.failing_runs_not_kept > 0 ? "; the rest are in runs.csv" : "");
+    std::printf("  %.2f s of wall time, per-run median %.0fx real time\n", st.wall_s, st.run_realtime_factor_p50);
+    for (const auto& w : sum.warnings) std::printf("  WARNING: %s\n", w.c_str());
+    std::printf("  verdict: %s (exit %d)%s%s\n", r.verdict.c_str(), r.exit_code, r.cause.empty() ? "" : " - ", r.cause.c_str());
+}
+
+}  // namespace
 
 void print_verdict(const Scenario& s, const std::string& out_dir, const std::string& iface, const RunResult& r) {
     // A refused run wrote nothing: what is in --out (another run's outputs,
@@ -16,6 +45,12 @@ void print_verdict(const Scenario& s, const std::string& out_dir, const std::str
         return;
     }
     std::printf("\nscenario %s (%s, %s)\n", s.name.c_str(), s.controller_kind.c_str(), iface.c_str());
+    if (sum->statistics) {
+        print_statistics(*sum, r);
+        std::printf("  outputs: %s/{summary.json,runs.csv,junit.xml,runs/}\n", out_dir.c_str());
+        std::printf("  report: %s/report.html\n", out_dir.c_str());
+        return;
+    }
     if (!sum->checks.empty()) {
         std::printf("  %-28s %-7s %14s %14s  %s\n", "check", "result", "value", "limit", "unit");
         for (const auto& c : sum->checks) {

@@ -47,7 +47,7 @@ plant::SolverOptions solver_options(const RunOptions& o) {
 double wrap_pi(double a) { return std::remainder(a, 2 * std::numbers::pi); }
 
 RunLoop::RunLoop(const Scenario& s, const plant::VehicleParameters& vp, const node::GainsFile& gains,
-                 can::Transport& raw, can::CandumpWriter& log, Report& report, const RunOptions& o)
+                 can::Transport& raw, can::CandumpWriter* log, Report& report, const RunOptions& o)
     : s_(s),
       o_(o),
       report_(report),
@@ -216,12 +216,17 @@ bool RunLoop::collect(const StepRequest& req, StepAnswer& a) {
 bool RunLoop::replay_to_restarted(const StepRequest& req, StepAnswer& a) {
     // The keeper writes bus.log (mapped_log.hpp): all of it must be in the
     // file before it is read back.
-    if (!log_.sync()) {
+    if (log_ == nullptr) {
+        cause_ = "the controller restarted at step " + std::to_string(req.step) +
+                 ", and this run keeps no bus.log to replay to it";
+        return false;
+    }
+    if (!log_->sync()) {
         cause_ = "cannot flush bus.log before replaying it to the restarted controller";
         return false;
     }
     const auto timeout = std::chrono::microseconds(static_cast<long>(s_.silence_timeout_s * 1e6));
-    const ReplayResult r = replay_history(o_.out_dir + "/bus.log", log_.lines(), raw_, timeout);
+    const ReplayResult r = replay_history(o_.out_dir + "/bus.log", log_->lines(), raw_, timeout);
     rec_.replayed_frames += r.frames_sent;
     rec_.replay_mismatches += r.answers_differed;
     if (r.rebooted) {
@@ -303,7 +308,7 @@ void RunLoop::record(double t, const References& ref, const plant::StepResult& r
     row.band_lo = std::clamp(ref.throttle - band_half_, esc_lo_, esc_hi_);
     row.band_hi = std::clamp(ref.throttle + band_half_, esc_lo_, esc_hi_);
     report_.add_row(row);
-    log_.flush();  // a killed bench loses at most this period
+    if (log_ != nullptr) log_->flush();  // a killed bench loses at most this period
 }
 
 RunLoop::Outcome RunLoop::step(long k) {
@@ -356,7 +361,7 @@ void RunLoop::finish() {
     // The run ends when its logs are in their files: the keeper formats them
     // on the other core (mapped_log.hpp), and what it still has to do
     // counts in the wall time.
-    log_.sync();
+    if (log_ != nullptr) log_->sync();
     report_.sync_signals();
     rec_.wall_s = clock::monotonic_s() - t_wall0_;
     rec_.frames_tx = logged_.frames_tx();

@@ -27,8 +27,11 @@ class RunLoop {
 public:
     enum class Outcome { kContinue, kStop, kInfrastructure };
 
+    // log: bus.log, or nullptr for a run that keeps no outputs (a seed of a
+    // statistical run): the frames are then counted only, and a controller
+    // that restarts cannot be replayed its history.
     RunLoop(const Scenario& s, const plant::VehicleParameters& vp, const node::GainsFile& gains, can::Transport& raw,
-            can::CandumpWriter& log, Report& report, const RunOptions& o);
+            can::CandumpWriter* log, Report& report, const RunOptions& o);
     void prepare();
     // kStop: the run ends early for a reason the verdict reports (cause());
     // kInfrastructure: the bus failed (cause()).
@@ -60,7 +63,7 @@ private:
     const RunOptions& o_;
     Report& report_;
     RunRecord& rec_;
-    can::CandumpWriter& log_;
+    can::CandumpWriter* log_;
     can::Transport& raw_;
     can::LoggedTransport logged_;
     FaultInjector bus_;

@@ -11,6 +11,8 @@
 #include <cstring>
 
 #include "run/controller_host.hpp"
+#include "run/inputs.hpp"
+#include "run/statistical.hpp"
 #include "hilbench/can_protocol/candump_log.hpp"
 #include "hilbench/common/run_dir.hpp"
 #include "hilbench/config/config_error.hpp"
@@ -63,56 +65,6 @@ std::vector<std::pair<std::string, std::string>> apply_realtime_options(const Ru
     return r;
 }
 
-struct Inputs {
-    plant::VehicleParameters vehicle;
-    node::GainsFile gains;
-};
-
-// The files the scenario names, re-read and cross-checked; "" when usable.
-std::string load_inputs(const Scenario& s, Inputs& in) {
-    try {
-        in.vehicle = plant::load_vehicle(s.vehicle_path);
-        in.gains = node::load_gains(s.gains_path);
-    } catch (const config::ConfigError& e) {
-        return e.what();
-    }
-    if (s.controller_kind != node::kind_name(in.gains.kind)) {
-        return s.path + ": controller kind '" + s.controller_kind + "' does not match the gains file (" +
-               node::kind_name(in.gains.kind) + ")";
-    }
-    if (std::abs(in.gains.common().dt_s - s.dt_s) > 1e-12) return s.path + ": control_period_s differs from the gains file's dt_s";
-    if (!s.vehicle_sigma_disturbances.empty() && !(in.vehicle.turbulence_sigma_Nm > 0.0)) {
-        return s.path + ": a dryden disturbance has sigma_Nm: vehicle, but " + s.vehicle_path +
-               " states no turbulence_sigma_Nm";
-    }
-    if (!(in.vehicle.esc_delay_s < s.dt_s)) {
-        return s.vehicle_path + ": esc_delay_s (" + std::to_string(in.vehicle.esc_delay_s) +
-               " s) must be shorter than the scenario's control period (" + std::to_string(s.dt_s) + " s)";
-    }
-    return "";
-}
-
-HostConfig host_config(const Scenario& s, const RunOptions& o, const Inputs& in) {
-    HostConfig c;
-    c.iface = o.iface;
-    c.gains = &in.gains;
-    c.inproc_threaded = o.inproc_threaded;
-    c.enable_fd = s.protocol == Scenario::Protocol::kFd;
-    if (!o.in_process() && o.controller == ControllerProcess::kSpawn) {
-        c.spawn_args = {o.node_exe, "--iface", o.node_iface.empty() ? o.iface : o.node_iface, "--gains", s.gains_path,
-                        "--mode", "lockstep", "--protocol", s.protocol == Scenario::Protocol::kFd ? "fd" : "classic",
-                        "--exit-with-parent", std::to_string(::getpid())};
-    }
-    if (o.firmware()) {
-        c.spawn_args = {o.board_launcher, "--elf", o.firmware_elf, "--gains", s.gains_path, "--iface", o.iface,
-                        "--node-exe", o.node_exe, "--icount-shift", std::to_string(o.firmware_icount_shift),
-                        "--exit-with-parent", std::to_string(::getpid())};
-        c.iface_from_child = true;
-        c.iface_timeout_s = o.board_timeout_s;
-    }
-    return c;
-}
-
 // A run refused before anything was written.
 RunResult refused(int exit_code, const std::string& why) {
     RunResult r;
@@ -124,6 +76,7 @@ RunResult refused(int exit_code, const std::string& why) {
 }  // namespace
 
 RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic<bool>& stop) {
+    if (s.statistics) return run_statistical(s, o, stop);
     Inputs in;
     std::string err = load_inputs(s, in);
     if (err.empty() && s.protocol == Scenario::Protocol::kFd && o.firmware()) {
@@ -159,7 +112,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
     auto log = can::CandumpWriter::create(o.out_dir + "/bus.log", false, err);
     if (!log) return infra(err);
 
-    RunLoop loop(s, in.vehicle, in.gains, host->bus(), *log, report, o);
+    RunLoop loop(s, in.vehicle, in.gains, host->bus(), log.get(), report, o);
     if (s.mode == Scenario::Mode::kRealtime) report.record().realtime_options = apply_realtime_options(o);
     loop.prepare();
     bool interrupted = false;
@@ -195,6 +148,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic
         report.finish_incomplete(res.exit_code, res.cause);
         return res;
     }
+    res.early_stop = loop.cause();
     const Verdict v = report.finish(loop.cause());
     res.exit_code = v.exit_code;
     res.verdict = v.verdict;

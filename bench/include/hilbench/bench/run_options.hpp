@@ -57,6 +57,7 @@ struct RunOptions {
     // never comes up still fails, with the launcher's log.
     double board_timeout_s = 180;
     bool progress = true;
+    int jobs = 0;                      // statistical runs on the virtual bus: threads (0: every usable CPU)
     bool plots = true;                 // gnuplot PNGs (when gnuplot is installed)
     // Realtime only; each is reported in summary.json as used or not.
     int rt_priority = 0;               // > 0: SCHED_FIFO at this priority

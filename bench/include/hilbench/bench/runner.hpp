@@ -16,8 +16,11 @@ struct RunResult {
     std::string verdict = "incomplete";  // pass | fail | incomplete
     std::string cause;                   // why it failed or stopped, with the time
     bool wrote_outputs = false;          // false: refused before anything was written
+    std::string early_stop;              // why the run ended before its duration ("" when it did not)
 };
 
+// A scenario with a statistics block is flown once per seed (statistical.hpp);
+// exit 1 then also for an undecided check.
 RunResult run_scenario(const Scenario& s, const RunOptions& o, const std::atomic<bool>& stop);
 
 // Prints the verdict table (from the run's summary.json in out_dir) and

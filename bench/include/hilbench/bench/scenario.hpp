@@ -3,6 +3,7 @@
 // check. Degrees appear only here, at the surface; the loader converts them
 // to SI. Every key, unit, default and range: scenarios/README.md.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -77,6 +78,28 @@ struct Check {
     bool expect_pass = true;        // expect: pass | fail, what the scenario expects of this check
 };
 
+// A seed the statistics block varies: the seed of a dryden disturbance,
+// of the sensor noise, or of a CAN fault.
+struct SeedKey {
+    enum class Kind { kDisturbance, kSensors, kCanFault } kind = Kind::kSensors;
+    std::size_t index = 0;  // into disturbances or can_faults
+    std::string text;       // as the file spells it: disturbances.0.seed
+};
+
+// statistics: the scenario is a random experiment. It is flown once per
+// seed (run i sets key j to first_seed + i + 1000003 j, the sweeps' rule)
+// and each check is judged by its pass count with the sequential rule of
+// common/sequential.hpp (scenarios/README.md, "Statistical verdicts").
+struct Statistics {
+    long long first_seed = 1000;
+    long max_runs = 200;
+    long batch = 20;  // runs between looks
+    std::vector<SeedKey> keys;
+    double pass_probability = 0.95;  // what each check must pass with
+    double confidence = 0.9;         // the confidence that is shown at
+    long keep_failing_runs = 20;     // failing runs whose full outputs are kept (the worst runs always are)
+};
+
 struct Scenario {
     std::string path;  // the file it came from
     std::string name;
@@ -126,7 +149,13 @@ struct Scenario {
     std::vector<CanFault> can_faults;
     std::vector<Check> checks;
     bool expect_pass = true;  // expect: pass | fail
+    std::optional<Statistics> statistics;
 };
+
+// Run run_index's seeds (0-based) of the statistics block set in a copy.
+Scenario with_run_seeds(const Scenario& s, long run_index);
+// The seed key j gets in run run_index.
+std::uint64_t run_seed(const Statistics& st, long run_index, std::size_t key);
 
 // The scenario-file spellings, for outputs and messages.
 // The keys of a scenario file, every mapping in it (its JSON Schema is made

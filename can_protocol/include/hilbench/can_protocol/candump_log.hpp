@@ -77,7 +77,9 @@ LogReadResult read_candump_log(const std::string& path);
 // the counts of each are kept for the run summary.
 class LoggedTransport final : public Transport {
 public:
-    LoggedTransport(Transport& inner, CandumpWriter& log) : inner_(inner), log_(log) {}
+    LoggedTransport(Transport& inner, CandumpWriter& log) : inner_(inner), log_(&log) {}
+    // No log: the frames are counted only (a run whose bus.log is not kept).
+    LoggedTransport(Transport& inner, CandumpWriter* log) : inner_(inner), log_(log) {}
     TransportStatus send(const Frame& frame) override;
     TransportStatus receive(Frame& frame, RxMeta& meta, std::chrono::microseconds timeout) override;
     [[nodiscard]] const std::string& last_error() const override { return inner_.last_error(); }
@@ -97,7 +99,7 @@ public:
 private:
     void count(const Frame& f);
     Transport& inner_;
-    CandumpWriter& log_;
+    CandumpWriter* log_;
     std::uint64_t tx_ = 0, rx_ = 0, err_ = 0;
     std::array<std::uint64_t, kFdMaxLen + 1> classic_by_len_{}, classic_ext_by_len_{}, fd_by_len_{};
     bool log_ok_ = true;
