@@ -54,6 +54,8 @@ set_tests_properties(bench_calibrate_virtual PROPERTIES TIMEOUT 300)
 set(ACCEPT_SCENARIOS_VIRTUAL ${SC}/paper/relay_autotune_calibrated.yaml)
 add_test(NAME bench_scenarios_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> virtual
   ${ACCEPT_SCENARIOS_A} ${ACCEPT_SCENARIOS_B} ${ACCEPT_SCENARIOS_VIRTUAL})
+add_test(NAME bench_statistical_virtual COMMAND bash ${ACCEPT} statistical $<TARGET_FILE:hilbench> virtual
+  ${SC}/paper/table1_proposed_statistical.yaml ${SC}/statistics/statistical_near_limit.yaml)
 add_test(NAME bench_bad_scenarios COMMAND bash ${ACCEPT} bad $<TARGET_FILE:hilbench> ${BAD_SCENARIOS})
 add_test(NAME bench_rerun_identical_virtual COMMAND bash ${ACCEPT} rerun $<TARGET_FILE:hilbench> virtual ${SC}/paper/attitude_steps.yaml)
 # Over CAN (CI time), the scenarios where the kernel path adds to

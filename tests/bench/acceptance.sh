@@ -1060,6 +1060,122 @@ PY
     done
     proof BenchAdapters.sja1000 "$a"
     ;;
+statistical)
+    # A statistical verdict (statistics: block): the decision of each check
+    # from its counts, the bound re-computed here from them (an exact
+    # Clopper-Pearson bound by bisection on the binomial tail, in Python,
+    # independent of the bench's), the early stop, the undecided outcome, the
+    # outputs kept, and the same decisions whatever the number of threads.
+    #   statistical EXE IFACE SHOWN.yaml NEAR_LIMIT.yaml
+    exe=$1 iface=$2 shown=$3 near=$4
+    check_block() {  # summary.json label: each check's bounds recomputed
+        "$py" - "$1" <<'PY'
+import json, math, sys
+d = json.load(open(sys.argv[1]))
+st = d["statistics"]
+assert abs(st["look_confidence"] - (1 - (1 - st["confidence"]) / st["looks"])) < 1e-15, st["look_confidence"]
+assert st["looks"] == math.ceil(st["max_runs"] / st["batch"])
+def tail_ge(k, n, p):  # P(X >= k), X ~ Binomial(n, p)
+    return sum(math.comb(n, i) * p**i * (1 - p)**(n - i) for i in range(k, n + 1))
+def lower(k, n, c):
+    if k == 0: return 0.0
+    lo, hi = 0.0, 1.0
+    for _ in range(80):
+        mid = (lo + hi) / 2
+        if tail_ge(k, n, mid) < 1 - c: lo = mid
+        else: hi = mid
+    return lo
+def upper(k, n, c):
+    if k == n: return 1.0
+    return 1 - lower(n - k, n, c)
+c, p0 = st["look_confidence"], st["pass_probability"]
+for ch in st["checks"]:
+    k, n = ch["passes"], ch["runs"]
+    lb, ub = lower(k, n, c), upper(k, n, c)
+    assert abs(lb - ch["lower_bound"]) < 1e-7 and abs(ub - ch["upper_bound"]) < 1e-7, (ch["name"], lb, ub, ch)
+    want = "pass" if lb >= p0 else "fail" if ub < p0 else "undecided"
+    assert ch["decision"] == want, (ch["name"], want, ch["decision"])
+    assert (ch["decided_at_run"] == n) == (want != "undecided") and (want != "undecided" or n == st["runs"]), ch
+    assert len(ch["values"]) == st["runs"], ch["name"]
+    print(f"     {ch['name']}: {k} of {n}, lower {lb:.6f} upper {ub:.6f} (bench {ch['lower_bound']:.6f} {ch['upper_bound']:.6f}) -> {want}")
+PY
+    }
+    kept_ok() {  # out label: runs/ holds exactly the kept runs, each a full run agreeing with runs.csv
+        "$py" - "$1" <<'PY'
+import csv, json, os, sys
+out = sys.argv[1]
+d = json.load(open(out + "/summary.json"))
+st = d["statistics"]
+rows = list(csv.DictReader(open(out + "/runs.csv")))
+assert len(rows) == st["runs"], (len(rows), st["runs"])
+dirs = sorted(os.listdir(out + "/runs"))
+assert dirs == [f"{i:04d}" for i in st["kept_runs"]], (dirs, st["kept_runs"])
+worst = {c["worst_run"] for c in st["checks"]}
+assert worst <= set(st["kept_runs"]), (worst, st["kept_runs"])
+assert not d.get("warnings"), d.get("warnings")
+for i in st["kept_runs"]:
+    r = json.load(open(f"{out}/runs/{i:04d}/summary.json"))
+    for f in ("signals.csv", "bus.log", "junit.xml"):
+        assert os.path.getsize(f"{out}/runs/{i:04d}/{f}") > 0, (i, f)
+    for c in r["checks"]:
+        assert float(rows[i][c["name"] + "_value"]) == float(f"{c['value']:.10g}"), (i, c["name"])
+print(f"     runs/ holds runs {st['kept_runs']} (worst {sorted(worst)}, {st['failing_runs']} failing), each with its outputs")
+PY
+    }
+    strip_machine() { jq -S 'del(.statistics.wall_s, .statistics.run_realtime_factor_p50)' "$1"; }
+    out=$work/stat-shown
+    "$exe" run "$shown" --iface "$iface" --out "$out" --quiet >"$work/stat-shown.txt" 2>&1
+    rc=$?
+    if [[ $rc == 0 && $(json "$out/summary.json" .verdict) == pass ]]; then ok "$(basename "$shown"): exit 0, verdict pass"
+    else bad "$(basename "$shown"): exit $rc"; sed 's/^/     /' "$work/stat-shown.txt"; fi
+    if check_block "$out/summary.json"; then ok "$(basename "$shown"): each check's bounds and decision follow from its counts"
+    else bad "$(basename "$shown"): bounds or decisions"; fi
+    runs=$(json "$out/summary.json" .statistics.runs) max=$(json "$out/summary.json" .statistics.max_runs)
+    if ((runs < max)); then ok "$(basename "$shown"): stopped early, every check decided at run $runs of at most $max"
+    else bad "$(basename "$shown"): flew $runs of $max runs"; fi
+    if kept_ok "$out"; then ok "$(basename "$shown"): kept runs"; else bad "$(basename "$shown"): kept runs"; fi
+    # The recomputation catches a bound off by 0.001, and a decision its counts do not give.
+    jq '.statistics.checks[1].lower_bound += 0.001' "$out/summary.json" >"$work/planted-bound.json"
+    jq '.statistics.checks[1].decision = "undecided"' "$out/summary.json" >"$work/planted-decision.json"
+    if ! check_block "$work/planted-bound.json" >/dev/null 2>&1 && ! check_block "$work/planted-decision.json" >/dev/null 2>&1; then
+        ok "the recomputation refuses a planted bound and a planted decision"
+    else bad "the recomputation accepts a planted bound or decision"; fi
+
+    out=$work/stat-near
+    "$exe" run "$near" --iface "$iface" --out "$out" --quiet >"$work/stat-near.txt" 2>&1
+    rc=$?
+    got=$(jq -c '[.verdict, [.statistics.checks[] | [.decision, .decided_at_run, .as_expected]]]' "$out/summary.json" 2>/dev/null)
+    want='["undecided",[["pass",80,true],["fail",20,true],["undecided",-1,false]]]'
+    if [[ $rc == 1 && $got == "$want" ]]; then ok "$(basename "$near"): exit 1, $got"
+    else bad "$(basename "$near"): exit $rc, $got, expected $want"; sed 's/^/     /' "$work/stat-near.txt"; fi
+    if check_block "$out/summary.json"; then ok "$(basename "$near"): bounds and decisions follow from the counts"
+    else bad "$(basename "$near"): bounds or decisions"; fi
+    if kept_ok "$out"; then ok "$(basename "$near"): kept runs"; else bad "$(basename "$near"): kept runs"; fi
+    cases=$(grep -c '<testcase' "$out/junit.xml") failures=$(grep -c '<failure' "$out/junit.xml")
+    if [[ $cases == 4 && $failures == 1 ]] && grep -q 'undecided; 9[0-9] of 100 runs passed' "$out/junit.xml"; then
+        ok "junit.xml: a test case per check, the undecided one failing with its claim"
+    else bad "junit.xml: $cases test cases, $failures failures"; fi
+    if grep -q '<svg' "$out/report.html" && [[ $(grep -c 'class="ecdf"' "$out/report.html") == 3 ]]; then
+        ok "report.html: each check's distribution"
+    else bad "report.html: no distribution per check"; fi
+    # The same decisions and stop points on one thread.
+    "$exe" run "$near" --iface "$iface" --out "$work/stat-near-1" --jobs 1 --quiet --no-plots >/dev/null 2>&1
+    if cmp -s <(strip_machine "$out/summary.json") <(strip_machine "$work/stat-near-1/summary.json") &&
+        cmp -s <(cut -d, -f1-12 "$out/runs.csv") <(cut -d, -f1-12 "$work/stat-near-1/runs.csv"); then
+        ok "--jobs 1 gives the same decisions, stop points and values as every CPU"
+    else bad "--jobs 1 differs"; diff <(strip_machine "$out/summary.json") <(strip_machine "$work/stat-near-1/summary.json") | head; fi
+    # One run of the seeds, flown alone, is that row of runs.csv.
+    "$exe" run "$near" --iface "$iface" --out "$work/stat-seed31" --seed-run 31 --quiet --no-plots >/dev/null 2>&1
+    alone=$(jq -r '.checks[2].value' "$work/stat-seed31/summary.json")
+    row=$("$py" -c "import csv,sys; r=list(csv.DictReader(open(sys.argv[1])))[31]; print(r['attitude MSE near its 95th percentile_value'])" "$out/runs.csv")
+    if [[ -n $row ]] && "$py" -c "import sys; sys.exit(0 if float(sys.argv[1]) == float(f'{float(sys.argv[2]):.10g}') else 1)" "$row" "$alone"; then
+        ok "--seed-run 31 flies run 31 alone: MSE $alone, as in runs.csv"
+    else bad "--seed-run 31: $alone against runs.csv's $row"; fi
+    "$exe" run "$near" --iface "$iface" --out "$out" --quiet >"$work/stat-again.txt" 2>&1
+    rc=$?
+    if [[ $rc == 2 ]] && grep -q 'already holds a run' "$work/stat-again.txt"; then ok "an existing output is refused (exit 2)"
+    else bad "an existing output: exit $rc"; fi
+    ;;
 *) echo "unknown subcommand $cmd"; exit 2 ;;
 esac
 echo "$passes passed, $fails failed"

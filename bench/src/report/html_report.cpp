@@ -84,7 +84,7 @@ th{background:#f2f2f2} td.n{text-align:right;font-variant-numeric:tabular-nums}
 .badge{display:inline-block;padding:.2em .7em;border-radius:.3em;font-weight:bold}
 .meta{color:#444} img{max-width:100%;border:1px solid #ddd;margin:.4em 0}
 .bar{background:#0072B2;height:1em;display:inline-block;vertical-align:middle}
-.note{background:#f6ecc8;padding:.4em .7em}
+.note{background:#f6ecc8;padding:.4em .7em} .undecided{background:#f6ecc8}
 )";
 
 void table_row(std::ostringstream& h, const std::string& k, const std::string& v, bool numeric = true) {
@@ -253,6 +253,82 @@ void metrics_table(std::ostringstream& h, const Summary& s) {
 }
 
 // True when some value of the parameter has runs with an attitude MSE.
+// One check's values over the runs as an empirical CDF (a step line), with
+// the limit and the quantile bound as vertical lines: inline SVG, no tool.
+void ecdf_svg(std::ostringstream& h, const CheckStatistics& c) {
+    if (c.values.empty()) return;
+    std::vector<double> v = c.values;
+    std::sort(v.begin(), v.end());
+    constexpr double W = 640, H = 220, L = 60, R = 20, T = 10, B = 40;
+    double lo = std::min(v.front(), c.limit), hi = std::max(v.back(), c.limit);
+    if (hi - lo < 1e-12) {
+        lo -= 1;
+        hi += 1;
+    }
+    const double pad = 0.05 * (hi - lo);
+    lo -= pad;
+    hi += pad;
+    auto x = [&](double a) { return L + (a - lo) / (hi - lo) * (W - L - R); };
+    auto y = [&](double f) { return T + (1 - f) * (H - T - B); };
+    h << "<svg width=\"" << W << "\" height=\"" << H << "\" class=\"ecdf\" role=\"img\"><title>" << html_escape(c.name)
+      << ": empirical distribution over " << v.size() << " runs</title>\n";
+    h << "<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << W - L - R << "\" height=\"" << H - T - B
+      << "\" fill=\"none\" stroke=\"#999\"/>\n<polyline fill=\"none\" stroke=\"#0072B2\" stroke-width=\"1.5\" points=\"" << x(lo)
+      << "," << y(0);
+    const double n = static_cast<double>(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        h << " " << x(v[i]) << "," << y(static_cast<double>(i) / n) << " " << x(v[i]) << "," << y(static_cast<double>(i + 1) / n);
+    }
+    h << " " << x(hi) << "," << y(1) << "\"/>\n";
+    h << "<line x1=\"" << x(c.limit) << "\" x2=\"" << x(c.limit) << "\" y1=\"" << T << "\" y2=\"" << H - B
+      << "\" stroke=\"#D55E00\" stroke-width=\"2\"/><text x=\"" << x(c.limit) + 4 << "\" y=\"" << T + 14
+      << "\" fill=\"#D55E00\" font-size=\"12\">limit " << num(c.limit) << "</text>\n";
+    if (c.quantile_bound) {
+        h << "<line x1=\"" << x(*c.quantile_bound) << "\" x2=\"" << x(*c.quantile_bound) << "\" y1=\"" << T << "\" y2=\""
+          << H - B << "\" stroke=\"#009E73\" stroke-dasharray=\"4 3\"/><text x=\"" << x(*c.quantile_bound) + 4 << "\" y=\""
+          << T + 30 << "\" fill=\"#009E73\" font-size=\"12\">" << num(100 * c.quantile) << "th percentile bound</text>\n";
+    }
+    for (double f : {0.0, 0.5, 1.0}) {
+        h << "<text x=\"" << L - 6 << "\" y=\"" << y(f) + 4 << "\" text-anchor=\"end\" font-size=\"11\">" << f << "</text>\n";
+    }
+    h << "<text x=\"" << L << "\" y=\"" << H - B + 16 << "\" font-size=\"11\">" << num(lo) << "</text><text x=\"" << W - R
+      << "\" y=\"" << H - B + 16 << "\" text-anchor=\"end\" font-size=\"11\">" << num(hi) << "</text><text x=\""
+      << (W + L - R) / 2 << "\" y=\"" << H - 6 << "\" text-anchor=\"middle\" font-size=\"12\">" << html_escape(c.unit)
+      << " (fraction of runs at or below)</text>\n</svg>\n";
+}
+
+// A statistical run: the decisions, and each check's distribution.
+void statistics_section(std::ostringstream& h, const StatisticsSummary& st) {
+    h << "<h2>Decisions over seeds</h2>\n<p class=\"meta\">" << st.runs << " runs from seed " << st.first_seed << " ("
+      << html_escape(st.stopped) << "); each check must pass with probability &ge; " << num(st.pass_probability) << ", shown at "
+      << num(100 * st.confidence) << " % confidence (" << st.looks << " looks, each at " << num(st.look_confidence)
+      << "). Every run's values: <a href=\"runs.csv\">runs.csv</a>.</p>\n<table id=\"statistics-table\">\n<tr><th>check</th>"
+         "<th>decision</th><th>runs</th><th>passes</th><th>lower</th><th>upper</th><th>decided at</th><th>claim</th></tr>\n";
+    for (const auto& c : st.checks) {
+        h << "<tr class=\"" << (c.decision == "undecided" ? "undecided" : c.as_expected ? "pass" : "fail") << "\"><td>"
+          << html_escape(c.name) << "</td><td>" << html_escape(c.decision) << "</td><td class=\"n\">" << c.runs
+          << "</td><td class=\"n\">" << c.passes << "</td><td class=\"n\">" << num(c.lower_bound) << "</td><td class=\"n\">"
+          << num(c.upper_bound) << "</td><td class=\"n\">" << (c.decided_at_run < 0 ? "-" : std::to_string(c.decided_at_run))
+          << "</td><td>" << html_escape(c.claim) << "</td></tr>\n";
+    }
+    h << "</table>\n";
+    if (!st.kept_runs.empty()) {
+        h << "<p class=\"meta\">runs kept with every output:";
+        for (const auto i : st.kept_runs) {
+            char d[16];
+            std::snprintf(d, sizeof d, "%04ld", static_cast<long>(i));
+            h << " <a href=\"runs/" << d << "/report.html\">" << d << "</a>";
+        }
+        h << "</p>\n";
+    }
+    for (const auto& c : st.checks) {
+        h << "<h3>" << html_escape(c.name) << "</h3>\n<p class=\"meta\">mean " << num(c.mean) << " &plusmn; " << num(c.sd)
+          << " " << html_escape(c.unit) << " (sd), from " << num(c.min) << " to " << num(c.max) << "; worst run " << c.worst_run
+          << "</p>\n";
+        ecdf_svg(h, c);
+    }
+}
+
 bool any_mse(const nlohmann::json& rows) {
     return std::any_of(rows.begin(), rows.end(), [](const nlohmann::json& r) { return r["mse_attitude_deg2_mean"].is_number(); });
 }
@@ -406,6 +482,15 @@ bool write_run_report(const std::string& dir, const Summary& s, std::string& err
       << "), " << html_escape(s.mode) << " over " << html_escape(s.interface) << "; exit code " << s.exit_code << "</p>\n";
     if (!s.cause.empty()) h << "<p class=\"note\" id=\"cause\">" << html_escape(s.cause) << "</p>\n";
     for (const auto& w : s.warnings) h << "<p class=\"note\">warning: " << html_escape(w) << "</p>\n";
+    if (s.statistics) {
+        statistics_section(h, *s.statistics);
+        h << "</body></html>\n";
+        if (!write_file_atomic(dir + "/report.html", h.str())) {
+            error = "cannot write " + dir + "/report.html";
+            return false;
+        }
+        return true;
+    }
     h << "<p class=\"meta\">outputs beside this file: <a href=\"summary.json\">summary.json</a>, <a href=\"junit.xml\">"
          "junit.xml</a>, <a href=\"signals.csv\">signals.csv</a>, <a href=\"bus.log\">bus.log</a></p>\n";
     verdict_table(h, s);
