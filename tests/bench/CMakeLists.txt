@@ -79,10 +79,13 @@ add_test(NAME bench_rerun_identical_vcan COMMAND bash ${ACCEPT} rerun $<TARGET_F
 add_test(NAME bench_controller_killed_vcan COMMAND bash ${ACCEPT} killed $<TARGET_FILE:hilbench>
   $<TARGET_FILE:hilbench_controller_node> vcan1 ${SC}/paper/table1_proposed.yaml
   ${PROJECT_SOURCE_DIR}/controller_under_test/gains/paper_smc_dob_pid.yaml)
+# A statistical scenario's seeds one after another on one interface.
+add_test(NAME bench_statistical_vcan1 COMMAND bash ${ACCEPT} statistical $<TARGET_FILE:hilbench> vcan1
+  ${SC}/paper/table1_proposed_statistical.yaml ${SC}/statistics/statistical_near_limit.yaml)
 set_tests_properties(bench_scenarios_vcan0 bench_scenarios_vcan1 bench_rerun_identical_vcan bench_controller_killed_vcan
-  PROPERTIES LABELS vcan TIMEOUT 900)
+  bench_statistical_vcan1 PROPERTIES LABELS vcan TIMEOUT 900)
 set_tests_properties(bench_scenarios_vcan0 bench_rerun_identical_vcan PROPERTIES RESOURCE_LOCK vcan0)
-set_tests_properties(bench_scenarios_vcan1 bench_controller_killed_vcan PROPERTIES RESOURCE_LOCK vcan1)
+set_tests_properties(bench_scenarios_vcan1 bench_controller_killed_vcan bench_statistical_vcan1 PROPERTIES RESOURCE_LOCK vcan1)
 # Plots are made by the in-process run of the same scenarios; over vcan (in
 # the emulated VM) gnuplot would only add minutes.
 set_tests_properties(bench_scenarios_vcan0 bench_scenarios_vcan1 PROPERTIES ENVIRONMENT "ACCEPT_RUN_ARGS=--no-plots" COST 50)

@@ -1123,6 +1123,21 @@ print(f"     runs/ holds runs {st['kept_runs']} (worst {sorted(worst)}, {st['fai
 PY
     }
     strip_machine() { jq -S 'del(.statistics.wall_s, .statistics.run_realtime_factor_p50)' "$1"; }
+    if [[ $iface != virtual ]]; then
+        # Over CAN the runs are flown one after another on the interface,
+        # each with its outputs; the folders of the runs not kept go.
+        out=$work/stat-can
+        "$exe" run "$near" --iface "$iface" --out "$out" --fixed-runs 3 --quiet --no-plots >"$work/stat-can.txt" 2>&1
+        rc=$?
+        got=$(jq -c '[.verdict, .statistics.runs, .controller.process, [.statistics.checks[].decision]]' "$out/summary.json" 2>/dev/null)
+        if [[ $rc == 1 && $got == '["undecided",3,"spawn",["undecided","fail","undecided"]]' ]]; then ok "$(basename "$near") on $iface, 3 runs: exit 1, $got"
+        else bad "$(basename "$near") on $iface: exit $rc, $got"; sed 's/^/     /' "$work/stat-can.txt"; fi
+        if check_block "$out/summary.json"; then ok "on $iface: bounds and decisions follow from the counts"; else bad "on $iface: bounds"; fi
+        if kept_ok "$out"; then ok "on $iface: runs/ holds the kept runs only"; else bad "on $iface: kept runs"; fi
+        first=$(jq -r '.statistics.kept_runs[0]' "$out/summary.json")
+        if grep -q " $iface " "$(printf '%s/runs/%04d/bus.log' "$out" "$first")"; then ok "on $iface: a kept run's bus.log holds its frames on $iface"
+        else bad "on $iface: kept run $first has no frames on $iface"; fi
+    else
     out=$work/stat-shown
     "$exe" run "$shown" --iface "$iface" --out "$out" --quiet >"$work/stat-shown.txt" 2>&1
     rc=$?
@@ -1175,6 +1190,7 @@ PY
     rc=$?
     if [[ $rc == 2 ]] && grep -q 'already holds a run' "$work/stat-again.txt"; then ok "an existing output is refused (exit 2)"
     else bad "an existing output: exit $rc"; fi
+    fi
     ;;
 *) echo "unknown subcommand $cmd"; exit 2 ;;
 esac
