@@ -20,6 +20,7 @@
 #include "report/summary.hpp"
 #include "run/controller_host.hpp"
 #include "run/inputs.hpp"
+#include "run/plain_run.hpp"
 #include "run/run_loop.hpp"
 
 namespace hilbench::bench {
@@ -100,7 +101,7 @@ SeedRun fly_full(const Scenario& s, const RunOptions& o, const std::string& dir,
     RunOptions ro = o;
     ro.out_dir = dir;
     ro.progress = false;
-    const RunResult rr = run_scenario(s, ro, stop);
+    const RunResult rr = run_plain(s, ro, stop);
     SeedRun r;
     if (rr.exit_code >= 2) {
         r.infra = rr.cause;

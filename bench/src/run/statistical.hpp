@@ -17,7 +17,9 @@
 // kept are removed at the end.
 #include <atomic>
 
-#include "hilbench/bench/runner.hpp"
+#include "hilbench/bench/run_options.hpp"
+#include "hilbench/bench/run_result.hpp"
+#include "hilbench/bench/scenario.hpp"
 
 namespace hilbench::bench {
 

@@ -5,19 +5,10 @@
 #include <string>
 
 #include "hilbench/bench/run_options.hpp"
+#include "hilbench/bench/run_result.hpp"
 #include "hilbench/bench/scenario.hpp"
 
 namespace hilbench::bench {
-
-// Exit codes: 0 all checks as expected, 1 a check failed (or the run ended
-// early: controller silent, interrupted), 2 bad input, 3 infrastructure.
-struct RunResult {
-    int exit_code = 3;
-    std::string verdict = "incomplete";  // pass | fail | incomplete
-    std::string cause;                   // why it failed or stopped, with the time
-    bool wrote_outputs = false;          // false: refused before anything was written
-    std::string early_stop;              // why the run ended before its duration ("" when it did not)
-};
 
 // A scenario with a statistics block is flown once per seed (statistical.hpp);
 // exit 1 then also for an undecided check.
