@@ -158,7 +158,10 @@ set_tests_properties(bench_scenarios_threads_virtual PROPERTIES TIMEOUT 300
 # The two in-process paths give the same run, frame for frame.
 add_test(NAME bench_inproc_paths_identical_virtual COMMAND bash ${ACCEPT} inproc-paths $<TARGET_FILE:hilbench>
   ${SC}/faults/drop_10pct.yaml)
-set_property(TEST bench_scenarios_threads_virtual bench_rerun_identical_virtual bench_sigint_virtual APPEND PROPERTY LABELS threads)
+add_test(NAME bench_statistical_threads_virtual COMMAND bash ${ACCEPT} statistical_threads $<TARGET_FILE:hilbench>
+  ${SC}/statistics/statistical_near_limit.yaml)
+set_property(TEST bench_scenarios_threads_virtual bench_rerun_identical_virtual bench_sigint_virtual
+  bench_statistical_threads_virtual APPEND PROPERTY LABELS threads)
 set_tests_properties(bench_smoke_vcan_tests PROPERTIES RESOURCE_LOCK vcan0)
 
 # Controller and interface faults over CAN (the fault-acceptance table,

@@ -1060,6 +1060,22 @@ PY
     done
     proof BenchAdapters.sja1000 "$a"
     ;;
+statistical_threads)
+    # A few seeds of a statistical scenario on two threads and on one: the
+    # same decisions and values (and, in the tsan tree, no data race between
+    # the runs flown at once).
+    #   statistical_threads EXE SCENARIO
+    exe=$1 sc=$2
+    for j in 1 2; do
+        "$exe" run "$sc" --iface virtual --out "$work/st-j$j" --fixed-runs 8 --jobs "$j" --quiet --no-plots >"$work/st-j$j.txt" 2>&1
+        rc=$?
+        if [[ $rc == 1 && $(json "$work/st-j$j/summary.json" .statistics.runs) == 8 ]]; then ok "--jobs $j: 8 runs, exit 1 (undecided)"
+        else bad "--jobs $j: exit $rc"; sed 's/^/     /' "$work/st-j$j.txt"; fi
+    done
+    strip() { jq -S 'del(.statistics.wall_s, .statistics.run_realtime_factor_p50)' "$1"; }
+    if cmp -s <(strip "$work/st-j1/summary.json") <(strip "$work/st-j2/summary.json"); then ok "one thread and two give the same summary"
+    else bad "one thread and two differ"; diff <(strip "$work/st-j1/summary.json") <(strip "$work/st-j2/summary.json") | head; fi
+    ;;
 statistical)
     # A statistical verdict (statistics: block): the decision of each check
     # from its counts, the bound re-computed here from them (an exact

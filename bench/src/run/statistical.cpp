@@ -125,7 +125,7 @@ public:
     Campaign(const Scenario& s, const RunOptions& o, const std::atomic<bool>& stop)
         : s_(s), st_(*s.statistics), o_(o), stop_(stop),
           plan_{st_.pass_probability, st_.confidence, st_.batch, st_.max_runs},
-          quiet_(o.in_process() && s.mode == Scenario::Mode::kLockstep) {
+          quiet_(o.in_process() && s.mode == Scenario::Mode::kLockstep), progress_(o.progress) {
         o_.progress = false;
         runs_.reserve(static_cast<std::size_t>(st_.max_runs));
     }
@@ -147,6 +147,7 @@ private:
     const std::atomic<bool>& stop_;
     stats::SequentialPlan plan_;
     bool quiet_;
+    bool progress_;  // a line per look on stderr
     Inputs in_;
     std::vector<SeedRun> runs_;
     std::vector<CheckStatistics> checks_;
@@ -250,6 +251,11 @@ void Campaign::fly() {
         }
         n = to;
         judge_look();
+        if (progress_) {
+            const auto decided = std::count_if(checks_.begin(), checks_.end(), [](const CheckStatistics& c) { return c.decided_at_run >= 0; });
+            std::fprintf(stderr, "[hilbench] %ld of at most %ld runs flown (%.1f s): %ld of %zu checks decided\n", n, st_.max_runs,
+                         clock::monotonic_s() - t0_, static_cast<long>(decided), checks_.size());
+        }
         if (std::all_of(checks_.begin(), checks_.end(), [](const CheckStatistics& c) { return c.decided_at_run >= 0; })) {
             stopped_ = "every check decided at run " + std::to_string(n);
             return;
