@@ -27,7 +27,10 @@ n=0
 while IFS= read -r -d '' sc; do
     grep -q '^sweep:' "$sc" && continue
     n=$((n + 1))
-    "$exe" run "$sc" --iface virtual --mode lockstep --out "$work/runs/$n" --quiet --no-plots >/dev/null 2>&1
+    # A statistical scenario's summary has its shape after a few runs
+    # (bench_statistical_virtual flies them in full).
+    few=(); grep -q '^statistics:' "$sc" && few=(--fixed-runs 5)
+    "$exe" run "$sc" --iface virtual --mode lockstep --out "$work/runs/$n" --quiet --no-plots "${few[@]}" >/dev/null 2>&1
 done < <(find "$root/scenarios" -name '*.yaml' ! -path '*/bad/*' -print0 | sort -z)
 # An interrupted run's summary (verdict incomplete) follows the schema too.
 "$exe" run "$root/scenarios/paper/table1_proposed.yaml" --iface virtual --out "$work/runs/interrupted" --quiet --no-plots \
@@ -59,7 +62,7 @@ for p in paths:
         print(f"     {p}: {errs[0].json_path}: {errs[0].message}")
 say(not bad, f"every summary validates ({len(paths) - len(bad)} of {len(paths)})")
 verdicts = {json.load(open(p))["verdict"] for p in paths}
-say({"pass", "fail", "incomplete"} <= verdicts, f"the summaries cover every verdict ({sorted(verdicts)})")
+say({"pass", "fail", "undecided", "incomplete"} <= verdicts, f"the summaries cover every verdict ({sorted(verdicts)})")
 
 base = json.load(open(paths[0]))
 def planted(what, change):
