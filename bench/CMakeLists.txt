@@ -13,10 +13,12 @@ hilbench_library(bench SOURCES src/scenario.cpp
   src/report/checks.cpp src/report/report.cpp src/report/signals_csv.cpp src/report/exact_format.cpp
   src/report/summary.cpp src/report/junit.cpp src/report/plots.cpp src/report/verdict_table.cpp
   src/report/html_report.cpp src/report/schemas.cpp
-  src/sweep/sweep_file.cpp src/sweep/sweep_plan.cpp src/sweep/sweep.cpp src/sweep/worker.cpp
+  src/sweep/sweep_file.cpp src/sweep/sweep_plan.cpp src/sweep/sweep.cpp src/sweep/worker.cpp src/sweep/slurm.cpp src/sweep/results_db.cpp
   src/tools/smoke.cpp src/tools/perf.cpp src/tools/calibrate.cpp)
+# results.db of a campaign (sweep/results_db.cpp): Debian's libsqlite3-dev.
+find_package(SQLite3 REQUIRED)
 target_link_libraries(hilbench_bench PUBLIC hilbench::can_transport hilbench::plant_model hilbench::controller_node
-  hilbench::common PRIVATE nlohmann_json::nlohmann_json)
+  hilbench::common PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3)
 target_include_directories(hilbench_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 add_executable(hilbench src/main.cpp)

@@ -74,6 +74,12 @@ struct SweepArgs {
     std::string ifaces = bench::kVirtualIface;
     bool quiet = false, validate_only = false;
 };
+struct CampaignArgs {
+    std::string dir, file;
+    long chunk = -1, chunk_size = 0;
+    bench::SweepOptions so;
+};
+
 struct PerfArgs {
     bench::PerfOptions po;
     bool no_sweeps = false;
@@ -163,6 +169,26 @@ std::vector<std::string> split_commas(const std::string& s) {
     return out;
 }
 
+int cmd_sweep_plan(CampaignArgs& a) {
+    bench::Sweep sw;
+    try {
+        sw = bench::load_sweep(a.file);
+    } catch (const config::ConfigError& e) {
+        std::fprintf(stderr, "hilbench sweep-plan: bad sweep file: %s\n", e.what());
+        return 2;
+    }
+    const long n = bench::sweep_runs(sw);
+    const long chunk = a.chunk_size > 0 ? a.chunk_size : bench::default_chunk_size(n, 1001);
+    std::string err;
+    if (const int rc = bench::plan_campaign(sw, a.dir, chunk, err); rc != 0) {
+        std::fprintf(stderr, "hilbench sweep-plan: %s\n", err.c_str());
+        return rc;
+    }
+    std::printf("campaign %s: %ld runs in %ld chunks of %ld in %s\n", sw.name.c_str(), n, (n + chunk - 1) / chunk, chunk,
+                a.dir.c_str());
+    return 0;
+}
+
 int cmd_sweep(SweepArgs& a) {
     bench::Sweep sw;
     try {
@@ -191,7 +217,13 @@ int cmd_sweep(SweepArgs& a) {
     if (a.so.out_dir.empty()) a.so.out_dir = run_dir::default_name(sw.name);
     a.so.hilbench_exe = self_executable();
     a.so.progress = !a.quiet;
+    if (a.so.engine == bench::SweepEngine::kSlurm && (!all_virtual || !a.so.pool)) {
+        std::fprintf(stderr, "hilbench sweep: --engine slurm runs each chunk on the node's own pool, in process "
+                             "(--iface virtual); a CAN interface or --process-per-run is for the local engine\n");
+        return 2;
+    }
     try {
+        if (a.so.engine == bench::SweepEngine::kSlurm) return bench::run_sweep_slurm(sw, a.so, stop_signal::install());
         return bench::run_sweep(sw, a.so, stop_signal::install());
     } catch (const config::ConfigError& e) {
         std::fprintf(stderr, "hilbench sweep: %s\n", e.what());
@@ -378,7 +410,39 @@ CLI::App* add_sweep(CLI::App& app, SweepArgs& a) {
                              "start a `hilbench run` process per run (slower, kept to compare against) instead of one "
                              "worker process per worker that runs its runs one after another");
     sweep->add_flag("--validate-only", a.validate_only, "only check the sweep file and every run it generates (exit 0 or 2)");
+    add_enum_option(sweep, "--engine", a.so.engine, bench::kSweepEngineNames,
+                    "local: this machine's worker pool; slurm: a campaign of Slurm array tasks (docs/campaigns.md)");
+    auto& so = a.so.slurm;
+    sweep->add_option("--chunk-size", so.chunk_size, "slurm: runs per array task (default: at least 10, within MaxArraySize)")
+        ->check(CLI::Range(1L, 100000000L));
+    sweep->add_option("--partition", so.partition, "slurm: the partition (default: the cluster's)");
+    sweep->add_option("--time", so.time_limit, "slurm: each chunk's time limit, as sbatch --time takes it");
+    sweep->add_option("--cpus-per-task", so.cpus_per_task, "slurm: CPUs a chunk gets, and the workers it runs")
+        ->check(CLI::Range(1, 256))->capture_default_str();
+    sweep->add_option("--licenses", so.licenses, "slurm: licenses each chunk holds, e.g. board:1 for runs on the one board");
+    sweep->add_option("--sbatch-arg", so.sbatch_args, "slurm: another sbatch option, as sbatch takes it (repeatable)");
+    sweep->add_flag_callback("--no-wait", [&so] { so.wait = false; }, "slurm: submit, print the job ids and return");
+    sweep->add_flag("--keep-all", a.so.keep_all, "slurm: every run keeps its full outputs (default: failing runs and each chunk's worst)");
     return sweep;
+}
+
+void add_campaign(CLI::App& app, CampaignArgs& a, CLI::App** plan, CLI::App** chunk, CLI::App** aggregate) {
+    *plan = app.add_subcommand("sweep-plan",
+        "Plan a sweep as a campaign (docs/campaigns.md) without running it: every run's inputs and campaign.json");
+    (*plan)->add_option("sweep", a.file, "sweep YAML file")->required();
+    (*plan)->add_option("--out", a.dir, "the campaign's folder (must not hold a sweep)")->required();
+    (*plan)->add_option("--chunk-size", a.chunk_size, "runs per chunk (default: at least 10, at most 1001 chunks)")
+        ->check(CLI::Range(1L, 100000000L));
+    *chunk = app.add_subcommand("sweep-run-chunk",
+        "Run one chunk of a campaign (a sweep planned by --engine slurm): its runs without a result, on the local pool");
+    (*chunk)->add_option("dir", a.dir, "the campaign's folder (holds campaign.json)")->required();
+    (*chunk)->add_option("--chunk", a.chunk, "the chunk, 0-based (a Slurm array task's SLURM_ARRAY_TASK_ID)")->required()
+        ->check(CLI::Range(0L, 100000000L));
+    (*chunk)->add_option("--workers", a.so.workers, "parallel runs")->check(CLI::Range(1, 256))->capture_default_str();
+    (*chunk)->add_flag("--keep-all", a.so.keep_all, "every run keeps its full outputs");
+    *aggregate = app.add_subcommand("sweep-aggregate",
+        "Merge a campaign's finished runs into sweep.csv, sweep_summary.json and results.db; name the runs missing (exit 1)");
+    (*aggregate)->add_option("dir", a.dir, "the campaign's folder (holds campaign.json)")->required();
 }
 
 CLI::App* add_perf(CLI::App& app, PerfArgs& a) {
@@ -501,6 +565,9 @@ int main(int argc, char** argv) {
     sweep_worker->add_flag("--frugal-logs", frugal_logs, "the log keeper naps 1 ms after records (workers take every CPU)");
     auto* run = add_run(app, ra);
     auto* sweep = add_sweep(app, sa);
+    CampaignArgs cg;
+    CLI::App *sweep_plan = nullptr, *sweep_chunk = nullptr, *sweep_aggregate = nullptr;
+    add_campaign(app, cg, &sweep_plan, &sweep_chunk, &sweep_aggregate);
     auto* perf = add_perf(app, pa);
     CalibrateArgs ca;
     auto* calibrate = add_calibrate(app, ca);
@@ -533,6 +600,13 @@ int main(int argc, char** argv) {
         return bench::run_sweep_worker(worker_job);
     }
     if (*sweep) return cmd_sweep(sa);
+    if (*sweep_chunk) {
+        cg.so.hilbench_exe = self_executable();
+        cg.so.progress = false;
+        return bench::run_campaign_chunk(cg.dir, cg.chunk, cg.so, stop_signal::install());
+    }
+    if (*sweep_aggregate) return bench::aggregate_campaign(cg.dir, cg.so);
+    if (*sweep_plan) return cmd_sweep_plan(cg);
     if (*perf_peer) return bench::perf_peer(pp.iface, pp.idle_ms, pp.parent);
     if (*perf) return cmd_perf(pa);
     if (*tune) return cmd_tune(tu);

@@ -20,6 +20,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -31,6 +32,7 @@
 #include "hilbench/common/process.hpp"
 #include "hilbench/config/config_error.hpp"
 #include "report/summary.hpp"
+#include "sweep/results_db.hpp"
 #include "sweep/sweep_plan.hpp"
 
 namespace hilbench::bench {
@@ -170,12 +172,22 @@ public:
         planned_ = plan(sw, base_);
         if (!sweeps_gains(sw)) gains_text_ = &same_gains_;
     }
+    // Runs whose inputs are written already (a campaign's chunk): next()
+    // hands them out as they are, and nothing is removed.
+    RunPreparer(const Sweep& sw, std::vector<RunSpec> ready) : sw_(sw), undo_({}), ready_(std::move(ready)) {
+        undo_.keep = true;
+        from_ready_ = true;
+    }
     [[nodiscard]] const std::string& error() const { return error_; }
-    [[nodiscard]] std::size_t total() const { return planned_.size(); }
-    [[nodiscard]] bool done() const { return next_ == planned_.size(); }
+    [[nodiscard]] std::size_t total() const { return from_ready_ ? ready_.size() : planned_.size(); }
+    [[nodiscard]] bool done() const { return next_ == total(); }
     // Writes and checks the next run and appends it to runs: "" when done,
     // else why it could not be written (a bad run throws).
     std::string next(std::vector<RunSpec>& runs) {
+        if (from_ready_) {
+            runs.push_back(ready_[next_++]);
+            return "";
+        }
         const PlannedRun& p = planned_[next_];
         RunSpec r = spec(p);
         if (!write_run_inputs(sw_, base_, p, r.dir, gains_text_)) return "cannot write the inputs in " + r.dir;
@@ -187,8 +199,9 @@ public:
     // The runs a stop left unprepared, appended as not run (nothing written),
     // so that the sweep's summary still counts every planned run.
     void not_prepared(std::vector<RunSpec>& runs) const {
-        for (std::size_t k = next_; k < planned_.size(); ++k) runs.push_back(spec(planned_[k]));
+        for (std::size_t k = next_; k < total(); ++k) runs.push_back(from_ready_ ? ready_[k] : spec(planned_[k]));
     }
+    [[nodiscard]] const std::vector<PlannedRun>& planned() const { return planned_; }
     void also_remove(const std::string& path) { undo_.paths.push_back(path); }
     void keep() { undo_.keep = true; }
 
@@ -211,6 +224,8 @@ private:
     std::size_t next_ = 0;
     std::string same_gains_;
     std::string* gains_text_ = nullptr;  // &same_gains_ when every run's gains text is the same
+    std::vector<RunSpec> ready_;
+    bool from_ready_ = false;
     std::string error_;
 };
 
@@ -250,6 +265,8 @@ public:
     SweepCsv& operator=(const SweepCsv&) = delete;
     [[nodiscard]] bool ok() const { return f_ != nullptr; }
     void row(const RunSpec& r);
+    // Called after each row (a campaign's chunk writes the run's result file).
+    std::function<void(const RunSpec&)> after_row;
 
 private:
     std::FILE* f_;
@@ -268,6 +285,7 @@ void SweepCsv::row(const RunSpec& r) {
     for_each_column(x, [&](std::string_view, double v) { std::fprintf(f_, ",%s", m ? sweep_number(v).c_str() : ""); });
     std::fprintf(f_, ",%s\n", cause.c_str());
     std::fflush(f_);
+    if (after_row) after_row(r);
 }
 
 // The arguments of run r's `hilbench run` (after the program's name).
@@ -628,7 +646,7 @@ struct Phases {
 };
 
 int aggregate(const Sweep& sw, const SweepOptions& o, const std::vector<RunSpec>& runs, bool interrupted,
-              const std::string& out_abs, double t0, const Phases& ph) {
+              const std::string& out_abs, double t0, const Phases& ph, const json& extra = json::object()) {
     int passed = 0, failed = 0, infra = 0, incomplete = 0;
     const RunSpec* worst = nullptr;
     for (const auto& r : runs) {
@@ -640,8 +658,8 @@ int aggregate(const Sweep& sw, const SweepOptions& o, const std::vector<RunSpec>
     }
     const int total = static_cast<int>(runs.size());
     const std::string verdict = interrupted || incomplete > 0 ? "incomplete" : (passed == total ? "pass" : "fail");
-    const int exit_code = interrupted ? 1 : infra > 0 ? 3 : failed > 0 ? 1 : 0;
-    json j = {{"sweep", sw.name}, {"scenario", sw.scenario_path}, {"verdict", verdict}, {"exit_code", exit_code},
+    const int exit_code = interrupted || incomplete > 0 ? 1 : infra > 0 ? 3 : failed > 0 ? 1 : 0;
+    json j = {{"sweep", sw.name}, {"scenario", fs::absolute(sw.scenario_path).lexically_normal().string()}, {"verdict", verdict}, {"exit_code", exit_code},
               {"runs", total}, {"passed", passed}, {"failed", failed}, {"infrastructure_errors", infra},
               {"not_run", incomplete}, {"pass_rate", total ? static_cast<double>(passed) / total : 0.0},
               {"workers", std::max(1, o.workers)}, {"interfaces", o.ifaces}, {"wall_s", clock::monotonic_s() - t0},
@@ -656,6 +674,7 @@ int aggregate(const Sweep& sw, const SweepOptions& o, const std::vector<RunSpec>
                       {"seed", worst->seed >= 0 ? json(worst->seed) : json()}, {"verdict", worst->verdict()}};
     }
     if (interrupted) j["cause"] = "interrupted";
+    for (const auto& [k, v] : extra.items()) j[k] = v;
     std::ofstream(out_abs + "/sweep_summary.json") << j.dump(2) << "\n";
     {
         std::vector<std::string> names;
@@ -763,6 +782,330 @@ int run_sweep(const Sweep& sw, const SweepOptions& o, const std::atomic<bool>& s
     if (!end.complete) prep->not_prepared(runs);
     return aggregate(sw, o, runs, !end.complete, out_abs, t0,
                      Phases{end.t_first_s - t0, clock::monotonic_s() - end.t_first_s});
+}
+
+
+// ---- campaigns (sweep.hpp) -------------------------------------------------
+
+namespace {
+
+constexpr int kCampaignFormat = 1;
+
+std::string run_name(long i) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%04ld", i);
+    return b;
+}
+
+std::string result_path(const std::string& dir, long i) { return dir + "/results/" + run_name(i) + ".json"; }
+
+std::size_t text_hash(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    std::ostringstream ss;
+    ss << f.rdbuf();
+    return std::hash<std::string>{}(ss.str());
+}
+
+// The manifest, read back with the sweep it names (which must not have
+// changed since the campaign was planned). "" when usable.
+struct Manifest {
+    json j;
+    Sweep sw;
+    long runs = 0, chunk_size = 1, chunks = 0;
+};
+
+std::string read_manifest(const std::string& dir, Manifest& m) {
+    std::ifstream f(dir + "/campaign.json");
+    if (!f) return dir + " holds no campaign (no campaign.json)";
+    try {
+        m.j = json::parse(f);
+        if (m.j.value("format", 0) != kCampaignFormat) return dir + "/campaign.json: not a campaign manifest this version reads";
+        m.runs = m.j.at("runs").get<long>();
+        m.chunk_size = m.j.at("chunk_size").get<long>();
+        m.chunks = m.j.at("chunks").get<long>();
+        const std::string file = m.j.at("sweep_file").get<std::string>();
+        if (text_hash(file) != m.j.at("sweep_file_hash").get<std::size_t>()) {
+            return file + " has changed since the campaign in " + dir + " was planned";
+        }
+        m.sw = load_sweep(file);
+    } catch (const config::ConfigError& e) {
+        return e.what();
+    } catch (const std::exception& e) {
+        return dir + "/campaign.json: " + e.what();
+    }
+    return "";
+}
+
+RunSpec spec_of(const Manifest& m, const std::string& dir, long i) {
+    const json& p = m.j.at("plan").at(static_cast<std::size_t>(i));
+    RunSpec r;
+    r.index = static_cast<int>(i);
+    r.dir = dir + "/runs/" + run_name(i);
+    r.values = p.at("values").get<std::vector<double>>();
+    r.seed = p.at("seed").get<long long>();
+    return r;
+}
+
+// A run's result file: what sweep.csv and results.db hold of it.
+json result_of(const RunSpec& r) {
+    json checks = json::array();
+    json metrics = json::object();
+    if (r.summary) {
+        for (const auto& c : r.summary->checks) {
+            checks.push_back({{"name", c.name}, {"passed", c.passed}, {"as_expected", c.as_expected}, {"value", c.value},
+                              {"limit", c.limit}, {"unit", c.unit}});
+        }
+        if (r.summary->metrics) for_each_column(*r.summary->metrics, [&](std::string_view k, double v) { metrics[std::string(k)] = v; });
+    }
+    return {{"run", r.index}, {"values", r.values}, {"seed", r.seed}, {"iface", r.iface}, {"exit_code", r.exit_code},
+            {"verdict", r.verdict()}, {"cause", r.summary ? r.summary->cause : ""}, {"metrics", metrics}, {"checks", checks}};
+}
+
+// What a kept run's folder loses when only its summary is kept.
+constexpr const char* kBulkyOutputs[] = {"signals.csv", "bus.log", "plots", "report.html", "junit.xml", "autotune.json"};
+
+void clear_outputs(const std::string& run_dir) {
+    std::error_code ec;
+    for (const char* f : kBulkyOutputs) fs::remove_all(run_dir + "/" + f, ec);
+    fs::remove(run_dir + "/summary.json", ec);
+    fs::remove(run_dir + "/console.txt", ec);
+}
+
+// The runs of chunk k that have a result, with their summaries.
+std::vector<RunSpec> finished_runs(const Manifest& m, const std::string& dir, long first, long last) {
+    std::vector<RunSpec> out;
+    for (long i = first; i < last; ++i) {
+        std::ifstream f(result_path(dir, i));
+        if (!f) continue;
+        RunSpec r = spec_of(m, dir, i);
+        try {
+            const json j = json::parse(f);
+            r.exit_code = j.at("exit_code").get<int>();
+            r.iface = j.at("iface").get<std::string>();
+        } catch (const std::exception&) {
+            continue;  // not a result (it is renamed into place whole): as if missing
+        }
+        r.summary = read_summary(r.dir + "/summary.json");
+        out.push_back(std::move(r));
+    }
+    return out;
+}
+
+std::vector<CampaignRow> campaign_rows(const std::vector<RunSpec>& runs) {
+    std::vector<CampaignRow> rows;
+    for (const auto& r : runs) {
+        CampaignRow c;
+        c.run = r.index;
+        c.values = r.values;
+        c.seed = r.seed;
+        c.iface = r.iface;
+        c.exit_code = r.exit_code;
+        c.verdict = r.verdict();
+        if (r.summary) {
+            c.cause = r.summary->cause;
+            c.checks = r.summary->checks;
+            if (r.summary->metrics) {
+                for_each_column(*r.summary->metrics, [&c](std::string_view k, double v) { c.metrics.emplace_back(std::string(k), v); });
+            }
+        }
+        rows.push_back(std::move(c));
+    }
+    return rows;
+}
+
+// The runs without a result, where their chunk's log is, and how to run
+// exactly those chunks again.
+void report_missing(const std::string& dir, const Manifest& m, const std::vector<long>& missing, const std::vector<long>& chunks,
+                    const std::string& array) {
+    std::fprintf(stderr, "hilbench sweep-aggregate: %zu of %ld runs have no result:\n", missing.size(), m.runs);
+    std::size_t shown = 0;
+    for (long i : missing) {
+        if (++shown > 50) {
+            std::fprintf(stderr, "  ... and %zu more (sweep_summary.json: missing_runs)\n", missing.size() - 50);
+            break;
+        }
+        const long k = i / m.chunk_size;
+        const std::string log = dir + "/slurm/chunk-" + std::to_string(k) + ".out";
+        std::error_code ec;
+        std::fprintf(stderr, "  run %s: chunk %ld (array task %ld)%s%s\n", run_name(i).c_str(), k, k,
+                     fs::exists(log, ec) ? ", log " : "", fs::exists(log, ec) ? log.c_str() : "");
+    }
+    std::fprintf(stderr, "run exactly those chunks again (finished runs are skipped), then aggregate:\n");
+    std::error_code ec;
+    if (fs::exists(dir + "/slurm/chunk.sh", ec)) {
+        std::fprintf(stderr, "  sbatch --array=%s %s/slurm/chunk.sh\n", array.c_str(), dir.c_str());
+    }
+    for (std::size_t n = 0; n < chunks.size() && n < 10; ++n) {
+        std::fprintf(stderr, "  or here: hilbench sweep-run-chunk %s --chunk %ld\n", dir.c_str(), chunks[n]);
+    }
+    std::fprintf(stderr, "  hilbench sweep-aggregate %s\n", dir.c_str());
+}
+
+}  // namespace
+
+long sweep_runs(const Sweep& sw) {
+    long n = 1;
+    for (const auto& p : sw.parameters) n *= static_cast<long>(p.values.size());
+    return n * std::max(1, sw.mc_runs);
+}
+
+int plan_campaign(const Sweep& sw, const std::string& dir, long chunk_size, std::string& error) {
+    const std::string out_abs = fs::absolute(dir).lexically_normal().string();
+    std::error_code ec;
+    if (fs::exists(out_abs + "/campaign.json", ec) || fs::exists(out_abs + "/sweep_summary.json", ec) ||
+        (!fs::is_empty(out_abs + "/runs", ec) && !ec)) {
+        error = dir + " already holds a sweep; choose another --out";
+        return 2;
+    }
+    std::vector<RunSpec> runs;
+    try {
+        if (std::string err = prepare_runs(sw, out_abs, runs); !err.empty()) {
+            error = err;
+            return 2;
+        }
+    } catch (const config::ConfigError& e) {
+        error = e.what();
+        return 2;
+    }
+    fs::create_directories(out_abs + "/results", ec);
+    const long n = static_cast<long>(runs.size());
+    chunk_size = std::clamp(chunk_size, 1L, std::max(1L, n));
+    json plan = json::array();
+    for (const auto& r : runs) plan.push_back({{"run", r.index}, {"values", r.values}, {"seed", r.seed}});
+    json names = json::array();
+    for (const auto& p : sw.parameters) names.push_back(p.name);
+    const json m = {{"format", kCampaignFormat}, {"sweep", sw.name}, {"sweep_file", fs::absolute(sw.path).lexically_normal().string()},
+                    {"sweep_file_hash", text_hash(sw.path)}, {"scenario", sw.scenario_path}, {"runs", n},
+                    {"chunk_size", chunk_size}, {"chunks", (n + chunk_size - 1) / chunk_size}, {"parameters", names},
+                    {"plan", plan}};
+    if (!write_file_atomic(out_abs + "/campaign.json", m.dump(1) + "\n")) {
+        error = "cannot write " + out_abs + "/campaign.json";
+        return 3;
+    }
+    return 0;
+}
+
+namespace {
+
+// After a chunk: every passing run of it keeps only its summary and inputs,
+// except the chunk's worst (by attitude MSE), so the campaign's worst runs
+// keep everything; failing runs keep everything.
+void prune_chunk(const std::vector<RunSpec>& done, bool keep_all) {
+    if (keep_all) return;
+    const RunSpec* worst = nullptr;
+    for (const auto& r : done) {
+        if (r.exit_code == 0 && std::isfinite(r.mse()) && (worst == nullptr || r.mse() > worst->mse())) worst = &r;
+    }
+    for (const auto& r : done) {
+        if (r.exit_code != 0 || &r == worst) continue;
+        std::error_code ec;
+        for (const char* f : kBulkyOutputs) fs::remove_all(r.dir + "/" + f, ec);
+    }
+}
+
+}  // namespace
+
+int run_campaign_chunk(const std::string& dir, long chunk, const SweepOptions& o, const std::atomic<bool>& stop) {
+    const std::string out_abs = fs::absolute(dir).lexically_normal().string();
+    Manifest m;
+    if (const std::string err = read_manifest(out_abs, m); !err.empty()) {
+        std::fprintf(stderr, "hilbench sweep-run-chunk: %s\n", err.c_str());
+        return 2;
+    }
+    if (chunk < 0 || chunk >= m.chunks) {
+        std::fprintf(stderr, "hilbench sweep-run-chunk: --chunk %ld: the campaign has chunks 0 to %ld\n", chunk, m.chunks - 1);
+        return 2;
+    }
+    const long first = chunk * m.chunk_size, last = std::min(m.runs, first + m.chunk_size);
+    std::vector<RunSpec> todo;
+    for (long i = first; i < last; ++i) {
+        std::error_code ec;
+        if (fs::exists(result_path(out_abs, i), ec)) continue;  // finished in an earlier attempt
+        RunSpec r = spec_of(m, out_abs, i);
+        clear_outputs(r.dir);  // what a killed attempt left
+        todo.push_back(std::move(r));
+    }
+    const double t0 = clock::monotonic_s();
+    bool complete = true;
+    if (!todo.empty()) {
+        std::vector<Worker> ws(static_cast<std::size_t>(std::max(1, o.workers)));
+        for (auto& w : ws) w.c = start_worker(o, out_abs);
+        RunPreparer prep(m.sw, std::move(todo));
+        std::vector<RunSpec> runs;
+        runs.reserve(prep.total());
+        SweepCsv live(out_abs + "/results/chunk-" + std::to_string(chunk) + ".csv.part", m.sw);
+        // A run that finished has a result; one cut short (the chunk was
+        // cancelled or timed out) or broken (exit 2, 3) has none, and the
+        // next attempt at the chunk flies it again.
+        live.after_row = [&out_abs](const RunSpec& r) {
+            if (r.exit_code >= 0 && r.exit_code <= 1 && r.verdict() != "incomplete") {
+                write_file_atomic(result_path(out_abs, r.index), result_of(r).dump() + "\n");
+            }
+        };
+        const PoolEnd end = dispatch_pool(ws, prep, runs, o, live, stop, t0, out_abs);
+        complete = end.complete;
+        for (auto& w : ws) {
+            if (w.c.pid > 0) (void)w.reap();
+        }
+    }
+    const std::vector<RunSpec> done = finished_runs(m, out_abs, first, last);
+    prune_chunk(done, o.keep_all);
+    const std::string csv_path = out_abs + "/results/chunk-" + std::to_string(chunk) + ".csv";
+    {
+        SweepCsv csv(csv_path + ".part", m.sw);
+        for (const auto& r : done) csv.row(r);
+    }
+    std::error_code ec;
+    fs::rename(csv_path + ".part", csv_path, ec);
+    const bool all = static_cast<long>(done.size()) == last - first;
+    const bool failed = std::any_of(done.begin(), done.end(), [](const RunSpec& r) { return r.exit_code != 0; });
+    std::printf("chunk %ld: runs %ld-%ld, %zu of %ld finished (%s), %.1f s\n", chunk, first, last - 1, done.size(),
+                last - first, failed ? "some failed" : "all passed", clock::monotonic_s() - t0);
+    return !complete || !all ? 1 : failed ? 1 : 0;
+}
+
+int aggregate_campaign(const std::string& dir, const SweepOptions& o) {
+    const double t0 = clock::monotonic_s();
+    const std::string out_abs = fs::absolute(dir).lexically_normal().string();
+    Manifest m;
+    if (const std::string err = read_manifest(out_abs, m); !err.empty()) {
+        std::fprintf(stderr, "hilbench sweep-aggregate: %s\n", err.c_str());
+        return 2;
+    }
+    std::vector<RunSpec> runs = finished_runs(m, out_abs, 0, m.runs);
+    std::vector<long> missing;
+    std::vector<long> chunks;
+    for (long i = 0, k = 0; i < m.runs; ++i) {
+        if (k < static_cast<long>(runs.size()) && runs[static_cast<std::size_t>(k)].index == i) {
+            ++k;
+            continue;
+        }
+        missing.push_back(i);
+        if (chunks.empty() || chunks.back() != i / m.chunk_size) chunks.push_back(i / m.chunk_size);
+    }
+    {
+        SweepCsv csv(out_abs + "/sweep.csv.part", m.sw);
+        for (const auto& r : runs) csv.row(r);
+    }
+    std::error_code ec;
+    fs::rename(out_abs + "/sweep.csv.part", out_abs + "/sweep.csv", ec);
+    std::string db_error;
+    if (!write_results_db(out_abs + "/results.db", m.sw, campaign_rows(runs), db_error)) {
+        std::fprintf(stderr, "hilbench sweep-aggregate: %s\n", db_error.c_str());
+    }
+    std::string array;
+    for (long k : chunks) array += (array.empty() ? "" : ",") + std::to_string(k);
+    std::error_code slurm_ec;
+    json extra = {{"engine", fs::exists(out_abs + "/slurm/jobs.json", slurm_ec) ? "slurm" : "campaign"}, {"chunk_size", m.chunk_size}, {"chunks", m.chunks},
+                  {"missing_runs", missing}, {"missing_chunks", chunks}, {"results_db", "results.db"}};
+    for (long i = 0; i < m.runs - static_cast<long>(runs.size()); ++i) runs.push_back(spec_of(m, out_abs, missing[static_cast<std::size_t>(i)]));
+    std::sort(runs.begin(), runs.end(), [](const RunSpec& a, const RunSpec& b) { return a.index < b.index; });
+    int rc = aggregate(m.sw, o, runs, false, out_abs, t0, Phases{}, extra);
+    if (!missing.empty()) {
+        report_missing(out_abs, m, missing, chunks, array);
+        rc = std::max(rc, 1);
+    }
+    return rc;
 }
 
 }  // namespace hilbench::bench

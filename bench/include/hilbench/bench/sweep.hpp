@@ -9,11 +9,29 @@
 #include <vector>
 
 #include "hilbench/bench/sweep_file.hpp"
+#include "hilbench/common/enum_table.hpp"
 #include "hilbench/bench/sweep_spec.hpp"
 
 namespace hilbench::bench {
 
+// --engine slurm: where and how the chunks run (campaigns, docs/campaigns.md).
+struct SlurmOptions {
+    std::string partition;                 // sbatch --partition ("": the cluster's default)
+    std::string time_limit;                // sbatch --time, per chunk ("": the partition's)
+    int cpus_per_task = 2;                 // sbatch --cpus-per-task, and the chunk's workers
+    std::string licenses;                  // sbatch --licenses, e.g. board:1 for runs that need the one board
+    std::vector<std::string> sbatch_args;  // more sbatch options, as given
+    long chunk_size = 0;                   // runs per array task; 0: chosen (at least 10, the array within MaxArraySize)
+    bool wait = true;                      // false: submit, print the job ids, return
+};
+
+enum class SweepEngine { kLocal, kSlurm };
+inline constexpr EnumName<SweepEngine> kSweepEngineNames[] = {{SweepEngine::kLocal, "local"}, {SweepEngine::kSlurm, "slurm"}};
+
 struct SweepOptions {
+    SweepEngine engine = SweepEngine::kLocal;
+    SlurmOptions slurm;
+    bool keep_all = false;  // a campaign: every run keeps its full outputs, not only the failing ones
     std::string out_dir;
     std::vector<std::string> ifaces{"virtual"};  // one per worker; "virtual" may repeat
     int workers = 1;
@@ -27,6 +45,32 @@ struct SweepOptions {
 
 // Exit code: 0 every run as expected, 1 a run failed, 2 bad input, 3 infrastructure.
 int run_sweep(const Sweep& sw, const SweepOptions& o, const std::atomic<bool>& stop);
+
+// A campaign, the engine-neutral layout of a sweep (docs/campaigns.md):
+//   DIR/campaign.json          the manifest: the sweep, every run's index,
+//                              values and seed, the chunk size
+//   DIR/runs/NNNN/             each run's inputs, and its outputs: all of them
+//                              for a failing run, summary.json for the others
+//   DIR/results/NNNN.json      each finished run's result, all or nothing
+//   DIR/results/chunk-K.csv    each chunk's rows, as sweep.csv has them
+//   DIR/sweep.csv, sweep_summary.json, results.db, sweep_report.html: the aggregate
+// plan_campaign writes the manifest and every run's inputs (checked by the
+// scenario loader); run_campaign_chunk flies chunk K's runs that have no
+// result yet, on the local pool; aggregate_campaign merges whatever has
+// finished and names what has not (exit 1 when a run is missing). Exit
+// codes otherwise as run_sweep's.
+// The runs a sweep file makes: its grid's points times max(1, monte_carlo runs).
+long sweep_runs(const Sweep& sw);
+int plan_campaign(const Sweep& sw, const std::string& dir, long chunk_size, std::string& error);
+int run_campaign_chunk(const std::string& dir, long chunk, const SweepOptions& o, const std::atomic<bool>& stop);
+int aggregate_campaign(const std::string& dir, const SweepOptions& o);
+
+// --engine slurm (bench/src/sweep/slurm.cpp): plans the campaign, submits
+// its chunks as one job array and the aggregation after it (afterany), and
+// waits for both, or returns with the job ids (SlurmOptions::wait).
+int run_sweep_slurm(const Sweep& sw, const SweepOptions& o, const std::atomic<bool>& stop);
+// Runs per array task: at least 10, and the array within max_array tasks.
+long default_chunk_size(long runs, long max_array);
 
 // The sweep's own preparation of every run into a scratch folder: each
 // run's scenario and gains are written and loaded by the scenario loader;
