@@ -70,6 +70,8 @@ struct RunArgs {
 };
 struct SweepArgs {
     std::string file;
+    // --engine slurm's options, to tell one given from its default (the sweep file's slurm: block fills the rest)
+    CLI::Option *partition = nullptr, *time = nullptr, *cpus = nullptr, *licenses = nullptr, *chunk = nullptr, *sbatch = nullptr;
     bench::SweepOptions so;
     std::string ifaces = bench::kVirtualIface;
     bool quiet = false, validate_only = false;
@@ -222,6 +224,14 @@ int cmd_sweep(SweepArgs& a) {
                              "(--iface virtual); a CAN interface or --process-per-run is for the local engine\n");
         return 2;
     }
+    // The sweep file's slurm: block, where the command line gave nothing.
+    auto& so = a.so.slurm;
+    if (a.partition->count() == 0) so.partition = sw.slurm.partition;
+    if (a.time->count() == 0) so.time_limit = sw.slurm.time_limit;
+    if (a.licenses->count() == 0) so.licenses = sw.slurm.licenses;
+    if (a.cpus->count() == 0 && sw.slurm.cpus_per_task > 0) so.cpus_per_task = sw.slurm.cpus_per_task;
+    if (a.chunk->count() == 0) so.chunk_size = sw.slurm.chunk_size;
+    if (a.sbatch->count() == 0) so.sbatch_args = sw.slurm.sbatch_args;
     try {
         if (a.so.engine == bench::SweepEngine::kSlurm) return bench::run_sweep_slurm(sw, a.so, stop_signal::install());
         return bench::run_sweep(sw, a.so, stop_signal::install());
@@ -413,14 +423,14 @@ CLI::App* add_sweep(CLI::App& app, SweepArgs& a) {
     add_enum_option(sweep, "--engine", a.so.engine, bench::kSweepEngineNames,
                     "local: this machine's worker pool; slurm: a campaign of Slurm array tasks (docs/campaigns.md)");
     auto& so = a.so.slurm;
-    sweep->add_option("--chunk-size", so.chunk_size, "slurm: runs per array task (default: at least 10, within MaxArraySize)")
+    a.chunk = sweep->add_option("--chunk-size", so.chunk_size, "slurm: runs per array task (default: at least 10, within MaxArraySize)")
         ->check(CLI::Range(1L, 100000000L));
-    sweep->add_option("--partition", so.partition, "slurm: the partition (default: the cluster's)");
-    sweep->add_option("--time", so.time_limit, "slurm: each chunk's time limit, as sbatch --time takes it");
-    sweep->add_option("--cpus-per-task", so.cpus_per_task, "slurm: CPUs a chunk gets, and the workers it runs")
+    a.partition = sweep->add_option("--partition", so.partition, "slurm: the partition (default: the cluster's)");
+    a.time = sweep->add_option("--time", so.time_limit, "slurm: each chunk's time limit, as sbatch --time takes it");
+    a.cpus = sweep->add_option("--cpus-per-task", so.cpus_per_task, "slurm: CPUs a chunk gets, and the workers it runs")
         ->check(CLI::Range(1, 256))->capture_default_str();
-    sweep->add_option("--licenses", so.licenses, "slurm: licenses each chunk holds, e.g. board:1 for runs on the one board");
-    sweep->add_option("--sbatch-arg", so.sbatch_args, "slurm: another sbatch option, as sbatch takes it (repeatable)");
+    a.licenses = sweep->add_option("--licenses", so.licenses, "slurm: licenses each chunk holds, e.g. board:1 for runs on the one board");
+    a.sbatch = sweep->add_option("--sbatch-arg", so.sbatch_args, "slurm: another sbatch option, as sbatch takes it (repeatable)");
     sweep->add_flag_callback("--no-wait", [&so] { so.wait = false; }, "slurm: submit, print the job ids and return");
     sweep->add_flag("--keep-all", a.so.keep_all, "slurm: every run keeps its full outputs (default: failing runs and each chunk's worst)");
     return sweep;

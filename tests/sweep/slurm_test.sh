@@ -101,10 +101,14 @@ scenario: $(sed -n 's/^scenario: *//p' "$sweep" | sed "s|^\.\.|$(dirname "$(read
 parameters:
   - {name: duration, set: [scenario:duration_s], values: [400]}
 monte_carlo: {runs: 20, first_seed: 500, seeds: [scenario:disturbances.0.seed]}
+slurm: {chunk_size: 5, cpus_per_task: 1}
 EOF
 out=$work/cancel
-"$exe" sweep "$dur" --engine slurm --chunk-size 5 --cpus-per-task 1 --no-wait --out "$out" --quiet >"$work/cancel.txt" 2>&1 \
+# The chunk size and CPUs from the sweep file's slurm: block.
+"$exe" sweep "$dur" --engine slurm --no-wait --out "$out" --quiet >"$work/cancel.txt" 2>&1 \
     || { bad "submitting the second campaign: $(cat "$work/cancel.txt")"; exit 1; }
+[[ $(jq -c '[.chunks, .chunk_size]' "$out/slurm/jobs.json") == '[4,5]' ]] && ok "the sweep file's slurm: block sets the chunks (4 of 5)" \
+    || bad "the sweep file's slurm: block was not used: $(cat "$out/slurm/jobs.json")"
 array_job=$(jq -r .array_job "$out/slurm/jobs.json") agg_job=$(jq -r .aggregate_job "$out/slurm/jobs.json")
 cancelled=""
 for _ in $(seq 600); do

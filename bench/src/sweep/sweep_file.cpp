@@ -74,18 +74,29 @@ constexpr Key kParameterKeys[] = {
 };
 constexpr KeyTable kParameterTable = config::key_table("a sweep parameter", kParameterKeys);
 constexpr Key kMonteCarloKeys[] = {
-    {"runs", ValueKind::kInteger, "runs", 1, 10000, true, 0, "runs per grid point"},
+    {"runs", ValueKind::kInteger, "runs", 1, 1000000, true, 0, "runs per grid point"},
     {"first_seed", ValueKind::kInteger, "", 0, 1e9, false, 1, "the first run's seed; run k gets first_seed + k"},
     {"seeds", ValueKind::kStrings, "", 0, 0, true, 0,
      "the seed keys it sets (scenario:PATH); key j gets the run's seed + 1000003 j"},
 };
 constexpr KeyTable kMonteCarloTable = config::key_table("monte_carlo", kMonteCarloKeys);
+constexpr Key kSlurmKeys[] = {
+    {"partition", ValueKind::kString, "", 0, 0, false, 0, "sbatch --partition"},
+    {"time", ValueKind::kString, "", 0, 0, false, 0, "sbatch --time, per chunk"},
+    {"cpus_per_task", ValueKind::kInteger, "CPUs", 1, 256, false, 2, "sbatch --cpus-per-task, and each chunk's workers"},
+    {"licenses", ValueKind::kString, "", 0, 0, false, 0, "sbatch --licenses, e.g. board:1"},
+    {"chunk_size", ValueKind::kInteger, "runs", 1, 1e8, false, 0, "runs per array task (default: chosen)"},
+    {"sbatch_args", ValueKind::kStrings, "", 0, 0, false, 0, "more sbatch options, as sbatch takes them"},
+};
+constexpr KeyTable kSlurmTable = config::key_table("slurm", kSlurmKeys);
 constexpr Key kSweepKeys[] = {
     {"sweep", ValueKind::kString, "", 0, 0, true, 0, "the sweep's name (its output folder's)"},
     {"description", ValueKind::kString, "", 0, 0, false, 0, "what the sweep shows"},
     {"scenario", ValueKind::kFile, "", 0, 0, true, 0, "the base scenario"},
     {"parameters", ValueKind::kList, "", 0, 0, false, 0, "the grid", nullptr, &kParameterTable},
     {"monte_carlo", ValueKind::kMapping, "", 0, 0, false, 0, "seeds per grid point", nullptr, &kMonteCarloTable},
+    {"slurm", ValueKind::kMapping, "", 0, 0, false, 0, "--engine slurm's defaults (an option on the command line wins)",
+     nullptr, &kSlurmTable},
 };
 constexpr KeyTable kSweepTable = config::key_table("a sweep file", kSweepKeys);
 
@@ -130,6 +141,25 @@ void read_monte_carlo(const YAML::Node& mc, const Bases& b, Sweep& sw) {
     }
 }
 
+void read_slurm(const YAML::Node& sl, const std::string& path, Sweep& sw) {
+    if (!sl.IsMap()) throw error_at(sl, path, "slurm", "expected a mapping {partition, time, cpus_per_task, ...}");
+    config::reject_unknown_keys(sl, kSlurmTable, path);
+    sw.slurm.partition = config::read_string(sl, "partition", "", false, path);
+    sw.slurm.time_limit = config::read_string(sl, "time", "", false, path);
+    sw.slurm.licenses = config::read_string(sl, "licenses", "", false, path);
+    if (sl["cpus_per_task"]) {
+        sw.slurm.cpus_per_task = static_cast<int>(config::read_integer(sl, config::number_spec(kSlurmTable, "cpus_per_task"), path));
+    }
+    if (sl["chunk_size"]) sw.slurm.chunk_size = static_cast<long>(config::read_integer(sl, config::number_spec(kSlurmTable, "chunk_size"), path));
+    if (const YAML::Node a = sl["sbatch_args"]) {
+        if (!a.IsSequence() || a.size() == 0) throw error_at(a, path, "sbatch_args", "expected a non-empty list of strings");
+        for (const auto& x : a) {
+            if (!x.IsScalar()) throw error_at(x, path, "sbatch_args", "expected a string");
+            sw.slurm.sbatch_args.push_back(x.Scalar());
+        }
+    }
+}
+
 }  // namespace
 
 const config::KeyTable& sweep_keys() { return kSweepTable; }
@@ -167,7 +197,8 @@ Sweep load_sweep(const std::string& path) {
         total *= sw.mc_runs;
     }
     if (sw.parameters.empty() && sw.mc_runs == 0) throw error_at(root, path, "parameters", "a sweep needs parameters, monte_carlo or both");
-    if (total > 10000) throw error_at(root, path, "parameters", "the grid has " + std::to_string(total) + " runs; at most 10000");
+    if (const YAML::Node sl = root["slurm"]) read_slurm(sl, path, sw);
+    if (total > 1000000) throw error_at(root, path, "parameters", "the grid has " + std::to_string(total) + " runs; at most 1000000");
     return sw;
 }
 

@@ -36,6 +36,15 @@ struct SweepParameter {
     std::vector<FileMark> value_marks;  // one per value
 };
 
+// slurm: the sweep file's defaults for --engine slurm (an option given on
+// the command line wins). Empty or 0: not set.
+struct SweepSlurm {
+    std::string partition, time_limit, licenses;
+    int cpus_per_task = 0;
+    long chunk_size = 0;
+    std::vector<std::string> sbatch_args;
+};
+
 struct Sweep {
     std::string path;
     std::string name;
@@ -46,6 +55,7 @@ struct Sweep {
     long long mc_first_seed = 1;
     std::vector<SweepTarget> mc_seeds;
     FileMark mc_mark;  // the monte_carlo mapping
+    SweepSlurm slurm;
 };
 
 }  // namespace hilbench::bench
