@@ -1,6 +1,9 @@
 hilbench_gtest(can_protocol_tests SOURCES crc8_test.cpp codec_test.cpp e2e_test.cpp dbc_consistency_test.cpp slcan_test.cpp
-  container_test.cpp
-  LIBS hilbench::can_protocol)
+  container_test.cpp dronecan_test.cpp
+  LIBS hilbench::can_protocol nlohmann_json::nlohmann_json)
+# DroneCAN transfers encoded by pydronecan (an independent implementation).
+target_compile_definitions(can_protocol_tests PRIVATE
+  HILBENCH_DRONECAN_GOLDEN="${CMAKE_CURRENT_SOURCE_DIR}/data/dronecan_golden.json")
 hilbench_gtest(can_transport_vcan_tests SOURCES socketcan_vcan_test.cpp
   LIBS hilbench::can_transport hilbench_test_support LABELS vcan)
 target_compile_definitions(can_transport_vcan_tests PRIVATE

@@ -16,6 +16,7 @@ function(hilbench_fuzzer name)
 endfunction()
 
 hilbench_fuzzer(frame_decoder SOURCES fuzz_frame_decoder.cpp LIBS hilbench::can_protocol)
+hilbench_fuzzer(dronecan SOURCES fuzz_dronecan.cpp LIBS hilbench::can_protocol)
 hilbench_fuzzer(board_input SOURCES fuzz_board_input.cpp LIBS hilbench::controller_binding)
 hilbench_fuzzer(candump_reader SOURCES fuzz_candump_reader.cpp LIBS hilbench::can_transport)
 hilbench_fuzzer(vehicle_loader SOURCES fuzz_yaml_loaders.cpp LIBS hilbench::plant_model DEFS HILBENCH_FUZZ_TARGET=1)

@@ -1,0 +1,340 @@
+// The DroneCAN codec against transfers encoded by an independent
+// implementation (pydronecan 1.0.x: tests/can_protocol/data/
+// dronecan_golden.json, with every field value): every frame reassembles
+// and decodes into the listed values, and those values encode back into
+// the same bytes. Malformed transfers are refused with their stable codes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "hilbench/can_protocol/dronecan.hpp"
+
+using namespace hilbench::can;
+using nlohmann::json;
+namespace dc = hilbench::can::dronecan;
+
+namespace {
+
+// A float16 field holds the nearest half: within half its spacing.
+constexpr double kHalfRelTol = 1.0 / 2048;
+constexpr double kFloatRelTol = 1e-7;  // float32 fields
+
+json golden() {
+    std::ifstream f(HILBENCH_DRONECAN_GOLDEN);
+    return json::parse(f);
+}
+
+std::vector<Frame> frames_of(const json& t) {
+    std::vector<Frame> out;
+    for (const auto& fj : t["frames"]) {
+        Frame f;
+        f.id = static_cast<std::uint32_t>(std::stoul(fj["can_id"].get<std::string>(), nullptr, 16));
+        f.extended = fj["extended"].get<bool>();
+        const std::string hex = fj["data"].get<std::string>();
+        f.len = static_cast<std::uint8_t>(hex.size() / 2);
+        for (std::size_t i = 0; i < f.len; ++i) f.data[i] = static_cast<std::uint8_t>(std::stoul(hex.substr(2 * i, 2), nullptr, 16));
+        out.push_back(f);
+    }
+    return out;
+}
+
+dc::DataType type_of(const std::string& name) {
+    if (name == "uavcan.equipment.esc.RawCommand") return dc::kRawCommand;
+    if (name == "uavcan.equipment.esc.Status") return dc::kEscStatus;
+    if (name == "uavcan.equipment.ahrs.RawIMU") return dc::kRawImu;
+    if (name == "uavcan.equipment.ahrs.MagneticFieldStrength2") return dc::kMagneticFieldStrength2;
+    if (name == "uavcan.equipment.air_data.StaticPressure") return dc::kStaticPressure;
+    if (name == "uavcan.equipment.air_data.StaticTemperature") return dc::kStaticTemperature;
+    if (name == "uavcan.equipment.gnss.Fix2") return dc::kFix2;
+    if (name == "uavcan.equipment.safety.ArmingStatus") return dc::kArmingStatus;
+    if (name == "uavcan.protocol.NodeStatus") return dc::kNodeStatus;
+    return {0, 0};
+}
+
+// Reassembles a golden transfer's frames; the payload.
+std::vector<std::uint8_t> reassemble(const json& t) {
+    const auto frames = frames_of(t);
+    dc::Receiver rx(type_of(t["type"]), t["source_node_id"].get<std::uint8_t>());
+    dc::Status st = dc::Status::kNotOurs;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+        st = rx.accept(frames[i]);
+        EXPECT_EQ(st, i + 1 == frames.size() ? dc::Status::kOk : dc::Status::kInProgress) << t["type"] << " frame " << i;
+    }
+    EXPECT_EQ(rx.transfer_id(), t["transfer_id"].get<int>());
+    return {rx.payload(), rx.payload() + rx.size()};
+}
+
+void near_half(double got, double want, const std::string& what) {
+    EXPECT_NEAR(got, want, std::max(1e-7, std::fabs(want) * kHalfRelTol)) << what;
+}
+void near_float(double got, double want, const std::string& what) {
+    EXPECT_NEAR(got, want, std::max(1e-12, std::fabs(want) * kFloatRelTol)) << what;
+}
+template <class A>
+void near_half3(const A& got, const json& want, const std::string& what) {
+    for (std::size_t i = 0; i < 3; ++i) near_half(got[i], want[i].get<double>(), what + "[" + std::to_string(i) + "]");
+}
+template <class A>
+void near_float3(const A& got, const json& want, const std::string& what) {
+    for (std::size_t i = 0; i < 3; ++i) near_float(got[i], want[i].get<double>(), what + "[" + std::to_string(i) + "]");
+}
+
+// Encodes m as a transfer with t's ids and compares the frames byte for byte.
+template <class M>
+void encodes_back(const M& m, const json& t) {
+    std::uint8_t payload[dc::kMaxPayload];
+    const std::size_t n = dc::encode(m, payload, sizeof payload);
+    ASSERT_GT(n, 0U) << t["type"];
+    dc::MessageId id{t["priority"].get<std::uint8_t>(), type_of(t["type"]).id, t["source_node_id"].get<std::uint8_t>()};
+    Frame out[dc::kMaxFrames];
+    std::size_t n_frames = 0;
+    ASSERT_EQ(dc::encode_transfer(id, type_of(t["type"]).signature, t["transfer_id"].get<std::uint8_t>(), payload, n, out,
+                                  dc::kMaxFrames, n_frames),
+              dc::Status::kOk);
+    const auto want = frames_of(t);
+    ASSERT_EQ(n_frames, want.size()) << t["type"];
+    for (std::size_t i = 0; i < want.size(); ++i) EXPECT_TRUE(out[i] == want[i]) << t["type"] << " frame " << i;
+}
+
+void check_raw_command(const json& t, const std::vector<std::uint8_t>& p) {
+    dc::RawCommand m;
+    ASSERT_EQ(dc::decode(p.data(), p.size(), m), dc::Status::kOk);
+    const auto& cmd = t["fields"]["cmd"];
+    ASSERT_EQ(m.n, cmd.size());
+    for (std::size_t i = 0; i < cmd.size(); ++i) EXPECT_EQ(m.cmd[i], cmd[i].get<int>());
+    encodes_back(m, t);
+}
+
+void check_esc_status(const json& t, const std::vector<std::uint8_t>& p) {
+    dc::EscStatus m;
+    ASSERT_EQ(dc::decode(p.data(), p.size(), m), dc::Status::kOk);
+    const auto& f = t["fields"];
+    EXPECT_EQ(m.error_count, f["error_count"].get<std::uint32_t>());
+    near_half(m.voltage_V, f["voltage"].get<double>(), "voltage");
+    near_half(m.current_A, f["current"].get<double>(), "current");
+    near_half(m.temperature_K, f["temperature"].get<double>(), "temperature");
+    EXPECT_EQ(m.rpm, f["rpm"].get<int>());
+    EXPECT_EQ(m.power_rating_pct, f["power_rating_pct"].get<int>());
+    EXPECT_EQ(m.esc_index, f["esc_index"].get<int>());
+    encodes_back(m, t);
+}
+
+void check_raw_imu(const json& t, const std::vector<std::uint8_t>& p) {
+    dc::RawImu m;
+    ASSERT_EQ(dc::decode(p.data(), p.size(), m), dc::Status::kOk);
+    const auto& f = t["fields"];
+    near_float(m.integration_interval_s, f["integration_interval"].get<double>(), "integration_interval");
+    near_half3(m.rate_gyro_latest_radps, f["rate_gyro_latest"], "rate_gyro_latest");
+    near_float3(m.rate_gyro_integral_rad, f["rate_gyro_integral"], "rate_gyro_integral");
+    near_half3(m.accelerometer_latest_mps2, f["accelerometer_latest"], "accelerometer_latest");
+    near_float3(m.accelerometer_integral_mps, f["accelerometer_integral"], "accelerometer_integral");
+    EXPECT_EQ(m.n_covariance, 0);
+    encodes_back(m, t);
+}
+
+void check_fix2(const json& t, const std::vector<std::uint8_t>& p) {
+    dc::Fix2 m;
+    ASSERT_EQ(dc::decode(p.data(), p.size(), m), dc::Status::kOk);
+    const auto& f = t["fields"];
+    EXPECT_EQ(m.latitude_deg_1e8, f["latitude_deg_1e8"].get<std::int64_t>());
+    EXPECT_EQ(m.longitude_deg_1e8, f["longitude_deg_1e8"].get<std::int64_t>());
+    EXPECT_EQ(m.height_msl_mm, f["height_msl_mm"].get<int>());
+    EXPECT_EQ(m.height_ellipsoid_mm, f["height_ellipsoid_mm"].get<int>());
+    near_float3(m.ned_velocity_mps, f["ned_velocity"], "ned_velocity");
+    EXPECT_EQ(m.sats_used, f["sats_used"].get<int>());
+    EXPECT_EQ(m.status, f["status"].get<int>());
+    ASSERT_EQ(m.n_covariance, f["covariance"].size());
+    for (std::size_t i = 0; i < m.n_covariance; ++i) near_half(m.covariance[i], f["covariance"][i].get<double>(), "covariance");
+    encodes_back(m, t);
+}
+
+void check_small(const std::string& type, const json& t, const std::vector<std::uint8_t>& p) {
+    const auto& f = t["fields"];
+    if (type == "uavcan.equipment.ahrs.MagneticFieldStrength2") {
+        dc::MagneticFieldStrength2 m;
+        ASSERT_EQ(dc::decode(p.data(), p.size(), m), dc::Status::kOk);
+        EXPECT_EQ(m.sensor_id, f["sensor_id"].get<int>());
+        near_half3(m.field_ga, f["magnetic_field_ga"], "magnetic_field_ga");
+        encodes_back(m, t);
+    } else if (type == "uavcan.equipment.air_data.StaticPressure") {
+        dc::StaticPressure m;
+        ASSERT_EQ(dc::decode(p.data(), p.size(), m), dc::Status::kOk);
+        near_float(m.pressure_Pa, f["static_pressure"].get<double>(), "static_pressure");
+        near_half(m.variance_Pa2, f["static_pressure_variance"].get<double>(), "variance");
+        encodes_back(m, t);
+    } else if (type == "uavcan.equipment.air_data.StaticTemperature") {
+        dc::StaticTemperature m;
+        ASSERT_EQ(dc::decode(p.data(), p.size(), m), dc::Status::kOk);
+        near_half(m.temperature_K, f["static_temperature"].get<double>(), "static_temperature");
+        near_half(m.variance_K2, f["static_temperature_variance"].get<double>(), "variance");
+        encodes_back(m, t);
+    } else if (type == "uavcan.equipment.safety.ArmingStatus") {
+        dc::ArmingStatus m;
+        ASSERT_EQ(dc::decode(p.data(), p.size(), m), dc::Status::kOk);
+        EXPECT_EQ(m.status, f["status"].get<int>());
+        encodes_back(m, t);
+    } else if (type == "uavcan.protocol.NodeStatus") {
+        dc::NodeStatus m;
+        ASSERT_EQ(dc::decode(p.data(), p.size(), m), dc::Status::kOk);
+        EXPECT_EQ(m.uptime_s, f["uptime_sec"].get<std::uint32_t>());
+        EXPECT_EQ(m.health, f["health"].get<int>());
+        EXPECT_EQ(m.mode, f["mode"].get<int>());
+        EXPECT_EQ(m.sub_mode, f["sub_mode"].get<int>());
+        EXPECT_EQ(m.vendor_status, f["vendor_specific_status_code"].get<int>());
+        encodes_back(m, t);
+    } else {
+        ADD_FAILURE() << "no check for " << type;
+    }
+}
+
+}  // namespace
+
+TEST(DroneCan, EveryGoldenTransferDecodesAndEncodesBack) {
+    const json g = golden();
+    int transfers = 0, frames = 0;
+    for (const auto& t : g["transfers"]) {
+        const std::string type = t["type"];
+        SCOPED_TRACE(type);
+        const auto p = reassemble(t);
+        if (type == "uavcan.equipment.esc.RawCommand") check_raw_command(t, p);
+        else if (type == "uavcan.equipment.esc.Status") check_esc_status(t, p);
+        else if (type == "uavcan.equipment.ahrs.RawIMU") check_raw_imu(t, p);
+        else if (type == "uavcan.equipment.gnss.Fix2") check_fix2(t, p);
+        else check_small(type, t, p);
+        ++transfers;
+        frames += static_cast<int>(t["frames"].size());
+    }
+    EXPECT_EQ(transfers, 11);
+    EXPECT_EQ(frames, 30);
+}
+
+TEST(DroneCan, TheDataTypesAreTheGoldenFilesIdsAndSignatures) {
+    const json g = golden();
+    for (const auto& [name, d] : g["data_types"].items()) {
+        if (name == "uavcan.protocol.GetNodeInfo") {
+            EXPECT_EQ(dc::kGetNodeInfo.id, d["dtid"].get<int>());
+            EXPECT_EQ(dc::kGetNodeInfo.signature, std::stoull(d["signature"].get<std::string>(), nullptr, 16));
+            continue;
+        }
+        const dc::DataType t = type_of(name);
+        EXPECT_EQ(t.id, d["dtid"].get<int>()) << name;
+        EXPECT_EQ(t.signature, std::stoull(d["signature"].get<std::string>(), nullptr, 16)) << name;
+    }
+}
+
+namespace {
+
+// The golden esc.Status transfer (3 frames), for planting faults in.
+std::vector<Frame> status_frames() {
+    const json g = golden();
+    for (const auto& t : g["transfers"]) {
+        if (t["type"] == "uavcan.equipment.esc.Status") return frames_of(t);
+    }
+    return {};
+}
+
+}  // namespace
+
+TEST(DroneCan, MalformedTransfersAreRefusedWithTheirCodes) {
+    const auto good = status_frames();
+    ASSERT_EQ(good.size(), 3U);
+    {  // a continuation without its start
+        dc::Receiver rx(dc::kEscStatus, 60);
+        EXPECT_EQ(rx.accept(good[1]), dc::Status::kMissingStart);
+        EXPECT_EQ(rx.errors(dc::Status::kMissingStart), 1U);
+    }
+    {  // the middle frame lost: the last one's toggle does not alternate
+        dc::Receiver rx(dc::kEscStatus, 60);
+        EXPECT_EQ(rx.accept(good[0]), dc::Status::kInProgress);
+        EXPECT_EQ(rx.accept(good[2]), dc::Status::kBadToggle);
+        EXPECT_EQ(rx.accept(good[2]), dc::Status::kMissingStart);  // the transfer was dropped
+    }
+    {  // a payload bit flipped: the CRC does not match
+        auto bad = good;
+        bad[1].data[3] ^= 0x10;
+        dc::Receiver rx(dc::kEscStatus, 60);
+        EXPECT_EQ(rx.accept(bad[0]), dc::Status::kInProgress);
+        EXPECT_EQ(rx.accept(bad[1]), dc::Status::kInProgress);
+        EXPECT_EQ(rx.accept(bad[2]), dc::Status::kBadCrc);
+        EXPECT_EQ(rx.errors(dc::Status::kBadCrc), 1U);
+    }
+    {  // a continuation of another transfer id
+        auto bad = good;
+        bad[1].data[bad[1].len - 1] = static_cast<std::uint8_t>((bad[1].data[bad[1].len - 1] & 0xE0U) | 8U);
+        dc::Receiver rx(dc::kEscStatus, 60);
+        EXPECT_EQ(rx.accept(bad[0]), dc::Status::kInProgress);
+        EXPECT_EQ(rx.accept(bad[1]), dc::Status::kBadTransferId);
+    }
+    {  // overlong: continuations past the buffer
+        dc::Receiver rx(dc::kEscStatus, 60);
+        EXPECT_EQ(rx.accept(good[0]), dc::Status::kInProgress);
+        Frame more = good[1];
+        dc::Status st = dc::Status::kInProgress;
+        bool toggle = true;
+        for (int i = 0; i < 60 && st == dc::Status::kInProgress; ++i, toggle = !toggle) {
+            more.data[more.len - 1] = static_cast<std::uint8_t>((toggle ? 0x20U : 0U) | 7U);
+            st = rx.accept(more);
+        }
+        EXPECT_EQ(st, dc::Status::kOverlong);
+    }
+    {  // another node's, another type's, a standard frame: not ours, not errors
+        dc::Receiver rx(dc::kEscStatus, 61);
+        EXPECT_EQ(rx.accept(good[0]), dc::Status::kNotOurs);
+        Frame std_frame = good[0];
+        std_frame.extended = false;
+        dc::Receiver rx2(dc::kEscStatus, 60);
+        EXPECT_EQ(rx2.accept(std_frame), dc::Status::kNotOurs);
+        EXPECT_EQ(rx2.errors(dc::Status::kNotOurs), 0U);
+    }
+    {  // a start frame with the toggle set
+        auto bad = good;
+        bad[0].data[bad[0].len - 1] |= 0x20U;
+        dc::Receiver rx(dc::kEscStatus, 60);
+        EXPECT_EQ(rx.accept(bad[0]), dc::Status::kBadToggle);
+    }
+}
+
+TEST(DroneCan, EncodingIsAllOrNothing) {
+    dc::EscStatus m;
+    std::uint8_t payload[32];
+    const std::size_t n = dc::encode(m, payload, sizeof payload);
+    ASSERT_EQ(n, 14U);
+    EXPECT_EQ(dc::encode(m, payload, 13), 0U);  // does not fit: nothing
+    Frame out[3];
+    std::size_t n_frames = 9;
+    EXPECT_EQ(dc::encode_transfer({16, dc::kEscStatus.id, 60}, dc::kEscStatus.signature, 0, payload, n, out, 2, n_frames),
+              dc::Status::kNoRoom);
+    EXPECT_EQ(n_frames, 0U);
+    std::uint8_t big[dc::kMaxPayload + 1] = {};
+    Frame many[dc::kMaxFrames + 1];
+    EXPECT_EQ(dc::encode_transfer({16, 1, 1}, 0, 0, big, sizeof big, many, dc::kMaxFrames + 1, n_frames), dc::Status::kOverlong);
+}
+
+TEST(DroneCan, ValuesSaturateAsDsdlSays) {
+    dc::RawCommand m;
+    m.n = 2;
+    m.cmd[0] = 9000;    // past int14: 8191
+    m.cmd[1] = -12000;  // -8192
+    std::uint8_t p[8];
+    const std::size_t n = dc::encode(m, p, sizeof p);
+    dc::RawCommand back;
+    ASSERT_EQ(dc::decode(p, n, back), dc::Status::kOk);
+    EXPECT_EQ(back.cmd[0], 8191);
+    EXPECT_EQ(back.cmd[1], -8192);
+    // float16: past 65504 it is 65504; NaN and infinities stay; subnormals round.
+    EXPECT_EQ(dc::half_to_float(dc::float_to_half(1e6F)), 65504.0F);
+    EXPECT_EQ(dc::half_to_float(dc::float_to_half(-1e6F)), -65504.0F);
+    EXPECT_TRUE(std::isnan(dc::half_to_float(dc::float_to_half(std::nanf("")))));
+    EXPECT_TRUE(std::isinf(dc::half_to_float(dc::float_to_half(INFINITY))));
+    EXPECT_EQ(dc::float_to_half(1.0F), 0x3C00U);
+    EXPECT_EQ(dc::float_to_half(-2.0F), 0xC000U);
+    EXPECT_EQ(dc::float_to_half(5.9604645e-08F), 0x0001U);  // the smallest subnormal
+    EXPECT_EQ(dc::float_to_half(65504.0F), 0x7BFFU);
+    EXPECT_EQ(dc::float_to_half(1.0009765625F), 0x3C01U);
+    EXPECT_EQ(dc::float_to_half(1.00048828125F), 0x3C00U);  // a tie rounds to even
+    EXPECT_EQ(dc::float_to_half(1.00146484375F), 0x3C02U);  // a tie rounds to even (up)
+}
