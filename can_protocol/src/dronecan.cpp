@@ -105,7 +105,7 @@ struct Out {
     }
     template <class T>
     void s(const T& value, unsigned bits) {
-        const std::int64_t hi = (1LL << (bits - 1)) - 1, lo = -(1LL << (bits - 1));
+        const std::int64_t hi = (std::int64_t{1} << (bits - 1)) - 1, lo = -(std::int64_t{1} << (bits - 1));
         w.put(static_cast<std::uint64_t>(saturate<std::int64_t>(static_cast<std::int64_t>(value), lo, hi)), bits);
     }
     void f16(float v) { w.put(float_to_half(v), 16); }
@@ -150,11 +150,12 @@ bool f16_array(In& in, std::array<float, N>& a, std::uint8_t& n, unsigned len_bi
 }
 
 template <class M, class Fields>
-std::size_t encode_with(const M& m, std::uint8_t* out, std::size_t cap, Fields fields) {
+Status encode_with(const M& m, std::uint8_t* out, std::size_t cap, std::size_t& n, Fields fields) {
     BitWriter w(out, cap);
     Out o{w};
     fields(o, m);
-    return w.ok() ? w.bytes() : 0;
+    n = w.ok() ? w.bytes() : 0;
+    return w.ok() ? Status::kOk : Status::kNoRoom;
 }
 
 template <class M, class Fields>
@@ -225,7 +226,10 @@ std::uint16_t transfer_crc(std::uint64_t signature, const std::uint8_t* payload,
     std::uint16_t crc = 0xFFFFU;
     auto add = [&crc](std::uint8_t byte) {
         crc = static_cast<std::uint16_t>(crc ^ (static_cast<std::uint16_t>(byte) << 8));
-        for (int i = 0; i < 8; ++i) crc = static_cast<std::uint16_t>((crc & 0x8000U) != 0 ? (crc << 1) ^ 0x1021U : crc << 1);
+        for (int i = 0; i < 8; ++i) {
+            const auto shifted = static_cast<std::uint16_t>(crc << 1U);
+            crc = (crc & 0x8000U) != 0 ? static_cast<std::uint16_t>(shifted ^ 0x1021U) : shifted;
+        }
     };
     for (int i = 0; i < 8; ++i) add(static_cast<std::uint8_t>(signature >> (8 * i)));
     for (std::size_t i = 0; i < n; ++i) add(payload[i]);
@@ -412,8 +416,8 @@ bool node_status_fields(Io& io, M& m) {
 }  // namespace
 
 #define HILBENCH_DRONECAN_TYPE(Type, fields_fn)                                                      \
-    std::size_t encode(const Type& m, std::uint8_t* out, std::size_t cap) {                         \
-        return encode_with(m, out, cap, [](Out& o, const Type& x) { return fields_fn(o, x); });            \
+    Status encode(const Type& m, std::uint8_t* out, std::size_t cap, std::size_t& n) {                         \
+        return encode_with(m, out, cap, n, [](Out& o, const Type& x) { return fields_fn(o, x); });            \
     }                                                                                                \
     Status decode(const std::uint8_t* in, std::size_t n, Type& m) {                                 \
         return decode_with(in, n, m, [](In& i, Type& x) { return fields_fn(i, x); });               \
@@ -427,8 +431,8 @@ HILBENCH_DRONECAN_TYPE(Fix2, fix2_fields)
 HILBENCH_DRONECAN_TYPE(NodeStatus, node_status_fields)
 #undef HILBENCH_DRONECAN_TYPE
 
-std::size_t encode(const StaticPressure& m, std::uint8_t* out, std::size_t cap) {
-    return encode_with(m, out, cap, [](Out& o, const StaticPressure& x) {
+Status encode(const StaticPressure& m, std::uint8_t* out, std::size_t cap, std::size_t& n) {
+    return encode_with(m, out, cap, n, [](Out& o, const StaticPressure& x) {
         o.f32(x.pressure_Pa);
         o.f16(x.variance_Pa2);
         return true;
@@ -441,8 +445,8 @@ Status decode(const std::uint8_t* in, std::size_t n, StaticPressure& m) {
         return true;
     });
 }
-std::size_t encode(const StaticTemperature& m, std::uint8_t* out, std::size_t cap) {
-    return encode_with(m, out, cap, [](Out& o, const StaticTemperature& x) {
+Status encode(const StaticTemperature& m, std::uint8_t* out, std::size_t cap, std::size_t& n) {
+    return encode_with(m, out, cap, n, [](Out& o, const StaticTemperature& x) {
         o.f16(x.temperature_K);
         o.f16(x.variance_K2);
         return true;
@@ -455,8 +459,8 @@ Status decode(const std::uint8_t* in, std::size_t n, StaticTemperature& m) {
         return true;
     });
 }
-std::size_t encode(const ArmingStatus& m, std::uint8_t* out, std::size_t cap) {
-    return encode_with(m, out, cap, [](Out& o, const ArmingStatus& x) {
+Status encode(const ArmingStatus& m, std::uint8_t* out, std::size_t cap, std::size_t& n) {
+    return encode_with(m, out, cap, n, [](Out& o, const ArmingStatus& x) {
         o.u(x.status, 8);
         return true;
     });

@@ -68,10 +68,12 @@ std::vector<std::uint8_t> reassemble(const json& t) {
     return {rx.payload(), rx.payload() + rx.size()};
 }
 
-void near_half(double got, double want, const std::string& what) {
+void near_half(float got_f, double want, const std::string& what) {
+    const auto got = static_cast<double>(got_f);
     EXPECT_NEAR(got, want, std::max(1e-7, std::fabs(want) * kHalfRelTol)) << what;
 }
-void near_float(double got, double want, const std::string& what) {
+void near_float(float got_f, double want, const std::string& what) {
+    const auto got = static_cast<double>(got_f);
     EXPECT_NEAR(got, want, std::max(1e-12, std::fabs(want) * kFloatRelTol)) << what;
 }
 template <class A>
@@ -87,8 +89,8 @@ void near_float3(const A& got, const json& want, const std::string& what) {
 template <class M>
 void encodes_back(const M& m, const json& t) {
     std::uint8_t payload[dc::kMaxPayload];
-    const std::size_t n = dc::encode(m, payload, sizeof payload);
-    ASSERT_GT(n, 0U) << t["type"];
+    std::size_t n = 0;
+    ASSERT_EQ(dc::encode(m, payload, sizeof payload, n), dc::Status::kOk) << t["type"];
     dc::MessageId id{t["priority"].get<std::uint8_t>(), type_of(t["type"]).id, t["source_node_id"].get<std::uint8_t>()};
     Frame out[dc::kMaxFrames];
     std::size_t n_frames = 0;
@@ -301,9 +303,16 @@ TEST(DroneCan, MalformedTransfersAreRefusedWithTheirCodes) {
 TEST(DroneCan, EncodingIsAllOrNothing) {
     dc::EscStatus m;
     std::uint8_t payload[32];
-    const std::size_t n = dc::encode(m, payload, sizeof payload);
+    std::size_t n = 0;
+    ASSERT_EQ(dc::encode(m, payload, sizeof payload, n), dc::Status::kOk);
     ASSERT_EQ(n, 14U);
-    EXPECT_EQ(dc::encode(m, payload, 13), 0U);  // does not fit: nothing
+    std::size_t short_n = 9;
+    EXPECT_EQ(dc::encode(m, payload, 13, short_n), dc::Status::kNoRoom);  // does not fit: nothing
+    EXPECT_EQ(short_n, 0U);
+    dc::RawCommand none;  // no command: a valid, empty payload
+    std::size_t none_n = 9;
+    EXPECT_EQ(dc::encode(none, payload, sizeof payload, none_n), dc::Status::kOk);
+    EXPECT_EQ(none_n, 0U);
     Frame out[3];
     std::size_t n_frames = 9;
     EXPECT_EQ(dc::encode_transfer({16, dc::kEscStatus.id, 60}, dc::kEscStatus.signature, 0, payload, n, out, 2, n_frames),
@@ -320,7 +329,8 @@ TEST(DroneCan, ValuesSaturateAsDsdlSays) {
     m.cmd[0] = 9000;    // past int14: 8191
     m.cmd[1] = -12000;  // -8192
     std::uint8_t p[8];
-    const std::size_t n = dc::encode(m, p, sizeof p);
+    std::size_t n = 0;
+    ASSERT_EQ(dc::encode(m, p, sizeof p, n), dc::Status::kOk);
     dc::RawCommand back;
     ASSERT_EQ(dc::decode(p, n, back), dc::Status::kOk);
     EXPECT_EQ(back.cmd[0], 8191);

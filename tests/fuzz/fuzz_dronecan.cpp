@@ -25,11 +25,11 @@ void round_trip(const std::uint8_t* p, std::size_t n, dc::DataType type) {
     if (st != dc::Status::kOk && st != dc::Status::kBadPayload && st != dc::Status::kOverlong) __builtin_trap();
     if (st != dc::Status::kOk) return;
     std::uint8_t a[dc::kMaxPayload], b[dc::kMaxPayload];
-    const std::size_t na = dc::encode(m, a, sizeof a);
-    if (na == 0) __builtin_trap();
+    std::size_t na = 0, nb = 0;
+    if (dc::encode(m, a, sizeof a, na) != dc::Status::kOk) __builtin_trap();
     M again;
     if (dc::decode(a, na, again) != dc::Status::kOk) __builtin_trap();
-    const std::size_t nb = dc::encode(again, b, sizeof b);
+    if (dc::encode(again, b, sizeof b, nb) != dc::Status::kOk) __builtin_trap();
     if (nb != na || std::memcmp(a, b, na) != 0) __builtin_trap();
     Frame frames[dc::kMaxFrames];
     std::size_t nf = 0;

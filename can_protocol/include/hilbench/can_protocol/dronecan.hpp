@@ -171,18 +171,19 @@ struct NodeStatus {                  // uavcan.protocol.NodeStatus
     std::uint16_t vendor_status = 0;
 };
 
-// Serialise into out (at most cap bytes): the payload's length, or 0 when
-// it does not fit. Values beyond a field's range saturate, as DSDL's
-// default cast mode says (float16 beyond +-65504 becomes +-65504).
-std::size_t encode(const RawCommand& m, std::uint8_t* out, std::size_t cap);
-std::size_t encode(const EscStatus& m, std::uint8_t* out, std::size_t cap);
-std::size_t encode(const RawImu& m, std::uint8_t* out, std::size_t cap);
-std::size_t encode(const MagneticFieldStrength2& m, std::uint8_t* out, std::size_t cap);
-std::size_t encode(const StaticPressure& m, std::uint8_t* out, std::size_t cap);
-std::size_t encode(const StaticTemperature& m, std::uint8_t* out, std::size_t cap);
-std::size_t encode(const Fix2& m, std::uint8_t* out, std::size_t cap);
-std::size_t encode(const ArmingStatus& m, std::uint8_t* out, std::size_t cap);
-std::size_t encode(const NodeStatus& m, std::uint8_t* out, std::size_t cap);
+// Serialise into out (at most cap bytes), all or nothing: kOk and the
+// payload's length in n (0 is a valid length: a RawCommand with no
+// command), or kNoRoom and n 0. Values beyond a field's range saturate, as
+// DSDL's default cast mode says (float16 beyond +-65504 becomes +-65504).
+Status encode(const RawCommand& m, std::uint8_t* out, std::size_t cap, std::size_t& n);
+Status encode(const EscStatus& m, std::uint8_t* out, std::size_t cap, std::size_t& n);
+Status encode(const RawImu& m, std::uint8_t* out, std::size_t cap, std::size_t& n);
+Status encode(const MagneticFieldStrength2& m, std::uint8_t* out, std::size_t cap, std::size_t& n);
+Status encode(const StaticPressure& m, std::uint8_t* out, std::size_t cap, std::size_t& n);
+Status encode(const StaticTemperature& m, std::uint8_t* out, std::size_t cap, std::size_t& n);
+Status encode(const Fix2& m, std::uint8_t* out, std::size_t cap, std::size_t& n);
+Status encode(const ArmingStatus& m, std::uint8_t* out, std::size_t cap, std::size_t& n);
+Status encode(const NodeStatus& m, std::uint8_t* out, std::size_t cap, std::size_t& n);
 
 // Deserialise: kOk, kBadPayload (too short), kOverlong (more than the type holds).
 Status decode(const std::uint8_t* in, std::size_t n, RawCommand& m);
