@@ -42,7 +42,7 @@ std::string on_path(const std::string& name) {
 // A command's exit status and output, standard and error together (through
 // a file in dir).
 int capture(std::vector<std::string> args, const std::string& dir, std::string& out) {
-    const std::string file = dir + "/.capture";
+    const std::string file = dir + "/.hilbench-capture-" + std::to_string(::getpid());
     args[0] = on_path(args[0]);
     const auto r = process::spawn(args, file);
     if (r.pid <= 0) {
@@ -151,24 +151,26 @@ long default_chunk_size(long runs, long max_array) {
 
 int run_sweep_slurm(const Sweep& sw, const SweepOptions& o, const std::atomic<bool>& stop) {
     const std::string dir = fs::absolute(o.out_dir).lexically_normal().string();
+    // Slurm is checked before anything is written.
     std::error_code ec;
-    fs::create_directories(dir + "/slurm", ec);
-    if (ec) {
-        std::fprintf(stderr, "hilbench sweep: cannot create %s/slurm: %s\n", dir.c_str(), ec.message().c_str());
-        return 2;
-    }
+    const std::string scratch = fs::temp_directory_path(ec).string();
     std::string out;
-    if (capture({"sbatch", "--version"}, dir, out) != 0) {
+    if (capture({"sbatch", "--version"}, scratch, out) != 0) {
         std::fprintf(stderr, "hilbench sweep: --engine slurm: sbatch does not run (%s); is slurm-client installed and SLURM_CONF set?\n",
                      out.c_str());
         return 2;
     }
     const long n_runs = static_cast<long>(sweep_runs(sw));
-    const long chunk = o.slurm.chunk_size > 0 ? o.slurm.chunk_size : default_chunk_size(n_runs, max_array_size(dir));
+    const long chunk = o.slurm.chunk_size > 0 ? o.slurm.chunk_size : default_chunk_size(n_runs, max_array_size(scratch));
     std::string err;
     if (const int rc = plan_campaign(sw, dir, chunk, err); rc != 0) {
         std::fprintf(stderr, "hilbench sweep: %s\n", err.c_str());
         return rc;
+    }
+    fs::create_directories(dir + "/slurm", ec);
+    if (ec) {
+        std::fprintf(stderr, "hilbench sweep: cannot create %s/slurm: %s\n", dir.c_str(), ec.message().c_str());
+        return 3;
     }
     const long chunks = (n_runs + chunk - 1) / chunk;
     const std::string exe = sh_quote(o.hilbench_exe), qdir = sh_quote(dir);
