@@ -685,7 +685,7 @@ void read_statistics(const YAML::Node& root, const std::string& path, Scenario& 
 
 std::uint64_t run_seed(const Statistics& st, long run_index, std::size_t key) {
     return static_cast<std::uint64_t>(st.first_seed) + static_cast<std::uint64_t>(run_index) +
-           1000003ULL * static_cast<std::uint64_t>(key);
+           kSeedKeyStride * static_cast<std::uint64_t>(key);
 }
 
 Scenario with_run_seeds(const Scenario& s, long run_index) {

@@ -524,22 +524,17 @@ bool write_run_report(const std::string& dir, const Summary& s, std::string& err
     for (const auto& w : s.warnings) h << "<p class=\"note\">warning: " << html_escape(w) << "</p>\n";
     if (s.statistics) {
         statistics_section(h, *s.statistics);
-        h << "</body></html>\n";
-        if (!write_file_atomic(dir + "/report.html", h.str())) {
-            error = "cannot write " + dir + "/report.html";
-            return false;
+    } else {
+        h << "<p class=\"meta\">outputs beside this file: <a href=\"summary.json\">summary.json</a>, <a href=\"junit.xml\">"
+             "junit.xml</a>, <a href=\"signals.csv\">signals.csv</a>, <a href=\"bus.log\">bus.log</a></p>\n";
+        verdict_table(h, s);
+        if (s.metrics) metrics_table(h, s);
+        plots(h, dir, s);
+        fault_timeline(h, s);
+        if (s.metrics) {
+            bus_stats(h, s);
+            latency_histogram(h, s);
         }
-        return true;
-    }
-    h << "<p class=\"meta\">outputs beside this file: <a href=\"summary.json\">summary.json</a>, <a href=\"junit.xml\">"
-         "junit.xml</a>, <a href=\"signals.csv\">signals.csv</a>, <a href=\"bus.log\">bus.log</a></p>\n";
-    verdict_table(h, s);
-    if (s.metrics) metrics_table(h, s);
-    plots(h, dir, s);
-    fault_timeline(h, s);
-    if (s.metrics) {
-        bus_stats(h, s);
-        latency_histogram(h, s);
     }
     h << "</body></html>\n";
     if (!write_file_atomic(dir + "/report.html", h.str())) {

@@ -38,14 +38,7 @@ std::int64_t max_rss_kB() {
 }  // namespace
 
 Summary Report::base_summary() const {
-    Summary j;
-    j.scenario = s_.name;
-    j.scenario_file = s_.path;
-    j.mode = to_string(s_.mode);
-    j.interface = o_.iface;
-    j.controller_kind = s_.controller_kind;
-    j.controller_gains = s_.gains_path;
-    j.controller_process = o_.controller_process;
+    Summary j = summary_header(s_, o_.iface, o_.controller_process);
     // What the scenario injected, so that the verdict names the fault.
     for (const auto& f : s_.plant_faults) {
         InjectedFaultSummary e{to_string(f.kind), f.at_s, {}, {}};

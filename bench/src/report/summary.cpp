@@ -116,4 +116,16 @@ std::optional<Summary> read_summary(const std::string& path) {
     }
 }
 
+Summary summary_header(const Scenario& s, const std::string& iface, const std::string& controller_process) {
+    Summary j;
+    j.scenario = s.name;
+    j.scenario_file = s.path;
+    j.mode = to_string(s.mode);
+    j.interface = iface;
+    j.controller_kind = s.controller_kind;
+    j.controller_gains = s.gains_path;
+    j.controller_process = controller_process;
+    return j;
+}
+
 }  // namespace hilbench::bench

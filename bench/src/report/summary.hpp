@@ -249,6 +249,10 @@ void for_each_column(const Metrics& m, F&& f) {
     });
 }
 
+// What every summary starts with: the scenario and how it was flown (the
+// verdict still incomplete).
+Summary summary_header(const Scenario& s, const std::string& iface, const std::string& controller_process);
+
 // summary.json's content (what write_summary writes).
 nlohmann::json to_json(const Summary& s);
 

@@ -2,8 +2,6 @@
 // batch, then the kept runs' outputs and the judged whole (statistical.hpp).
 #include "run/statistical.hpp"
 
-#include <sched.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +9,7 @@
 #include <thread>
 
 #include "hilbench/common/clock.hpp"
+#include "hilbench/common/process.hpp"
 #include "hilbench/common/run_dir.hpp"
 #include "hilbench/common/sequential.hpp"
 #include "hilbench/common/stats.hpp"
@@ -41,13 +40,6 @@ struct SeedRun {
         return std::any_of(checks.begin(), checks.end(), [](const CheckOutcome& c) { return !c.as_expected; });
     }
 };
-
-int usable_cpus() {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
-    return static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
-}
 
 // The scenario of run i: its seeds set, and flown as a plain run.
 Scenario run_scenario_of(const Scenario& s, long i) {
@@ -136,6 +128,10 @@ public:
 
 private:
     void fly_batch(long from, long to);
+    // Runs flown in which check c passed.
+    [[nodiscard]] long passes_of(std::size_t c) const {
+        return static_cast<long>(std::count_if(runs_.begin(), runs_.end(), [c](const SeedRun& r) { return r.passed(c); }));
+    }
     void judge_look();
     void keep_outputs();
     StatisticsSummary summary_block() const;
@@ -175,14 +171,7 @@ std::string Campaign::open() {
         cs.min_limit = c.lower_bound;
         checks_.push_back(cs);
     }
-    Summary j;
-    j.scenario = s_.name;
-    j.scenario_file = s_.path;
-    j.mode = to_string(s_.mode);
-    j.interface = o_.iface;
-    j.controller_kind = s_.controller_kind;
-    j.controller_gains = s_.gains_path;
-    j.controller_process = quiet_ ? "in-process" : enum_name(kControllerProcessNames, o_.controller);
+    Summary j = summary_header(s_, o_.iface, quiet_ ? "in-process" : enum_name(kControllerProcessNames, o_.controller));
     j.exit_code = -1;
     j.cause = "statistical run in progress or killed";
     j.statistics = summary_block();
@@ -209,7 +198,7 @@ void Campaign::fly_batch(long from, long to) {
             runs_[static_cast<std::size_t>(i)] = fly_quiet(run_scenario_of(s_, i), in_, o_, stop_);
         }
     };
-    const long workers = std::min<long>(o_.jobs > 0 ? o_.jobs : usable_cpus(), to - from);
+    const long workers = std::min<long>(o_.jobs > 0 ? o_.jobs : process::usable_cpus(), to - from);
     std::vector<std::thread> pool;
     for (long w = 1; w < workers; ++w) pool.emplace_back(work);
     work();
@@ -225,8 +214,7 @@ void Campaign::judge_look() {
     for (std::size_t c = 0; c < checks_.size(); ++c) {
         CheckStatistics& cs = checks_[c];
         if (cs.decided_at_run >= 0) continue;
-        long passes = 0;
-        for (const auto& r : runs_) passes += r.passed(c) ? 1 : 0;
+        const long passes = passes_of(c);
         const stats::Judgement jd = stats::judge(plan_, passes, n);
         cs.runs = n;
         cs.passes = passes;
@@ -399,8 +387,7 @@ RunResult Campaign::finish() {
         if (cs.decided_at_run < 0) {
             // Not decided: its counts are those of every run flown.
             cs.runs = static_cast<std::int64_t>(runs_.size());
-            cs.passes = 0;
-            for (const auto& r : runs_) cs.passes += r.passed(c) ? 1 : 0;
+            cs.passes = passes_of(c);
             if (cs.runs > 0) {
                 cs.lower_bound = stats::clopper_pearson_lower(cs.passes, cs.runs, stats::look_confidence(plan_));
                 cs.upper_bound = stats::clopper_pearson_upper(cs.passes, cs.runs, stats::look_confidence(plan_));
@@ -413,14 +400,7 @@ RunResult Campaign::finish() {
     write_runs_csv();
     RunResult res;
     res.wrote_outputs = true;
-    Summary j;
-    j.scenario = s_.name;
-    j.scenario_file = s_.path;
-    j.mode = to_string(s_.mode);
-    j.interface = o_.iface;
-    j.controller_kind = s_.controller_kind;
-    j.controller_gains = s_.gains_path;
-    j.controller_process = quiet_ ? "in-process" : enum_name(kControllerProcessNames, o_.controller);
+    Summary j = summary_header(s_, o_.iface, quiet_ ? "in-process" : enum_name(kControllerProcessNames, o_.controller));
     j.statistics = summary_block();
     j.warnings = warnings_;
     for (const auto& cs : j.statistics->checks) {

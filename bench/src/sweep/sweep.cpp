@@ -387,20 +387,11 @@ struct Worker {
     }
 };
 
-// CPUs this sweep may run on (its affinity; hardware_concurrency when that
-// cannot be read).
-int usable_cpus() {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
-    return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
-
 // Workers that take every CPU run their log keepers frugally (mapped_log's
 // Pace::kFrugal): there a keeper's wake preempts another worker's run, and
 // with prompt keepers two workers on two CPUs were 8 % slower
 // (docs/performance.md). Fewer workers than CPUs leave the keepers a CPU.
-bool frugal_keepers(const SweepOptions& o) { return std::max(1, o.workers) >= usable_cpus(); }
+bool frugal_keepers(const SweepOptions& o) { return std::max(1, o.workers) >= process::usable_cpus(); }
 
 process::PipedChild start_worker(const SweepOptions& o, const std::string& out_abs) {
     std::vector<std::string> args{o.hilbench_exe, "sweep-worker", "--for", out_abs};
@@ -664,7 +655,7 @@ int aggregate(const Sweep& sw, const SweepOptions& o, const std::vector<RunSpec>
               {"not_run", incomplete}, {"pass_rate", total ? static_cast<double>(passed) / total : 0.0},
               {"workers", std::max(1, o.workers)}, {"interfaces", o.ifaces}, {"wall_s", clock::monotonic_s() - t0},
               {"workers_kind", o.pool ? "pool" : "process per run"},
-              {"keeper_pace", o.pool && frugal_keepers(o) ? "frugal" : "prompt"}, {"cpus", usable_cpus()},
+              {"keeper_pace", o.pool && frugal_keepers(o) ? "frugal" : "prompt"}, {"cpus", process::usable_cpus()},
               {"phases", {{"prepare_s", ph.prepare_s}, {"runs_s", ph.runs_s}}},
               {"per_parameter", per_parameter(sw, runs)}};
     if (worst != nullptr) {

@@ -1,5 +1,7 @@
 #include "sweep/sweep_plan.hpp"
 
+#include "hilbench/bench/scenario.hpp"
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -67,7 +69,7 @@ std::vector<PlannedRun> plan_runs(const Sweep& sw, const YAML::Node& base_sc, co
                 for (std::size_t j = 0; j < sw.mc_seeds.size(); ++j) {
                     YAML::Node n;
                     walk(sw.mc_seeds[j].in_gains ? r.gains : r.scenario, sw.mc_seeds[j].path, n);
-                    n = r.seed + 1'000'003LL * static_cast<long long>(j);
+                    n = r.seed + static_cast<long long>(kSeedKeyStride) * static_cast<long long>(j);
                 }
             }
             runs.push_back(std::move(r));

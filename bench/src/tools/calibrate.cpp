@@ -28,9 +28,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // chi^2 within this of the minimum: the 95 % profile-likelihood interval of
 // one parameter (the chi-square quantile with one degree of freedom).
 constexpr double kProfileDeltaChi2 = 3.84;
-// The stride between seed keys of one run: a sweep's monte_carlo convention.
-constexpr std::uint64_t kSeedKeyStride = 1'000'003;
-
 
 struct Evaluation {
     std::vector<double> x;

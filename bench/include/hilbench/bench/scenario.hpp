@@ -152,6 +152,10 @@ struct Scenario {
     std::optional<Statistics> statistics;
 };
 
+// Seed key j of a run gets the run's seed + kSeedKeyStride j: distinct
+// streams for each key (statistics blocks, sweeps' monte_carlo, calibrate).
+inline constexpr std::uint64_t kSeedKeyStride = 1'000'003;
+
 // Run run_index's seeds (0-based) of the statistics block set in a copy.
 Scenario with_run_seeds(const Scenario& s, long run_index);
 // The seed key j gets in run run_index.

@@ -40,6 +40,10 @@ void wait_any_exit(const std::vector<pid_t>& pids, double timeout_s);
 // Waits for the child and returns its wait status.
 int wait_for(pid_t pid);
 
+// CPUs this process may run on: its affinity mask, or
+// hardware_concurrency when that cannot be read; at least 1.
+int usable_cpus();
+
 // SIGTERM, up to grace_s for the child to exit, then SIGKILL; always reaps.
 void stop(pid_t pid, double grace_s = 2.0);
 
