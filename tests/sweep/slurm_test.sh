@@ -122,8 +122,8 @@ done
 [[ -n $cancelled ]] && ok "array task ${array_job}_1 cancelled mid-run, after $cancelled of its 5 runs" || bad "could not catch task 1 mid-run"
 wait_jobs "$array_job,$agg_job" || bad "the jobs did not end"
 before=$(cd "$out/results" && stat -c '%n %Y %i' 0*.json | sort)
-missing=$(jq -c '[.exit_code, .missing_chunks]' "$out/sweep_summary.json")
-if [[ $missing == '[1,[1]]' ]] && grep -q -- "--array=1 " "$out/slurm/aggregate.out"; then
+missing=$(jq -c '[.exit_code, .missing_chunks, .runs, .not_run == (.missing_runs | length)]' "$out/sweep_summary.json")
+if [[ $missing == '[1,[1],20,true]' ]] && grep -q -- "--array=1 " "$out/slurm/aggregate.out"; then
     ok "the aggregation job: exit 1, chunk 1's runs missing, resubmit with --array=1 ($(grep -c '^  run ' "$out/slurm/aggregate.out") runs named)"
 else bad "the aggregation job: $missing"; sed 's/^/     /' "$out/slurm/aggregate.out"; fi
 job=$(sbatch --parsable --array=1 --cpus-per-task=1 --output="$out/slurm/chunk-%a.retry.out" "$out/slurm/chunk.sh")

@@ -1089,7 +1089,7 @@ int aggregate_campaign(const std::string& dir, const SweepOptions& o) {
     std::error_code slurm_ec;
     json extra = {{"engine", fs::exists(out_abs + "/slurm/jobs.json", slurm_ec) ? "slurm" : "campaign"}, {"chunk_size", m.chunk_size}, {"chunks", m.chunks},
                   {"missing_runs", missing}, {"missing_chunks", chunks}, {"results_db", "results.db"}};
-    for (long i = 0; i < m.runs - static_cast<long>(runs.size()); ++i) runs.push_back(spec_of(m, out_abs, missing[static_cast<std::size_t>(i)]));
+    for (const long i : missing) runs.push_back(spec_of(m, out_abs, i));  // not run: counted as such
     std::sort(runs.begin(), runs.end(), [](const RunSpec& a, const RunSpec& b) { return a.index < b.index; });
     int rc = aggregate(m.sw, o, runs, false, out_abs, t0, Phases{}, extra);
     if (!missing.empty()) {
