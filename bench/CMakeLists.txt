@@ -7,7 +7,7 @@
 # calibrate, smoke); the scenario, the run record and the CLI at the top. A
 # room includes only the top and the rooms before it (tests/style checks).
 hilbench_library(bench SOURCES src/scenario.cpp
-  src/run/runner.cpp src/run/run_loop.cpp src/run/controller_host.cpp src/run/exchange.cpp src/run/replay.cpp
+  src/run/runner.cpp src/run/run_loop.cpp src/run/controller_host.cpp src/run/exchange.cpp src/run/dronecan_vehicle.cpp src/run/replay.cpp
   src/run/faults.cpp src/run/link_info.cpp src/run/inputs.cpp src/run/statistical.cpp src/run/plain_run.cpp
   src/report/statistics.cpp
   src/report/checks.cpp src/report/report.cpp src/report/signals_csv.cpp src/report/exact_format.cpp

@@ -2,7 +2,7 @@
 # the SocketCAN controller node that binds it to the bus.
 add_library(hilbench_controller_core
   core/src/scalar.cpp core/src/smc_dob.cpp core/src/pid.cpp core/src/mixer.cpp core/src/cascade.cpp
-  core/src/autotune.cpp core/src/failsafe.cpp)
+  core/src/autotune.cpp core/src/failsafe.cpp core/src/attitude_estimator.cpp)
 add_library(hilbench::controller_under_test ALIAS hilbench_controller_core)
 target_include_directories(hilbench_controller_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
 target_link_libraries(hilbench_controller_core PRIVATE hilbench_warnings)
@@ -10,7 +10,7 @@ hilbench_portable_core(hilbench_controller_core)
 
 # The protocol binding (frame handling, E2E, modes, failsafe, replies) and the
 # parameter image: portable, used unchanged by the Linux node and the firmware.
-add_library(hilbench_controller_binding binding/src/binding.cpp binding/src/params.cpp)
+add_library(hilbench_controller_binding binding/src/binding.cpp binding/src/dronecan_binding.cpp binding/src/params.cpp)
 add_library(hilbench::controller_binding ALIAS hilbench_controller_binding)
 target_include_directories(hilbench_controller_binding PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/binding/include)
 target_link_libraries(hilbench_controller_binding PUBLIC hilbench::controller_under_test hilbench::can_protocol

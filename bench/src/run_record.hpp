@@ -148,8 +148,58 @@ struct PlantSolverSummary {
 // The protocol on the bus and the load it made (summary.json protocol): the
 // frames' time on the wire with worst-case stuffing, every frame sent and
 // received (foreign ones included), over the simulated time.
+// protocol: dronecan: what the vehicle's side of the bus saw.
+struct DroneCanSummary {
+    std::uint64_t controller_node = 0;
+    std::uint64_t imu_transfers_sent = 0;
+    std::uint64_t imu_transfers_lost = 0;        // known not to reach the controller whole (a fault took a frame)
+    std::uint64_t commands = 0;                  // RawCommand transfers accepted
+    double command_rate_hz = 0;                  // of them per second of simulated time
+    std::uint64_t commands_lost = 0;             // RawCommand transfers a fault destroyed
+    std::uint64_t command_timeouts = 0;          // times an ESC stopped its motor for want of RawCommand
+    double timed_out_s = 0;                      // simulated time with at least one ESC timed out
+    std::uint64_t negative_commands = 0;         // RawCommand values below 0, each a stop
+    std::uint64_t frames_refused = 0;            // DroneCAN frames the bench's receivers refused (every code)
+    std::uint64_t foreign_frames = 0;            // 29-bit frames of no type the vehicle follows
+    std::uint64_t arming_status = 0;             // safety.ArmingStatus transfers from the controller
+    std::uint64_t armed_last = 0;                // its last status (255 fully armed; 0 disarmed)
+    std::uint64_t node_status = 0;               // NodeStatus transfers from the controller
+    std::uint64_t node_health_worst = 0;         // the worst health it reported (0 OK .. 3 CRITICAL)
+    std::uint64_t node_health_not_ok = 0;        // NodeStatus transfers with health other than OK
+    std::uint64_t node_info_answered = 0;        // GetNodeInfo requests answered
+    std::uint64_t published_transfers = 0;       // transfers the simulated nodes sent (every type)
+
+    static constexpr bool kDescribed = true;
+    template <class Self, class V>
+    static void fields(Self& s, V&& v) {
+        using fields::Field;
+        v(Field{"controller_node", "node id", "the flight controller's node id"}, s.controller_node);
+        v(Field{"imu_transfers_sent", "transfers", "ahrs.RawIMU transfers the IMU node sent"}, s.imu_transfers_sent);
+        v(Field{"imu_transfers_lost", "transfers", "of them known not to reach the controller whole"}, s.imu_transfers_lost);
+        v(Field{"commands", "transfers", "esc.RawCommand transfers the ESCs accepted"}, s.commands);
+        v(Field{"command_rate_hz", "Hz", "RawCommand transfers per second of simulated time"}, s.command_rate_hz);
+        v(Field{"commands_lost", "transfers", "RawCommand transfers a fault destroyed"}, s.commands_lost);
+        v(Field{"command_timeouts", "events", "times an ESC stopped its motor for want of RawCommand"}, s.command_timeouts);
+        v(Field{"timed_out_s", "s", "simulated time with at least one ESC timed out"}, s.timed_out_s);
+        v(Field{"negative_commands", "values", "RawCommand values below 0, each a stop"}, s.negative_commands);
+        v(Field{"frames_refused", "frames", "DroneCAN frames the vehicle's receivers refused"}, s.frames_refused);
+        v(Field{"foreign_frames", "frames", "29-bit frames of a type or node the vehicle does not follow"}, s.foreign_frames);
+        v(Field{"arming_status", "transfers", "safety.ArmingStatus transfers from the controller"}, s.arming_status);
+        v(Field{"armed_last", "", "the last ArmingStatus (255 fully armed, 0 disarmed)"}, s.armed_last);
+        v(Field{"node_status", "transfers", "NodeStatus transfers from the controller"}, s.node_status);
+        v(Field{"node_health_worst", "", "the worst health the controller reported (0 OK .. 3 CRITICAL)"},
+          s.node_health_worst);
+        v(Field{"node_health_not_ok", "transfers", "NodeStatus transfers with a health other than OK"},
+          s.node_health_not_ok);
+        v(Field{"node_info_answered", "requests", "GetNodeInfo requests the simulated nodes answered"},
+          s.node_info_answered);
+        v(Field{"published_transfers", "transfers", "transfers the simulated nodes sent, every type"},
+          s.published_transfers);
+    }
+};
+
 struct ProtocolSummary {
-    std::string kind;  // classic | fd
+    std::string kind;  // classic | fd | dronecan
     double bitrate_bps = 0;
     std::optional<double> data_bitrate_bps;  // fd only
     std::uint64_t frames = 0, fd_frames = 0;
@@ -157,12 +207,16 @@ struct ProtocolSummary {
     double wire_s = 0;
     double bus_load_percent = 0;
     std::string stuffing;  // "worst case"
+    std::optional<DroneCanSummary> dronecan;
 
     static constexpr bool kDescribed = true;
     template <class Self, class V>
     static void fields(Self& s, V&& v) {
         using fields::Field;
-        v(Field{"kind", "", "the bench protocol: classic (8-byte frames) or fd (one container a period each way)"}, s.kind);
+        v(Field{"kind", "",
+                "the bench protocol: classic (8-byte frames), fd (one container a period each way) or dronecan (the "
+                "bench as a DroneCAN vehicle)"},
+          s.kind);
         v(Field{"bitrate_bps", "bit/s", "nominal (arbitration) bit rate the load is computed at"}, s.bitrate_bps);
         v(Field{"data_bitrate_bps", "bit/s", "CAN FD data-phase bit rate"}, s.data_bitrate_bps);
         v(Field{"frames", "frames", "frames on the bus, sent and received"}, s.frames);
@@ -171,6 +225,7 @@ struct ProtocolSummary {
         v(Field{"wire_s", "s", "the frames' time on the wire"}, s.wire_s);
         v(Field{"bus_load_percent", "%", "time on the wire over the simulated time"}, s.bus_load_percent);
         v(Field{"stuffing", "", "the bit-stuffing assumption of wire_s"}, s.stuffing);
+        v(Field{"dronecan", "", "protocol dronecan: the vehicle's side of the bus"}, s.dronecan);
     }
 };
 

@@ -30,7 +30,8 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 // The names of every enum a scenario file spells out: each table gives the
 // parse, the print (to_string) and the "expected ..." list.
 constexpr EnumName<Scenario::Protocol> kProtocolNames[] = {{Scenario::Protocol::kClassic, "classic"},
-                                                           {Scenario::Protocol::kFd, "fd"}};
+                                                           {Scenario::Protocol::kFd, "fd"},
+                                                           {Scenario::Protocol::kDroneCan, "dronecan"}};
 constexpr EnumName<Scenario::Control> kControlNames[] = {{Scenario::Control::kAttitude, "attitude"},
                                                          {Scenario::Control::kRate, "rate"},
                                                          {Scenario::Control::kRelayAutotune, "relay_autotune"}};
@@ -94,6 +95,28 @@ constexpr Key kAutotuneKeys[] = {
     {"beta", ValueKind::kNumber, "1", 0.01, 100, false, 4, "eq. (23)'s beta for the gains from the identified model"},
 };
 constexpr KeyTable kAutotuneTable = config::key_table("autotune", kAutotuneKeys);
+constexpr Key kDroneCanKeys[] = {
+    {"controller_node", ValueKind::kInteger, "node id", 1, 127, false, 10, "the flight controller's node id"},
+    {"esc_node_first", ValueKind::kInteger, "node id", 1, 122, false, 60, "ESC i (0-based) is this node id + i"},
+    {"imu_node", ValueKind::kInteger, "node id", 1, 127, false, 46, "the node that publishes ahrs.RawIMU"},
+    {"mag_node", ValueKind::kInteger, "node id", 1, 127, false, 42, "the node that publishes MagneticFieldStrength2"},
+    {"baro_node", ValueKind::kInteger, "node id", 1, 127, false, 44, "the node that publishes StaticPressure/Temperature"},
+    {"gnss_node", ValueKind::kInteger, "node id", 1, 127, false, 43, "the node that publishes gnss.Fix2"},
+    {"esc_rotor", ValueKind::kNumbers, "1..6", 1, 6, false, 0,
+     "the rotor (1..6) each RawCommand index drives; default 1, 2, 3, 4, 5, 6", nullptr, nullptr, false},
+    {"command_timeout_s", ValueKind::kNumber, "s", 0.001, 60, false, 0.2,
+     "an ESC without RawCommand for this long stops its motor"},
+    {"esc_status_rate_hz", ValueKind::kNumber, "Hz", 0, 1000, false, 20, "esc.Status per ESC (0: none)"},
+    {"node_status_rate_hz", ValueKind::kNumber, "Hz", 0, 100, false, 1, "NodeStatus per simulated node (0: none)"},
+    {"mag_rate_hz", ValueKind::kNumber, "Hz", 0, 1000, false, 50, "MagneticFieldStrength2 (0: none)"},
+    {"baro_rate_hz", ValueKind::kNumber, "Hz", 0, 1000, false, 50, "StaticPressure (0: none)"},
+    {"temperature_rate_hz", ValueKind::kNumber, "Hz", 0, 1000, false, 10, "StaticTemperature (0: none)"},
+    {"gnss_rate_hz", ValueKind::kNumber, "Hz", 0, 100, false, 10, "gnss.Fix2 (0: none)"},
+    {"battery_voltage_V", ValueKind::kNumber, "V", 1, 100, false, 22.2, "the battery's open-circuit voltage"},
+    {"battery_resistance_ohm", ValueKind::kNumber, "ohm", 0, 10, false, 0.05, "the battery's internal resistance"},
+    {"esc_efficiency", ValueKind::kNumber, "1", 0.05, 1, false, 0.7, "shaft power over electrical power"},
+};
+constexpr KeyTable kDroneCanTable = config::key_table("dronecan", kDroneCanKeys);
 constexpr Key kReferenceKeys[] = {
     {"roll_deg", ValueKind::kSteps, "deg", -90, 90, false, 0, "roll reference steps [time_s, deg]"},
     {"pitch_deg", ValueKind::kSteps, "deg", -90, 90, false, 0, "pitch reference steps [time_s, deg]"},
@@ -215,7 +238,9 @@ constexpr Key kScenarioKeys[] = {
     {"silence_timeout_s", ValueKind::kNumber, "s", 0.1, 3600, false, 10,
      "on_missing_answer: wait: wall time without an answer that ends the run"},
     {"metrics_window_s", ValueKind::kPair, "s", 0, 1e6, false, 0, "[start_s, end_s] of the whole-run MSEs"},
-    {"protocol", ValueKind::kWord, "", 0, 0, false, 0, "classic (default) or fd", words<kProtocolNames>},
+    {"protocol", ValueKind::kWord, "", 0, 0, false, 0, "classic (default), fd or dronecan", words<kProtocolNames>},
+    {"dronecan", ValueKind::kMapping, "", 0, 0, false, 0, "protocol: dronecan: the vehicle's nodes, ESCs and rates",
+     nullptr, &kDroneCanTable},
     {"bitrate_bps", ValueKind::kNumber, "bit/s", 1e4, 1e6, false, 1e6, "nominal bit rate for the bus load"},
     {"data_bitrate_bps", ValueKind::kNumber, "bit/s", 1e5, 1.2e7, false, 5e6, "protocol: fd: the data phase's bit rate"},
     {"statistics", ValueKind::kMapping, "", 0, 0, false, 0,
@@ -737,6 +762,65 @@ static void read_protocol(const YAML::Node& root, const std::string& path, Scena
     if (root["data_bitrate_bps"] && s.protocol != Scenario::Protocol::kFd) {
         throw error_at(root["data_bitrate_bps"], path, "data_bitrate_bps", "only with protocol: fd (the CAN FD data phase)");
     }
+    const YAML::Node dc = root["dronecan"];
+    if (!dc) return;
+    if (s.protocol != Scenario::Protocol::kDroneCan) {
+        throw error_at(dc, path, "dronecan", "only with protocol: dronecan");
+    }
+    if (!dc.IsMap()) throw error_at(dc, path, "dronecan", "expected a mapping");
+    reject_unknown_keys(dc, kDroneCanTable, path);
+    DroneCanSettings& d = s.dronecan;
+    const auto node = [&](const char* key) { return static_cast<int>(read_integer(dc, number_spec(kDroneCanTable, key), path)); };
+    d.controller_node = node("controller_node");
+    d.esc_node_first = node("esc_node_first");
+    d.imu_node = node("imu_node");
+    d.mag_node = node("mag_node");
+    d.baro_node = node("baro_node");
+    d.gnss_node = node("gnss_node");
+    const auto num = [&](const char* key) { return read_number(dc, number_spec(kDroneCanTable, key), path); };
+    d.command_timeout_s = num("command_timeout_s");
+    d.esc_status_rate_hz = num("esc_status_rate_hz");
+    d.node_status_rate_hz = num("node_status_rate_hz");
+    d.mag_rate_hz = num("mag_rate_hz");
+    d.baro_rate_hz = num("baro_rate_hz");
+    d.temperature_rate_hz = num("temperature_rate_hz");
+    d.gnss_rate_hz = num("gnss_rate_hz");
+    d.battery_voltage_V = num("battery_voltage_V");
+    d.battery_resistance_ohm = num("battery_resistance_ohm");
+    d.esc_efficiency = num("esc_efficiency");
+    if (const YAML::Node m = dc["esc_rotor"]) {
+        if (!m.IsSequence() || m.size() != 6) throw error_at(m, path, "esc_rotor", "expected a list of the 6 rotors 1..6");
+        std::array<bool, 6> seen{};
+        for (std::size_t i = 0; i < 6; ++i) {
+            const YAML::Node v = m[i];
+            long long r = 0;
+            try {
+                r = v.as<long long>();
+            } catch (const YAML::Exception&) {
+                throw error_at(v, path, "esc_rotor", "expected a rotor number 1..6");
+            }
+            if (r < 1 || r > 6) throw error_at(v, path, "esc_rotor", "expected a rotor number 1..6");
+            if (seen[static_cast<std::size_t>(r - 1)]) {
+                throw error_at(v, path, "esc_rotor", "expected each rotor once: rotor " + std::to_string(r) + " repeats");
+            }
+            seen[static_cast<std::size_t>(r - 1)] = true;
+            d.esc_rotor[i] = static_cast<int>(r - 1);
+        }
+    }
+    // Every simulated node and the controller need ids of their own.
+    std::vector<std::pair<int, std::string>> ids = {{d.controller_node, "controller_node"}, {d.imu_node, "imu_node"},
+                                                    {d.mag_node, "mag_node"},               {d.baro_node, "baro_node"},
+                                                    {d.gnss_node, "gnss_node"}};
+    for (int i = 0; i < 6; ++i) ids.emplace_back(d.esc_node_first + i, "esc_node_first + " + std::to_string(i));
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+        for (std::size_t j = i + 1; j < ids.size(); ++j) {
+            if (ids[i].first == ids[j].first) {
+                throw error_at(dc, path, "dronecan",
+                               "expected distinct node ids: " + ids[i].second + " and " + ids[j].second + " are both " +
+                                   std::to_string(ids[i].first));
+            }
+        }
+    }
 }
 
 const config::KeyTable& scenario_keys() { return kScenarioTable; }
@@ -766,6 +850,10 @@ Scenario load_scenario(const std::string& path, const std::string& vehicle_path)
     s.mode = read_enum(root, "mode", kModeNames, std::optional{Scenario::Mode::kLockstep}, path);
     read_protocol(root, path, s);
     s.control = read_enum(root, "control", kControlNames, std::optional{Scenario::Control::kAttitude}, path);
+    if (s.protocol == Scenario::Protocol::kDroneCan && s.control == Scenario::Control::kRelayAutotune) {
+        throw error_at(root["control"], path, "control",
+                       "attitude or rate with protocol: dronecan (the relay test's report has no DroneCAN message)");
+    }
     if (const YAML::Node at = root["autotune"]) {
         reject_unknown_keys(at, kAutotuneTable, path);
         s.autotune_beta = read_number(at, number_spec(kAutotuneTable, "beta"), path);

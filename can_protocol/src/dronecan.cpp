@@ -284,6 +284,11 @@ Status Receiver::refuse(Status s) {
     return s;
 }
 
+Status Receiver::ignore(Status s) {
+    ++errors_[static_cast<std::size_t>(s)];
+    return s;
+}
+
 Status Receiver::accept(const Frame& f) {
     MessageId m;
     if (!parse_message_id(f, m) || m.type_id != type_.id || m.source != source_) return Status::kNotOurs;
@@ -312,8 +317,13 @@ Status Receiver::accept(const Frame& f) {
         return Status::kInProgress;
     }
     if (!active_) return refuse(Status::kMissingStart);
-    if (tid != tid_) return refuse(Status::kBadTransferId);
-    if (toggle == toggle_) return refuse(Status::kBadToggle);
+    // A frame of another transfer, or one repeated (the toggle does not
+    // alternate: a CAN controller retransmits a frame whose acknowledgement
+    // it missed), is set aside and the transfer goes on, as the transport
+    // specification has receivers do; a transfer whose frame was lost
+    // never completes, and the next start replaces it.
+    if (tid != tid_) return ignore(Status::kBadTransferId);
+    if (toggle == toggle_) return ignore(Status::kBadToggle);
     if (size_ + n > buf_.size()) return refuse(Status::kOverlong);
     std::memcpy(buf_.data() + size_, f.data.data(), n);
     size_ += n;

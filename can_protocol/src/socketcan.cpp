@@ -179,7 +179,9 @@ bool set_options(int fd, const SocketCanOptions& o, const CallCheck& check) {
     std::vector<can_filter> filters;
     filters.reserve(o.filters.size());
     for (const auto& f : o.filters) {
-        filters.push_back(can_filter{f.id, (f.mask & CAN_EFF_MASK) | CAN_EFF_FLAG | CAN_RTR_FLAG});
+        // The EFF bit in the mask makes the frame kind part of the match.
+        filters.push_back(can_filter{f.extended ? (f.id & CAN_EFF_MASK) | CAN_EFF_FLAG : f.id,
+                                     (f.mask & CAN_EFF_MASK) | CAN_EFF_FLAG | CAN_RTR_FLAG});
     }
     const void* fptr = filters.empty() ? nullptr : filters.data();
     const auto flen = static_cast<socklen_t>(filters.size() * sizeof(can_filter));

@@ -60,8 +60,8 @@ VirtualPort::~VirtualPort() { bus_->detach(this); }
 bool VirtualPort::accepts(const Frame& f) const {
     for (const auto& flt : filters_) {
         // As the kernel's CAN_RAW_FILTER with the EFF bit in the mask: the
-        // frame kind must match too (our filters are for standard IDs).
-        if (!f.extended && (f.id & flt.mask) == (flt.id & flt.mask)) {
+        // frame kind must match too.
+        if (f.extended == flt.extended && (f.id & flt.mask) == (flt.id & flt.mask)) {
             return true;
         }
     }

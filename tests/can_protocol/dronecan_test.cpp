@@ -249,11 +249,24 @@ TEST(DroneCan, MalformedTransfersAreRefusedWithTheirCodes) {
         EXPECT_EQ(rx.accept(good[1]), dc::Status::kMissingStart);
         EXPECT_EQ(rx.errors(dc::Status::kMissingStart), 1U);
     }
-    {  // the middle frame lost: the last one's toggle does not alternate
+    {  // the middle frame lost: the last one's toggle does not alternate, and
+       // the transfer never completes; the next start replaces it
         dc::Receiver rx(dc::kEscStatus, 60);
         EXPECT_EQ(rx.accept(good[0]), dc::Status::kInProgress);
         EXPECT_EQ(rx.accept(good[2]), dc::Status::kBadToggle);
-        EXPECT_EQ(rx.accept(good[2]), dc::Status::kMissingStart);  // the transfer was dropped
+        EXPECT_EQ(rx.accept(good[2]), dc::Status::kBadToggle);
+        EXPECT_EQ(rx.errors(dc::Status::kBadToggle), 2U);
+        EXPECT_EQ(rx.accept(good[0]), dc::Status::kInProgress);
+        EXPECT_EQ(rx.accept(good[1]), dc::Status::kInProgress);
+        EXPECT_EQ(rx.accept(good[2]), dc::Status::kOk);
+    }
+    {  // a frame repeated (a retransmission): set aside, the transfer completes
+        dc::Receiver rx(dc::kEscStatus, 60);
+        EXPECT_EQ(rx.accept(good[0]), dc::Status::kInProgress);
+        EXPECT_EQ(rx.accept(good[1]), dc::Status::kInProgress);
+        EXPECT_EQ(rx.accept(good[1]), dc::Status::kBadToggle);
+        EXPECT_EQ(rx.accept(good[2]), dc::Status::kOk);
+        EXPECT_EQ(rx.errors(dc::Status::kBadToggle), 1U);
     }
     {  // a payload bit flipped: the CRC does not match
         auto bad = good;

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "hilbench/can_protocol/codec.hpp"
+#include "hilbench/can_protocol/dronecan.hpp"
 #include "hilbench/can_protocol/socketcan.hpp"
 #include "hilbench/common/clock.hpp"
 #include "hilbench/common/process.hpp"
@@ -13,20 +14,46 @@ namespace hilbench::bench {
 
 using namespace std::chrono_literals;
 
+namespace {
+
+// The bench's side: the controller's ID group, and with protocol dronecan
+// every 29-bit frame from the controller's node id.
+std::vector<can::IdFilter> bench_filters(const HostConfig& c) {
+    std::vector<can::IdFilter> f = {{can::kControllerIdBase, can::kIdGroupMask}};
+    if (c.dronecan) f.push_back({static_cast<std::uint32_t>(c.dronecan_controller_node), 0x7Fu, true});
+    return f;
+}
+
+binding::DroneCanNodeConfig node_config(const HostConfig& c) {
+    binding::DroneCanNodeConfig d;
+    d.node_id = static_cast<std::uint8_t>(c.dronecan_controller_node);
+    d.imu_node = static_cast<std::uint8_t>(c.dronecan_imu_node);
+    return d;
+}
+
+}  // namespace
+
 std::unique_ptr<ControllerHost> ControllerHost::open(const HostConfig& c, std::string& error) {
     std::unique_ptr<ControllerHost> h(new ControllerHost());
+    h->dronecan_ = c.dronecan;
+    h->imu_node_ = c.dronecan_imu_node;
     if (c.iface == kVirtualIface && !c.inproc_threaded) {
         h->bus_name_ = "vbus0";  // the virtual bus, whichever path carries it: bus.log names it so
-        h->bus_ = std::make_unique<node::InlineNode>(*c.gains, h->bus_name_);
+        auto node = std::make_unique<node::InlineNode>(*c.gains, h->bus_name_);
+        if (c.dronecan) node->use_dronecan(node_config(c));
+        h->bus_ = std::move(node);
         h->inline_ = true;
         return h;
     }
     if (c.iface == kVirtualIface) {
         h->bus_name_ = "vbus0";
         h->vbus_ = can::VirtualBus::create("vbus0");
-        h->bus_ = h->vbus_->attach({{can::kControllerIdBase, can::kIdGroupMask}});
-        h->node_port_ = h->vbus_->attach({{can::kBenchIdBase, can::kIdGroupMask}});
+        h->bus_ = h->vbus_->attach(bench_filters(c));
+        std::vector<can::IdFilter> node_filters = {{can::kBenchIdBase, can::kIdGroupMask}};
+        if (c.dronecan) node_filters.push_back({0, 0, true});  // every 29-bit frame: the binding sorts them
+        h->node_port_ = h->vbus_->attach(node_filters);
         h->inproc_ = std::make_unique<node::ControllerNode>(*c.gains);
+        if (c.dronecan) h->inproc_->use_dronecan(node_config(c));
         ControllerHost* self = h.get();
         h->node_thread_ = std::thread([self] { self->inproc_->run_lockstep(*self->node_port_, self->node_stop_); });
         return h;
@@ -47,7 +74,7 @@ std::unique_ptr<ControllerHost> ControllerHost::open(const HostConfig& c, std::s
     }
     can::SocketCanOptions so;
     so.interface_name = c.iface;
-    so.filters = {{can::kControllerIdBase, can::kIdGroupMask}};  // the controller's frames only; the kernel drops the rest
+    so.filters = bench_filters(c);  // the controller's frames only; the kernel drops the rest
     so.enable_fd = c.enable_fd;
     can::TransportStatus st{};
     auto sock = can::SocketCan::open(so, st, error);
@@ -91,6 +118,24 @@ void ControllerHost::stop() {
     child_ = -1;
 }
 
+void ControllerHost::send_probe(std::uint32_t probe) {
+    can::Frame f;
+    can::encode(can::BenchSync{probe, can::Mode::kIdle, 0.0}, f);
+    bus_->send(f);
+    if (!dronecan_) return;
+    namespace dc = can::dronecan;
+    dc::RawImu imu;
+    imu.accelerometer_latest_mps2 = {0.0F, 0.0F, -9.80665F};
+    can::Frame frames[dc::kMaxFrames];
+    std::size_t n = 0;
+    const dc::MessageId id{dc::kPriorityRawImu, dc::kRawImu.id, static_cast<std::uint8_t>(imu_node_)};
+    if (dc::encode_message(id, dc::kRawImu, static_cast<std::uint8_t>(probe & 0x1FU), imu, frames, dc::kMaxFrames, n) !=
+        dc::Status::kOk) {
+        return;
+    }
+    for (std::size_t i = 0; i < n; ++i) bus_->send(frames[i]);
+}
+
 std::string ControllerHost::wait_ready(double timeout_s, double drain_s, const std::atomic<bool>& stop_flag) {
     const double until = clock::monotonic_s() + timeout_s;
     bool up = false;
@@ -98,14 +143,12 @@ std::string ControllerHost::wait_ready(double timeout_s, double drain_s, const s
     can::RxMeta m;
     if (inline_) {
         // The inline node answers inside send(): one probe, nothing to wait for.
-        can::encode(can::BenchSync{0, can::Mode::kIdle, 0.0}, f);
-        bus_->send(f);
+        send_probe(0);
         while (bus_->receive(f, m, std::chrono::microseconds(0)) == can::TransportStatus::kOk) up = true;
         return up ? "" : "the in-process node did not answer its readiness probe";
     }
     for (std::uint32_t probe = 0; !up && clock::monotonic_s() < until && !stop_flag.load(); ++probe) {
-        can::encode(can::BenchSync{probe, can::Mode::kIdle, 0.0}, f);
-        bus_->send(f);
+        send_probe(probe);
         const double wait_until = clock::monotonic_s() + 0.1;
         while (clock::monotonic_s() < wait_until) {
             if (bus_->receive(f, m, 20ms) == can::TransportStatus::kOk) up = true;

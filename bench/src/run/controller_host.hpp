@@ -27,6 +27,11 @@ struct HostConfig {
     // called in the bench's thread (node::InlineNode, the default).
     bool inproc_threaded = false;
     bool enable_fd = false;  // CAN: CAN FD frames on the bench's socket (protocol: fd; the interface needs MTU 72)
+    // protocol: dronecan: the controller's and the IMU's node ids. The
+    // bench's filter passes the controller's 29-bit frames, and the
+    // readiness probe is a RawIMU.
+    bool dronecan = false;
+    int dronecan_controller_node = 10, dronecan_imu_node = 46;
     std::vector<std::string> spawn_args;  // CAN: the program to start; empty = external (nothing started)
     // The started program creates `iface` (the emulated board's SLCAN link):
     // it is started first, and the interface is opened once it is up.
@@ -66,6 +71,11 @@ private:
     std::atomic<bool> node_stop_{false};
     pid_t child_ = -1;
     bool inline_ = false;  // bus_ is a node::InlineNode
+    bool dronecan_ = false;
+    int imu_node_ = 46;
+    // The readiness probe: an idle BENCH_SYNC, and with protocol dronecan a
+    // level, still RawIMU (which a DroneCAN node answers).
+    void send_probe(std::uint32_t probe);
 };
 
 }  // namespace hilbench::bench

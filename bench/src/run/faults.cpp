@@ -113,7 +113,7 @@ can::TransportStatus FaultInjector::release_due_tx() {
     if (tx_delayed_.empty()) return can::TransportStatus::kOk;
     const auto now = Clock::now();
     while (!tx_delayed_.empty() && tx_delayed_.front().due <= now) {
-        const can::TransportStatus st = inner_.send(tx_delayed_.front().f);
+        const can::TransportStatus st = wire_send(tx_delayed_.front().f);
         tx_delayed_.pop_front();
         if (st != can::TransportStatus::kOk) return st;
     }
@@ -127,7 +127,24 @@ can::TransportStatus FaultInjector::emit(const can::Frame& f, double delay_s) {
         tx_delayed_.push_back({f, {}, std::max(due, tx_delayed_.empty() ? due : tx_delayed_.back().due)});
         return release_due_tx();
     }
+    return wire_send(f);
+}
+
+can::TransportStatus FaultInjector::wire_send(const can::Frame& f) {
+    if (tap_) wire_tx_.push_back(f);
     return inner_.send(f);
+}
+
+std::vector<can::Frame> FaultInjector::take_wire_tx() {
+    std::vector<can::Frame> out;
+    out.swap(wire_tx_);
+    return out;
+}
+
+std::vector<can::Frame> FaultInjector::take_rx_destroyed() {
+    std::vector<can::Frame> out;
+    out.swap(rx_destroyed_);
+    return out;
 }
 
 std::vector<FaultInjector::Loss> FaultInjector::take_rx_losses() {
@@ -143,6 +160,14 @@ bool FaultInjector::take_sync_lost() {
 }
 
 void FaultInjector::note_loss(const can::Frame& original, bool to_controller, bool still_decodes) {
+    if (original.extended) {
+        // A DroneCAN frame that never arrives: the bench's DroneCAN side
+        // judges what its loss costs (a frame lost from a multi-frame
+        // transfer loses the transfer). Towards the controller the wire tap
+        // shows what did arrive.
+        if (!to_controller) rx_destroyed_.push_back(original);
+        return;
+    }
     if (still_decodes) return;  // a corruption the CRC missed: the frame still arrives as a (wrong) message
     // A CAN FD container lost (or refused by its CRC) loses every PDU in it.
     (void)can::for_each_pdu(original, [&](const can::Frame& pdu) {
@@ -167,7 +192,7 @@ bool FaultInjector::still_decodes(const can::Frame& f) {
 }
 
 can::TransportStatus FaultInjector::send(const can::Frame& in) {
-    if (pass_through()) return inner_.send(in);
+    if (pass_through()) return wire_send(in);
     if (const auto st = release_due_tx(); st != can::TransportStatus::kOk) return st;
     can::Frame f = in;
     const std::uint64_t corrupted_before = corrupted;
@@ -178,7 +203,7 @@ can::TransportStatus FaultInjector::send(const can::Frame& in) {
     }
     if (corrupted != corrupted_before) {
         can::Message m;
-        note_loss(in, true, still_decodes(f));
+        if (!in.extended) note_loss(in, true, still_decodes(f));  // a DroneCAN frame is judged as it reaches the wire
     }
     if (v.hold && !tx_held_) {
         tx_held_ = f;  // the next frame overtakes it
@@ -284,7 +309,8 @@ can::TransportStatus FaultInjector::receive(can::Frame& f, can::RxMeta& m, std::
         }
         if (corrupted != corrupted_before) {
             can::Message seen;
-            note_loss(original, false, still_decodes(f));
+            // A corrupted DroneCAN frame still arrives: the bench's receivers judge it.
+            if (!original.extended) note_loss(original, false, still_decodes(f));
         }
         if (v.delay_s > 0 || !rx_delayed_.empty()) {
             rx_delayed_.push_back({f, m, Clock::now() + std::chrono::nanoseconds(static_cast<long long>(v.delay_s * 1e9))});

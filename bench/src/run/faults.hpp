@@ -66,6 +66,17 @@ public:
     // the controller (dropped, or corrupted so that it no longer decodes):
     // that step will not be answered.
     bool take_sync_lost();
+    // DroneCAN (29-bit) frames: with the tap on, every frame as it went onto
+    // the wire towards the controller (after the faults: what the
+    // controller's receiver gets), since the last call; and the frames
+    // towards the bench that a fault destroyed (a corrupted one arrives,
+    // and is judged by the receiver).
+    void tap_wire(bool on) { tap_ = on; }
+    // A frame towards the controller is held back (delay, reorder): it
+    // reaches the wire later.
+    [[nodiscard]] bool holding_tx() const { return !tx_delayed_.empty() || tx_held_.has_value(); }
+    std::vector<can::Frame> take_wire_tx();
+    std::vector<can::Frame> take_rx_destroyed();
 
 private:
     using Clock = std::chrono::steady_clock;
@@ -124,6 +135,9 @@ private:
     std::optional<std::pair<can::Frame, can::RxMeta>> rx_held_;
     std::vector<Loss> rx_losses_;
     bool sync_lost_ = false;
+    bool tap_ = false;
+    std::vector<can::Frame> wire_tx_, rx_destroyed_;
+    can::TransportStatus wire_send(const can::Frame& f);
     // The frame (or every PDU of its container) decodes as it arrived.
     static bool still_decodes(const can::Frame& f);
     void note_loss(const can::Frame& original, bool to_controller, bool still_decodes);

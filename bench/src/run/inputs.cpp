@@ -40,10 +40,21 @@ HostConfig host_config(const Scenario& s, const RunOptions& o, const Inputs& in)
     c.gains = &in.gains;
     c.inproc_threaded = o.inproc_threaded;
     c.enable_fd = s.protocol == Scenario::Protocol::kFd;
+    c.dronecan = s.protocol == Scenario::Protocol::kDroneCan;
+    c.dronecan_controller_node = s.dronecan.controller_node;
+    c.dronecan_imu_node = s.dronecan.imu_node;
     if (!o.in_process() && o.controller == ControllerProcess::kSpawn) {
+        const char* protocol = s.protocol == Scenario::Protocol::kFd         ? "fd"
+                               : s.protocol == Scenario::Protocol::kDroneCan ? "dronecan"
+                                                                             : "classic";
         c.spawn_args = {o.node_exe, "--iface", o.node_iface.empty() ? o.iface : o.node_iface, "--gains", s.gains_path,
-                        "--mode", "lockstep", "--protocol", s.protocol == Scenario::Protocol::kFd ? "fd" : "classic",
-                        "--exit-with-parent", std::to_string(::getpid())};
+                        "--mode", "lockstep", "--protocol", protocol, "--exit-with-parent", std::to_string(::getpid())};
+        if (c.dronecan) {
+            for (const std::string& a : {std::string("--node-id"), std::to_string(s.dronecan.controller_node),
+                                         std::string("--imu-node"), std::to_string(s.dronecan.imu_node)}) {
+                c.spawn_args.push_back(a);
+            }
+        }
     }
     if (o.firmware()) {
         c.spawn_args = {o.board_launcher, "--elf", o.firmware_elf, "--gains", s.gains_path, "--iface", o.iface,

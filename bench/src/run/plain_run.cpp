@@ -83,6 +83,10 @@ RunResult run_plain(const Scenario& s, const RunOptions& o, const std::atomic<bo
         err = s.path + ": protocol: fd is not available with --controller firmware (the emulated board's SLCAN link "
               "carries classic CAN frames only)";
     }
+    if (err.empty() && s.protocol == Scenario::Protocol::kDroneCan && o.firmware()) {
+        err = s.path + ": protocol: dronecan is not available with --controller firmware (the firmware speaks the "
+              "bench protocol; the DroneCAN flight controller is the node's --protocol dronecan)";
+    }
     if (err.empty()) out_dir_free(o.out_dir, err);
     if (!err.empty()) return refused(2, err);
     // The interface is opened (and the node started) before anything is

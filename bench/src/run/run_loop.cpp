@@ -85,6 +85,9 @@ RunLoop::RunLoop(const Scenario& s, const plant::VehicleParameters& vp, const no
     // AUTOTUNE during the relay test.
     expects_dob_ = gains.kind == node::ControllerKind::kSmcDobPid;
     expected_frames_ = (expects_dob_ ? 4 : 3) + (s.control == Scenario::Control::kRelayAutotune ? 1 : 0);
+    if (s.protocol == Scenario::Protocol::kDroneCan) {
+        dronecan_ = std::make_unique<DroneCanVehicle>(s, vp, bus_, rec_);
+    }
     n_steps_ = std::lround(s.duration_s / s.dt_s);
     realtime_ = s.mode == Scenario::Mode::kRealtime;
     period_ = std::chrono::nanoseconds(static_cast<long long>(s.dt_s * 1e9));
@@ -138,6 +141,22 @@ RunLoop::References RunLoop::references(double t) const {
 // NaN: the encoder refuses a non-finite value (kNonFinite) and that frame is
 // not sent.
 bool RunLoop::send_sensor_set(StepRequest& req, const plant::Measurement& meas, const References& ref) {
+    if (dronecan_) {
+        VehicleReference vr;
+        vr.rate_mode = run_mode_ == can::Mode::kRate;
+        vr.mode = run_mode_;
+        vr.roll_rad = ref.roll;
+        vr.pitch_rad = ref.pitch;
+        vr.yaw_rate_radps = ref.yaw_rate;
+        vr.roll_rate_radps = ref.roll_rate;
+        vr.pitch_rate_radps = ref.pitch_rate;
+        vr.throttle = ref.throttle;
+        if (!dronecan_->publish(req, meas, vr, plant_.state(), in_.esc_cmd, cause_)) {
+            cause_ += " at t = " + std::to_string(req.t_s) + " s";
+            return false;
+        }
+        return true;
+    }
     auto clip = [](double v, double a) { return std::clamp(v, -a, a); };
     const std::uint8_t ctr = req.counter;
     can::Frame frames[4];
@@ -200,6 +219,10 @@ void RunLoop::send_flood() {
 }
 
 bool RunLoop::collect(const StepRequest& req, StepAnswer& a) {
+    if (dronecan_) {
+        for (int i = 0; i < 6; ++i) a.motors[i] = in_.esc_cmd(i);
+        return dronecan_->collect(*policy_, req, a, cause_);
+    }
     // Bounded: a controller that reboots for ever ends as silent.
     for (int restarts = 0;; ++restarts) {
         if (!collector_.collect(req, in_.esc_cmd, a, cause_)) return false;
@@ -335,6 +358,7 @@ RunLoop::Outcome RunLoop::step(long k) {
     if (a.answered()) rec_.add_latency(static_cast<double>(a.t_answer_ns - req.t_send_ns) / 1e3);
     settle(a, t);
     if (a.gave_up) return Outcome::kStop;  // the plant stays at t: nothing is recorded for this step
+    if (dronecan_) dronecan_->esc_timeouts(t, in_.esc_cmd);  // ESCs without a command for command_timeout_s stop
 
     path_.set_commands(in_.esc_cmd, s_.dt_s);
     const plant::StepResult r = plant_.step(s_.dt_s, in_, path_.enabled() ? &path_ : nullptr);
@@ -402,10 +426,12 @@ void RunLoop::finish() {
     }
     {
         const bool fd = s_.protocol == Scenario::Protocol::kFd;
+        const bool dronecan = s_.protocol == Scenario::Protocol::kDroneCan;
         const double sim_s = static_cast<double>(periods_stepped_) * s_.dt_s;
         const double wire_s = logged_.wire_seconds(s_.bitrate_bps, s_.data_bitrate_bps);
         ProtocolSummary p;
-        p.kind = fd ? "fd" : "classic";
+        p.kind = fd ? "fd" : dronecan ? "dronecan" : "classic";
+        if (dronecan_) p.dronecan = dronecan_->summary(sim_s);
         p.bitrate_bps = s_.bitrate_bps;
         if (fd) p.data_bitrate_bps = s_.data_bitrate_bps;
         p.frames = logged_.frames_tx() + logged_.frames_rx();

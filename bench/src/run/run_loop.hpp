@@ -4,10 +4,13 @@
 //   faults due at t -> sense -> references -> send the sensor set (through
 //   the CAN fault injector) -> foreign flood -> collect the answer (lockstep
 //   or realtime policy) -> apply it or hold -> integrate the plant -> record.
+// protocol: dronecan sends and collects through the DroneCAN vehicle
+// (dronecan_vehicle.hpp) and adds its ESCs' command timeouts.
 #include <chrono>
 #include <memory>
 #include <string>
 
+#include "run/dronecan_vehicle.hpp"
 #include "run/exchange.hpp"
 #include "run/faults.hpp"
 #include "hilbench/bench/run_options.hpp"
@@ -71,6 +74,7 @@ private:
     AnswerCollector collector_;
 
     plant::Plant plant_;
+    std::unique_ptr<DroneCanVehicle> dronecan_;  // protocol: dronecan
     long periods_stepped_ = 0;  // plant periods integrated (summary.json plant_solver)
     plant::DisturbanceGenerator dist_;
     plant::SensorPath path_;  // the vehicle's IMU, filters, estimator and transport delay

@@ -44,8 +44,9 @@ can::TransportStatus InlineNode::Sink::send(const can::Frame& f) {
 }
 
 can::TransportStatus InlineNode::send(const can::Frame& f) {
-    // The node's socket filter: the bench's ID group only.
-    if (f.extended || (f.id & can::kIdGroupMask) != can::kBenchIdBase) {
+    // The node's socket filter: the bench's ID group only, and (protocol
+    // dronecan) the 29-bit frames, which the DroneCAN binding sorts itself.
+    if (f.extended ? !node_.dronecan() : (f.id & can::kIdGroupMask) != can::kBenchIdBase) {
         return can::TransportStatus::kOk;
     }
     const bool ok = node_.step_lockstep(f, clock::monotonic_ns(), sink_);

@@ -31,6 +31,8 @@ struct Args {
     long raise_after = 0;
     std::string raise_signal = "STOP";
     pid_t parent = 0;
+    int node_id = hilbench::can::dronecan::kDefaultControllerNode;
+    int imu_node = hilbench::can::dronecan::kDefaultImuNode;
 };
 
 void add_options(CLI::App& app, Args& a) {
@@ -42,8 +44,13 @@ void add_options(CLI::App& app, Args& a) {
     app.add_option("--max-steps", a.max_steps, "stop after this many replies (default: run until signalled)");
     app.add_option("--protocol", a.protocol,
                    "classic, or fd: CAN FD frames enabled on the socket (the interface needs MTU 72); the node then "
-                   "answers CAN FD containers with containers")
-        ->check(CLI::IsMember({"classic", "fd"}))
+                   "answers CAN FD containers with containers; or dronecan: the node is a DroneCAN flight controller "
+                   "that answers each ahrs.RawIMU with esc.RawCommand (docs/dronecan.md), whatever --mode says")
+        ->check(CLI::IsMember({"classic", "fd", "dronecan"}))
+        ->capture_default_str();
+    app.add_option("--node-id", a.node_id, "protocol dronecan: this node's id")->check(CLI::Range(1, 127))->capture_default_str();
+    app.add_option("--imu-node", a.imu_node, "protocol dronecan: the node whose ahrs.RawIMU is read")
+        ->check(CLI::Range(1, 127))
         ->capture_default_str();
     app.add_option("--write-params", a.params_out,
                    "write the gains as a firmware parameter image (controller_binding/params.hpp) to FILE and exit");
@@ -109,6 +116,9 @@ void print_stats(const hilbench::node::ControllerNode& node, const can::SocketCa
             std::fprintf(stderr, ", %s %llu", can::to_string(static_cast<can::CodecStatus>(code)), n(s.errors[code]));
         }
     }
+    if (s.imu_transfers > 0 || s.imu_refused > 0) {
+        std::fprintf(stderr, ", RawIMU transfers %llu (refused %llu)", n(s.imu_transfers), n(s.imu_refused));
+    }
     if (s.fd_containers_rx > 0) std::fprintf(stderr, ", CAN FD containers %llu", n(s.fd_containers_rx));
     for (int code = 2; code < hilbench::binding::kCodecStatusCount; ++code) {
         if (s.container_errors[code] > 0) {
@@ -148,6 +158,11 @@ int main(int argc, char** argv) {
     hilbench::can::SocketCanOptions o;
     o.interface_name = a.iface;
     o.filters = {{can::kBenchIdBase, can::kIdGroupMask}};  // 0x100-0x107: the bench's frames only
+    if (a.protocol == "dronecan") {
+        // And the IMU node's RawIMU: message frames (service bit 0) of type 1003 from --imu-node.
+        o.filters.push_back({(std::uint32_t{can::dronecan::kRawImu.id} << 8) | static_cast<std::uint32_t>(a.imu_node),
+                             0x00FFFFFFu, true});
+    }
     o.enable_fd = a.protocol == "fd";
     hilbench::can::TransportStatus st{};
     std::string err;
@@ -161,6 +176,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hilbench_controller_node: %s on %s, %s mode, dt %.4f s\n",
                  hilbench::node::kind_name(gains.kind), a.iface.c_str(), a.mode.c_str(), gains.common().dt_s);
     hilbench::node::ControllerNode node(gains);
+    if (a.protocol == "dronecan") {
+        hilbench::binding::DroneCanNodeConfig d;
+        d.node_id = static_cast<std::uint8_t>(a.node_id);
+        d.imu_node = static_cast<std::uint8_t>(a.imu_node);
+        node.use_dronecan(d);
+    }
     if (a.raise_after > 0) {
         node.raise_after(static_cast<std::uint64_t>(a.raise_after), a.raise_signal == "KILL" ? SIGKILL : SIGSTOP);
     }

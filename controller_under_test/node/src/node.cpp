@@ -22,9 +22,28 @@ std::int64_t mono_ns() { return clock::monotonic_ns(); }
 
 ControllerNode::ControllerNode(const GainsFile& gains) : g_(gains) { b_.configure(g_); }
 
+void ControllerNode::use_dronecan(const binding::DroneCanNodeConfig& d) {
+    dc_.configure(g_, d);
+    dronecan_ = true;
+}
+
+bool ControllerNode::answer_dronecan(can::Transport& bus) {
+    dc_.step();
+    binding::DroneCanReply r;
+    if (!dc_.encode_reply(r)) {
+        error_ = "internal: a DroneCAN reply failed to encode";
+        return false;
+    }
+    if (!send_all(bus, r.frames, r.count)) return false;
+    ++replies_;
+    return true;
+}
+
 NodeStats ControllerNode::stats() const {
-    const binding::BindingStats& b = b_.stats();
+    const binding::BindingStats& b = dronecan_ ? dc_.stats() : b_.stats();
     NodeStats s;
+    s.imu_transfers = dc_.dronecan_stats().imu_transfers;
+    s.imu_refused = dc_.dronecan_stats().imu_refused;
     s.steps = replies_;
     s.frames_rx = b.frames_rx;
     s.frames_tx = frames_tx_;
@@ -67,6 +86,7 @@ bool ControllerNode::on_frame(const Frame& f, std::int64_t now_ns) {
 }
 
 bool ControllerNode::step_lockstep(const Frame& f, std::int64_t now_ns, can::Transport& bus) {
+    if (dronecan_) return !dc_.on_frame(f, now_ns) || answer_dronecan(bus);
     // A SYNC is answered whether or not the set is complete; the answer says
     // which (fresh, or stale with the failsafe's flags).
     return !on_frame(f, now_ns) || answer(bus, b_.set_complete());
@@ -116,6 +136,7 @@ bool ControllerNode::answer(can::Transport& bus, bool fresh) {
 }
 
 bool ControllerNode::announce_boot(can::Transport& bus) {
+    if (dronecan_) return true;  // a DroneCAN node's NodeStatus uptime says it restarted; the bench does not replay
     Frame f;
     if (!binding::Binding::encode_boot(f)) {
         error_ = "internal: the boot announcement failed to encode";
@@ -154,6 +175,7 @@ void ControllerNode::maybe_raise() {
 }
 
 int ControllerNode::run_free(can::Transport& bus, const std::atomic<bool>& stop, long max_steps) {
+    if (dronecan_) return run_lockstep(bus, stop, max_steps);
     report_compute_time_ = true;
     if (!announce_boot(bus)) {
         return 3;

@@ -2,6 +2,7 @@
 // Scenario files (scenarios/*.yaml): what to fly, what to inject, what to
 // check. Degrees appear only here, at the surface; the loader converts them
 // to SI. Every key, unit, default and range: scenarios/README.md.
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -100,6 +101,29 @@ struct Statistics {
     long keep_failing_runs = 20;     // failing runs whose full outputs are kept (the worst runs always are)
 };
 
+// protocol: dronecan: the bench is the vehicle's six ESCs and its sensors
+// on a DroneCAN bus (docs/dronecan.md). Node ids 1..127.
+struct DroneCanSettings {
+    int controller_node = 10;  // the flight controller whose RawCommand the ESCs obey
+    int esc_node_first = 60;   // ESC i (0-based) is node esc_node_first + i
+    int imu_node = 46, mag_node = 42, baro_node = 44, gnss_node = 43;
+    // RawCommand.cmd[i] drives rotor esc_rotor[i] (0-based; the file's list is 1-based).
+    std::array<int, 6> esc_rotor{0, 1, 2, 3, 4, 5};
+    // An ESC that has had no RawCommand for this long stops its motor, s
+    // (ArduPilot AP_Periph's ESC_CMD_TIMO default, 200 ms). Negative
+    // commands stop the motor (the default of a non-reversible ESC).
+    double command_timeout_s = 0.2;
+    // Publication rates, Hz; 0: not published. RawIMU goes every control period.
+    double esc_status_rate_hz = 20, node_status_rate_hz = 1;
+    double mag_rate_hz = 50, baro_rate_hz = 50, temperature_rate_hz = 10, gnss_rate_hz = 10;
+    // esc.Status's electrical figures: a battery of open-circuit voltage
+    // battery_voltage_V behind battery_resistance_ohm feeds ESCs that turn
+    // the rotor's shaft power k_m w^3 into current at esc_efficiency.
+    double battery_voltage_V = 22.2;  // 6S LiPo, 3.7 V a cell
+    double battery_resistance_ohm = 0.05;
+    double esc_efficiency = 0.7;
+};
+
 struct Scenario {
     std::string path;  // the file it came from
     std::string name;
@@ -115,7 +139,9 @@ struct Scenario {
     // frames, each a container of one direction's PDUs (hilbench_fd.dbc,
     // can_protocol/container.hpp). The bit rates are what summary.json's bus
     // load is computed at (the bench does not set the adapter's bit timing).
-    enum class Protocol { kClassic, kFd } protocol = Protocol::kClassic;
+    // dronecan: the bench is a DroneCAN vehicle (DroneCanSettings).
+    enum class Protocol { kClassic, kFd, kDroneCan } protocol = Protocol::kClassic;
+    DroneCanSettings dronecan;
     double bitrate_bps = 1e6;       // nominal (arbitration) bit rate, bit/s
     double data_bitrate_bps = 5e6;  // CAN FD data phase, bit/s
     // What the controller is asked to do: attitude (outer + inner loop),

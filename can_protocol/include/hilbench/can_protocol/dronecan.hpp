@@ -87,8 +87,10 @@ class Receiver {
 public:
     Receiver(DataType type, std::uint8_t source) : type_(type), source_(source) {}
     // kOk: a whole transfer is in payload()/size(); kInProgress; kNotOurs
-    // (another id); an error code otherwise, counted, and the transfer in
-    // progress (if any) dropped.
+    // (another id); an error code otherwise, counted. A continuation of
+    // another transfer id or with a repeated toggle is only set aside (a
+    // duplicate frame must not cost the transfer); every other error drops
+    // the transfer in progress.
     Status accept(const Frame& f);
     [[nodiscard]] const std::uint8_t* payload() const { return buf_.data(); }
     [[nodiscard]] std::size_t size() const { return size_; }
@@ -97,6 +99,7 @@ public:
 
 private:
     Status refuse(Status s);
+    Status ignore(Status s);
     DataType type_;
     std::uint8_t source_;
     bool active_ = false;
@@ -200,5 +203,48 @@ Status decode(const std::uint8_t* in, std::size_t n, NodeStatus& m);
 // the largest half become it (NaN and infinities stay).
 std::uint16_t float_to_half(float v);
 float half_to_float(std::uint16_t h);
+
+}  // namespace hilbench::can::dronecan
+
+namespace hilbench::can::dronecan {
+
+// The vehicle the bench plays, and the node ids and priorities it uses by
+// default (docs/dronecan.md's message map; a scenario's dronecan block
+// changes the ids). The priorities are those of the autopilots'
+// publishers: RawCommand at the highest, the sensors above the node's
+// housekeeping.
+inline constexpr std::uint8_t kDefaultControllerNode = 10;  // ArduPilot's default flight-controller node id
+inline constexpr std::uint8_t kDefaultEscNodeFirst = 60;    // ESC i is node kDefaultEscNodeFirst + i
+inline constexpr std::uint8_t kDefaultImuNode = 46;
+inline constexpr std::uint8_t kDefaultMagNode = 42;
+inline constexpr std::uint8_t kDefaultGnssNode = 43;
+inline constexpr std::uint8_t kDefaultBaroNode = 44;
+inline constexpr std::uint8_t kPriorityRawCommand = 0;
+inline constexpr std::uint8_t kPriorityRawImu = 8;
+inline constexpr std::uint8_t kPriorityEscStatus = 16;
+inline constexpr std::uint8_t kPriorityArmingStatus = 16;
+inline constexpr std::uint8_t kPriorityAirData = 20;  // mag, pressure, temperature
+inline constexpr std::uint8_t kPriorityFix2 = 24;
+inline constexpr std::uint8_t kPriorityNodeStatus = 24;
+// RawCommand's full scale: 8191 is full throttle (esc/RawCommand.uavcan).
+inline constexpr int kRawCommandMax = 8191;
+inline constexpr int kRawCommandMin = -8192;
+// NodeStatus health and mode values (protocol/NodeStatus.uavcan).
+inline constexpr std::uint8_t kHealthOk = 0, kHealthWarning = 1, kHealthError = 2, kHealthCritical = 3;
+inline constexpr std::uint8_t kModeOperational = 0, kModeInitialization = 1;
+inline constexpr std::uint8_t kArmingDisarmed = 0, kArmingFullyArmed = 255;
+
+// One message into its frames: the payload serialised, then split; all or
+// nothing (n_frames 0 unless kOk).
+template <class M>
+Status encode_message(const MessageId& id, DataType type, std::uint8_t transfer_id, const M& m, Frame* frames,
+                      std::size_t max_frames, std::size_t& n_frames) {
+    n_frames = 0;
+    std::uint8_t payload[kMaxPayload];
+    std::size_t n = 0;
+    const Status st = encode(m, payload, sizeof payload, n);
+    if (st != Status::kOk) return st;
+    return encode_transfer(id, type.signature, transfer_id, payload, n, frames, max_frames, n_frames);
+}
 
 }  // namespace hilbench::can::dronecan

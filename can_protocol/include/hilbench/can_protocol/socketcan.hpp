@@ -12,6 +12,7 @@ namespace hilbench::can {
 struct IdFilter {
     std::uint32_t id = 0;
     std::uint32_t mask = kStdIdMask;  // bits that must match
+    bool extended = false;            // matches 29-bit frames (DroneCAN) instead of 11-bit ones
 };
 
 struct SocketCanOptions {

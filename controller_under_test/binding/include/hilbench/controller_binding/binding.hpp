@@ -78,6 +78,15 @@ public:
 
     [[nodiscard]] const BindingStats& stats() const { return stats_; }
     [[nodiscard]] const controller::Command& last_command() const { return cmd_; }
+    // The measurement from another source than the ATTITUDE and RATES
+    // frames (DroneCanBinding's estimate from RawIMU).
+    void set_measurement(const can::Attitude& a, const can::Rates& r) {
+        att_ = a;
+        rates_ = r;
+    }
+    [[nodiscard]] can::Mode mode() const { return mode_; }
+    // The failsafe's flags of the last step(), with the E2E fault bit.
+    [[nodiscard]] std::uint8_t flags() const { return static_cast<std::uint8_t>(flags_ | (e2e_fault_ ? can::kFaultE2E : 0)); }
 
 private:
     enum class Slot : std::uint8_t { kSync, kAttitude, kRates, kSetpoint, kRateSetpoint, kNone };

@@ -30,6 +30,7 @@ public:
     [[nodiscard]] bool frame_waiting() const override { return sink_.size > 0; }
 
     [[nodiscard]] NodeStats stats() const { return node_.stats(); }
+    void use_dronecan(const binding::DroneCanNodeConfig& d) { node_.use_dronecan(d); }
     [[nodiscard]] std::uint64_t overflows() const { return sink_.overflows; }
 
 private:

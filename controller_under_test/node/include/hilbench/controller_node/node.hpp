@@ -15,6 +15,7 @@
 
 #include "hilbench/can_protocol/transport.hpp"
 #include "hilbench/controller_binding/binding.hpp"
+#include "hilbench/controller_binding/dronecan_binding.hpp"
 #include "hilbench/controller_node/gains.hpp"
 
 namespace hilbench::node {
@@ -29,6 +30,8 @@ struct NodeStats {
     std::uint64_t send_failures = 0;
     std::uint64_t fd_containers_rx = 0;  // CAN FD containers received (protocol: fd)
     std::uint64_t container_errors[binding::kCodecStatusCount] = {};  // containers refused, per CodecStatus code
+    std::uint64_t imu_transfers = 0;  // protocol dronecan: RawIMU transfers accepted
+    std::uint64_t imu_refused = 0;    // protocol dronecan: RawIMU frames or payloads refused
 };
 
 // The Linux side of the binding: transport, clock and run loops. Everything
@@ -37,6 +40,11 @@ struct NodeStats {
 class ControllerNode {
 public:
     explicit ControllerNode(const GainsFile& gains);
+    // Speak DroneCAN instead (dronecan_binding.hpp): each RawIMU transfer is
+    // answered with RawCommand, in both run loops (a flight controller runs
+    // its rate loop on each IMU sample: there is no free-running timer).
+    void use_dronecan(const binding::DroneCanNodeConfig& d);
+    [[nodiscard]] bool dronecan() const { return dronecan_; }
 
     // Runs until `stop` is set, `max_steps` replies were sent (< 0: no
     // limit) or the transport fails. Returns 0 on a clean stop, 3 on a
@@ -73,11 +81,14 @@ public:
 
 private:
     bool send_all(can::Transport& bus, const can::Frame* f, int n);
+    bool answer_dronecan(can::Transport& bus);
     void maybe_raise();
     bool on_pdu(const can::Frame& f, std::int64_t now_ns);
 
     GainsFile g_;
     binding::Binding b_;
+    binding::DroneCanBinding dc_;
+    bool dronecan_ = false;
     std::int64_t last_sync_ns_ = 0;
     std::uint64_t replies_ = 0;
     std::uint64_t frames_tx_ = 0;

@@ -1,0 +1,404 @@
+#include "run/dronecan_vehicle.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "hilbench/common/clock.hpp"
+
+namespace hilbench::bench {
+
+namespace dc = can::dronecan;
+
+namespace {
+
+constexpr double kGravity_mps2 = 9.80665;
+// A fixed, illustrative geomagnetic field in NED, gauss: 0.19 Ga north and
+// 0.44 Ga down, the size and inclination (about 66 deg) of mid-latitude
+// Europe's (NOAA/BGS World Magnetic Model). It is not a location.
+constexpr double kField_NED_Ga[3] = {0.19, 0.0, 0.44};
+// The International Standard Atmosphere at sea level (ISO 2533).
+constexpr double kIsaPressure_Pa = 101325.0;
+constexpr double kIsaTemperature_K = 288.15;
+constexpr double kEscTemperature_K = 298.15;
+constexpr std::size_t kNodeStatusImu = 6, kNodeStatusMag = 7, kNodeStatusBaro = 8, kNodeStatusGnss = 9;
+
+std::uint8_t next_tid(std::uint8_t& tid) {
+    const std::uint8_t t = tid;
+    tid = static_cast<std::uint8_t>((tid + 1U) & 0x1FU);
+    return t;
+}
+
+// R_BW (world NED to body FRD) of ZYX Euler angles, applied to v.
+void world_to_body(const plant::Vec3& euler, const double v[3], double out[3]) {
+    const double cf = std::cos(euler(0)), sf = std::sin(euler(0));
+    const double ct = std::cos(euler(1)), st = std::sin(euler(1));
+    const double cp = std::cos(euler(2)), sp = std::sin(euler(2));
+    const double r[3][3] = {{ct * cp, ct * sp, -st},
+                            {sf * st * cp - cf * sp, sf * st * sp + cf * cp, sf * ct},
+                            {cf * st * cp + sf * sp, cf * st * sp - sf * cp, cf * ct}};
+    for (int i = 0; i < 3; ++i) out[i] = r[i][0] * v[0] + r[i][1] * v[1] + r[i][2] * v[2];
+}
+
+// A receiver's refusal that costs the transfer (not a frame set aside).
+bool drops_transfer(dc::Status s) {
+    return s != dc::Status::kOk && s != dc::Status::kInProgress && s != dc::Status::kNotOurs &&
+           s != dc::Status::kBadToggle && s != dc::Status::kBadTransferId;
+}
+
+std::int64_t rx_time_ns(const can::RxMeta& m) { return m.timestamp_ns > 0 ? m.timestamp_ns : clock::realtime_ns(); }
+
+}  // namespace
+
+bool DroneCanVehicle::Schedule::due(double t_s) {
+    if (period_s <= 0) return false;
+    // Once per period at most: a rate above the control rate is published
+    // every control period.
+    if (t_s + 1e-9 < next_s) return false;
+    next_s += period_s;
+    if (next_s <= t_s) next_s = t_s + period_s;
+    return true;
+}
+
+DroneCanVehicle::DroneCanVehicle(const Scenario& s, const plant::VehicleParameters& vp, FaultInjector& bus, RunRecord& rec)
+    : s_(s),
+      d_(s.dronecan),
+      vp_(vp),
+      bus_(bus),
+      rec_(rec),
+      command_rx_(dc::kRawCommand, static_cast<std::uint8_t>(s.dronecan.controller_node)),
+      arming_rx_(dc::kArmingStatus, static_cast<std::uint8_t>(s.dronecan.controller_node)),
+      status_rx_(dc::kNodeStatus, static_cast<std::uint8_t>(s.dronecan.controller_node)),
+      imu_mirror_(dc::kRawImu, static_cast<std::uint8_t>(s.dronecan.imu_node)) {
+    const auto period = [](double hz) { return hz > 0 ? 1.0 / hz : 0.0; };
+    esc_status_.period_s = period(d_.esc_status_rate_hz);
+    node_status_.period_s = period(d_.node_status_rate_hz);
+    mag_.period_s = period(d_.mag_rate_hz);
+    baro_.period_s = period(d_.baro_rate_hz);
+    temperature_.period_s = period(d_.temperature_rate_hz);
+    gnss_.period_s = period(d_.gnss_rate_hz);
+    // The ESCs start armed with the hover command the plant starts at: the
+    // first command is due within command_timeout_s of the start.
+    last_command_s_.fill(0.0);
+    sum_.controller_node = static_cast<std::uint64_t>(d_.controller_node);
+    bus_.tap_wire(true);
+}
+
+bool DroneCanVehicle::send_frames(const can::Frame* f, std::size_t n, std::string& error) {
+    for (std::size_t i = 0; i < n; ++i) {
+        if (bus_.send(f[i]) != can::TransportStatus::kOk) {
+            error = "send failed on " + bus_.name() + ": " + bus_.last_error();
+            return false;
+        }
+    }
+    return true;
+}
+
+template <class M>
+bool DroneCanVehicle::send(dc::DataType type, std::uint8_t priority, int node, std::uint8_t& tid, const M& m,
+                           std::string& error) {
+    can::Frame frames[dc::kMaxFrames];
+    std::size_t n = 0;
+    const dc::MessageId id{priority, type.id, static_cast<std::uint8_t>(node)};
+    if (dc::encode_message(id, type, next_tid(tid), m, frames, dc::kMaxFrames, n) != dc::Status::kOk) {
+        error = "internal: a DroneCAN transfer of type " + std::to_string(type.id) + " did not encode";
+        return false;
+    }
+    ++sum_.published_transfers;
+    return send_frames(frames, n, error);
+}
+
+bool DroneCanVehicle::publish(StepRequest& req, const plant::Measurement& meas, const VehicleReference& ref,
+                              const plant::State& x, const plant::RotorVec& esc_cmd, std::string& error) {
+    const double t = req.t_s;
+    last_t_s_ = t;
+    const auto uptime = static_cast<std::uint32_t>(t);
+    // The simulated nodes' due messages first: the controller answers the
+    // RawIMU that ends the period's sending.
+    if (esc_status_.due(t)) {
+        // The battery: I = sum P_i / (eta V), V = V_oc - R I (the smaller
+        // root of R I^2 - V_oc I + P/eta = 0; a load past the battery's
+        // maximum power gives V_oc / 2).
+        double p_shaft_W[6];
+        double p_total_W = 0;
+        for (int r = 0; r < 6; ++r) {
+            const double w = std::abs(x.rotor_speed_radps(r));
+            p_shaft_W[r] = vp_.torque_coeff_Nm_per_radps2 * w * w * w;
+            p_total_W += p_shaft_W[r] / d_.esc_efficiency;
+        }
+        const double voc = d_.battery_voltage_V, rint = d_.battery_resistance_ohm;
+        double i_total_A = 0;
+        if (rint > 0) {
+            const double disc = voc * voc - 4 * rint * p_total_W;
+            i_total_A = disc > 0 ? (voc - std::sqrt(disc)) / (2 * rint) : voc / (2 * rint);
+        } else {
+            i_total_A = p_total_W / voc;
+        }
+        const double v_bus = voc - rint * i_total_A;
+        for (int e = 0; e < 6; ++e) {
+            const int r = d_.esc_rotor[static_cast<std::size_t>(e)];
+            dc::EscStatus st;
+            st.error_count = static_cast<std::uint32_t>(timed_out_[static_cast<std::size_t>(e)] ? 1 : 0);
+            st.voltage_V = static_cast<float>(v_bus);
+            st.current_A = static_cast<float>(v_bus > 0 ? p_shaft_W[r] / d_.esc_efficiency / v_bus : 0.0);
+            st.temperature_K = static_cast<float>(kEscTemperature_K);
+            st.rpm = static_cast<std::int32_t>(std::lround(x.rotor_speed_radps(r) * 60.0 / (2.0 * M_PI)));
+            st.power_rating_pct = static_cast<std::uint8_t>(std::clamp(std::lround(esc_cmd(r) * 100.0), 0L, 100L));
+            st.esc_index = static_cast<std::uint8_t>(e);
+            if (!send(dc::kEscStatus, dc::kPriorityEscStatus, d_.esc_node_first + e, tid_esc_[static_cast<std::size_t>(e)],
+                      st, error)) {
+                return false;
+            }
+        }
+    }
+    if (node_status_.due(t)) {
+        const int nodes[10] = {d_.esc_node_first,     d_.esc_node_first + 1, d_.esc_node_first + 2, d_.esc_node_first + 3,
+                               d_.esc_node_first + 4, d_.esc_node_first + 5, d_.imu_node,          d_.mag_node,
+                               d_.baro_node,          d_.gnss_node};
+        for (std::size_t i = 0; i < 10; ++i) {
+            dc::NodeStatus ns;
+            ns.uptime_s = uptime;
+            // An ESC that stopped its motor for want of commands says so.
+            ns.health = i < 6 && timed_out_[i] ? dc::kHealthWarning : dc::kHealthOk;
+            ns.mode = dc::kModeOperational;
+            if (!send(dc::kNodeStatus, dc::kPriorityNodeStatus, nodes[i], tid_node_status_[i], ns, error)) return false;
+        }
+    }
+    if (mag_.due(t)) {
+        dc::MagneticFieldStrength2 m;
+        double b[3];
+        world_to_body(x.euler_rad, kField_NED_Ga, b);
+        for (int i = 0; i < 3; ++i) m.field_ga[static_cast<std::size_t>(i)] = static_cast<float>(b[i]);
+        if (!send(dc::kMagneticFieldStrength2, dc::kPriorityAirData, d_.mag_node, tid_mag_, m, error)) return false;
+    }
+    if (baro_.due(t)) {
+        dc::StaticPressure p;
+        p.pressure_Pa = static_cast<float>(kIsaPressure_Pa);
+        if (!send(dc::kStaticPressure, dc::kPriorityAirData, d_.baro_node, tid_baro_, p, error)) return false;
+    }
+    if (temperature_.due(t)) {
+        dc::StaticTemperature st;
+        st.temperature_K = static_cast<float>(kIsaTemperature_K);
+        if (!send(dc::kStaticTemperature, dc::kPriorityAirData, d_.baro_node, tid_temp_, st, error)) return false;
+    }
+    if (gnss_.due(t)) {
+        dc::Fix2 f;
+        f.timestamp_us = static_cast<std::uint64_t>(std::llround(t * 1e6));
+        f.status = 3;  // 3D fix
+        f.sats_used = 12;
+        f.pdop = 1.2F;
+        if (!send(dc::kFix2, dc::kPriorityFix2, d_.gnss_node, tid_gnss_, f, error)) return false;
+    }
+    // The reference channel (dronecan_binding.hpp), as the bench protocol
+    // sends it: the setpoint, then BENCH_SYNC with the mode and throttle.
+    {
+        can::Frame f[2];
+        const bool ok_sp = ref.rate_mode
+                               ? can::encode(can::RateSetpoint{ref.roll_rate_radps, ref.pitch_rate_radps, ref.yaw_rate_radps},
+                                             req.counter, f[0]) == can::CodecStatus::kOk
+                               : can::encode(can::Setpoint{ref.roll_rad, ref.pitch_rad, ref.yaw_rate_radps}, req.counter,
+                                             f[0]) == can::CodecStatus::kOk;
+        const bool ok_sync =
+            can::encode(can::BenchSync{req.step, ref.mode, std::clamp(ref.throttle, 0.0, 1.0)}, f[1]) == can::CodecStatus::kOk;
+        if (!ok_sp) rec_.on_unencodable(t);
+        if (!ok_sync) rec_.on_unencodable(t);
+        if (ok_sp && !send_frames(&f[0], 1, error)) return false;
+        if (ok_sync && !send_frames(&f[1], 1, error)) return false;
+    }
+    // RawIMU last. Its frames are judged as they reach the wire (pure lockstep).
+    (void)bus_.take_wire_tx();
+    dc::RawImu imu;
+    imu.timestamp_us = static_cast<std::uint64_t>(std::llround(t * 1e6));
+    imu.integration_interval_s = static_cast<float>(s_.dt_s);
+    // A vehicle that holds its position reads gravity's direction: the
+    // plant has no translational state (docs/dronecan.md).
+    const double g_NED[3] = {0, 0, -kGravity_mps2};
+    double f_B[3];
+    world_to_body(meas.euler_rad, g_NED, f_B);
+    for (std::size_t i = 0; i < 3; ++i) {
+        const double w = meas.omega_B_radps(static_cast<int>(i));
+        imu.rate_gyro_latest_radps[i] = static_cast<float>(w);
+        imu.rate_gyro_integral_rad[i] = static_cast<float>(w * s_.dt_s);
+        imu.accelerometer_latest_mps2[i] = static_cast<float>(f_B[i]);
+        imu.accelerometer_integral_mps[i] = static_cast<float>(f_B[i] * s_.dt_s);
+    }
+    imu_tid_sent_ = tid_imu_;
+    fate_ = ImuFate::kPending;
+    req.t_send_ns = clock::realtime_ns();  // latency is measured from here
+    if (!send(dc::kRawImu, dc::kPriorityRawImu, d_.imu_node, tid_imu_, imu, error)) return false;
+    ++sum_.imu_transfers_sent;
+    return true;
+}
+
+DroneCanVehicle::ImuFate DroneCanVehicle::imu_fate() {
+    if (fate_ != ImuFate::kPending) return fate_;
+    for (const can::Frame& f : bus_.take_wire_tx()) {
+        const dc::Status st = imu_mirror_.accept(f);
+        if (st == dc::Status::kOk && imu_mirror_.transfer_id() == imu_tid_sent_) fate_ = ImuFate::kDelivered;
+        else if (drops_transfer(st)) fate_ = ImuFate::kLost;
+    }
+    // Nothing left to come: the transfer will not complete.
+    if (fate_ == ImuFate::kPending && !bus_.holding_tx()) fate_ = ImuFate::kLost;
+    return fate_;
+}
+
+void DroneCanVehicle::take_frame(const can::Frame& f, const can::RxMeta& m, StepAnswer& a, bool& answer_lost,
+                                 std::string&) {
+    dc::MessageId id;
+    if (!dc::parse_message_id(f, id) || id.source != d_.controller_node) {
+        ++sum_.foreign_frames;
+        rec_.foreign_rx++;
+        return;
+    }
+    a.heard = true;
+    if (id.type_id == dc::kRawCommand.id) {
+        const dc::Status st = command_rx_.accept(f);
+        if (st == dc::Status::kInProgress) return;
+        if (st != dc::Status::kOk) {
+            ++sum_.frames_refused;
+            if (drops_transfer(st)) answer_lost = true;
+            return;
+        }
+        dc::RawCommand rc;
+        if (dc::decode(command_rx_.payload(), command_rx_.size(), rc) != dc::Status::kOk) {
+            ++sum_.frames_refused;
+            answer_lost = true;
+            return;
+        }
+        ++sum_.commands;
+        // ESC e obeys cmd[e]; the ESCs a command does not reach hold theirs
+        // until their timeout.
+        for (std::size_t e = 0; e < 6; ++e) {
+            const int r = d_.esc_rotor[e];
+            if (e >= rc.n) {
+                a.motors[r] = a.late_set[r] ? a.late_motors[r] : a.motors[r];
+                continue;
+            }
+            const int v = rc.cmd[e];
+            if (v < 0) ++sum_.negative_commands;
+            a.motors[r] = v <= 0 ? 0.0 : static_cast<double>(v) / dc::kRawCommandMax;
+            a.late_motors[r] = a.motors[r];
+            a.late_set[r] = true;
+            last_command_s_[e] = last_t_s_;
+        }
+        a.got_a = a.got_b = true;
+        a.got = 2;
+        a.t_answer_ns = rx_time_ns(m);
+        return;
+    }
+    if (id.type_id == dc::kArmingStatus.id) {
+        if (arming_rx_.accept(f) == dc::Status::kOk) {
+            dc::ArmingStatus s;
+            if (dc::decode(arming_rx_.payload(), arming_rx_.size(), s) == dc::Status::kOk) {
+                ++sum_.arming_status;
+                sum_.armed_last = s.status;
+            }
+        } else {
+            ++sum_.frames_refused;
+        }
+        return;
+    }
+    if (id.type_id == dc::kNodeStatus.id) {
+        if (status_rx_.accept(f) == dc::Status::kOk) {
+            dc::NodeStatus s;
+            if (dc::decode(status_rx_.payload(), status_rx_.size(), s) == dc::Status::kOk) {
+                ++sum_.node_status;
+                sum_.node_health_worst = std::max<std::uint64_t>(sum_.node_health_worst, s.health);
+                if (s.health != dc::kHealthOk) ++sum_.node_health_not_ok;
+            }
+        } else {
+            ++sum_.frames_refused;
+        }
+        return;
+    }
+    ++sum_.foreign_frames;
+    rec_.foreign_rx++;
+}
+
+bool DroneCanVehicle::collect(const ExchangePolicy& p, const StepRequest& req, StepAnswer& a, std::string& error) {
+    const bool pure = p.pure_lockstep();
+    const auto deadline = p.deadline(req.period_end);
+    const auto slice = std::chrono::microseconds(pure ? 10'000 : 1'000'000'000);
+    bool answer_lost = false;
+    bool first = true;
+    for (;;) {
+        if (a.answered() && p.ends_when_answered()) break;
+        if (pure) {
+            // The first read releases a frame a reorder held back for the
+            // wait; only after it can the RawIMU's fate be known.
+            if (!first && imu_fate() == ImuFate::kLost) {
+                a.sync_lost = true;
+                ++sum_.imu_transfers_lost;
+                break;
+            }
+            for (const can::Frame& f : bus_.take_rx_destroyed()) {
+                dc::MessageId id;
+                if (dc::parse_message_id(f, id) && id.source == d_.controller_node && id.type_id == dc::kRawCommand.id) {
+                    answer_lost = true;
+                }
+            }
+            if (answer_lost) {
+                ++sum_.commands_lost;
+                break;
+            }
+        }
+        std::chrono::microseconds wait{0};
+        if (!(first && pure) && !bus_.frame_waiting()) {
+            auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - SteadyClock::now());
+            if (left.count() <= 0) {
+                if (!p.applies_late_commands()) {
+                    a.gave_up = pure;
+                    break;
+                }
+                left = std::chrono::microseconds(0);
+            }
+            wait = std::min(left, slice);
+        }
+        first = false;
+        can::Frame f;
+        can::RxMeta m;
+        const can::TransportStatus st = bus_.receive(f, m, wait);
+        if (st == can::TransportStatus::kTimeout) {
+            if (!pure && wait.count() > 0) break;
+            if (!pure && SteadyClock::now() >= deadline) break;
+            continue;
+        }
+        if (st == can::TransportStatus::kErrorFrame) {
+            rec_.error_frames++;
+            continue;
+        }
+        if (st != can::TransportStatus::kOk) {
+            error = "receive failed on " + bus_.name() + ": " + bus_.last_error();
+            return false;
+        }
+        if (!f.extended) {
+            rec_.foreign_rx++;
+            continue;
+        }
+        take_frame(f, m, a, answer_lost, error);
+        if (answer_lost && !pure) answer_lost = false;  // a later command may still come in this period
+    }
+    return true;
+}
+
+void DroneCanVehicle::esc_timeouts(double t_s, plant::RotorVec& esc_cmd) {
+    bool any = false;
+    for (std::size_t e = 0; e < 6; ++e) {
+        const bool out = t_s - last_command_s_[e] > d_.command_timeout_s + 1e-9;
+        if (out && !timed_out_[e]) ++sum_.command_timeouts;
+        timed_out_[e] = out;
+        if (out) {
+            esc_cmd(d_.esc_rotor[e]) = 0.0;
+            any = true;
+        }
+    }
+    if (any) sum_.timed_out_s += s_.dt_s;
+}
+
+DroneCanSummary DroneCanVehicle::summary(double sim_s) const {
+    DroneCanSummary s = sum_;
+    s.command_rate_hz = sim_s > 0 ? static_cast<double>(s.commands) / sim_s : 0.0;
+    return s;
+}
+
+}  // namespace hilbench::bench

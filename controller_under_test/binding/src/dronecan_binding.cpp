@@ -1,0 +1,127 @@
+#include "hilbench/controller_binding/dronecan_binding.hpp"
+
+namespace hilbench::binding {
+
+namespace dc = can::dronecan;
+using S = controller::Scalar;
+
+namespace {
+constexpr std::uint64_t kArmingPeriod_us = 500'000;  // 2 Hz, as ArduPilot sends it
+constexpr std::uint64_t kStatusPeriod_us = 1'000'000;  // 1 Hz (NodeStatus.uavcan: at least every second)
+}  // namespace
+
+void DroneCanBinding::configure(const BindingConfig& c, const DroneCanNodeConfig& d) {
+    core_.configure(c);
+    d_ = d;
+    est_.configure(d.estimator);
+    restart();
+    last_sync_mode_ = can::Mode::kIdle;
+}
+
+bool DroneCanBinding::on_imu(const can::Frame& f) {
+    const dc::Status st = imu_rx_.accept(f);
+    if (st == dc::Status::kInProgress || st == dc::Status::kNotOurs) return false;
+    if (st != dc::Status::kOk) {
+        ++stats_.imu_refused;
+        return false;
+    }
+    dc::RawImu m;
+    if (dc::decode(imu_rx_.payload(), imu_rx_.size(), m) != dc::Status::kOk) {
+        ++stats_.imu_refused;
+        return false;
+    }
+    controller::ImuSample s;
+    s.interval_s = S(m.integration_interval_s);
+    for (int i = 0; i < 3; ++i) {
+        s.gyro_integral_rad[i] = S(m.rate_gyro_integral_rad[static_cast<unsigned>(i)]);
+        s.gyro_latest_radps[i] = S(m.rate_gyro_latest_radps[static_cast<unsigned>(i)]);
+        s.accel_mps2[i] = S(m.accelerometer_latest_mps2[static_cast<unsigned>(i)]);
+    }
+    const controller::AttitudeEstimate e = est_.update(s);
+    core_.set_measurement(can::Attitude{double(e.roll_rad), double(e.pitch_rad), double(e.yaw_rad)},
+                          can::Rates{double(e.p_radps), double(e.q_radps), double(e.r_radps)});
+    imu_time_us_ = m.timestamp_us;
+    if (!timed_) {
+        next_arming_us_ = next_status_us_ = imu_time_us_;
+        timed_ = true;
+    }
+    ++stats_.imu_transfers;
+    return true;
+}
+
+void DroneCanBinding::restart() {
+    est_.reset();
+    imu_rx_ = dc::Receiver(dc::kRawImu, d_.imu_node);
+    timed_ = false;
+    tid_command_ = tid_arming_ = tid_status_ = 0;
+}
+
+bool DroneCanBinding::on_frame(const can::Frame& f, std::int64_t now_ns) {
+    if (f.extended) return on_imu(f);
+    // The reference channel; its SYNC is not a trigger here. Step 0 in a new
+    // mode starts a run, as on the bench protocol: the estimate, the
+    // transfer ids and the publication times start again with it, so that
+    // a run does not depend on what came before it (the readiness probes).
+    can::Message m;
+    if (can::decode(f, m) == can::CodecStatus::kOk && m.msg == can::Msg::kBenchSync) {
+        if (m.sync.step_index == 0 && m.sync.mode != last_sync_mode_) restart();
+        last_sync_mode_ = m.sync.mode;
+    }
+    core_.on_frame(f, now_ns);
+    return false;
+}
+
+void DroneCanBinding::step() { core_.step(core_.has_sync() && est_.started()); }
+
+bool DroneCanBinding::encode_reply(DroneCanReply& out) {
+    out.count = 0;
+    bool ok = true;
+    std::size_t n = 0;
+    auto room = [&] { return static_cast<std::size_t>(DroneCanReply::kMaxFrames - out.count); };
+    const std::uint8_t flags = core_.flags();
+    const can::Mode mode = core_.mode();
+    const bool armed = mode == can::Mode::kRun || mode == can::Mode::kRate || mode == can::Mode::kRelayAutotune;
+    if (imu_time_us_ >= next_arming_us_) {
+        next_arming_us_ += kArmingPeriod_us;
+        dc::ArmingStatus a;
+        a.status = armed ? dc::kArmingFullyArmed : dc::kArmingDisarmed;
+        ok = dc::encode_message(dc::MessageId{dc::kPriorityArmingStatus, dc::kArmingStatus.id, d_.node_id}, dc::kArmingStatus,
+                                tid_arming_, a, out.frames + out.count, room(), n) == dc::Status::kOk &&
+             ok;
+        tid_arming_ = static_cast<std::uint8_t>((tid_arming_ + 1U) & 0x1FU);
+        out.count += static_cast<int>(n);
+    }
+    if (imu_time_us_ >= next_status_us_) {
+        next_status_us_ += kStatusPeriod_us;
+        dc::NodeStatus s;
+        s.uptime_s = static_cast<std::uint32_t>(imu_time_us_ / 1'000'000U);
+        // WARNING while the failsafe acts or an input was refused; a
+        // saturated mixer is the controller at work, not ill health.
+        s.health = (flags & ~static_cast<unsigned>(can::kFaultOutputSaturated)) != 0 ? dc::kHealthWarning : dc::kHealthOk;
+        s.mode = dc::kModeOperational;
+        s.vendor_status = flags;
+        ok = dc::encode_message(dc::MessageId{dc::kPriorityNodeStatus, dc::kNodeStatus.id, d_.node_id}, dc::kNodeStatus,
+                                tid_status_, s, out.frames + out.count, room(), n) == dc::Status::kOk &&
+             ok;
+        tid_status_ = static_cast<std::uint8_t>((tid_status_ + 1U) & 0x1FU);
+        out.count += static_cast<int>(n);
+    }
+    // ESC units [0, 1] to RawCommand's 0 .. 8191 (the core keeps each motor
+    // within [esc_min, esc_max] within [0, 1]).
+    dc::RawCommand rc;
+    rc.n = 6;
+    const controller::Command& c = core_.last_command();
+    for (int i = 0; i < 6; ++i) {
+        const S v = controller::clamp(c.motor[i], S(0), S(1)) * S(dc::kRawCommandMax) + S(0.5);
+        rc.cmd[static_cast<unsigned>(i)] = static_cast<std::int16_t>(v);
+    }
+    ok = dc::encode_message(dc::MessageId{dc::kPriorityRawCommand, dc::kRawCommand.id, d_.node_id}, dc::kRawCommand,
+                            tid_command_, rc, out.frames + out.count, room(), n) == dc::Status::kOk &&
+         ok;
+    tid_command_ = static_cast<std::uint8_t>((tid_command_ + 1U) & 0x1FU);
+    out.count += static_cast<int>(n);
+    ++stats_.commands;
+    return ok;
+}
+
+}  // namespace hilbench::binding
