@@ -518,7 +518,16 @@ constexpr CheckKindInfo kCheckKinds[] = {
     {"motor_ripple", Check::Kind::kMotorRipple, "ESC units", 1},
     {"motor_band_edge_fraction", Check::Kind::kMotorBandEdge, "", 1},
     {"bus_load", Check::Kind::kBusLoad, "percent", 1e4},
+    {"rotor_speed_min", Check::Kind::kRotorSpeedMin, "rad/s", 1e5},
+    {"esc_command_rate", Check::Kind::kEscCommandRate, "Hz", 1e5},
+    {"command_timeouts", Check::Kind::kCommandTimeouts, "events", 1e9},
+    {"node_health", Check::Kind::kNodeHealth, "0..3", 3},
 };
+
+// The checks that read what only a DroneCAN vehicle counts.
+bool dronecan_only(Check::Kind k) {
+    return k == Check::Kind::kEscCommandRate || k == Check::Kind::kCommandTimeouts || k == Check::Kind::kNodeHealth;
+}
 
 std::vector<std::string> check_kind_words() {
     std::vector<std::string> names;
@@ -567,6 +576,11 @@ void read_checks(const YAML::Node& root, const std::string& file, Scenario& s) {
         reject_unknown_keys(c, kCheckTable, file);
         Check ch{};
         read_kind_and_bound(c, file, ch);
+        if (dronecan_only(ch.kind) && s.protocol != Scenario::Protocol::kDroneCan) {
+            throw error_at(c["kind"], file, "kind",
+                           config::read_string(c, "kind", "", true, file) + " needs protocol: dronecan (it reads what the "
+                                                                             "DroneCAN vehicle counts)");
+        }
         ch.name = config::read_string(c, "name", config::read_string(c, "kind", "", true, file), false, file);
         // Check names go into junit.xml and the verdict table as they are.
         if (const std::string p = config::printable_text_problem(ch.name); !p.empty()) {

@@ -33,3 +33,7 @@ checks:
   - {kind: max_abs_error, name: roll error bound, axis: roll, max: 25}
   - {kind: deadline_misses, name: every step answered, max: 0}
   - {kind: consecutive_lost, name: no lost answers, max: 0}
+  - {kind: esc_command_rate, name: a RawCommand every control period (125 Hz), min: 124.9}
+  - {kind: command_timeouts, name: no ESC timed out, max: 0}
+  - {kind: node_health, name: controller NodeStatus healthy, max: 0}
+  - {kind: bus_load, name: bus load within half the bus, max: 50}

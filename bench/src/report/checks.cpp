@@ -155,6 +155,23 @@ void autotune_completed(const RunRecord& r, CheckOutcome& o) {
     }
 }
 
+void dronecan_value(const Check& c, const RunRecord& r, CheckOutcome& o) {
+    const DroneCanSummary* d = r.protocol && r.protocol->dronecan ? &*r.protocol->dronecan : nullptr;
+    o.unit = c.kind == Check::Kind::kEscCommandRate ? "Hz" : c.kind == Check::Kind::kCommandTimeouts ? "events" : "health";
+    if (d == nullptr) {
+        o.detail = "the run has no DroneCAN vehicle";
+        return;
+    }
+    if (c.kind == Check::Kind::kEscCommandRate) {
+        o.value = d->command_rate_hz;
+    } else if (c.kind == Check::Kind::kCommandTimeouts) {
+        o.value = static_cast<double>(d->command_timeouts);
+    } else {
+        o.value = static_cast<double>(d->node_health_worst);
+        if (d->node_status == 0) o.detail = "the controller sent no NodeStatus";
+    }
+}
+
 }  // namespace
 
 CheckSet::CheckSet(const Scenario& s) : s_(s), st_(s.checks.size()) {}
@@ -179,6 +196,11 @@ void CheckSet::add(const Row& r) {
                 break;
             case Check::Kind::kMotorRipple:
             case Check::Kind::kMotorBandEdge: add_motor_row(c, x, r); break;
+            case Check::Kind::kRotorSpeedMin:
+                if (!in_window(c, r)) break;
+                for (double w : r.rotor_radps) x.max = x.n == 0 ? w : std::min(x.max, w);  // x.max holds the minimum
+                ++x.n;
+                break;
             default:
                 if (is_step_check(c.kind)) add_step_row(c, x, r);
                 break;
@@ -245,6 +267,14 @@ std::vector<CheckOutcome> CheckSet::finish(const RunRecord& r) const {
                 o.value = r.bus_load_percent;
                 o.unit = "percent";
                 break;
+            case Check::Kind::kRotorSpeedMin:
+                o.value = x.max;
+                o.unit = "rad/s";
+                if (x.n == 0) o.detail = "no samples in the window";
+                break;
+            case Check::Kind::kEscCommandRate:
+            case Check::Kind::kCommandTimeouts:
+            case Check::Kind::kNodeHealth: dronecan_value(c, r, o); break;
         }
         // A check passes when it could be evaluated (no detail) and its value
         // is within its bound: at most `max`, or at least `min`.

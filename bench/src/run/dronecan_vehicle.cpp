@@ -40,12 +40,6 @@ void world_to_body(const plant::Vec3& euler, const double v[3], double out[3]) {
     for (int i = 0; i < 3; ++i) out[i] = r[i][0] * v[0] + r[i][1] * v[1] + r[i][2] * v[2];
 }
 
-// A receiver's refusal that costs the transfer (not a frame set aside).
-bool drops_transfer(dc::Status s) {
-    return s != dc::Status::kOk && s != dc::Status::kInProgress && s != dc::Status::kNotOurs &&
-           s != dc::Status::kBadToggle && s != dc::Status::kBadTransferId;
-}
-
 std::int64_t rx_time_ns(const can::RxMeta& m) { return m.timestamp_ns > 0 ? m.timestamp_ns : clock::realtime_ns(); }
 
 }  // namespace
@@ -230,20 +224,28 @@ bool DroneCanVehicle::publish(StepRequest& req, const plant::Measurement& meas, 
     return true;
 }
 
-DroneCanVehicle::ImuFate DroneCanVehicle::imu_fate() {
-    if (fate_ != ImuFate::kPending) return fate_;
+void DroneCanVehicle::consume_tap() {
     for (const can::Frame& f : bus_.take_wire_tx()) {
-        const dc::Status st = imu_mirror_.accept(f);
-        if (st == dc::Status::kOk && imu_mirror_.transfer_id() == imu_tid_sent_) fate_ = ImuFate::kDelivered;
-        else if (drops_transfer(st)) fate_ = ImuFate::kLost;
+        if (imu_mirror_.accept(f) != dc::Status::kOk) continue;
+        // The controller answers every RawIMU transfer it completes and
+        // decodes (a corrupted start frame can end a transfer too short).
+        dc::RawImu imu;
+        if (dc::decode(imu_mirror_.payload(), imu_mirror_.size(), imu) != dc::Status::kOk) continue;
+        ++answers_due_;
+        if (imu_mirror_.transfer_id() == imu_tid_sent_) fate_ = ImuFate::kDelivered;
     }
-    // Nothing left to come: the transfer will not complete.
-    if (fate_ == ImuFate::kPending && !bus_.holding_tx()) fate_ = ImuFate::kLost;
-    return fate_;
 }
 
-void DroneCanVehicle::take_frame(const can::Frame& f, const can::RxMeta& m, StepAnswer& a, bool& answer_lost,
-                                 std::string&) {
+void DroneCanVehicle::resolve(bool completed, StepAnswer& a) {
+    if (answers_due_ > 0) --answers_due_;
+    if (expected_tid_) expected_tid_ = static_cast<std::uint8_t>((*expected_tid_ + 1U) & 0x1FU);
+    last_resolved_completed_ = completed;
+    a.got_a = a.got_b = completed;
+    a.got = completed ? 2 : 0;
+    if (!completed) ++sum_.commands_lost;
+}
+
+void DroneCanVehicle::take_frame(const can::Frame& f, const can::RxMeta& m, bool pure, StepAnswer& a) {
     dc::MessageId id;
     if (!dc::parse_message_id(f, id) || id.source != d_.controller_node) {
         ++sum_.foreign_frames;
@@ -252,28 +254,30 @@ void DroneCanVehicle::take_frame(const can::Frame& f, const can::RxMeta& m, Step
     }
     a.heard = true;
     if (id.type_id == dc::kRawCommand.id) {
+        if (pure) {
+            if (!expected_tid_) expected_tid_ = tid_of(f);
+            if (tid_of(f) != *expected_tid_ || answers_due_ == 0) {
+                rec_.late_frames++;  // the rest of an answer already judged lost, or a repeat of one taken
+                return;
+            }
+        }
         const dc::Status st = command_rx_.accept(f);
         if (st == dc::Status::kInProgress) return;
         if (st != dc::Status::kOk) {
             ++sum_.frames_refused;
-            if (drops_transfer(st)) answer_lost = true;
             return;
         }
         dc::RawCommand rc;
         if (dc::decode(command_rx_.payload(), command_rx_.size(), rc) != dc::Status::kOk) {
             ++sum_.frames_refused;
-            answer_lost = true;
+            if (pure) resolve(false, a);
             return;
         }
         ++sum_.commands;
         // ESC e obeys cmd[e]; the ESCs a command does not reach hold theirs
         // until their timeout.
-        for (std::size_t e = 0; e < 6; ++e) {
+        for (std::size_t e = 0; e < 6 && e < rc.n; ++e) {
             const int r = d_.esc_rotor[e];
-            if (e >= rc.n) {
-                a.motors[r] = a.late_set[r] ? a.late_motors[r] : a.motors[r];
-                continue;
-            }
             const int v = rc.cmd[e];
             if (v < 0) ++sum_.negative_commands;
             a.motors[r] = v <= 0 ? 0.0 : static_cast<double>(v) / dc::kRawCommandMax;
@@ -281,9 +285,13 @@ void DroneCanVehicle::take_frame(const can::Frame& f, const can::RxMeta& m, Step
             a.late_set[r] = true;
             last_command_s_[e] = last_t_s_;
         }
-        a.got_a = a.got_b = true;
-        a.got = 2;
         a.t_answer_ns = rx_time_ns(m);
+        if (pure) {
+            resolve(true, a);
+        } else {
+            a.got_a = a.got_b = true;
+            a.got = 2;
+        }
         return;
     }
     if (id.type_id == dc::kArmingStatus.id) {
@@ -319,28 +327,33 @@ bool DroneCanVehicle::collect(const ExchangePolicy& p, const StepRequest& req, S
     const bool pure = p.pure_lockstep();
     const auto deadline = p.deadline(req.period_end);
     const auto slice = std::chrono::microseconds(pure ? 10'000 : 1'000'000'000);
-    bool answer_lost = false;
     bool first = true;
     for (;;) {
-        if (a.answered() && p.ends_when_answered()) break;
         if (pure) {
+            consume_tap();
             // The first read releases a frame a reorder held back for the
-            // wait; only after it can the RawIMU's fate be known.
-            if (!first && imu_fate() == ImuFate::kLost) {
-                a.sync_lost = true;
+            // wait; after it, a RawIMU not yet whole on the wire never will be.
+            if (!first && fate_ == ImuFate::kPending && !bus_.holding_tx()) {
+                fate_ = ImuFate::kLost;
                 ++sum_.imu_transfers_lost;
-                break;
             }
-            for (const can::Frame& f : bus_.take_rx_destroyed()) {
+            // An answer whose frame a fault destroyed, corrupted or reordered is lost.
+            for (const can::Frame& f : bus_.take_rx_touched()) {
                 dc::MessageId id;
-                if (dc::parse_message_id(f, id) && id.source == d_.controller_node && id.type_id == dc::kRawCommand.id) {
-                    answer_lost = true;
+                if (!dc::parse_message_id(f, id) || id.source != d_.controller_node || id.type_id != dc::kRawCommand.id) {
+                    continue;
                 }
+                if (!expected_tid_) expected_tid_ = tid_of(f);
+                if (tid_of(f) == *expected_tid_ && answers_due_ > 0) resolve(false, a);
             }
-            if (answer_lost) {
-                ++sum_.commands_lost;
+            // Every answer due is in (or lost): the last one is this period's.
+            if (fate_ == ImuFate::kLost && answers_due_ == 0) {
+                a.sync_lost = true;
                 break;
             }
+            if (fate_ == ImuFate::kDelivered && answers_due_ == 0) break;
+        } else if (a.answered() && p.ends_when_answered()) {
+            break;
         }
         std::chrono::microseconds wait{0};
         if (!(first && pure) && !bus_.frame_waiting()) {
@@ -359,8 +372,7 @@ bool DroneCanVehicle::collect(const ExchangePolicy& p, const StepRequest& req, S
         can::RxMeta m;
         const can::TransportStatus st = bus_.receive(f, m, wait);
         if (st == can::TransportStatus::kTimeout) {
-            if (!pure && wait.count() > 0) break;
-            if (!pure && SteadyClock::now() >= deadline) break;
+            if (!pure && (wait.count() > 0 || SteadyClock::now() >= deadline)) break;
             continue;
         }
         if (st == can::TransportStatus::kErrorFrame) {
@@ -375,8 +387,10 @@ bool DroneCanVehicle::collect(const ExchangePolicy& p, const StepRequest& req, S
             rec_.foreign_rx++;
             continue;
         }
-        take_frame(f, m, a, answer_lost, error);
-        if (answer_lost && !pure) answer_lost = false;  // a later command may still come in this period
+        // A frame towards the controller that a read released (a delay
+        // fell due) is on the wire before the answer it brings.
+        if (pure) consume_tap();
+        take_frame(f, m, pure, a);
     }
     return true;
 }

@@ -13,12 +13,17 @@
 // policy); after the loop has settled the answer, esc_timeouts() stops
 // every motor whose ESC has gone command_timeout_s without a command.
 //
-// Pure lockstep must know at once when no answer can come: a RawIMU frame
-// that did not reach the wire whole (judged by a receiver fed what went
-// onto the wire, the same code as the controller's), or a RawCommand frame
-// a fault destroyed or the bench's receiver refused.
+// Pure lockstep must know at once when no answer can come, and which
+// RawCommand answers which RawIMU (the command carries no step). A receiver
+// fed what went onto the wire towards the controller (the same code as the
+// controller's) counts the RawIMU transfers the controller completed: it
+// answers each with one RawCommand, whose transfer ids count up from the
+// run's first. The answers are taken in that order; one whose frame a
+// fault destroyed, corrupted or reordered is lost, and its late frames
+// are set aside by their transfer id.
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "hilbench/bench/scenario.hpp"
@@ -65,10 +70,17 @@ private:
     bool send(can::dronecan::DataType type, std::uint8_t priority, int node, std::uint8_t& tid, const M& m,
               std::string& error);
     bool send_frames(const can::Frame* f, std::size_t n, std::string& error);
-    void take_frame(const can::Frame& f, const can::RxMeta& m, StepAnswer& a, bool& answer_lost, std::string& error);
+    // One frame from the bus. pure: RawCommand answers are followed by
+    // transfer id (expected_tid_).
+    void take_frame(const can::Frame& f, const can::RxMeta& m, bool pure, StepAnswer& a);
+    // A RawCommand frame as sent: its transfer id.
+    static std::uint8_t tid_of(const can::Frame& f) { return f.len > 0 ? f.data[f.len - 1] & 0x1FU : 0; }
+    // The oldest due answer ends: completed (its commands are in a) or lost.
+    void resolve(bool completed, StepAnswer& a);
+    // The RawIMU frames that reached the wire since the last call, into the mirror.
+    void consume_tap();
     // Pure lockstep: the period's RawIMU, as the wire carried it.
     enum class ImuFate { kPending, kDelivered, kLost };
-    ImuFate imu_fate();
 
     const Scenario& s_;
     const DroneCanSettings& d_;
@@ -88,6 +100,9 @@ private:
     can::dronecan::Receiver imu_mirror_;  // the controller's RawIMU receiver, fed from the wire tap
     std::uint8_t imu_tid_sent_ = 0;
     ImuFate fate_ = ImuFate::kPending;
+    std::uint64_t answers_due_ = 0;            // RawIMU transfers the controller completed and has not been heard answer
+    std::optional<std::uint8_t> expected_tid_;  // the oldest due answer's transfer id (from the run's first command)
+    bool last_resolved_completed_ = false;
 
     // Each ESC's last command time (simulated s; -inf: none yet) and state.
     std::array<double, 6> last_command_s_{};

@@ -141,7 +141,7 @@ std::vector<can::Frame> FaultInjector::take_wire_tx() {
     return out;
 }
 
-std::vector<can::Frame> FaultInjector::take_rx_destroyed() {
+std::vector<can::Frame> FaultInjector::take_rx_touched() {
     std::vector<can::Frame> out;
     out.swap(rx_destroyed_);
     return out;
@@ -309,8 +309,11 @@ can::TransportStatus FaultInjector::receive(can::Frame& f, can::RxMeta& m, std::
         }
         if (corrupted != corrupted_before) {
             can::Message seen;
-            // A corrupted DroneCAN frame still arrives: the bench's receivers judge it.
-            if (!original.extended) note_loss(original, false, still_decodes(f));
+            if (original.extended) {
+                rx_destroyed_.push_back(original);  // it arrives corrupted: its transfer is lost
+            } else {
+                note_loss(original, false, still_decodes(f));
+            }
         }
         if (v.delay_s > 0 || !rx_delayed_.empty()) {
             rx_delayed_.push_back({f, m, Clock::now() + std::chrono::nanoseconds(static_cast<long long>(v.delay_s * 1e9))});
@@ -318,6 +321,9 @@ can::TransportStatus FaultInjector::receive(can::Frame& f, can::RxMeta& m, std::
             continue;
         }
         if (v.hold && !rx_held_) {
+            // A DroneCAN frame that is not its transfer's last, once
+            // overtaken, breaks the transfer's toggle sequence.
+            if (f.extended && f.len > 0 && (f.data[f.len - 1] & 0x40U) == 0) rx_destroyed_.push_back(original);
             rx_held_.emplace(f, m);
             ++reordered;
             continue;

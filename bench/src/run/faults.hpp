@@ -69,14 +69,14 @@ public:
     // DroneCAN (29-bit) frames: with the tap on, every frame as it went onto
     // the wire towards the controller (after the faults: what the
     // controller's receiver gets), since the last call; and the frames
-    // towards the bench that a fault destroyed (a corrupted one arrives,
-    // and is judged by the receiver).
+    // towards the bench that a fault destroyed or corrupted, as they were
+    // sent (a corrupted one still arrives, changed).
     void tap_wire(bool on) { tap_ = on; }
     // A frame towards the controller is held back (delay, reorder): it
     // reaches the wire later.
     [[nodiscard]] bool holding_tx() const { return !tx_delayed_.empty() || tx_held_.has_value(); }
     std::vector<can::Frame> take_wire_tx();
-    std::vector<can::Frame> take_rx_destroyed();
+    std::vector<can::Frame> take_rx_touched();
 
 private:
     using Clock = std::chrono::steady_clock;

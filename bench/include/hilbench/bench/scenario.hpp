@@ -67,6 +67,10 @@ struct Check {
         kMotorRipple,        // RMS of the period-to-period motor command change over the window, ESC units
         kMotorBandEdge,      // fraction of motor samples at the mixer's band edges over the window
         kBusLoad,            // the run's bus load, percent (summary.json protocol.bus_load_percent)
+        kRotorSpeedMin,      // the lowest rotor speed over the window, rad/s (e.g. `max:` to see a spin-down)
+        kEscCommandRate,     // protocol: dronecan: RawCommand transfers per second of simulated time, Hz
+        kCommandTimeouts,    // protocol: dronecan: times an ESC stopped its motor for want of RawCommand
+        kNodeHealth,         // protocol: dronecan: the worst NodeStatus health of the controller (0 OK .. 3 CRITICAL)
     } kind;
     std::string name;
     // The signal a check reads. kAttitude is roll and pitch together.
