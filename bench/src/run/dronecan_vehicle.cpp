@@ -102,107 +102,108 @@ bool DroneCanVehicle::send(dc::DataType type, std::uint8_t priority, int node, s
     return send_frames(frames, n, error);
 }
 
-bool DroneCanVehicle::publish(StepRequest& req, const plant::Measurement& meas, const VehicleReference& ref,
-                              const plant::State& x, const plant::RotorVec& esc_cmd, std::string& error) {
-    const double t = req.t_s;
-    last_t_s_ = t;
-    const auto uptime = static_cast<std::uint32_t>(t);
-    // The simulated nodes' due messages first: the controller answers the
-    // RawIMU that ends the period's sending.
-    if (esc_status_.due(t)) {
-        // The battery: I = sum P_i / (eta V), V = V_oc - R I (the smaller
-        // root of R I^2 - V_oc I + P/eta = 0; a load past the battery's
-        // maximum power gives V_oc / 2).
-        double p_shaft_W[6];
-        double p_total_W = 0;
-        for (int r = 0; r < 6; ++r) {
-            const double w = std::abs(x.rotor_speed_radps(r));
-            p_shaft_W[r] = vp_.torque_coeff_Nm_per_radps2 * w * w * w;
-            p_total_W += p_shaft_W[r] / d_.esc_efficiency;
-        }
-        const double voc = d_.battery_voltage_V, rint = d_.battery_resistance_ohm;
-        double i_total_A = 0;
-        if (rint > 0) {
-            const double disc = voc * voc - 4 * rint * p_total_W;
-            i_total_A = disc > 0 ? (voc - std::sqrt(disc)) / (2 * rint) : voc / (2 * rint);
-        } else {
-            i_total_A = p_total_W / voc;
-        }
-        const double v_bus = voc - rint * i_total_A;
-        for (int e = 0; e < 6; ++e) {
-            const int r = d_.esc_rotor[static_cast<std::size_t>(e)];
-            dc::EscStatus st;
-            st.error_count = static_cast<std::uint32_t>(timed_out_[static_cast<std::size_t>(e)] ? 1 : 0);
-            st.voltage_V = static_cast<float>(v_bus);
-            st.current_A = static_cast<float>(v_bus > 0 ? p_shaft_W[r] / d_.esc_efficiency / v_bus : 0.0);
-            st.temperature_K = static_cast<float>(kEscTemperature_K);
-            st.rpm = static_cast<std::int32_t>(std::lround(x.rotor_speed_radps(r) * 60.0 / (2.0 * M_PI)));
-            st.power_rating_pct = static_cast<std::uint8_t>(std::clamp(std::lround(esc_cmd(r) * 100.0), 0L, 100L));
-            st.esc_index = static_cast<std::uint8_t>(e);
-            if (!send(dc::kEscStatus, dc::kPriorityEscStatus, d_.esc_node_first + e, tid_esc_[static_cast<std::size_t>(e)],
-                      st, error)) {
-                return false;
-            }
+bool DroneCanVehicle::publish_esc_status(const plant::State& x, const plant::RotorVec& esc_cmd, std::string& error) {
+    // The battery: I = sum P_i / (eta V), V = V_oc - R I (the smaller root
+    // of R I^2 - V_oc I + P/eta = 0; a load past the battery's maximum
+    // power gives V_oc / 2).
+    double p_shaft_W[6];
+    double p_total_W = 0;
+    for (int r = 0; r < 6; ++r) {
+        const double w = std::abs(x.rotor_speed_radps(r));
+        p_shaft_W[r] = vp_.torque_coeff_Nm_per_radps2 * w * w * w;
+        p_total_W += p_shaft_W[r] / d_.esc_efficiency;
+    }
+    const double voc = d_.battery_voltage_V, rint = d_.battery_resistance_ohm;
+    double i_total_A = p_total_W / voc;
+    if (rint > 0) {
+        const double disc = voc * voc - 4 * rint * p_total_W;
+        i_total_A = disc > 0 ? (voc - std::sqrt(disc)) / (2 * rint) : voc / (2 * rint);
+    }
+    const double v_bus = voc - rint * i_total_A;
+    for (std::size_t e = 0; e < 6; ++e) {
+        const int r = d_.esc_rotor[e];
+        dc::EscStatus st;
+        st.error_count = timed_out_[e] ? 1U : 0U;
+        st.voltage_V = static_cast<float>(v_bus);
+        st.current_A = static_cast<float>(v_bus > 0 ? p_shaft_W[r] / d_.esc_efficiency / v_bus : 0.0);
+        st.temperature_K = static_cast<float>(kEscTemperature_K);
+        st.rpm = static_cast<std::int32_t>(std::lround(x.rotor_speed_radps(r) * 60.0 / (2.0 * M_PI)));
+        st.power_rating_pct = static_cast<std::uint8_t>(std::clamp(std::lround(esc_cmd(r) * 100.0), 0L, 100L));
+        st.esc_index = static_cast<std::uint8_t>(e);
+        if (!send(dc::kEscStatus, dc::kPriorityEscStatus, d_.esc_node_first + static_cast<int>(e), tid_esc_[e], st, error)) {
+            return false;
         }
     }
-    if (node_status_.due(t)) {
-        const int nodes[10] = {d_.esc_node_first,     d_.esc_node_first + 1, d_.esc_node_first + 2, d_.esc_node_first + 3,
-                               d_.esc_node_first + 4, d_.esc_node_first + 5, d_.imu_node,          d_.mag_node,
-                               d_.baro_node,          d_.gnss_node};
-        for (std::size_t i = 0; i < 10; ++i) {
-            dc::NodeStatus ns;
-            ns.uptime_s = uptime;
-            // An ESC that stopped its motor for want of commands says so.
-            ns.health = i < 6 && timed_out_[i] ? dc::kHealthWarning : dc::kHealthOk;
-            ns.mode = dc::kModeOperational;
-            if (!send(dc::kNodeStatus, dc::kPriorityNodeStatus, nodes[i], tid_node_status_[i], ns, error)) return false;
-        }
+    return true;
+}
+
+bool DroneCanVehicle::publish_node_status(double t_s, std::string& error) {
+    const int nodes[10] = {d_.esc_node_first,     d_.esc_node_first + 1, d_.esc_node_first + 2, d_.esc_node_first + 3,
+                           d_.esc_node_first + 4, d_.esc_node_first + 5, d_.imu_node,          d_.mag_node,
+                           d_.baro_node,          d_.gnss_node};
+    for (std::size_t i = 0; i < 10; ++i) {
+        dc::NodeStatus ns;
+        ns.uptime_s = static_cast<std::uint32_t>(t_s);
+        // An ESC that stopped its motor for want of commands says so.
+        ns.health = i < 6 && timed_out_[i] ? dc::kHealthWarning : dc::kHealthOk;
+        ns.mode = dc::kModeOperational;
+        if (!send(dc::kNodeStatus, dc::kPriorityNodeStatus, nodes[i], tid_node_status_[i], ns, error)) return false;
     }
-    if (mag_.due(t)) {
+    return true;
+}
+
+bool DroneCanVehicle::publish_air_data(double t_s, const plant::State& x, std::string& error) {
+    if (mag_.due(t_s)) {
         dc::MagneticFieldStrength2 m;
         double b[3];
         world_to_body(x.euler_rad, kField_NED_Ga, b);
-        for (int i = 0; i < 3; ++i) m.field_ga[static_cast<std::size_t>(i)] = static_cast<float>(b[i]);
+        for (std::size_t i = 0; i < 3; ++i) m.field_ga[i] = static_cast<float>(b[i]);
         if (!send(dc::kMagneticFieldStrength2, dc::kPriorityAirData, d_.mag_node, tid_mag_, m, error)) return false;
     }
-    if (baro_.due(t)) {
+    if (baro_.due(t_s)) {
         dc::StaticPressure p;
         p.pressure_Pa = static_cast<float>(kIsaPressure_Pa);
         if (!send(dc::kStaticPressure, dc::kPriorityAirData, d_.baro_node, tid_baro_, p, error)) return false;
     }
-    if (temperature_.due(t)) {
+    if (temperature_.due(t_s)) {
         dc::StaticTemperature st;
         st.temperature_K = static_cast<float>(kIsaTemperature_K);
         if (!send(dc::kStaticTemperature, dc::kPriorityAirData, d_.baro_node, tid_temp_, st, error)) return false;
     }
-    if (gnss_.due(t)) {
+    if (gnss_.due(t_s)) {
         dc::Fix2 f;
-        f.timestamp_us = static_cast<std::uint64_t>(std::llround(t * 1e6));
+        f.timestamp_us = static_cast<std::uint64_t>(std::llround(t_s * 1e6));
         f.status = 3;  // 3D fix
         f.sats_used = 12;
         f.pdop = 1.2F;
         if (!send(dc::kFix2, dc::kPriorityFix2, d_.gnss_node, tid_gnss_, f, error)) return false;
     }
-    // The reference channel (dronecan_binding.hpp), as the bench protocol
-    // sends it: the setpoint, then BENCH_SYNC with the mode and throttle.
-    {
-        can::Frame f[2];
-        const bool ok_sp = ref.rate_mode
-                               ? can::encode(can::RateSetpoint{ref.roll_rate_radps, ref.pitch_rate_radps, ref.yaw_rate_radps},
-                                             req.counter, f[0]) == can::CodecStatus::kOk
-                               : can::encode(can::Setpoint{ref.roll_rad, ref.pitch_rad, ref.yaw_rate_radps}, req.counter,
-                                             f[0]) == can::CodecStatus::kOk;
-        const bool ok_sync =
-            can::encode(can::BenchSync{req.step, ref.mode, std::clamp(ref.throttle, 0.0, 1.0)}, f[1]) == can::CodecStatus::kOk;
-        if (!ok_sp) rec_.on_unencodable(t);
-        if (!ok_sync) rec_.on_unencodable(t);
-        if (ok_sp && !send_frames(&f[0], 1, error)) return false;
-        if (ok_sync && !send_frames(&f[1], 1, error)) return false;
-    }
-    // RawIMU last. Its frames are judged as they reach the wire (pure lockstep).
+    return true;
+}
+
+bool DroneCanVehicle::send_reference(const StepRequest& req, const VehicleReference& ref, std::string& error) {
+    // As the bench protocol sends it: the setpoint, then BENCH_SYNC with the
+    // mode and throttle (dronecan_binding.hpp).
+    can::Frame f[2];
+    const bool ok_sp = ref.rate_mode
+                           ? can::encode(can::RateSetpoint{ref.roll_rate_radps, ref.pitch_rate_radps, ref.yaw_rate_radps},
+                                         req.counter, f[0]) == can::CodecStatus::kOk
+                           : can::encode(can::Setpoint{ref.roll_rad, ref.pitch_rad, ref.yaw_rate_radps}, req.counter,
+                                         f[0]) == can::CodecStatus::kOk;
+    const bool ok_sync =
+        can::encode(can::BenchSync{req.step, ref.mode, std::clamp(ref.throttle, 0.0, 1.0)}, f[1]) == can::CodecStatus::kOk;
+    if (!ok_sp) rec_.on_unencodable(req.t_s);
+    if (!ok_sync) rec_.on_unencodable(req.t_s);
+    if (ok_sp && !send_frames(&f[0], 1, error)) return false;
+    return !ok_sync || send_frames(&f[1], 1, error);
+}
+
+bool DroneCanVehicle::send_imu(StepRequest& req, const plant::Measurement& meas, std::string& error) {
+    // Its frames are judged as they reach the wire (pure lockstep): what
+    // went before is not.
     (void)bus_.take_wire_tx();
     dc::RawImu imu;
-    imu.timestamp_us = static_cast<std::uint64_t>(std::llround(t * 1e6));
+    imu.timestamp_us = static_cast<std::uint64_t>(std::llround(req.t_s * 1e6));
     imu.integration_interval_s = static_cast<float>(s_.dt_s);
     // A vehicle that holds its position reads gravity's direction: the
     // plant has no translational state (docs/dronecan.md).
@@ -222,6 +223,16 @@ bool DroneCanVehicle::publish(StepRequest& req, const plant::Measurement& meas, 
     if (!send(dc::kRawImu, dc::kPriorityRawImu, d_.imu_node, tid_imu_, imu, error)) return false;
     ++sum_.imu_transfers_sent;
     return true;
+}
+
+bool DroneCanVehicle::publish(StepRequest& req, const plant::Measurement& meas, const VehicleReference& ref,
+                              const plant::State& x, const plant::RotorVec& esc_cmd, std::string& error) {
+    last_t_s_ = req.t_s;
+    // The simulated nodes' due messages first: the controller answers the
+    // RawIMU that ends the period's sending.
+    if (esc_status_.due(req.t_s) && !publish_esc_status(x, esc_cmd, error)) return false;
+    if (node_status_.due(req.t_s) && !publish_node_status(req.t_s, error)) return false;
+    return publish_air_data(req.t_s, x, error) && send_reference(req, ref, error) && send_imu(req, meas, error);
 }
 
 void DroneCanVehicle::consume_tap() {

@@ -70,6 +70,12 @@ private:
     bool send(can::dronecan::DataType type, std::uint8_t priority, int node, std::uint8_t& tid, const M& m,
               std::string& error);
     bool send_frames(const can::Frame* f, std::size_t n, std::string& error);
+    // The parts of publish(), in sending order.
+    bool publish_esc_status(const plant::State& x, const plant::RotorVec& esc_cmd, std::string& error);
+    bool publish_node_status(double t_s, std::string& error);
+    bool publish_air_data(double t_s, const plant::State& x, std::string& error);  // mag, baro, GNSS when due
+    bool send_reference(const StepRequest& req, const VehicleReference& ref, std::string& error);
+    bool send_imu(StepRequest& req, const plant::Measurement& meas, std::string& error);
     // One frame from the bus. pure: RawCommand answers are followed by
     // transfer id (expected_tid_).
     void take_frame(const can::Frame& f, const can::RxMeta& m, bool pure, StepAnswer& a);

@@ -74,19 +74,29 @@ RunResult refused(int exit_code, const std::string& why) {
 
 }  // namespace
 
+namespace {
+
+// The firmware's binding speaks the bench protocol over SLCAN, which carries
+// classic frames only; "" when the scenario's protocol suits the controller.
+std::string firmware_protocol_problem(const Scenario& s, const RunOptions& o) {
+    if (!o.firmware()) return "";
+    if (s.protocol == Scenario::Protocol::kFd) {
+        return s.path + ": protocol: fd is not available with --controller firmware (the emulated board's SLCAN link "
+                        "carries classic CAN frames only)";
+    }
+    if (s.protocol == Scenario::Protocol::kDroneCan) {
+        return s.path + ": protocol: dronecan is not available with --controller firmware (the firmware speaks the "
+                        "bench protocol; the DroneCAN flight controller is the node's --protocol dronecan)";
+    }
+    return "";
+}
+
+}  // namespace
+
 RunResult run_plain(const Scenario& s, const RunOptions& o, const std::atomic<bool>& stop) {
     Inputs in;
     std::string err = load_inputs(s, in);
-    if (err.empty() && s.protocol == Scenario::Protocol::kFd && o.firmware()) {
-        // The firmware's binding and containers build for the board, but its
-        // link is SLCAN, which carries classic frames only.
-        err = s.path + ": protocol: fd is not available with --controller firmware (the emulated board's SLCAN link "
-              "carries classic CAN frames only)";
-    }
-    if (err.empty() && s.protocol == Scenario::Protocol::kDroneCan && o.firmware()) {
-        err = s.path + ": protocol: dronecan is not available with --controller firmware (the firmware speaks the "
-              "bench protocol; the DroneCAN flight controller is the node's --protocol dronecan)";
-    }
+    if (err.empty()) err = firmware_protocol_problem(s, o);
     if (err.empty()) out_dir_free(o.out_dir, err);
     if (!err.empty()) return refused(2, err);
     // The interface is opened (and the node started) before anything is

@@ -378,6 +378,26 @@ RunLoop::Outcome RunLoop::step(long k) {
     return Outcome::kContinue;
 }
 
+ProtocolSummary RunLoop::protocol_summary() const {
+    const bool fd = s_.protocol == Scenario::Protocol::kFd;
+    const bool dronecan = s_.protocol == Scenario::Protocol::kDroneCan;
+    const double sim_s = static_cast<double>(periods_stepped_) * s_.dt_s;
+    const double wire_s = logged_.wire_seconds(s_.bitrate_bps, s_.data_bitrate_bps);
+    ProtocolSummary p;
+    p.kind = fd ? "fd" : dronecan ? "dronecan" : "classic";
+    if (dronecan_) p.dronecan = dronecan_->summary(sim_s);
+    p.bitrate_bps = s_.bitrate_bps;
+    if (fd) p.data_bitrate_bps = s_.data_bitrate_bps;
+    p.frames = logged_.frames_tx() + logged_.frames_rx();
+    p.fd_frames = logged_.fd_frames();
+    p.frames_per_period =
+        periods_stepped_ > 0 ? static_cast<double>(p.frames) / static_cast<double>(periods_stepped_) : 0.0;
+    p.wire_s = wire_s;
+    p.bus_load_percent = sim_s > 0 ? 100.0 * wire_s / sim_s : 0.0;
+    p.stuffing = "worst case";
+    return p;
+}
+
 void RunLoop::finish() {
     // Frames still held back by a delay or reorder fault go out now, so the
     // log and the counts hold everything that was sent.
@@ -424,26 +444,8 @@ void RunLoop::finish() {
         ps.rhs_evals_per_period = static_cast<double>(t.rhs_evals) / periods;
         rec_.plant_solver = ps;
     }
-    {
-        const bool fd = s_.protocol == Scenario::Protocol::kFd;
-        const bool dronecan = s_.protocol == Scenario::Protocol::kDroneCan;
-        const double sim_s = static_cast<double>(periods_stepped_) * s_.dt_s;
-        const double wire_s = logged_.wire_seconds(s_.bitrate_bps, s_.data_bitrate_bps);
-        ProtocolSummary p;
-        p.kind = fd ? "fd" : dronecan ? "dronecan" : "classic";
-        if (dronecan_) p.dronecan = dronecan_->summary(sim_s);
-        p.bitrate_bps = s_.bitrate_bps;
-        if (fd) p.data_bitrate_bps = s_.data_bitrate_bps;
-        p.frames = logged_.frames_tx() + logged_.frames_rx();
-        p.fd_frames = logged_.fd_frames();
-        p.frames_per_period =
-            periods_stepped_ > 0 ? static_cast<double>(p.frames) / static_cast<double>(periods_stepped_) : 0.0;
-        p.wire_s = wire_s;
-        p.bus_load_percent = sim_s > 0 ? 100.0 * wire_s / sim_s : 0.0;
-        p.stuffing = "worst case";
-        rec_.bus_load_percent = p.bus_load_percent;
-        rec_.protocol = p;
-    }
+    rec_.protocol = protocol_summary();
+    rec_.bus_load_percent = rec_.protocol->bus_load_percent;
     if (rec_.controller_restarts > 0) {
         std::string w = "the controller restarted " + std::to_string(rec_.controller_restarts) + " time(s)";
         if (policy_->pure_lockstep()) {

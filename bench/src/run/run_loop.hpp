@@ -61,6 +61,8 @@ private:
     bool replay_to_restarted(const StepRequest& req, StepAnswer& a);
     void settle(const StepAnswer& a, double t);
     void record(double t, const References& ref, const plant::StepResult& r, bool answered);
+    // summary.json's protocol block: the frames on the wire and the bus load.
+    [[nodiscard]] ProtocolSummary protocol_summary() const;
 
     const Scenario& s_;
     const RunOptions& o_;
