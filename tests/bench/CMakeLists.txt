@@ -51,7 +51,9 @@ add_test(NAME bench_calibrate_virtual COMMAND bash ${ACCEPT} calibrate $<TARGET_
 set_tests_properties(bench_calibrate_virtual PROPERTIES TIMEOUT 300)
 # In process only: the interface adds nothing to what these assert (the
 # calibrated relay test's fit to the paper's Kp and d).
-set(ACCEPT_SCENARIOS_VIRTUAL ${SC}/paper/relay_autotune_calibrated.yaml)
+set(ACCEPT_SCENARIOS_VIRTUAL ${SC}/paper/relay_autotune_calibrated.yaml ${SC}/dronecan/table1_lockstep.yaml
+  ${SC}/dronecan/table1_short.yaml ${SC}/dronecan/table1_short_rt.yaml ${SC}/dronecan/command_timeout.yaml
+  ${SC}/dronecan/faults.yaml)
 add_test(NAME bench_scenarios_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> virtual
   ${ACCEPT_SCENARIOS_A} ${ACCEPT_SCENARIOS_B} ${ACCEPT_SCENARIOS_VIRTUAL})
 add_test(NAME bench_statistical_virtual COMMAND bash ${ACCEPT} statistical $<TARGET_FILE:hilbench> virtual
@@ -72,7 +74,7 @@ add_test(NAME bench_rerun_identical_virtual COMMAND bash ${ACCEPT} rerun $<TARGE
 set(ACCEPT_SCENARIOS_VCAN0 ${SC}/paper/table1_proposed_short.yaml ${SC}/faults/corrupt_bits.yaml
   ${SC}/faults/controller_silence.yaml ${SC}/faults/delay_4ms.yaml)
 set(ACCEPT_SCENARIOS_VCAN1 ${SC}/paper/relay_autotune.yaml ${SC}/paper/rate_steps.yaml
-  ${SC}/faults/foreign_flood_full_rate.yaml ${SC}/faults/duplicate.yaml)
+  ${SC}/faults/foreign_flood_full_rate.yaml ${SC}/faults/duplicate.yaml ${SC}/dronecan/faults.yaml)
 add_test(NAME bench_scenarios_vcan0 COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan0 ${ACCEPT_SCENARIOS_VCAN0})
 add_test(NAME bench_scenarios_vcan1 COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan1 ${ACCEPT_SCENARIOS_VCAN1})
 add_test(NAME bench_rerun_identical_vcan COMMAND bash ${ACCEPT} rerun $<TARGET_FILE:hilbench> vcan0 ${SC}/paper/attitude_steps.yaml)
@@ -90,6 +92,20 @@ set_tests_properties(bench_scenarios_vcan1 bench_controller_killed_vcan bench_st
 # the emulated VM) gnuplot would only add minutes.
 set_tests_properties(bench_scenarios_vcan0 bench_scenarios_vcan1 PROPERTIES ENVIRONMENT "ACCEPT_RUN_ARGS=--no-plots" COST 50)
 set_tests_properties(bench_scenarios_virtual bench_bad_scenarios bench_rerun_identical_virtual PROPERTIES TIMEOUT 300)
+
+# protocol: dronecan, the bench as the vehicle's ESCs and sensors and the
+# node as a DroneCAN flight controller: lockstep, realtime and the ESCs'
+# command timeout, compared with the bench protocol's run of the same
+# scenario. In process with the 30 s Table 1 run; over vcan0 (a separate
+# node process, the kernel's 29-bit filters) with its 7 s version.
+add_test(NAME bench_dronecan_virtual COMMAND bash ${ACCEPT} dronecan $<TARGET_FILE:hilbench> virtual
+  ${SC}/dronecan/table1_lockstep.yaml ${SC}/dronecan/table1_short_rt.yaml ${SC}/dronecan/command_timeout.yaml
+  ${SC}/paper/table1_proposed.yaml)
+add_test(NAME bench_dronecan_vcan0 COMMAND bash ${ACCEPT} dronecan $<TARGET_FILE:hilbench> vcan0
+  ${SC}/dronecan/table1_short.yaml ${SC}/dronecan/table1_short_rt.yaml ${SC}/dronecan/command_timeout.yaml
+  ${SC}/paper/table1_proposed_short.yaml)
+set_tests_properties(bench_dronecan_virtual PROPERTIES TIMEOUT 120)
+set_tests_properties(bench_dronecan_vcan0 PROPERTIES LABELS vcan TIMEOUT 300 RESOURCE_LOCK "vcan0;vcan1")
 
 # Real-time mode over the in-process bus and over vcan0.
 # The gate asserts mechanism (what the bench measured and reported adds up),

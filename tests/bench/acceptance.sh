@@ -6,6 +6,10 @@
 #   acceptance.sh killed HILBENCH NODE IFACE SCENARIO GAINS  the controller SIGKILLed mid-run: detected, exit 1, outputs kept
 #   acceptance.sh signal HILBENCH IFACE SIGNAL SCENARIO  the bench gets SIGINT/SIGTERM mid-run: exit 1, incomplete, nothing lost
 #   acceptance.sh fd HILBENCH IFACE FD_SCENARIO RT_FD_SCENARIO CLASSIC_SCENARIO  CAN FD containers in lockstep and realtime: 2 FD frames a period, python-can reads them, bus load < 70 %; the classic counterpart's bus-load check fails
+#   acceptance.sh dronecan HILBENCH IFACE LOCKSTEP_SC REALTIME_SC TIMEOUT_SC BENCH_SC  the bench as a DroneCAN vehicle:
+#                                                        lockstep and realtime pass, python-can reads the transfers and
+#                                                        their bus load agrees; the command timeout spins the rotors
+#                                                        down; the attitude MSE compares with BENCH_SC's (bench protocol)
 #   acceptance.sh bench-killed HILBENCH IFACE SCENARIO   the bench SIGKILLed mid-run: outputs intact to the last period, incomplete
 #   acceptance.sh sweep HILBENCH IFACES WORKERS RUNS SWEEP  a sweep: exit 0, RUNS rows, every run's summary agrees with the CSV
 #   acceptance.sh sweep-bad HILBENCH SWEEP               a bad sweep file: exit 2 with file:line:column, nothing run
@@ -896,6 +900,110 @@ PY
         ok "classic at 1 kHz: the bus-load check fails as it must ($load % of 1 Mbit/s)"
     else bad "classic at 1 kHz: exit $rc, bus load '$load' (expected the bus-load check to fail)"; fi
     [[ $iface != virtual ]] && proof BenchFd.containers "$iface"
+    ;;
+dronecan)
+    # protocol: dronecan: the bench as the vehicle's ESCs and sensors, the
+    # node as a DroneCAN flight controller.
+    exe=$1 iface=$2 lock=$3 rt=$4 timeout_sc=$5 bench_sc=$6
+    dc_checked=()
+    for mode in lockstep realtime timeout; do
+        out=$work/dc_$mode
+        run_sc=$lock; [[ $mode == realtime ]] && run_sc=$rt; [[ $mode == timeout ]] && run_sc=$timeout_sc
+        "$exe" run "$run_sc" --iface "$iface" --out "$out" --quiet --no-plots >"$work/dc_$mode.txt" 2>&1
+        rc=$?
+        if [[ $rc == 0 ]]; then ok "dronecan $mode on $iface: exit 0 ($(grep -o 'MSE roll/pitch/attitude: [^;]*' "$work/dc_$mode.txt"))"
+        else bad "dronecan $mode on $iface: exit $rc"; sed 's/^/     /' "$work/dc_$mode.txt"; continue; fi
+        nothing_lost "$out" "dronecan $mode"
+        dc_checked+=("$out" "$mode")
+    done
+    # The bench protocol's run of the same scenario, in process (its frames
+    # are those of any interface in lockstep).
+    "$exe" run "$bench_sc" --iface virtual --out "$work/dc_bench" --quiet --no-plots >"$work/dc_bench.txt" 2>&1 ||
+        bad "the bench-protocol counterpart $bench_sc: exit $?"
+    if ((${#dc_checked[@]})); then
+        verdicts=0
+        while IFS= read -r line; do
+            case $line in
+                ok\ *) ok "${line#ok }"; verdicts=$((verdicts + 1)) ;;
+                bad\ *) bad "${line#bad }"; verdicts=$((verdicts + 1)) ;;
+                *) echo "$line" ;;
+            esac
+        done < <("$py" - "$work/dc_bench" "${dc_checked[@]}" <<'PY' 2>&1
+import csv, json, sys, can
+RAW_IMU, RAW_COMMAND, ESC_STATUS, NODE_STATUS, ARMING = 1003, 1030, 1034, 341, 1100
+# A classic frame's bits with worst-case stuffing (ISO 11898-1: 29-bit id
+# frame 67 + 8n bits before stuffing, of which 54 + 8n are stuffable), as
+# the bench's bus_load.cpp assumes; worked out here from the standard, not
+# from the bench's code.
+def bits(f):
+    n = f.dlc
+    if f.is_extended_id:
+        return 67 + 8 * n + (54 + 8 * n - 1) // 4
+    return 47 + 8 * n + (34 + 8 * n - 1) // 4
+def summary(out):
+    return json.load(open(out + "/summary.json"))
+def check(out, mode):
+    s = summary(out)
+    p, m, d = s["protocol"], s["metrics"], s["protocol"]["dronecan"]
+    assert p["kind"] == "dronecan", p["kind"]
+    frames = list(can.CanutilsLogReader(out + "/bus.log"))
+    assert len(frames) == p["frames"], (len(frames), p["frames"])
+    ext = [f for f in frames if f.is_extended_id]
+    types = {}
+    for f in ext:
+        t = (f.arbitration_id >> 8) & 0xFFFF
+        types[t] = types.get(t, 0) + 1
+    cycles = m["cycles"]
+    sim_s = m["sim_s"]
+    load = 100.0 * sum(bits(f) for f in frames) / 1e6 / sim_s
+    assert abs(load - p["bus_load_percent"]) < 1e-6 * max(1.0, load), (load, p["bus_load_percent"])
+    assert types.get(RAW_IMU, 0) == 7 * d["imu_transfers_sent"], (types.get(RAW_IMU), d)
+    if mode == "timeout":
+        assert d["command_timeouts"] >= 6 and abs(d["timed_out_s"] - 0.8) < 0.0081, d
+        rows = list(csv.DictReader(open(out + "/signals.csv")))
+        low = min(min(float(r[f"rotor{i}_radps"]) for i in range(1, 7)) for r in rows if 3.3 <= float(r["t_s"]) <= 4.0)
+        before = min(float(r["rotor1_radps"]) for r in rows if 1.0 <= float(r["t_s"]) <= 3.0)
+        assert low < 0.1 * before, (low, before)
+        return f"{d['command_timeouts']} ESC timeouts, {d['timed_out_s']:.3f} s timed out, rotors down to {low:.3g} rad/s from {before:.0f}"
+    # Every RawIMU answered: 2 RawCommand frames each (6 commands of 14 bits
+    # and the CRC), esc.Status from six nodes, NodeStatus and ArmingStatus.
+    assert types.get(RAW_COMMAND, 0) >= 2 * d["commands"] > 0, (types.get(RAW_COMMAND), d)
+    assert d["commands"] == cycles or mode == "realtime", (d["commands"], cycles)
+    assert d["commands"] >= 0.8 * cycles, (d["commands"], cycles)
+    assert types.get(ESC_STATUS, 0) > 0 and types.get(NODE_STATUS, 0) > 0 and types.get(ARMING, 0) > 0, types
+    assert d["armed_last"] == 255 and d["node_health_worst"] == 0 and d["command_timeouts"] == 0, d
+    # The reference channel: BENCH_SYNC (0x100) and SETPOINT (0x103) or RATE_SETPOINT (0x104), hilbench.dbc.
+    std_ids = {f.arbitration_id for f in frames if not f.is_extended_id}
+    assert std_ids <= {0x100, 0x103, 0x104} and 0x100 in std_ids, sorted(hex(i) for i in std_ids)
+    return (f"{len(ext)} DroneCAN frames read by python-can ({len(types)} types), {d['commands']} RawCommand for "
+            f"{cycles} periods, bus load {p['bus_load_percent']:.1f} % (recomputed from bus.log: {load:.1f} %)")
+args = sys.argv[1:]
+bench = summary(args[0])
+runs = list(zip(args[1::2], args[2::2]))
+for out, mode in runs:
+    try:
+        print(f"ok dronecan {mode}: {check(out, mode)}")
+    except Exception as e:  # any failure of the check is this run's verdict
+        print(f"bad dronecan {mode}: transfers, bus load or counts wrong: {e!r}")
+# Against the bench protocol: the same scenario, but the controller's
+# attitude is its own estimate from RawIMU (docs/dronecan.md), so the
+# tracking differs; the DroneCAN run must track within a factor of two of
+# the bench protocol's (a broken estimate or mapping is far outside it).
+for out, mode in runs:
+    if mode != "lockstep":
+        continue
+    a, b = summary(out)["metrics"]["mse_deg2"]["attitude"], bench["metrics"]["mse_deg2"]["attitude"]
+    if 0.5 * b <= a <= 2.0 * b:
+        print(f"ok dronecan lockstep: attitude MSE {a:.3f} deg^2 against the bench protocol's {b:.3f} (ratio {a / b:.3f})")
+    else:
+        print(f"bad dronecan lockstep: attitude MSE {a:.3f} deg^2 against the bench protocol's {b:.3f}: outside [0.5, 2]x")
+PY
+        )
+        want=$(( ${#dc_checked[@]} / 2 ))
+        for ((i = 0; i < ${#dc_checked[@]}; i += 2)); do [[ ${dc_checked[i+1]} == lockstep ]] && want=$((want + 1)); done
+        ((verdicts == want)) || bad "dronecan: the frame check gave $verdicts verdicts for $want (its output is above)"
+    fi
+    [[ $iface != virtual ]] && proof BenchDroneCan.vehicle "$iface"
     ;;
 firmware)
     # Float (firmware, emulated STM32F405) against double (the Linux node's
