@@ -222,6 +222,22 @@ bool parse_message_id(const Frame& f, MessageId& m) {
     return true;
 }
 
+std::uint32_t service_can_id(const ServiceId& s) {
+    return (static_cast<std::uint32_t>(s.priority & 0x1FU) << 24) | (static_cast<std::uint32_t>(s.type_id) << 16) |
+           (s.request ? 0x8000U : 0U) | (static_cast<std::uint32_t>(s.destination & 0x7FU) << 8) | 0x80U |
+           (s.source & 0x7FU);
+}
+
+bool parse_service_id(const Frame& f, ServiceId& s) {
+    if (!f.extended || f.fd || (f.id & 0x80U) == 0) return false;
+    s.priority = static_cast<std::uint8_t>((f.id >> 24) & 0x1FU);
+    s.type_id = static_cast<std::uint8_t>((f.id >> 16) & 0xFFU);
+    s.request = (f.id & 0x8000U) != 0;
+    s.destination = static_cast<std::uint8_t>((f.id >> 8) & 0x7FU);
+    s.source = static_cast<std::uint8_t>(f.id & 0x7FU);
+    return true;
+}
+
 std::uint16_t transfer_crc(std::uint64_t signature, const std::uint8_t* payload, std::size_t n) {
     std::uint16_t crc = 0xFFFFU;
     auto add = [&crc](std::uint8_t byte) {
@@ -236,12 +252,13 @@ std::uint16_t transfer_crc(std::uint64_t signature, const std::uint8_t* payload,
     return crc;
 }
 
-Status encode_transfer(const MessageId& id, std::uint64_t signature, std::uint8_t transfer_id, const std::uint8_t* payload,
-                       std::size_t n, Frame* frames, std::size_t max_frames, std::size_t& n_frames) {
+namespace {
+
+Status encode_frames(std::uint32_t can_id, std::uint64_t signature, std::uint8_t transfer_id, const std::uint8_t* payload,
+                     std::size_t n, Frame* frames, std::size_t max_frames, std::size_t& n_frames) {
     n_frames = 0;
     if (n > kMaxPayload) return Status::kOverlong;
     const std::uint8_t tid = transfer_id & 0x1FU;
-    const std::uint32_t can_id = message_can_id(id);
     if (n <= 7) {
         if (max_frames < 1) return Status::kNoRoom;
         Frame& f = frames[0];
@@ -278,6 +295,19 @@ Status encode_transfer(const MessageId& id, std::uint64_t signature, std::uint8_
     return Status::kOk;
 }
 
+}  // namespace
+
+Status encode_transfer(const MessageId& id, std::uint64_t signature, std::uint8_t transfer_id, const std::uint8_t* payload,
+                       std::size_t n, Frame* frames, std::size_t max_frames, std::size_t& n_frames) {
+    return encode_frames(message_can_id(id), signature, transfer_id, payload, n, frames, max_frames, n_frames);
+}
+
+Status encode_service_transfer(const ServiceId& id, std::uint64_t signature, std::uint8_t transfer_id,
+                               const std::uint8_t* payload, std::size_t n, Frame* frames, std::size_t max_frames,
+                               std::size_t& n_frames) {
+    return encode_frames(service_can_id(id), signature, transfer_id, payload, n, frames, max_frames, n_frames);
+}
+
 Status Receiver::refuse(Status s) {
     active_ = false;
     ++errors_[static_cast<std::size_t>(s)];
@@ -289,10 +319,26 @@ Status Receiver::ignore(Status s) {
     return s;
 }
 
-Status Receiver::accept(const Frame& f) {
+bool Receiver::follows(const Frame& f, std::uint8_t& source) const {
+    if (service_) {
+        ServiceId s;
+        if (!parse_service_id(f, s) || s.request || s.type_id != type_.id || s.destination != destination_) return false;
+        source = s.source;
+        return true;
+    }
     MessageId m;
-    if (!parse_message_id(f, m) || m.type_id != type_.id || m.source != source_) return Status::kNotOurs;
+    if (!parse_message_id(f, m) || m.type_id != type_.id || m.source != source_) return false;
+    source = m.source;
+    return true;
+}
+
+Status Receiver::accept(const Frame& f) {
+    std::uint8_t src = 0;
+    if (!follows(f, src)) return Status::kNotOurs;
     if (f.len == 0) return refuse(Status::kEmptyFrame);
+    // Another node's frame: only its start can begin a transfer.
+    if (src != from_ && (f.data[f.len - 1] & 0x80U) == 0) return ignore(Status::kBadTransferId);
+    from_ = src;
     const std::uint8_t tail = f.data[f.len - 1];
     const bool start = (tail & 0x80U) != 0, end = (tail & 0x40U) != 0, toggle = (tail & 0x20U) != 0;
     const auto tid = static_cast<std::uint8_t>(tail & 0x1FU);
@@ -423,6 +469,52 @@ bool node_status_fields(Io& io, M& m) {
     return true;
 }
 
+// uavcan.protocol.GetNodeInfo response: NodeStatus, SoftwareVersion
+// (uint8 major, minor, optional_field_flags; uint32 vcs_commit; uint64
+// image_crc), HardwareVersion (uint8 major, minor; uint8[16] unique_id;
+// uint8[<=255] certificate_of_authenticity, with its 8-bit length), then
+// name as the tail array.
+template <class Io, class M>
+bool node_info_fields(Io& io, M& m) {
+    node_status_fields(io, m.status);
+    io.u(m.sw_major, 8);
+    io.u(m.sw_minor, 8);
+    io.u(m.sw_optional_field_flags, 8);
+    io.u(m.sw_vcs_commit, 32);
+    // 64 bits, written as two halves (the bit writer takes fewer than 64).
+    if constexpr (std::is_same_v<Io, Out>) {
+        io.u(static_cast<std::uint32_t>(m.sw_image_crc & 0xFFFFFFFFU), 32);
+        io.u(static_cast<std::uint32_t>(m.sw_image_crc >> 32), 32);
+    } else {
+        std::uint32_t lo = 0, hi = 0;
+        io.u(lo, 32);
+        io.u(hi, 32);
+        m.sw_image_crc = (static_cast<std::uint64_t>(hi) << 32) | lo;
+    }
+    io.u(m.hw_major, 8);
+    io.u(m.hw_minor, 8);
+    for (auto& b : m.hw_unique_id) io.u(b, 8);
+    if constexpr (std::is_same_v<Io, Out>) {
+        io.u(m.n_hw_certificate, 8);
+        for (std::size_t i = 0; i < m.n_hw_certificate; ++i) io.u(m.hw_certificate[i], 8);
+        const std::size_t k = m.n_name < m.name.size() ? m.n_name : m.name.size();
+        for (std::size_t i = 0; i < k; ++i) io.u(static_cast<std::uint8_t>(m.name[i]), 8);
+        return true;
+    } else {
+        io.u(m.n_hw_certificate, 8);
+        for (std::size_t i = 0; i < m.n_hw_certificate; ++i) io.u(m.hw_certificate[i], 8);
+        const std::size_t k = io.r.bits_left() / 8;
+        if (k > m.name.size()) return false;
+        m.n_name = static_cast<std::uint8_t>(k);
+        for (std::size_t i = 0; i < k; ++i) {
+            std::uint8_t c = 0;
+            io.u(c, 8);
+            m.name[i] = static_cast<char>(c);
+        }
+        return true;
+    }
+}
+
 }  // namespace
 
 #define HILBENCH_DRONECAN_TYPE(Type, fields_fn)                                                      \
@@ -439,6 +531,7 @@ HILBENCH_DRONECAN_TYPE(RawImu, raw_imu_fields)
 HILBENCH_DRONECAN_TYPE(MagneticFieldStrength2, mag2_fields)
 HILBENCH_DRONECAN_TYPE(Fix2, fix2_fields)
 HILBENCH_DRONECAN_TYPE(NodeStatus, node_status_fields)
+HILBENCH_DRONECAN_TYPE(NodeInfo, node_info_fields)
 #undef HILBENCH_DRONECAN_TYPE
 
 Status encode(const StaticPressure& m, std::uint8_t* out, std::size_t cap, std::size_t& n) {

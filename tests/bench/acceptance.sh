@@ -950,7 +950,11 @@ def check(out, mode):
     assert len(frames) == p["frames"], (len(frames), p["frames"])
     ext = [f for f in frames if f.is_extended_id]
     types = {}
+    services = 0
     for f in ext:
+        if f.arbitration_id & 0x80:  # a service frame (GetNodeInfo)
+            services += 1
+            continue
         t = (f.arbitration_id >> 8) & 0xFFFF
         types[t] = types.get(t, 0) + 1
     cycles = m["cycles"]
@@ -972,10 +976,14 @@ def check(out, mode):
     assert d["commands"] >= 0.8 * cycles, (d["commands"], cycles)
     assert types.get(ESC_STATUS, 0) > 0 and types.get(NODE_STATUS, 0) > 0 and types.get(ARMING, 0) > 0, types
     assert d["armed_last"] == 255 and d["node_health_worst"] == 0 and d["command_timeouts"] == 0, d
+    # The controller asks each of the ten simulated nodes for its GetNodeInfo once.
+    assert d["node_info_answered"] == 10, d
     # The reference channel: BENCH_SYNC (0x100) and SETPOINT (0x103) or RATE_SETPOINT (0x104), hilbench.dbc.
     std_ids = {f.arbitration_id for f in frames if not f.is_extended_id}
     assert std_ids <= {0x100, 0x103, 0x104} and 0x100 in std_ids, sorted(hex(i) for i in std_ids)
-    return (f"{len(ext)} DroneCAN frames read by python-can ({len(types)} types), {d['commands']} RawCommand for "
+    assert services > 0, "no GetNodeInfo frame on the bus"
+    return (f"{len(ext)} DroneCAN frames read by python-can ({len(types)} message types, {services} service frames), "
+            f"{d['commands']} RawCommand for "
             f"{cycles} periods, bus load {p['bus_load_percent']:.1f} % (recomputed from bus.log: {load:.1f} %)")
 args = sys.argv[1:]
 bench = summary(args[0])

@@ -361,3 +361,80 @@ TEST(DroneCan, ValuesSaturateAsDsdlSays) {
     EXPECT_EQ(dc::float_to_half(1.00048828125F), 0x3C00U);  // a tie rounds to even
     EXPECT_EQ(dc::float_to_half(1.00146484375F), 0x3C02U);  // a tie rounds to even (up)
 }
+
+// GetNodeInfo is not among the golden transfers: its bytes below are laid
+// out by hand from the DSDL (protocol/1.GetNodeInfo.uavcan, NodeStatus,
+// SoftwareVersion, HardwareVersion), not by the encoder.
+TEST(DroneCan, GetNodeInfoResponseHasTheDsdlLayout) {
+    dc::NodeInfo m;
+    m.status.uptime_s = 1;
+    m.status.health = 1;  // WARNING: the top two bits of the fifth byte
+    m.status.vendor_status = 0x1234;
+    m.sw_major = 1;
+    m.sw_minor = 2;
+    m.sw_vcs_commit = 0xDEADBEEF;
+    m.sw_image_crc = 0x0102030405060708ULL;
+    m.hw_major = 3;
+    m.hw_minor = 4;
+    for (std::size_t i = 0; i < 16; ++i) m.hw_unique_id[i] = static_cast<std::uint8_t>(0x10 + i);
+    m.name[0] = 'a';
+    m.name[1] = 'b';
+    m.n_name = 2;
+    const std::vector<std::uint8_t> want = {
+        0x01, 0x00, 0x00, 0x00, 0x40, 0x34, 0x12,                    // NodeStatus: uptime, health|mode|sub_mode, vendor
+        0x01, 0x02, 0x00, 0xEF, 0xBE, 0xAD, 0xDE,                    // SoftwareVersion: major, minor, flags, vcs_commit
+        0x08, 0x07, 0x06, 0x05, 0x04, 0x03, 0x02, 0x01,              // image_crc
+        0x03, 0x04,                                                  // HardwareVersion: major, minor
+        0x10, 0x11, 0x12, 0x13, 0x14, 0x15, 0x16, 0x17, 0x18, 0x19,  // unique_id
+        0x1A, 0x1B, 0x1C, 0x1D, 0x1E, 0x1F,                          //
+        0x00,                                                        // certificate: its length, 0
+        0x61, 0x62};                                                 // name, the tail array: "ab"
+    std::uint8_t out[dc::kMaxPayload];
+    std::size_t n = 0;
+    ASSERT_EQ(dc::encode(m, out, sizeof out, n), dc::Status::kOk);
+    EXPECT_EQ(std::vector<std::uint8_t>(out, out + n), want);
+    dc::NodeInfo back;
+    ASSERT_EQ(dc::decode(want.data(), want.size(), back), dc::Status::kOk);
+    EXPECT_EQ(back.status.uptime_s, 1U);
+    EXPECT_EQ(back.status.health, 1);
+    EXPECT_EQ(back.status.vendor_status, 0x1234);
+    EXPECT_EQ(back.sw_vcs_commit, 0xDEADBEEFU);
+    EXPECT_EQ(back.sw_image_crc, 0x0102030405060708ULL);
+    EXPECT_EQ(back.hw_unique_id[15], 0x1F);
+    ASSERT_EQ(back.n_name, 2);
+    EXPECT_EQ(std::string(back.name.data(), back.n_name), "ab");
+    // Too short for its fixed part: refused.
+    EXPECT_EQ(dc::decode(want.data(), 20, back), dc::Status::kBadPayload);
+}
+
+TEST(DroneCan, ServiceIdsHaveTheirOwnLayout) {
+    // priority 30, service type 1, a response (bit 15 clear), to node 10,
+    // the service bit (7), from node 60: 0x1E000000 | 0x10000 | 0xA00 | 0x80 | 0x3C.
+    const dc::ServiceId id{30, 1, false, 10, 60};
+    EXPECT_EQ(dc::service_can_id(id), 0x1E010ABCU);
+    Frame f;
+    f.id = 0x1E010ABCU;
+    f.extended = true;
+    dc::ServiceId back;
+    ASSERT_TRUE(dc::parse_service_id(f, back));
+    EXPECT_EQ(back.priority, 30);
+    EXPECT_EQ(back.type_id, 1);
+    EXPECT_FALSE(back.request);
+    EXPECT_EQ(back.destination, 10);
+    EXPECT_EQ(back.source, 60);
+    dc::MessageId m;
+    EXPECT_FALSE(dc::parse_message_id(f, m));  // a service is not a message
+    f.id = 0x1E018ABCU;                        // the request bit
+    ASSERT_TRUE(dc::parse_service_id(f, back));
+    EXPECT_TRUE(back.request);
+    // A request's empty payload is one frame: the tail byte alone.
+    Frame frames[2];
+    std::size_t n = 0;
+    ASSERT_EQ(dc::encode_service_transfer(dc::ServiceId{30, 1, true, 60, 10}, dc::kGetNodeInfo.signature, 5, nullptr, 0,
+                                          frames, 2, n),
+              dc::Status::kOk);
+    ASSERT_EQ(n, 1U);
+    EXPECT_EQ(frames[0].len, 1);
+    EXPECT_EQ(frames[0].data[0], 0xC5);  // start, end, toggle 0, transfer id 5
+    EXPECT_EQ(frames[0].id, 0x1E01BC8AU);
+}

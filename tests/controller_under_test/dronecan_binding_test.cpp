@@ -191,3 +191,56 @@ TEST(DroneCanBinding, OtherNodesAndTypesAreNotOurs) {
     EXPECT_EQ(d.dronecan_stats().imu_transfers, 0U);
     EXPECT_EQ(d.dronecan_stats().imu_refused, 0U);
 }
+
+TEST(DroneCanBinding, AsksEachNodeItHearsForItsNodeInfo) {
+    b::DroneCanBinding d;
+    d.configure(b::BindingConfig{}, b::DroneCanNodeConfig{});
+    ASSERT_TRUE(feed_period(d, 0, 0, 0));
+    // Two nodes' NodeStatus (and the controller's own, which is not a node to ask).
+    for (const std::uint8_t node : {std::uint8_t{60}, std::uint8_t{46}, dc::kDefaultControllerNode}) {
+        can::Frame f[1];
+        std::size_t n = 0;
+        ASSERT_EQ(dc::encode_message(dc::MessageId{dc::kPriorityNodeStatus, dc::kNodeStatus.id, node}, dc::kNodeStatus, 0,
+                                     dc::NodeStatus{}, f, 1, n),
+                  dc::Status::kOk);
+        EXPECT_FALSE(d.on_frame(f[0], 0));
+    }
+    ASSERT_EQ(d.node_count(), 2);
+    // One request an answer, before the command.
+    std::vector<std::uint8_t> asked;
+    for (std::uint32_t step = 1; step <= 3; ++step) {
+        ASSERT_TRUE(feed_period(d, step, 0, 0));
+        d.step();
+        b::DroneCanReply r;
+        ASSERT_TRUE(d.encode_reply(r));
+        for (int i = 0; i < r.count; ++i) {
+            dc::ServiceId s;
+            if (!dc::parse_service_id(r.frames[i], s)) continue;
+            EXPECT_TRUE(s.request);
+            EXPECT_EQ(s.type_id, dc::kGetNodeInfo.id);
+            EXPECT_EQ(s.source, dc::kDefaultControllerNode);
+            EXPECT_EQ(r.frames[i].len, 1);  // the empty request: its tail byte
+            asked.push_back(s.destination);
+        }
+    }
+    EXPECT_EQ(asked, (std::vector<std::uint8_t>{60, 46}));
+    // Node 60's response (multi-frame: a name of 16 characters).
+    dc::NodeInfo info;
+    const std::string name = "org.hilbench.esc";
+    for (std::size_t i = 0; i < name.size(); ++i) info.name[i] = name[i];
+    info.n_name = static_cast<std::uint8_t>(name.size());
+    std::uint8_t payload[dc::kMaxPayload];
+    std::size_t n = 0;
+    ASSERT_EQ(dc::encode(info, payload, sizeof payload, n), dc::Status::kOk);
+    can::Frame frames[dc::kMaxFrames];
+    std::size_t nf = 0;
+    ASSERT_EQ(dc::encode_service_transfer(dc::ServiceId{24, 1, false, dc::kDefaultControllerNode, 60},
+                                          dc::kGetNodeInfo.signature, 0, payload, n, frames, dc::kMaxFrames, nf),
+              dc::Status::kOk);
+    ASSERT_GT(nf, 1U);
+    for (std::size_t i = 0; i < nf; ++i) EXPECT_FALSE(d.on_frame(frames[i], 0));
+    EXPECT_EQ(d.dronecan_stats().node_info_responses, 1U);
+    EXPECT_TRUE(d.nodes()[0].answered);
+    EXPECT_STREQ(d.nodes()[0].name, "org.hilbench.esc");
+    EXPECT_FALSE(d.nodes()[1].answered);
+}

@@ -6,7 +6,8 @@
 //    transfer never exceeds its buffer;
 //  - a decoded message encodes, and what it encodes to decodes and encodes
 //    to the same bytes again (encoding is a function of the values);
-//  - a re-encoded transfer's frames reassemble to the same payload.
+//  - a re-encoded transfer's frames reassemble to the same payload;
+//  - the same for GetNodeInfo's responses (service frames, any source).
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -65,6 +66,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         {kTypes[0].type, source}, {kTypes[1].type, source}, {kTypes[2].type, source},
         {kTypes[3].type, source}, {kTypes[4].type, source}, {kTypes[5].type, source},
         {kTypes[6].type, source}, {kTypes[7].type, source}, {kTypes[8].type, source}};
+    dc::Receiver info = dc::Receiver::responses_to(dc::kGetNodeInfo, static_cast<std::uint8_t>((first_id >> 8) & 0x7FU));
     while (size >= 5) {
         Frame f;
         std::uint32_t raw_id = 0;
@@ -85,6 +87,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             if (rx[k].size() > dc::kMaxPayload) __builtin_trap();
             if (st == dc::Status::kOk) kTypes[k].check(rx[k].payload(), rx[k].size(), kTypes[k].type);
         }
+        // GetNodeInfo's responses, from any node, one transfer at a time.
+        const dc::Status st = info.accept(f);
+        if (static_cast<int>(st) >= static_cast<int>(dc::Status::kCount)) __builtin_trap();
+        if (info.size() > dc::kMaxPayload) __builtin_trap();
+        if (st == dc::Status::kOk) round_trip<dc::NodeInfo>(info.payload(), info.size(), dc::kGetNodeInfo);
     }
     return 0;
 }

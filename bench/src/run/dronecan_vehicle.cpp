@@ -256,7 +256,67 @@ void DroneCanVehicle::resolve(bool completed, StepAnswer& a) {
     if (!completed) ++sum_.commands_lost;
 }
 
+bool DroneCanVehicle::answer_node_info(const can::Frame& f, std::string& error) {
+    dc::ServiceId req;
+    if (!dc::parse_service_id(f, req) || !req.request || req.type_id != dc::kGetNodeInfo.id ||
+        req.source != d_.controller_node || f.len == 0 || (f.data[f.len - 1] & 0xC0U) != 0xC0U) {
+        return false;  // not a whole GetNodeInfo request from the controller
+    }
+    const char* kind = nullptr;
+    std::size_t status_index = 0;
+    const int dest = req.destination;
+    if (dest >= d_.esc_node_first && dest < d_.esc_node_first + 6) {
+        kind = "org.hilbench.esc";
+        status_index = static_cast<std::size_t>(dest - d_.esc_node_first);
+    } else if (dest == d_.imu_node) {
+        kind = "org.hilbench.imu";
+        status_index = kNodeStatusImu;
+    } else if (dest == d_.mag_node) {
+        kind = "org.hilbench.mag";
+        status_index = kNodeStatusMag;
+    } else if (dest == d_.baro_node) {
+        kind = "org.hilbench.baro";
+        status_index = kNodeStatusBaro;
+    } else if (dest == d_.gnss_node) {
+        kind = "org.hilbench.gnss";
+        status_index = kNodeStatusGnss;
+    } else {
+        return false;  // a node the vehicle does not simulate
+    }
+    dc::NodeInfo info;
+    info.status.uptime_s = static_cast<std::uint32_t>(last_t_s_);
+    info.status.health = status_index < 6 && timed_out_[status_index] ? dc::kHealthWarning : dc::kHealthOk;
+    info.sw_major = 1;
+    // The unique id: "hilbench" and the node id (every simulated node its own).
+    const char tag[] = "hilbench";
+    for (std::size_t i = 0; i < 8; ++i) info.hw_unique_id[i] = static_cast<std::uint8_t>(tag[i]);
+    info.hw_unique_id[15] = static_cast<std::uint8_t>(dest);
+    for (const char* c = kind; *c != '\0'; ++c) info.name[info.n_name++] = *c;
+    std::uint8_t payload[dc::kMaxPayload];
+    std::size_t n = 0;
+    can::Frame frames[dc::kMaxFrames];
+    std::size_t nf = 0;
+    // The response keeps the request's priority and transfer id.
+    const dc::ServiceId resp{req.priority, req.type_id, false, req.source, req.destination};
+    if (dc::encode(info, payload, sizeof payload, n) != dc::Status::kOk ||
+        dc::encode_service_transfer(resp, dc::kGetNodeInfo.signature, static_cast<std::uint8_t>(f.data[f.len - 1] & 0x1FU),
+                                    payload, n, frames, dc::kMaxFrames, nf) != dc::Status::kOk) {
+        error = "internal: a GetNodeInfo response did not encode";
+        return true;
+    }
+    ++sum_.node_info_answered;
+    if (!send_frames(frames, nf, error)) return true;
+    ++sum_.published_transfers;
+    return true;
+}
+
 void DroneCanVehicle::take_frame(const can::Frame& f, const can::RxMeta& m, bool pure, StepAnswer& a) {
+    std::string service_error;
+    if (answer_node_info(f, service_error)) {
+        a.heard = true;
+        if (!service_error.empty()) rec_.warnings.push_back(service_error);
+        return;
+    }
     dc::MessageId id;
     if (!dc::parse_message_id(f, id) || id.source != d_.controller_node) {
         ++sum_.foreign_frames;

@@ -3,7 +3,7 @@
 // that obey uavcan.equipment.esc.RawCommand and report esc.Status, an IMU
 // node that publishes ahrs.RawIMU from the sensor path every control
 // period, a magnetometer, a barometer and a GNSS receiver at their rates,
-// and a NodeStatus for each of those nodes.
+// and a NodeStatus for each of those nodes; each answers GetNodeInfo.
 // docs/dronecan.md has the message map, the node ids and the bus load.
 //
 // One period: publish() sends what is due, the reference channel (the
@@ -70,6 +70,10 @@ private:
     bool send(can::dronecan::DataType type, std::uint8_t priority, int node, std::uint8_t& tid, const M& m,
               std::string& error);
     bool send_frames(const can::Frame* f, std::size_t n, std::string& error);
+    // A GetNodeInfo request from the controller to a simulated node is
+    // answered at once: true when f was one (error set if the answer
+    // could not be sent).
+    bool answer_node_info(const can::Frame& f, std::string& error);
     // The parts of publish(), in sending order.
     bool publish_esc_status(const plant::State& x, const plant::RotorVec& esc_cmd, std::string& error);
     bool publish_node_status(double t_s, std::string& error);

@@ -14,7 +14,7 @@ void DroneCanBinding::configure(const BindingConfig& c, const DroneCanNodeConfig
     core_.configure(c);
     d_ = d;
     est_.configure(d.estimator);
-    restart();
+    restart();  // the receivers for d's node ids
     last_sync_mode_ = can::Mode::kIdle;
 }
 
@@ -52,12 +52,76 @@ bool DroneCanBinding::on_imu(const can::Frame& f) {
 void DroneCanBinding::restart() {
     est_.reset();
     imu_rx_ = dc::Receiver(dc::kRawImu, d_.imu_node);
+    info_rx_ = dc::Receiver::responses_to(dc::kGetNodeInfo, d_.node_id);
     timed_ = false;
-    tid_command_ = tid_arming_ = tid_status_ = 0;
+    tid_command_ = tid_arming_ = tid_status_ = tid_request_ = 0;
+    n_nodes_ = 0;
+}
+
+void DroneCanBinding::on_node_status(const can::Frame& f, std::uint8_t source) {
+    // NodeStatus is one frame (7 bytes and the tail byte).
+    if (f.len != 8 || (f.data[7] & 0xC0U) != 0xC0U) return;
+    dc::NodeStatus st;
+    if (dc::decode(f.data.data(), 7, st) != dc::Status::kOk) return;
+    for (int i = 0; i < n_nodes_; ++i) {
+        if (nodes_[i].id == source) {
+            nodes_[i].health = st.health;
+            return;
+        }
+    }
+    if (n_nodes_ == kMaxNodes) return;  // a bus of more nodes: the first kMaxNodes are followed
+    SeenNode& n = nodes_[n_nodes_++];
+    n = SeenNode{};
+    n.id = source;
+    n.health = st.health;
+}
+
+void DroneCanBinding::on_node_info(const can::Frame& f) {
+    if (info_rx_.accept(f) != dc::Status::kOk) return;
+    dc::NodeInfo info;
+    if (dc::decode(info_rx_.payload(), info_rx_.size(), info) != dc::Status::kOk) return;
+    for (int i = 0; i < n_nodes_; ++i) {
+        SeenNode& n = nodes_[i];
+        if (n.id != info_rx_.source() || !n.requested) continue;
+        n.answered = true;
+        for (std::size_t k = 0; k < info.n_name && k < 80; ++k) n.name[k] = info.name[k];
+        n.name[info.n_name < 80 ? info.n_name : 80] = '\0';
+        ++stats_.node_info_responses;
+    }
+}
+
+bool DroneCanBinding::encode_node_info_request(DroneCanReply& out) {
+    for (int i = 0; i < n_nodes_; ++i) {
+        SeenNode& n = nodes_[i];
+        if (n.requested) continue;
+        n.requested = true;
+        std::size_t k = 0;
+        const dc::ServiceId id{dc::kPriorityNodeStatus, static_cast<std::uint8_t>(dc::kGetNodeInfo.id), true, n.id, d_.node_id};
+        const bool ok = dc::encode_service_transfer(id, dc::kGetNodeInfo.signature, tid_request_, nullptr, 0,
+                                                    out.frames + out.count,
+                                                    static_cast<std::size_t>(DroneCanReply::kMaxFrames - out.count),
+                                                    k) == dc::Status::kOk;
+        tid_request_ = static_cast<std::uint8_t>((tid_request_ + 1U) & 0x1FU);
+        out.count += static_cast<int>(k);
+        ++stats_.node_info_requests;
+        return ok;  // one request an answer
+    }
+    return true;
 }
 
 bool DroneCanBinding::on_frame(const can::Frame& f, std::int64_t now_ns) {
-    if (f.extended) return on_imu(f);
+    if (f.extended) {
+        dc::MessageId m;
+        if (dc::parse_message_id(f, m)) {
+            if (m.type_id == dc::kNodeStatus.id && m.source != d_.node_id) {
+                on_node_status(f, m.source);
+                return false;
+            }
+            return on_imu(f);
+        }
+        on_node_info(f);
+        return false;
+    }
     // The reference channel; its SYNC is not a trigger here. Step 0 in a new
     // mode starts a run, as on the bench protocol: the estimate, the
     // transfer ids and the publication times start again with it, so that
@@ -106,6 +170,7 @@ bool DroneCanBinding::encode_reply(DroneCanReply& out) {
         tid_status_ = static_cast<std::uint8_t>((tid_status_ + 1U) & 0x1FU);
         out.count += static_cast<int>(n);
     }
+    ok = encode_node_info_request(out) && ok;
     // ESC units [0, 1] to RawCommand's 0 .. 8191 (the core keeps each motor
     // within [esc_min, esc_max] within [0, 1]).
     dc::RawCommand rc;

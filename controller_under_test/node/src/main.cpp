@@ -117,7 +117,8 @@ void print_stats(const hilbench::node::ControllerNode& node, const can::SocketCa
         }
     }
     if (s.imu_transfers > 0 || s.imu_refused > 0) {
-        std::fprintf(stderr, ", RawIMU transfers %llu (refused %llu)", n(s.imu_transfers), n(s.imu_refused));
+        std::fprintf(stderr, ", RawIMU transfers %llu (refused %llu), GetNodeInfo answered %llu of %llu", n(s.imu_transfers),
+                     n(s.imu_refused), n(s.node_info_responses), n(s.node_info_requests));
     }
     if (s.fd_containers_rx > 0) std::fprintf(stderr, ", CAN FD containers %llu", n(s.fd_containers_rx));
     for (int code = 2; code < hilbench::binding::kCodecStatusCount; ++code) {
@@ -159,9 +160,13 @@ int main(int argc, char** argv) {
     o.interface_name = a.iface;
     o.filters = {{can::kBenchIdBase, can::kIdGroupMask}};  // 0x100-0x107: the bench's frames only
     if (a.protocol == "dronecan") {
-        // And the IMU node's RawIMU: message frames (service bit 0) of type 1003 from --imu-node.
-        o.filters.push_back({(std::uint32_t{can::dronecan::kRawImu.id} << 8) | static_cast<std::uint32_t>(a.imu_node),
-                             0x00FFFFFFu, true});
+        namespace dc = can::dronecan;
+        // The IMU node's RawIMU (message frames, service bit 0, of type 1003
+        // from --imu-node), every node's NodeStatus, and service frames to
+        // this node (GetNodeInfo's responses).
+        o.filters.push_back({(std::uint32_t{dc::kRawImu.id} << 8) | static_cast<std::uint32_t>(a.imu_node), 0x00FFFFFFu, true});
+        o.filters.push_back({std::uint32_t{dc::kNodeStatus.id} << 8, 0x00FFFF80u, true});
+        o.filters.push_back({(static_cast<std::uint32_t>(a.node_id) << 8) | 0x80u, 0x00007F80u, true});
     }
     o.enable_fd = a.protocol == "fd";
     hilbench::can::TransportStatus st{};

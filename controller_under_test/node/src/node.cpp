@@ -44,6 +44,8 @@ NodeStats ControllerNode::stats() const {
     NodeStats s;
     s.imu_transfers = dc_.dronecan_stats().imu_transfers;
     s.imu_refused = dc_.dronecan_stats().imu_refused;
+    s.node_info_requests = dc_.dronecan_stats().node_info_requests;
+    s.node_info_responses = dc_.dronecan_stats().node_info_responses;
     s.steps = replies_;
     s.frames_rx = b.frames_rx;
     s.frames_tx = frames_tx_;

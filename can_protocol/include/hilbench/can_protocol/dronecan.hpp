@@ -70,22 +70,47 @@ std::uint32_t message_can_id(const MessageId& m);
 // false: not a message id (a service, or not extended).
 bool parse_message_id(const Frame& f, MessageId& m);
 
+struct ServiceId {
+    std::uint8_t priority = 16;
+    std::uint8_t type_id = 0;      // 0 .. 255
+    bool request = true;           // false: a response
+    std::uint8_t destination = 0;  // 1 .. 127
+    std::uint8_t source = 0;       // 1 .. 127
+};
+std::uint32_t service_can_id(const ServiceId& s);
+// false: not a service id (a message, or not extended).
+bool parse_service_id(const Frame& f, ServiceId& s);
+
 // CRC-16-CCITT over the signature (8 bytes, little-endian) and the payload.
 std::uint16_t transfer_crc(std::uint64_t signature, const std::uint8_t* payload, std::size_t n);
 
-inline constexpr std::size_t kMaxPayload = 256;  // bytes: the largest transfer the bench sends or follows
+inline constexpr std::size_t kMaxPayload = 384;  // bytes: the largest transfer the bench sends or follows (a NodeInfo with every array full: 377)
 inline constexpr std::size_t kMaxFrames = (kMaxPayload + 2 + 6) / 7;
 
 // One transfer into frames, all or nothing: kNoRoom (and n_frames 0) when
 // max_frames cannot hold it, kOverlong past kMaxPayload.
 Status encode_transfer(const MessageId& id, std::uint64_t signature, std::uint8_t transfer_id, const std::uint8_t* payload,
                        std::size_t n, Frame* frames, std::size_t max_frames, std::size_t& n_frames);
+// The same for a service request or response (its own id layout).
+Status encode_service_transfer(const ServiceId& id, std::uint64_t signature, std::uint8_t transfer_id,
+                               const std::uint8_t* payload, std::size_t n, Frame* frames, std::size_t max_frames,
+                               std::size_t& n_frames);
 
 // Reassembles the transfers of one data type from one source at a time
 // (the bench follows each data type of each node with its own receiver).
 class Receiver {
 public:
-    Receiver(DataType type, std::uint8_t source) : type_(type), source_(source) {}
+    Receiver(DataType type, std::uint8_t source) : type_(type), source_(source), from_(source) {}
+    // A service's responses to node `destination`, from any node, one
+    // transfer at a time: a start frame from another node replaces the
+    // transfer in progress (source() says whose the last transfer was).
+    static Receiver responses_to(DataType service, std::uint8_t destination) {
+        Receiver r(service, 0);
+        r.service_ = true;
+        r.destination_ = destination;
+        return r;
+    }
+    [[nodiscard]] std::uint8_t source() const { return from_; }
     // kOk: a whole transfer is in payload()/size(); kInProgress; kNotOurs
     // (another id); an error code otherwise, counted. A continuation of
     // another transfer id or with a repeated toggle is only set aside (a
@@ -100,8 +125,13 @@ public:
 private:
     Status refuse(Status s);
     Status ignore(Status s);
+    // The frame's source, or false when the receiver does not follow it.
+    bool follows(const Frame& f, std::uint8_t& source) const;
     DataType type_;
     std::uint8_t source_;
+    bool service_ = false;
+    std::uint8_t destination_ = 0;
+    std::uint8_t from_ = 0;  // the source of the transfer in progress (or last completed)
     bool active_ = false;
     bool toggle_ = false;
     std::uint8_t tid_ = 0;
@@ -173,6 +203,21 @@ struct NodeStatus {                  // uavcan.protocol.NodeStatus
     std::uint8_t sub_mode = 0;  // uint3
     std::uint16_t vendor_status = 0;
 };
+// uavcan.protocol.GetNodeInfo's response (its request is empty): the
+// node's status, SoftwareVersion, HardwareVersion and name.
+struct NodeInfo {
+    NodeStatus status;
+    std::uint8_t sw_major = 0, sw_minor = 0;
+    std::uint8_t sw_optional_field_flags = 0;  // 1: vcs_commit set, 2: image_crc set
+    std::uint32_t sw_vcs_commit = 0;
+    std::uint64_t sw_image_crc = 0;
+    std::uint8_t hw_major = 0, hw_minor = 0;
+    std::array<std::uint8_t, 16> hw_unique_id{};
+    std::array<std::uint8_t, 255> hw_certificate{};  // uint8[<=255]
+    std::uint8_t n_hw_certificate = 0;
+    std::array<char, 80> name{};  // uint8[<=80], the tail array: reverse-domain, e.g. org.hilbench.esc
+    std::uint8_t n_name = 0;
+};
 
 // Serialise into out (at most cap bytes), all or nothing: kOk and the
 // payload's length in n (0 is a valid length: a RawCommand with no
@@ -187,6 +232,7 @@ Status encode(const StaticTemperature& m, std::uint8_t* out, std::size_t cap, st
 Status encode(const Fix2& m, std::uint8_t* out, std::size_t cap, std::size_t& n);
 Status encode(const ArmingStatus& m, std::uint8_t* out, std::size_t cap, std::size_t& n);
 Status encode(const NodeStatus& m, std::uint8_t* out, std::size_t cap, std::size_t& n);
+Status encode(const NodeInfo& m, std::uint8_t* out, std::size_t cap, std::size_t& n);
 
 // Deserialise: kOk, kBadPayload (too short), kOverlong (more than the type holds).
 Status decode(const std::uint8_t* in, std::size_t n, RawCommand& m);
@@ -198,6 +244,7 @@ Status decode(const std::uint8_t* in, std::size_t n, StaticTemperature& m);
 Status decode(const std::uint8_t* in, std::size_t n, Fix2& m);
 Status decode(const std::uint8_t* in, std::size_t n, ArmingStatus& m);
 Status decode(const std::uint8_t* in, std::size_t n, NodeStatus& m);
+Status decode(const std::uint8_t* in, std::size_t n, NodeInfo& m);
 
 // IEEE 754 binary16, round to nearest even; saturating: finite values past
 // the largest half become it (NaN and infinities stay).

@@ -5,6 +5,8 @@
 // with uavcan.equipment.esc.RawCommand for the six ESCs, plus
 // safety.ArmingStatus at 2 Hz and protocol.NodeStatus at 1 Hz of the IMU's
 // time, sent before the command so that the command ends each answer.
+// Like an autopilot's node monitor, it asks each node whose NodeStatus it
+// hears for its GetNodeInfo, one request an answer, and keeps the names.
 //
 // The reference (roll, pitch, yaw rate, throttle and the mode) has no
 // DroneCAN message: it comes from the bench protocol's SETPOINT (or
@@ -30,11 +32,21 @@ struct DroneCanStats {
     std::uint64_t imu_transfers = 0;   // RawIMU transfers accepted
     std::uint64_t imu_refused = 0;     // RawIMU frames or payloads refused (the receiver's codes)
     std::uint64_t commands = 0;        // RawCommand transfers sent
+    std::uint64_t node_info_requests = 0, node_info_responses = 0;  // GetNodeInfo
 };
 
-// RawCommand, ArmingStatus and NodeStatus: 2 + 1 + 1 frames at most.
+// A node heard on the bus (its NodeStatus) and what its GetNodeInfo said.
+struct SeenNode {
+    std::uint8_t id = 0;
+    bool requested = false, answered = false;
+    std::uint8_t health = 0;  // its last NodeStatus
+    char name[81] = {};       // GetNodeInfo's name, NUL-terminated
+};
+
+// RawCommand, ArmingStatus, NodeStatus and one GetNodeInfo request: 2 + 1 +
+// 1 + 1 frames at most.
 struct DroneCanReply {
-    static constexpr int kMaxFrames = 4;
+    static constexpr int kMaxFrames = 5;
     can::Frame frames[kMaxFrames];
     int count = 0;
 };
@@ -53,9 +65,15 @@ public:
     [[nodiscard]] const BindingStats& stats() const { return core_.stats(); }
     [[nodiscard]] const DroneCanStats& dronecan_stats() const { return stats_; }
     [[nodiscard]] const controller::AttitudeEstimate& estimate() const { return est_.estimate(); }
+    static constexpr int kMaxNodes = 32;
+    [[nodiscard]] const SeenNode* nodes() const { return nodes_; }
+    [[nodiscard]] int node_count() const { return n_nodes_; }
 
 private:
     bool on_imu(const can::Frame& f);
+    void on_node_status(const can::Frame& f, std::uint8_t source);
+    void on_node_info(const can::Frame& f);
+    bool encode_node_info_request(DroneCanReply& out);
     void restart();  // a run starts: estimate, transfer ids and publication times anew
     Binding core_;
     DroneCanNodeConfig d_;
@@ -64,7 +82,10 @@ private:
     std::uint64_t imu_time_us_ = 0;  // the latest RawIMU's timestamp: the node's time base
     std::uint64_t next_arming_us_ = 0, next_status_us_ = 0;
     bool timed_ = false;  // the next_* times are set from the first IMU timestamp
-    std::uint8_t tid_command_ = 0, tid_arming_ = 0, tid_status_ = 0;
+    std::uint8_t tid_command_ = 0, tid_arming_ = 0, tid_status_ = 0, tid_request_ = 0;
+    can::dronecan::Receiver info_rx_ = can::dronecan::Receiver::responses_to(can::dronecan::kGetNodeInfo, 0);
+    SeenNode nodes_[kMaxNodes];
+    int n_nodes_ = 0;
     can::Mode last_sync_mode_ = can::Mode::kIdle;
     DroneCanStats stats_;
 };

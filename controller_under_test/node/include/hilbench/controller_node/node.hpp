@@ -32,6 +32,7 @@ struct NodeStats {
     std::uint64_t container_errors[binding::kCodecStatusCount] = {};  // containers refused, per CodecStatus code
     std::uint64_t imu_transfers = 0;  // protocol dronecan: RawIMU transfers accepted
     std::uint64_t imu_refused = 0;    // protocol dronecan: RawIMU frames or payloads refused
+    std::uint64_t node_info_requests = 0, node_info_responses = 0;  // protocol dronecan: GetNodeInfo
 };
 
 // The Linux side of the binding: transport, clock and run loops. Everything
@@ -45,6 +46,7 @@ public:
     // its rate loop on each IMU sample: there is no free-running timer).
     void use_dronecan(const binding::DroneCanNodeConfig& d);
     [[nodiscard]] bool dronecan() const { return dronecan_; }
+    [[nodiscard]] const binding::DroneCanBinding& dronecan_binding() const { return dc_; }
 
     // Runs until `stop` is set, `max_steps` replies were sent (< 0: no
     // limit) or the transport fails. Returns 0 on a clean stop, 3 on a
