@@ -174,6 +174,11 @@ set_tests_properties(bench_scenarios_threads_virtual PROPERTIES TIMEOUT 300
 # The two in-process paths give the same run, frame for frame.
 add_test(NAME bench_inproc_paths_identical_virtual COMMAND bash ${ACCEPT} inproc-paths $<TARGET_FILE:hilbench>
   ${SC}/faults/drop_10pct.yaml)
+# The same on the DroneCAN bus, with every fault kind that can lose a
+# transfer: the bench's pairing of answers to RawIMU transfers does not
+# depend on when the node's frames arrive.
+add_test(NAME bench_inproc_paths_identical_dronecan_virtual COMMAND bash ${ACCEPT} inproc-paths $<TARGET_FILE:hilbench>
+  ${SC}/dronecan/faults.yaml)
 add_test(NAME bench_statistical_threads_virtual COMMAND bash ${ACCEPT} statistical_threads $<TARGET_FILE:hilbench>
   ${SC}/statistics/statistical_near_limit.yaml)
 set_property(TEST bench_scenarios_threads_virtual bench_rerun_identical_virtual bench_sigint_virtual

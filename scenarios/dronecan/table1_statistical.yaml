@@ -1,0 +1,37 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
+# Paper Table 1, "Proposed Method", over DroneCAN as a statistical verdict:
+# dronecan/table1_lockstep.yaml flown once per seed of its turbulence and
+# sensor noise, the same seeds as paper/table1_proposed_statistical.yaml,
+# so that the two protocols' MSEs compare over the same 200 winds
+# (docs/dronecan.md, "Against the bench protocol").
+name: dronecan_table1_statistical
+description: Table 1 over DroneCAN, proposed SMC-DOB/PID cascade, judged over seeds
+vehicle: ../../plant_model/vehicles/f550.yaml
+controller:
+  kind: smc_dob_pid
+  gains: ../../controller_under_test/gains/paper_smc_dob_pid.yaml
+mode: lockstep
+protocol: dronecan
+duration_s: 30
+control_period_s: 0.008
+metrics_window_s: [1, 30]         # summary.json's MSEs over t = 1-30 s, the window the docs state
+references:
+  throttle: hover
+  limit_deg: 15                  # paper section 4.3: references limited to 15 deg
+  roll_deg:  [[0, 0], [2, 10], [6, -10], [10, 0], [20, 5], [24, 0]]
+  pitch_deg: [[0, 0], [12, 10], [16, -10], [20, 0], [26, -5], [28, 0]]
+  yaw_rate_dps: [[0, 0], [4, 20], [8, 0], [22, -20], [25, 0]]
+disturbances:
+  - {axis: roll,  kind: dryden, sigma_Nm: 0.04, length_scale_m: 2.0, airspeed_mps: 6.0, form: transverse, seed: 1350}
+  - {axis: pitch, kind: dryden, sigma_Nm: 0.04, length_scale_m: 2.0, airspeed_mps: 6.0, form: transverse, seed: 1351}
+  - {axis: yaw,   kind: dryden, sigma_Nm: 0.005, length_scale_m: 2.0, airspeed_mps: 6.0, seed: 1352}
+sensors: {angle_noise_deg: 0.05, rate_noise_dps: 0.3, seed: 11}
+checks:
+  - {kind: motor_limit, name: motor commands within ESC range, max: 1.0}
+  - {kind: mse, name: attitude MSE (eq. 24), axis: attitude, max: 25, window_s: [1, 30]}
+  - {kind: max_abs_error, name: roll error bound, axis: roll, max: 25}
+  - {kind: deadline_misses, name: every step answered, max: 0}
+  - {kind: consecutive_lost, name: no lost answers, max: 0}
+statistics:
+  seeds: {first: 1000, max_runs: 200, batch: 20, keys: [disturbances.0.seed, disturbances.1.seed, disturbances.2.seed, sensors.seed]}
+  require: {pass_probability: 0.95, confidence: 0.9}
