@@ -396,8 +396,7 @@ void DroneCanVehicle::take_frame(const can::Frame& f, const can::RxMeta& m, bool
 
 bool DroneCanVehicle::collect(const ExchangePolicy& p, const StepRequest& req, StepAnswer& a, std::string& error) {
     const bool pure = p.pure_lockstep();
-    const auto deadline = p.deadline(req.period_end);
-    const auto slice = std::chrono::microseconds(pure ? 10'000 : 1'000'000'000);
+    ReadPacer pacer(p, p.deadline(req.period_end));
     bool first = true;
     for (;;) {
         if (pure) {
@@ -426,24 +425,19 @@ bool DroneCanVehicle::collect(const ExchangePolicy& p, const StepRequest& req, S
         } else if (a.answered() && p.ends_when_answered()) {
             break;
         }
-        std::chrono::microseconds wait{0};
-        if (!(first && pure) && !bus_.frame_waiting()) {
-            auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - SteadyClock::now());
-            if (left.count() <= 0) {
-                if (!p.applies_late_commands()) {
-                    a.gave_up = pure;
-                    break;
-                }
-                left = std::chrono::microseconds(0);
-            }
-            wait = std::min(left, slice);
+        // Pure lockstep's first read does not wait: it releases what a
+        // reorder held back for the wait.
+        const ReadPace pace = pacer.next((first && pure) || bus_.frame_waiting());
+        if (pace.expired) {
+            a.gave_up = pure;
+            break;
         }
         first = false;
         can::Frame f;
         can::RxMeta m;
-        const can::TransportStatus st = bus_.receive(f, m, wait);
+        const can::TransportStatus st = bus_.receive(f, m, pace.wait);
         if (st == can::TransportStatus::kTimeout) {
-            if (!pure && (wait.count() > 0 || SteadyClock::now() >= deadline)) break;
+            if (!pure && !pace.waiting) break;  // the period's (or the answer's) time is up
             continue;
         }
         if (st == can::TransportStatus::kErrorFrame) {

@@ -23,6 +23,28 @@ std::int64_t rx_time_ns(const can::RxMeta& m) { return m.timestamp_ns > 0 ? m.ti
 
 }  // namespace
 
+ReadPace ReadPacer::next(bool frame_waiting) {
+    ReadPace r;
+    // A frame already waiting is read at once, without the clock read that
+    // sizes a wait: the deadline is looked at again once none is.
+    r.waiting = reads_without_clock_ < kMaxReadsWithoutClock && frame_waiting;
+    reads_without_clock_ = r.waiting ? reads_without_clock_ + 1 : 0;
+    if (r.waiting) return r;
+    auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline_ - SteadyClock::now());
+    if (left.count() <= 0) {
+        if (!p_.applies_late_commands()) {
+            r.expired = true;
+            return r;
+        }
+        // Realtime and already behind this period's deadline: still read
+        // what has arrived (without waiting), or a bench that fell behind
+        // once would never read an answer again and end as "silent".
+        left = std::chrono::microseconds(0);
+    }
+    r.wait = std::min(left, slice_);
+    return r;
+}
+
 bool AnswerCollector::complete(const StepRequest& req, const StepAnswer& a) {
     const auto has = [&](can::Msg m, bool seen) { return seen || (a.lost_mask & bit(m)) != 0; };
     return has(can::Msg::kCtrlMotorsA, a.got_a) && has(can::Msg::kCtrlMotorsB, a.got_b) &&
@@ -58,16 +80,7 @@ bool AnswerCollector::collect(const StepRequest& req, const plant::RotorVec& app
         a.sync_lost = true;
         return true;
     }
-    const auto deadline = p_.deadline(req.period_end);
-    // Pure lockstep reads in short slices so that a frame the injector holds
-    // back (reorder) is released, and losses are seen, without waiting for
-    // the give-up deadline.
-    const auto slice = std::chrono::microseconds(pure ? 10'000 : 1'000'000'000);
-    // Frames read without looking at the clock since it was last read: after
-    // this many the deadline is looked at anyway, so that a bus that always
-    // has a frame waiting cannot keep the collection from its deadline.
-    constexpr int kMaxReadsWithoutClock = 64;
-    int reads_without_clock = 0;
+    ReadPacer pacer(p_, p_.deadline(req.period_end));
     for (;;) {
         if (pure) {
             absorb_losses(req, a);
@@ -75,30 +88,16 @@ bool AnswerCollector::collect(const StepRequest& req, const plant::RotorVec& app
         } else if (p_.ends_when_answered() && a.got >= req.expected_frames) {
             break;
         }
-        // A frame already waiting is read at once, without the clock read
-        // that sizes a wait: the deadline is looked at again once none is.
-        const bool waiting = reads_without_clock < kMaxReadsWithoutClock && bus_.frame_waiting();
-        reads_without_clock = waiting ? reads_without_clock + 1 : 0;
-        std::chrono::microseconds wait{0};
-        if (!waiting) {
-            auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline - SteadyClock::now());
-            if (left.count() <= 0) {
-                if (!p_.applies_late_commands()) {
-                    a.gave_up = pure;
-                    break;
-                }
-                // Realtime and already behind this period's deadline: still read
-                // what has arrived (without waiting), or a bench that fell behind
-                // once would never read an answer again and end as "silent".
-                left = std::chrono::microseconds(0);
-            }
-            wait = std::min(left, slice);
+        const ReadPace pace = pacer.next(bus_.frame_waiting());
+        if (pace.expired) {
+            a.gave_up = pure;
+            break;
         }
         can::Frame f;
         can::RxMeta m;
-        const can::TransportStatus st = bus_.receive(f, m, wait);
+        const can::TransportStatus st = bus_.receive(f, m, pace.wait);
         if (st == can::TransportStatus::kTimeout) {
-            if (waiting) continue;  // a fault took it: look at the clock again
+            if (pace.waiting) continue;  // a fault took it: look at the clock again
             if (!pure) break;
             continue;
         }

@@ -80,6 +80,36 @@ public:
     [[nodiscard]] bool applies_late_commands() const override { return true; }
 };
 
+// One read of a collection: how long it may wait, and whether the
+// collection's deadline has passed. Shared by the bench protocol's answer
+// collector and the DroneCAN vehicle's.
+struct ReadPace {
+    bool expired = false;  // the deadline passed and the policy reads nothing late: stop
+    bool waiting = false;  // a frame was waiting: read without a wait (a timeout then only means a fault took it)
+    std::chrono::microseconds wait{0};
+};
+
+class ReadPacer {
+public:
+    // Pure lockstep reads in short slices so that a frame the injector holds
+    // back (reorder) is released, and losses are seen, without waiting for
+    // the give-up deadline.
+    ReadPacer(const ExchangePolicy& p, SteadyClock::time_point deadline)
+        : p_(p), deadline_(deadline), slice_(p.pure_lockstep() ? 10'000 : 1'000'000'000) {}
+    // frame_waiting: the bus has a frame to read now.
+    ReadPace next(bool frame_waiting);
+
+private:
+    // Frames read without looking at the clock since it was last read: after
+    // this many the deadline is looked at anyway, so that a bus that always
+    // has a frame waiting cannot keep the collection from its deadline.
+    static constexpr int kMaxReadsWithoutClock = 64;
+    const ExchangePolicy& p_;
+    SteadyClock::time_point deadline_;
+    std::chrono::microseconds slice_;
+    int reads_without_clock_ = 0;
+};
+
 // What this step is waiting for.
 struct StepRequest {
     double t_s = 0;
