@@ -42,12 +42,25 @@ normalise_summary() {  # summary.json -> stdout
     GOLDEN_SCHEMA=$root/bench/schema/summary.schema.json "$py" - "$@" <<'PY'
 import json, os, sys
 d = json.load(open(sys.argv[1]))
-m = d.get("metrics", {})
-# The fields that measure the machine are marked so in summary.json's schema.
+# The fields that measure the machine are marked so in summary.json's
+# schema, in any block (metrics, statistics, link, ...): each is removed
+# wherever the schema puts it.
 schema = json.load(open(os.environ["GOLDEN_SCHEMA"]))
-for k, v in schema["properties"]["metrics"]["properties"].items():
-    if v.get("x-measures-machine"):
-        m.pop(k, None)
+def strip(node, sch):
+    if isinstance(node, dict):
+        props = sch.get("properties", {})
+        for k in list(node):
+            sub = props.get(k)
+            if sub is None:
+                continue
+            if sub.get("x-measures-machine"):
+                node.pop(k)
+            else:
+                strip(node[k], sub)
+    elif isinstance(node, list) and isinstance(sch.get("items"), dict):
+        for x in node:
+            strip(x, sch["items"])
+strip(d, schema)
 d.pop("scenario_file", None)  # absolute path of the checkout
 if len(sys.argv) > 2:
     json.dump(d.pop("plant_solver", {}), open(sys.argv[2], "w"), indent=1, sort_keys=True)
