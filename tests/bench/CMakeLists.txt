@@ -51,8 +51,9 @@ add_test(NAME bench_calibrate_virtual COMMAND bash ${ACCEPT} calibrate $<TARGET_
 set_tests_properties(bench_calibrate_virtual PROPERTIES TIMEOUT 300)
 # In process only: the interface adds nothing to what these assert (the
 # calibrated relay test's fit to the paper's Kp and d).
-set(ACCEPT_SCENARIOS_VIRTUAL ${SC}/paper/relay_autotune_calibrated.yaml ${SC}/dronecan/table1_lockstep.yaml
-  ${SC}/dronecan/table1_short.yaml ${SC}/dronecan/table1_short_rt.yaml ${SC}/dronecan/command_timeout.yaml
+# The DroneCAN Table 1 runs (30 s lockstep, 7 s realtime) and the command
+# timeout are flown by bench_dronecan_virtual, which checks more of them.
+set(ACCEPT_SCENARIOS_VIRTUAL ${SC}/paper/relay_autotune_calibrated.yaml ${SC}/dronecan/table1_short.yaml
   ${SC}/dronecan/faults.yaml)
 add_test(NAME bench_scenarios_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> virtual
   ${ACCEPT_SCENARIOS_A} ${ACCEPT_SCENARIOS_B} ${ACCEPT_SCENARIOS_VIRTUAL})

@@ -310,6 +310,70 @@ bool DroneCanVehicle::answer_node_info(const can::Frame& f, std::string& error) 
     return true;
 }
 
+void DroneCanVehicle::take_command(const can::Frame& f, const can::RxMeta& m, bool pure, StepAnswer& a) {
+    if (pure) {
+        if (!expected_tid_) expected_tid_ = tid_of(f);
+        if (tid_of(f) != *expected_tid_ || answers_due_ == 0) {
+            rec_.late_frames++;  // the rest of an answer already judged lost, or a repeat of one taken
+            return;
+        }
+    }
+    const dc::Status st = command_rx_.accept(f);
+    if (st == dc::Status::kInProgress) return;
+    if (st != dc::Status::kOk) {
+        ++sum_.frames_refused;
+        return;
+    }
+    dc::RawCommand rc;
+    if (dc::decode(command_rx_.payload(), command_rx_.size(), rc) != dc::Status::kOk) {
+        ++sum_.frames_refused;
+        if (pure) resolve(false, a);
+        return;
+    }
+    ++sum_.commands;
+    // ESC e obeys cmd[e]; the ESCs a command does not reach hold theirs
+    // until their timeout.
+    for (std::size_t e = 0; e < 6 && e < rc.n; ++e) {
+        const int r = d_.esc_rotor[e];
+        const int v = rc.cmd[e];
+        if (v < 0) ++sum_.negative_commands;
+        a.motors[r] = v <= 0 ? 0.0 : static_cast<double>(v) / dc::kRawCommandMax;
+        a.late_motors[r] = a.motors[r];
+        a.late_set[r] = true;
+        last_command_s_[e] = last_t_s_;
+    }
+    a.t_answer_ns = rx_time_ns(m);
+    if (pure) {
+        resolve(true, a);
+    } else {
+        a.got_a = a.got_b = true;
+        a.got = 2;
+    }
+}
+
+void DroneCanVehicle::take_housekeeping(const can::Frame& f, std::uint16_t type_id) {
+    if (type_id == dc::kArmingStatus.id) {
+        if (arming_rx_.accept(f) != dc::Status::kOk) {
+            ++sum_.frames_refused;
+            return;
+        }
+        dc::ArmingStatus s;
+        if (dc::decode(arming_rx_.payload(), arming_rx_.size(), s) != dc::Status::kOk) return;
+        ++sum_.arming_status;
+        sum_.armed_last = s.status;
+        return;
+    }
+    if (status_rx_.accept(f) != dc::Status::kOk) {
+        ++sum_.frames_refused;
+        return;
+    }
+    dc::NodeStatus s;
+    if (dc::decode(status_rx_.payload(), status_rx_.size(), s) != dc::Status::kOk) return;
+    ++sum_.node_status;
+    sum_.node_health_worst = std::max<std::uint64_t>(sum_.node_health_worst, s.health);
+    if (s.health != dc::kHealthOk) ++sum_.node_health_not_ok;
+}
+
 void DroneCanVehicle::take_frame(const can::Frame& f, const can::RxMeta& m, bool pure, StepAnswer& a) {
     std::string service_error;
     if (answer_node_info(f, service_error)) {
@@ -325,73 +389,13 @@ void DroneCanVehicle::take_frame(const can::Frame& f, const can::RxMeta& m, bool
     }
     a.heard = true;
     if (id.type_id == dc::kRawCommand.id) {
-        if (pure) {
-            if (!expected_tid_) expected_tid_ = tid_of(f);
-            if (tid_of(f) != *expected_tid_ || answers_due_ == 0) {
-                rec_.late_frames++;  // the rest of an answer already judged lost, or a repeat of one taken
-                return;
-            }
-        }
-        const dc::Status st = command_rx_.accept(f);
-        if (st == dc::Status::kInProgress) return;
-        if (st != dc::Status::kOk) {
-            ++sum_.frames_refused;
-            return;
-        }
-        dc::RawCommand rc;
-        if (dc::decode(command_rx_.payload(), command_rx_.size(), rc) != dc::Status::kOk) {
-            ++sum_.frames_refused;
-            if (pure) resolve(false, a);
-            return;
-        }
-        ++sum_.commands;
-        // ESC e obeys cmd[e]; the ESCs a command does not reach hold theirs
-        // until their timeout.
-        for (std::size_t e = 0; e < 6 && e < rc.n; ++e) {
-            const int r = d_.esc_rotor[e];
-            const int v = rc.cmd[e];
-            if (v < 0) ++sum_.negative_commands;
-            a.motors[r] = v <= 0 ? 0.0 : static_cast<double>(v) / dc::kRawCommandMax;
-            a.late_motors[r] = a.motors[r];
-            a.late_set[r] = true;
-            last_command_s_[e] = last_t_s_;
-        }
-        a.t_answer_ns = rx_time_ns(m);
-        if (pure) {
-            resolve(true, a);
-        } else {
-            a.got_a = a.got_b = true;
-            a.got = 2;
-        }
-        return;
+        take_command(f, m, pure, a);
+    } else if (id.type_id == dc::kArmingStatus.id || id.type_id == dc::kNodeStatus.id) {
+        take_housekeeping(f, id.type_id);
+    } else {
+        ++sum_.foreign_frames;
+        rec_.foreign_rx++;
     }
-    if (id.type_id == dc::kArmingStatus.id) {
-        if (arming_rx_.accept(f) == dc::Status::kOk) {
-            dc::ArmingStatus s;
-            if (dc::decode(arming_rx_.payload(), arming_rx_.size(), s) == dc::Status::kOk) {
-                ++sum_.arming_status;
-                sum_.armed_last = s.status;
-            }
-        } else {
-            ++sum_.frames_refused;
-        }
-        return;
-    }
-    if (id.type_id == dc::kNodeStatus.id) {
-        if (status_rx_.accept(f) == dc::Status::kOk) {
-            dc::NodeStatus s;
-            if (dc::decode(status_rx_.payload(), status_rx_.size(), s) == dc::Status::kOk) {
-                ++sum_.node_status;
-                sum_.node_health_worst = std::max<std::uint64_t>(sum_.node_health_worst, s.health);
-                if (s.health != dc::kHealthOk) ++sum_.node_health_not_ok;
-            }
-        } else {
-            ++sum_.frames_refused;
-        }
-        return;
-    }
-    ++sum_.foreign_frames;
-    rec_.foreign_rx++;
 }
 
 bool DroneCanVehicle::collect(const ExchangePolicy& p, const StepRequest& req, StepAnswer& a, std::string& error) {

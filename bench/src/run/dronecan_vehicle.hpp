@@ -83,6 +83,8 @@ private:
     // One frame from the bus. pure: RawCommand answers are followed by
     // transfer id (expected_tid_).
     void take_frame(const can::Frame& f, const can::RxMeta& m, bool pure, StepAnswer& a);
+    void take_command(const can::Frame& f, const can::RxMeta& m, bool pure, StepAnswer& a);  // RawCommand
+    void take_housekeeping(const can::Frame& f, std::uint16_t type_id);                    // ArmingStatus, NodeStatus
     // A RawCommand frame as sent: its transfer id.
     static std::uint8_t tid_of(const can::Frame& f) { return f.len > 0 ? f.data[f.len - 1] & 0x1FU : 0; }
     // The oldest due answer ends: completed (its commands are in a) or lost.
