@@ -11,19 +11,19 @@ namespace c = hilbench::controller;
 
 namespace {
 
-constexpr double kG = 9.80665;
-constexpr double kDt = 0.008;
+constexpr double kStandardGravity_mps2 = 9.80665;
+constexpr double kImuPeriod_s = 0.008;
 
 // What an accelerometer at rest reads at roll phi, pitch theta (FRD).
 c::ImuSample at_rest(double phi, double theta, const double rate[3] = nullptr) {
     c::ImuSample s;
-    s.interval_s = kDt;
-    s.accel_mps2[0] = kG * std::sin(theta);
-    s.accel_mps2[1] = -kG * std::sin(phi) * std::cos(theta);
-    s.accel_mps2[2] = -kG * std::cos(phi) * std::cos(theta);
+    s.interval_s = kImuPeriod_s;
+    s.accel_mps2[0] = kStandardGravity_mps2 * std::sin(theta);
+    s.accel_mps2[1] = -kStandardGravity_mps2 * std::sin(phi) * std::cos(theta);
+    s.accel_mps2[2] = -kStandardGravity_mps2 * std::cos(phi) * std::cos(theta);
     for (int i = 0; i < 3 && rate != nullptr; ++i) {
         s.gyro_latest_radps[i] = rate[i];
-        s.gyro_integral_rad[i] = rate[i] * kDt;
+        s.gyro_integral_rad[i] = rate[i] * kImuPeriod_s;
     }
     return s;
 }
@@ -56,7 +56,7 @@ TEST(AttitudeEstimator, FollowsARollWhereGyroAndAccelerometerAgree) {
     const double p[3] = {0.5, 0, 0};
     e.update(at_rest(0, 0));
     c::AttitudeEstimate r;
-    for (int k = 1; k <= 50; ++k) r = e.update(at_rest(0.5 * kDt * k, 0, p));
+    for (int k = 1; k <= 50; ++k) r = e.update(at_rest(0.5 * kImuPeriod_s * k, 0, p));
     constexpr double kTol = 1e-9;  // rad: the roll axis alone has no kinematic coupling
     EXPECT_NEAR(r.roll_rad, 0.2, kTol);
     EXPECT_NEAR(r.pitch_rad, 0.0, kTol);
@@ -87,9 +87,9 @@ TEST(AttitudeEstimator, TheTiltCorrectionHasItsTimeConstant) {
     c::AttitudeEstimator e;
     e.update(at_rest(0.1, 0));
     c::AttitudeEstimate r;
-    const int n = static_cast<int>(std::lround(0.5 / kDt));
+    const int n = static_cast<int>(std::lround(0.5 / kImuPeriod_s));
     for (int k = 0; k < n; ++k) r = e.update(at_rest(0, 0));
-    const double expected = 0.1 * std::pow(1.0 - kDt / (0.5 + kDt), n);
+    const double expected = 0.1 * std::pow(1.0 - kImuPeriod_s / (0.5 + kImuPeriod_s), n);
     EXPECT_NEAR(r.roll_rad, expected, 1e-12);
     EXPECT_NEAR(r.roll_rad / 0.1, std::exp(-1.0), 0.01);
 }

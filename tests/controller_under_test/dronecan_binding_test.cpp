@@ -16,15 +16,15 @@ namespace dc = hilbench::can::dronecan;
 
 namespace {
 
-constexpr double kDt = 0.008;
-constexpr double kG = 9.80665;
+constexpr double kImuPeriod_s = 0.008;
+constexpr double kStandardGravity_mps2 = 9.80665;
 
 // The frames of one RawIMU at rest at roll phi, from the default IMU node.
 std::vector<can::Frame> imu_frames(std::uint64_t t_us, double phi, std::uint8_t tid) {
     dc::RawImu m;
     m.timestamp_us = t_us;
-    m.integration_interval_s = static_cast<float>(kDt);
-    m.accelerometer_latest_mps2 = {0.0F, static_cast<float>(-kG * std::sin(phi)), static_cast<float>(-kG * std::cos(phi))};
+    m.integration_interval_s = static_cast<float>(kImuPeriod_s);
+    m.accelerometer_latest_mps2 = {0.0F, static_cast<float>(-kStandardGravity_mps2 * std::sin(phi)), static_cast<float>(-kStandardGravity_mps2 * std::cos(phi))};
     can::Frame f[dc::kMaxFrames];
     std::size_t n = 0;
     EXPECT_EQ(dc::encode_message(dc::MessageId{dc::kPriorityRawImu, dc::kRawImu.id, dc::kDefaultImuNode}, dc::kRawImu, tid, m,
@@ -41,7 +41,7 @@ bool feed_period(b::DroneCanBinding& d, std::uint32_t step, double phi, double r
     EXPECT_EQ(can::encode(can::BenchSync{step, can::Mode::kRun, 0.5}, sync), can::CodecStatus::kOk);
     EXPECT_FALSE(d.on_frame(sp, 0));
     EXPECT_FALSE(d.on_frame(sync, 0));
-    const auto frames = imu_frames(static_cast<std::uint64_t>(std::llround(step * kDt * 1e6)), phi, step & 0x1FU);
+    const auto frames = imu_frames(static_cast<std::uint64_t>(std::llround(step * kImuPeriod_s * 1e6)), phi, step & 0x1FU);
     bool answer = false;
     for (std::size_t i = 0; i < frames.size(); ++i) {
         const bool a = d.on_frame(frames[i], 0);
@@ -134,7 +134,7 @@ TEST(DroneCanBinding, SendsArmingStatusAt2HzAndNodeStatusAt1HzOfImuTime) {
         status += rep.status;
         if (rep.status > 0) {
             EXPECT_EQ(rep.node_status.health, dc::kHealthOk);
-            EXPECT_EQ(rep.node_status.uptime_s, static_cast<std::uint32_t>(step * kDt));
+            EXPECT_EQ(rep.node_status.uptime_s, static_cast<std::uint32_t>(step * kImuPeriod_s));
         }
     }
     EXPECT_EQ(arming, 5);  // 0, 0.5, 1.0, 1.5, 2.0 (2.496 s is the last sample)

@@ -40,8 +40,6 @@ void world_to_body(const plant::Vec3& euler, const double v[3], double out[3]) {
     for (int i = 0; i < 3; ++i) out[i] = r[i][0] * v[0] + r[i][1] * v[1] + r[i][2] * v[2];
 }
 
-std::int64_t rx_time_ns(const can::RxMeta& m) { return m.timestamp_ns > 0 ? m.timestamp_ns : clock::realtime_ns(); }
-
 }  // namespace
 
 bool DroneCanVehicle::Schedule::due(double t_s) {

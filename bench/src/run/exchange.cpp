@@ -17,10 +17,6 @@ constexpr bool from_controller(can::Msg m) {
            m == can::Msg::kCtrlDob || m == can::Msg::kCtrlAutotune;
 }
 
-// A frame's receive time: the kernel's timestamp, or now (a transport
-// without timestamps). Read only for motor frames, which the latency needs.
-std::int64_t rx_time_ns(const can::RxMeta& m) { return m.timestamp_ns > 0 ? m.timestamp_ns : clock::realtime_ns(); }
-
 }  // namespace
 
 ReadPace ReadPacer::next(bool frame_waiting) {

@@ -21,6 +21,7 @@
 
 #include "hilbench/can_protocol/codec.hpp"
 #include "hilbench/can_protocol/transport.hpp"
+#include "hilbench/common/clock.hpp"
 #include "run/faults.hpp"
 #include "hilbench/plant_model/hexacopter.hpp"
 #include "run_record.hpp"
@@ -28,6 +29,10 @@
 namespace hilbench::bench {
 
 using SteadyClock = std::chrono::steady_clock;
+
+// A frame's receive time: the kernel's timestamp, or now (a transport
+// without timestamps). Read only for motor frames, which the latency needs.
+inline std::int64_t rx_time_ns(const can::RxMeta& m) { return m.timestamp_ns > 0 ? m.timestamp_ns : clock::realtime_ns(); }
 
 class ExchangePolicy {
 public:

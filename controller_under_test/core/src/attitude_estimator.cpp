@@ -5,13 +5,13 @@
 namespace hilbench::controller {
 
 namespace {
-constexpr Scalar kPi = Scalar(3.14159265358979323846);
+constexpr Scalar kHalfTurn_rad = Scalar(3.14159265358979323846);
 // Pitch is kept short of +-90 deg, where the Euler kinematics are singular.
 constexpr Scalar kPitchLimit_rad = Scalar(1.55);
 
-Scalar wrap(Scalar a) {
-    while (a > kPi) a -= 2 * kPi;
-    while (a < -kPi) a += 2 * kPi;
+Scalar wrap_half_turn(Scalar a) {
+    while (a > kHalfTurn_rad) a -= 2 * kHalfTurn_rad;
+    while (a < -kHalfTurn_rad) a += 2 * kHalfTurn_rad;
     return a;
 }
 }  // namespace
@@ -57,11 +57,11 @@ AttitudeEstimate AttitudeEstimator::update(const ImuSample& s) {
     }
     if (tilt) {
         const Scalar k = dt / (c_.tilt_time_constant_s + dt);
-        e_.roll_rad += k * wrap(roll_a - e_.roll_rad);
+        e_.roll_rad += k * wrap_half_turn(roll_a - e_.roll_rad);
         e_.pitch_rad += k * (pitch_a - e_.pitch_rad);
     }
-    e_.roll_rad = wrap(e_.roll_rad);
-    e_.yaw_rad = wrap(e_.yaw_rad);
+    e_.roll_rad = wrap_half_turn(e_.roll_rad);
+    e_.yaw_rad = wrap_half_turn(e_.yaw_rad);
     e_.pitch_rad = clamp(e_.pitch_rad, -kPitchLimit_rad, kPitchLimit_rad);
     return e_;
 }
