@@ -35,3 +35,6 @@ checks:
   - {kind: latency_p99, name: latency_p99 impossible, max: 0, expect: fail}
   - {kind: fault_detected, name: fault_detected ok, max: 3}
   - {kind: fault_detected, name: fault_detected impossible, max: 0, expect: fail}
+  # The slowest rotor of the run is at 255 rad/s (hover is about 455).
+  - {kind: rotor_speed_min, name: rotor_speed_min ok, min: 200}
+  - {kind: rotor_speed_min, name: rotor_speed_min impossible, min: 1000, expect: fail}

@@ -263,6 +263,58 @@ TEST(Checks, AutotuneCompleted) {
     EXPECT_NEAR(r.rec.autotune.Kp, 0.97, kTol);
 }
 
+TEST(Checks, RotorSpeedMinIsTheSlowestRotorInsideTheWindow) {
+    SyntheticRun r = rows(10);
+    for (auto& row : r.rows) {
+        for (double& w : row.rotor_radps) w = 400.0;
+    }
+    r.rows[3].rotor_radps[2] = 12.5;  // t = 0.4 s: rotor 3 nearly stopped
+    r.rows[8].rotor_radps[5] = 3.0;   // t = 0.9 s, outside the window below
+    Check c = check(Check::Kind::kRotorSpeedMin, 50.0);
+    c.window_start_s = 0.15;
+    c.window_end_s = 0.75;
+    const CheckOutcome o = one(c, r);
+    EXPECT_NEAR(o.value, 12.5, kTol);
+    EXPECT_TRUE(o.passed);  // max: 50 — the spin-down shows
+    c.window_start_s = 0.45;  // after the dip: every rotor at 400
+    EXPECT_NEAR(one(c, r).value, 400.0, kTol);
+    EXPECT_FALSE(one(c, r).passed);
+    c.window_start_s = 5;  // past the rows
+    c.window_end_s = 6;
+    EXPECT_FALSE(one(c, r).passed);
+    EXPECT_EQ(one(c, r).detail, "no samples in the window");
+}
+
+TEST(Checks, DroneCanChecksReadTheVehiclesCounts) {
+    SyntheticRun r = rows(10);
+    const Check rate = check(Check::Kind::kEscCommandRate, 100.0);
+    Check rate_min = rate;
+    rate_min.lower_bound = true;
+    // No DroneCAN block (another protocol): cannot be evaluated, fails.
+    EXPECT_FALSE(one(rate_min, r).passed);
+    EXPECT_EQ(one(rate_min, r).detail, "the run has no DroneCAN vehicle");
+    ProtocolSummary p;
+    DroneCanSummary d;
+    d.command_rate_hz = 124.5;
+    d.command_timeouts = 3;
+    d.node_status = 4;
+    d.node_health_worst = 1;
+    p.dronecan = d;
+    r.rec.protocol = p;
+    EXPECT_NEAR(one(rate_min, r).value, 124.5, kTol);
+    EXPECT_TRUE(one(rate_min, r).passed);
+    const CheckOutcome to = one(check(Check::Kind::kCommandTimeouts, 0.0), r);
+    EXPECT_EQ(to.value, 3.0);
+    EXPECT_FALSE(to.passed);
+    EXPECT_EQ(to.unit, "events");
+    EXPECT_TRUE(one(check(Check::Kind::kNodeHealth, 1.0), r).passed);
+    EXPECT_FALSE(one(check(Check::Kind::kNodeHealth, 0.0), r).passed);
+    // A controller that never sent NodeStatus: its health is unknown, not OK.
+    r.rec.protocol->dronecan->node_status = 0;
+    r.rec.protocol->dronecan->node_health_worst = 0;
+    EXPECT_FALSE(one(check(Check::Kind::kNodeHealth, 0.0), r).passed);
+}
+
 TEST(Checks, ExpectFailFlipsAsExpected) {
     Check c = check(Check::Kind::kMotorLimit, 0.1);
     SyntheticRun r = rows(1);
