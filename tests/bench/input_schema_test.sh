@@ -40,6 +40,7 @@ sed 's/^\(\s*roll:\s*{K1: \)[0-9.]*/\1900/' "$g0" >"$work/gains/out_of_range.yam
 { cat "$g0"; echo "gain_unit: si"; } >"$work/gains/unknown_key.yaml"
 { cat "$g0"; echo "failsafe: {hold_periods: 2.5}"; } | awk '!/^failsafe:/ || ++n == 2' >"$work/gains/fractional_integer.yaml"
 sed '/^outer_pid:/d' "$g0" >"$work/gains/missing_key.yaml"
+{ cat "$g0"; echo "estimator: {tilt_time_constant_s: 0}"; } >"$work/gains/estimator_out_of_range.yaml"
 # Sweep files likewise, checked by `hilbench sweep --validate-only`.
 s0=$root/scenarios/sweeps/gust_seeds_20.yaml
 mkdir -p "$work/sweeps"
@@ -139,7 +140,7 @@ check_kind("vehicle", "vehicles", sorted(glob.glob(root + "/plant_model/vehicles
             "fractional_integer.yaml": "gyro_lpf_order", "wrong_type.yaml": "arm_length_m"})
 check_kind("gains", "gains", sorted(glob.glob(root + "/controller_under_test/gains/*.yaml")), True,
            {"out_of_range.yaml": "K1", "unknown_key.yaml": "gain_unit", "fractional_integer.yaml": "hold_periods",
-            "missing_key.yaml": "outer_pid"})
+            "missing_key.yaml": "outer_pid", "estimator_out_of_range.yaml": "tilt_time_constant_s"})
 check_kind("sweep", "sweeps", [f for f in sorted(glob.glob(root + "/scenarios/**/*.yaml", recursive=True))
                                if "/bad/" not in f and "\nsweep:" in open(f).read()], True,
            {"out_of_range.yaml": "runs", "unknown_key.yaml": "parameter", "missing_key.yaml": "scenario"})

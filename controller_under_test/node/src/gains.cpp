@@ -82,6 +82,11 @@ constexpr Key kFailsafeKeys[] = {
      "periods without a complete sensor set before the input is stale"},
 };
 constexpr KeyTable kFailsafeTable = config::key_table("failsafe", kFailsafeKeys);
+constexpr Key kEstimatorKeys[] = {
+    {"tilt_time_constant_s", ValueKind::kNumber, "s", 0.01, 100, false, 0.5,
+     "the accelerometer's pull on roll and pitch against the gyro's integral"},
+};
+constexpr KeyTable kEstimatorTable = config::key_table("estimator", kEstimatorKeys);
 #define HILBENCH_GAINS_COMMON_KEYS                                                                                   \
     {"description", ValueKind::kString, "", 0, 0, false, 0, "what the gains are"},                                \
         {"dt_s", ValueKind::kNumber, "s", 1e-4, 0.1, false, 0.008, "the control period"},                         \
@@ -90,6 +95,8 @@ constexpr KeyTable kFailsafeTable = config::key_table("failsafe", kFailsafeKeys)
         {"rate_ref_limit_radps", ValueKind::kNumber, "rad/s", 0.01, 30, false, 3.0, "the outer loop's output limit"}, \
         {"model", ValueKind::kMapping, "", 0, 0, true, 0, "the controller's own vehicle model", nullptr, &kModelTable}, \
         {"failsafe", ValueKind::kMapping, "", 0, 0, false, 0, "the node's failsafe", nullptr, &kFailsafeTable},    \
+        {"estimator", ValueKind::kMapping, "", 0, 0, false, 0,                                                    \
+         "--protocol dronecan: the attitude estimate from RawIMU (docs/dronecan.md)", nullptr, &kEstimatorTable}, \
         {"gain_units", ValueKind::kWord, "", 0, 0, false, 0,                                                      \
          "si (default) or normalised (inner-loop gains as fractions of the reachable torque)", gain_units_words}
 constexpr Key kSmcGainsKeys[] = {
@@ -233,6 +240,10 @@ GainsFile parse(const YAML::Node& root, const std::string& file) {
         reject_unknown_keys(fs, kFailsafeTable, file);
         g.failsafe.hold_periods = static_cast<std::uint16_t>(config::read_integer(fs, number_spec(kFailsafeTable, "hold_periods"), file));
         g.stale_periods = static_cast<int>(config::read_integer(fs, number_spec(kFailsafeTable, "stale_periods"), file));
+    }
+    if (const YAML::Node est = root["estimator"]) {
+        reject_unknown_keys(est, kEstimatorTable, file);
+        g.estimator.tilt_time_constant_s = config::read_number(est, number_spec(kEstimatorTable, "tilt_time_constant_s"), file);
     }
     g.failsafe.idle_esc = g.common().model.mixer.esc_min;
     const bool normalised = read_word(root, "gain_units", kNormalisedNames, file);

@@ -23,7 +23,9 @@ std::int64_t mono_ns() { return clock::monotonic_ns(); }
 ControllerNode::ControllerNode(const GainsFile& gains) : g_(gains) { b_.configure(g_); }
 
 void ControllerNode::use_dronecan(const binding::DroneCanNodeConfig& d) {
-    dc_.configure(g_, d);
+    binding::DroneCanNodeConfig with_gains = d;
+    with_gains.estimator = g_.estimator;  // the gains file's estimate settings
+    dc_.configure(g_, with_gains);
     dronecan_ = true;
 }
 

@@ -7,6 +7,7 @@
 
 #include "hilbench/config/key_table.hpp"
 
+#include "hilbench/controller/attitude_estimator.hpp"
 #include "hilbench/controller_binding/binding.hpp"
 
 namespace hilbench::node {
@@ -19,6 +20,8 @@ struct GainsFile : binding::BindingConfig {
     // How the file's inner-loop gains were read: "si" as written, or
     // "normalised" (fractions of the reachable torque, converted to SI at load).
     std::string gain_units = "si";
+    // --protocol dronecan: the node's attitude estimate from RawIMU.
+    controller::AttitudeEstimatorConfig estimator;
 };
 
 GainsFile load_gains(const std::string& path);                        // throws config::ConfigError
