@@ -460,6 +460,26 @@ bool fix2_fields(Io& io, M& m) {
 }
 
 template <class Io, class M>
+bool static_pressure_fields(Io& io, M& m) {
+    io.f32(m.pressure_Pa);
+    io.f16(m.variance_Pa2);
+    return true;
+}
+
+template <class Io, class M>
+bool static_temperature_fields(Io& io, M& m) {
+    io.f16(m.temperature_K);
+    io.f16(m.variance_K2);
+    return true;
+}
+
+template <class Io, class M>
+bool arming_status_fields(Io& io, M& m) {
+    io.u(m.status, 8);
+    return true;
+}
+
+template <class Io, class M>
 bool node_status_fields(Io& io, M& m) {
     io.u(m.uptime_s, 32);
     io.u(m.health, 2);
@@ -529,50 +549,12 @@ HILBENCH_DRONECAN_TYPE(RawCommand, raw_command_fields)
 HILBENCH_DRONECAN_TYPE(EscStatus, esc_status_fields)
 HILBENCH_DRONECAN_TYPE(RawImu, raw_imu_fields)
 HILBENCH_DRONECAN_TYPE(MagneticFieldStrength2, mag2_fields)
+HILBENCH_DRONECAN_TYPE(StaticPressure, static_pressure_fields)
+HILBENCH_DRONECAN_TYPE(StaticTemperature, static_temperature_fields)
 HILBENCH_DRONECAN_TYPE(Fix2, fix2_fields)
+HILBENCH_DRONECAN_TYPE(ArmingStatus, arming_status_fields)
 HILBENCH_DRONECAN_TYPE(NodeStatus, node_status_fields)
 HILBENCH_DRONECAN_TYPE(NodeInfo, node_info_fields)
 #undef HILBENCH_DRONECAN_TYPE
-
-Status encode(const StaticPressure& m, std::uint8_t* out, std::size_t cap, std::size_t& n) {
-    return encode_with(m, out, cap, n, [](Out& o, const StaticPressure& x) {
-        o.f32(x.pressure_Pa);
-        o.f16(x.variance_Pa2);
-        return true;
-    });
-}
-Status decode(const std::uint8_t* in, std::size_t n, StaticPressure& m) {
-    return decode_with(in, n, m, [](In& i, StaticPressure& x) {
-        i.f32(x.pressure_Pa);
-        i.f16(x.variance_Pa2);
-        return true;
-    });
-}
-Status encode(const StaticTemperature& m, std::uint8_t* out, std::size_t cap, std::size_t& n) {
-    return encode_with(m, out, cap, n, [](Out& o, const StaticTemperature& x) {
-        o.f16(x.temperature_K);
-        o.f16(x.variance_K2);
-        return true;
-    });
-}
-Status decode(const std::uint8_t* in, std::size_t n, StaticTemperature& m) {
-    return decode_with(in, n, m, [](In& i, StaticTemperature& x) {
-        i.f16(x.temperature_K);
-        i.f16(x.variance_K2);
-        return true;
-    });
-}
-Status encode(const ArmingStatus& m, std::uint8_t* out, std::size_t cap, std::size_t& n) {
-    return encode_with(m, out, cap, n, [](Out& o, const ArmingStatus& x) {
-        o.u(x.status, 8);
-        return true;
-    });
-}
-Status decode(const std::uint8_t* in, std::size_t n, ArmingStatus& m) {
-    return decode_with(in, n, m, [](In& i, ArmingStatus& x) {
-        i.u(x.status, 8);
-        return true;
-    });
-}
 
 }  // namespace hilbench::can::dronecan
