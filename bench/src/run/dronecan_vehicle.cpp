@@ -429,27 +429,17 @@ bool DroneCanVehicle::collect(const ExchangePolicy& p, const StepRequest& req, S
         }
         // Pure lockstep's first read does not wait: it releases what a
         // reorder held back for the wait.
-        const ReadPace pace = pacer.next((first && pure) || bus_.frame_waiting());
-        if (pace.expired) {
+        can::Frame f;
+        can::RxMeta m;
+        const ReadResult r = pacer.read((first && pure) || bus_.frame_waiting(), bus_, rec_, f, m, error);
+        first = false;
+        if (r == ReadResult::kExpired) {
             a.gave_up = pure;
             break;
         }
-        first = false;
-        can::Frame f;
-        can::RxMeta m;
-        const can::TransportStatus st = bus_.receive(f, m, pace.wait);
-        if (st == can::TransportStatus::kTimeout) {
-            if (!pure && !pace.waiting) break;  // the period's (or the answer's) time is up
-            continue;
-        }
-        if (st == can::TransportStatus::kErrorFrame) {
-            rec_.error_frames++;
-            continue;
-        }
-        if (st != can::TransportStatus::kOk) {
-            error = "receive failed on " + bus_.name() + ": " + bus_.last_error();
-            return false;
-        }
+        if (r == ReadResult::kDone) break;
+        if (r == ReadResult::kFailed) return false;
+        if (r == ReadResult::kAgain) continue;
         if (!f.extended) {
             rec_.foreign_rx++;
             continue;

@@ -19,26 +19,39 @@ constexpr bool from_controller(can::Msg m) {
 
 }  // namespace
 
-ReadPace ReadPacer::next(bool frame_waiting) {
-    ReadPace r;
+ReadResult ReadPacer::read(bool frame_waiting, FaultInjector& bus, RunRecord& rec, can::Frame& f, can::RxMeta& m,
+                           std::string& error) {
     // A frame already waiting is read at once, without the clock read that
     // sizes a wait: the deadline is looked at again once none is.
-    r.waiting = reads_without_clock_ < kMaxReadsWithoutClock && frame_waiting;
-    reads_without_clock_ = r.waiting ? reads_without_clock_ + 1 : 0;
-    if (r.waiting) return r;
-    auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline_ - SteadyClock::now());
-    if (left.count() <= 0) {
-        if (!p_.applies_late_commands()) {
-            r.expired = true;
-            return r;
+    const bool waiting = reads_without_clock_ < kMaxReadsWithoutClock && frame_waiting;
+    reads_without_clock_ = waiting ? reads_without_clock_ + 1 : 0;
+    std::chrono::microseconds wait{0};
+    if (!waiting) {
+        auto left = std::chrono::duration_cast<std::chrono::microseconds>(deadline_ - SteadyClock::now());
+        if (left.count() <= 0) {
+            if (!p_.applies_late_commands()) return ReadResult::kExpired;
+            // Realtime and already behind this period's deadline: still read
+            // what has arrived (without waiting), or a bench that fell behind
+            // once would never read an answer again and end as "silent".
+            left = std::chrono::microseconds(0);
         }
-        // Realtime and already behind this period's deadline: still read
-        // what has arrived (without waiting), or a bench that fell behind
-        // once would never read an answer again and end as "silent".
-        left = std::chrono::microseconds(0);
+        wait = std::min(left, slice_);
     }
-    r.wait = std::min(left, slice_);
-    return r;
+    const can::TransportStatus st = bus.receive(f, m, wait);
+    if (st == can::TransportStatus::kTimeout) {
+        // A waiting frame a fault took: look at the clock again. Pure
+        // lockstep waits out its slices up to the deadline.
+        return waiting || p_.pure_lockstep() ? ReadResult::kAgain : ReadResult::kDone;
+    }
+    if (st == can::TransportStatus::kErrorFrame) {
+        rec.error_frames++;
+        return ReadResult::kAgain;
+    }
+    if (st != can::TransportStatus::kOk) {
+        error = "receive failed on " + bus.name() + ": " + bus.last_error();
+        return ReadResult::kFailed;
+    }
+    return ReadResult::kFrame;
 }
 
 bool AnswerCollector::complete(const StepRequest& req, const StepAnswer& a) {
@@ -84,27 +97,16 @@ bool AnswerCollector::collect(const StepRequest& req, const plant::RotorVec& app
         } else if (p_.ends_when_answered() && a.got >= req.expected_frames) {
             break;
         }
-        const ReadPace pace = pacer.next(bus_.frame_waiting());
-        if (pace.expired) {
+        can::Frame f;
+        can::RxMeta m;
+        const ReadResult r = pacer.read(bus_.frame_waiting(), bus_, rec_, f, m, error);
+        if (r == ReadResult::kExpired) {
             a.gave_up = pure;
             break;
         }
-        can::Frame f;
-        can::RxMeta m;
-        const can::TransportStatus st = bus_.receive(f, m, pace.wait);
-        if (st == can::TransportStatus::kTimeout) {
-            if (pace.waiting) continue;  // a fault took it: look at the clock again
-            if (!pure) break;
-            continue;
-        }
-        if (st == can::TransportStatus::kErrorFrame) {
-            rec_.error_frames++;
-            continue;
-        }
-        if (st != can::TransportStatus::kOk) {
-            error = "receive failed on " + bus_.name() + ": " + bus_.last_error();
-            return false;
-        }
+        if (r == ReadResult::kDone) break;
+        if (r == ReadResult::kFailed) return false;
+        if (r == ReadResult::kAgain) continue;
         take_frame(req, f, m, applied, a);
         if (a.restarted) break;
     }

@@ -85,15 +85,17 @@ public:
     [[nodiscard]] bool applies_late_commands() const override { return true; }
 };
 
-// One read of a collection: how long it may wait, and whether the
-// collection's deadline has passed. Shared by the bench protocol's answer
-// collector and the DroneCAN vehicle's.
-struct ReadPace {
-    bool expired = false;  // the deadline passed and the policy reads nothing late: stop
-    bool waiting = false;  // a frame was waiting: read without a wait (a timeout then only means a fault took it)
-    std::chrono::microseconds wait{0};
+// What one read of a collection came to.
+enum class ReadResult {
+    kFrame,    // a frame from the controller's side, to take
+    kAgain,    // read again: an error frame (counted), a waiting frame a fault took, pure lockstep's slice
+    kDone,     // the period's or the answer's time is up (hold, realtime)
+    kExpired,  // the deadline passed and the policy reads nothing late: pure lockstep gives up
+    kFailed,   // the transport failed (error set)
 };
 
+// The reads of one collection, paced by its policy. Shared by the bench
+// protocol's answer collector and the DroneCAN vehicle's.
 class ReadPacer {
 public:
     // Pure lockstep reads in short slices so that a frame the injector holds
@@ -101,8 +103,10 @@ public:
     // the give-up deadline.
     ReadPacer(const ExchangePolicy& p, SteadyClock::time_point deadline)
         : p_(p), deadline_(deadline), slice_(p.pure_lockstep() ? 10'000 : 1'000'000'000) {}
-    // frame_waiting: the bus has a frame to read now.
-    ReadPace next(bool frame_waiting);
+    // One read from bus. frame_waiting: a frame can be read now, without a
+    // wait.
+    ReadResult read(bool frame_waiting, FaultInjector& bus, RunRecord& rec, can::Frame& f, can::RxMeta& m,
+                    std::string& error);
 
 private:
     // Frames read without looking at the clock since it was last read: after
