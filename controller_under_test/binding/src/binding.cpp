@@ -32,6 +32,7 @@ void Binding::configure(const BindingConfig& c) {
 }
 
 bool Binding::on_frame(const Frame& f, std::int64_t now_ns) {
+    run_started_ = false;
     can::Message msg;
     const CodecStatus st = can::decode(f, msg);
     if (st == CodecStatus::kNotOurFrame) {
@@ -54,6 +55,7 @@ bool Binding::on_frame(const Frame& f, std::int64_t now_ns) {
         for (auto& r : rx_) {
             r.reset();
         }
+        run_started_ = true;
     }
     const auto i = static_cast<unsigned>(slot);
     const can::E2EResult e = rx_[i].check(msg.counter, now_ns);

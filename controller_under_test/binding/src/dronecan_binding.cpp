@@ -15,7 +15,6 @@ void DroneCanBinding::configure(const BindingConfig& c, const DroneCanNodeConfig
     d_ = d;
     est_.configure(d.estimator);
     restart();  // the receivers for d's node ids
-    last_sync_mode_ = can::Mode::kIdle;
 }
 
 bool DroneCanBinding::on_imu(const can::Frame& f) {
@@ -122,16 +121,12 @@ bool DroneCanBinding::on_frame(const can::Frame& f, std::int64_t now_ns) {
         on_node_info(f);
         return false;
     }
-    // The reference channel; its SYNC is not a trigger here. Step 0 in a new
-    // mode starts a run, as on the bench protocol: the estimate, the
-    // transfer ids and the publication times start again with it, so that
-    // a run does not depend on what came before it (the readiness probes).
-    can::Message m;
-    if (can::decode(f, m) == can::CodecStatus::kOk && m.msg == can::Msg::kBenchSync) {
-        if (m.sync.step_index == 0 && m.sync.mode != last_sync_mode_) restart();
-        last_sync_mode_ = m.sync.mode;
-    }
+    // The reference channel; its SYNC is not a trigger here. When it starts
+    // a run (the core says so), the estimate, the transfer ids and the
+    // publication times start again too, so that a run does not depend on
+    // what came before it (the readiness probes).
     core_.on_frame(f, now_ns);
+    if (core_.run_started()) restart();
     return false;
 }
 

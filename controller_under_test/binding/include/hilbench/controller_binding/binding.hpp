@@ -66,6 +66,9 @@ public:
     [[nodiscard]] bool set_complete() const;
     // True once any SYNC has been accepted.
     [[nodiscard]] bool has_sync() const { return counters_[0] >= 0; }
+    // The last on_frame() was a SYNC with step 0 in a new mode: a run
+    // starts, and every bench stream re-synchronises on it.
+    [[nodiscard]] bool run_started() const { return run_started_; }
 
     // Computes the command for the current sensor set (the part to time).
     void step(bool fresh);
@@ -109,6 +112,7 @@ private:
     can::RateSetpoint rate_sp_;
     int counters_[5] = {-1, -1, -1, -1, -1};  // indexed by Slot
     bool e2e_fault_ = false;
+    bool run_started_ = false;
     can::Mode mode_ = can::Mode::kIdle;
     controller::Command cmd_;
     std::uint8_t flags_ = 0;

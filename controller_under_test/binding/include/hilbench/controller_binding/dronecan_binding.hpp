@@ -86,7 +86,6 @@ private:
     can::dronecan::Receiver info_rx_ = can::dronecan::Receiver::responses_to(can::dronecan::kGetNodeInfo, 0);
     SeenNode nodes_[kMaxNodes];
     int n_nodes_ = 0;
-    can::Mode last_sync_mode_ = can::Mode::kIdle;
     DroneCanStats stats_;
 };
 
