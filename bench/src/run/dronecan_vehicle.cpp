@@ -248,7 +248,6 @@ void DroneCanVehicle::consume_tap() {
 void DroneCanVehicle::resolve(bool completed, StepAnswer& a) {
     if (answers_due_ > 0) --answers_due_;
     if (expected_tid_) expected_tid_ = static_cast<std::uint8_t>((*expected_tid_ + 1U) & 0x1FU);
-    last_resolved_completed_ = completed;
     a.got_a = a.got_b = completed;
     a.got = completed ? 2 : 0;
     if (!completed) ++sum_.commands_lost;

@@ -114,7 +114,6 @@ private:
     ImuFate fate_ = ImuFate::kPending;
     std::uint64_t answers_due_ = 0;            // RawIMU transfers the controller completed and has not been heard answer
     std::optional<std::uint8_t> expected_tid_;  // the oldest due answer's transfer id (from the run's first command)
-    bool last_resolved_completed_ = false;
 
     // Each ESC's last command time (simulated s; -inf: none yet) and state.
     std::array<double, 6> last_command_s_{};

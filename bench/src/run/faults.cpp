@@ -143,7 +143,7 @@ std::vector<can::Frame> FaultInjector::take_wire_tx() {
 
 std::vector<can::Frame> FaultInjector::take_rx_touched() {
     std::vector<can::Frame> out;
-    out.swap(rx_destroyed_);
+    out.swap(rx_touched_);
     return out;
 }
 
@@ -165,7 +165,7 @@ void FaultInjector::note_loss(const can::Frame& original, bool to_controller, bo
         // judges what its loss costs (a frame lost from a multi-frame
         // transfer loses the transfer). Towards the controller the wire tap
         // shows what did arrive.
-        if (!to_controller) rx_destroyed_.push_back(original);
+        if (!to_controller) rx_touched_.push_back(original);
         return;
     }
     if (still_decodes) return;  // a corruption the CRC missed: the frame still arrives as a (wrong) message
@@ -310,7 +310,7 @@ can::TransportStatus FaultInjector::receive(can::Frame& f, can::RxMeta& m, std::
         if (corrupted != corrupted_before) {
             can::Message seen;
             if (original.extended) {
-                rx_destroyed_.push_back(original);  // it arrives corrupted: its transfer is lost
+                rx_touched_.push_back(original);  // it arrives corrupted: its transfer is lost
             } else {
                 note_loss(original, false, still_decodes(f));
             }
@@ -323,7 +323,7 @@ can::TransportStatus FaultInjector::receive(can::Frame& f, can::RxMeta& m, std::
         if (v.hold && !rx_held_) {
             // A DroneCAN frame that is not its transfer's last, once
             // overtaken, breaks the transfer's toggle sequence.
-            if (f.extended && f.len > 0 && (f.data[f.len - 1] & 0x40U) == 0) rx_destroyed_.push_back(original);
+            if (f.extended && f.len > 0 && (f.data[f.len - 1] & 0x40U) == 0) rx_touched_.push_back(original);
             rx_held_.emplace(f, m);
             ++reordered;
             continue;

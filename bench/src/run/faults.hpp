@@ -136,7 +136,7 @@ private:
     std::vector<Loss> rx_losses_;
     bool sync_lost_ = false;
     bool tap_ = false;
-    std::vector<can::Frame> wire_tx_, rx_destroyed_;
+    std::vector<can::Frame> wire_tx_, rx_touched_;
     can::TransportStatus wire_send(const can::Frame& f);
     // The frame (or every PDU of its container) decodes as it arrived.
     static bool still_decodes(const can::Frame& f);

@@ -180,7 +180,6 @@ bool DroneCanBinding::encode_reply(DroneCanReply& out) {
          ok;
     tid_command_ = static_cast<std::uint8_t>((tid_command_ + 1U) & 0x1FU);
     out.count += static_cast<int>(n);
-    ++stats_.commands;
     return ok;
 }
 

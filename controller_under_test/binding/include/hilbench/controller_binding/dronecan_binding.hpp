@@ -31,7 +31,6 @@ struct DroneCanNodeConfig {
 struct DroneCanStats {
     std::uint64_t imu_transfers = 0;   // RawIMU transfers accepted
     std::uint64_t imu_refused = 0;     // RawIMU frames or payloads refused (the receiver's codes)
-    std::uint64_t commands = 0;        // RawCommand transfers sent
     std::uint64_t node_info_requests = 0, node_info_responses = 0;  // GetNodeInfo
 };
 
