@@ -29,9 +29,6 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 // The names of every enum a scenario file spells out: each table gives the
 // parse, the print (to_string) and the "expected ..." list.
-constexpr EnumName<Scenario::Protocol> kProtocolNames[] = {{Scenario::Protocol::kClassic, "classic"},
-                                                           {Scenario::Protocol::kFd, "fd"},
-                                                           {Scenario::Protocol::kDroneCan, "dronecan"}};
 constexpr EnumName<Scenario::Control> kControlNames[] = {{Scenario::Control::kAttitude, "attitude"},
                                                          {Scenario::Control::kRate, "rate"},
                                                          {Scenario::Control::kRelayAutotune, "relay_autotune"}};
@@ -743,6 +740,7 @@ Scenario with_run_seeds(const Scenario& s, long run_index) {
 }
 
 const char* to_string(Scenario::Mode m) { return enum_name(kModeNames, m); }
+const char* to_string(Scenario::Protocol p) { return enum_name(kProtocolNames, p); }
 const char* to_string(Scenario::Control c) { return enum_name(kControlNames, c); }
 const char* to_string(Check::Axis a) { return enum_name(kAxisNames, a); }
 const char* to_string(CanFault::Direction d) { return enum_name(kDirectionNames, d); }

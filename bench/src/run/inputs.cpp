@@ -44,11 +44,9 @@ HostConfig host_config(const Scenario& s, const RunOptions& o, const Inputs& in)
     c.dronecan_controller_node = s.dronecan.controller_node;
     c.dronecan_imu_node = s.dronecan.imu_node;
     if (!o.in_process() && o.controller == ControllerProcess::kSpawn) {
-        const char* protocol = s.protocol == Scenario::Protocol::kFd         ? "fd"
-                               : s.protocol == Scenario::Protocol::kDroneCan ? "dronecan"
-                                                                             : "classic";
         c.spawn_args = {o.node_exe, "--iface", o.node_iface.empty() ? o.iface : o.node_iface, "--gains", s.gains_path,
-                        "--mode", "lockstep", "--protocol", protocol, "--exit-with-parent", std::to_string(::getpid())};
+                        "--mode", "lockstep", "--protocol", to_string(s.protocol), "--exit-with-parent",
+                        std::to_string(::getpid())};
         if (c.dronecan) {
             for (const std::string& a : {std::string("--node-id"), std::to_string(s.dronecan.controller_node),
                                          std::string("--imu-node"), std::to_string(s.dronecan.imu_node)}) {

@@ -380,11 +380,10 @@ RunLoop::Outcome RunLoop::step(long k) {
 
 ProtocolSummary RunLoop::protocol_summary() const {
     const bool fd = s_.protocol == Scenario::Protocol::kFd;
-    const bool dronecan = s_.protocol == Scenario::Protocol::kDroneCan;
     const double sim_s = static_cast<double>(periods_stepped_) * s_.dt_s;
     const double wire_s = logged_.wire_seconds(s_.bitrate_bps, s_.data_bitrate_bps);
     ProtocolSummary p;
-    p.kind = fd ? "fd" : dronecan ? "dronecan" : "classic";
+    p.kind = to_string(s_.protocol);
     if (dronecan_) p.dronecan = dronecan_->summary(sim_s);
     p.bitrate_bps = s_.bitrate_bps;
     if (fd) p.data_bitrate_bps = s_.data_bitrate_bps;

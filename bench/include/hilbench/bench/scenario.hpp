@@ -200,7 +200,14 @@ const config::KeyTable& scenario_keys();
 inline constexpr EnumName<Scenario::Mode> kModeNames[] = {{Scenario::Mode::kLockstep, "lockstep"},
                                                           {Scenario::Mode::kRealtime, "realtime"}};
 
+// The names of the protocols: the scenario's protocol:, the node's
+// --protocol, and summary.json's protocol.kind.
+inline constexpr EnumName<Scenario::Protocol> kProtocolNames[] = {{Scenario::Protocol::kClassic, "classic"},
+                                                                  {Scenario::Protocol::kFd, "fd"},
+                                                                  {Scenario::Protocol::kDroneCan, "dronecan"}};
+
 const char* to_string(Scenario::Mode m);
+const char* to_string(Scenario::Protocol p);
 const char* to_string(Scenario::Control c);
 const char* to_string(Check::Axis a);
 const char* to_string(CanFault::Direction d);
