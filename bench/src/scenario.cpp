@@ -93,12 +93,12 @@ constexpr Key kAutotuneKeys[] = {
 };
 constexpr KeyTable kAutotuneTable = config::key_table("autotune", kAutotuneKeys);
 constexpr Key kDroneCanKeys[] = {
-    {"controller_node", ValueKind::kInteger, "node id", 1, 127, false, 10, "the flight controller's node id"},
-    {"esc_node_first", ValueKind::kInteger, "node id", 1, 122, false, 60, "ESC i (0-based) is this node id + i"},
-    {"imu_node", ValueKind::kInteger, "node id", 1, 127, false, 46, "the node that publishes ahrs.RawIMU"},
-    {"mag_node", ValueKind::kInteger, "node id", 1, 127, false, 42, "the node that publishes MagneticFieldStrength2"},
-    {"baro_node", ValueKind::kInteger, "node id", 1, 127, false, 44, "the node that publishes StaticPressure/Temperature"},
-    {"gnss_node", ValueKind::kInteger, "node id", 1, 127, false, 43, "the node that publishes gnss.Fix2"},
+    {"controller_node", ValueKind::kInteger, "node id", 1, 127, false, can::dronecan::kDefaultControllerNode, "the flight controller's node id"},
+    {"esc_node_first", ValueKind::kInteger, "node id", 1, 122, false, can::dronecan::kDefaultEscNodeFirst, "ESC i (0-based) is this node id + i"},
+    {"imu_node", ValueKind::kInteger, "node id", 1, 127, false, can::dronecan::kDefaultImuNode, "the node that publishes ahrs.RawIMU"},
+    {"mag_node", ValueKind::kInteger, "node id", 1, 127, false, can::dronecan::kDefaultMagNode, "the node that publishes MagneticFieldStrength2"},
+    {"baro_node", ValueKind::kInteger, "node id", 1, 127, false, can::dronecan::kDefaultBaroNode, "the node that publishes StaticPressure/Temperature"},
+    {"gnss_node", ValueKind::kInteger, "node id", 1, 127, false, can::dronecan::kDefaultGnssNode, "the node that publishes gnss.Fix2"},
     {"esc_rotor", ValueKind::kNumbers, "1..6", 1, 6, false, 0,
      "the rotor (1..6) each RawCommand index drives; default 1, 2, 3, 4, 5, 6", nullptr, nullptr, false},
     {"command_timeout_s", ValueKind::kNumber, "s", 0.001, 60, false, 0.2,

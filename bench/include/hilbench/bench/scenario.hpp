@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "hilbench/can_protocol/dronecan.hpp"
 #include "hilbench/common/enum_table.hpp"
 #include "hilbench/config/key_table.hpp"
 
@@ -108,9 +109,10 @@ struct Statistics {
 // protocol: dronecan: the bench is the vehicle's six ESCs and its sensors
 // on a DroneCAN bus (docs/dronecan.md). Node ids 1..127.
 struct DroneCanSettings {
-    int controller_node = 10;  // the flight controller whose RawCommand the ESCs obey
-    int esc_node_first = 60;   // ESC i (0-based) is node esc_node_first + i
-    int imu_node = 46, mag_node = 42, baro_node = 44, gnss_node = 43;
+    int controller_node = can::dronecan::kDefaultControllerNode;  // the flight controller whose RawCommand the ESCs obey
+    int esc_node_first = can::dronecan::kDefaultEscNodeFirst;    // ESC i (0-based) is node esc_node_first + i
+    int imu_node = can::dronecan::kDefaultImuNode, mag_node = can::dronecan::kDefaultMagNode;
+    int baro_node = can::dronecan::kDefaultBaroNode, gnss_node = can::dronecan::kDefaultGnssNode;
     // RawCommand.cmd[i] drives rotor esc_rotor[i] (0-based; the file's list is 1-based).
     std::array<int, 6> esc_rotor{0, 1, 2, 3, 4, 5};
     // An ESC that has had no RawCommand for this long stops its motor, s
