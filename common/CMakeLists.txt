@@ -8,5 +8,5 @@
 hilbench_library(config SOURCES src/config_error.cpp src/key_table.cpp)
 target_link_libraries(hilbench_config PUBLIC yaml-cpp)
 
-hilbench_library(common SOURCES src/process.cpp src/stop_signal.cpp src/run_dir.cpp src/stats.cpp src/sequential.cpp src/quantiles.cpp
+hilbench_library(common SOURCES src/airframe.cpp src/process.cpp src/stop_signal.cpp src/run_dir.cpp src/stats.cpp src/sequential.cpp src/quantiles.cpp
   src/mapped_log.cpp)

@@ -15,6 +15,10 @@ using namespace hilbench::plant;
 
 namespace {
 
+// The default vehicle: the paper's hexacopter.
+constexpr int kRotors = 6;
+
+
 constexpr double kDt = 0.008;     // control period, s (paper: 8 ms)
 constexpr int kPeriods = 250;     // 2 s trajectory for the accuracy figures
 
@@ -74,24 +78,24 @@ public:
         applied_ = m_.apply_esc(in.esc_cmd, applied_, dt);
         const RotorVec target = m_.target_speed_radps(applied_);
         const int n = static_cast<int>(std::lround(dt / h_));
-        double k1[State::kSize], k2[State::kSize], k3[State::kSize], k4[State::kSize], tmp[State::kSize];
+        double k1[State::kMaxSize], k2[State::kMaxSize], k3[State::kMaxSize], k4[State::kMaxSize], tmp[State::kMaxSize];
         for (int s = 0; s < n; ++s) {
             m_.derivative(x_, target, in.disturbance_torque_B_Nm, k1);
-            for (int i = 0; i < State::kSize; ++i) tmp[i] = x_[i] + 0.5 * h_ * k1[i];
+            for (int i = 0; i < State::kMaxSize; ++i) tmp[i] = x_[i] + 0.5 * h_ * k1[i];
             m_.derivative(tmp, target, in.disturbance_torque_B_Nm, k2);
-            for (int i = 0; i < State::kSize; ++i) tmp[i] = x_[i] + 0.5 * h_ * k2[i];
+            for (int i = 0; i < State::kMaxSize; ++i) tmp[i] = x_[i] + 0.5 * h_ * k2[i];
             m_.derivative(tmp, target, in.disturbance_torque_B_Nm, k3);
-            for (int i = 0; i < State::kSize; ++i) tmp[i] = x_[i] + h_ * k3[i];
+            for (int i = 0; i < State::kMaxSize; ++i) tmp[i] = x_[i] + h_ * k3[i];
             m_.derivative(tmp, target, in.disturbance_torque_B_Nm, k4);
-            for (int i = 0; i < State::kSize; ++i) x_[i] += h_ / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+            for (int i = 0; i < State::kMaxSize; ++i) x_[i] += h_ / 6.0 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
         }
-        return unpack(x_);
+        return unpack(x_, kRotors);
     }
 
 private:
-    HexacopterModel m_;
+    MultirotorModel m_;
     double h_;
-    double x_[State::kSize]{};
+    double x_[State::kMaxSize]{};
     RotorVec applied_ = RotorVec::Zero();
 };
 

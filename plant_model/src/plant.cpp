@@ -22,8 +22,8 @@ static_assert(kBodyStates == detail::kFixedNVectorLength);
 
 RotorVec Plant::MotorSegment::speed_at(double t_s) const {
     const double dt = std::max(t_s - t0_s, 0.0);
-    RotorVec w;
-    for (int i = 0; i < kRotors; ++i) {
+    RotorVec w = RotorVec::Zero();
+    for (int i = 0; i < rotor_count; ++i) {
         w(i) = target_radps(i) + (w0_radps(i) - target_radps(i)) * std::exp(-rate_per_s(i) * dt);
     }
     return w;
@@ -37,7 +37,7 @@ Vec3 Plant::MotorSegment::omega_held_at(double t_s) const {
     // right-hand-side evaluation.
     double last_rate = -1.0;
     double m1 = 0.0;  // expm1(-r s)
-    for (int i = 0; i < kRotors; ++i) {
+    for (int i = 0; i < rotor_count; ++i) {
         // w = T + D e^{-r s}: w^2 = T^2 + 2 T D e^{-r s} + D^2 e^{-2 r s}, so
         // int_0^s w^2 = T^2 s + 2 T D (1 - e^{-r s})/r + D^2 (1 - e^{-2 r s})/(2 r),
         // with 1 - e^{-x} as -expm1(-x) to keep its digits for small s, and
@@ -62,7 +62,7 @@ void Plant::MotorSegment::fold() {
     // rotors that share a rate to u_r and v_r.
     held_accel_B_radps2 = disturbance_accel_B_radps2;
     group_count = 0;
-    for (int i = 0; i < kRotors; ++i) {
+    for (int i = 0; i < rotor_count; ++i) {
         const double T = target_radps(i);
         const double D = w0_radps(i) - T;
         const double r = rate_per_s(i);
@@ -154,7 +154,7 @@ struct Plant::Callbacks {
         auto* self = static_cast<Plant*>(user);
         const double* x = N_VGetArrayPointer(y);
         double* xd = N_VGetArrayPointer(ydot);
-        if (!all_finite(x, State::kSize)) return 1;  // recoverable: CVODE retries with a smaller step
+        if (!all_finite(x, 6 + self->model_.rotor_count())) return 1;  // recoverable: CVODE retries with a smaller step
         self->model_.derivative(x, self->target_speed_, self->disturbance_, xd);
         return 0;
     }
@@ -225,7 +225,7 @@ Plant::Plant(const VehicleParameters& params, const SolverOptions& options)
     SUNContext ctx = nullptr;
     check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create", "");
     cvode_->ctx.reset(ctx);
-    const int n = continuous_ ? kBodyStates : State::kSize;
+    const int n = continuous_ ? kBodyStates : 6 + model_.rotor_count();
     cvode_->y.reset(check_ptr(N_VNew_Serial(n, ctx), "N_VNew_Serial"));
     N_VConst(0.0, cvode_->y.get());
     if (continuous_) {
@@ -269,11 +269,16 @@ Plant::Plant(const VehicleParameters& params, const SolverOptions& options)
 Plant::~Plant() = default;
 
 void Plant::reset(const State& initial, double t0_s) {
+    if (initial.rotor_count != model_.rotor_count()) {
+        throw std::invalid_argument("Plant::reset: the state has " + std::to_string(initial.rotor_count) +
+                                    " rotors, the airframe " + std::to_string(model_.rotor_count()));
+    }
     state_ = initial;
     t_s_ = t0_s;
     applied_cmd_ = RotorVec::Zero();
     // The ESC starts out holding the speeds it was given.
-    for (int i = 0; i < kRotors; ++i) esc_output_cmd_(i) = model_.cmd_for_speed(initial.rotor_speed_radps(i));
+    esc_output_cmd_ = RotorVec::Zero();
+    for (int i = 0; i < model_.rotor_count(); ++i) esc_output_cmd_(i) = model_.cmd_for_speed(initial.rotor_speed_radps(i));
     total_ = SolverStats{};
     initialised_ = true;
     needs_reinit_ = true;
@@ -289,7 +294,8 @@ void Plant::begin_segment(double t0_s) {
     motors_.t0_s = t0_s;
     motors_.w0_radps = state_.rotor_speed_radps;
     motors_.target_radps = target_speed_;
-    for (int i = 0; i < kRotors; ++i) {
+    motors_.rotor_count = model_.rotor_count();
+    for (int i = 0; i < model_.rotor_count(); ++i) {
         motors_.rate_per_s(i) = model_.lag_rate_per_s(target_speed_(i), state_.rotor_speed_radps(i));
         motors_.accel_per_w2[static_cast<std::size_t>(i)] = model_.rotor_accel_per_w2(i);
     }
@@ -308,7 +314,9 @@ Plant::Held Plant::held(double t_s) const {
 
 StepResult Plant::step(double dt_s, const Inputs& in, SampleSink* sink) {
     if (!initialised_) {
-        reset(State{});
+        State rest;
+        rest.rotor_count = model_.rotor_count();
+        reset(rest);
     }
     if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
         throw std::invalid_argument("Plant::step: dt_s must be a positive finite number");
@@ -342,6 +350,7 @@ StepResult Plant::step(double dt_s, const Inputs& in, SampleSink* sink) {
 
 State Plant::clean(const double* x, double t_s) const {
     State next;
+    next.rotor_count = model_.rotor_count();
     if (continuous_) {
         for (int k = 0; k < 3; ++k) {
             next.euler_rad(k) = x[k];
@@ -352,17 +361,17 @@ State Plant::clean(const double* x, double t_s) const {
         next.omega_B_radps += h.omega_B_radps;
         if (split_angles_) next.euler_rad += h.theta_B_rad;
     } else {
-        next = unpack(x);
+        next = unpack(x, model_.rotor_count());
     }
     // The lag converges monotonically toward a target within [0, limit]; clip
     // the integrator's tiny overshoots so the limit holds exactly.
-    for (int i = 0; i < kRotors; ++i) {
+    for (int i = 0; i < next.rotor_count; ++i) {
         next.rotor_speed_radps(i) = std::clamp(next.rotor_speed_radps(i), 0.0, model_.params().rotor_speed_limit_radps);
     }
-    double xs[State::kSize];
+    double xs[State::kMaxSize];
     pack(next, xs);
-    for (double xi : xs) {
-        if (!std::isfinite(xi)) {
+    for (int k = 0; k < next.size(); ++k) {
+        if (!std::isfinite(xs[k])) {
             throw SundialsError("CVode", 0, "state became non-finite at t = " + std::to_string(t_s));
         }
     }

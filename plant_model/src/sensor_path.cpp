@@ -44,11 +44,12 @@ SensorPath::SensorPath(const VehicleParameters& p, std::uint64_t seed) : p_(p) {
     gyro_ = LowPass3(p.gyro_lpf_order, p.gyro_lpf_cutoff_hz, p.imu_rate_hz);
     attitude_ = LowPass3(p.attitude_lpf_order, p.attitude_lpf_cutoff_hz, p.imu_rate_hz);
     est_alpha_ = p.attitude_path_lag_s > 0.0 ? 1.0 - std::exp(-sample_s_ / p.attitude_path_lag_s) : 1.0;
-    hover_speed_radps_ = p.hover_speed_radps();
+    rotors_ = p.rotor_count();
+    hover_speed_radps_ = p.hover_speeds_radps();
     // Each rotor's phase is its own: seeded, so a Monte Carlo over seeds
     // also varies how the rotor lines beat.
     Rng rng(seed ^ 0x5A17'0B5E'D00D'F00Dull);
-    for (int i = 0; i < kRotors; ++i) phase0_rad_(i) = 2.0 * std::numbers::pi * rng.uniform();
+    for (int i = 0; i < rotors_; ++i) phase0_rad_(i) = 2.0 * std::numbers::pi * rng.uniform();
 }
 
 void SensorPath::reset(const State& s, double t0_s) {
@@ -73,7 +74,7 @@ void SensorPath::set_commands(const RotorVec& esc_cmd, double dt_s) {
         have_cmd_ = true;
     }
     const double beta = 1.0 - std::exp(-dt_s / kRippleTimeConstant_s);
-    for (int i = 0; i < kRotors; ++i) {
+    for (int i = 0; i < rotors_; ++i) {
         const double d = std::isfinite(esc_cmd(i) - last_cmd_(i)) ? std::abs(esc_cmd(i) - last_cmd_(i)) : 0.0;
         ripple_(i) += beta * (d - ripple_(i));
     }
@@ -88,11 +89,11 @@ void SensorPath::on_sample(double /*t_s*/, const State& s) {
     ++n_;
     Vec3 vib = Vec3::Zero();
     if (p_.vibration_gyro_radps > 0.0 || p_.vibration_ripple_radps_per_cmd > 0.0) {
-        for (int i = 0; i < kRotors; ++i) {
+        for (int i = 0; i < rotors_; ++i) {
             const double w = s.rotor_speed_radps(i);
             // The rotor's phase advances by its speed over one sample.
             phase_rad_(i) = std::fmod(phase_rad_(i) + w * sample_s_, 2.0 * std::numbers::pi);
-            const double rel = w / hover_speed_radps_;
+            const double rel = w / hover_speed_radps_(i);
             amplitude_(i) = p_.vibration_gyro_radps * rel * rel + p_.vibration_ripple_radps_per_cmd * ripple_(i);
             const double ph = phase_rad_(i);
             // Once per revolution and blade pass (two blades) at half of it.

@@ -15,6 +15,10 @@ using namespace hilbench::plant;
 
 namespace {
 
+// The default vehicle: the paper's hexacopter.
+constexpr int kRotors = 6;
+
+
 // Eq. (1) of the paper, written out by hand: column i gives the torque per
 // unit "u_i" in units of l (rows 1-2) and d (row 3).
 constexpr double kS = 0.8660254037844386;  // sqrt(3)/2
@@ -39,26 +43,27 @@ Inputs hold(const VehicleParameters& p, const RotorVec& speeds) {
 
 }  // namespace
 
-TEST(HexacopterModel, RotorPlacementMatchesEquation1) {
+TEST(MultirotorModel, RotorPlacementMatchesEquation1) {
     const VehicleParameters p;
-    const auto g = RotorGeometry::hexacopter(p.arm_length_m);
+    const MultirotorModel g(p);
+    ASSERT_EQ(g.rotor_count(), kRotors);
     for (int i = 0; i < kRotors; ++i) {
-        const auto& r = g.position_B_m[static_cast<std::size_t>(i)];
+        const auto& r = g.rotor_position_B_m(i);
         // torque per unit thrust is (-y, x): must equal eq. (1) column * l.
         EXPECT_NEAR(-r.y(), kPhiL[0][i] * p.arm_length_m, 1e-15) << "rotor " << i + 1;
         EXPECT_NEAR(r.x(), kPhiL[1][i] * p.arm_length_m, 1e-15) << "rotor " << i + 1;
-        EXPECT_EQ(g.spin_sign[static_cast<std::size_t>(i)], kPhiD[i]) << "rotor " << i + 1;
+        EXPECT_EQ(g.airframe().rotors[i].spin, kPhiD[i]) << "rotor " << i + 1;
         EXPECT_NEAR(r.norm(), p.arm_length_m, 1e-15);
     }
 }
 
-TEST(HexacopterModel, HoverWithEqualRotorSpeedsHasZeroAngularAcceleration) {
+TEST(MultirotorModel, HoverWithEqualRotorSpeedsHasZeroAngularAcceleration) {
     const VehicleParameters p;
-    HexacopterModel m(p);
+    MultirotorModel m(p);
     State s;
     s.rotor_speed_radps = hover_speeds(p);
-    double x[State::kSize];
-    double xd[State::kSize];
+    double x[State::kMaxSize];
+    double xd[State::kMaxSize];
     pack(s, x);
     m.derivative(x, s.rotor_speed_radps, Vec3::Zero(), xd);
     // Round-off of six cancelling torques of ~1 N*m each.
@@ -75,9 +80,9 @@ TEST(HexacopterModel, HoverWithEqualRotorSpeedsHasZeroAngularAcceleration) {
     EXPECT_LT(plant.state().euler_rad.norm(), 1e-12);
 }
 
-TEST(HexacopterModel, SingleRotorStepGivesGeometricTorque) {
+TEST(MultirotorModel, SingleRotorStepGivesGeometricTorque) {
     const VehicleParameters p;
-    HexacopterModel m(p);
+    MultirotorModel m(p);
     const RotorVec w0 = hover_speeds(p);
     const double dw = 50.0;  // rad/s
     for (int i = 0; i < kRotors; ++i) {
@@ -94,8 +99,8 @@ TEST(HexacopterModel, SingleRotorStepGivesGeometricTorque) {
         // And the body responds with that torque through J^-1 (diagonal J).
         State s;
         s.rotor_speed_radps = w;
-        double x[State::kSize];
-        double xd[State::kSize];
+        double x[State::kMaxSize];
+        double xd[State::kMaxSize];
         pack(s, x);
         m.derivative(x, w, Vec3::Zero(), xd);
         EXPECT_NEAR(xd[3], tau.x() / p.Ixx_kgm2, 1e-10);
@@ -107,9 +112,9 @@ TEST(HexacopterModel, SingleRotorStepGivesGeometricTorque) {
     }
 }
 
-TEST(HexacopterModel, SmallSignalTorqueMapIsPhiTimesLinearisationFactor) {
+TEST(MultirotorModel, SmallSignalTorqueMapIsPhiTimesLinearisationFactor) {
     const VehicleParameters p;
-    HexacopterModel m(p);
+    MultirotorModel m(p);
     const double w0 = p.hover_speed_radps();
     const RotorVec base = RotorVec::Constant(w0);
     const double l = p.arm_length_m;
@@ -130,14 +135,14 @@ TEST(HexacopterModel, SmallSignalTorqueMapIsPhiTimesLinearisationFactor) {
     }
 }
 
-TEST(HexacopterModel, TorqueLimitsOfEquation5UnderPairConstraint) {
+TEST(MultirotorModel, TorqueLimitsOfEquation5UnderPairConstraint) {
     // The plant's own torque model (rotor_torque_B_Nm: thrust moments and
     // reaction torques, nothing of eq. 5) over the vertices of the box
     // |u_bar_i| <= u around hover with the pair constraint (4): u_bar_{i+3}
     // = -u_bar_i. The largest torques are the reachable bounds the mixer's
     // torque_limits uses (controller test Mixer.TorqueLimitsAreTheReachableBounds).
     const VehicleParameters p;
-    const HexacopterModel m(p);
+    const MultirotorModel m(p);
     const double T0 = p.mass_kg * p.gravity_mps2 / kRotors;  // hover thrust per rotor, N
     const double u = 1.0;                                    // N
     Vec3 best = Vec3::Zero();
@@ -157,7 +162,7 @@ TEST(HexacopterModel, TorqueLimitsOfEquation5UnderPairConstraint) {
     EXPECT_NEAR(best(2), 6 * d * u, kTorqueTol);                   // paper: 2 d u_max -- one column only
 }
 
-TEST(HexacopterModel, EscSaturationBoundsRotorSpeed) {
+TEST(MultirotorModel, EscSaturationBoundsRotorSpeed) {
     VehicleParameters p;
     Plant plant(p);
     plant.reset(State{});
@@ -179,7 +184,7 @@ TEST(HexacopterModel, EscSaturationBoundsRotorSpeed) {
     EXPECT_LE(max_w, p.rotor_speed_limit_radps);
 }
 
-TEST(HexacopterModel, MotorStepReaches63PercentAtTimeConstant) {
+TEST(MultirotorModel, MotorStepReaches63PercentAtTimeConstant) {
     VehicleParameters p;
     p.motor_time_constant_s = 0.04;
     SolverOptions o;
@@ -200,18 +205,18 @@ TEST(HexacopterModel, MotorStepReaches63PercentAtTimeConstant) {
     EXPECT_NEAR(frac, 1.0 - std::exp(-1.0), kTol);
 }
 
-TEST(HexacopterModel, SlewLimitBoundsCommandRate) {
+TEST(MultirotorModel, SlewLimitBoundsCommandRate) {
     VehicleParameters p;
     p.esc_slew_per_s = 2.0;  // ESC units per second
-    HexacopterModel m(p);
+    MultirotorModel m(p);
     const RotorVec prev = RotorVec::Constant(0.1);
     const RotorVec out = m.apply_esc(RotorVec::Constant(0.9), prev, 0.008);
     EXPECT_NEAR(out(0), 0.1 + 2.0 * 0.008, 1e-15);
 }
 
-TEST(HexacopterModel, FailedRotorAndEfficiencyScaleThrust) {
+TEST(MultirotorModel, FailedRotorAndEfficiencyScaleThrust) {
     VehicleParameters p;
-    HexacopterModel m(p);
+    MultirotorModel m(p);
     RotorHealth h;
     h.efficiency[1] = 0.5;
     h.failed[4] = true;
@@ -225,9 +230,9 @@ TEST(HexacopterModel, FailedRotorAndEfficiencyScaleThrust) {
     EXPECT_NEAR(o.thrust_N(1), 0.5 * o.thrust_N(0), 1e-12);
 }
 
-TEST(HexacopterModel, PayloadOffsetShiftsGravityTorqueAndInertia) {
+TEST(MultirotorModel, PayloadOffsetShiftsGravityTorqueAndInertia) {
     VehicleParameters p;
-    HexacopterModel m(p);
+    MultirotorModel m(p);
     Payload pl;
     pl.mass_kg = 0.3;
     pl.offset_B_m = Vec3(0.05, 0.0, 0.0);  // 5 cm forward
@@ -276,7 +281,7 @@ Drift torque_free_drift(const VehicleParameters& p, const Vec3& omega0, int peri
 
 }  // namespace
 
-TEST(HexacopterModel, TorqueFreeSpinConservesEnergyAndAngularMomentum) {
+TEST(MultirotorModel, TorqueFreeSpinConservesEnergyAndAngularMomentum) {
     // 60 s, near the stable z (major) axis.
     const Drift d = torque_free_drift(asymmetric(), Vec3(0.4, 0.1, 1.2), 7500);
     ASSERT_TRUE(d.ok);
@@ -289,7 +294,7 @@ TEST(HexacopterModel, TorqueFreeSpinConservesEnergyAndAngularMomentum) {
     RecordProperty("worst_energy_momentum_rel", buf);
 }
 
-TEST(HexacopterModel, QuaternionIntegrationAgreesWithEulerAngles) {
+TEST(MultirotorModel, QuaternionIntegrationAgreesWithEulerAngles) {
     // Reference: torque-free Euler equations and the quaternion kinematics
     // q' = q (x) (0, w)/2 integrated by a hand-written RK4 at 0.1 ms. It
     // shares no code with the plant (no Euler angles, no CVODE).
@@ -372,12 +377,12 @@ VehicleParameters full_tensor() {
 
 }  // namespace
 
-TEST(HexacopterModel, FullInertiaTensorMatchesEulersEquationsInPrincipalAxes) {
+TEST(MultirotorModel, FullInertiaTensorMatchesEulersEquationsInPrincipalAxes) {
     // Independent reference: diagonalise J = V L V^T (V a rotation), write
     // Euler's equations in the principal frame, where they are three scalar
     // equations, and rotate the result back.
     const VehicleParameters p = full_tensor();
-    const HexacopterModel m(p);
+    const MultirotorModel m(p);
     const Mat3 J = p.inertia_kgm2();
     ASSERT_NE(J(0, 1), 0.0);
     Eigen::SelfAdjointEigenSolver<Mat3> es(J);
@@ -389,7 +394,7 @@ TEST(HexacopterModel, FullInertiaTensorMatchesEulersEquationsInPrincipalAxes) {
     State s;
     s.omega_B_radps = w;
     s.rotor_speed_radps = hover_speeds(p);  // balanced rotors: the torque is the disturbance alone
-    double x[State::kSize], xd[State::kSize];
+    double x[State::kMaxSize], xd[State::kMaxSize];
     pack(s, x);
     m.derivative(x, s.rotor_speed_radps, tau_dist, xd);
     const Vec3 tau = tau_dist + m.rotor_torque_B_Nm(s.rotor_speed_radps);
@@ -401,7 +406,7 @@ TEST(HexacopterModel, FullInertiaTensorMatchesEulersEquationsInPrincipalAxes) {
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(xd[3 + k], ref(k), kRhsTol) << "axis " << k;
 }
 
-TEST(HexacopterModel, FullInertiaTensorConservesEnergyAndMomentumTorqueFree) {
+TEST(MultirotorModel, FullInertiaTensorConservesEnergyAndMomentumTorqueFree) {
     const Drift d = torque_free_drift(full_tensor(), Vec3(0.3, 0.2, 1.0), 2500);  // 20 s
     ASSERT_TRUE(d.ok);
     constexpr double kConservationRelTol = 1e-9;

@@ -13,6 +13,10 @@ using namespace hilbench::plant;
 
 namespace {
 
+// The default vehicle: the paper's hexacopter.
+constexpr int kRotors = 6;
+
+
 // A trajectory that exercises every part of the model: unequal rotor
 // commands that change every period, a disturbance torque, a payload.
 std::vector<State> run(const SolverOptions& o, int periods, double dt = 0.008) {
@@ -147,6 +151,7 @@ TEST(PlantIntegration, HeldAngleIsTheIntegralOfTheHeldRate) {
     m.omega_held0_B_radps = Vec3(0.3, -1.2, 2.5);
     m.theta_held0_B_rad = Vec3(0.01, 0.2, -0.3);
     m.disturbance_accel_B_radps2 = Vec3(0.5, -0.25, 1.0);
+    m.rotor_count = kRotors;
     for (int i = 0; i < kRotors; ++i) {
         m.w0_radps(i) = 400.0 + 60.0 * i;
         m.target_radps(i) = i % 2 == 0 ? 900.0 - 30.0 * i : 250.0 + 10.0 * i;

@@ -205,7 +205,7 @@ TEST(ThrustCurve, HoverCommandInvertsTheCurveAndTheSag) {
             VehicleParameters p;
             p.thrust_curve_quadratic_fraction = f;
             p.battery_sag_at_full_cmd = sag;
-            const HexacopterModel m(p);
+            const MultirotorModel m(p);
             const double w = p.hover_speed_radps();
             const double u = m.cmd_for_speed(w);
             EXPECT_NEAR(m.target_speed_radps(RotorVec::Constant(u))(0), w, 1e-9) << "f " << f << " sag " << sag;
@@ -213,11 +213,11 @@ TEST(ThrustCurve, HoverCommandInvertsTheCurveAndTheSag) {
     }
     // f = 1 is the old plant: speed linear in the command.
     VehicleParameters p;
-    const HexacopterModel m(p);
+    const MultirotorModel m(p);
     EXPECT_DOUBLE_EQ(m.target_speed_radps(RotorVec::Constant(0.5))(0), 0.5 * p.rotor_speed_per_cmd_radps);
     // f = 0: thrust linear in the command, so speed ~ sqrt(u).
     p.thrust_curve_quadratic_fraction = 0.0;
-    const HexacopterModel lin(p);
+    const MultirotorModel lin(p);
     EXPECT_NEAR(lin.target_speed_radps(RotorVec::Constant(0.25))(0), 0.5 * p.rotor_speed_per_cmd_radps, 1e-9);
 }
 

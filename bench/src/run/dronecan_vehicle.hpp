@@ -28,7 +28,7 @@
 
 #include "hilbench/bench/scenario.hpp"
 #include "hilbench/can_protocol/dronecan.hpp"
-#include "hilbench/plant_model/hexacopter.hpp"
+#include "hilbench/plant_model/multirotor.hpp"
 #include "hilbench/plant_model/sensors.hpp"
 #include "run/exchange.hpp"
 #include "run/faults.hpp"

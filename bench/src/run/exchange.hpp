@@ -23,7 +23,7 @@
 #include "hilbench/can_protocol/transport.hpp"
 #include "hilbench/common/clock.hpp"
 #include "run/faults.hpp"
-#include "hilbench/plant_model/hexacopter.hpp"
+#include "hilbench/plant_model/multirotor.hpp"
 #include "run_record.hpp"
 
 namespace hilbench::bench {

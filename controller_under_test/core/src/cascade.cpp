@@ -27,7 +27,8 @@ void outer_loop(VelocityPid (&outer)[2], const CommonConfig& c, const Measuremen
 void finish(const Mixer& mixer, const Setpoint& sp, Command& out, int (&sat)[3]) {
     const MixResult r = mixer.mix(out.tau_request_Nm, sp.throttle);
     out.saturated = false;
-    for (int i = 0; i < 6; ++i) {
+    out.motor_count = r.motor_count;
+    for (int i = 0; i < r.motor_count; ++i) {
         out.motor[i] = r.motor[i];
     }
     for (int a = 0; a < 3; ++a) {

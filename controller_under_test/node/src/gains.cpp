@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "hilbench/common/airframe.hpp"
 #include "hilbench/common/enum_table.hpp"
 #include "hilbench/config/config_error.hpp"
 #include "hilbench/config/file_memo.hpp"
@@ -28,6 +29,7 @@ std::vector<std::string> cascade_kind_word() { return {"cascade_pid"}; }
 constexpr EnumName<controller::DobVariant> kDobVariantNames[] = {{controller::DobVariant::kConsistent, "consistent"},
                                                                  {controller::DobVariant::kPaperEq17, "paper_eq17"}};
 constexpr EnumName<bool> kNormalisedNames[] = {{false, "si"}, {true, "normalised"}};
+constexpr EnumName<bool> kSpinNames[] = {{true, "ccw"}, {false, "cw"}};
 std::vector<std::string> dob_variant_words() { return enum_names(kDobVariantNames); }
 std::vector<std::string> gain_units_words() { return enum_names(kNormalisedNames); }
 
@@ -39,11 +41,35 @@ E read_word(const YAML::Node& map, const char* key, const EnumName<E> (&table)[N
     throw config::error_at(map[key], file, key, enum_expected(table));
 }
 
+std::vector<std::string> frame_words() { return enum_names(airframe::kFrameNames); }
+std::vector<std::string> spin_words() { return {"ccw", "cw"}; }
+
+// The airframe as the controller's parameters (PX4's CA_ROTORn_PX/PY/KM):
+// an explicit rotor's keys.
+constexpr Key kRotorKeys[] = {
+    {"position_B_m", ValueKind::kVec3, "m", -5.0, 5.0, true, 0,
+     "the rotor hub in the body frame (FRD: x forward, y right, z down)"},
+    {"spin", ValueKind::kWord, "", 0, 0, true, 0,
+     "ccw: counter-clockwise seen from above (its drag yaws the body clockwise), cw: clockwise", spin_words},
+    {"yaw_moment_arm_m", ValueKind::kNumber, "m", 1e-4, 1, false, 0, "this rotor's k_m/k_f; default the model's",
+     nullptr, nullptr, false},
+};
+constexpr KeyTable kRotorTable = config::key_table("a rotor", kRotorKeys);
+const NumberSpec kRotorPositionSpec{"position_B_m", "m", -5.0, 5.0, true, 0};
+
 constexpr Key kModelKeys[] = {
     {"Ixx_kgm2", ValueKind::kNumber, "kg*m^2", 1e-5, 10, true, 0, "the controller's roll inertia (b = 1/I, eq. 8)"},
     {"Iyy_kgm2", ValueKind::kNumber, "kg*m^2", 1e-5, 10, true, 0, "the controller's pitch inertia"},
     {"Izz_kgm2", ValueKind::kNumber, "kg*m^2", 1e-5, 10, true, 0, "the controller's yaw inertia"},
-    {"arm_length_m", ValueKind::kNumber, "m", 0.03, 2, true, 0, "the mixer's arm length"},
+    {"frame", ValueKind::kWord, "", 0, 0, false, 0,
+     "the airframe the mixer allocates for, a named frame (common/airframe.hpp; default hex_plus, the paper's "
+     "hexacopter, allocated by eqs. 4-6); not with rotors",
+     frame_words, nullptr, false},
+    {"rotors", ValueKind::kList, "", 0, 0, false, 0,
+     "an explicit airframe (4 to 12 rotors), allocated by the pseudo-inverse of its effectiveness; not with frame",
+     nullptr, &kRotorTable, false},
+    {"arm_length_m", ValueKind::kNumber, "m", 0.03, 2, false, 0,
+     "the named frame's arm length (required with frame, meaningless with rotors)", nullptr, nullptr, false},
     {"yaw_moment_arm_m", ValueKind::kNumber, "m", 1e-4, 1, true, 0, "rotor drag torque per thrust"},
     {"thrust_per_esc_N", ValueKind::kNumber, "N per ESC unit", 0.01, 1e4, true, 0, "the mixer's thrust per ESC unit"},
     {"u_max_N", ValueKind::kNumber, "N", 0.001, 1e3, true, 0, "the thrust a rotor may add or take for control"},
@@ -130,6 +156,76 @@ YAML::Node require_map(const YAML::Node& parent, const char* key, const std::str
     return n;
 }
 
+// The mixer's airframe: frame (default hex_plus, the paper's allocation) with
+// arm_length_m, or an explicit rotors list; checked as the vehicle file's
+// (airframe::check: count, positions, the effectiveness's rank).
+void read_airframe(const YAML::Node& m, const std::string& file, controller::MixerModel& mix) {
+    const YAML::Node frame = m["frame"];
+    const YAML::Node rotors = m["rotors"];
+    if (frame && rotors) {
+        throw config::error_at(rotors, file, "rotors", "expected either frame (a named airframe) or rotors (an explicit "
+                                                       "list), not both");
+    }
+    airframe::Airframe a;
+    const double d = mix.yaw_moment_arm_m;
+    if (rotors) {
+        if (m["arm_length_m"]) {
+            throw config::error_at(m["arm_length_m"], file, "arm_length_m",
+                                   "means nothing with an explicit rotors list (the positions say it)");
+        }
+        if (!rotors.IsSequence() || rotors.size() < static_cast<std::size_t>(airframe::kMinRotors) ||
+            rotors.size() > static_cast<std::size_t>(airframe::kMaxRotors)) {
+            throw config::error_at(rotors, file, "rotors",
+                                   "expected a list of " + std::to_string(airframe::kMinRotors) + " to " +
+                                       std::to_string(airframe::kMaxRotors) + " rotors");
+        }
+        a.count = static_cast<int>(rotors.size());
+        for (std::size_t i = 0; i < rotors.size(); ++i) {
+            const YAML::Node r = rotors[i];
+            if (!r.IsMap()) throw config::error_at(r, file, "rotors", "expected a rotor: a mapping with position_B_m and spin");
+            reject_unknown_keys(r, kRotorTable, file);
+            const YAML::Node pos = r["position_B_m"];
+            if (!pos) throw config::error_at(r, file, "position_B_m", "is required: the rotor hub [x, y, z] in m (FRD)");
+            if (!pos.IsSequence() || pos.size() != 3) {
+                throw config::error_at(pos, file, "position_B_m", "expected [x, y, z] in m (FRD)");
+            }
+            for (std::size_t k = 0; k < 3; ++k) {
+                a.rotors[i].position_B_m[k] = config::number_value(pos[k], kRotorPositionSpec, file);
+            }
+            if (!r["spin"]) throw config::error_at(r, file, "spin", "is required: ccw or cw");
+            a.rotors[i].spin = read_word(r, "spin", kSpinNames, file) ? 1 : -1;
+            NumberSpec km = number_spec(kRotorTable, "yaw_moment_arm_m");
+            km.default_value = d;
+            a.rotors[i].thrust_coeff_N_per_radps2 = 1.0;
+            a.rotors[i].torque_coeff_Nm_per_radps2 = read_number(r, km, file);
+        }
+        mix.allocation = controller::Allocation::kPseudoInverse;
+    } else {
+        const airframe::Frame f = frame ? read_word(m, "frame", airframe::kFrameNames, file) : airframe::Frame::kHexPlus;
+        if (!m["arm_length_m"]) {
+            throw config::error_at(m, file, "arm_length_m", "missing: the named frame's arm length, m");
+        }
+        mix.arm_length_m = read_number(m, number_spec(kModelTable, "arm_length_m"), file);
+        // Per newton of thrust (k_f = 1, k_m = d); the mixer needs no
+        // coaxial spacing (thrust along -z_B has no moment from z).
+        a = airframe::named(f, mix.arm_length_m, airframe::is_coaxial(f) ? 0.1 : 0.0, 1.0, d);
+        mix.allocation = f == airframe::Frame::kHexPlus ? controller::Allocation::kPaperHexacopter
+                                                        : controller::Allocation::kPseudoInverse;
+    }
+    int bad = -1;
+    const std::string problem = airframe::check(a, bad);
+    if (!problem.empty()) {
+        const YAML::Node at = rotors ? (bad >= 0 ? rotors[static_cast<std::size_t>(bad)] : rotors) : (frame ? frame : m);
+        throw config::error_at(at, file, rotors ? "rotors" : "frame", problem);
+    }
+    mix.rotor_count = a.count;
+    for (int i = 0; i < a.count; ++i) {
+        mix.rotor[i].x_m = static_cast<Scalar>(a.rotors[i].position_B_m[0]);
+        mix.rotor[i].y_m = static_cast<Scalar>(a.rotors[i].position_B_m[1]);
+        mix.rotor[i].yaw_per_thrust_m = static_cast<Scalar>(a.rotors[i].spin * a.rotors[i].torque_coeff_Nm_per_radps2);
+    }
+}
+
 void read_common(const YAML::Node& root, const std::string& file, controller::CommonConfig& c) {
     const KeyTable& t = kSmcGainsTable;  // the keys both kinds share
     c.dt_s = read_number(root, number_spec(t, "dt_s"), file);
@@ -141,8 +237,8 @@ void read_common(const YAML::Node& root, const std::string& file, controller::Co
     v.Ixx_kgm2 = read_number(m, number_spec(kModelTable, "Ixx_kgm2"), file);
     v.Iyy_kgm2 = read_number(m, number_spec(kModelTable, "Iyy_kgm2"), file);
     v.Izz_kgm2 = read_number(m, number_spec(kModelTable, "Izz_kgm2"), file);
-    v.mixer.arm_length_m = read_number(m, number_spec(kModelTable, "arm_length_m"), file);
     v.mixer.yaw_moment_arm_m = read_number(m, number_spec(kModelTable, "yaw_moment_arm_m"), file);
+    read_airframe(m, file, v.mixer);
     v.mixer.thrust_per_esc_N = read_number(m, number_spec(kModelTable, "thrust_per_esc_N"), file);
     v.mixer.u_max_N = read_number(m, number_spec(kModelTable, "u_max_N"), file);
     v.mixer.esc_min = read_number(m, number_spec(kModelTable, "esc_min"), file);

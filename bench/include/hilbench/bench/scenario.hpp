@@ -13,7 +13,7 @@
 #include "hilbench/config/key_table.hpp"
 
 #include "hilbench/plant_model/disturbances.hpp"
-#include "hilbench/plant_model/hexacopter.hpp"
+#include "hilbench/plant_model/multirotor.hpp"
 #include "hilbench/plant_model/sensors.hpp"
 
 namespace hilbench::bench {

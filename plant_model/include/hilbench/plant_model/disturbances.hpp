@@ -8,7 +8,7 @@
 #include <limits>
 #include <vector>
 
-#include "hilbench/plant_model/hexacopter.hpp"
+#include "hilbench/plant_model/multirotor.hpp"
 #include "hilbench/plant_model/random.hpp"
 
 namespace hilbench::plant {

@@ -1,5 +1,5 @@
 #pragma once
-// The integrated plant: HexacopterModel advanced by SUNDIALS CVODE, one
+// The integrated plant: MultirotorModel advanced by SUNDIALS CVODE, one
 // control period at a time, with inputs held (zero-order hold) over each
 // period.
 //
@@ -22,7 +22,7 @@
 //    Running on across the steps without that split was tried and rejected:
 //    the kinks put errors into the multistep history that the error test
 //    does not see (8e-3 rad against 2.4e-4, docs/performance.md).
-//  - kRestart: the twelve-state system, CVODE re-initialised at every input
+//  - kRestart: the (6 + n)-state system, CVODE re-initialised at every input
 //    change (order-1 restart): slower, kept to compare against.
 #include <array>
 #include <limits>
@@ -31,7 +31,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "hilbench/plant_model/hexacopter.hpp"
+#include "hilbench/plant_model/multirotor.hpp"
 
 namespace hilbench::plant {
 
@@ -59,7 +59,7 @@ struct SolverOptions {
     double rebase_held_rate_radps = 4.0;
     // kContinuous: the Euler angles' held part, theta_held = int
     // omega_held dt, in closed form too, CVODE integrating xi = euler -
-    // theta_held (HexacopterModel::body_derivative_split_angle). false keeps
+    // theta_held (MultirotorModel::body_derivative_split_angle). false keeps
     // the Euler angles themselves in CVODE (the rate-split path).
     bool split_angles = true;
     // split_angles: largest |theta_held| component, rad, before a re-base.
@@ -126,8 +126,8 @@ public:
     // never returns non-finite state.
     StepResult step(double dt_s, const Inputs& in, SampleSink* sink = nullptr);
 
-    HexacopterModel& model() { return model_; }
-    [[nodiscard]] const HexacopterModel& model() const { return model_; }
+    MultirotorModel& model() { return model_; }
+    [[nodiscard]] const MultirotorModel& model() const { return model_; }
     [[nodiscard]] const State& state() const { return state_; }
     [[nodiscard]] double time_s() const { return t_s_; }
     [[nodiscard]] const SolverStats& total_stats() const { return total_; }
@@ -146,7 +146,8 @@ public:
         RotorVec target_radps = RotorVec::Zero();
         RotorVec rate_per_s = RotorVec::Zero();  // 1 / tau of each rotor's side
         Vec3 omega_held0_B_radps = Vec3::Zero();    // body rate the held torques built up until t0
-        std::array<Vec3, kRotors> accel_per_w2{};   // HexacopterModel::rotor_accel_per_w2
+        std::array<Vec3, kMaxRotors> accel_per_w2{};   // MultirotorModel::rotor_accel_per_w2
+        int rotor_count = 0;
         Vec3 disturbance_accel_B_radps2 = Vec3::Zero();  // J^-1 times the held disturbance torque
         [[nodiscard]] RotorVec speed_at(double t_s) const;
         // omega_held_B(t) = omega_held0 + J^-1 d (t - t0) + sum_i a_i
@@ -166,7 +167,7 @@ public:
             Vec3 u_radps = Vec3::Zero();  // sum_i a_i 2 T_i D_i / r
             Vec3 v_radps = Vec3::Zero();  // sum_i a_i D_i^2 / (2 r)
         };
-        std::array<RateGroup, kRotors> groups{};
+        std::array<RateGroup, kMaxRotors> groups{};
         int group_count = 0;
         Vec3 held_accel_B_radps2 = Vec3::Zero();  // G = J^-1 d + sum_i a_i T_i^2
         void fold();
@@ -197,7 +198,7 @@ private:
     };
     [[nodiscard]] Held held(double t_s) const;
     void add_counters(StepResult& result);
-    HexacopterModel model_;
+    MultirotorModel model_;
     SolverOptions options_;
     State state_;
     double t_s_ = 0.0;

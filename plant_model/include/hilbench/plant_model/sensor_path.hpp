@@ -26,7 +26,7 @@
 #include <array>
 #include <cstdint>
 
-#include "hilbench/plant_model/hexacopter.hpp"
+#include "hilbench/plant_model/multirotor.hpp"
 #include "hilbench/plant_model/plant.hpp"
 #include "hilbench/plant_model/random.hpp"
 
@@ -81,7 +81,8 @@ private:
     RotorVec phase_rad_ = RotorVec::Zero(), phase0_rad_ = RotorVec::Zero();
     RotorVec ripple_ = RotorVec::Zero(), last_cmd_ = RotorVec::Zero(), amplitude_ = RotorVec::Zero();
     bool have_cmd_ = false;
-    double hover_speed_radps_ = 1.0;
+    int rotors_ = 0;
+    RotorVec hover_speed_radps_ = RotorVec::Ones();  // per rotor, the trimmed hover
 };
 
 }  // namespace hilbench::plant

@@ -3,7 +3,7 @@
 // white noise and quantisation, with the true values kept alongside.
 #include <cstdint>
 
-#include "hilbench/plant_model/hexacopter.hpp"
+#include "hilbench/plant_model/multirotor.hpp"
 #include "hilbench/plant_model/random.hpp"
 
 namespace hilbench::plant {

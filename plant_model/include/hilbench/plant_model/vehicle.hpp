@@ -5,7 +5,7 @@
 
 #include "hilbench/config/config_error.hpp"
 #include "hilbench/config/key_table.hpp"
-#include "hilbench/plant_model/hexacopter.hpp"
+#include "hilbench/plant_model/multirotor.hpp"
 
 namespace hilbench::plant {
 

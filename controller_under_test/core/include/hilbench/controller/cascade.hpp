@@ -34,7 +34,8 @@ struct Setpoint {
 };
 
 struct Command {
-    Scalar motor[6] = {0, 0, 0, 0, 0, 0};   // ESC units, always within [esc_min, esc_max]
+    Scalar motor[kMaxMotors] = {};          // ESC units, always within [esc_min, esc_max]
+    int motor_count = 0;                    // the airframe's rotors (the mixer model's)
     Scalar rate_ref_radps[3] = {0, 0, 0};   // p*, q*, r* given to the inner loop
     Scalar tau_request_Nm[3] = {0, 0, 0};   // inner-loop outputs
     Scalar tau_applied_Nm[3] = {0, 0, 0};   // after the mixer's constraints

@@ -1,38 +1,50 @@
 #pragma once
-// The hexacopter attitude plant: state, inputs, outputs and parameters, all
-// declared here in one place (paper section 2, eqs. (1) and (7)).
+// The multirotor attitude plant: state, inputs, outputs and parameters, all
+// declared here in one place (paper section 2, eqs. (1) and (7), for any
+// airframe of common/airframe.hpp).
 //
 // Frames. Body frame B is FRD: x forward, y right, z down; the world frame is
 // NED. Attitude is ZYX Euler angles (psi yaw, theta pitch, phi roll), so the
 // kinematics are the paper's R_BPY matrix. omega_B = (p, q, r) is the body
 // angular velocity in B.
 //
-// Rotors. Rotor i (1..6) sits at azimuth 180 deg + 60 deg * (i - 1), measured
-// from +x towards +y (clockwise seen from above), at distance l from the CG.
-// That is the placement the columns of eq. (1) imply in FRD: each rotor's
-// thrust T_i acts along -z_B, so its torque is r_i x (0, 0, -T_i) =
-// (-y_i T_i, x_i T_i, 0), and column i of eq. (1) is (-y_i, x_i)/l scaled by l.
-// Rotors 1, 3, 5 spin counter-clockwise seen from above and so push the body
-// with +Q_i about z_B; rotors 2, 4, 6 spin clockwise (-Q_i): the alternating
-// signs of eq. (1)'s third row.
+// Rotors. The airframe (VehicleParameters::airframe(): a named frame or an
+// explicit list, 4 to 12 rotors) places rotor i at r_i in B with spin s_i.
+// Each rotor's thrust T_i acts along -z_B, so its torque is r_i x (0, 0,
+// -T_i) = (-y_i T_i, x_i T_i, 0), plus s_i Q_i about z_B. For the default
+// frame, hex_plus, rotor i (1..6) sits at azimuth 180 deg + 60 deg * (i - 1)
+// from +x towards +y, at distance l: the placement the columns of eq. (1)
+// imply in FRD, with rotors 1, 3, 5 counter-clockwise (+Q_i) and 2, 4, 6
+// clockwise (-Q_i), the alternating signs of eq. (1)'s third row.
+//
+// Rotor vectors have room for airframe::kMaxRotors; the entries past the
+// airframe's count are never read (the model's outputs leave them zero).
 #include <Eigen/Dense>
 #include <array>
 #include <cstdint>
 #include <string>
 
+#include "hilbench/common/airframe.hpp"
+
 namespace hilbench::plant {
 
-inline constexpr int kRotors = 6;
+inline constexpr int kMaxRotors = airframe::kMaxRotors;
 using Vec3 = Eigen::Matrix<double, 3, 1>;
 using Mat3 = Eigen::Matrix<double, 3, 3>;
-using RotorVec = Eigen::Matrix<double, kRotors, 1>;
+using RotorVec = Eigen::Matrix<double, kMaxRotors, 1>;
 
 // Vehicle parameters. Every field: unit in the name, default = the F550-class
 // vehicle of plant_model/vehicles/f550.yaml, valid range in vehicle.cpp.
 struct VehicleParameters {
     std::string name = "F550-class hexacopter";
-    double mass_kg = 1.8;                 // take-off mass; documentation only (no translation)
-    double arm_length_m = 0.275;          // l: CG to rotor axis
+    double mass_kg = 1.8;                 // take-off mass: sets the hover thrust (no translation)
+    // The airframe: a named frame at arm_length_m (coax_spacing_m between a
+    // coaxial pair's rotors), or an explicit rotor list (rotors.count > 0),
+    // whose per-rotor k_f and k_m default to the vehicle's below.
+    airframe::Frame frame = airframe::Frame::kHexPlus;
+    double arm_length_m = 0.275;          // l: CG to rotor axis (named frames)
+    double coax_spacing_m = 0.0;          // vertical distance of a coaxial pair's rotors, m (coaxial frames)
+    airframe::Airframe rotors{};          // explicit rotors; count 0: the named frame
     double Ixx_kgm2 = 0.0227;             // inertia about x_B
     double Iyy_kgm2 = 0.0227;             // inertia about y_B
     double Izz_kgm2 = 0.0443;             // inertia about z_B
@@ -86,21 +98,26 @@ struct VehicleParameters {
     [[nodiscard]] Mat3 inertia_kgm2() const;
     // Drag-to-thrust ratio d = k_m / k_f of eq. (1), in metres.
     [[nodiscard]] double yaw_moment_arm_m() const { return torque_coeff_Nm_per_radps2 / thrust_coeff_N_per_radps2; }
-    // Rotor speed at which six equal rotors lift mass_kg.
+    // The rotors: the explicit list, or the named frame built from
+    // arm_length_m, coax_spacing_m, k_f and k_m.
+    [[nodiscard]] airframe::Airframe airframe() const;
+    [[nodiscard]] int rotor_count() const { return airframe().count; }
+    // The trimmed hover: rotor speeds whose thrusts lift mass_kg with zero
+    // torque about every axis (the least-norm thrusts; for rotors that
+    // balance at equal thrust, every rotor at sqrt(m g / (n k_f))). Entries
+    // past the rotor count are 0; a geometry that needs a negative thrust to
+    // balance gives NaN there (the vehicle loader refuses it).
+    [[nodiscard]] RotorVec hover_speeds_radps() const;
+    // The common hover speed of a vehicle whose rotors balance at equal
+    // thrust (NaN for one that does not): the mean of hover_speeds_radps().
     [[nodiscard]] double hover_speed_radps() const;
-};
-
-// Geometry derived from the parameters: rotor positions in B and spin signs.
-struct RotorGeometry {
-    std::array<Vec3, kRotors> position_B_m{};
-    std::array<double, kRotors> spin_sign{};  // +1: reaction torque +z_B (rotors 1, 3, 5)
-    static RotorGeometry hexacopter(double arm_length_m);
 };
 
 // Per-rotor fault injection.
 struct RotorHealth {
-    std::array<double, kRotors> efficiency{1, 1, 1, 1, 1, 1};  // thrust and torque factor, [0, 1]
-    std::array<bool, kRotors> failed{};                        // ESC output forced to zero
+    RotorHealth() { efficiency.fill(1.0); }
+    std::array<double, kMaxRotors> efficiency{};  // thrust and torque factor, [0, 1]
+    std::array<bool, kMaxRotors> failed{};        // ESC output forced to zero
 };
 
 // A payload: point mass at an offset from the vehicle CG (body frame).
@@ -109,16 +126,18 @@ struct Payload {
     Vec3 offset_B_m = Vec3::Zero();
 };
 
-// Plant state x = (phi, theta, psi, p, q, r, w_1..w_6).
+// Plant state x = (phi, theta, psi, p, q, r, w_1..w_n).
 struct State {
     Vec3 euler_rad = Vec3::Zero();    // (phi, theta, psi)
     Vec3 omega_B_radps = Vec3::Zero();  // (p, q, r)
     RotorVec rotor_speed_radps = RotorVec::Zero();
-    static constexpr int kSize = 6 + kRotors;
+    int rotor_count = 6;                // n: the entries of rotor_speed_radps that are rotors
+    static constexpr int kMaxSize = 6 + kMaxRotors;
+    [[nodiscard]] int size() const { return 6 + rotor_count; }
 };
 
-// Level, at rest, every rotor at p's hover speed: where the bench and the
-// tests start a flight.
+// Level, at rest, every rotor at p's trimmed hover speed: where the bench
+// and the tests start a flight.
 [[nodiscard]] State hover_state(const VehicleParameters& p);
 
 // Inputs held constant over one control period (zero-order hold).
@@ -137,9 +156,9 @@ struct Outputs {
 
 // The continuous-time model: derivative of the state for given (held)
 // rotor targets, torques and payload. Pure function of its arguments.
-class HexacopterModel {
+class MultirotorModel {
 public:
-    explicit HexacopterModel(const VehicleParameters& p);
+    explicit MultirotorModel(const VehicleParameters& p);
 
     void set_payload(const Payload& payload);
     void set_health(const RotorHealth& health) {
@@ -151,7 +170,9 @@ public:
     [[nodiscard]] unsigned revision() const { return revision_; }
     [[nodiscard]] const RotorHealth& health() const { return health_; }
     [[nodiscard]] const VehicleParameters& params() const { return p_; }
-    [[nodiscard]] const RotorGeometry& geometry() const { return geom_; }
+    [[nodiscard]] const airframe::Airframe& airframe() const { return airframe_; }
+    [[nodiscard]] int rotor_count() const { return n_; }
+    [[nodiscard]] const Vec3& rotor_position_B_m(int i) const { return position_B_m_[static_cast<std::size_t>(i)]; }
     [[nodiscard]] const Mat3& inertia_kgm2() const { return J_; }
 
     // ESC stage, steps 1-2: clip to [min, max], then the optional slew limit
@@ -206,7 +227,12 @@ public:
 
 private:
     VehicleParameters p_;
-    RotorGeometry geom_;
+    airframe::Airframe airframe_;
+    int n_;
+    std::array<Vec3, kMaxRotors> position_B_m_{};
+    std::array<double, kMaxRotors> spin_sign_{};             // +1: drag torque +z_B
+    std::array<double, kMaxRotors> thrust_coeff_N_per_radps2_{};
+    std::array<double, kMaxRotors> torque_coeff_Nm_per_radps2_{};
     RotorHealth health_;
     Payload payload_;
     Mat3 J_;
@@ -217,8 +243,9 @@ private:
 // Euler-angle rates from body rates: the paper's R_BPY matrix.
 Mat3 euler_rate_matrix(const Vec3& euler_rad);
 
+// x holds s.size() entries; unpack reads 6 + rotor_count.
 void pack(const State& s, double* x);
-State unpack(const double* x);
+State unpack(const double* x, int rotor_count);
 
 // Largest absolute difference in any Euler angle (rad) or body rate (rad/s)
 // between two states: the accuracy measure of the plant's tests and benchmark.
