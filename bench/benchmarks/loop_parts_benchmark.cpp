@@ -152,7 +152,7 @@ BENCHMARK(BM_CandumpWriterPeriod);
 void BM_SignalsCsvRowPeriod(benchmark::State& st) {
     const std::string dir = temp_dir();
     {
-        bench::SignalsCsv r(dir + "/signals.csv");
+        bench::SignalsCsv r(dir + "/signals.csv", 6);
         bench::Row row;
         for (int i = 0; i < 3; ++i) {
             row.euler_deg[i] = 1.234567 * (i + 1);

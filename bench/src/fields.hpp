@@ -25,12 +25,15 @@
 #include <utility>
 #include <vector>
 
+#include "hilbench/common/airframe.hpp"
+
 namespace hilbench::bench::fields {
 
 enum Flag : unsigned {
     kOmitEmpty = 1U << 0,     // an empty string or list is not written (and not required)
     kInfAsString = 1U << 1,   // +infinity is written "inf": JSON has no infinity
     kMachine = 1U << 2,       // measures the machine, not the run: differs between identical runs
+    kPerRotor = 1U << 3,      // a list with one entry per rotor: 4 to 12 of them (common/airframe.hpp)
 };
 
 struct Field {
@@ -207,7 +210,14 @@ nlohmann::json schema(unsigned flags) {
         const auto n = std::tuple_size_v<T>;
         return {{"type", "array"}, {"items", schema<typename T::value_type>(flags)}, {"minItems", n}, {"maxItems", n}};
     } else if constexpr (IsVector<T>::value) {
-        return {{"type", "array"}, {"items", schema<typename T::value_type>(flags & ~static_cast<unsigned>(kOmitEmpty))}};
+        const unsigned item_flags = flags & ~static_cast<unsigned>(kOmitEmpty | kPerRotor);
+        if ((flags & kPerRotor) != 0) {
+            return {{"type", "array"},
+                    {"items", schema<typename T::value_type>(item_flags)},
+                    {"minItems", airframe::kMinRotors},
+                    {"maxItems", airframe::kMaxRotors}};
+        }
+        return {{"type", "array"}, {"items", schema<typename T::value_type>(item_flags)}};
     } else if constexpr (std::is_same_v<T, bool>) {
         return {{"type", "boolean"}};
     } else if constexpr (std::is_floating_point_v<T>) {

@@ -13,6 +13,8 @@
 #include <utility>
 #include <vector>
 
+#include "hilbench/common/airframe.hpp"
+
 #include "fields.hpp"
 #include "hilbench/can_protocol/codec.hpp"
 #include "hilbench/common/quantiles.hpp"
@@ -27,8 +29,9 @@ struct Row {
     double rate_ref_dps[2] = {0, 0};  // p*, q* (deg/s), control: rate only
     double euler_deg[3] = {0, 0, 0};
     double rate_dps[3] = {0, 0, 0};
-    double motor[6] = {0, 0, 0, 0, 0, 0};
-    double rotor_radps[6] = {0, 0, 0, 0, 0, 0};
+    int rotors = 6;  // the airframe's: motor[] and rotor_radps[] hold this many
+    double motor[airframe::kMaxRotors] = {};
+    double rotor_radps[airframe::kMaxRotors] = {};
     double dist_Nm[3] = {0, 0, 0};
     double dhat_Nm[3] = {0, 0, 0};
     bool answered = false;
@@ -49,18 +52,20 @@ inline bool at_band_edge(double cmd, const Row& r) {
 // whole-run metrics (RowStats: motor_ripple_rms, motor_band_edge_fraction)
 // and the windowed checks of the same names.
 struct MotorChatter {
-    double sq_change[6] = {0, 0, 0, 0, 0, 0};  // per motor, ESC units^2
+    double sq_change[airframe::kMaxRotors] = {};  // per motor, ESC units^2
     std::uint64_t changes = 0;                 // consecutive row pairs counted
     std::uint64_t rows = 0;
-    std::uint64_t edge_samples = 0;  // motor samples at a band edge, of 6 * rows
-    double prev[6] = {0, 0, 0, 0, 0, 0};
+    std::uint64_t edge_samples = 0;  // motor samples at a band edge, of rotors * rows
+    double prev[airframe::kMaxRotors] = {};
+    int rotors = 6;
     bool have_prev = false;
     void add(const Row& r) {
+        rotors = r.rotors;
         if (have_prev) {
-            for (int i = 0; i < 6; ++i) sq_change[i] += (r.motor[i] - prev[i]) * (r.motor[i] - prev[i]);
+            for (int i = 0; i < rotors; ++i) sq_change[i] += (r.motor[i] - prev[i]) * (r.motor[i] - prev[i]);
             ++changes;
         }
-        for (int i = 0; i < 6; ++i) {
+        for (int i = 0; i < rotors; ++i) {
             prev[i] = r.motor[i];
             if (at_band_edge(r.motor[i], r)) ++edge_samples;
         }
@@ -70,17 +75,17 @@ struct MotorChatter {
     // The next row does not follow the last one added (a window's gap): no
     // change is counted across it.
     void interrupt() { have_prev = false; }
-    // RMS change of motor i, and of all six together.
+    // RMS change of motor i, and of all motors together.
     [[nodiscard]] double ripple_rms(int i) const {
         return changes > 0 ? std::sqrt(sq_change[i] / static_cast<double>(changes)) : 0.0;
     }
     [[nodiscard]] double ripple_rms() const {
         double all = 0;
-        for (double v : sq_change) all += v;
-        return changes > 0 ? std::sqrt(all / (6.0 * static_cast<double>(changes))) : 0.0;
+        for (int i = 0; i < rotors; ++i) all += sq_change[i];
+        return changes > 0 ? std::sqrt(all / (rotors * static_cast<double>(changes))) : 0.0;
     }
     [[nodiscard]] double edge_fraction() const {
-        return rows > 0 ? static_cast<double>(edge_samples) / (6.0 * static_cast<double>(rows)) : 0.0;
+        return rows > 0 ? static_cast<double>(edge_samples) / (rotors * static_cast<double>(rows)) : 0.0;
     }
 };
 
@@ -379,7 +384,7 @@ struct RowStats {
         band_hi = r.band_hi;
         ++cycles;
         last_t_s = r.t_s;
-        for (double m : r.motor) max_motor = std::max(max_motor, m);
+        for (int i = 0; i < r.rotors; ++i) max_motor = std::max(max_motor, r.motor[i]);
         if (r.t_s < mse_t0_s || r.t_s > mse_t1_s) return;
         ++mse_rows;
         for (int a = 0; a < 2; ++a) {

@@ -99,8 +99,9 @@ constexpr Key kDroneCanKeys[] = {
     {"mag_node", ValueKind::kInteger, "node id", 1, 127, false, can::dronecan::kDefaultMagNode, "the node that publishes MagneticFieldStrength2"},
     {"baro_node", ValueKind::kInteger, "node id", 1, 127, false, can::dronecan::kDefaultBaroNode, "the node that publishes StaticPressure/Temperature"},
     {"gnss_node", ValueKind::kInteger, "node id", 1, 127, false, can::dronecan::kDefaultGnssNode, "the node that publishes gnss.Fix2"},
-    {"esc_rotor", ValueKind::kNumbers, "1..6", 1, 6, false, 0,
-     "the rotor (1..6) each RawCommand index drives; default 1, 2, 3, 4, 5, 6", nullptr, nullptr, false},
+    {"esc_rotor", ValueKind::kNumbers, "1..n", 1, 12, false, 0,
+     "the rotor (1..n, n the airframe's rotors) each RawCommand index drives; default 1, 2, ..., n", nullptr, nullptr,
+     false},
     {"command_timeout_s", ValueKind::kNumber, "s", 0.001, 60, false, 0.2,
      "an ESC without RawCommand for this long stops its motor"},
     {"esc_status_rate_hz", ValueKind::kNumber, "Hz", 0, 1000, false, 20, "esc.Status per ESC (0: none)"},
@@ -147,7 +148,8 @@ constexpr KeyTable kDisturbanceTable = config::key_table("a disturbance", kDistu
 constexpr Key kPlantFaultKeys[] = {
     {"kind", ValueKind::kWord, "", 0, 0, true, 0, "what fails", words<kPlantFaultNames>},
     {"at_s", ValueKind::kNumber, "s", 0, 1e6, true, 0, "when it fails"},
-    {"rotor", ValueKind::kInteger, "1..6", 1, 6, false, 0, "rotor_efficiency, rotor_failure: which rotor"},
+    {"rotor", ValueKind::kInteger, "1..n", 1, 12, false, 0,
+     "rotor_efficiency, rotor_failure: which rotor (1..n, n the airframe's rotors)"},
     {"efficiency", ValueKind::kNumber, "1", 0, 1, false, 0, "rotor_efficiency: the thrust fraction left"},
     {"mass_kg", ValueKind::kNumber, "kg", 0, 10, false, 0, "payload: the mass added"},
     {"offset_m", ValueKind::kVec3, "m", -1, 1, false, 0, "payload: its offset from the centre of mass"},
@@ -415,6 +417,11 @@ void read_faults(const YAML::Node& root, const std::string& file, Scenario& s) {
             case PK::kRotorEfficiency:
             case PK::kRotorFailure:
                 pf.rotor = static_cast<int>(read_integer(f, needed(kPlantFaultTable, "rotor"), file)) - 1;
+                if (pf.rotor >= s.rotors) {
+                    throw error_at(f["rotor"], file, "rotor",
+                                   "expected a rotor 1.." + std::to_string(s.rotors) + " (the vehicle's airframe has " +
+                                       std::to_string(s.rotors) + ")");
+                }
                 if (pf.kind == PK::kRotorEfficiency) {
                     pf.efficiency = read_number(f, needed(kPlantFaultTable, "efficiency"), file);
                 }
@@ -774,6 +781,15 @@ static void read_protocol(const YAML::Node& root, const std::string& path, Scena
     if (root["data_bitrate_bps"] && s.protocol != Scenario::Protocol::kFd) {
         throw error_at(root["data_bitrate_bps"], path, "data_bitrate_bps", "only with protocol: fd (the CAN FD data phase)");
     }
+    if (s.protocol == Scenario::Protocol::kFd && s.rotors > 6) {
+        throw error_at(root["protocol"], path, "protocol",
+                       "the CAN FD container has slots for CTRL_MOTORS_A and B, six motors; the vehicle's airframe has " +
+                           std::to_string(s.rotors) + " rotors (expected classic or dronecan)");
+    }
+    // One ESC per rotor; RawCommand index i drives rotor esc_rotor[i].
+    const int n = s.rotors;
+    s.dronecan.escs = n;
+    for (int i = 0; i < n; ++i) s.dronecan.esc_rotor[static_cast<std::size_t>(i)] = i;
     const YAML::Node dc = root["dronecan"];
     if (!dc) return;
     if (s.protocol != Scenario::Protocol::kDroneCan) {
@@ -801,17 +817,21 @@ static void read_protocol(const YAML::Node& root, const std::string& path, Scena
     d.battery_resistance_ohm = num("battery_resistance_ohm");
     d.esc_efficiency = num("esc_efficiency");
     if (const YAML::Node m = dc["esc_rotor"]) {
-        if (!m.IsSequence() || m.size() != 6) throw error_at(m, path, "esc_rotor", "expected a list of the 6 rotors 1..6");
-        std::array<bool, 6> seen{};
-        for (std::size_t i = 0; i < 6; ++i) {
+        const std::string rotors = "1.." + std::to_string(n);
+        if (!m.IsSequence() || m.size() != static_cast<std::size_t>(n)) {
+            throw error_at(m, path, "esc_rotor",
+                           "expected a list of the " + std::to_string(n) + " rotors " + rotors + " (the vehicle's airframe)");
+        }
+        std::array<bool, plant::kMaxRotors> seen{};
+        for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
             const YAML::Node v = m[i];
             long long r = 0;
             try {
                 r = v.as<long long>();
             } catch (const YAML::Exception&) {
-                throw error_at(v, path, "esc_rotor", "expected a rotor number 1..6");
+                throw error_at(v, path, "esc_rotor", "expected a rotor number " + rotors);
             }
-            if (r < 1 || r > 6) throw error_at(v, path, "esc_rotor", "expected a rotor number 1..6");
+            if (r < 1 || r > n) throw error_at(v, path, "esc_rotor", "expected a rotor number " + rotors);
             if (seen[static_cast<std::size_t>(r - 1)]) {
                 throw error_at(v, path, "esc_rotor", "expected each rotor once: rotor " + std::to_string(r) + " repeats");
             }
@@ -823,7 +843,7 @@ static void read_protocol(const YAML::Node& root, const std::string& path, Scena
     std::vector<std::pair<int, std::string>> ids = {{d.controller_node, "controller_node"}, {d.imu_node, "imu_node"},
                                                     {d.mag_node, "mag_node"},               {d.baro_node, "baro_node"},
                                                     {d.gnss_node, "gnss_node"}};
-    for (int i = 0; i < 6; ++i) ids.emplace_back(d.esc_node_first + i, "esc_node_first + " + std::to_string(i));
+    for (int i = 0; i < n; ++i) ids.emplace_back(d.esc_node_first + i, "esc_node_first + " + std::to_string(i));
     for (std::size_t i = 0; i < ids.size(); ++i) {
         for (std::size_t j = i + 1; j < ids.size(); ++j) {
             if (ids[i].first == ids[j].first) {
@@ -859,6 +879,12 @@ Scenario load_scenario(const std::string& path, const std::string& vehicle_path)
         throw error_at(ctrl["kind"], path, "kind", "expected " + kinds[0] + " or " + kinds[1]);
     }
     s.gains_path = resolve_file(ctrl, "gains", path);
+    // The files the scenario names are validated too, before anything starts;
+    // their own errors name their own file and line. The vehicle's airframe
+    // sizes what is per rotor (faults, ESCs, motor frames).
+    const plant::VehicleParameters vehicle = plant::load_vehicle(s.vehicle_path);
+    s.rotors = vehicle.rotor_count();
+    s.frame = vehicle.rotors.count > 0 ? "custom" : enum_name(airframe::kFrameNames, vehicle.frame);
     s.mode = read_enum(root, "mode", kModeNames, std::optional{Scenario::Mode::kLockstep}, path);
     read_protocol(root, path, s);
     s.control = read_enum(root, "control", kControlNames, std::optional{Scenario::Control::kAttitude}, path);
@@ -878,13 +904,16 @@ Scenario load_scenario(const std::string& path, const std::string& vehicle_path)
 
     read_references(root, path, s);
     read_sensors(root, path, s);
-    // The files the scenario names are validated too, before anything starts;
-    // their own errors name their own file and line.
-    const plant::VehicleParameters vehicle = plant::load_vehicle(s.vehicle_path);
     const node::GainsFile gains = node::load_gains(s.gains_path);
     if (s.controller_kind != node::kind_name(gains.kind)) {
         throw error_at(ctrl["kind"], path, "kind",
                        "the gains file " + s.gains_path + " is for " + node::kind_name(gains.kind));
+    }
+    if (const int k = gains.common().model.mixer.rotor_count; k != s.rotors) {
+        throw error_at(ctrl["gains"], path, "gains",
+                       "the gains file " + s.gains_path + " allocates for " + std::to_string(k) +
+                           " rotors, the vehicle's airframe has " + std::to_string(s.rotors) +
+                           ": expected gains whose model describes the vehicle's airframe");
     }
     if (std::abs(gains.common().dt_s - s.dt_s) > 1e-12) {
         throw error_at(root["control_period_s"] ? root["control_period_s"] : root, path, "control_period_s",

@@ -3,6 +3,7 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 #include "hilbench/can_protocol/crc8.hpp"
 
@@ -80,6 +81,10 @@ CodecStatus encode(const MessageDef& def, const double* values, std::size_t valu
     for (std::size_t i = 0; i < n_app; ++i) {
         const SignalDef& s = def.signals[i + 2];
         const double v = values[i];
+        if (s.has_none && std::isnan(v)) {
+            raws[i] = static_cast<std::int64_t>(s.mask >> s.start_bit);  // every bit set: no value
+            continue;
+        }
         if (!std::isfinite(v)) {
             return CodecStatus::kNonFinite;
         }
@@ -132,6 +137,10 @@ CodecStatus decode(const Frame& frame, Decoded& out) noexcept {
     for (std::uint8_t i = 0; i < d.value_count; ++i) {
         const SignalDef& s = def->signals[i + 2];
         const std::int64_t r = extract(w, s);
+        if (s.has_none && !s.is_signed && static_cast<std::uint64_t>(r) == (s.mask >> s.start_bit)) {
+            d.values[i] = std::numeric_limits<double>::quiet_NaN();
+            continue;
+        }
         if (r < s.raw_min || r > s.raw_max) {
             return CodecStatus::kValueOutOfRange;
         }
@@ -310,7 +319,9 @@ CodecStatus decode(const Frame& frame, Message& out) noexcept {
             Fields<RateSetpoint>::set(m.rate_setpoint, d.values);
             break;
         case Msg::kCtrlMotorsA:
-        case Msg::kCtrlMotorsB: m.motors = Motors{}; Fields<Motors>::set(m.motors, d.values); break;
+        case Msg::kCtrlMotorsB:
+        case Msg::kCtrlMotorsC:
+        case Msg::kCtrlMotorsD: m.motors = Motors{}; Fields<Motors>::set(m.motors, d.values); break;
         case Msg::kCtrlStatus: m.status = Status{}; Fields<Status>::set(m.status, d.values); break;
         case Msg::kCtrlDob: m.dob = DobEstimate{}; Fields<DobEstimate>::set(m.dob, d.values); break;
         case Msg::kCtrlAutotune: m.autotune = AutotuneReport{}; Fields<AutotuneReport>::set(m.autotune, d.values); break;
@@ -328,8 +339,9 @@ CodecStatus encode(const Setpoint& v, std::uint8_t c, Frame& out) noexcept { ret
 CodecStatus encode(const RateSetpoint& v, std::uint8_t c, Frame& out) noexcept {
     return encode_typed(Msg::kBenchRateSetpoint, v, c, out);
 }
-CodecStatus encode_motors(const Motors& v, bool second_half, std::uint8_t c, Frame& out) noexcept {
-    return encode_typed(second_half ? Msg::kCtrlMotorsB : Msg::kCtrlMotorsA, v, c, out);
+CodecStatus encode_motors(const Motors& v, int frame, std::uint8_t c, Frame& out) noexcept {
+    if (frame < 0 || frame >= kMaxMotorFrames) return CodecStatus::kWrongMessage;
+    return encode_typed(motor_message(frame), v, c, out);
 }
 CodecStatus encode(const Status& v, std::uint8_t c, Frame& out) noexcept { return encode_typed(Msg::kCtrlStatus, v, c, out); }
 CodecStatus encode(const DobEstimate& v, std::uint8_t c, Frame& out) noexcept { return encode_typed(Msg::kCtrlDob, v, c, out); }
@@ -344,11 +356,16 @@ CodecStatus decode(const Frame& f, Setpoint& v, std::uint8_t& c) noexcept { retu
 CodecStatus decode(const Frame& f, RateSetpoint& v, std::uint8_t& c) noexcept {
     return decode_typed(f, Msg::kBenchRateSetpoint, v, c);
 }
-CodecStatus decode_motors(const Frame& f, Motors& v, bool& second_half, std::uint8_t& c) noexcept {
-    Msg which = Msg::kCtrlMotorsA;
-    const CodecStatus st = decode_typed(f, Msg::kCtrlMotorsA, Msg::kCtrlMotorsB, v, c, &which);
-    if (st == CodecStatus::kOk) second_half = which == Msg::kCtrlMotorsB;
-    return st;
+CodecStatus decode_motors(const Frame& f, Motors& v, int& frame, std::uint8_t& c) noexcept {
+    Decoded d;
+    const CodecStatus st = decode(f, d);
+    if (st != CodecStatus::kOk) return st;
+    const int g = motor_frame_of(static_cast<Msg>(d.def - messages()));
+    if (g < 0) return CodecStatus::kWrongMessage;
+    Fields<Motors>::set(v, d.values);
+    c = d.counter;
+    frame = g;
+    return CodecStatus::kOk;
 }
 CodecStatus decode(const Frame& f, Status& v, std::uint8_t& c) noexcept { return decode_typed(f, Msg::kCtrlStatus, v, c); }
 CodecStatus decode(const Frame& f, DobEstimate& v, std::uint8_t& c) noexcept { return decode_typed(f, Msg::kCtrlDob, v, c); }

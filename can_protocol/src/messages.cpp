@@ -46,16 +46,30 @@ constexpr SignalDef kRateSetpoint[] = {
 constexpr SignalDef kMotorsA[] = {
     {"MA_CRC", 0, 8, false, 1, 0, 0, 255, ""},
     {"MA_Counter", 8, 4, false, 1, 0, 0, 15, ""},
-    {"MA_Motor1", 16, 16, false, kEsc, 0, 0, 1, "1"},
-    {"MA_Motor2", 32, 16, false, kEsc, 0, 0, 1, "1"},
-    {"MA_Motor3", 48, 16, false, kEsc, 0, 0, 1, "1"},
+    {"MA_Motor1", 16, 16, false, kEsc, 0, 0, 1, "1", true},
+    {"MA_Motor2", 32, 16, false, kEsc, 0, 0, 1, "1", true},
+    {"MA_Motor3", 48, 16, false, kEsc, 0, 0, 1, "1", true},
 };
 constexpr SignalDef kMotorsB[] = {
     {"MB_CRC", 0, 8, false, 1, 0, 0, 255, ""},
     {"MB_Counter", 8, 4, false, 1, 0, 0, 15, ""},
-    {"MB_Motor4", 16, 16, false, kEsc, 0, 0, 1, "1"},
-    {"MB_Motor5", 32, 16, false, kEsc, 0, 0, 1, "1"},
-    {"MB_Motor6", 48, 16, false, kEsc, 0, 0, 1, "1"},
+    {"MB_Motor4", 16, 16, false, kEsc, 0, 0, 1, "1", true},
+    {"MB_Motor5", 32, 16, false, kEsc, 0, 0, 1, "1", true},
+    {"MB_Motor6", 48, 16, false, kEsc, 0, 0, 1, "1", true},
+};
+constexpr SignalDef kMotorsC[] = {
+    {"MC_CRC", 0, 8, false, 1, 0, 0, 255, ""},
+    {"MC_Counter", 8, 4, false, 1, 0, 0, 15, ""},
+    {"MC_Motor7", 16, 16, false, kEsc, 0, 0, 1, "1", true},
+    {"MC_Motor8", 32, 16, false, kEsc, 0, 0, 1, "1", true},
+    {"MC_Motor9", 48, 16, false, kEsc, 0, 0, 1, "1", true},
+};
+constexpr SignalDef kMotorsD[] = {
+    {"MD_CRC", 0, 8, false, 1, 0, 0, 255, ""},
+    {"MD_Counter", 8, 4, false, 1, 0, 0, 15, ""},
+    {"MD_Motor10", 16, 16, false, kEsc, 0, 0, 1, "1", true},
+    {"MD_Motor11", 32, 16, false, kEsc, 0, 0, 1, "1", true},
+    {"MD_Motor12", 48, 16, false, kEsc, 0, 0, 1, "1", true},
 };
 constexpr SignalDef kStatus[] = {
     {"ST_CRC", 0, 8, false, 1, 0, 0, 255, ""},
@@ -97,6 +111,8 @@ constexpr MessageDef kMessages[kMessageCount] = {
     {"CTRL_STATUS", 0x112, 8, 0xB112, 8, Node::kController, kStatus, count(kStatus)},
     {"CTRL_DOB", 0x113, 8, 0xB113, 8, Node::kController, kDob, count(kDob)},
     {"CTRL_AUTOTUNE", 0x114, 8, 0xB114, 8, Node::kController, kAutotune, count(kAutotune)},
+    {"CTRL_MOTORS_C", 0x115, 8, 0xB115, 8, Node::kController, kMotorsC, count(kMotorsC)},
+    {"CTRL_MOTORS_D", 0x116, 8, 0xB116, 8, Node::kController, kMotorsD, count(kMotorsD)},
 };
 
 }  // namespace

@@ -17,8 +17,9 @@
 # realtime options, the values of latency checks); junit.xml without its
 # time attribute and latency figures; the exit code. summary.json's
 # plant_solver block (CVODE's counts, deterministic) is kept apart in
-# plant_solver.json, and a file the golden set does not have (one recorded
-# before it existed) is not compared.
+# plant_solver.json, and a file or a summary key the golden set does not
+# have (one recorded before it existed) is not compared. A scenario the
+# golden set does not have is listed as NEW and not counted as a difference.
 # GOLDEN_RUN_ARGS: extra arguments for the runs of `compare` (not of the
 # golden record), e.g. "--plant-integration restart" to check that the old
 # integration path still gives the old outputs.
@@ -98,6 +99,21 @@ record() {  # hilbench dir [extra run args]
     echo "recorded $n scenarios in $dir"
 }
 
+drop_new_keys() {  # golden.json new.json: rewrites new.json without the keys golden.json lacks
+    "$py" - "$1" "$2" <<'PY'
+import json, sys
+old = json.load(open(sys.argv[1]))
+new = json.load(open(sys.argv[2]))
+def keep(o, n):
+    if isinstance(o, dict) and isinstance(n, dict):
+        return {k: keep(o[k], v) for k, v in n.items() if k in o}
+    if isinstance(o, list) and isinstance(n, list) and len(o) == len(n):
+        return [keep(a, b) for a, b in zip(o, n)]
+    return n
+open(sys.argv[2], "w").write(json.dumps(keep(old, new), indent=1, sort_keys=True) + "\n")
+PY
+}
+
 compare() {  # hilbench dir
     local exe=$1 want=$2 got diffs=0 name
     got=$(mktemp -d /tmp/hil-golden-new.XXXXXX)
@@ -108,6 +124,11 @@ compare() {  # hilbench dir
         if [[ ! -d $got/$name ]]; then echo "MISSING $name (no longer run)"; diffs=$((diffs + 1)); continue; fi
         differ=""
         for f in "$d"*; do
+            # A summary key the golden set does not have (added since it was
+            # recorded) is not compared; every key it has must be equal.
+            if [[ $(basename "$f") == summary.json && -f $got/$name/summary.json ]]; then
+                drop_new_keys "$f" "$got/$name/summary.json"
+            fi
             cmp -s "$f" "$got/$name/$(basename "$f")" || differ+=" $(basename "$f")"
         done
         if [[ -z $differ ]]; then
@@ -119,7 +140,7 @@ compare() {  # hilbench dir
         fi
     done
     for d in "$got"/*/; do
-        [[ -d $want/$(basename "$d") ]] || { echo "NEW     $(basename "$d") (not in the golden set)"; diffs=$((diffs + 1)); }
+        [[ -d $want/$(basename "$d") ]] || echo "NEW     $(basename "$d") (not in the golden set: nothing to compare)"
     done
     rm -rf "$got"
     if ((diffs == 0)); then echo "golden: all scenarios identical"; else echo "golden: $diffs scenario(s) differ"; fi

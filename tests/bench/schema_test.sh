@@ -75,7 +75,10 @@ planted("an unknown key", lambda d: d.__setitem__("verdit", "pass"))
 planted("an unknown metric", lambda d: d["metrics"].__setitem__("mse", 1.0))
 planted("a NaN written as null", lambda d: d["metrics"]["mse_deg2"].__setitem__("roll", None))
 planted("a negative frame count", lambda d: d["metrics"].__setitem__("frames_tx", -1))
-planted("five motor ripples", lambda d: d["metrics"].__setitem__("motor_ripple_rms_per_motor", [0.0] * 5))
+planted("three motor ripples (no airframe has fewer than four rotors)",
+        lambda d: d["metrics"].__setitem__("motor_ripple_rms_per_motor", [0.0] * 3))
+planted("thirteen motor ripples (no airframe has more than twelve rotors)",
+        lambda d: d["metrics"].__setitem__("motor_ripple_rms_per_motor", [0.0] * 13))
 planted("a check without its value", lambda d: d["checks"][0].pop("value") if d["checks"] else d.pop("checks"))
 sys.exit(1 if fails else 0)
 PY

@@ -220,10 +220,10 @@ TEST(CodecMessage, EveryMessageRoundTripsThroughItsTypedEncoder) {
     std::uint8_t c = 0;
     EXPECT_EQ(decode(f[1], r, c), CodecStatus::kWrongMessage);
     Motors mo;
-    bool second = false;
-    ASSERT_EQ(decode_motors(f[6], mo, second, c), CodecStatus::kOk);
-    EXPECT_TRUE(second);
-    EXPECT_EQ(decode_motors(f[7], mo, second, c), CodecStatus::kWrongMessage);
+    int frame = -1;
+    ASSERT_EQ(decode_motors(f[6], mo, frame, c), CodecStatus::kOk);
+    EXPECT_EQ(frame, 1);  // CTRL_MOTORS_B
+    EXPECT_EQ(decode_motors(f[7], mo, frame, c), CodecStatus::kWrongMessage);
 }
 
 TEST(CodecMessage, ErrorsLeaveTheMessageUntouched) {

@@ -35,6 +35,9 @@ struct DbcMessage {
 struct Dbc {
     std::map<std::uint32_t, DbcMessage> messages;
     std::set<std::pair<std::uint32_t, std::string>> value_tables;
+    // (message, signal) whose value table names the raw value with every
+    // bit set "no_rotor".
+    std::set<std::pair<std::uint32_t, std::string>> no_rotor;
 };
 
 Dbc parse(const std::string& path) {
@@ -82,7 +85,13 @@ Dbc parse(const std::string& path) {
             auto& msg = dbc.messages[static_cast<std::uint32_t>(std::stoul(m[2]))];
             (m[1] == "GenMsgCycleTime" ? msg.cycle_ms : msg.data_id) = std::stoi(m[3]);
         } else if (std::regex_match(line, m, val)) {
-            dbc.value_tables.insert({static_cast<std::uint32_t>(std::stoul(m[1])), m[2]});
+            const auto id = static_cast<std::uint32_t>(std::stoul(m[1]));
+            dbc.value_tables.insert({id, m[2]});
+            const auto& msg = dbc.messages[id];
+            const auto sit = msg.signals.find(m[2]);
+            const std::string all_ones =
+                sit == msg.signals.end() ? "?" : std::to_string((1ull << sit->second.length) - 1);
+            if (line.find(" " + all_ones + " \"no_rotor\"") != std::string::npos) dbc.no_rotor.insert({id, m[2]});
         } else if (line.rfind(" SG_", 0) == 0 || line.rfind("BO_ ", 0) == 0) {
             ADD_FAILURE() << "unparsed DBC line: " << line;
         }
@@ -125,6 +134,8 @@ TEST(DbcConsistency, EveryMessageAndSignalMatchesTheCodecTable) {
             EXPECT_TRUE(same(ds.max, sd.max)) << sd.name;
             EXPECT_EQ(ds.unit, sd.unit) << sd.name;
             EXPECT_TRUE(ds.has_comment) << sd.name << " has no CM_";
+            EXPECT_EQ(dbc.no_rotor.count({def.id, sd.name}) == 1, sd.has_none)
+                << sd.name << ": the codec's has_none and the DBC's 'no_rotor' value (every bit set) must agree";
         }
     }
     // Value tables for the modes and the fault flags.

@@ -46,9 +46,9 @@ TEST(ParamsImage, HeaderIsAsDocumented) {
     std::uint8_t img[b::kParamsMaxBytes];
     const std::size_t n = image_of(distinct_config(), img);
     ASSERT_GT(n, 12u);
-    // 'H' 'B' 'P' '1', version 1, payload length, ..., CRC-32 of what precedes it.
+    // 'H' 'B' 'P' '1', version 2, payload length, ..., CRC-32 of what precedes it.
     EXPECT_EQ(std::memcmp(img, "HBP1", 4), 0);
-    EXPECT_EQ(img[4] | (img[5] << 8), 1);
+    EXPECT_EQ(img[4] | (img[5] << 8), 2);
     const std::size_t payload = static_cast<std::size_t>(img[6] | (img[7] << 8));
     EXPECT_EQ(n, 8 + payload + 4);
     const std::uint32_t crc = static_cast<std::uint32_t>(img[n - 4]) | (static_cast<std::uint32_t>(img[n - 3]) << 8) |
@@ -102,7 +102,7 @@ TEST(ParamsImage, EachCorruptionHasItsStatusAndLeavesTheConfigAlone) {
     std::uint8_t erased[b::kParamsMaxBytes];
     std::memset(erased, 0xFF, sizeof erased);  // blank flash
     EXPECT_EQ(b::read_params(erased, sizeof erased, r), b::ParamsStatus::kBadMagic);
-    EXPECT_EQ(with(4, 2), b::ParamsStatus::kBadVersion);
+    EXPECT_EQ(with(4, 1), b::ParamsStatus::kBadVersion);  // the layout without the airframe
     EXPECT_EQ(with(6, static_cast<std::uint8_t>(img[6] + 4)), b::ParamsStatus::kBadLength);
     EXPECT_EQ(with(20, static_cast<std::uint8_t>(img[20] ^ 0x01)), b::ParamsStatus::kBadCrc);
     EXPECT_EQ(with(n - 1, static_cast<std::uint8_t>(img[n - 1] ^ 0x80)), b::ParamsStatus::kBadCrc);

@@ -55,9 +55,10 @@ Reply collect(can::Transport& bus, bool expect_dob) {
             break;
         }
         std::uint8_t c = 0;
-        bool second = false;
+        int frame = -1;
         can::Motors mo;
-        if (can::decode_motors(f, mo, second, c) == can::CodecStatus::kOk) {
+        if (can::decode_motors(f, mo, frame, c) == can::CodecStatus::kOk) {
+            const bool second = frame == 1;
             (second ? r.b : r.a) = mo;
             (second ? r.got_b : r.got_a) = true;
         } else if (can::decode(f, r.status, c) == can::CodecStatus::kOk) {

@@ -182,7 +182,7 @@ void CheckSet::add(const Row& r) {
         CheckState& x = st_[i];
         switch (c.kind) {
             case Check::Kind::kMotorLimit:
-                for (double v : r.motor) x.max = std::max(x.max, v);
+                for (int i = 0; i < r.rotors; ++i) x.max = std::max(x.max, r.motor[i]);
                 break;
             case Check::Kind::kMse:
             case Check::Kind::kMaxAbsError:
@@ -198,7 +198,10 @@ void CheckSet::add(const Row& r) {
             case Check::Kind::kMotorBandEdge: add_motor_row(c, x, r); break;
             case Check::Kind::kRotorSpeedMin:
                 if (!in_window(c, r)) break;
-                for (double w : r.rotor_radps) x.max = x.n == 0 ? w : std::min(x.max, w);  // x.max holds the minimum
+                for (int i = 0; i < r.rotors; ++i) {
+                    const double w = r.rotor_radps[i];
+                    x.max = x.n == 0 && i == 0 ? w : std::min(x.max, w);  // x.max holds the minimum
+                }
                 ++x.n;
                 break;
             default:

@@ -10,6 +10,7 @@ struct PlotContext {
     std::string controller;  // kind and gains file, as the title shows them
     double dt_s = 0.008;
     double band_lo = 0, band_hi = 1;  // the mixer's band (ESC units), drawn on the motor plot
+    int rotors = 6;                   // the airframe's: signals.csv's motor and rotor columns
 };
 
 // Writes out_dir/plots/{roll,pitch,yaw_rate,rates,motors,disturbance}.png.
@@ -22,6 +23,6 @@ std::string write_plots(const std::string& out_dir, const PlotContext& c, bool w
 // The per-window motor statistics from signals.csv: one row per `window`
 // rows, t of the window's end, then mean, min and max of each motor. False
 // when signals.csv cannot be read or written out.
-bool write_motor_windows(const std::string& signals_csv, const std::string& out_csv, int window);
+bool write_motor_windows(const std::string& signals_csv, const std::string& out_csv, int window, int rotors = 6);
 
 }  // namespace hilbench::bench

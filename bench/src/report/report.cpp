@@ -15,7 +15,7 @@ namespace hilbench::bench {
 
 Report::Report(const Scenario& s, OutputContext o)
     : s_(s), o_(std::move(o)), checks_(s) {
-    if (o_.files) csv_ = std::make_unique<SignalsCsv>(o_.out_dir + "/signals.csv");
+    if (o_.files) csv_ = std::make_unique<SignalsCsv>(o_.out_dir + "/signals.csv", s.rotors);
     rec_.rows.mse_t0_s = s.metrics_window_start_s;
     rec_.rows.mse_t1_s = s.metrics_window_end_s;
 }
@@ -99,6 +99,7 @@ Verdict Report::finish(const std::string& early_stop_cause) {
     pc.dt_s = s_.dt_s;
     pc.band_lo = rec_.rows.band_lo;
     pc.band_hi = rec_.rows.band_hi;
+    pc.rotors = s_.rotors;
     const std::string plots_note = write_plots(o_.out_dir, pc, o_.plots);
     write_autotune();
     write_file_atomic(o_.out_dir + "/junit.xml", junit_xml(s_.name, checks, early_stop_cause, rec_.wall_s));

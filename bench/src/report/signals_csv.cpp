@@ -8,16 +8,21 @@
 
 namespace hilbench::bench {
 
-SignalsCsv::SignalsCsv(const std::string& path) {
+std::string signals_header(int rotors) {
+    // One motor and one rotor column per rotor, numbered from 1.
+    std::string h = "t_s,roll_ref_deg,roll_deg,pitch_ref_deg,pitch_deg,yaw_rate_ref_dps,yaw_rate_dps,yaw_deg,p_dps,q_dps,r_dps";
+    for (int i = 1; i <= rotors; ++i) h += ",motor" + std::to_string(i) + "_esc";
+    for (int i = 1; i <= rotors; ++i) h += ",rotor" + std::to_string(i) + "_radps";
+    h += ",dist_x_Nm,dist_y_Nm,dist_z_Nm,dhat_x_Nm,dhat_y_Nm,dhat_z_Nm,answered,status_faults,"
+         "roll_rate_ref_dps,pitch_rate_ref_dps\n";
+    return h;
+}
+
+SignalsCsv::SignalsCsv(const std::string& path, int rotors) {
     std::string error;
     log_ = mapped_log::Log::create(path, true, error);
     if (!log_) return;
-    log_->append(
-                 "t_s,roll_ref_deg,roll_deg,pitch_ref_deg,pitch_deg,yaw_rate_ref_dps,yaw_rate_dps,yaw_deg,"
-                 "p_dps,q_dps,r_dps,motor1_esc,motor2_esc,motor3_esc,motor4_esc,motor5_esc,motor6_esc,"
-                 "rotor1_radps,rotor2_radps,rotor3_radps,rotor4_radps,rotor5_radps,rotor6_radps,"
-                 "dist_x_Nm,dist_y_Nm,dist_z_Nm,dhat_x_Nm,dhat_y_Nm,dhat_z_Nm,answered,status_faults,"
-                 "roll_rate_ref_dps,pitch_rate_ref_dps\n");
+    log_->append(signals_header(rotors));
     log_->commit();
 }
 
@@ -31,7 +36,7 @@ void SignalsCsv::close() {
 std::size_t format_row(const Row& r, char* buf, std::size_t size) {
     // %.9g and %.6f exactly as std::to_chars gives them, without its
     // general multi-precision path (exact_format.hpp; docs/performance.md).
-    // A row is at most 33 * 25 characters.
+    // A row is at most (21 + 2 n) * 25 characters, n <= 12 rotors.
     char* p = buf;
     char* const end = buf + size;
     auto num = [&](double v) {
@@ -42,8 +47,8 @@ std::size_t format_row(const Row& r, char* buf, std::size_t size) {
     const double head[] = {r.ref_deg[0], r.euler_deg[0], r.ref_deg[1], r.euler_deg[1], r.ref_deg[2],
                            r.rate_dps[2], r.euler_deg[2], r.rate_dps[0], r.rate_dps[1], r.rate_dps[2]};
     for (double v : head) num(v);
-    for (double m : r.motor) num(m);
-    for (double w : r.rotor_radps) num(w);
+    for (int i = 0; i < r.rotors; ++i) num(r.motor[i]);
+    for (int i = 0; i < r.rotors; ++i) num(r.rotor_radps[i]);
     for (double d : r.dist_Nm) num(d);
     for (double d : r.dhat_Nm) num(d);
     *p++ = ',';
@@ -60,7 +65,7 @@ namespace {
 
 static_assert(std::is_trivially_copyable_v<Row> && sizeof(Row) <= mapped_log::kMaxRecord,
               "a Row goes to the log keeper as its bytes");
-static_assert(mapped_log::kMaxFormatted >= 1024, "a row is at most 33 numbers of 9 digits and their exponents");
+static_assert(mapped_log::kMaxFormatted >= 1024, "a row is at most 45 numbers of 9 digits and their exponents");
 
 // Runs in the log keeper (mapped_log.hpp: kKeeper), or here on the other paths.
 std::size_t format_row_record(const void* record, char* out, std::size_t cap) {
@@ -73,7 +78,7 @@ std::size_t format_row_record(const void* record, char* out, std::size_t cap) {
 
 void SignalsCsv::write(const Row& r) {
     if (!log_) return;
-    // The row's 33 numbers are formatted by the keeper, on the other core.
+    // The row's numbers are formatted by the keeper, on the other core.
     log_->append_record(&format_row_record, &r, sizeof r);
     log_->commit();  // every period: a killed run keeps what it had
 }

@@ -13,7 +13,7 @@ namespace hilbench::bench {
 
 class SignalsCsv {
 public:
-    explicit SignalsCsv(const std::string& path);  // writes the header
+    SignalsCsv(const std::string& path, int rotors);  // writes the header for the airframe's rotors
     ~SignalsCsv();
     SignalsCsv(const SignalsCsv&) = delete;
     SignalsCsv& operator=(const SignalsCsv&) = delete;
@@ -26,7 +26,11 @@ private:
     std::unique_ptr<mapped_log::Log> log_;
 };
 
-// Formats one row (33 columns, with the newline) into buf; returns its length.
+// The header: one motor and one rotor column per rotor (for six rotors the
+// columns signals.csv always had).
+std::string signals_header(int rotors);
+// Formats one row (21 + 2 r.rotors columns, with the newline) into buf;
+// returns its length.
 std::size_t format_row(const Row& r, char* buf, std::size_t size);
 
 }  // namespace hilbench::bench

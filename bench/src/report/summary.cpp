@@ -37,7 +37,8 @@ Metrics summarise(const RunRecord& r) {
     m.mse_pitch_rate_dps2 = rs.sq_err_dps2[1] / n;
     m.mse_yaw_rate_dps2 = rs.sq_err_dps2[2] / n;
     m.max_motor_cmd = rs.max_motor;
-    for (int i = 0; i < 6; ++i) m.motor_ripple_rms_per_motor[static_cast<std::size_t>(i)] = rs.chatter.ripple_rms(i);
+    m.motor_ripple_rms_per_motor.clear();
+    for (int i = 0; i < rs.chatter.rotors; ++i) m.motor_ripple_rms_per_motor.push_back(rs.chatter.ripple_rms(i));
     m.motor_ripple_rms = rs.chatter.ripple_rms();
     m.motor_band_edge_fraction = rs.chatter.edge_fraction();
     m.motor_band = {rs.band_lo, rs.band_hi};
@@ -125,6 +126,8 @@ Summary summary_header(const Scenario& s, const std::string& iface, const std::s
     j.controller_kind = s.controller_kind;
     j.controller_gains = s.gains_path;
     j.controller_process = controller_process;
+    j.airframe_frame = s.frame;
+    j.airframe_rotors = s.rotors;
     return j;
 }
 

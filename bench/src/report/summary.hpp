@@ -86,7 +86,7 @@ struct Metrics {
     // all motors and per motor (ESC units), and the fraction of motor samples
     // at the mixer's band edges.
     double motor_ripple_rms = 0;
-    std::array<double, 6> motor_ripple_rms_per_motor{};
+    std::vector<double> motor_ripple_rms_per_motor;  // one per rotor
     double motor_band_edge_fraction = 0;
     std::array<double, 2> motor_band{0, 1};  // lo, hi (ESC units) of the last period
     std::uint64_t cycles = 0;
@@ -133,7 +133,8 @@ struct Metrics {
         v(Field{"motor_cmd_limit", "ESC units", "the ESC range's upper end"}, s.motor_cmd_limit);
         v(Field{"motor_ripple_rms", "ESC units", "RMS period-to-period command change, all motors", kColumn},
           s.motor_ripple_rms);
-        v(Field{"motor_ripple_rms_per_motor", "ESC units", "the same per motor"}, s.motor_ripple_rms_per_motor);
+        v(Field{"motor_ripple_rms_per_motor", "ESC units", "the same per motor", fields::kPerRotor},
+          s.motor_ripple_rms_per_motor);
         v(Field{"motor_band_edge_fraction", "1", "fraction of motor samples at the mixer band's edges", kColumn},
           s.motor_band_edge_fraction);
         v(Field{"motor_band", "ESC units", "the mixer's working band [lo, hi] of the last period"}, s.motor_band);
@@ -190,6 +191,8 @@ struct Summary {
     std::string mode;       // lockstep | realtime
     std::string interface;  // as given to --iface
     std::string controller_kind, controller_gains, controller_process;
+    std::string airframe_frame;  // the vehicle's named frame, or "custom" for an explicit rotor list
+    int airframe_rotors = 0;
     std::vector<InjectedFaultSummary> injected_faults;
     std::vector<CheckOutcome> checks;
     std::optional<Metrics> metrics;  // absent only when read from a file without them
@@ -213,6 +216,10 @@ struct Summary {
         v(Field{"interface", "", "the interface given to --iface"}, s.interface);
         v(Field{"controller/kind", "", "the controller kind"}, s.controller_kind);
         v(Field{"controller/gains", "", "the gains file"}, s.controller_gains);
+        v(Field{"airframe/frame", "", "the vehicle's named frame (common/airframe.hpp), or custom for an explicit rotor list"},
+          s.airframe_frame);
+        v(Field{"airframe/rotors", "", "the airframe's rotor count (signals.csv has a motor and a rotor column each)"},
+          s.airframe_rotors);
         v(Field{"controller/process", "", "how the controller ran: spawn, external, in-process, ..."},
           s.controller_process);
         v(Field{"injected_faults", "", "every fault the scenario injects"}, s.injected_faults);

@@ -21,7 +21,9 @@ constexpr double kField_NED_Ga[3] = {0.19, 0.0, 0.44};
 constexpr double kIsaPressure_Pa = 101325.0;
 constexpr double kIsaTemperature_K = 288.15;
 constexpr double kEscTemperature_K = 298.15;
-constexpr std::size_t kNodeStatusImu = 6, kNodeStatusMag = 7, kNodeStatusBaro = 8, kNodeStatusGnss = 9;
+// Node slots: the ESCs first (0 .. escs - 1), then the sensors.
+constexpr std::size_t kNodeStatusImu = plant::kMaxRotors, kNodeStatusMag = kNodeStatusImu + 1,
+                      kNodeStatusBaro = kNodeStatusImu + 2, kNodeStatusGnss = kNodeStatusImu + 3;
 
 std::uint8_t next_tid(std::uint8_t& tid) {
     const std::uint8_t t = tid;
@@ -104,9 +106,9 @@ bool DroneCanVehicle::publish_esc_status(const plant::State& x, const plant::Rot
     // The battery: I = sum P_i / (eta V), V = V_oc - R I (the smaller root
     // of R I^2 - V_oc I + P/eta = 0; a load past the battery's maximum
     // power gives V_oc / 2).
-    double p_shaft_W[6];
+    double p_shaft_W[plant::kMaxRotors] = {};
     double p_total_W = 0;
-    for (int r = 0; r < 6; ++r) {
+    for (int r = 0; r < d_.escs; ++r) {
         const double w = std::abs(x.rotor_speed_radps(r));
         p_shaft_W[r] = vp_.torque_coeff_Nm_per_radps2 * w * w * w;
         p_total_W += p_shaft_W[r] / d_.esc_efficiency;
@@ -118,7 +120,7 @@ bool DroneCanVehicle::publish_esc_status(const plant::State& x, const plant::Rot
         i_total_A = disc > 0 ? (voc - std::sqrt(disc)) / (2 * rint) : voc / (2 * rint);
     }
     const double v_bus = voc - rint * i_total_A;
-    for (std::size_t e = 0; e < 6; ++e) {
+    for (std::size_t e = 0; e < static_cast<std::size_t>(d_.escs); ++e) {
         const int r = d_.esc_rotor[e];
         dc::EscStatus st;
         st.error_count = timed_out_[e] ? 1U : 0U;
@@ -136,16 +138,18 @@ bool DroneCanVehicle::publish_esc_status(const plant::State& x, const plant::Rot
 }
 
 bool DroneCanVehicle::publish_node_status(double t_s, std::string& error) {
-    const int nodes[10] = {d_.esc_node_first,     d_.esc_node_first + 1, d_.esc_node_first + 2, d_.esc_node_first + 3,
-                           d_.esc_node_first + 4, d_.esc_node_first + 5, d_.imu_node,          d_.mag_node,
-                           d_.baro_node,          d_.gnss_node};
-    for (std::size_t i = 0; i < 10; ++i) {
+    // The ESCs, then the IMU, mag, baro and GNSS.
+    const auto escs = static_cast<std::size_t>(d_.escs);
+    const int sensors[4] = {d_.imu_node, d_.mag_node, d_.baro_node, d_.gnss_node};
+    for (std::size_t i = 0; i < escs + 4; ++i) {
+        const std::size_t slot = i < escs ? i : kNodeStatusImu + (i - escs);
+        const int node = i < escs ? d_.esc_node_first + static_cast<int>(i) : sensors[i - escs];
         dc::NodeStatus ns;
         ns.uptime_s = static_cast<std::uint32_t>(t_s);
         // An ESC that stopped its motor for want of commands says so.
-        ns.health = i < 6 && timed_out_[i] ? dc::kHealthWarning : dc::kHealthOk;
+        ns.health = i < escs && timed_out_[i] ? dc::kHealthWarning : dc::kHealthOk;
         ns.mode = dc::kModeOperational;
-        if (!send(dc::kNodeStatus, dc::kPriorityNodeStatus, nodes[i], tid_node_status_[i], ns, error)) return false;
+        if (!send(dc::kNodeStatus, dc::kPriorityNodeStatus, node, tid_node_status_[slot], ns, error)) return false;
     }
     return true;
 }
@@ -248,7 +252,7 @@ void DroneCanVehicle::consume_tap() {
 void DroneCanVehicle::resolve(bool completed, StepAnswer& a) {
     if (answers_due_ > 0) --answers_due_;
     if (expected_tid_) expected_tid_ = static_cast<std::uint8_t>((*expected_tid_ + 1U) & 0x1FU);
-    a.got_a = a.got_b = completed;
+    a.got_motor_frames = completed ? a.want_motor_frames : 0;
     a.got = completed ? 2 : 0;
     if (!completed) ++sum_.commands_lost;
 }
@@ -262,7 +266,7 @@ bool DroneCanVehicle::answer_node_info(const can::Frame& f, std::string& error) 
     const char* kind = nullptr;
     std::size_t status_index = 0;
     const int dest = req.destination;
-    if (dest >= d_.esc_node_first && dest < d_.esc_node_first + 6) {
+    if (dest >= d_.esc_node_first && dest < d_.esc_node_first + d_.escs) {
         kind = "org.hilbench.esc";
         status_index = static_cast<std::size_t>(dest - d_.esc_node_first);
     } else if (dest == d_.imu_node) {
@@ -282,7 +286,8 @@ bool DroneCanVehicle::answer_node_info(const can::Frame& f, std::string& error) 
     }
     dc::NodeInfo info;
     info.status.uptime_s = static_cast<std::uint32_t>(last_t_s_);
-    info.status.health = status_index < 6 && timed_out_[status_index] ? dc::kHealthWarning : dc::kHealthOk;
+    info.status.health = status_index < static_cast<std::size_t>(d_.escs) && timed_out_[status_index] ? dc::kHealthWarning
+                                                                                                       : dc::kHealthOk;
     info.sw_major = 1;
     // The unique id: "hilbench" and the node id (every simulated node its own).
     const char tag[] = "hilbench";
@@ -330,7 +335,7 @@ void DroneCanVehicle::take_command(const can::Frame& f, const can::RxMeta& m, bo
     ++sum_.commands;
     // ESC e obeys cmd[e]; the ESCs a command does not reach hold theirs
     // until their timeout.
-    for (std::size_t e = 0; e < 6 && e < rc.n; ++e) {
+    for (std::size_t e = 0; e < static_cast<std::size_t>(d_.escs) && e < rc.n; ++e) {
         const int r = d_.esc_rotor[e];
         const int v = rc.cmd[e];
         if (v < 0) ++sum_.negative_commands;
@@ -343,7 +348,7 @@ void DroneCanVehicle::take_command(const can::Frame& f, const can::RxMeta& m, bo
     if (pure) {
         resolve(true, a);
     } else {
-        a.got_a = a.got_b = true;
+        a.got_motor_frames = a.want_motor_frames;
         a.got = 2;
     }
 }
@@ -453,7 +458,7 @@ bool DroneCanVehicle::collect(const ExchangePolicy& p, const StepRequest& req, S
 
 void DroneCanVehicle::esc_timeouts(double t_s, plant::RotorVec& esc_cmd) {
     bool any = false;
-    for (std::size_t e = 0; e < 6; ++e) {
+    for (std::size_t e = 0; e < static_cast<std::size_t>(d_.escs); ++e) {
         const bool out = t_s - last_command_s_[e] > d_.command_timeout_s + 1e-9;
         if (out && !timed_out_[e]) ++sum_.command_timeouts;
         timed_out_[e] = out;

@@ -103,8 +103,8 @@ private:
 
     Schedule esc_status_, node_status_, mag_, baro_, temperature_, gnss_;
     std::uint8_t tid_imu_ = 0, tid_mag_ = 0, tid_baro_ = 0, tid_temp_ = 0, tid_gnss_ = 0;
-    std::array<std::uint8_t, 6> tid_esc_{};
-    std::array<std::uint8_t, 10> tid_node_status_{};  // 6 ESCs, IMU, mag, baro, GNSS
+    std::array<std::uint8_t, plant::kMaxRotors> tid_esc_{};
+    std::array<std::uint8_t, plant::kMaxRotors + 4> tid_node_status_{};  // the ESCs, then IMU, mag, baro, GNSS
 
     can::dronecan::Receiver command_rx_;
     can::dronecan::Receiver arming_rx_;
@@ -116,8 +116,8 @@ private:
     std::optional<std::uint8_t> expected_tid_;  // the oldest due answer's transfer id (from the run's first command)
 
     // Each ESC's last command time (simulated s; -inf: none yet) and state.
-    std::array<double, 6> last_command_s_{};
-    std::array<bool, 6> timed_out_{};
+    std::array<double, plant::kMaxRotors> last_command_s_{};
+    std::array<bool, plant::kMaxRotors> timed_out_{};
     double last_t_s_ = 0;
 };
 

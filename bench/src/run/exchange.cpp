@@ -2,6 +2,8 @@
 #include "run/exchange.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cmath>
 
 #include "hilbench/common/clock.hpp"
 
@@ -13,8 +15,8 @@ constexpr std::uint32_t bit(can::Msg m) { return 1u << static_cast<unsigned>(m);
 
 // The messages a controller sends: any of them shows it is not silent.
 constexpr bool from_controller(can::Msg m) {
-    return m == can::Msg::kCtrlMotorsA || m == can::Msg::kCtrlMotorsB || m == can::Msg::kCtrlStatus ||
-           m == can::Msg::kCtrlDob || m == can::Msg::kCtrlAutotune;
+    return can::motor_frame_of(m) >= 0 || m == can::Msg::kCtrlStatus || m == can::Msg::kCtrlDob ||
+           m == can::Msg::kCtrlAutotune;
 }
 
 }  // namespace
@@ -56,8 +58,10 @@ ReadResult ReadPacer::read(bool frame_waiting, FaultInjector& bus, RunRecord& re
 
 bool AnswerCollector::complete(const StepRequest& req, const StepAnswer& a) {
     const auto has = [&](can::Msg m, bool seen) { return seen || (a.lost_mask & bit(m)) != 0; };
-    return has(can::Msg::kCtrlMotorsA, a.got_a) && has(can::Msg::kCtrlMotorsB, a.got_b) &&
-           has(can::Msg::kCtrlStatus, a.status_seen) && (!req.expects_dob || has(can::Msg::kCtrlDob, a.dob_seen)) &&
+    for (int g = 0; g < can::kMaxMotorFrames; ++g) {
+        if ((a.want_motor_frames >> g & 1u) != 0 && !has(can::motor_message(g), a.got_motor_frame(g))) return false;
+    }
+    return has(can::Msg::kCtrlStatus, a.status_seen) && (!req.expects_dob || has(can::Msg::kCtrlDob, a.dob_seen)) &&
            (!req.expects_autotune || has(can::Msg::kCtrlAutotune, a.autotune_seen));
 }
 
@@ -67,8 +71,9 @@ void AnswerCollector::absorb_losses(const StepRequest& req, StepAnswer& a) {
     }
 }
 
-void AnswerCollector::measure_late(std::uint32_t step_echo, std::uint8_t counter, const LateAnswer& la) {
-    if (la.counter != counter || !la.a || !la.b) return;
+void AnswerCollector::measure_late(std::uint32_t step_echo, std::uint8_t counter, const LateAnswer& la,
+                                   std::uint8_t want) {
+    if (la.counter != counter || (la.motor_frames & want) != want) return;
     const Sent& s = sent_[step_echo % kSentSteps];
     if ((s.step & 0xFFFFFFu) != step_echo || s.t_send_ns <= 0 || la.t_ns < s.t_send_ns) return;
     rec_.add_latency(static_cast<double>(la.t_ns - s.t_send_ns) / 1e3);
@@ -79,8 +84,8 @@ bool AnswerCollector::collect(const StepRequest& req, const plant::RotorVec& app
     // 24-bit step echoes: the ring's index agrees with step_echo % kSentSteps.
     static_assert((0x1000000u % kSentSteps) == 0);
     sent_[req.step % kSentSteps] = {req.step, req.t_send_ns};
-    if (!a.got_a && !a.got_b) {
-        for (int i = 0; i < 6; ++i) a.motors[i] = a.held(i, applied);
+    if (a.got_motor_frames == 0) {
+        for (int i = 0; i < req.rotors; ++i) a.motors[i] = a.held(i, applied);
     }
     const bool pure = p_.pure_lockstep();
     if (pure && bus_.take_sync_lost()) {
@@ -108,6 +113,13 @@ bool AnswerCollector::collect(const StepRequest& req, const plant::RotorVec& app
         if (r == ReadResult::kFailed) return false;
         if (r == ReadResult::kAgain) continue;
         take_frame(req, f, m, applied, a);
+        if (a.controller_motors >= 0) {
+            error = "the controller answers step " + std::to_string(req.step) + " with " +
+                    std::to_string(a.controller_motors) + " motor commands, the airframe has " +
+                    std::to_string(req.rotors) + " rotors: its parameters (the gains file's model) describe another "
+                    "airframe than the vehicle file";
+            return false;
+        }
         if (a.restarted) break;
     }
     return true;
@@ -132,25 +144,53 @@ void AnswerCollector::take_frame(const StepRequest& req, const can::Frame& f, co
     if (us != can::CodecStatus::kOk) rec_.codec_errors.count(us);
 }
 
-void AnswerCollector::on_late(const can::Message& msg, const can::RxMeta& m, StepAnswer& a) {
+void AnswerCollector::on_late(const can::Message& msg, const can::RxMeta& m, int rotors, StepAnswer& a) {
     rec_.late_frames++;  // an answer to an earlier step
-    const bool motors = msg.msg == can::Msg::kCtrlMotorsA || msg.msg == can::Msg::kCtrlMotorsB;
-    const int base = msg.msg == can::Msg::kCtrlMotorsA ? 0 : 3;
+    const int g = can::motor_frame_of(msg.msg);
+    const int base = g * can::kMotorsPerFrame;
+    const bool motors = g >= 0 && (a.want_motor_frames >> g & 1u) != 0;
     if (motors) {
-        if (late_.counter != msg.counter) late_ = LateAnswer{msg.counter, false, false, 0};
-        (base == 0 ? late_.a : late_.b) = true;
+        if (late_.counter != msg.counter) late_ = LateAnswer{msg.counter, 0, 0};
+        late_.motor_frames = static_cast<std::uint8_t>(late_.motor_frames | (1u << g));
         late_.t_ns = std::max(late_.t_ns, rx_time_ns(m));
     } else if (msg.msg == can::Msg::kCtrlStatus) {
-        measure_late(msg.status.step_echo, msg.counter, late_);
+        measure_late(msg.status.step_echo, msg.counter, late_, a.want_motor_frames);
         late_ = LateAnswer{};
     }
     if (motors && p_.applies_late_commands()) {
-        for (int i = 0; i < 3; ++i) a.motors[base + i] = msg.motors.cmd[i];
-        for (int i = 0; i < 3; ++i) {
-            a.late_motors[base + i] = msg.motors.cmd[i];
-            a.late_set[base + i] = true;
+        for (int k = 0; k < can::kMotorsPerFrame; ++k) {
+            const int i = base + k;
+            if (i >= rotors) break;
+            a.motors[i] = msg.motors.cmd[k];
+            a.late_motors[i] = msg.motors.cmd[k];
+            a.late_set[i] = true;
         }
     }
+}
+
+void AnswerCollector::take_motors(const StepRequest& req, int g, const can::Motors& mo, const can::RxMeta& m,
+                                  StepAnswer& a) {
+    a.older_answer_open = false;  // a new answer begins
+    // The no_rotor slots (NaN) say how many motors the controller commands:
+    // they must end where the airframe's rotors do.
+    const int base = g * can::kMotorsPerFrame;
+    int more = -1;
+    for (int k = 0; k < can::kMotorsPerFrame; ++k) {
+        const int i = base + k;
+        const bool none = std::isnan(mo.cmd[k]);
+        if (i < req.rotors && none && a.controller_motors < 0) a.controller_motors = i;
+        if (i >= req.rotors && !none) more = i + 1;
+    }
+    if (a.controller_motors < 0 && more >= 0) a.controller_motors = more;
+    if (a.controller_motors >= 0) return;
+    if (a.got_motor_frame(g)) {
+        rec_.duplicates++;
+        return;
+    }
+    a.got_motor_frames = static_cast<std::uint8_t>(a.got_motor_frames | (1u << g));
+    for (int k = 0; k < can::kMotorsPerFrame && base + k < req.rotors; ++k) a.motors[base + k] = mo.cmd[k];
+    a.t_answer_ns = std::max(a.t_answer_ns, rx_time_ns(m));
+    ++a.got;
 }
 
 void AnswerCollector::on_message(const StepRequest& req, const can::Message& msg, const can::RxMeta& m,
@@ -165,14 +205,14 @@ void AnswerCollector::on_message(const StepRequest& req, const can::Message& msg
         return;
     }
     if (from_controller(msg.msg)) a.heard = true;
-    const int base = msg.msg == can::Msg::kCtrlMotorsA ? 0 : 3;
+    const int g = can::motor_frame_of(msg.msg);
     // The 4-bit counter repeats every 16 steps: a backlog of answers (a
     // controller that was stopped, then resumed) can carry this step's
     // counter. A frame stamped before this step's sensor set was sent
     // cannot answer it.
     const bool before_send = m.timestamp_ns > 0 && m.timestamp_ns < req.t_send_ns;
     if (msg.counter != req.counter || before_send) {
-        on_late(msg, m, a);
+        on_late(msg, m, req.rotors, a);
         return;
     }
     if (a.older_answer_open && (msg.msg == can::Msg::kCtrlDob || msg.msg == can::Msg::kCtrlAutotune)) {
@@ -181,28 +221,19 @@ void AnswerCollector::on_message(const StepRequest& req, const can::Message& msg
     }
     switch (msg.msg) {
         case can::Msg::kCtrlMotorsA:
-        case can::Msg::kCtrlMotorsB: {
-            a.older_answer_open = false;  // a new answer begins
-            bool& flag = base == 0 ? a.got_a : a.got_b;
-            if (flag) {
-                rec_.duplicates++;
-                return;
-            }
-            flag = true;
-            for (int i = 0; i < 3; ++i) a.motors[base + i] = msg.motors.cmd[i];
-            a.t_answer_ns = std::max(a.t_answer_ns, rx_time_ns(m));
-            ++a.got;
-            break;
-        }
+        case can::Msg::kCtrlMotorsB:
+        case can::Msg::kCtrlMotorsC:
+        case can::Msg::kCtrlMotorsD: take_motors(req, g, msg.motors, m, a); break;
         case can::Msg::kCtrlStatus:
             if (msg.status.step_echo != (req.step & 0xFFFFFFu)) {
                 // The status echoes the step it answers: this whole answer
                 // (and the motor frames before it) is for an older step.
-                rec_.late_frames += 1u + (a.got_a ? 1u : 0u) + (a.got_b ? 1u : 0u);
-                measure_late(msg.status.step_echo, msg.counter, LateAnswer{msg.counter, a.got_a, a.got_b, a.t_answer_ns});
-                a.got_a = a.got_b = false;
+                rec_.late_frames += 1u + static_cast<unsigned>(std::popcount(a.got_motor_frames));
+                measure_late(msg.status.step_echo, msg.counter, LateAnswer{msg.counter, a.got_motor_frames, a.t_answer_ns},
+                             a.want_motor_frames);
+                a.got_motor_frames = 0;
                 a.got = 0;
-                for (int i = 0; i < 6; ++i) a.motors[i] = a.held(i, applied);
+                for (int i = 0; i < req.rotors; ++i) a.motors[i] = a.held(i, applied);
                 a.t_answer_ns = 0;
                 a.older_answer_open = true;
                 return;

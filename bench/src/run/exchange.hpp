@@ -127,15 +127,23 @@ struct StepRequest {
     std::int64_t t_send_ns = 0;  // CLOCK_REALTIME, comparable with receive timestamps
     int expected_frames = 3;
     bool expects_dob = false, expects_autotune = false;  // which frames expected_frames counts
+    int rotors = 6;  // the airframe's: its motor commands come in can::motor_frames(rotors) frames
     SteadyClock::time_point period_end;
 };
 
 // What came back for it.
 struct StepAnswer {
-    bool got_a = false, got_b = false;
+    // Motor frames received (bit g: CTRL_MOTORS_A + g) and the ones the
+    // airframe's rotors need (StepAnswer::for_rotors).
+    std::uint8_t got_motor_frames = 0;
+    std::uint8_t want_motor_frames = 0x3;
     int got = 0;                  // expected frames received
     std::int64_t t_answer_ns = 0;  // the later motor frame's receive time
-    double motors[6] = {0, 0, 0, 0, 0, 0};
+    double motors[can::kMaxMotorCommands] = {};
+    // A motor frame of this step whose no_rotor slots disagree with the
+    // airframe: the controller evidently commands this many motors (the
+    // bench refuses the run), -1 while they agree.
+    int controller_motors = -1;
     double dhat_Nm[3] = {0, 0, 0};
     bool dob_seen = false;
     std::uint8_t faults = 0;
@@ -161,9 +169,16 @@ struct StepAnswer {
     // Realtime: commands of a late answer to an earlier step, per motor.
     // They are what the plant gets if this step stays unanswered (RunLoop::
     // settle applies them; nothing else writes the plant's input).
-    double late_motors[6] = {0, 0, 0, 0, 0, 0};
-    bool late_set[6] = {false, false, false, false, false, false};
-    [[nodiscard]] bool answered() const { return got_a && got_b; }
+    double late_motors[can::kMaxMotorCommands] = {};
+    bool late_set[can::kMaxMotorCommands] = {};
+    [[nodiscard]] bool answered() const { return (got_motor_frames & want_motor_frames) == want_motor_frames; }
+    [[nodiscard]] bool got_motor_frame(int g) const { return (got_motor_frames >> g & 1u) != 0; }
+    // An answer waiting for the motor frames of `rotors` rotors.
+    static StepAnswer for_rotors(int rotors) {
+        StepAnswer a;
+        a.want_motor_frames = static_cast<std::uint8_t>((1u << can::motor_frames(rotors)) - 1u);
+        return a;
+    }
     // The command motor i holds now: the applied one, or a late one since.
     [[nodiscard]] double held(int i, const plant::RotorVec& applied) const {
         return late_set[i] ? late_motors[i] : applied(i);
@@ -183,9 +198,12 @@ public:
 private:
     void on_message(const StepRequest& req, const can::Message& msg, const can::RxMeta& m, const plant::RotorVec& applied,
                     StepAnswer& a);
+    // A motor frame (g: 0 for CTRL_MOTORS_A) of this step: its commands,
+    // or the airframe mismatch its no_rotor slots show.
+    void take_motors(const StepRequest& req, int g, const can::Motors& mo, const can::RxMeta& m, StepAnswer& a);
     // A frame answering an earlier step: counted, its answer's latency
     // measured once its STATUS arrives, and (realtime) its commands applied.
-    void on_late(const can::Message& msg, const can::RxMeta& m, StepAnswer& a);
+    void on_late(const can::Message& msg, const can::RxMeta& m, int rotors, StepAnswer& a);
     // One frame read from the bus: its PDUs decoded and taken (or counted as
     // foreign or as codec errors).
     void take_frame(const StepRequest& req, const can::Frame& f, const can::RxMeta& m, const plant::RotorVec& applied,
@@ -198,12 +216,12 @@ private:
     // it answers (the 4-bit counter alone repeats every 16 steps).
     struct LateAnswer {
         std::uint8_t counter = 0xFF;
-        bool a = false, b = false;
-        std::int64_t t_ns = 0;  // the later motor frame's receive time
+        std::uint8_t motor_frames = 0;  // bit g: CTRL_MOTORS_A + g seen
+        std::int64_t t_ns = 0;          // the later motor frame's receive time
     };
     // A late answer whose STATUS echoes step_echo: its latency, if the step
-    // is among the last kSentSteps sent and both motor frames were seen.
-    void measure_late(std::uint32_t step_echo, std::uint8_t counter, const LateAnswer& la);
+    // is among the last kSentSteps sent and all its motor frames were seen.
+    void measure_late(std::uint32_t step_echo, std::uint8_t counter, const LateAnswer& la, std::uint8_t want);
     struct Sent {
         std::uint32_t step = 0xFFFFFFFFu;
         std::int64_t t_send_ns = 0;

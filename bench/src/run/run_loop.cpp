@@ -74,17 +74,30 @@ RunLoop::RunLoop(const Scenario& s, const plant::VehicleParameters& vp, const no
         }
         dist_.add(s.disturbances[i].first, c);
     }
-    hover_cmd_ = plant_.model().cmd_for_speed(vp.hover_speed_radps());
-    in_.esc_cmd = plant::RotorVec::Constant(hover_cmd_);
+    // The trimmed hover's commands: one for all rotors when they balance at
+    // equal thrust (the base throttle the controller is sent), else per
+    // rotor, with their mean as the base throttle.
+    rotors_ = plant_.model().rotor_count();
+    const plant::RotorVec w_hover = vp.hover_speeds_radps();
+    in_.esc_cmd = plant::RotorVec::Zero();
+    double cmd_sum = 0.0;
+    for (int i = 0; i < rotors_; ++i) {
+        in_.esc_cmd(i) = plant_.model().cmd_for_speed(w_hover(i));
+        cmd_sum += in_.esc_cmd(i);
+    }
+    const double w_common = vp.hover_speed_radps();
+    hover_cmd_ = std::isfinite(w_common) ? plant_.model().cmd_for_speed(w_common) : cmd_sum / rotors_;
     // The mixer's box |u_bar| <= u_max around the base throttle (mixer.hpp).
     const auto& mix = gains.common().model.mixer;
     band_half_ = mix.u_max_N / mix.thrust_per_esc_N;
     esc_lo_ = mix.esc_min;
     esc_hi_ = mix.esc_max;
-    // MOTORS_A, MOTORS_B and STATUS always; DOB from the SMC-DOB controller;
-    // AUTOTUNE during the relay test.
+    // The motor frames of the airframe's rotors (MOTORS_A, B, then C, D) and
+    // STATUS always; DOB from the SMC-DOB controller; AUTOTUNE during the
+    // relay test.
     expects_dob_ = gains.kind == node::ControllerKind::kSmcDobPid;
-    expected_frames_ = (expects_dob_ ? 4 : 3) + (s.control == Scenario::Control::kRelayAutotune ? 1 : 0);
+    expected_frames_ = can::motor_frames(rotors_) + 1 + (expects_dob_ ? 1 : 0) +
+                       (s.control == Scenario::Control::kRelayAutotune ? 1 : 0);
     if (s.protocol == Scenario::Protocol::kDroneCan) {
         dronecan_ = std::make_unique<DroneCanVehicle>(s, vp, bus_, rec_);
     }
@@ -220,7 +233,7 @@ void RunLoop::send_flood() {
 
 bool RunLoop::collect(const StepRequest& req, StepAnswer& a) {
     if (dronecan_) {
-        for (int i = 0; i < 6; ++i) a.motors[i] = in_.esc_cmd(i);
+        for (int i = 0; i < rotors_; ++i) a.motors[i] = in_.esc_cmd(i);
         return dronecan_->collect(*policy_, req, a, cause_);
     }
     // Bounded: a controller that reboots for ever ends as silent.
@@ -283,14 +296,14 @@ void RunLoop::settle(const StepAnswer& a, double t) {
     if (a.status_seen) last_faults_ = a.faults;
     if (a.dob_seen) std::copy(a.dhat_Nm, a.dhat_Nm + 3, dhat_);
     if (a.answered()) {
-        for (int i = 0; i < 6; ++i) in_.esc_cmd(i) = a.motors[i];
+        for (int i = 0; i < rotors_; ++i) in_.esc_cmd(i) = a.motors[i];
         consecutive_ = 0;
         silent_periods_ = 0;
         return;
     }
     // Zero-order hold: the previous commands stay applied, or, in realtime,
     // the latest late ones where they came.
-    for (int i = 0; i < 6; ++i) {
+    for (int i = 0; i < rotors_; ++i) {
         if (a.late_set[i]) in_.esc_cmd(i) = a.late_motors[i];
     }
     rec_.missing_answers++;
@@ -322,7 +335,8 @@ void RunLoop::record(double t, const References& ref, const plant::StepResult& r
         row.dist_Nm[i] = in_.disturbance_torque_B_Nm(i);
         row.dhat_Nm[i] = dhat_[i];
     }
-    for (int i = 0; i < 6; ++i) {
+    row.rotors = rotors_;
+    for (int i = 0; i < rotors_; ++i) {
         row.motor[i] = in_.esc_cmd(i);
         row.rotor_radps[i] = r.state.rotor_speed_radps(i);
     }
@@ -349,11 +363,12 @@ RunLoop::Outcome RunLoop::step(long k) {
     req.expected_frames = expected_frames_;
     req.expects_dob = expects_dob_;
     req.expects_autotune = s_.control == Scenario::Control::kRelayAutotune;
+    req.rotors = rotors_;
     req.period_end = period_end_;
     if (!send_sensor_set(req, meas, ref)) return Outcome::kInfrastructure;
     send_flood();
 
-    StepAnswer a;
+    StepAnswer a = StepAnswer::for_rotors(rotors_);
     if (!collect(req, a)) return Outcome::kInfrastructure;
     if (a.answered()) rec_.add_latency(static_cast<double>(a.t_answer_ns - req.t_send_ns) / 1e3);
     settle(a, t);

@@ -90,6 +90,7 @@ private:
 
     can::Mode run_mode_ = can::Mode::kRun;
     int expected_frames_ = 3;
+    int rotors_ = 6;  // the airframe's
     bool expects_dob_ = false;
     long n_steps_ = 0;
     bool realtime_ = false;

@@ -1,5 +1,7 @@
 #include "hilbench/controller_binding/binding.hpp"
 
+#include <limits>
+
 namespace hilbench::binding {
 
 // The core's failsafe flags are the status frame's fault bits (DBC value
@@ -165,12 +167,20 @@ bool Binding::encode_reply(std::uint16_t compute_time_us, Reply& out) {
     const std::uint8_t counter = can::counter_for_step(sync_.step_index);
     Frame* f = out.frames;
     int n = 0;
-    const can::Motors a{{double(cmd_.motor[0]), double(cmd_.motor[1]), double(cmd_.motor[2])}};
-    const can::Motors b{{double(cmd_.motor[3]), double(cmd_.motor[4]), double(cmd_.motor[5])}};
-    // The core keeps every motor within [esc_min, esc_max] within [0, 1], so
+    // The airframe's rotors, three to a frame (A, B, then C and D for more
+    // than six); the slots past the last rotor carry no_rotor (NaN). The
+    // core keeps every motor within [esc_min, esc_max] within [0, 1], so
     // these encodes cannot fail; a failure would be a bug worth surfacing.
-    bool ok = can::encode_motors(a, false, counter, f[n++]) == CodecStatus::kOk;
-    ok = can::encode_motors(b, true, counter, f[n++]) == CodecStatus::kOk && ok;
+    const int rotors = motor_count();
+    bool ok = true;
+    for (int g = 0; g < can::motor_frames(rotors); ++g) {
+        can::Motors mo;
+        for (int k = 0; k < can::kMotorsPerFrame; ++k) {
+            const int i = g * can::kMotorsPerFrame + k;
+            mo.cmd[k] = i < rotors ? double(cmd_.motor[i]) : std::numeric_limits<double>::quiet_NaN();
+        }
+        ok = can::encode_motors(mo, g, counter, f[n++]) == CodecStatus::kOk && ok;
+    }
     can::Status s;
     s.mode = mode_;
     s.faults = flags;

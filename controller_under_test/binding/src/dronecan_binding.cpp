@@ -169,9 +169,10 @@ bool DroneCanBinding::encode_reply(DroneCanReply& out) {
     // ESC units [0, 1] to RawCommand's 0 .. 8191 (the core keeps each motor
     // within [esc_min, esc_max] within [0, 1]).
     dc::RawCommand rc;
-    rc.n = 6;
+    const int rotors = core_.motor_count();
+    rc.n = static_cast<std::uint8_t>(rotors);
     const controller::Command& c = core_.last_command();
-    for (int i = 0; i < 6; ++i) {
+    for (int i = 0; i < rotors; ++i) {
         const S v = controller::clamp(c.motor[i], S(0), S(1)) * S(dc::kRawCommandMax) + S(0.5);
         rc.cmd[static_cast<unsigned>(i)] = static_cast<std::int16_t>(v);
     }

@@ -25,6 +25,15 @@ void visit(BindingConfig& c, V& v) {
         v.f(k.model.mixer.u_max_N);
         v.f(k.model.mixer.esc_min);
         v.f(k.model.mixer.esc_max);
+        // The airframe (PX4's CA_ROTOR_COUNT, CA_ROTORn_PX/PY/KM): every
+        // slot is written, so the image's length does not depend on it.
+        v.u8(k.model.mixer.allocation);
+        v.rotors(k.model.mixer.rotor_count);
+        for (auto& r : k.model.mixer.rotor) {
+            v.f(r.x_m);
+            v.f(r.y_m);
+            v.f(r.yaw_per_thrust_m);
+        }
     };
     auto pid = [&v](controller::PidGains& g) {
         v.f(g.Kc);
@@ -68,6 +77,7 @@ std::uint32_t get_u32(const std::uint8_t* p) {
 struct Sizer {
     std::size_t n = 0;
     template <class E> void u8(E&) { n += 1; }
+    void rotors(int&) { n += 1; }
     void u16(std::uint16_t&) { n += 2; }
     void i16(int&) { n += 2; }
     void f(Scalar&) { n += 4; }
@@ -76,6 +86,7 @@ struct Sizer {
 struct Writer {
     std::uint8_t* p;
     template <class E> void u8(E& e) { *p++ = static_cast<std::uint8_t>(e); }
+    void rotors(int& n) { *p++ = static_cast<std::uint8_t>(n); }
     void u16(std::uint16_t& x) {
         p[0] = static_cast<std::uint8_t>(x);
         p[1] = static_cast<std::uint8_t>(x >> 8);
@@ -104,6 +115,14 @@ struct Reader {
     void u8(controller::DobVariant& d) {
         ok = ok && *p <= 1;
         d = static_cast<controller::DobVariant>(*p++);
+    }
+    void u8(controller::Allocation& a) {
+        ok = ok && *p <= 1;
+        a = static_cast<controller::Allocation>(*p++);
+    }
+    void rotors(int& n) {
+        ok = ok && *p >= controller::kMinMotors && *p <= controller::kMaxMotors;
+        n = *p++;
     }
     void u16(std::uint16_t& x) {
         x = static_cast<std::uint16_t>(p[0] | (p[1] << 8));

@@ -106,7 +106,7 @@ TEST(PureLockstep, AnAnswerFrameTheInjectorDroppedIsNotWaitedFor) {
     answer(r.bus, 3, 0.7);
     ASSERT_TRUE(r.collect(request(3)));
     EXPECT_FALSE(r.a.answered());  // MOTORS_A is gone: the step holds
-    EXPECT_TRUE(r.a.got_b);
+    EXPECT_TRUE(r.a.got_motor_frame(1));
     EXPECT_TRUE(r.a.status_seen);
     EXPECT_NE(r.a.lost_mask & (1u << static_cast<unsigned>(can::Msg::kCtrlMotorsA)), 0u);
     EXPECT_FALSE(r.a.gave_up);
@@ -308,7 +308,7 @@ TEST(PureLockstep, ABootAnnouncementEndsTheWaitForAReplayAndTheWaitResumes) {
     r.bus.inbox.push_back(boot_frame());
     ASSERT_TRUE(r.collect(request(4)));
     EXPECT_TRUE(r.a.restarted);
-    EXPECT_TRUE(r.a.got_a);
+    EXPECT_TRUE(r.a.got_motor_frame(0));
     EXPECT_FALSE(r.a.gave_up);
     EXPECT_EQ(r.rec.controller_restarts, 1u);
     EXPECT_EQ(r.rec.late_frames, 0u) << "the boot announcement is not an answer to an earlier step";

@@ -113,8 +113,10 @@ struct DroneCanSettings {
     int esc_node_first = can::dronecan::kDefaultEscNodeFirst;    // ESC i (0-based) is node esc_node_first + i
     int imu_node = can::dronecan::kDefaultImuNode, mag_node = can::dronecan::kDefaultMagNode;
     int baro_node = can::dronecan::kDefaultBaroNode, gnss_node = can::dronecan::kDefaultGnssNode;
-    // RawCommand.cmd[i] drives rotor esc_rotor[i] (0-based; the file's list is 1-based).
-    std::array<int, 6> esc_rotor{0, 1, 2, 3, 4, 5};
+    // RawCommand.cmd[i] drives rotor esc_rotor[i] (0-based; the file's list
+    // is 1-based), for the airframe's escs rotors.
+    int escs = 6;
+    std::array<int, plant::kMaxRotors> esc_rotor{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11};
     // An ESC that has had no RawCommand for this long stops its motor, s
     // (ArduPilot AP_Periph's ESC_CMD_TIMO default, 200 ms). Negative
     // commands stop the motor (the default of a non-reversible ESC).
@@ -135,6 +137,8 @@ struct Scenario {
     std::string name;
     std::string description;
     std::string vehicle_path;
+    int rotors = 6;                 // the vehicle's airframe's rotor count
+    std::string frame = "hex_plus";  // its named frame, or custom (an explicit rotor list)
     // metrics_window_s: the window of summary.json's tracking MSEs (and so
     // of a sweep's), s; the whole run by default.
     double metrics_window_start_s = 0, metrics_window_end_s = 1e300;

@@ -75,6 +75,11 @@ struct SignalDef {
     double min;  // physical range, as in the DBC
     double max;
     const char* unit;
+    // The raw value with every bit set means "no value here" (a motor slot
+    // past the airframe's last rotor, the DBC's value table "no_rotor"):
+    // it decodes as NaN and NaN encodes to it, instead of kNonFinite and
+    // kValueOutOfRange.
+    bool has_none = false;
     // Derived from the fields above when the table is built, not written in
     // it (the codec needs them for every signal of every frame): the raw
     // integer limits equivalent to the physical [min, max], with a small
@@ -130,8 +135,26 @@ enum class Msg : std::uint8_t {
     kCtrlStatus,
     kCtrlDob,
     kCtrlAutotune,
+    kCtrlMotorsC,
+    kCtrlMotorsD,
 };
-inline constexpr std::size_t kMessageCount = 10;
+inline constexpr std::size_t kMessageCount = 12;
+
+// Motor commands travel three to a frame: CTRL_MOTORS_A (motors 1-3), B
+// (4-6), C (7-9) and D (10-12). An airframe of n rotors sends the first
+// motor_frames(n) of them; the slots past rotor n carry the no_rotor value.
+inline constexpr int kMotorsPerFrame = 3;
+inline constexpr int kMaxMotorFrames = 4;
+inline constexpr int kMaxMotorCommands = kMotorsPerFrame * kMaxMotorFrames;
+constexpr int motor_frames(int rotors) noexcept { return (rotors + kMotorsPerFrame - 1) / kMotorsPerFrame; }
+// The message of motor frame g (0: A ... 3: D), and the frame a message is
+// (-1 for a message that carries no motor commands).
+constexpr Msg motor_message(int g) noexcept {
+    return g == 0 ? Msg::kCtrlMotorsA : g == 1 ? Msg::kCtrlMotorsB : g == 2 ? Msg::kCtrlMotorsC : Msg::kCtrlMotorsD;
+}
+constexpr int motor_frame_of(Msg m) noexcept {
+    return m == Msg::kCtrlMotorsA ? 0 : m == Msg::kCtrlMotorsB ? 1 : m == Msg::kCtrlMotorsC ? 2 : m == Msg::kCtrlMotorsD ? 3 : -1;
+}
 
 // ID groups: the bench sends 0x100-0x107, the controller 0x110-0x117. One
 // kernel filter (id, mask) per side selects the other side's group.
@@ -197,7 +220,9 @@ struct RateSetpoint {
     double p_ref_radps = 0, q_ref_radps = 0, r_ref_radps = 0;
 };
 struct Motors {
-    double cmd[3] = {0, 0, 0};  // ESC units (fraction); A: motors 1-3, B: 4-6
+    // ESC units (fraction); A: motors 1-3, B: 4-6, C: 7-9, D: 10-12. NaN: no
+    // rotor in this slot (the DBC's no_rotor).
+    double cmd[3] = {0, 0, 0};
 };
 struct Status {
     Mode mode = Mode::kIdle;
@@ -229,7 +254,7 @@ constexpr std::uint8_t counter_for_step(std::uint32_t step) noexcept { return st
 
 // One decoded protocol frame, read once: which message it is, its alive
 // counter, and its fields by name. `msg` says which member of the union is
-// the live one (kCtrlMotorsA and kCtrlMotorsB both use `motors`).
+// the live one (kCtrlMotorsA to kCtrlMotorsD all use `motors`).
 struct Message {
     Msg msg;
     std::uint8_t counter;
@@ -257,7 +282,8 @@ CodecStatus encode(const BenchSync& v, Frame& out) noexcept;  // counter from st
 CodecStatus encode(const Attitude& v, std::uint8_t counter, Frame& out) noexcept;
 CodecStatus encode(const Rates& v, std::uint8_t counter, Frame& out) noexcept;
 CodecStatus encode(const Setpoint& v, std::uint8_t counter, Frame& out) noexcept;
-CodecStatus encode_motors(const Motors& v, bool second_half, std::uint8_t counter, Frame& out) noexcept;
+// frame: 0 (A, motors 1-3) to 3 (D, motors 10-12).
+CodecStatus encode_motors(const Motors& v, int frame, std::uint8_t counter, Frame& out) noexcept;
 CodecStatus encode(const Status& v, std::uint8_t counter, Frame& out) noexcept;
 // The boot-up announcement (kStepEchoBoot, mode idle, counter 0).
 CodecStatus encode_boot_announcement(Frame& out) noexcept;
@@ -271,7 +297,7 @@ CodecStatus decode(const Frame& f, BenchSync& v, std::uint8_t& counter) noexcept
 CodecStatus decode(const Frame& f, Attitude& v, std::uint8_t& counter) noexcept;
 CodecStatus decode(const Frame& f, Rates& v, std::uint8_t& counter) noexcept;
 CodecStatus decode(const Frame& f, Setpoint& v, std::uint8_t& counter) noexcept;
-CodecStatus decode_motors(const Frame& f, Motors& v, bool& second_half, std::uint8_t& counter) noexcept;
+CodecStatus decode_motors(const Frame& f, Motors& v, int& frame, std::uint8_t& counter) noexcept;
 CodecStatus decode(const Frame& f, Status& v, std::uint8_t& counter) noexcept;
 CodecStatus decode(const Frame& f, DobEstimate& v, std::uint8_t& counter) noexcept;
 CodecStatus decode(const Frame& f, RateSetpoint& v, std::uint8_t& counter) noexcept;

@@ -45,9 +45,9 @@ struct BindingStats {
     std::uint64_t stale_steps = 0;  // steps answered without a complete, fresh sensor set
 };
 
-// At most MOTORS_A, MOTORS_B, STATUS, DOB and AUTOTUNE.
+// At most MOTORS_A to MOTORS_D, STATUS, DOB and AUTOTUNE.
 struct Reply {
-    static constexpr int kMaxFrames = 5;
+    static constexpr int kMaxFrames = can::kMaxMotorFrames + 3;
     can::Frame frames[kMaxFrames];
     int count = 0;
 };
@@ -56,6 +56,8 @@ class Binding {
 public:
     void configure(const BindingConfig& c);
     [[nodiscard]] const BindingConfig& config() const { return c_; }
+    // The airframe's rotor count, from the mixer model in the parameters.
+    [[nodiscard]] int motor_count() const { return c_.common().model.mixer.rotor_count; }
 
     // One received frame. Returns true when it was a SYNC (a sensor set
     // closed: the caller answers it in lockstep). now_ns only feeds the E2E

@@ -19,7 +19,7 @@
 namespace hilbench::binding {
 
 inline constexpr std::uint32_t kParamsMagic = 0x31504248u;  // "HBP1" in memory order
-inline constexpr std::uint16_t kParamsVersion = 1;
+inline constexpr std::uint16_t kParamsVersion = 2;
 inline constexpr std::size_t kParamsMaxBytes = 1024;
 
 enum class ParamsStatus : std::uint8_t {
