@@ -1,0 +1,15 @@
+# yaml-language-server: $schema=../../bench/schema/scenario.schema.json
+# The paper's relay test (section 3.2, Fig. 6) on the octo_x: the model
+# G(s) = Kp e^(-ds)/s it identifies gives this airframe's outer PID by eq.
+# (23) (controller_under_test/gains/octo_x_smc_dob_pid.yaml; docs/controller.md).
+name: relay_autotune_octo_x
+description: outer-loop relay test on the octo_x
+vehicle: ../../plant_model/vehicles/octo_x.yaml
+controller: {kind: smc_dob_pid, gains: ../../controller_under_test/gains/octo_x_smc_dob_pid.yaml}
+control: relay_autotune
+autotune: {beta: 4}
+duration_s: 30
+checks:
+  - {kind: autotune_completed, name: the relay identification finishes within 25 s, max: 25}
+  - {kind: motor_limit, name: motor commands within ESC range, max: 1.0}
+  - {kind: deadline_misses, name: every step answered, max: 0}
