@@ -53,8 +53,11 @@ set_tests_properties(bench_calibrate_virtual PROPERTIES TIMEOUT 300)
 # calibrated relay test's fit to the paper's Kp and d).
 # The DroneCAN Table 1 runs (30 s lockstep, 7 s realtime) and the command
 # timeout are flown by bench_dronecan_virtual, which checks more of them.
+# Every shipped airframe (scenarios/airframes: Table 1, a rotor failure
+# and the relay test on each), in process too.
+file(GLOB AIRFRAME_SCENARIOS ${SC}/airframes/*.yaml)
 set(ACCEPT_SCENARIOS_VIRTUAL ${SC}/paper/relay_autotune_calibrated.yaml ${SC}/dronecan/table1_short.yaml
-  ${SC}/dronecan/faults.yaml)
+  ${SC}/dronecan/faults.yaml ${AIRFRAME_SCENARIOS})
 add_test(NAME bench_scenarios_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> virtual
   ${ACCEPT_SCENARIOS_A} ${ACCEPT_SCENARIOS_B} ${ACCEPT_SCENARIOS_VIRTUAL})
 add_test(NAME bench_statistical_virtual COMMAND bash ${ACCEPT} statistical $<TARGET_FILE:hilbench> virtual
@@ -77,6 +80,14 @@ set(ACCEPT_SCENARIOS_VCAN0 ${SC}/paper/table1_proposed_short.yaml ${SC}/faults/c
 set(ACCEPT_SCENARIOS_VCAN1 ${SC}/paper/relay_autotune.yaml ${SC}/paper/rate_steps.yaml
   ${SC}/faults/foreign_flood_full_rate.yaml ${SC}/faults/duplicate.yaml ${SC}/dronecan/faults.yaml)
 add_test(NAME bench_scenarios_vcan0 COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan0 ${ACCEPT_SCENARIOS_VCAN0})
+# Every shipped airframe flies Table 1 over vcan0 with the node as its own
+# process (4, 8 and 8 coaxial rotors: CTRL_MOTORS_A to C through the
+# kernel's filters), and the octocopter survives the rotor failure the quad
+# does not.
+set(ACCEPT_SCENARIOS_AIRFRAMES_VCAN0 ${SC}/airframes/table1_iris.yaml ${SC}/airframes/table1_octo_x.yaml
+  ${SC}/airframes/table1_x8.yaml ${SC}/airframes/rotor_failure_octo_x.yaml ${SC}/airframes/rotor_failure_iris.yaml)
+add_test(NAME bench_airframes_vcan0 COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan0
+  ${ACCEPT_SCENARIOS_AIRFRAMES_VCAN0})
 add_test(NAME bench_scenarios_vcan1 COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan1 ${ACCEPT_SCENARIOS_VCAN1})
 add_test(NAME bench_rerun_identical_vcan COMMAND bash ${ACCEPT} rerun $<TARGET_FILE:hilbench> vcan0 ${SC}/paper/attitude_steps.yaml)
 add_test(NAME bench_controller_killed_vcan COMMAND bash ${ACCEPT} killed $<TARGET_FILE:hilbench>
@@ -86,12 +97,13 @@ add_test(NAME bench_controller_killed_vcan COMMAND bash ${ACCEPT} killed $<TARGE
 add_test(NAME bench_statistical_vcan1 COMMAND bash ${ACCEPT} statistical $<TARGET_FILE:hilbench> vcan1
   ${SC}/paper/table1_proposed_statistical.yaml ${SC}/statistics/statistical_near_limit.yaml)
 set_tests_properties(bench_scenarios_vcan0 bench_scenarios_vcan1 bench_rerun_identical_vcan bench_controller_killed_vcan
-  bench_statistical_vcan1 PROPERTIES LABELS vcan TIMEOUT 900)
-set_tests_properties(bench_scenarios_vcan0 bench_rerun_identical_vcan PROPERTIES RESOURCE_LOCK vcan0)
+  bench_statistical_vcan1 bench_airframes_vcan0 PROPERTIES LABELS vcan TIMEOUT 900)
+set_tests_properties(bench_scenarios_vcan0 bench_rerun_identical_vcan bench_airframes_vcan0 PROPERTIES RESOURCE_LOCK vcan0)
 set_tests_properties(bench_scenarios_vcan1 bench_controller_killed_vcan bench_statistical_vcan1 PROPERTIES RESOURCE_LOCK vcan1)
 # Plots are made by the in-process run of the same scenarios; over vcan (in
 # the emulated VM) gnuplot would only add minutes.
-set_tests_properties(bench_scenarios_vcan0 bench_scenarios_vcan1 PROPERTIES ENVIRONMENT "ACCEPT_RUN_ARGS=--no-plots" COST 50)
+set_tests_properties(bench_scenarios_vcan0 bench_scenarios_vcan1 bench_airframes_vcan0 PROPERTIES
+  ENVIRONMENT "ACCEPT_RUN_ARGS=--no-plots" COST 50)
 set_tests_properties(bench_scenarios_virtual bench_bad_scenarios bench_rerun_identical_virtual PROPERTIES TIMEOUT 300)
 
 # protocol: dronecan, the bench as the vehicle's ESCs and sensors and the

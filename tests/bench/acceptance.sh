@@ -147,6 +147,20 @@ scenarios)
             bad "$name on $iface: exit $rc verdict '$verdict', expected $expect"; sed 's/^/     /' "$work/$name.txt"
         fi
         nothing_lost "$out" "$name"
+        # One motor and one rotor column per rotor of the airframe, and the
+        # motor frames it needs on the wire (CTRL_MOTORS_C, 0x115, past six).
+        rotors=$(json "$out/summary.json" ".airframe.rotors" 2>/dev/null)
+        if [[ -f $out/signals.csv ]]; then
+            cols=$(head -1 "$out/signals.csv" | tr ',' '\n' | grep -c '^motor[0-9]*_esc$')
+            rcols=$(head -1 "$out/signals.csv" | tr ',' '\n' | grep -c '^rotor[0-9]*_radps$')
+            [[ $cols == "$rotors" && $rcols == "$rotors" ]] \
+                || bad "$name: signals.csv has $cols motor and $rcols rotor columns, the airframe $rotors rotors"
+            if [[ $rotors -gt 6 && -f $out/bus.log ]] && ! grep -q ' 115#' "$out/bus.log"; then
+                bad "$name: $rotors rotors but no CTRL_MOTORS_C (0x115) in bus.log"
+            elif [[ $rotors -gt 6 && -f $out/bus.log ]]; then
+                ok "$name: $rotors rotors: CTRL_MOTORS_C on the wire $(grep -c ' 115#' "$out/bus.log") times"
+            fi
+        fi
         if [[ $run_args != *--no-plots* && -x /usr/bin/gnuplot ]]; then
             note=$(json "$out/summary.json" '.plots_note // ""' 2>/dev/null)
             missing=""

@@ -1,0 +1,7 @@
+# The vehicle file airframe/duplicate_position.yaml: refused with its file:line:column.
+name: bad_airframe_duplicate_position
+vehicle: airframe/duplicate_position.yaml
+controller: {kind: smc_dob_pid, gains: ../../controller_under_test/gains/iris_smc_dob_pid.yaml}
+duration_s: 1
+checks:
+  - {kind: motor_limit, max: 1.0}
