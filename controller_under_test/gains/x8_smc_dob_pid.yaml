@@ -32,5 +32,5 @@ smc:
   roll:  {K1: 0.8165, K2: 0.2599}
   pitch: {K1: 0.7071, K2: 0.2599}
   yaw:   {K1: 3.2572, K2: 1.2274}
-outer_pid: {Kc: 9.065, tauI_s: 0.3948, tauD_s: 0.00737, deriv_filter_N: 10}   # eq. (23) on Kp 0.9666, d 0.04302 s
+outer_pid: {Kc: 10.01, tauI_s: 0.3474, tauD_s: 0.00648, deriv_filter_N: 10}   # eq. (23) on Kp 0.9945, d 0.03785 s
 failsafe: {hold_periods: 3, stale_periods: 3}

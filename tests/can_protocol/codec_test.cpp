@@ -2,6 +2,9 @@
 // bit flips, ranges, all-or-nothing encoding and "not our frame".
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include <array>
 #include <cmath>
 #include <random>
@@ -80,6 +83,39 @@ TEST(CodecGolden, Motors) {
     ASSERT_EQ(encode_motors(Motors{{0.0, 2e-5, 0.75}}, true, 9, f), CodecStatus::kOk);
     EXPECT_EQ(f.id, 0x111u);
     expect_bytes(f, {0xCD, 0x09, 0x00, 0x00, 0x01, 0x00, 0x7C, 0x92});
+}
+
+TEST(CodecGolden, MotorsPastSixAndNoRotor) {
+    // CTRL_MOTORS_C (0x115, data ID 0xB115): motors 7 and 8 of an
+    // octocopter, slot 9 past its last rotor: no_rotor, every bit set,
+    // FF FF. The CRC by the separate bitwise CRC-8/SAE-J1850 (check value
+    // 0x4B on "123456789") over 15 B1 09 D4 30 A8 61 FF FF.
+    Frame f;
+    const double none = std::numeric_limits<double>::quiet_NaN();
+    ASSERT_EQ(encode_motors(Motors{{0.25, 0.5, none}}, 2, 9, f), CodecStatus::kOk);
+    EXPECT_EQ(f.id, 0x115u);
+    expect_bytes(f, {0x23, 0x09, 0xD4, 0x30, 0xA8, 0x61, 0xFF, 0xFF});
+    // A quad's CTRL_MOTORS_B: motor 4, then two no_rotor slots (data ID
+    // 0xB111, counter 3): 11 B1 03 A8 61 FF FF FF FF -> CRC 0x2E.
+    ASSERT_EQ(encode_motors(Motors{{0.5, none, none}}, 1, 3, f), CodecStatus::kOk);
+    expect_bytes(f, {0x2E, 0x03, 0xA8, 0x61, 0xFF, 0xFF, 0xFF, 0xFF});
+    // Decoded: the slots read back as NaN, the frame as the second.
+    Motors mo;
+    int frame = -1;
+    std::uint8_t c = 0;
+    ASSERT_EQ(decode_motors(f, mo, frame, c), CodecStatus::kOk);
+    EXPECT_EQ(frame, 1);
+    EXPECT_EQ(c, 3);
+    EXPECT_DOUBLE_EQ(mo.cmd[0], 0.5);
+    EXPECT_TRUE(std::isnan(mo.cmd[1]) && std::isnan(mo.cmd[2]));
+    // D (0x116) exists; there is no fifth motor frame, and an infinity is
+    // still refused (only NaN means no rotor).
+    EXPECT_EQ(encode_motors(Motors{{0.1, 0.1, 0.1}}, 3, 0, f), CodecStatus::kOk);
+    EXPECT_EQ(f.id, 0x116u);
+    EXPECT_EQ(encode_motors(Motors{{0.1, 0.1, 0.1}}, 4, 0, f), CodecStatus::kWrongMessage);
+    EXPECT_EQ(encode_motors(Motors{{0.1, std::numeric_limits<double>::infinity(), 0.1}}, 0, 0, f), CodecStatus::kNonFinite);
+    // Other signals have no "no value": NaN stays an error there.
+    EXPECT_EQ(encode(Rates{none, 0, 0}, 0, f), CodecStatus::kNonFinite);
 }
 
 TEST(CodecGolden, Status) {

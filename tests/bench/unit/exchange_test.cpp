@@ -5,6 +5,7 @@
 // the test (ctest's timeout), not slow it.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <deque>
 
 #include "run/exchange.hpp"
@@ -330,4 +331,81 @@ TEST(HoldLockstep, ABootAnnouncementIsCountedButNotReplayed) {
     EXPECT_FALSE(r.a.restarted);
     EXPECT_TRUE(r.a.answered());
     EXPECT_EQ(r.rec.controller_restarts, 1u);
+}
+
+namespace {
+
+// The node's answer for an airframe of n rotors: ceil(n/3) motor frames,
+// no_rotor (NaN) past the last rotor, then STATUS and DOB.
+void answer_rotors(FakeBus& bus, std::uint32_t step, int n, double cmd) {
+    const auto c = can::counter_for_step(step);
+    can::Frame f;
+    for (int g = 0; g < can::motor_frames(n); ++g) {
+        can::Motors mo;
+        for (int k = 0; k < 3; ++k) mo.cmd[k] = 3 * g + k < n ? cmd + 0.01 * (3 * g + k) : std::nan("");
+        can::encode_motors(mo, g, c, f);
+        bus.inbox.push_back(f);
+    }
+    can::encode(can::Status{can::Mode::kRun, 0, step, 0}, c, f);
+    bus.inbox.push_back(f);
+    can::encode(can::DobEstimate{{0.0, 0.0, 0.0}}, c, f);
+    bus.inbox.push_back(f);
+}
+
+StepRequest request_rotors(std::uint32_t step, int n) {
+    StepRequest r = request(step);
+    r.rotors = n;
+    r.expected_frames = can::motor_frames(n) + 2;
+    return r;
+}
+
+}  // namespace
+
+TEST(Airframes, AnEightRotorAnswerWaitsForItsThirdMotorFrame) {
+    Rig<LockstepWaitPolicy> r({}, 3600);
+    r.a = StepAnswer::for_rotors(8);
+    answer_rotors(r.bus, 5, 8, 0.5);
+    ASSERT_TRUE(r.collect(request_rotors(5, 8))) << r.err;
+    EXPECT_TRUE(r.a.answered());
+    EXPECT_TRUE(r.a.got_motor_frame(2));
+    for (int i = 0; i < 8; ++i) EXPECT_DOUBLE_EQ(r.a.motors[i], 0.5 + 0.01 * i) << "motor " << i + 1;
+    // Without CTRL_MOTORS_C the answer is not complete.
+    StepAnswer two = StepAnswer::for_rotors(8);
+    two.got_motor_frames = 0x3;
+    EXPECT_FALSE(two.answered());
+}
+
+TEST(Airframes, AQuadsAnswerCarriesNoRotorPastItsFourth) {
+    Rig<LockstepWaitPolicy> r({}, 3600);
+    r.a = StepAnswer::for_rotors(4);
+    answer_rotors(r.bus, 9, 4, 0.6);
+    ASSERT_TRUE(r.collect(request_rotors(9, 4))) << r.err;
+    EXPECT_TRUE(r.a.answered());
+    EXPECT_DOUBLE_EQ(r.a.motors[3], 0.63);
+}
+
+TEST(Airframes, AControllerWithAnotherMotorCountIsAClearError) {
+    // A hexacopter's controller on a quad: motors 5 and 6 carry commands
+    // where the quad has no rotor.
+    {
+        Rig<LockstepWaitPolicy> r({}, 3600);
+        r.a = StepAnswer::for_rotors(4);
+        answer_rotors(r.bus, 3, 6, 0.5);
+        EXPECT_FALSE(r.collect(request_rotors(3, 4)));
+        EXPECT_NE(r.err.find("answers step 3 with 6 motor commands, the airframe has 4 rotors"), std::string::npos) << r.err;
+    }
+    // A quad's controller on a hexacopter: slot 5 is no_rotor.
+    {
+        Rig<LockstepWaitPolicy> r({}, 3600);
+        answer_rotors(r.bus, 3, 4, 0.5);
+        EXPECT_FALSE(r.collect(request_rotors(3, 6)));
+        EXPECT_NE(r.err.find("with 4 motor commands, the airframe has 6 rotors"), std::string::npos) << r.err;
+    }
+    // An octocopter's controller on a hexacopter: CTRL_MOTORS_C with motors 7, 8.
+    {
+        Rig<LockstepWaitPolicy> r({}, 3600);
+        answer_rotors(r.bus, 3, 8, 0.5);
+        EXPECT_FALSE(r.collect(request_rotors(3, 6)));
+        EXPECT_NE(r.err.find("with 8 motor commands"), std::string::npos) << r.err;
+    }
 }
