@@ -42,10 +42,12 @@ struct SeenNode {
     char name[81] = {};       // GetNodeInfo's name, NUL-terminated
 };
 
-// RawCommand, ArmingStatus, NodeStatus and one GetNodeInfo request: 2 + 1 +
-// 1 + 1 frames at most.
+// RawCommand, ArmingStatus, NodeStatus and one GetNodeInfo request. A
+// RawCommand of n 14-bit commands is a transfer of ceil(14 n / 8) bytes plus
+// its 2-byte CRC, 7 bytes a frame: 2 frames for 6 rotors, 4 for 12.
+inline constexpr int kRawCommandFrames = ((14 * controller::kMaxMotors + 7) / 8 + 2 + 6) / 7;
 struct DroneCanReply {
-    static constexpr int kMaxFrames = 5;
+    static constexpr int kMaxFrames = kRawCommandFrames + 3;
     can::Frame frames[kMaxFrames];
     int count = 0;
 };
