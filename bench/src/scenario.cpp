@@ -885,6 +885,12 @@ Scenario load_scenario(const std::string& path, const std::string& vehicle_path)
     const plant::VehicleParameters vehicle = plant::load_vehicle(s.vehicle_path);
     s.rotors = vehicle.rotor_count();
     s.frame = vehicle.rotors.count > 0 ? "custom" : enum_name(airframe::kFrameNames, vehicle.frame);
+    const airframe::Airframe af = vehicle.airframe();
+    for (int i = 0; i < af.count; ++i) {
+        const auto& r = af.rotors[i];
+        s.rotor_positions_B_m.push_back({r.position_B_m[0], r.position_B_m[1], r.position_B_m[2]});
+        s.rotor_spins.push_back(r.spin);
+    }
     s.mode = read_enum(root, "mode", kModeNames, std::optional{Scenario::Mode::kLockstep}, path);
     read_protocol(root, path, s);
     s.control = read_enum(root, "control", kControlNames, std::optional{Scenario::Control::kAttitude}, path);

@@ -229,6 +229,66 @@ void plots(std::ostringstream& h, const std::string& dir, const Summary& s) {
     h << "</section>\n";
 }
 
+// The airframe seen from above: forward is up the page, right is right
+// (x_B up, y_B to the right), each rotor a disc at its hub with its number
+// and an arrow for its spin; a coaxial pair's lower rotor is drawn as a ring
+// beside its upper one.
+void airframe_svg(std::ostringstream& h, const Summary& s) {
+    const auto& p = s.airframe_positions_B_m;
+    if (p.empty() || p.size() != s.airframe_spins.size()) return;
+    double reach = 0;
+    for (const auto& r : p) reach = std::max(reach, std::hypot(r[0], r[1]));
+    if (!(reach > 0)) return;
+    constexpr double kSize = 340, kMid = kSize / 2, kDisc = 17;
+    const double scale = (kMid - 2.5 * kDisc) / reach;  // px per m
+    h << "<h2>Airframe</h2>\n<figure id=\"airframe\"><svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kSize
+      << "\" height=\"" << kSize << "\" viewBox=\"0 0 " << kSize << " " << kSize << "\" role=\"img\" aria-label=\""
+      << html_escape(s.airframe_frame) << ", " << p.size() << " rotors, top view\">\n"
+      << "<defs><marker id=\"spin-tip\" markerWidth=\"6\" markerHeight=\"6\" refX=\"3\" refY=\"3\" orient=\"auto\">"
+         "<path d=\"M0,0 L6,3 L0,6 z\" fill=\"#333\"/></marker></defs>\n"
+      << "<line x1=\"" << kMid << "\" y1=\"" << kMid + 12 << "\" x2=\"" << kMid << "\" y2=\"" << kMid - 24
+      << "\" stroke=\"#333\" stroke-width=\"2\" marker-end=\"url(#spin-tip)\"/><text x=\"" << kMid + 6 << "\" y=\""
+      << kMid - 16 << "\" font-size=\"11\">front (x)</text>\n";
+    // A lower rotor (z > 0 in FRD) of a pair sits under an upper one: it is
+    // drawn offset, first, so that both show.
+    const auto under = [&](std::size_t i) {
+        for (std::size_t j = 0; j < p.size(); ++j) {
+            if (j != i && std::hypot(p[j][0] - p[i][0], p[j][1] - p[i][1]) < 1e-3 && p[j][2] < p[i][2]) return true;
+        }
+        return false;
+    };
+    const auto cx = [&](std::size_t i) { return kMid + p[i][1] * scale + (under(i) ? 1.1 * kDisc : 0); };
+    const auto cy = [&](std::size_t i) { return kMid - p[i][0] * scale + (under(i) ? 1.1 * kDisc : 0); };
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        h << "<line x1=\"" << kMid << "\" y1=\"" << kMid << "\" x2=\"" << num(cx(i)) << "\" y2=\"" << num(cy(i))
+          << "\" stroke=\"#bbb\" stroke-width=\"3\"/>\n";
+    }
+    for (const bool lower : {true, false}) {
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            if (under(i) != lower) continue;
+            const double x = cx(i), y = cy(i);
+            const bool ccw = s.airframe_spins[i] > 0;
+            const char* colour = ccw ? "#0072B2" : "#D55E00";
+            h << "<circle class=\"rotor " << (ccw ? "ccw" : "cw") << "\" cx=\"" << num(x) << "\" cy=\"" << num(y)
+              << "\" r=\"" << kDisc << "\" fill=\"" << (lower ? "white" : colour) << "\" fill-opacity=\""
+              << (lower ? "1" : "0.3") << "\" stroke=\"" << colour << "\" stroke-width=\"2\"><title>rotor " << i + 1 << ": ("
+              << num(p[i][0], 3) << ", " << num(p[i][1], 3) << ", " << num(p[i][2], 3) << ") m, "
+              << (ccw ? "counter-clockwise" : "clockwise") << "</title></circle>\n";
+            // The spin: an arc just outside the disc's top, its arrow head
+            // the way the rotor turns seen from above (screen y grows down).
+            const double r = kDisc + 5;
+            h << "<path d=\"M" << num(ccw ? x + r : x - r) << "," << num(y) << " A" << r << "," << r << " 0 0 "
+              << (ccw ? 0 : 1) << " " << num(ccw ? x - r : x + r) << "," << num(y) << "\" fill=\"none\" stroke=\""
+              << colour << "\" stroke-width=\"1.5\" marker-end=\"url(#spin-tip)\"/>\n<text x=\"" << num(x) << "\" y=\""
+              << num(y + 5) << "\" text-anchor=\"middle\" font-size=\"13\" font-weight=\"bold\">" << i + 1 << "</text>\n";
+        }
+    }
+    h << "</svg><figcaption>" << html_escape(s.airframe_frame) << ", " << p.size()
+      << " rotors, seen from above: <span style=\"color:#0072B2\">counter-clockwise</span>, "
+         "<span style=\"color:#D55E00\">clockwise</span>; a ring beside a disc is the lower rotor of a coaxial pair"
+         "</figcaption></figure>\n";
+}
+
 void metrics_table(std::ostringstream& h, const Summary& s) {
     const auto& m = metrics_of(s);
     h << "<h2>Tracking and motors</h2>\n<table id=\"metrics\">\n";
@@ -529,6 +589,7 @@ bool write_run_report(const std::string& dir, const Summary& s, std::string& err
              "junit.xml</a>, <a href=\"signals.csv\">signals.csv</a>, <a href=\"bus.log\">bus.log</a></p>\n";
         verdict_table(h, s);
         if (s.metrics) metrics_table(h, s);
+        airframe_svg(h, s);
         plots(h, dir, s);
         fault_timeline(h, s);
         if (s.metrics) {

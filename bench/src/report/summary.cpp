@@ -128,6 +128,8 @@ Summary summary_header(const Scenario& s, const std::string& iface, const std::s
     j.controller_process = controller_process;
     j.airframe_frame = s.frame;
     j.airframe_rotors = s.rotors;
+    j.airframe_positions_B_m = s.rotor_positions_B_m;
+    j.airframe_spins = s.rotor_spins;
     return j;
 }
 

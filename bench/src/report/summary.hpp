@@ -193,6 +193,8 @@ struct Summary {
     std::string controller_kind, controller_gains, controller_process;
     std::string airframe_frame;  // the vehicle's named frame, or "custom" for an explicit rotor list
     int airframe_rotors = 0;
+    std::vector<std::array<double, 3>> airframe_positions_B_m;  // each rotor's hub in B (FRD), m
+    std::vector<int> airframe_spins;                            // +1 counter-clockwise seen from above, -1 clockwise
     std::vector<InjectedFaultSummary> injected_faults;
     std::vector<CheckOutcome> checks;
     std::optional<Metrics> metrics;  // absent only when read from a file without them
@@ -220,6 +222,11 @@ struct Summary {
           s.airframe_frame);
         v(Field{"airframe/rotors", "", "the airframe's rotor count (signals.csv has a motor and a rotor column each)"},
           s.airframe_rotors);
+        v(Field{"airframe/positions_B_m", "m", "each rotor's hub in the body frame (FRD: x forward, y right, z down)",
+                fields::kOmitEmpty},
+          s.airframe_positions_B_m);
+        v(Field{"airframe/spins", "", "each rotor's spin: 1 counter-clockwise seen from above, -1 clockwise", fields::kOmitEmpty},
+          s.airframe_spins);
         v(Field{"controller/process", "", "how the controller ran: spawn, external, in-process, ..."},
           s.controller_process);
         v(Field{"injected_faults", "", "every fault the scenario injects"}, s.injected_faults);

@@ -139,6 +139,8 @@ struct Scenario {
     std::string vehicle_path;
     int rotors = 6;                 // the vehicle's airframe's rotor count
     std::string frame = "hex_plus";  // its named frame, or custom (an explicit rotor list)
+    std::vector<std::array<double, 3>> rotor_positions_B_m;  // its rotors' hubs in B (FRD), m
+    std::vector<int> rotor_spins;                            // +1 counter-clockwise seen from above
     // metrics_window_s: the window of summary.json's tracking MSEs (and so
     // of a sweep's), s; the whole run by default.
     double metrics_window_start_s = 0, metrics_window_end_s = 1e300;
