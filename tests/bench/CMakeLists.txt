@@ -265,7 +265,7 @@ target_include_directories(bench_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench/
 # (with-vcan --can-adapters 2 gives can0 and can1).
 if(HILBENCH_FIRMWARE)
   add_test(NAME bench_firmware_emulated_vcan COMMAND bash ${ACCEPT} firmware $<TARGET_FILE:hilbench>
-    ${SC}/paper/table1_proposed_short.yaml)
+    ${SC}/paper/table1_proposed_short.yaml ${SC}/airframes/table1_short_octo_x.yaml)
   # COST: ctest -j starts the costliest tests first. A fresh clone has no
   # timing history (Testing/Temporary/CTestCostData.txt), so the VM phase's
   # longest entry, this one (about 170 s, on its own interface), is named

@@ -1160,6 +1160,34 @@ PY
     read -r iface arphrd <<<"$link"
     [[ -n ${HILBENCH_VCAN_PROOF:-} && ${arphrd:-} == 280 ]] \
         && echo "BenchFirmware.emulated_board iface=$iface arphrd=280 path=${HILBENCH_VCAN_PATH:-unknown}" >>"$HILBENCH_VCAN_PROOF"
+    # Other airframes (the scenarios after the first): the firmware reads
+    # the airframe from its parameter image and flies it, within the same
+    # bound of the node in double.
+    for asc in "${@:3}"; do
+        an=$(basename "$asc" .yaml)
+        "$exe" run "$asc" --controller firmware --out "$work/fw_$an" --quiet --no-plots >"$work/fw_$an.txt" 2>&1
+        rc=$?
+        "$exe" run "$asc" --iface virtual --out "$work/dbl_$an" --quiet --no-plots >/dev/null 2>&1
+        res=$("$py" - "$work/fw_$an" "$work/dbl_$an" "$max_diff" <<'PY' 2>&1
+import csv, json, sys
+fw, dbl, bound = sys.argv[1], sys.argv[2], float(sys.argv[3])
+try:
+    a, b = (list(csv.DictReader(open(d + "/signals.csv"))) for d in (fw, dbl))
+    sf = json.load(open(fw + "/summary.json"))
+    assert len(a) == len(b) > 0, (len(a), len(b))
+    worst = max(abs(float(x[k]) - float(y[k])) for x, y in zip(a, b) for k in ("roll_deg", "pitch_deg"))
+    n = sf["airframe"]["rotors"]
+    assert sf["controller"]["process"] == "firmware" and sf["verdict"] == "pass", (sf["controller"], sf["verdict"])
+    assert sum(1 for c in a[0] if c.startswith("motor")) == n
+    assert worst <= bound, f"float and double differ by {worst:.3f} deg > {bound}"
+    print(f"ok {n} rotors, verdict pass, max |roll/pitch diff| {worst:.3f} deg against the node in double")
+except Exception as e:
+    print(f"bad {e!r}")
+PY
+)
+        if [[ $rc == 0 && $res == ok\ * ]]; then ok "firmware flies $an: ${res#ok }"
+        else bad "firmware on $an: exit $rc: $res"; sed 's/^/     /' "$work/fw_$an.txt"; fi
+    done
     ;;
 adapters)
     exe=$1 a=$4 b=$5
