@@ -61,7 +61,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     try {
 #if HILBENCH_FUZZ_TARGET == 1
         const auto v = hilbench::plant::load_vehicle_from_string(text, "fuzz.yaml");
-        if (!std::isfinite(v.mass_kg) || !std::isfinite(v.hover_speed_radps())) __builtin_trap();
+        // A loaded vehicle trims: every rotor of its airframe has a finite,
+        // positive hover speed (the loader refuses any other).
+        if (!std::isfinite(v.mass_kg) || v.rotor_count() < 4 || v.rotor_count() > 12) __builtin_trap();
+        const auto w = v.hover_speeds_radps();
+        for (int i = 0; i < v.rotor_count(); ++i) {
+            if (!(std::isfinite(w(i)) && w(i) > 0)) __builtin_trap();
+        }
 #elif HILBENCH_FUZZ_TARGET == 2
         const auto g = hilbench::node::load_gains_from_string(text, "fuzz.yaml");
         if (!std::isfinite(g.common().dt_s) || g.common().dt_s <= 0) __builtin_trap();
