@@ -14,7 +14,7 @@ using namespace hilbench::plant;
 
 namespace {
 
-VehicleParameters vehicle(const std::string& name) {
+VehicleParameters shipped_vehicle(const std::string& name) {
     return load_vehicle(std::string(HILBENCH_VEHICLES_DIR) + "/" + name + ".yaml");
 }
 
@@ -29,7 +29,7 @@ TEST(AirframePlant, IrisHoversAtItsSourcesSpeed) {
     constexpr double kHoverTol_radps = 0.5;
     constexpr double kThrustTol_N = 1e-9;
     constexpr double kBalanceTol_Nm = 1e-12;
-    const VehicleParameters p = vehicle("iris");
+    const VehicleParameters p = shipped_vehicle("iris");
     ASSERT_EQ(p.rotor_count(), 4);
     const RotorVec w = p.hover_speeds_radps();
     for (int i = 0; i < 4; ++i) EXPECT_NEAR(w(i), 805.4, kHoverTol_radps) << "rotor " << i + 1;
@@ -50,7 +50,7 @@ TEST(AirframePlant, IrisRollsAndYawsTheWayItsGeometrySays) {
     // counter-clockwise rotors 1 and 2 faster than the clockwise 3 and 4:
     // their drag pushes the body +z_B, a positive yaw rate (clockwise seen
     // from above, NED).
-    const VehicleParameters p = vehicle("iris");
+    const VehicleParameters p = shipped_vehicle("iris");
     const double hover = p.hover_speed_radps() / p.rotor_speed_per_cmd_radps;
     constexpr double kStep = 0.02;  // ESC units
     for (const bool yaw : {false, true}) {
@@ -98,7 +98,7 @@ TEST(AirframePlant, EveryRotorOfAnOctocopterIsIntegrated) {
     // every rotor's speed (the lag's exact solution, to the integrator's
     // tolerance), and rotor 8's command reaches rotor 8 alone.
     constexpr double kSpeedTol_radps = 1e-3;
-    const VehicleParameters p = vehicle("octo_x");
+    const VehicleParameters p = shipped_vehicle("octo_x");
     ASSERT_EQ(p.rotor_count(), 8);
     SolverOptions restart;
     restart.integration = Integration::kRestart;
@@ -127,7 +127,7 @@ TEST(AirframePlant, AnX8TrimsItsWeakerLowerRotors) {
     // sqrt(1 / 0.8) = 1.118 times faster, and the drag torques still cancel
     // (k_m w^2 = (k_m/k_f) T is the same for both).
     constexpr double kBalanceTol_Nm = 1e-12;
-    const VehicleParameters p = vehicle("x8");
+    const VehicleParameters p = shipped_vehicle("x8");
     ASSERT_EQ(p.rotor_count(), 8);
     const RotorVec w = p.hover_speeds_radps();
     for (int i = 0; i < 4; ++i) EXPECT_NEAR(w(i + 4) / w(i), std::sqrt(1.0 / 0.8), 1e-9) << "arm " << i + 1;

@@ -14,7 +14,7 @@ using namespace hilbench::plant;
 namespace {
 
 // The default vehicle: the paper's hexacopter.
-constexpr int kRotors = 6;
+constexpr int kHexRotors = 6;
 
 
 // A trajectory that exercises every part of the model: unequal rotor
@@ -32,7 +32,7 @@ std::vector<State> run(const SolverOptions& o, int periods, double dt = 0.008) {
     for (int k = 0; k < periods; ++k) {
         const double t = k * dt;
         Inputs in;
-        for (int i = 0; i < kRotors; ++i) {
+        for (int i = 0; i < kHexRotors; ++i) {
             in.esc_cmd(i) = 0.55 + 0.05 * std::sin(2.0 * t + i);
         }
         in.disturbance_torque_B_Nm = Vec3(0.02 * std::cos(3 * t), -0.01, 0.005);
@@ -151,8 +151,8 @@ TEST(PlantIntegration, HeldAngleIsTheIntegralOfTheHeldRate) {
     m.omega_held0_B_radps = Vec3(0.3, -1.2, 2.5);
     m.theta_held0_B_rad = Vec3(0.01, 0.2, -0.3);
     m.disturbance_accel_B_radps2 = Vec3(0.5, -0.25, 1.0);
-    m.rotor_count = kRotors;
-    for (int i = 0; i < kRotors; ++i) {
+    m.rotor_count = kHexRotors;
+    for (int i = 0; i < kHexRotors; ++i) {
         m.w0_radps(i) = 400.0 + 60.0 * i;
         m.target_radps(i) = i % 2 == 0 ? 900.0 - 30.0 * i : 250.0 + 10.0 * i;
         // Spin-up and spin-down rates, as the lag gives them, and one rotor

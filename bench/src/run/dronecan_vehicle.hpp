@@ -1,6 +1,6 @@
 #pragma once
-// protocol: dronecan. The bench is the vehicle on a DroneCAN bus: six ESCs
-// that obey uavcan.equipment.esc.RawCommand and report esc.Status, an IMU
+// protocol: dronecan. The bench is the vehicle on a DroneCAN bus: an ESC per rotor
+// that obeys uavcan.equipment.esc.RawCommand and report esc.Status, an IMU
 // node that publishes ahrs.RawIMU from the sensor path every control
 // period, a magnetometer, a barometer and a GNSS receiver at their rates,
 // and a NodeStatus for each of those nodes; each answers GetNodeInfo.

@@ -106,7 +106,7 @@ struct Statistics {
     long keep_failing_runs = 20;     // failing runs whose full outputs are kept (the worst runs always are)
 };
 
-// protocol: dronecan: the bench is the vehicle's six ESCs and its sensors
+// protocol: dronecan: the bench is the vehicle's ESCs (one per rotor) and its sensors
 // on a DroneCAN bus (docs/dronecan.md). Node ids 1..127.
 struct DroneCanSettings {
     int controller_node = can::dronecan::kDefaultControllerNode;  // the flight controller whose RawCommand the ESCs obey

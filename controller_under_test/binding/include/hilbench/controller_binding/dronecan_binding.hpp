@@ -2,7 +2,7 @@
 // The controller as a DroneCAN flight controller, portable like Binding:
 // it reads uavcan.equipment.ahrs.RawIMU from the IMU node, estimates the
 // attitude from it (attitude_estimator.hpp), and answers each IMU transfer
-// with uavcan.equipment.esc.RawCommand for the six ESCs, plus
+// with uavcan.equipment.esc.RawCommand for the airframe's ESCs, plus
 // safety.ArmingStatus at 2 Hz and protocol.NodeStatus at 1 Hz of the IMU's
 // time, sent before the command so that the command ends each answer.
 // Like an autopilot's node monitor, it asks each node whose NodeStatus it
