@@ -8,8 +8,8 @@ vehicle: ../../plant_model/vehicles/iris.yaml
 controller: {kind: smc_dob_pid, gains: ../../controller_under_test/gains/iris_smc_dob_pid.yaml}
 control: relay_autotune
 autotune: {beta: 4}
-duration_s: 30
+duration_s: 15
 checks:
-  - {kind: autotune_completed, name: the relay identification finishes within 25 s, max: 25}
+  - {kind: autotune_completed, name: the relay identification finishes within 14 s, max: 14}
   - {kind: motor_limit, name: motor commands within ESC range, max: 1.0}
   - {kind: deadline_misses, name: every step answered, max: 0}

@@ -53,11 +53,16 @@ set_tests_properties(bench_calibrate_virtual PROPERTIES TIMEOUT 300)
 # calibrated relay test's fit to the paper's Kp and d).
 # The DroneCAN Table 1 runs (30 s lockstep, 7 s realtime) and the command
 # timeout are flown by bench_dronecan_virtual, which checks more of them.
-# Every shipped airframe (scenarios/airframes: Table 1, a rotor failure
-# and the relay test on each), in process too.
-file(GLOB AIRFRAME_SCENARIOS ${SC}/airframes/*.yaml)
+# The airframe scenarios that bench_airframes_vcan0 does not fly (it flies
+# Table 1 on each and two rotor failures, the same lockstep results as in
+# process): the relay test on each airframe, the X8's rotor failure, the
+# firmware's octocopter run and the DroneCAN runs on 8 and 4 ESCs; the
+# plots of 4 and 8 rotors are checked on these.
+set(AIRFRAME_SCENARIOS_VIRTUAL ${SC}/airframes/relay_autotune_iris.yaml ${SC}/airframes/relay_autotune_octo_x.yaml
+  ${SC}/airframes/relay_autotune_x8.yaml ${SC}/airframes/rotor_failure_x8.yaml ${SC}/airframes/table1_short_octo_x.yaml
+  ${SC}/airframes/dronecan_table1_short_octo_x.yaml ${SC}/airframes/dronecan_table1_short_iris.yaml)
 set(ACCEPT_SCENARIOS_VIRTUAL ${SC}/paper/relay_autotune_calibrated.yaml ${SC}/dronecan/table1_short.yaml
-  ${SC}/dronecan/faults.yaml ${AIRFRAME_SCENARIOS})
+  ${SC}/dronecan/faults.yaml ${AIRFRAME_SCENARIOS_VIRTUAL})
 add_test(NAME bench_scenarios_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> virtual
   ${ACCEPT_SCENARIOS_A} ${ACCEPT_SCENARIOS_B} ${ACCEPT_SCENARIOS_VIRTUAL})
 add_test(NAME bench_statistical_virtual COMMAND bash ${ACCEPT} statistical $<TARGET_FILE:hilbench> virtual

@@ -155,7 +155,10 @@ scenarios)
             rcols=$(head -1 "$out/signals.csv" | tr ',' '\n' | grep -c '^rotor[0-9]*_radps$')
             [[ $cols == "$rotors" && $rcols == "$rotors" ]] \
                 || bad "$name: signals.csv has $cols motor and $rcols rotor columns, the airframe $rotors rotors"
-            if [[ $rotors -gt 6 && -f $out/bus.log ]] && ! grep -q ' 115#' "$out/bus.log"; then
+            # The bench protocol's motor frames (DroneCAN's RawCommand carries
+            # every ESC's command in one transfer instead).
+            if grep -q '^protocol: *dronecan' "$sc"; then :
+            elif [[ $rotors -gt 6 && -f $out/bus.log ]] && ! grep -q ' 115#' "$out/bus.log"; then
                 bad "$name: $rotors rotors but no CTRL_MOTORS_C (0x115) in bus.log"
             elif [[ $rotors -gt 6 && -f $out/bus.log ]]; then
                 ok "$name: $rotors rotors: CTRL_MOTORS_C on the wire $(grep -c ' 115#' "$out/bus.log") times"
