@@ -6,7 +6,8 @@
 //  - decode never reads beyond the frame, never returns an undefined status;
 //  - an accepted frame re-encodes to exactly the same bytes (the codec is a
 //    bijection on valid frames), and every decoded value is finite and
-//    inside its DBC range;
+//    inside its DBC range, or NaN on a signal with a no-value (a motor slot
+//    past the airframe's last rotor, SignalDef::has_none);
 //  - the E2E receiver only ever returns its documented statuses.
 #include <cmath>
 #include <cstddef>
@@ -43,6 +44,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             if (d.def == nullptr || d.value_count + 2u != d.def->signal_count) __builtin_trap();
             for (std::uint8_t i = 0; i < d.value_count; ++i) {
                 const SignalDef& s = d.def->signals[i + 2];
+                if (s.has_none && std::isnan(d.values[i])) continue;
                 if (!std::isfinite(d.values[i]) || d.values[i] < s.min - 1e-9 || d.values[i] > s.max + 1e-9) __builtin_trap();
             }
             Frame again;
