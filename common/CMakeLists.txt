@@ -1,12 +1,13 @@
 # common: what every folder shares and none owns.
 #   hilbench::config  the YAML error type (file:line:column, key, expectation)
 #                     and the typed readers every loader uses (vehicle, gains,
-#                     scenario, sweep files)
+#                     scenario, sweep files), the airframe's keys among them
 #   hilbench::common  Linux plumbing: clocks, child processes, stop signals,
 #                     output directories, percentiles, mapped logs
 #                     (header-light, no YAML)
-hilbench_library(config SOURCES src/config_error.cpp src/key_table.cpp)
-target_link_libraries(hilbench_config PUBLIC yaml-cpp)
+hilbench_library(config SOURCES src/config_error.cpp src/key_table.cpp src/airframe_keys.cpp)
+# The airframe's keys (airframe_keys.hpp) check what common/airframe.hpp describes.
+target_link_libraries(hilbench_config PUBLIC yaml-cpp hilbench_common)
 
 hilbench_library(common SOURCES src/airframe.cpp src/process.cpp src/stop_signal.cpp src/run_dir.cpp src/stats.cpp src/sequential.cpp src/quantiles.cpp
   src/mapped_log.cpp)

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "hilbench/common/enum_table.hpp"
+#include "hilbench/config/airframe_keys.hpp"
 #include "hilbench/config/file_memo.hpp"
 
 namespace hilbench::plant {
@@ -74,18 +74,13 @@ const std::vector<IntField>& int_fields() {
     return f;
 }
 
-// One rotor of an explicit `rotors:` list; k_f and k_m default to the
-// vehicle's.
-const config::NumberSpec kRotorPositionSpec{"position_B_m", "m", -5.0, 5.0, true, 0};
-
-std::vector<std::string> spin_words() { return {"ccw", "cw"}; }
-std::vector<std::string> frame_words() { return enum_names(airframe::kFrameNames); }
-
+// One rotor of an explicit `rotors:` list (config/airframe_keys.hpp); its
+// k_f and k_m default to the vehicle's.
 const config::Key kRotorKeys[] = {
     {"position_B_m", config::ValueKind::kVec3, "m", -5.0, 5.0, true, 0,
      "the rotor hub in the body frame (FRD: x forward, y right, z down)"},
     {"spin", config::ValueKind::kWord, "", 0, 0, true, 0,
-     "ccw: counter-clockwise seen from above (its drag yaws the body clockwise), cw: clockwise", &spin_words},
+     "ccw: counter-clockwise seen from above (its drag yaws the body clockwise), cw: clockwise", &config::spin_words},
     {"thrust_coeff_N_per_radps2", config::ValueKind::kNumber, "N/(rad/s)^2", 1e-9, 1e-2, false, 0,
      "this rotor's k_f; default the vehicle's", nullptr, nullptr, false},
     {"torque_coeff_Nm_per_radps2", config::ValueKind::kNumber, "N*m/(rad/s)^2", 1e-12, 1e-3, false, 0,
@@ -93,58 +88,23 @@ const config::Key kRotorKeys[] = {
 };
 constexpr config::KeyTable kRotorTable = config::key_table("a rotor", kRotorKeys);
 
-airframe::Airframe parse_rotors(const YAML::Node& list, const VehicleParameters& p, const std::string& file) {
-    if (!list.IsSequence()) throw config::error_at(list, file, "rotors", "expected a list of rotors");
-    airframe::Airframe a;
-    if (list.size() < static_cast<std::size_t>(airframe::kMinRotors) ||
-        list.size() > static_cast<std::size_t>(airframe::kMaxRotors)) {
-        throw config::error_at(list, file, "rotors",
-                               "expected " + std::to_string(airframe::kMinRotors) + " to " +
-                                   std::to_string(airframe::kMaxRotors) + " rotors, got " + std::to_string(list.size()));
-    }
-    a.count = static_cast<int>(list.size());
-    for (std::size_t i = 0; i < list.size(); ++i) {
-        const YAML::Node r = list[i];
-        if (!r.IsMap()) throw config::error_at(r, file, "rotors", "expected a rotor: a mapping with position_B_m and spin");
-        config::reject_unknown_keys(r, kRotorTable, file);
-        auto& out = a.rotors[i];
-        const YAML::Node pos = r["position_B_m"];
-        if (!pos) throw config::error_at(r, file, "position_B_m", "is required: the rotor hub [x, y, z] in m (FRD)");
-        if (!pos.IsSequence() || pos.size() != 3) {
-            throw config::error_at(pos, file, "position_B_m", "expected [x, y, z] in m (FRD)");
-        }
-        for (std::size_t k = 0; k < 3; ++k) out.position_B_m[k] = config::number_value(pos[k], kRotorPositionSpec, file);
-        const std::string spin = config::read_string(r, "spin", "", true, file);
-        if (spin != "ccw" && spin != "cw") throw config::error_at(r["spin"], file, "spin", "expected ccw or cw");
-        out.spin = spin == "ccw" ? 1 : -1;
-        config::NumberSpec kf = config::number_spec(kRotorTable, "thrust_coeff_N_per_radps2");
-        kf.default_value = p.thrust_coeff_N_per_radps2;
-        config::NumberSpec km = config::number_spec(kRotorTable, "torque_coeff_Nm_per_radps2");
-        km.default_value = p.torque_coeff_Nm_per_radps2;
-        out.thrust_coeff_N_per_radps2 = config::read_number(r, kf, file);
-        out.torque_coeff_Nm_per_radps2 = config::read_number(r, km, file);
-    }
-    return a;
-}
-
 // The airframe's keys and its geometry, checked: a frame name, or an
 // explicit list, not both; a coaxial frame's spacing; then the rotors'
 // count, positions and effectiveness rank (airframe::check).
 void parse_airframe(const YAML::Node& root, VehicleParameters& p, const std::string& file) {
+    config::reject_frame_with_rotors(root, file);
+    p.frame = config::read_frame(root, file);
     const YAML::Node frame = root["frame"];
     const YAML::Node rotors = root["rotors"];
-    if (frame && rotors) {
-        throw config::error_at(rotors, file, "rotors", "expected either frame (a named airframe) or rotors (an explicit "
-                                                       "list), not both");
-    }
-    if (frame) {
-        const std::string name = config::read_string(root, "frame", "", true, file);
-        const auto f = enum_parse(airframe::kFrameNames, name);
-        if (!f) throw config::error_at(frame, file, "frame", enum_expected(airframe::kFrameNames));
-        p.frame = *f;
-    }
     if (rotors) {
-        p.rotors = parse_rotors(rotors, p, file);
+        config::NumberSpec kf = config::number_spec(kRotorTable, "thrust_coeff_N_per_radps2");
+        kf.default_value = p.thrust_coeff_N_per_radps2;
+        config::NumberSpec km = config::number_spec(kRotorTable, "torque_coeff_Nm_per_radps2");
+        km.default_value = p.torque_coeff_Nm_per_radps2;
+        p.rotors = config::read_rotor_list(rotors, kRotorTable, file, [&](const YAML::Node& r, airframe::Rotor& out) {
+            out.thrust_coeff_N_per_radps2 = config::read_number(r, kf, file);
+            out.torque_coeff_Nm_per_radps2 = config::read_number(r, km, file);
+        });
         for (const char* k : {"arm_length_m", "coax_spacing_m"}) {
             if (root[k]) throw config::error_at(root[k], file, k, "means nothing with an explicit rotors list (the "
                                                                   "positions say it)");
@@ -155,12 +115,7 @@ void parse_airframe(const YAML::Node& root, VehicleParameters& p, const std::str
     } else if (!airframe::is_coaxial(p.frame) && root["coax_spacing_m"]) {
         throw config::error_at(root["coax_spacing_m"], file, "coax_spacing_m", "needs a coaxial frame (octo_coax_x8 or y6)");
     }
-    int bad = -1;
-    const std::string problem = airframe::check(p.airframe(), bad);
-    if (!problem.empty()) {
-        const YAML::Node at = rotors ? (bad >= 0 ? rotors[static_cast<std::size_t>(bad)] : rotors) : (frame ? frame : root);
-        throw config::error_at(at, file, rotors ? "rotors" : "frame", problem);
-    }
+    config::require_flyable(p.airframe(), root, file);
     const RotorVec w = p.hover_speeds_radps();
     for (int i = 0; i < p.rotor_count(); ++i) {
         if (!std::isfinite(w(i))) {
@@ -261,7 +216,7 @@ const config::KeyTable& vehicle_keys() {
         k.push_back({"frame", config::ValueKind::kWord, "", 0, 0, false, 0,
                      "a named airframe (common/airframe.hpp; default hex_plus, the paper's hexacopter), built from "
                      "arm_length_m; not with rotors",
-                     &frame_words, nullptr, false});
+                     &config::frame_words, nullptr, false});
         k.push_back({"rotors", config::ValueKind::kList, "", 0, 0, false, 0,
                      "an explicit airframe: 4 to 12 rotors, each its position and spin; not with frame", nullptr,
                      &kRotorTable, false});

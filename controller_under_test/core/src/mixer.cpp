@@ -173,9 +173,6 @@ void Mixer::u_bar_from_torque(const Scalar tau[3], Scalar* u) const {
     for (int i = 0; i < n_; ++i) u[i] = P_[i][0] * tau[0] + P_[i][1] * tau[1] + P_[i][2] * tau[2];
 }
 
-void Mixer::alloc(const Scalar tau[3], Scalar* u) const { u_bar_from_torque(tau, u); }
-void Mixer::torque(const Scalar* u, Scalar tau[3]) const { torque_from_u_bar(u, tau); }
-
 void Mixer::torque_limits(Scalar u_lim, Scalar tau_max[3]) const {
     for (int a = 0; a < 3; ++a) tau_max[a] = row_l1_[a] * u_lim;
 }
@@ -204,14 +201,14 @@ MixResult Mixer::mix(const Scalar tau_request[3], Scalar throttle) const {
     // 3. combined box: give up yaw first, then scale roll/pitch.
     const int nv = variables();
     Scalar u[kMaxMotors];
-    alloc(tau, u);
+    u_bar_from_torque(tau, u);
     if (max_abs(u, nv) > u_lim) {
         const Scalar tau_rp[3] = {tau[0], tau[1], 0};
         const Scalar tau_y[3] = {0, 0, tau[2]};
         Scalar u_rp[kMaxMotors];
         Scalar u_y[kMaxMotors];
-        alloc(tau_rp, u_rp);
-        alloc(tau_y, u_y);
+        u_bar_from_torque(tau_rp, u_rp);
+        u_bar_from_torque(tau_y, u_y);
         const Scalar m_rp = max_abs(u_rp, nv);
         if (m_rp > u_lim) {
             const Scalar s = u_lim / m_rp;
@@ -235,7 +232,7 @@ MixResult Mixer::mix(const Scalar tau_request[3], Scalar throttle) const {
     }
     // Round-off guard: the box holds exactly.
     for (int i = 0; i < nv; ++i) u[i] = clamp(u[i], -u_lim, u_lim);
-    torque(u, r.tau_Nm);
+    torque_from_u_bar(u, r.tau_Nm);
 
     // 4. the pair constraint (paper) and the ESC range.
     const Scalar k = m_.thrust_per_esc_N;

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "hilbench/common/airframe.hpp"
 #include "hilbench/common/enum_table.hpp"
+#include "hilbench/config/airframe_keys.hpp"
 #include "hilbench/config/config_error.hpp"
 #include "hilbench/config/file_memo.hpp"
 #include "hilbench/config/key_table.hpp"
@@ -29,7 +29,6 @@ std::vector<std::string> cascade_kind_word() { return {"cascade_pid"}; }
 constexpr EnumName<controller::DobVariant> kDobVariantNames[] = {{controller::DobVariant::kConsistent, "consistent"},
                                                                  {controller::DobVariant::kPaperEq17, "paper_eq17"}};
 constexpr EnumName<bool> kNormalisedNames[] = {{false, "si"}, {true, "normalised"}};
-constexpr EnumName<bool> kSpinNames[] = {{true, "ccw"}, {false, "cw"}};
 std::vector<std::string> dob_variant_words() { return enum_names(kDobVariantNames); }
 std::vector<std::string> gain_units_words() { return enum_names(kNormalisedNames); }
 
@@ -41,21 +40,17 @@ E read_word(const YAML::Node& map, const char* key, const EnumName<E> (&table)[N
     throw config::error_at(map[key], file, key, enum_expected(table));
 }
 
-std::vector<std::string> frame_words() { return enum_names(airframe::kFrameNames); }
-std::vector<std::string> spin_words() { return {"ccw", "cw"}; }
-
 // The airframe as the controller's parameters (PX4's CA_ROTORn_PX/PY/KM):
 // an explicit rotor's keys.
 constexpr Key kRotorKeys[] = {
     {"position_B_m", ValueKind::kVec3, "m", -5.0, 5.0, true, 0,
      "the rotor hub in the body frame (FRD: x forward, y right, z down)"},
     {"spin", ValueKind::kWord, "", 0, 0, true, 0,
-     "ccw: counter-clockwise seen from above (its drag yaws the body clockwise), cw: clockwise", spin_words},
+     "ccw: counter-clockwise seen from above (its drag yaws the body clockwise), cw: clockwise", config::spin_words},
     {"yaw_moment_arm_m", ValueKind::kNumber, "m", 1e-4, 1, false, 0, "this rotor's k_m/k_f; default the model's",
      nullptr, nullptr, false},
 };
 constexpr KeyTable kRotorTable = config::key_table("a rotor", kRotorKeys);
-const NumberSpec kRotorPositionSpec{"position_B_m", "m", -5.0, 5.0, true, 0};
 
 constexpr Key kModelKeys[] = {
     {"Ixx_kgm2", ValueKind::kNumber, "kg*m^2", 1e-5, 10, true, 0, "the controller's roll inertia (b = 1/I, eq. 8)"},
@@ -64,7 +59,7 @@ constexpr Key kModelKeys[] = {
     {"frame", ValueKind::kWord, "", 0, 0, false, 0,
      "the airframe the mixer allocates for, a named frame (common/airframe.hpp; default hex_plus, the paper's "
      "hexacopter, allocated by eqs. 4-6); not with rotors",
-     frame_words, nullptr, false},
+     config::frame_words, nullptr, false},
     {"rotors", ValueKind::kList, "", 0, 0, false, 0,
      "an explicit airframe (4 to 12 rotors), allocated by the pseudo-inverse of its effectiveness; not with frame",
      nullptr, &kRotorTable, false},
@@ -160,48 +155,24 @@ YAML::Node require_map(const YAML::Node& parent, const char* key, const std::str
 // arm_length_m, or an explicit rotors list; checked as the vehicle file's
 // (airframe::check: count, positions, the effectiveness's rank).
 void read_airframe(const YAML::Node& m, const std::string& file, controller::MixerModel& mix) {
-    const YAML::Node frame = m["frame"];
-    const YAML::Node rotors = m["rotors"];
-    if (frame && rotors) {
-        throw config::error_at(rotors, file, "rotors", "expected either frame (a named airframe) or rotors (an explicit "
-                                                       "list), not both");
-    }
+    config::reject_frame_with_rotors(m, file);
     airframe::Airframe a;
     const double d = mix.yaw_moment_arm_m;
-    if (rotors) {
+    if (const YAML::Node rotors = m["rotors"]) {
         if (m["arm_length_m"]) {
             throw config::error_at(m["arm_length_m"], file, "arm_length_m",
                                    "means nothing with an explicit rotors list (the positions say it)");
         }
-        if (!rotors.IsSequence() || rotors.size() < static_cast<std::size_t>(airframe::kMinRotors) ||
-            rotors.size() > static_cast<std::size_t>(airframe::kMaxRotors)) {
-            throw config::error_at(rotors, file, "rotors",
-                                   "expected a list of " + std::to_string(airframe::kMinRotors) + " to " +
-                                       std::to_string(airframe::kMaxRotors) + " rotors");
-        }
-        a.count = static_cast<int>(rotors.size());
-        for (std::size_t i = 0; i < rotors.size(); ++i) {
-            const YAML::Node r = rotors[i];
-            if (!r.IsMap()) throw config::error_at(r, file, "rotors", "expected a rotor: a mapping with position_B_m and spin");
-            reject_unknown_keys(r, kRotorTable, file);
-            const YAML::Node pos = r["position_B_m"];
-            if (!pos) throw config::error_at(r, file, "position_B_m", "is required: the rotor hub [x, y, z] in m (FRD)");
-            if (!pos.IsSequence() || pos.size() != 3) {
-                throw config::error_at(pos, file, "position_B_m", "expected [x, y, z] in m (FRD)");
-            }
-            for (std::size_t k = 0; k < 3; ++k) {
-                a.rotors[i].position_B_m[k] = config::number_value(pos[k], kRotorPositionSpec, file);
-            }
-            if (!r["spin"]) throw config::error_at(r, file, "spin", "is required: ccw or cw");
-            a.rotors[i].spin = read_word(r, "spin", kSpinNames, file) ? 1 : -1;
-            NumberSpec km = number_spec(kRotorTable, "yaw_moment_arm_m");
-            km.default_value = d;
-            a.rotors[i].thrust_coeff_N_per_radps2 = 1.0;
-            a.rotors[i].torque_coeff_Nm_per_radps2 = read_number(r, km, file);
-        }
+        NumberSpec km = number_spec(kRotorTable, "yaw_moment_arm_m");
+        km.default_value = d;
+        // Per newton of thrust: k_f = 1, k_m = the rotor's k_m/k_f.
+        a = config::read_rotor_list(rotors, kRotorTable, file, [&](const YAML::Node& r, airframe::Rotor& out) {
+            out.thrust_coeff_N_per_radps2 = 1.0;
+            out.torque_coeff_Nm_per_radps2 = read_number(r, km, file);
+        });
         mix.allocation = controller::Allocation::kPseudoInverse;
     } else {
-        const airframe::Frame f = frame ? read_word(m, "frame", airframe::kFrameNames, file) : airframe::Frame::kHexPlus;
+        const airframe::Frame f = config::read_frame(m, file);
         if (!m["arm_length_m"]) {
             throw config::error_at(m, file, "arm_length_m", "missing: the named frame's arm length, m");
         }
@@ -212,12 +183,7 @@ void read_airframe(const YAML::Node& m, const std::string& file, controller::Mix
         mix.allocation = f == airframe::Frame::kHexPlus ? controller::Allocation::kPaperHexacopter
                                                         : controller::Allocation::kPseudoInverse;
     }
-    int bad = -1;
-    const std::string problem = airframe::check(a, bad);
-    if (!problem.empty()) {
-        const YAML::Node at = rotors ? (bad >= 0 ? rotors[static_cast<std::size_t>(bad)] : rotors) : (frame ? frame : m);
-        throw config::error_at(at, file, rotors ? "rotors" : "frame", problem);
-    }
+    config::require_flyable(a, m, file);
     mix.rotor_count = a.count;
     for (int i = 0; i < a.count; ++i) {
         mix.rotor[i].x_m = static_cast<Scalar>(a.rotors[i].position_B_m[0]);

@@ -385,27 +385,21 @@ TEST(Airframes, AQuadsAnswerCarriesNoRotorPastItsFourth) {
 }
 
 TEST(Airframes, AControllerWithAnotherMotorCountIsAClearError) {
-    // A hexacopter's controller on a quad: motors 5 and 6 carry commands
-    // where the quad has no rotor.
-    {
+    // A hexacopter's controller on a quad (motors 5 and 6 carry commands
+    // where the quad has no rotor), a quad's on a hexacopter (slot 5 is
+    // no_rotor), an octocopter's on a hexacopter (CTRL_MOTORS_C with motors
+    // 7 and 8).
+    const struct {
+        int controller, airframe;
+        const char* says;
+    } cases[] = {{6, 4, "answers step 3 with 6 motor commands, the airframe has 4 rotors"},
+                 {4, 6, "with 4 motor commands, the airframe has 6 rotors"},
+                 {8, 6, "with 8 motor commands"}};
+    for (const auto& c : cases) {
         Rig<LockstepWaitPolicy> r({}, 3600);
-        r.a = StepAnswer::for_rotors(4);
-        answer_rotors(r.bus, 3, 6, 0.5);
-        EXPECT_FALSE(r.collect(request_rotors(3, 4)));
-        EXPECT_NE(r.err.find("answers step 3 with 6 motor commands, the airframe has 4 rotors"), std::string::npos) << r.err;
-    }
-    // A quad's controller on a hexacopter: slot 5 is no_rotor.
-    {
-        Rig<LockstepWaitPolicy> r({}, 3600);
-        answer_rotors(r.bus, 3, 4, 0.5);
-        EXPECT_FALSE(r.collect(request_rotors(3, 6)));
-        EXPECT_NE(r.err.find("with 4 motor commands, the airframe has 6 rotors"), std::string::npos) << r.err;
-    }
-    // An octocopter's controller on a hexacopter: CTRL_MOTORS_C with motors 7, 8.
-    {
-        Rig<LockstepWaitPolicy> r({}, 3600);
-        answer_rotors(r.bus, 3, 8, 0.5);
-        EXPECT_FALSE(r.collect(request_rotors(3, 6)));
-        EXPECT_NE(r.err.find("with 8 motor commands"), std::string::npos) << r.err;
+        r.a = StepAnswer::for_rotors(c.airframe);
+        answer_rotors(r.bus, 3, c.controller, 0.5);
+        EXPECT_FALSE(r.collect(request_rotors(3, c.airframe))) << c.controller << " on " << c.airframe;
+        EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
     }
 }

@@ -84,7 +84,6 @@ public:
     // an airframe first.
     bool set_model(const MixerModel& m);
     [[nodiscard]] const MixerModel& model() const { return m_; }
-    [[nodiscard]] bool valid() const { return valid_; }
     [[nodiscard]] int motor_count() const { return n_; }
     MixResult mix(const Scalar tau_request_Nm[3], Scalar throttle) const;
 
@@ -105,8 +104,6 @@ private:
     // The allocation variables: u_bar_1..3 for the paper's hexacopter, one
     // per rotor otherwise.
     [[nodiscard]] int variables() const { return paper_ ? 3 : n_; }
-    void alloc(const Scalar tau[3], Scalar* u) const;
-    void torque(const Scalar* u, Scalar tau[3]) const;
     MixerModel m_;
     bool paper_ = true;
     bool valid_ = true;
