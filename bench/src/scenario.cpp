@@ -781,11 +781,6 @@ static void read_protocol(const YAML::Node& root, const std::string& path, Scena
     if (root["data_bitrate_bps"] && s.protocol != Scenario::Protocol::kFd) {
         throw error_at(root["data_bitrate_bps"], path, "data_bitrate_bps", "only with protocol: fd (the CAN FD data phase)");
     }
-    if (s.protocol == Scenario::Protocol::kFd && s.rotors > 6) {
-        throw error_at(root["protocol"], path, "protocol",
-                       "the CAN FD container has slots for CTRL_MOTORS_A and B, six motors; the vehicle's airframe has " +
-                           std::to_string(s.rotors) + " rotors (expected classic or dronecan)");
-    }
     // One ESC per rotor; RawCommand index i drives rotor esc_rotor[i].
     const int n = s.rotors;
     s.dronecan.escs = n;

@@ -113,10 +113,13 @@ int main() {
         const std::uint64_t t1 = board::cycles();
         binding::Reply r;
         if (g_binding.encode_reply(to_us(t1 - t0), r)) {
-            hilbench::can::Frame c;
-            if (g_fd && hilbench::can::pack_container(hilbench::can::kControllerContainerId, r.frames,
-                                                       static_cast<std::size_t>(r.count), c) == hilbench::can::CodecStatus::kOk) {
-                send(&c, 1);
+            hilbench::can::Frame c[hilbench::can::kMaxContainerPages];
+            std::size_t pages = 0;
+            if (g_fd && hilbench::can::pack_containers(hilbench::can::kControllerContainerId, r.frames,
+                                                        static_cast<std::size_t>(r.count), c,
+                                                        hilbench::can::kMaxContainerPages,
+                                                        pages) == hilbench::can::CodecStatus::kOk) {
+                send(c, static_cast<int>(pages));
             } else {
                 send(r.frames, r.count);
             }

@@ -56,10 +56,12 @@ set_tests_properties(bench_calibrate_virtual PROPERTIES TIMEOUT 300)
 # The airframe scenarios that bench_airframes_vcan0 does not fly (it flies
 # Table 1 on each and two rotor failures, the same lockstep results as in
 # process): the relay test on each airframe, the X8's rotor failure, the
-# firmware's octocopter run and the DroneCAN runs on 8 and 4 ESCs; the
-# plots of 4 and 8 rotors are checked on these.
+# firmware's octocopter run, its CAN FD twin (two container pages) and the
+# DroneCAN runs on 8 and 4 ESCs; the plots of 4 and 8 rotors are checked on
+# these.
 set(AIRFRAME_SCENARIOS_VIRTUAL ${SC}/airframes/relay_autotune_iris.yaml ${SC}/airframes/relay_autotune_octo_x.yaml
   ${SC}/airframes/relay_autotune_x8.yaml ${SC}/airframes/rotor_failure_x8.yaml ${SC}/airframes/table1_short_octo_x.yaml
+  ${SC}/airframes/table1_short_octo_x_fd.yaml
   ${SC}/airframes/dronecan_table1_short_octo_x.yaml ${SC}/airframes/dronecan_table1_short_iris.yaml)
 set(ACCEPT_SCENARIOS_VIRTUAL ${SC}/paper/relay_autotune_calibrated.yaml ${SC}/dronecan/table1_short.yaml
   ${SC}/dronecan/faults.yaml ${AIRFRAME_SCENARIOS_VIRTUAL})

@@ -158,6 +158,12 @@ scenarios)
             # The bench protocol's motor frames (DroneCAN's RawCommand carries
             # every ESC's command in one transfer instead).
             if grep -q '^protocol: *dronecan' "$sc"; then :
+            elif grep -q '^protocol: *fd' "$sc" && [[ $rotors -gt 6 && -f $out/bus.log ]]; then
+                # CTRL_MOTORS_C in page 1 of the 0x117 container: its byte 42
+                # (hex digits 85-86 of the data after "##" and the flags digit) is 1.
+                pages=$(awk '$3 ~ /^117##/ { d = substr($3, 7); if (substr(d, 85, 2) == "01") n++ } END { print n + 0 }' "$out/bus.log")
+                [[ $pages -gt 0 ]] && ok "$name: $rotors rotors over CAN FD: $pages answers in page 1 of 0x117" \
+                    || bad "$name: $rotors rotors over CAN FD but no page-1 container (0x117, byte 42 = 1) in bus.log"
             elif [[ $rotors -gt 6 && -f $out/bus.log ]] && ! grep -q ' 115#' "$out/bus.log"; then
                 bad "$name: $rotors rotors but no CTRL_MOTORS_C (0x115) in bus.log"
             elif [[ $rotors -gt 6 && -f $out/bus.log ]]; then

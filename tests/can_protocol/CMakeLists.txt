@@ -17,6 +17,12 @@ add_test(NAME can_protocol_dbc_npm_crosscheck
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/npm_crosscheck/run.sh $<TARGET_FILE:can_codec_vectors>
           ${PROJECT_SOURCE_DIR}/can_protocol/hilbench.dbc ${CMAKE_CURRENT_BINARY_DIR}/npm_crosscheck)
 set_tests_properties(can_protocol_dbc_npm_crosscheck PROPERTIES LABELS npm TIMEOUT 300)
+# The CAN FD containers (both pages of CTRL_FD_ANSWER) against
+# hilbench_fd.dbc as Debian's canmatrix decodes it.
+add_test(NAME can_protocol_fd_dbc_canmatrix_crosscheck
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/canmatrix_crosscheck/run.sh $<TARGET_FILE:can_codec_vectors>
+          ${PROJECT_SOURCE_DIR}/can_protocol/hilbench_fd.dbc ${CMAKE_CURRENT_BINARY_DIR}/canmatrix_crosscheck)
+set_tests_properties(can_protocol_fd_dbc_canmatrix_crosscheck PROPERTIES TIMEOUT 120)
 
 add_test(NAME can_protocol_doc_table COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/doc_table_test.sh
   $<TARGET_FILE:hilbench_protocol_table> ${PROJECT_SOURCE_DIR}/docs/protocol.md)

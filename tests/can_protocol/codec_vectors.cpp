@@ -33,34 +33,47 @@ void random_values(const MessageDef& def, int k, std::mt19937_64& rng, double* v
     }
 }
 
+// One container of every page: each slot's PDU from random values, the
+// values under their FD_ signal names, and the mask, CRC and (where the
+// container has pages) page as the DBC names them.
+bool fd_vector(std::uint32_t cid, std::size_t page, int k, std::mt19937_64& rng) {
+    Frame pdus[kContainerSlots];
+    std::size_t n = 0;
+    std::string values;
+    for (std::size_t slot = 0; slot < kContainerSlots && container_slot_id(cid, slot, page) != 0; ++slot, ++n) {
+        const MessageDef* def = find_message(container_slot_id(cid, slot, page), false);
+        if (def == nullptr) return false;
+        double v[kMaxAppSignals];
+        random_values(*def, k, rng, v);
+        const auto counter = static_cast<std::uint8_t>((k + static_cast<int>(slot)) & 15);
+        if (encode(*def, v, def->signal_count - 2u, counter, pdus[slot]) != CodecStatus::kOk) return false;
+        char buf[128];
+        std::snprintf(buf, sizeof buf, "%s\"FD_%s\":%u,\"FD_%s\":%u", values.empty() ? "" : ",", def->signals[0].name,
+                      pdus[slot].data[0], def->signals[1].name, counter);
+        values += buf;
+        for (std::size_t i = 0; i + 2 < def->signal_count; ++i) {
+            std::snprintf(buf, sizeof buf, ",\"FD_%s\":%.17g", def->signals[i + 2].name, v[i]);
+            values += buf;
+        }
+    }
+    Frame c;
+    if (pack_container(cid, pdus, n, c) != CodecStatus::kOk) return false;
+    const char* name = cid == kBenchContainerId ? "BENCH_FD_STEP" : "CTRL_FD_ANSWER";
+    std::printf("{\"id\":%u,\"fd\":true,\"data\":[", c.id);
+    for (std::size_t b = 0; b < c.len; ++b) std::printf("%s%u", b ? "," : "", c.data[b]);
+    std::printf("],\"values\":{%s,\"FD_%s_Mask\":%u,\"FD_%s_CRC\":%u", values.c_str(), name, c.data[kContainerMaskByte],
+                name, c.data[kContainerCrcByte]);
+    if (container_pages(cid) > 1) std::printf(",\"FD_%s_Page\":%zu", name, page);
+    std::printf("}}\n");
+    return true;
+}
+
 int fd_vectors(int per_container, std::mt19937_64& rng) {
     for (const std::uint32_t cid : {kBenchContainerId, kControllerContainerId}) {
-        for (int k = 0; k < per_container; ++k) {
-            Frame pdus[kContainerSlots];
-            std::string values;
-            for (std::size_t slot = 0; slot < kContainerSlots; ++slot) {
-                const MessageDef* def = find_message(container_slot_id(cid, slot), false);
-                if (def == nullptr) return 1;
-                double v[kMaxAppSignals];
-                random_values(*def, k, rng, v);
-                const auto counter = static_cast<std::uint8_t>((k + static_cast<int>(slot)) & 15);
-                if (encode(*def, v, def->signal_count - 2u, counter, pdus[slot]) != CodecStatus::kOk) return 1;
-                char buf[128];
-                std::snprintf(buf, sizeof buf, "%s\"FD_%s\":%u,\"FD_%s\":%u", values.empty() ? "" : ",", def->signals[0].name,
-                              pdus[slot].data[0], def->signals[1].name, counter);
-                values += buf;
-                for (std::size_t i = 0; i + 2 < def->signal_count; ++i) {
-                    std::snprintf(buf, sizeof buf, ",\"FD_%s\":%.17g", def->signals[i + 2].name, v[i]);
-                    values += buf;
-                }
+        for (std::size_t page = 0; page < container_pages(cid); ++page) {
+            for (int k = 0; k < per_container; ++k) {
+                if (!fd_vector(cid, page, k, rng)) return 1;
             }
-            Frame c;
-            if (pack_container(cid, pdus, kContainerSlots, c) != CodecStatus::kOk) return 1;
-            const char* name = cid == kBenchContainerId ? "BENCH_FD_STEP" : "CTRL_FD_ANSWER";
-            std::printf("{\"id\":%u,\"data\":[", c.id);
-            for (std::size_t b = 0; b < c.len; ++b) std::printf("%s%u", b ? "," : "", c.data[b]);
-            std::printf("],\"values\":{%s,\"FD_%s_Mask\":%u,\"FD_%s_CRC\":%u}}\n", values.c_str(), name,
-                        c.data[kContainerMaskByte], name, c.data[kContainerCrcByte]);
         }
     }
     return 0;

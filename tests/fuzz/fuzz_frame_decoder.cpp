@@ -8,16 +8,43 @@
 //    bijection on valid frames), and every decoded value is finite and
 //    inside its DBC range, or NaN on a signal with a no-value (a motor slot
 //    past the airframe's last rotor, SignalDef::has_none);
-//  - the E2E receiver only ever returns its documented statuses.
+//  - the E2E receiver only ever returns its documented statuses;
+//  - a CAN FD container that unpacks repacks to exactly the same 48 bytes
+//    (pack_container is the inverse of unpack_container on valid frames),
+//    and every PDU it carries is in the container's own ID group.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 
 #include "hilbench/can_protocol/codec.hpp"
+#include "hilbench/can_protocol/container.hpp"
 #include "hilbench/can_protocol/e2e.hpp"
 
 using namespace hilbench::can;
+
+namespace {
+
+void check_container(const Frame& f) {
+    Frame pdus[kContainerSlots];
+    std::size_t n = 0;
+    const CodecStatus st = unpack_container(f, pdus, kContainerSlots, n);
+    if (st != CodecStatus::kOk) {
+        if (n != 0) __builtin_trap();
+        return;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        if ((pdus[i].id & 0x7F8u) != (f.id & 0x7F8u) || pdus[i].len != 8 || pdus[i].fd) __builtin_trap();
+    }
+    Frame again;
+    if (pack_container(f.id, pdus, n, again) != CodecStatus::kOk) {
+        if (n != 0) __builtin_trap();  // an empty page other than 0 cannot be named by its PDUs: not repacked
+        return;
+    }
+    if (n > 0 && (again.len != f.len || std::memcmp(again.data.data(), f.data.data(), f.len) != 0)) __builtin_trap();
+}
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     E2EReceiver rx;
@@ -37,6 +64,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         data += n;
         size -= n;
 
+        check_container(f);
         Decoded d;
         const CodecStatus st = decode(f, d);
         if (static_cast<int>(st) > static_cast<int>(CodecStatus::kTimeout)) __builtin_trap();

@@ -97,19 +97,18 @@ bool ControllerNode::step_lockstep(const Frame& f, std::int64_t now_ns, can::Tra
 }
 
 bool ControllerNode::send_all(can::Transport& bus, const Frame* f, int n) {
+    // protocol: fd: one container per page the reply uses (page 1 only for
+    // rotors 7-12), sent as the classic frames would be.
+    Frame c[can::kMaxContainerPages];
+    std::size_t pages = 0;
     if (fd_ && n > 1) {
-        Frame c;
-        if (can::pack_container(can::kControllerContainerId, f, static_cast<std::size_t>(n), c) != can::CodecStatus::kOk) {
-            error_ = "internal: a reply did not fit its CAN FD container";
+        if (can::pack_containers(can::kControllerContainerId, f, static_cast<std::size_t>(n), c, can::kMaxContainerPages,
+                                 pages) != can::CodecStatus::kOk) {
+            error_ = "internal: a reply did not fit its CAN FD containers";
             return false;
         }
-        if (bus.send(c) != TransportStatus::kOk) {
-            ++send_failures_;
-            error_ = "send failed";
-            return false;
-        }
-        ++frames_tx_;
-        return true;
+        f = c;
+        n = static_cast<int>(pages);
     }
     for (int i = 0; i < n; ++i) {
         if (bus.send(f[i]) != TransportStatus::kOk) {

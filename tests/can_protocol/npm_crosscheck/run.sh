@@ -24,7 +24,7 @@ NODE_PATH=$work/node_modules node "$here/crosscheck.js" "$dbc" "$work/vectors.js
 rc=0
 NODE_PATH=$work/node_modules node "$here/crosscheck.js" "$(dirname "$dbc")/hilbench_fd.dbc" "$work/vectors_fd.jsonl" || rc=$?
 if [[ $rc == 3 ]]; then
-    echo "NOTE: hilbench_fd.dbc (CAN FD containers) is not cross-checked: candied@$version does not support CAN FD messages"
+    echo "NOTE: hilbench_fd.dbc (CAN FD containers) is not cross-checked here: candied@$version does not support CAN FD messages (can_protocol_fd_dbc_canmatrix_crosscheck checks it with canmatrix)"
 elif [[ $rc != 0 ]]; then
     exit "$rc"
 fi
