@@ -372,6 +372,9 @@ CLI::App* add_run(CLI::App& app, RunArgs& a) {
     add_enum_option(run, "--plant-vector-ops", a.ro.plant_vector_ops, bench::kVectorOpsNames,
                     "continuous: CVODE's vector operations at the state's fixed length (fixed) or SUNDIALS' serial "
                     "ones (serial: the baseline; the results are bit-identical)");
+    add_enum_option(run, "--log-format", a.ro.log_format, bench::kLogFormatNames,
+                    "the per-period signals as signals.csv, signals.mcap (MCAP, JSON messages on the live stream's "
+                    "channels, with bus.log's frames and the injected faults; docs/live.md) or both");
     add_enum_option(run, "--log-io", a.log_io, mapped_log::kIoNames,
                     "how signals.csv and bus.log are written: keeper (a forked keeper formats and writes them), "
                     "mapped (formatted in the loop into a shared mapping) or write (write(2) at every commit); the "

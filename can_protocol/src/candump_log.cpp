@@ -422,13 +422,19 @@ double LoggedTransport::wire_seconds(double nominal_bps, double data_bps) const 
     return s;
 }
 
+void LoggedTransport::note(std::int64_t t_us, bool tx, const Frame& f, bool error_frame) {
+    if (log_ == nullptr) return;
+    log_ok_ = log_->write(t_us, inner_.name(), f, error_frame) && log_ok_;
+    if (observer_ != nullptr) observer_->on_frame(t_us, tx, f, error_frame);
+}
+
 TransportStatus LoggedTransport::send(const Frame& frame) {
     const std::int64_t t = realtime_us();
     const TransportStatus st = inner_.send(frame);
     if (st == TransportStatus::kOk) {
         ++tx_;
         count(frame);
-        if (log_ != nullptr) log_ok_ = log_->write(t, inner_.name(), frame) && log_ok_;
+        note(t, true, frame, false);
     }
     return st;
 }
@@ -439,7 +445,7 @@ TransportStatus LoggedTransport::receive(Frame& frame, RxMeta& meta, std::chrono
     if (st == TransportStatus::kOk) {
         ++rx_;
         count(frame);
-        if (log_ != nullptr) log_ok_ = log_->write(t, inner_.name(), frame) && log_ok_;
+        note(t, false, frame, false);
     } else if (st == TransportStatus::kErrorFrame) {
         ++err_;
         Frame ef;
@@ -447,7 +453,7 @@ TransportStatus LoggedTransport::receive(Frame& frame, RxMeta& meta, std::chrono
         ef.len = 8;
         ef.data[6] = meta.error.tx_error_count;
         ef.data[7] = meta.error.rx_error_count;
-        if (log_ != nullptr) log_ok_ = log_->write(t, inner_.name(), ef, true) && log_ok_;
+        note(t, false, ef, true);
     }
     return st;
 }

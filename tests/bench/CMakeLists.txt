@@ -146,6 +146,12 @@ add_test(NAME bench_sigkill_bench_vcan COMMAND bash ${ACCEPT} bench-killed $<TAR
 # (9p) they fall back to write(2): both paths meet the same check.
 add_test(NAME bench_sigkill_bench_virtual COMMAND bash ${ACCEPT} bench-killed $<TARGET_FILE:hilbench> virtual ${SC}/paper/table1_proposed.yaml)
 set_tests_properties(bench_sigint_virtual bench_sigkill_bench_virtual PROPERTIES TIMEOUT 120)
+# signals.mcap of the in-process runs read back by @mcap/core (npm): every
+# scenario of the suite, the interrupted run (footer written) and the killed
+# one (recovered up to its last complete chunk).
+set(MCAP_CHECK "${CMAKE_CURRENT_SOURCE_DIR}/mcap/run.sh ${CMAKE_CURRENT_BINARY_DIR}/npm_mcap")
+set_tests_properties(bench_scenarios_virtual bench_sigint_virtual bench_sigkill_bench_virtual PROPERTIES
+  ENVIRONMENT "HILBENCH_MCAP_CHECK=${MCAP_CHECK}")
 set_tests_properties(bench_sigterm_vcan bench_sigkill_bench_vcan PROPERTIES LABELS vcan TIMEOUT 300)
 set_tests_properties(bench_sigterm_vcan PROPERTIES RESOURCE_LOCK vcan0)
 # Its scratch stays in /tmp: in the VM that is 9p, where the logs take the

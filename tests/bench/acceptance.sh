@@ -104,6 +104,19 @@ wait_rows() {  # dir n: until dir/signals.csv has more than n lines (at most 60 
     return 1
 }
 
+# signals.mcap read back by @mcap/core (tests/bench/mcap/): HILBENCH_MCAP_CHECK
+# is its run.sh and work folder, set by CMake for the in-process tests.
+# MODE full|partial, then run folders.
+mcap_check() {
+    local mode=$1 out
+    shift
+    [[ -n ${HILBENCH_MCAP_CHECK:-} ]] || return 0
+    if out=$(bash $HILBENCH_MCAP_CHECK "$mode" "$@" 2>&1); then
+        while read -r line; do ok "$line"; done <<<"$out"
+    else
+        bad "signals.mcap as @mcap/core reads it:"; sed 's/^/     /' <<<"$out"
+    fi
+}
 nothing_lost() {  # out_dir name
     # bus.log holds every frame sent and received, and the error frames the
     # interface reported (a real or emulated adapter under load: RX
@@ -132,6 +145,7 @@ scenarios)
     elif [[ $run_args == *--no-plots* ]]; then
         echo "note: the runs skip their plots (ACCEPT_RUN_ARGS=$run_args)"
     fi
+    dirs=()
     for sc in "$@"; do
         name=$(basename "$sc" .yaml)
         expect=$(sed -n 's/^expect: *\([a-z]*\).*/\1/p' "$sc")
@@ -183,7 +197,9 @@ scenarios)
             [[ -n $model ]] && ok "$name: autotune.json: $model" || bad "$name: no identified model in autotune.json"
         fi
         [[ $iface != virtual ]] && proof "BenchScenario.$name" "$iface"
+        dirs+=("$out")
     done
+    mcap_check full "${dirs[@]}"
     ;;
 bad)
     exe=$1
@@ -255,6 +271,7 @@ signal)
     grep -q 'name="run completed"><failure message="incomplete: ' "$out/junit.xml" && ok "junit.xml marks the run incomplete" \
         || bad "junit.xml does not say incomplete"
     nothing_lost "$out" "SIG$sig"
+    mcap_check full "$out"  # the footer written on the signal, the run marked incomplete
     [[ $iface != virtual ]] && proof "BenchSignal.$sig" "$iface"
     ;;
 bench-killed)
@@ -298,6 +315,7 @@ print(f"{len(rows) - 1} whole rows, {n} whole frames")
 PY
     then ok "bench SIGKILLed: signals.csv and bus.log whole up to the last flushed period"
     else bad "bench SIGKILLed: outputs damaged"; fi
+    mcap_check partial "$out"  # no footer: recovered up to the last complete chunk
     [[ $iface != virtual ]] && proof BenchKilled.intact "$iface"
     ;;
 sweep)

@@ -15,17 +15,31 @@ namespace hilbench::bench {
 
 Report::Report(const Scenario& s, OutputContext o)
     : s_(s), o_(std::move(o)), checks_(s) {
-    if (o_.files) csv_ = std::make_unique<SignalsCsv>(o_.out_dir + "/signals.csv", s.rotors);
+    if (o_.files && o_.csv) csv_ = std::make_unique<SignalsCsv>(o_.out_dir + "/signals.csv", s.rotors);
+    if (o_.files && o_.mcap) {
+        std::string error;
+        mcap_ = telemetry::Recorder::create(o_.out_dir + "/signals.mcap", true, s.name, error);
+        if (!mcap_) rec_.warnings.push_back("signals.mcap not written: " + error);
+    }
     rec_.rows.mse_t0_s = s.metrics_window_start_s;
     rec_.rows.mse_t1_s = s.metrics_window_end_s;
 }
 
 // The row is written and folded into the checks and the whole-run figures;
 // it is not kept (memory does not grow with the run's length).
-void Report::add_row(const Row& r) {
+void Report::add_row(const Row& r, const telemetry::PeriodTiming& tm) {
     rec_.rows.add(r);
     checks_.add(r);
     if (csv_) csv_->write(r);
+    if (mcap_) mcap_->period(r, tm);
+}
+
+void Report::close_telemetry(const std::string& verdict, int exit_code, const std::string& cause,
+                             const std::vector<CheckOutcome>& checks, bool complete) {
+    if (!mcap_) return;
+    if (!mcap_->close(rec_.rows.last_t_s, verdict, exit_code, cause, checks, complete)) {
+        rec_.warnings.push_back("signals.mcap: " + mcap_->error());
+    }
 }
 
 namespace {
@@ -93,6 +107,7 @@ Verdict Report::finish(const std::string& early_stop_cause) {
     rec_.max_rss_kB = max_rss_kB();
     const auto checks = checks_.finish(rec_);
     const Verdict v = decide(checks, early_stop_cause);
+    close_telemetry(v.verdict, v.exit_code, v.cause, checks, true);
     PlotContext pc;
     pc.scenario = s_.name;
     pc.controller = s_.controller_kind + " (" + s_.gains_path.substr(s_.gains_path.find_last_of('/') + 1) + ")";
@@ -126,6 +141,7 @@ Judged Report::judge(const std::string& early_stop_cause) {
 
 void Report::finish_incomplete(int exit_code, const std::string& cause) {
     if (csv_) csv_->close();
+    close_telemetry("incomplete", exit_code, cause, {}, false);
     Summary j = base_summary();
     j.verdict = "incomplete";
     j.exit_code = exit_code;

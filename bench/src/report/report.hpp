@@ -11,6 +11,7 @@
 #include "run_record.hpp"
 #include "report/signals_csv.hpp"
 #include "report/summary.hpp"
+#include "report/telemetry.hpp"
 
 namespace hilbench::bench {
 
@@ -24,6 +25,8 @@ struct OutputContext {
     // not kept): the rows feed the checks and the metrics only, and judge()
     // takes finish()'s place.
     bool files = true;
+    bool csv = true;   // signals.csv (with files)
+    bool mcap = true;  // signals.mcap (with files)
 };
 
 // What a run came to, without its files.
@@ -38,7 +41,10 @@ public:
     Report(const Scenario& s, OutputContext o);
     // summary.json "incomplete" (a killed bench leaves that).
     void write_incomplete_summary();
-    void add_row(const Row& r);
+    void add_row(const Row& r, const telemetry::PeriodTiming& tm = {});
+    // signals.mcap's recorder (nullptr without it): the loop adds its frames
+    // and fault edges.
+    [[nodiscard]] telemetry::Recorder* telemetry() { return mcap_.get(); }
     // Returns once signals.csv holds every row added (its keeper writes it).
     void sync_signals() {
         if (csv_) csv_->sync();
@@ -55,12 +61,15 @@ public:
 
 private:
     [[nodiscard]] Summary base_summary() const;
+    void close_telemetry(const std::string& verdict, int exit_code, const std::string& cause,
+                         const std::vector<CheckOutcome>& checks, bool complete);
     void write_autotune() const;
 
     const Scenario& s_;
     OutputContext o_;
     RunRecord rec_;
     std::unique_ptr<SignalsCsv> csv_;  // none without files
+    std::unique_ptr<telemetry::Recorder> mcap_;  // signals.mcap, none without files
     CheckSet checks_;
 };
 

@@ -106,7 +106,10 @@ RunResult run_plain(const Scenario& s, const RunOptions& o, const std::atomic<bo
     if (!run_dir::create(o.out_dir, err) || !run_dir::create(o.out_dir, err, "plots")) return refused(2, err);
     RunResult res;
     res.wrote_outputs = true;
-    Report report(s, OutputContext{o.out_dir, o.iface, enum_name(kControllerProcessNames, o.controller), o.plots});
+    OutputContext oc{o.out_dir, o.iface, enum_name(kControllerProcessNames, o.controller), o.plots};
+    oc.csv = o.log_format != LogFormat::kMcap;
+    oc.mcap = o.log_format != LogFormat::kCsv;
+    Report report(s, oc);
     report.record().link = link_start(*host, o);
     report.write_incomplete_summary();
     // Infrastructure failures: exit 3, outputs kept and marked incomplete.

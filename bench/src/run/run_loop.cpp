@@ -64,6 +64,8 @@ RunLoop::RunLoop(const Scenario& s, const plant::VehicleParameters& vp, const no
       sensors_(s.sensors),
       plant_faults_(s.plant_faults),
       sensor_faults_(s.plant_faults) {
+    telemetry_ = report.telemetry();
+    if (telemetry_ != nullptr) logged_.set_observer(this);
     const plant::State x0 = plant::hover_state(vp);
     plant_.reset(x0);
     path_.reset(x0, 0.0);
@@ -122,7 +124,8 @@ void RunLoop::realtime_tick() {
     period_end_ += period_;
     const auto now = SteadyClock::now();
     // How late this period started against its deadline: the bench's own jitter.
-    rec_.period_lateness_us.add(std::chrono::duration<double, std::micro>(now - (period_end_ - period_)).count());
+    last_lateness_us_ = std::chrono::duration<double, std::micro>(now - (period_end_ - period_)).count();
+    rec_.period_lateness_us.add(last_lateness_us_);
     if (now > period_end_) rec_.deadline_misses++;  // the bench itself overran this period
 }
 
@@ -321,7 +324,30 @@ void RunLoop::settle(const StepAnswer& a, double t) {
     }
 }
 
-void RunLoop::record(double t, const References& ref, const plant::StepResult& r, bool answered) {
+void RunLoop::on_frame(std::int64_t timestamp_us, bool tx, const can::Frame& frame, bool error_frame) {
+    telemetry_->frame(t_now_, timestamp_us, tx, frame, error_frame);
+}
+
+void RunLoop::note_fault_edges(double t) {
+    if (telemetry_ == nullptr) return;
+    const double t1 = t + s_.dt_s;
+    auto in_period = [&](double at) { return at >= t && at < t1; };
+    for (const auto& f : s_.plant_faults) {
+        if (in_period(f.at_s)) telemetry_->event(f.at_s, to_string(f.kind), true, "");
+        if (f.duration_s < 1e299 && in_period(f.at_s + f.duration_s)) {
+            telemetry_->event(f.at_s + f.duration_s, to_string(f.kind), false, "");
+        }
+    }
+    for (const auto& f : s_.can_faults) {
+        const std::string kind = std::string("can_") + to_string(f.kind);
+        if (in_period(f.start_s)) telemetry_->event(f.start_s, kind, true, to_string(f.direction));
+        if (in_period(f.end_s)) telemetry_->event(f.end_s, kind, false, to_string(f.direction));
+    }
+}
+
+void RunLoop::record(double t, const References& ref, const plant::StepResult& r, const StepAnswer& a,
+                     const StepRequest& req) {
+    const bool answered = a.answered();
     Row row;
     row.t_s = t + s_.dt_s;
     row.ref_deg[0] = ref.roll * kRad2Deg;
@@ -344,14 +370,19 @@ void RunLoop::record(double t, const References& ref, const plant::StepResult& r
     row.faults = last_faults_;
     row.band_lo = std::clamp(ref.throttle - band_half_, esc_lo_, esc_hi_);
     row.band_hi = std::clamp(ref.throttle + band_half_, esc_lo_, esc_hi_);
-    report_.add_row(row);
+    telemetry::PeriodTiming tm;
+    tm.answer_latency_us = answered ? static_cast<double>(a.t_answer_ns - req.t_send_ns) / 1e3 : std::nan("");
+    tm.lateness_us = realtime_ ? last_lateness_us_ : std::nan("");
+    report_.add_row(row, tm);
     if (log_ != nullptr) log_->flush();  // a killed bench loses at most this period
 }
 
 RunLoop::Outcome RunLoop::step(long k) {
     const double t = static_cast<double>(k) * s_.dt_s;
+    t_now_ = t;
     bus_.set_time(t);
     if (realtime_) realtime_tick();
+    note_fault_edges(t);  // scenario faults -> signals.mcap /events
     const plant::Measurement meas = sense(t);
     const References ref = references(t);
     in_.disturbance_torque_B_Nm = dist_.sample(t);
@@ -380,7 +411,7 @@ RunLoop::Outcome RunLoop::step(long k) {
     ++periods_stepped_;
     // The row holds the response at t + dt; its reference is taken at the
     // same instant, so that an error compares samples of one time.
-    record(t, references(t + s_.dt_s), r, a.answered());
+    record(t, references(t + s_.dt_s), r, a, req);
     if (r.status == plant::StepStatus::kSingularityApproach) {
         cause_ = "the plant reached the pitch singularity bound at t = " + std::to_string(r.t_s) + " s";
     }

@@ -4,6 +4,9 @@
 //   faults due at t -> sense -> references -> send the sensor set (through
 //   the CAN fault injector) -> foreign flood -> collect the answer (lockstep
 //   or realtime policy) -> apply it or hold -> integrate the plant -> record.
+// signals.mcap (report/telemetry.hpp) gets each period's row and timing,
+// every frame bus.log gets (the loop observes its LoggedTransport) and each
+// injected fault's start and end.
 // protocol: dronecan sends and collects through the DroneCAN vehicle
 // (dronecan_vehicle.hpp) and adds its ESCs' command timeouts.
 #include <chrono>
@@ -26,7 +29,7 @@
 
 namespace hilbench::bench {
 
-class RunLoop {
+class RunLoop final : private can::FrameObserver {
 public:
     enum class Outcome { kContinue, kStop, kInfrastructure };
 
@@ -60,7 +63,12 @@ private:
     bool collect(const StepRequest& req, StepAnswer& a);
     bool replay_to_restarted(const StepRequest& req, StepAnswer& a);
     void settle(const StepAnswer& a, double t);
-    void record(double t, const References& ref, const plant::StepResult& r, bool answered);
+    void record(double t, const References& ref, const plant::StepResult& r, const StepAnswer& a,
+                const StepRequest& req);
+    // signals.mcap's /events: the injected faults that start or end in [t, t + dt).
+    void note_fault_edges(double t);
+    // can::FrameObserver: a frame bus.log got, to signals.mcap's /can.
+    void on_frame(std::int64_t timestamp_us, bool tx, const can::Frame& frame, bool error_frame) override;
     // summary.json's protocol block: the frames on the wire and the bus load.
     [[nodiscard]] ProtocolSummary protocol_summary() const;
 
@@ -102,6 +110,9 @@ private:
     double dhat_[3] = {0, 0, 0};
     std::uint8_t last_faults_ = 0;
     std::string cause_;
+    telemetry::Recorder* telemetry_ = nullptr;  // signals.mcap, or none
+    double t_now_ = 0;                          // the period in progress, simulated s
+    double last_lateness_us_ = 0;               // realtime: this period's start against its schedule
 };
 
 // Wraps a signed angle into [-pi, pi] for the ATTITUDE frame's yaw.

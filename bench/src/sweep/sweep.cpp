@@ -853,7 +853,7 @@ json result_of(const RunSpec& r) {
 }
 
 // What a kept run's folder loses when only its summary is kept.
-constexpr const char* kBulkyOutputs[] = {"signals.csv", "bus.log", "plots", "report.html", "junit.xml", "autotune.json"};
+constexpr const char* kBulkyOutputs[] = {"signals.csv", "signals.mcap", "bus.log", "plots", "report.html", "junit.xml", "autotune.json"};
 
 void clear_outputs(const std::string& run_dir) {
     std::error_code ec;

@@ -31,6 +31,12 @@ inline constexpr EnumName<PlantIntegration> kPlantIntegrationNames[] = {
 enum class VectorOps { kFixed, kSerial };
 inline constexpr EnumName<VectorOps> kVectorOpsNames[] = {{VectorOps::kFixed, "fixed"}, {VectorOps::kSerial, "serial"}};
 
+// The per-period signals: signals.csv, signals.mcap (report/telemetry.hpp:
+// the same values as JSON messages on the live stream's channels) or both.
+enum class LogFormat { kBoth, kCsv, kMcap };
+inline constexpr EnumName<LogFormat> kLogFormatNames[] = {
+    {LogFormat::kBoth, "both"}, {LogFormat::kCsv, "csv"}, {LogFormat::kMcap, "mcap"}};
+
 // The interface name of the in-process bus.
 inline constexpr const char* kVirtualIface = "virtual";
 
@@ -59,6 +65,7 @@ struct RunOptions {
     bool progress = true;
     int jobs = 0;                      // statistical runs on the virtual bus: threads (0: every usable CPU)
     bool plots = true;                 // gnuplot PNGs (when gnuplot is installed)
+    LogFormat log_format = LogFormat::kBoth;
     // Realtime only; each is reported in summary.json as used or not.
     int rt_priority = 0;               // > 0: SCHED_FIFO at this priority
     bool mlock = false;                // mlockall(MCL_CURRENT | MCL_FUTURE)

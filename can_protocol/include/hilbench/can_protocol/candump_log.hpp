@@ -73,6 +73,14 @@ struct LogReadResult {
 };
 LogReadResult read_candump_log(const std::string& path);
 
+// Sees every line the log gets, as it gets it (the bench's signals.mcap
+// keeps the same frames on its /can channel).
+class FrameObserver {
+public:
+    virtual ~FrameObserver() = default;
+    virtual void on_frame(std::int64_t timestamp_us, bool tx, const Frame& frame, bool error_frame) = 0;
+};
+
 // A transport decorator: every frame sent or received goes to the log, and
 // the counts of each are kept for the run summary.
 class LoggedTransport final : public Transport {
@@ -95,11 +103,15 @@ public:
     // over the simulated time.
     [[nodiscard]] double wire_seconds(double nominal_bps, double data_bps) const;
     [[nodiscard]] std::uint64_t fd_frames() const;
+    // Told of every frame logged (with a log), or none (nullptr).
+    void set_observer(FrameObserver* o) { observer_ = o; }
 
 private:
     void count(const Frame& f);
+    void note(std::int64_t t_us, bool tx, const Frame& f, bool error_frame);
     Transport& inner_;
     CandumpWriter* log_;
+    FrameObserver* observer_ = nullptr;
     std::uint64_t tx_ = 0, rx_ = 0, err_ = 0;
     std::array<std::uint64_t, kFdMaxLen + 1> classic_by_len_{}, classic_ext_by_len_{}, fd_by_len_{};
     bool log_ok_ = true;

@@ -1,0 +1,276 @@
+#include "report/channels.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstring>
+
+#include "report/exact_format.hpp"
+
+namespace hilbench::bench::telemetry {
+
+namespace {
+
+constexpr const char* kTime = "simulated time of the sample, s (signals.csv t_s)";
+
+constexpr Field kAttitudeFields[] = {
+    {"t_s", Kind::kNumber, kTime},
+    {"roll_ref_deg", Kind::kNumber, "roll reference, deg"},
+    {"roll_deg", Kind::kNumber, "roll angle, deg"},
+    {"pitch_ref_deg", Kind::kNumber, "pitch reference, deg"},
+    {"pitch_deg", Kind::kNumber, "pitch angle, deg"},
+    {"yaw_rate_ref_dps", Kind::kNumber, "yaw-rate reference, deg/s"},
+    {"yaw_rate_dps", Kind::kNumber, "yaw rate (body r), deg/s"},
+    {"yaw_deg", Kind::kNumber, "yaw angle, deg"},
+};
+constexpr Field kRatesFields[] = {
+    {"t_s", Kind::kNumber, kTime},
+    {"p_dps", Kind::kNumber, "body roll rate p, deg/s"},
+    {"q_dps", Kind::kNumber, "body pitch rate q, deg/s"},
+    {"r_dps", Kind::kNumber, "body yaw rate r, deg/s"},
+    {"roll_rate_ref_dps", Kind::kNumber, "roll-rate reference p* (control: rate), deg/s"},
+    {"pitch_rate_ref_dps", Kind::kNumber, "pitch-rate reference q* (control: rate), deg/s"},
+    {"yaw_rate_ref_dps", Kind::kNumber, "yaw-rate reference, deg/s"},
+};
+constexpr Field kMotorsFields[] = {
+    {"t_s", Kind::kNumber, kTime},
+    {"esc", Kind::kNumberArray, "motor command per rotor as applied, ESC units 0..1 (signals.csv motorN_esc)"},
+};
+constexpr Field kRotorsFields[] = {
+    {"t_s", Kind::kNumber, kTime},
+    {"speed_radps", Kind::kNumberArray, "rotor speed per rotor, rad/s (signals.csv rotorN_radps)"},
+};
+constexpr Field kDisturbanceFields[] = {
+    {"t_s", Kind::kNumber, kTime},
+    {"dist_x_Nm", Kind::kNumber, "injected disturbance torque about body x, N m"},
+    {"dist_y_Nm", Kind::kNumber, "injected disturbance torque about body y, N m"},
+    {"dist_z_Nm", Kind::kNumber, "injected disturbance torque about body z, N m"},
+    {"dhat_x_Nm", Kind::kNumber, "the DOB's estimate about body x (CTRL_DOB), N m"},
+    {"dhat_y_Nm", Kind::kNumber, "the DOB's estimate about body y, N m"},
+    {"dhat_z_Nm", Kind::kNumber, "the DOB's estimate about body z, N m"},
+};
+constexpr Field kStatusFields[] = {
+    {"t_s", Kind::kNumber, kTime},
+    {"answered", Kind::kBool, "the controller answered this period in time"},
+    {"status_faults", Kind::kInteger, "CTRL_STATUS fault bits (docs/protocol.md)"},
+};
+constexpr Field kTimingFields[] = {
+    {"t_s", Kind::kNumber, kTime},
+    {"answer_latency_us", Kind::kNumber, "sensor set sent to the last answer frame back, us; null when unanswered"},
+    {"lateness_us", Kind::kNumber, "realtime: how late the period started against its schedule, us; null in lockstep"},
+};
+constexpr Field kCanFields[] = {
+    {"t_s", Kind::kNumber, "simulated time of the period the frame belongs to, s"},
+    {"wall_us", Kind::kInteger, "the frame's timestamp in bus.log, us since the epoch"},
+    {"dir", Kind::kString, "tx (the bench sent it) or rx (the bench received it)"},
+    {"id", Kind::kInteger, "CAN identifier (for an error frame: its error class bits)"},
+    {"extended", Kind::kBool, "29-bit identifier"},
+    {"fd", Kind::kBool, "CAN FD frame"},
+    {"error_frame", Kind::kBool, "an error frame reported by the controller"},
+    {"data", Kind::kString, "payload, hex, as bus.log writes it"},
+};
+constexpr Field kEventsFields[] = {
+    {"t_s", Kind::kNumber, "simulated time of the event, s"},
+    {"kind", Kind::kString, "what was injected (the scenario's fault kind; can_ prefix for bus faults)"},
+    {"phase", Kind::kString, "start or end"},
+    {"detail", Kind::kString, "direction or target, as summary.json's injected_faults"},
+};
+constexpr Field kVerdictFields[] = {
+    {"t_s", Kind::kNumber, "simulated time at the end of the run, s"},
+    {"verdict", Kind::kString, "pass, fail or incomplete, as summary.json"},
+    {"exit_code", Kind::kInteger, "the run's exit code"},
+    {"cause", Kind::kString, "why the run ended early, or empty"},
+    {"checks", Kind::kJson, "each check: name, passed, value, limit, unit"},
+};
+
+#define HILBENCH_FIELDS(a) a, sizeof(a) / sizeof((a)[0])
+constexpr ChannelDef kTable[kChannels] = {
+    {Channel::kAttitude, "/attitude", "hilbench.Attitude", "roll, pitch, yaw and their references, once a period",
+     HILBENCH_FIELDS(kAttitudeFields)},
+    {Channel::kRates, "/rates", "hilbench.BodyRates", "body rates and their references, once a period",
+     HILBENCH_FIELDS(kRatesFields)},
+    {Channel::kMotors, "/motors", "hilbench.Motors", "the motor commands the plant applied, once a period",
+     HILBENCH_FIELDS(kMotorsFields)},
+    {Channel::kRotors, "/rotors", "hilbench.Rotors", "rotor speeds, once a period", HILBENCH_FIELDS(kRotorsFields)},
+    {Channel::kDisturbance, "/disturbance", "hilbench.Disturbance",
+     "the injected disturbance torque and the DOB's estimate, once a period", HILBENCH_FIELDS(kDisturbanceFields)},
+    {Channel::kStatus, "/controller_status", "hilbench.ControllerStatus",
+     "whether the controller answered, and its status fault bits, once a period", HILBENCH_FIELDS(kStatusFields)},
+    {Channel::kTiming, "/timing", "hilbench.Timing", "the bench's own timing, once a period",
+     HILBENCH_FIELDS(kTimingFields)},
+    {Channel::kCan, "/can", "hilbench.CanFrame", "every frame bus.log holds, in its order", HILBENCH_FIELDS(kCanFields)},
+    {Channel::kEvents, "/events", "hilbench.Event", "injected faults as they start and end",
+     HILBENCH_FIELDS(kEventsFields)},
+    {Channel::kVerdict, "/verdict", "hilbench.Verdict", "the checks and the verdict, once at the end",
+     HILBENCH_FIELDS(kVerdictFields)},
+};
+#undef HILBENCH_FIELDS
+
+constexpr bool table_in_order() {
+    for (std::size_t i = 0; i < kChannels; ++i) {
+        if (static_cast<std::size_t>(kTable[i].id) != i) return false;
+    }
+    return true;
+}
+static_assert(table_in_order(), "kTable is indexed by Channel");
+
+void append_escaped(std::string& s, std::string_view v) {
+    for (const char c : v) {
+        if (c == '"' || c == '\\') {
+            s += '\\';
+            s += c;
+        } else if (static_cast<unsigned char>(c) < 0x20) {
+            char buf[8];
+            std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+            s += buf;
+        } else {
+            s += c;
+        }
+    }
+}
+
+// A bounded writer into out[0, cap): every put checks the room left.
+struct Out {
+    char* p;
+    char* end;
+    bool ok = true;
+    void put(std::string_view v) {
+        if (!ok || static_cast<std::size_t>(end - p) < v.size()) {
+            ok = false;
+            return;
+        }
+        std::memcpy(p, v.data(), v.size());
+        p += v.size();
+    }
+    void number(double v) {
+        if (!std::isfinite(v)) return put("null");
+        if (!ok || end - p < 32) {
+            ok = false;
+            return;
+        }
+        p = format_g9(p, end, v);
+    }
+    void integer(std::int64_t v) {
+        if (!ok || end - p < 24) {
+            ok = false;
+            return;
+        }
+        p = std::to_chars(p, end, v).ptr;
+    }
+    void text(std::string_view v) {
+        put("\"");
+        for (const char c : v) {
+            if (c == '"' || c == '\\') {
+                const char e[2] = {'\\', c};
+                put(std::string_view(e, 2));
+            } else if (static_cast<unsigned char>(c) < 0x20) {
+                char buf[8];
+                std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+                put(buf);
+            } else {
+                put(std::string_view(&c, 1));
+            }
+        }
+        put("\"");
+    }
+};
+
+const char* schema_type(Kind k) {
+    switch (k) {
+        case Kind::kNumber: return R"("type":["number","null"])";
+        case Kind::kInteger: return R"("type":"integer")";
+        case Kind::kBool: return R"("type":"boolean")";
+        case Kind::kString: return R"("type":"string")";
+        case Kind::kNumberArray: return R"("type":"array","items":{"type":["number","null"]})";
+        case Kind::kJson:
+            return R"("type":"array","items":{"type":"object","properties":{"name":{"type":"string"},)"
+                   R"("passed":{"type":"boolean"},"value":{"type":["number","null"]},"limit":{"type":["number","null"]},)"
+                   R"("unit":{"type":"string"}}})";
+    }
+    return R"("type":"null")";
+}
+
+}  // namespace
+
+const ChannelDef& channel(Channel c) { return kTable[static_cast<std::size_t>(c)]; }
+const ChannelDef& channel(std::size_t i) { return kTable[i]; }
+
+std::string json_schema(const ChannelDef& c) {
+    std::string s = R"({"$schema":"https://json-schema.org/draft/2020-12/schema","title":")";
+    append_escaped(s, c.schema_name);
+    s += R"(","description":")";
+    append_escaped(s, c.description);
+    s += R"(","type":"object","properties":{)";
+    for (std::size_t i = 0; i < c.field_count; ++i) {
+        if (i > 0) s += ',';
+        s += '"';
+        s += c.fields[i].name;
+        s += R"(":{)";
+        s += schema_type(c.fields[i].kind);
+        s += R"(,"description":")";
+        append_escaped(s, c.fields[i].description);
+        s += "\"}";
+    }
+    s += R"(},"required":[)";
+    for (std::size_t i = 0; i < c.field_count; ++i) {
+        if (i > 0) s += ',';
+        s += '"';
+        s += c.fields[i].name;
+        s += '"';
+    }
+    s += R"(],"additionalProperties":false})";
+    return s;
+}
+
+std::size_t format_message(const ChannelDef& c, const Value* values, char* out, std::size_t cap) {
+    Out o{out, out + cap};
+    o.put("{");
+    for (std::size_t i = 0; i < c.field_count; ++i) {
+        const Field& f = c.fields[i];
+        const Value& v = values[i];
+        if (i > 0) o.put(",");
+        o.put("\"");
+        o.put(f.name);
+        o.put("\":");
+        switch (f.kind) {
+            case Kind::kNumber: o.number(v.number); break;
+            case Kind::kInteger: o.integer(v.integer); break;
+            case Kind::kBool: o.put(v.boolean ? "true" : "false"); break;
+            case Kind::kString: o.text(v.text); break;
+            case Kind::kJson: o.put(v.text.empty() ? std::string_view("[]") : v.text); break;
+            case Kind::kNumberArray:
+                o.put("[");
+                for (int k = 0; k < v.array_n; ++k) {
+                    if (k > 0) o.put(",");
+                    o.number(v.array[k]);
+                }
+                o.put("]");
+                break;
+        }
+    }
+    o.put("}");
+    return o.ok ? static_cast<std::size_t>(o.p - out) : 0;
+}
+
+std::string channels_markdown() {
+    std::string s = "| topic | schema | what | fields |\n|---|---|---|---|\n";
+    for (const ChannelDef& c : kTable) {
+        s += "| `";
+        s += c.topic;
+        s += "` | `";
+        s += c.schema_name;
+        s += "` | ";
+        s += c.description;
+        s += " | ";
+        for (std::size_t i = 0; i < c.field_count; ++i) {
+            if (i > 0) s += "; ";
+            s += "`";
+            s += c.fields[i].name;
+            s += "`: ";
+            s += c.fields[i].description;
+        }
+        s += " |\n";
+    }
+    return s;
+}
+
+}  // namespace hilbench::bench::telemetry

@@ -1,0 +1,236 @@
+#include "report/telemetry.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+
+namespace hilbench::bench::telemetry {
+
+namespace {
+
+std::uint64_t wall_now_ns() {
+    return static_cast<std::uint64_t>(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+            .count());
+}
+
+// Simulated seconds to the log time's ns (rounded: t_s is k * dt).
+std::uint64_t log_ns(double t_s) { return t_s > 0 ? static_cast<std::uint64_t>(std::llround(t_s * 1e9)) : 0; }
+
+Value num(double v) {
+    Value x;
+    x.number = v;
+    return x;
+}
+Value integer(std::int64_t v) {
+    Value x;
+    x.integer = v;
+    return x;
+}
+Value boolean(bool v) {
+    Value x;
+    x.boolean = v;
+    return x;
+}
+Value text(std::string_view v) {
+    Value x;
+    x.text = v;
+    return x;
+}
+Value array(const double* a, int n) {
+    Value x;
+    x.array = a;
+    x.array_n = n;
+    return x;
+}
+
+}  // namespace
+
+std::unique_ptr<Recorder> Recorder::create(const std::string& path, bool overwrite, const std::string& scenario,
+                                           std::string& error) {
+    mcap::WriterOptions o;
+    o.library = "hilbench";
+    auto w = mcap::Writer::create(path, overwrite, o, error);
+    if (!w) return nullptr;
+    std::unique_ptr<Recorder> r(new Recorder());
+    r->mcap_ = std::move(w);
+    r->scenario_ = scenario;
+    for (std::size_t i = 0; i < kChannels; ++i) {
+        const ChannelDef& c = channel(i);
+        const std::uint16_t schema = r->mcap_->add_schema(c.schema_name, "jsonschema", json_schema(c));
+        r->channel_ids_[i] = r->mcap_->add_channel(schema, c.topic, "json");
+    }
+    if (!r->mcap_->ok()) {
+        error = r->mcap_->error();
+        return nullptr;
+    }
+    r->ring_ = std::make_unique<Sample[]>(kRingSlots);
+    r->thread_ = std::thread([p = r.get()] { p->run(); });
+    return r;
+}
+
+Recorder::~Recorder() {
+    if (!closed_) close(0, "incomplete", -1, "the run's outputs were closed before it finished", {}, false);
+}
+
+Recorder::Sample& Recorder::claim() {
+    const std::uint64_t h = head_.load(std::memory_order_relaxed);
+    // Full: wait for the recorder (it never waits for the loop).
+    while (h - tail_.load(std::memory_order_acquire) >= kRingSlots) std::this_thread::yield();
+    return ring_[h % kRingSlots];
+}
+
+void Recorder::publish() { head_.store(head_.load(std::memory_order_relaxed) + 1, std::memory_order_release); }
+
+void Recorder::period(const Row& r, const PeriodTiming& tm) {
+    Sample& s = claim();
+    s.kind = SampleKind::kPeriod;
+    s.wall_ns = wall_now_ns();
+    s.row = r;
+    s.timing = tm;
+    publish();
+}
+
+void Recorder::frame(double t_s, std::int64_t wall_us, bool tx, const can::Frame& f, bool error_frame) {
+    Sample& s = claim();
+    s.kind = SampleKind::kFrame;
+    s.wall_ns = static_cast<std::uint64_t>(wall_us) * 1000u;
+    s.t_s = t_s;
+    s.frame = f;
+    s.tx = tx;
+    s.error_frame = error_frame;
+    publish();
+}
+
+void Recorder::event(double t_s, const std::string& kind, bool start, const std::string& detail) {
+    Sample& s = claim();
+    s.kind = SampleKind::kEvent;
+    s.wall_ns = wall_now_ns();
+    s.t_s = t_s;
+    s.start = start;
+    std::memset(s.text, 0, sizeof s.text);
+    const std::size_t k = std::min(kind.size(), sizeof s.text / 2 - 1);
+    std::memcpy(s.text, kind.data(), k);
+    const std::size_t d = std::min(detail.size(), sizeof s.text - k - 2);
+    std::memcpy(s.text + k + 1, detail.data(), d);
+    publish();
+}
+
+void Recorder::run() {
+    for (;;) {
+        const std::uint64_t t = tail_.load(std::memory_order_relaxed);
+        if (t == head_.load(std::memory_order_acquire)) {
+            if (stop_.load(std::memory_order_acquire) && t == head_.load(std::memory_order_acquire)) return;
+            std::this_thread::sleep_for(std::chrono::microseconds(200));
+            continue;
+        }
+        write(ring_[t % kRingSlots]);
+        tail_.store(t + 1, std::memory_order_release);
+    }
+}
+
+void Recorder::write(Channel c, double t_s, std::uint64_t wall_ns, const Value* values) {
+    const std::size_t n = format_message(channel(c), values, buf_, sizeof buf_);
+    if (n == 0) {
+        if (error_.empty()) error_ = std::string("a ") + channel(c).topic + " message did not fit its buffer";
+        return;
+    }
+    mcap_->write_message(channel_ids_[static_cast<std::size_t>(c)], log_ns(t_s), wall_ns, buf_, n);
+}
+
+void Recorder::write(const Sample& s) {
+    if (s.kind == SampleKind::kFrame) {
+        char hex[2 * can::kFdMaxLen + 1];
+        static constexpr char kDigits[] = "0123456789ABCDEF";
+        const std::size_t len = std::min<std::size_t>(s.frame.len, can::kFdMaxLen);
+        for (std::size_t i = 0; i < len; ++i) {
+            hex[2 * i] = kDigits[s.frame.data[i] >> 4];
+            hex[2 * i + 1] = kDigits[s.frame.data[i] & 15];
+        }
+        const Value v[] = {num(s.t_s),
+                           integer(static_cast<std::int64_t>(s.wall_ns / 1000u)),
+                           text(s.tx ? "tx" : "rx"),
+                           integer(s.frame.id),
+                           boolean(s.frame.extended),
+                           boolean(s.frame.fd),
+                           boolean(s.error_frame),
+                           text(std::string_view(hex, 2 * len))};
+        write(Channel::kCan, s.t_s, s.wall_ns, v);
+        return;
+    }
+    if (s.kind == SampleKind::kEvent) {
+        const std::string_view kind(s.text);
+        const std::string_view detail(s.text + kind.size() + 1);
+        const Value v[] = {num(s.t_s), text(kind), text(s.start ? "start" : "end"), text(detail)};
+        write(Channel::kEvents, s.t_s, s.wall_ns, v);
+        return;
+    }
+    const Row& r = s.row;
+    const double t = r.t_s;
+    const Value att[] = {num(t), num(r.ref_deg[0]), num(r.euler_deg[0]), num(r.ref_deg[1]), num(r.euler_deg[1]),
+                         num(r.ref_deg[2]), num(r.rate_dps[2]), num(r.euler_deg[2])};
+    write(Channel::kAttitude, t, s.wall_ns, att);
+    const Value rates[] = {num(t), num(r.rate_dps[0]), num(r.rate_dps[1]), num(r.rate_dps[2]),
+                           num(r.rate_ref_dps[0]), num(r.rate_ref_dps[1]), num(r.ref_deg[2])};
+    write(Channel::kRates, t, s.wall_ns, rates);
+    const Value motors[] = {num(t), array(r.motor, r.rotors)};
+    write(Channel::kMotors, t, s.wall_ns, motors);
+    const Value rotors[] = {num(t), array(r.rotor_radps, r.rotors)};
+    write(Channel::kRotors, t, s.wall_ns, rotors);
+    const Value dist[] = {num(t), num(r.dist_Nm[0]), num(r.dist_Nm[1]), num(r.dist_Nm[2]),
+                          num(r.dhat_Nm[0]), num(r.dhat_Nm[1]), num(r.dhat_Nm[2])};
+    write(Channel::kDisturbance, t, s.wall_ns, dist);
+    const Value status[] = {num(t), boolean(r.answered), integer(r.faults)};
+    write(Channel::kStatus, t, s.wall_ns, status);
+    const Value timing[] = {num(t), num(s.timing.answer_latency_us), num(s.timing.lateness_us)};
+    write(Channel::kTiming, t, s.wall_ns, timing);
+    // A chunk a simulated second: a killed run's file is readable up to there.
+    if (t >= next_flush_s_) {
+        mcap_->flush_chunk();
+        next_flush_s_ = std::floor(t) + 1.0;
+    }
+}
+
+void Recorder::stop_thread() {
+    if (!thread_.joinable()) return;
+    stop_.store(true, std::memory_order_release);
+    thread_.join();
+}
+
+std::uint64_t Recorder::messages() const { return mcap_ ? mcap_->messages() : 0; }
+
+bool Recorder::close(double t_s, const std::string& verdict, int exit_code, const std::string& cause,
+                     const std::vector<CheckOutcome>& checks, bool complete) {
+    if (closed_) return error_.empty();
+    closed_ = true;
+    stop_thread();
+    // The verdict and the checks, formatted here (once) on the caller's thread.
+    std::string list = "[";
+    for (const CheckOutcome& c : checks) {
+        char b[kMaxMessage];
+        const Field fs[] = {{"name", Kind::kString, ""}, {"passed", Kind::kBool, ""}, {"value", Kind::kNumber, ""},
+                            {"limit", Kind::kNumber, ""}, {"unit", Kind::kString, ""}};
+        const ChannelDef one{Channel::kVerdict, "", "", "", fs, 5};
+        const Value v[] = {text(c.name), boolean(c.passed), num(c.value), num(c.limit), text(c.unit)};
+        const std::size_t n = format_message(one, v, b, sizeof b);
+        if (list.size() > 1) list += ',';
+        list.append(b, n);
+    }
+    list += ']';
+    const Value v[] = {num(t_s), text(verdict), integer(exit_code), text(cause), text(list)};
+    std::string msg(kMaxMessage + list.size() + cause.size() * 6, '\0');
+    const std::size_t n = format_message(channel(Channel::kVerdict), v, msg.data(), msg.size());
+    mcap_->write_message(channel_ids_[static_cast<std::size_t>(Channel::kVerdict)], log_ns(t_s), wall_now_ns(),
+                         msg.data(), n);
+    mcap_->write_metadata("hilbench.run", {{"scenario", scenario_},
+                                           {"verdict", verdict},
+                                           {"exit_code", std::to_string(exit_code)},
+                                           {"cause", cause},
+                                           {"complete", complete ? "true" : "false"}});
+    mcap_->close();
+    if (error_.empty() && !mcap_->ok()) error_ = mcap_->error();
+    return error_.empty();
+}
+
+}  // namespace hilbench::bench::telemetry

@@ -1,0 +1,98 @@
+#pragma once
+// The run's telemetry (channels.hpp) off the control loop's thread: the loop
+// stores each period's row, each frame bus.log gets and each injected
+// fault's start and end into a ring it shares with one recorder thread; the
+// recorder formats them as JSON messages and writes signals.mcap
+// (common/mcap_writer.hpp). Formatting never runs on the loop's thread: a
+// sample costs the loop one copy into the ring.
+//
+// Nothing is dropped: signals.mcap holds every period and every frame. A
+// full ring (a recorder starved of CPU) makes the loop wait for a slot,
+// which a lockstep run does not notice (its results depend only on the
+// inputs) and a realtime run reports as lateness. The ring holds
+// kRingSlots samples, about a second of a 1 kHz run with its frames.
+//
+// Log time is the simulated time in ns, publish time the wall clock when
+// the loop stored the sample (for a CAN frame: its bus.log timestamp).
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hilbench/can_protocol/frame.hpp"
+#include "hilbench/common/mcap_writer.hpp"
+#include "report/channels.hpp"
+#include "report/checks.hpp"
+#include "run_record.hpp"
+
+namespace hilbench::bench::telemetry {
+
+struct PeriodTiming {
+    double answer_latency_us = 0;  // NaN when unanswered
+    double lateness_us = 0;        // NaN in lockstep
+};
+
+class Recorder {
+public:
+    // Opens path (refusing an existing file unless overwrite) and writes
+    // the schemas and channels; nullptr and a message when it cannot.
+    static std::unique_ptr<Recorder> create(const std::string& path, bool overwrite, const std::string& scenario,
+                                            std::string& error);
+    ~Recorder();  // close() with the run marked incomplete, if not closed
+    Recorder(const Recorder&) = delete;
+    Recorder& operator=(const Recorder&) = delete;
+
+    // The loop's side: one call per period, per frame, per fault edge.
+    void period(const Row& r, const PeriodTiming& tm);
+    void frame(double t_s, std::int64_t wall_us, bool tx, const can::Frame& f, bool error_frame);
+    void event(double t_s, const std::string& kind, bool start, const std::string& detail);
+
+    // Drains the ring, writes the verdict message and the run's metadata
+    // ("hilbench.run": scenario, verdict, exit_code, cause, complete) and
+    // closes the file. complete=false for a run that did not finish.
+    bool close(double t_s, const std::string& verdict, int exit_code, const std::string& cause,
+               const std::vector<CheckOutcome>& checks, bool complete);
+
+    [[nodiscard]] std::uint64_t messages() const;
+    [[nodiscard]] const std::string& error() const { return error_; }
+
+    static constexpr std::size_t kRingSlots = 4096;
+
+private:
+    enum class SampleKind : std::uint8_t { kPeriod, kFrame, kEvent };
+    struct Sample {
+        SampleKind kind = SampleKind::kPeriod;
+        std::uint64_t wall_ns = 0;
+        Row row;                // kPeriod
+        PeriodTiming timing;    // kPeriod
+        double t_s = 0;         // kFrame, kEvent
+        can::Frame frame;       // kFrame
+        bool tx = false, error_frame = false, start = false;
+        char text[96] = {};     // kEvent: kind, NUL, detail
+    };
+
+    Recorder() = default;
+    Sample& claim();          // the next free slot (waits while the ring is full)
+    void publish();           // hands the claimed slot to the recorder
+    void run();               // the recorder thread
+    void write(const Sample& s);
+    void write(Channel c, double t_s, std::uint64_t wall_ns, const Value* values);
+    void stop_thread();
+
+    std::unique_ptr<mcap::Writer> mcap_;
+    std::uint16_t channel_ids_[kChannels] = {};
+    std::unique_ptr<Sample[]> ring_;
+    std::atomic<std::uint64_t> head_{0};  // samples published (loop)
+    std::atomic<std::uint64_t> tail_{0};  // samples written (recorder)
+    std::atomic<bool> stop_{false};
+    std::thread thread_;
+    std::string scenario_;
+    double next_flush_s_ = 1.0;  // the recorder closes a chunk at every simulated second
+    bool closed_ = false;
+    std::string error_;
+    char buf_[kMaxMessage];
+};
+
+}  // namespace hilbench::bench::telemetry
