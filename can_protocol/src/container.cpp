@@ -134,6 +134,14 @@ CodecStatus unpack_container(const Frame& in, Frame* out, std::size_t cap, std::
     for (std::size_t b = kContainerPageByte + 1; b < kContainerLen; ++b) {
         if (in.data[b] != 0) return CodecStatus::kReservedBitsSet;
     }
+    // An empty slot is zero, as the packer leaves it: the container is then
+    // exactly what packing its PDUs makes (the fuzz harness's invariant).
+    for (std::size_t k = 0; k < kContainerSlots; ++k) {
+        if (((mask >> k) & 1u) != 0) continue;
+        for (std::size_t b = 0; b < kClassicMaxLen; ++b) {
+            if (in.data[k * kClassicMaxLen + b] != 0) return CodecStatus::kReservedBitsSet;
+        }
+    }
     std::size_t count = 0;
     for (std::size_t k = 0; k < kContainerSlots; ++k) count += (mask >> k) & 1u;
     if (count > cap) return CodecStatus::kWrongLength;

@@ -4,6 +4,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include <bit>
 #include <cerrno>
 #include <cstring>
 #include <tuple>
@@ -31,17 +32,19 @@ enum Op : std::uint8_t {
 
 constexpr char kMagic[8] = {'\x89', 'M', 'C', 'A', 'P', '0', '\r', '\n'};
 
-// Little-endian serialisation (spec "Serialization").
+// Little-endian serialisation (spec "Serialization"); the machines the
+// bench runs on are little-endian, so a value's bytes are its encoding.
+static_assert(std::endian::native == std::endian::little, "MCAP integers are little-endian");
+template <typename T>
+void put_le(std::string& s, T v) {
+    char b[sizeof v];
+    std::memcpy(b, &v, sizeof v);
+    s.append(b, sizeof v);
+}
 void put_u8(std::string& s, std::uint8_t v) { s.push_back(static_cast<char>(v)); }
-void put_u16(std::string& s, std::uint16_t v) {
-    for (int i = 0; i < 2; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xFFu));
-}
-void put_u32(std::string& s, std::uint32_t v) {
-    for (int i = 0; i < 4; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xFFu));
-}
-void put_u64(std::string& s, std::uint64_t v) {
-    for (int i = 0; i < 8; ++i) s.push_back(static_cast<char>((v >> (8 * i)) & 0xFFu));
-}
+void put_u16(std::string& s, std::uint16_t v) { put_le(s, v); }
+void put_u32(std::string& s, std::uint32_t v) { put_le(s, v); }
+void put_u64(std::string& s, std::uint64_t v) { put_le(s, v); }
 void put_str(std::string& s, std::string_view v) {
     put_u32(s, static_cast<std::uint32_t>(v.size()));
     s.append(v);
@@ -99,7 +102,9 @@ bool Writer::fail(const std::string& what) {
     return false;
 }
 
-bool Writer::emit(const std::string& bytes) {
+bool Writer::emit(const std::string& bytes) { return emit_crc_known(bytes, crc32_of(0, bytes)); }
+
+bool Writer::emit_crc_known(const std::string& bytes, std::uint32_t crc) {
     if (!error_.empty()) return false;
     std::size_t done = 0;
     while (done < bytes.size()) {
@@ -108,7 +113,8 @@ bool Writer::emit(const std::string& bytes) {
         if (n <= 0) return fail(std::string("write: ") + std::strerror(n < 0 ? errno : EIO));
         done += static_cast<std::size_t>(n);
     }
-    data_crc_ = crc32_of(data_crc_, bytes);
+    // The data section's CRC from the pieces' own: one pass over the bytes.
+    data_crc_ = static_cast<std::uint32_t>(::crc32_combine(data_crc_, crc, static_cast<z_off_t>(bytes.size())));
     offset_ += bytes.size();
     return true;
 }
@@ -150,12 +156,18 @@ bool Writer::write_message(std::uint16_t channel, std::uint64_t log_ns, std::uin
     if (closed_ || channel >= channel_counts_.size()) return fail("message on a channel that was never added");
     // The index entry's offset is relative to the chunk's uncompressed records.
     chunk_index_[channel].push_back({log_ns, chunk_.size()});
-    put_u8(chunk_, kMessage);
-    put_u64(chunk_, 2 + 4 + 8 + 8 + n);
-    put_u16(chunk_, channel);
-    put_u32(chunk_, static_cast<std::uint32_t>(channel_counts_[channel]++));
-    put_u64(chunk_, log_ns);
-    put_u64(chunk_, publish_ns);
+    // opcode, content length, channel, sequence, log time, publish time: 39 bytes.
+    char h[1 + 8 + 2 + 4 + 8 + 8];
+    const std::uint64_t len = 2 + 4 + 8 + 8 + n;
+    const auto seq = static_cast<std::uint32_t>(channel_counts_[channel]++);
+    h[0] = static_cast<char>(kMessage);
+    std::memcpy(h + 1, &len, 8);
+    std::memcpy(h + 9, &channel, 2);
+    std::memcpy(h + 11, &seq, 4);
+    std::memcpy(h + 15, &log_ns, 8);
+    std::memcpy(h + 23, &publish_ns, 8);
+    if (chunk_.capacity() < chunk_bytes_ + kMaxRecordSlack) chunk_.reserve(chunk_bytes_ + kMaxRecordSlack);
+    chunk_.append(h, sizeof h);
     chunk_.append(data, n);
     if (!chunk_has_messages_ || log_ns < chunk_start_ns_) chunk_start_ns_ = log_ns;
     if (!chunk_has_messages_ || log_ns > chunk_end_ns_) chunk_end_ns_ = log_ns;
@@ -168,23 +180,26 @@ bool Writer::write_message(std::uint16_t channel, std::uint64_t log_ns, std::uin
 
 bool Writer::flush_chunk() {
     if (chunk_.empty()) return ok();
-    ChunkIndex ci{chunk_start_ns_, chunk_end_ns_, offset_, 0, chunk_.size(), {}, 0};
-    std::string c;
-    put_u64(c, chunk_start_ns_);
-    put_u64(c, chunk_end_ns_);
-    put_u64(c, chunk_.size());
-    put_u32(c, crc32_of(0, chunk_));
-    put_str(c, "");  // no compression
-    put_u64(c, chunk_.size());
-    c += chunk_;
-    std::string out;
-    put_record(out, kChunk, c);
-    ci.length = out.size();
+    const std::uint32_t records_crc = crc32_of(0, chunk_);
+    // The Chunk record's fields before its records (which are written from
+    // chunk_ itself, not copied).
+    std::string head;
+    const std::uint64_t fields = 8 + 8 + 8 + 4 + 4 + 8;  // the times, sizes, CRC, empty compression, records length
+    put_u8(head, kChunk);
+    put_u64(head, fields + chunk_.size());
+    put_u64(head, chunk_start_ns_);
+    put_u64(head, chunk_end_ns_);
+    put_u64(head, chunk_.size());
+    put_u32(head, records_crc);
+    put_str(head, "");  // no compression
+    put_u64(head, chunk_.size());
+    ChunkIndex ci{chunk_start_ns_, chunk_end_ns_, offset_, head.size() + chunk_.size(), chunk_.size(), {}, 0};
     // The chunk's message indexes follow it, one per channel it holds.
+    std::string tail;
     for (std::size_t ch = 0; ch < chunk_index_.size(); ++ch) {
         auto& entries = chunk_index_[ch];
         if (entries.empty()) continue;
-        ci.index_offsets.emplace_back(static_cast<std::uint16_t>(ch), offset_ + out.size());
+        ci.index_offsets.emplace_back(static_cast<std::uint16_t>(ch), offset_ + ci.length + tail.size());
         std::string mi;
         put_u16(mi, static_cast<std::uint16_t>(ch));
         put_u32(mi, static_cast<std::uint32_t>(entries.size() * 16));
@@ -192,13 +207,14 @@ bool Writer::flush_chunk() {
             put_u64(mi, e.log_ns);
             put_u64(mi, e.offset);
         }
-        put_record(out, kMessageIndex, mi);
+        put_record(tail, kMessageIndex, mi);
         entries.clear();
     }
-    ci.index_length = out.size() - ci.length;
+    ci.index_length = tail.size();
+    const bool written = emit(head) && emit_crc_known(chunk_, records_crc) && emit(tail);
     chunk_.clear();
     chunk_has_messages_ = false;
-    if (!emit(out)) return false;
+    if (!written) return false;
     chunks_.push_back(std::move(ci));
     return true;
 }
@@ -213,6 +229,62 @@ bool Writer::write_metadata(std::string_view name, const KeyValues& kv) {
     put_record(rec, kMetadata, c);
     metadata_.push_back({offset_, rec.size(), std::string(name)});
     return emit(rec);
+}
+
+std::string Writer::statistics_record() const {
+    std::string c;
+    put_u64(c, message_count_);
+    put_u16(c, static_cast<std::uint16_t>(next_schema_ - 1));
+    put_u32(c, static_cast<std::uint32_t>(channel_counts_.size()));
+    put_u32(c, 0);  // attachments
+    put_u32(c, static_cast<std::uint32_t>(metadata_.size()));
+    put_u32(c, static_cast<std::uint32_t>(chunks_.size()));
+    put_u64(c, message_count_ > 0 ? start_ns_ : 0);
+    put_u64(c, message_count_ > 0 ? end_ns_ : 0);
+    std::string counts;
+    for (std::size_t ch = 0; ch < channel_counts_.size(); ++ch) {
+        put_u16(counts, static_cast<std::uint16_t>(ch));
+        put_u64(counts, channel_counts_[ch]);
+    }
+    put_str(c, counts);
+    std::string rec;
+    put_record(rec, kStatistics, c);
+    return rec;
+}
+
+std::string Writer::index_records() const {
+    std::string out;
+    for (const ChunkIndex& ci : chunks_) {
+        std::string c;
+        put_u64(c, ci.start_ns);
+        put_u64(c, ci.end_ns);
+        put_u64(c, ci.offset);
+        put_u64(c, ci.length);
+        std::string offsets;
+        for (const auto& [ch, off] : ci.index_offsets) {
+            put_u16(offsets, ch);
+            put_u64(offsets, off);
+        }
+        put_str(c, offsets);
+        put_u64(c, ci.index_length);
+        put_str(c, "");
+        put_u64(c, ci.records_size);  // compressed = uncompressed: no compression
+        put_u64(c, ci.records_size);
+        put_record(out, kChunkIndex, c);
+    }
+    return out;
+}
+
+std::string Writer::metadata_index_records() const {
+    std::string out;
+    for (const MetadataIndex& m : metadata_) {
+        std::string c;
+        put_u64(c, m.offset);
+        put_u64(c, m.length);
+        put_str(c, m.name);
+        put_record(out, kMetadataIndex, c);
+    }
+    return out;
 }
 
 bool Writer::close() {
@@ -237,53 +309,9 @@ bool Writer::close() {
     };
     group(kSchema, schemas_);
     group(kChannel, channels_);
-    std::string stats_c;
-    put_u64(stats_c, message_count_);
-    put_u16(stats_c, static_cast<std::uint16_t>(next_schema_ - 1));
-    put_u32(stats_c, static_cast<std::uint32_t>(channel_counts_.size()));
-    put_u32(stats_c, 0);  // attachments
-    put_u32(stats_c, static_cast<std::uint32_t>(metadata_.size()));
-    put_u32(stats_c, static_cast<std::uint32_t>(chunks_.size()));
-    put_u64(stats_c, message_count_ > 0 ? start_ns_ : 0);
-    put_u64(stats_c, message_count_ > 0 ? end_ns_ : 0);
-    std::string counts;
-    for (std::size_t ch = 0; ch < channel_counts_.size(); ++ch) {
-        put_u16(counts, static_cast<std::uint16_t>(ch));
-        put_u64(counts, channel_counts_[ch]);
-    }
-    put_str(stats_c, counts);
-    std::string stats;
-    put_record(stats, kStatistics, stats_c);
-    group(kStatistics, stats);
-    std::string chunk_indexes;
-    for (const ChunkIndex& ci : chunks_) {
-        std::string c;
-        put_u64(c, ci.start_ns);
-        put_u64(c, ci.end_ns);
-        put_u64(c, ci.offset);
-        put_u64(c, ci.length);
-        std::string offsets;
-        for (const auto& [ch, off] : ci.index_offsets) {
-            put_u16(offsets, ch);
-            put_u64(offsets, off);
-        }
-        put_str(c, offsets);
-        put_u64(c, ci.index_length);
-        put_str(c, "");
-        put_u64(c, ci.records_size);  // compressed = uncompressed: no compression
-        put_u64(c, ci.records_size);
-        put_record(chunk_indexes, kChunkIndex, c);
-    }
-    group(kChunkIndex, chunk_indexes);
-    std::string metadata_indexes;
-    for (const MetadataIndex& m : metadata_) {
-        std::string c;
-        put_u64(c, m.offset);
-        put_u64(c, m.length);
-        put_str(c, m.name);
-        put_record(metadata_indexes, kMetadataIndex, c);
-    }
-    group(kMetadataIndex, metadata_indexes);
+    group(kStatistics, statistics_record());
+    group(kChunkIndex, index_records());
+    group(kMetadataIndex, metadata_index_records());
     const std::uint64_t summary_offset_start = summary_start + summary.size();
     for (const auto& [op, start, length] : groups) {
         std::string c;

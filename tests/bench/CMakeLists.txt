@@ -152,6 +152,11 @@ set_tests_properties(bench_sigint_virtual bench_sigkill_bench_virtual PROPERTIES
 set(MCAP_CHECK "${CMAKE_CURRENT_SOURCE_DIR}/mcap/run.sh ${CMAKE_CURRENT_BINARY_DIR}/npm_mcap")
 set_tests_properties(bench_scenarios_virtual bench_sigint_virtual bench_sigkill_bench_virtual PROPERTIES
   ENVIRONMENT "HILBENCH_MCAP_CHECK=${MCAP_CHECK}")
+# The checker itself: a clean run passes, six planted defects fail it.
+add_test(NAME bench_mcap_checker_plants COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mcap/plant_test.sh
+  $<TARGET_FILE:hilbench> ${SC}/paper/table1_proposed_short.yaml ${CMAKE_CURRENT_BINARY_DIR}/mcap_plants)
+set_tests_properties(bench_mcap_checker_plants PROPERTIES TIMEOUT 120 LABELS npm
+  ENVIRONMENT "MCAP_NPM_DIR=${CMAKE_CURRENT_BINARY_DIR}/npm_mcap")
 set_tests_properties(bench_sigterm_vcan bench_sigkill_bench_vcan PROPERTIES LABELS vcan TIMEOUT 300)
 set_tests_properties(bench_sigterm_vcan PROPERTIES RESOURCE_LOCK vcan0)
 # Its scratch stays in /tmp: in the VM that is 9p, where the logs take the

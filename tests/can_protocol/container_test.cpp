@@ -140,6 +140,15 @@ TEST(Container, UnpackRefusesWithSpecificCodes) {
     f.data[41] = crc8_bitwise(crc_in);
     EXPECT_EQ(unpack_container(f, out, kContainerSlots, n), CodecStatus::kReservedBitsSet);
 
+    // A byte in an empty slot (RATES, slot 1), the CRC made to match: refused,
+    // so that every container accepted is what packing its PDUs makes.
+    f = good;
+    f.data[9] = 0x5A;
+    crc_in = {0x07, 0xB1};
+    crc_in.insert(crc_in.end(), f.data.begin(), f.data.begin() + 41);
+    f.data[41] = crc8_bitwise(crc_in);
+    EXPECT_EQ(unpack_container(f, out, kContainerSlots, n), CodecStatus::kReservedBitsSet);
+
     EXPECT_EQ(unpack_container(good, out, 1, n), CodecStatus::kWrongLength);  // room for 1, 2 present
     EXPECT_EQ(n, 0u);
 }

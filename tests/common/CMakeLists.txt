@@ -1,1 +1,1 @@
-hilbench_gtest(common_tests SOURCES airframe_test.cpp config_test.cpp plumbing_test.cpp mapped_log_test.cpp enum_table_test.cpp binomial_bounds_test.cpp sequential_test.cpp LIBS hilbench::config hilbench::common hilbench_test_support)
+hilbench_gtest(common_tests SOURCES airframe_test.cpp config_test.cpp plumbing_test.cpp mapped_log_test.cpp enum_table_test.cpp binomial_bounds_test.cpp sequential_test.cpp mcap_writer_test.cpp LIBS hilbench::config hilbench::common hilbench_test_support)

@@ -87,8 +87,8 @@ void Recorder::period(const Row& r, const PeriodTiming& tm) {
     Sample& s = claim();
     s.kind = SampleKind::kPeriod;
     s.wall_ns = wall_now_ns();
-    s.row = r;
-    s.timing = tm;
+    s.period.row = r;
+    s.period.timing = tm;
     publish();
 }
 
@@ -96,10 +96,10 @@ void Recorder::frame(double t_s, std::int64_t wall_us, bool tx, const can::Frame
     Sample& s = claim();
     s.kind = SampleKind::kFrame;
     s.wall_ns = static_cast<std::uint64_t>(wall_us) * 1000u;
-    s.t_s = t_s;
-    s.frame = f;
-    s.tx = tx;
-    s.error_frame = error_frame;
+    s.frame.t_s = t_s;
+    s.frame.frame = f;
+    s.frame.tx = tx;
+    s.frame.error_frame = error_frame;
     publish();
 }
 
@@ -107,13 +107,14 @@ void Recorder::event(double t_s, const std::string& kind, bool start, const std:
     Sample& s = claim();
     s.kind = SampleKind::kEvent;
     s.wall_ns = wall_now_ns();
-    s.t_s = t_s;
-    s.start = start;
-    std::memset(s.text, 0, sizeof s.text);
-    const std::size_t k = std::min(kind.size(), sizeof s.text / 2 - 1);
-    std::memcpy(s.text, kind.data(), k);
-    const std::size_t d = std::min(detail.size(), sizeof s.text - k - 2);
-    std::memcpy(s.text + k + 1, detail.data(), d);
+    EventSample& e = s.event;
+    e.t_s = t_s;
+    e.start = start;
+    std::memset(e.text, 0, sizeof e.text);
+    const std::size_t k = std::min(kind.size(), sizeof e.text / 2 - 1);
+    std::memcpy(e.text, kind.data(), k);
+    const std::size_t d = std::min(detail.size(), sizeof e.text - k - 2);
+    std::memcpy(e.text + k + 1, detail.data(), d);
     publish();
 }
 
@@ -141,32 +142,34 @@ void Recorder::write(Channel c, double t_s, std::uint64_t wall_ns, const Value* 
 
 void Recorder::write(const Sample& s) {
     if (s.kind == SampleKind::kFrame) {
+        const FrameSample& f = s.frame;
         char hex[2 * can::kFdMaxLen + 1];
         static constexpr char kDigits[] = "0123456789ABCDEF";
-        const std::size_t len = std::min<std::size_t>(s.frame.len, can::kFdMaxLen);
+        const std::size_t len = std::min<std::size_t>(f.frame.len, can::kFdMaxLen);
         for (std::size_t i = 0; i < len; ++i) {
-            hex[2 * i] = kDigits[s.frame.data[i] >> 4];
-            hex[2 * i + 1] = kDigits[s.frame.data[i] & 15];
+            hex[2 * i] = kDigits[f.frame.data[i] >> 4];
+            hex[2 * i + 1] = kDigits[f.frame.data[i] & 15];
         }
-        const Value v[] = {num(s.t_s),
+        const Value v[] = {num(f.t_s),
                            integer(static_cast<std::int64_t>(s.wall_ns / 1000u)),
-                           text(s.tx ? "tx" : "rx"),
-                           integer(s.frame.id),
-                           boolean(s.frame.extended),
-                           boolean(s.frame.fd),
-                           boolean(s.error_frame),
+                           text(f.tx ? "tx" : "rx"),
+                           integer(f.frame.id),
+                           boolean(f.frame.extended),
+                           boolean(f.frame.fd),
+                           boolean(f.error_frame),
                            text(std::string_view(hex, 2 * len))};
-        write(Channel::kCan, s.t_s, s.wall_ns, v);
+        write(Channel::kCan, f.t_s, s.wall_ns, v);
         return;
     }
     if (s.kind == SampleKind::kEvent) {
-        const std::string_view kind(s.text);
-        const std::string_view detail(s.text + kind.size() + 1);
-        const Value v[] = {num(s.t_s), text(kind), text(s.start ? "start" : "end"), text(detail)};
-        write(Channel::kEvents, s.t_s, s.wall_ns, v);
+        const EventSample& e = s.event;
+        const std::string_view kind(e.text);
+        const std::string_view detail(e.text + kind.size() + 1);
+        const Value v[] = {num(e.t_s), text(kind), text(e.start ? "start" : "end"), text(detail)};
+        write(Channel::kEvents, e.t_s, s.wall_ns, v);
         return;
     }
-    const Row& r = s.row;
+    const Row& r = s.period.row;
     const double t = r.t_s;
     const Value att[] = {num(t), num(r.ref_deg[0]), num(r.euler_deg[0]), num(r.ref_deg[1]), num(r.euler_deg[1]),
                          num(r.ref_deg[2]), num(r.rate_dps[2]), num(r.euler_deg[2])};
@@ -183,7 +186,7 @@ void Recorder::write(const Sample& s) {
     write(Channel::kDisturbance, t, s.wall_ns, dist);
     const Value status[] = {num(t), boolean(r.answered), integer(r.faults)};
     write(Channel::kStatus, t, s.wall_ns, status);
-    const Value timing[] = {num(t), num(s.timing.answer_latency_us), num(s.timing.lateness_us)};
+    const Value timing[] = {num(t), num(s.period.timing.answer_latency_us), num(s.period.timing.lateness_us)};
     write(Channel::kTiming, t, s.wall_ns, timing);
     // A chunk a simulated second: a killed run's file is readable up to there.
     if (t >= next_flush_s_) {

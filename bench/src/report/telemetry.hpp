@@ -19,6 +19,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "hilbench/can_protocol/frame.hpp"
@@ -62,16 +63,33 @@ public:
 
 private:
     enum class SampleKind : std::uint8_t { kPeriod, kFrame, kEvent };
+    struct PeriodSample {
+        Row row;
+        PeriodTiming timing;
+    };
+    struct FrameSample {
+        double t_s;
+        can::Frame frame;
+        bool tx, error_frame;
+    };
+    struct EventSample {
+        double t_s;
+        bool start;
+        char text[96];  // kind, NUL, detail, NUL
+    };
+    // One slot of the ring: a frame costs the loop its ~90 bytes, not a row's.
     struct Sample {
         SampleKind kind = SampleKind::kPeriod;
         std::uint64_t wall_ns = 0;
-        Row row;                // kPeriod
-        PeriodTiming timing;    // kPeriod
-        double t_s = 0;         // kFrame, kEvent
-        can::Frame frame;       // kFrame
-        bool tx = false, error_frame = false, start = false;
-        char text[96] = {};     // kEvent: kind, NUL, detail
+        union {
+            PeriodSample period;
+            FrameSample frame;
+            EventSample event;
+        };
+        Sample() : period() {}
     };
+    static_assert(std::is_trivially_copyable_v<PeriodSample> && std::is_trivially_copyable_v<FrameSample>,
+                  "ring slots are overwritten member by member");
 
     Recorder() = default;
     Sample& claim();          // the next free slot (waits while the ring is full)

@@ -11,7 +11,7 @@
 // with the container's data ID; the CAN FD frame's own CRC-17/21 covers the
 // rest.
 //
-//   bytes  0..39  slots 0..4, 8 bytes each, in delivery order
+//   bytes  0..39  slots 0..4, 8 bytes each, in delivery order; an empty slot is zero
 //   byte   40     presence mask: bit k set = slot k holds its PDU
 //   byte   41     CRC-8 SAE J1850 over (page's data ID low, high, bytes 0..40)
 //   byte   42     page: which slot table bytes 0..39 follow (a multiplexor)
@@ -73,7 +73,8 @@ CodecStatus pack_containers(std::uint32_t container_id, const Frame* pdus, std::
 // Unpacks a container into its PDUs, in slot order, as classic frames.
 // kNotOurFrame for any other frame (not an error), kWrongLength unless a
 // 48-byte FD frame, kReservedBitsSet for a page the container does not have,
-// mask bits past the page's last slot or non-zero reserved bytes, kBadCrc for
+// mask bits past the page's last slot, non-zero reserved bytes or a non-zero
+// byte in an empty slot, kBadCrc for
 // a container CRC mismatch. n = 0 and `out` untouched on error.
 CodecStatus unpack_container(const Frame& in, Frame* out, std::size_t cap, std::size_t& n) noexcept;
 

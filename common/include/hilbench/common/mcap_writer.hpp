@@ -78,7 +78,13 @@ private:
 
     Writer() = default;
     bool emit(const std::string& bytes);  // to the file, into the data CRC while the data section lasts
+    bool emit_crc_known(const std::string& bytes, std::uint32_t crc);  // the same, the bytes' CRC-32 given
+    static constexpr std::size_t kMaxRecordSlack = 64 * 1024;  // room past chunk_bytes for the message that crosses it
     bool fail(const std::string& what);
+    // The summary's records (mcap spec: Statistics, Chunk Index, Metadata Index).
+    [[nodiscard]] std::string statistics_record() const;
+    [[nodiscard]] std::string index_records() const;
+    [[nodiscard]] std::string metadata_index_records() const;
 
     int fd_ = -1;
     std::string path_;
