@@ -12,13 +12,21 @@ hilbench_library(bench SOURCES src/scenario.cpp
   src/report/statistics.cpp
   src/report/checks.cpp src/report/report.cpp src/report/signals_csv.cpp src/report/exact_format.cpp
   src/report/summary.cpp src/report/junit.cpp src/report/plots.cpp src/report/verdict_table.cpp
-  src/report/html_report.cpp src/report/schemas.cpp src/report/channels.cpp src/report/telemetry.cpp
+  src/report/html_report.cpp src/report/schemas.cpp src/report/channels.cpp src/report/telemetry.cpp src/report/live.cpp src/report/ws_transport.cpp
   src/sweep/sweep_file.cpp src/sweep/sweep_plan.cpp src/sweep/sweep.cpp src/sweep/worker.cpp src/sweep/slurm.cpp src/sweep/results_db.cpp
   src/tools/smoke.cpp src/tools/perf.cpp src/tools/calibrate.cpp)
 # results.db of a campaign (sweep/results_db.cpp): Debian's libsqlite3-dev.
 find_package(SQLite3 REQUIRED)
+# hilbench run --live (report/live.cpp): Debian's websocketpp on standalone asio.
+# (websocketpp's package config gives an include path, no target.)
+find_package(websocketpp REQUIRED)
+find_path(HILBENCH_ASIO_INCLUDE_DIR asio.hpp REQUIRED)
 target_link_libraries(hilbench_bench PUBLIC hilbench::can_transport hilbench::plant_model hilbench::controller_node
   hilbench::common PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3)
+target_include_directories(hilbench_bench SYSTEM PRIVATE ${WEBSOCKETPP_INCLUDE_DIR} ${HILBENCH_ASIO_INCLUDE_DIR})
+# websocketpp 0.8.2's headers are C++17 (C++20 refuses their constructors'
+# template-ids), so its one adapter is compiled as C++17, outside unity batches.
+set_source_files_properties(src/report/ws_transport.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17" SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(hilbench_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 add_executable(hilbench src/main.cpp)

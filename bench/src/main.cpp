@@ -67,6 +67,7 @@ struct RunArgs {
     long fixed_runs = 0;  // > 0: --fixed-runs
     long seed_run = -1;   // >= 0: --seed-run
     mapped_log::Io log_io = mapped_log::Io::kKeeper;
+    CLI::Option* live = nullptr;  // --live, with or without its address
 };
 struct SweepArgs {
     std::string file;
@@ -155,6 +156,7 @@ int cmd_run(RunArgs& a) {
     a.ro.progress = !a.quiet;
     a.ro.inproc_threaded = a.inproc == "threaded";
     a.ro.plots = !a.no_plots;
+    if (a.live != nullptr && a.live->count() > 0 && a.ro.live.empty()) a.ro.live = bench::kDefaultLiveAddress;
     mapped_log::Log::set_default_io(a.log_io);
     const auto r = bench::run_scenario(sc, a.ro, stop_signal::install());
     bench::print_verdict(sc, a.ro.out_dir, a.ro.iface, r);
@@ -372,6 +374,16 @@ CLI::App* add_run(CLI::App& app, RunArgs& a) {
     add_enum_option(run, "--plant-vector-ops", a.ro.plant_vector_ops, bench::kVectorOpsNames,
                     "continuous: CVODE's vector operations at the state's fixed length (fixed) or SUNDIALS' serial "
                     "ones (serial: the baseline; the results are bit-identical)");
+    a.live = run->add_option("--live", a.ro.live,
+                             std::string("serve the run live over the Foxglove WebSocket protocol on ADDR:PORT (default ") +
+                                 bench::kDefaultLiveAddress + ", loopback; docs/live.md)")
+                 ->expected(0, 1);
+    run->add_option("--live-wait", a.ro.live_wait_s,
+                    "--live: before the first period, wait up to this many seconds for a client to subscribe")
+        ->check(CLI::Range(0.0, 3600.0));
+    run->add_option("--pace", a.ro.pace,
+                    "lockstep: fly at this many times real time (1 = wall-clock speed), for a person watching --live")
+        ->check(CLI::Range(0.001, 1e6));
     add_enum_option(run, "--log-format", a.ro.log_format, bench::kLogFormatNames,
                     "the per-period signals as signals.csv, signals.mcap (MCAP, JSON messages on the live stream's "
                     "channels, with bus.log's frames and the injected faults; docs/live.md) or both");

@@ -118,6 +118,72 @@ struct InjectedCounts {
     }
 };
 
+// `hilbench run --live`: what the Foxglove WebSocket server did
+// (report/live.hpp). Drops and refusals are counted, never silent.
+struct LiveSummary {
+    std::string address;                     // as bound, ADDR:PORT
+    std::uint64_t connections = 0;           // clients accepted over the run
+    std::uint64_t max_clients_at_once = 0;
+    std::uint64_t messages_published = 0;    // handed to the server by the recorder
+    std::uint64_t messages_sent = 0;         // message frames sent, summed over clients
+    std::uint64_t dropped_queue_full = 0;    // oldest messages dropped: the server thread fell behind
+    std::uint64_t dropped_slow_client = 0;   // messages a client did not get: its socket held kMaxClientBacklog
+    std::uint64_t refused_bad_json = 0;      // client text that is not a JSON object
+    std::uint64_t refused_unknown_op = 0;    // a JSON op the protocol (as served) does not have
+    std::uint64_t refused_bad_subscription = 0;  // subscribe to a channel that does not exist, or malformed
+    std::uint64_t refused_binary = 0;        // client binary messages (no client publishing is offered)
+    std::uint64_t refused_too_big = 0;       // a client frame over kMaxClientMessage: connection closed
+    std::uint64_t refused_too_many_clients = 0;  // handshakes refused past kMaxClients
+    std::uint64_t refused_handshake = 0;     // not a foxglove.websocket.v1 handshake (or not WebSocket at all)
+
+    static constexpr bool kDescribed = true;
+    template <class Self, class V>
+    static void fields(Self& s, V&& v) {
+        using fields::Field;
+        v(Field{"address", "", "the address the server listened on"}, s.address);
+        v(Field{"connections", "connections", "clients accepted over the run"}, s.connections);
+        v(Field{"max_clients_at_once", "connections", "most clients connected at one time"}, s.max_clients_at_once);
+        v(Field{"messages_published", "messages", "messages handed to the server"}, s.messages_published);
+        v(Field{"messages_sent", "messages", "message frames sent, summed over the clients"}, s.messages_sent);
+        v(Field{"dropped_queue_full", "messages", "oldest messages dropped because the server's queue was full"},
+          s.dropped_queue_full);
+        v(Field{"dropped_slow_client", "messages", "messages skipped for a client whose socket held too much unsent"},
+          s.dropped_slow_client);
+        v(Field{"refused_bad_json", "messages", "client messages that were not a JSON object"}, s.refused_bad_json);
+        v(Field{"refused_unknown_op", "messages", "client messages with an op the server does not offer"},
+          s.refused_unknown_op);
+        v(Field{"refused_bad_subscription", "messages", "subscriptions to channels that do not exist, or malformed"},
+          s.refused_bad_subscription);
+        v(Field{"refused_binary", "messages", "client binary messages (client publishing is not offered)"},
+          s.refused_binary);
+        v(Field{"refused_too_big", "connections", "connections closed for a message over the size limit"},
+          s.refused_too_big);
+        v(Field{"refused_too_many_clients", "connections", "handshakes refused past the client limit"},
+          s.refused_too_many_clients);
+        v(Field{"refused_handshake", "connections", "handshakes without the foxglove.websocket.v1 subprotocol"},
+          s.refused_handshake);
+    }
+};
+
+// signals.mcap and the live stream (report/telemetry.hpp).
+struct TelemetrySummary {
+    std::uint64_t mcap_messages = 0;  // 0 without signals.mcap
+    std::uint64_t mcap_bytes = 0;
+    std::uint64_t ring_waits = 0;     // samples the loop stored only after waiting for the recorder
+    std::optional<LiveSummary> live;
+
+    static constexpr bool kDescribed = true;
+    template <class Self, class V>
+    static void fields(Self& s, V&& v) {
+        using fields::Field;
+        v(Field{"mcap_messages", "messages", "messages in signals.mcap (0 without it)"}, s.mcap_messages);
+        v(Field{"mcap_bytes", "bytes", "signals.mcap's size"}, s.mcap_bytes);
+        v(Field{"ring_waits", "samples", "samples the loop could store only after waiting for the recorder thread"},
+          s.ring_waits);
+        v(Field{"live", "", "hilbench run --live: the Foxglove WebSocket server"}, s.live);
+    }
+};
+
 // The plant's integrator and what it cost over the run (summary.json
 // plant_solver): CVODE's counts are deterministic, so a golden comparison
 // keeps them.
@@ -416,6 +482,7 @@ struct RunRecord {
     RowStats rows;
     // The blocks of summary.json the loop and the runner fill at the end.
     std::optional<PlantSolverSummary> plant_solver;
+    std::optional<TelemetrySummary> telemetry;
     std::optional<ProtocolSummary> protocol;
     std::optional<LinkSummary> link;
 

@@ -16,10 +16,11 @@ namespace hilbench::bench {
 Report::Report(const Scenario& s, OutputContext o)
     : s_(s), o_(std::move(o)), checks_(s) {
     if (o_.files && o_.csv) csv_ = std::make_unique<SignalsCsv>(o_.out_dir + "/signals.csv", s.rotors);
-    if (o_.files && o_.mcap) {
+    const bool mcap = o_.files && o_.mcap;
+    if (mcap || o_.live != nullptr) {
         std::string error;
-        mcap_ = telemetry::Recorder::create(o_.out_dir + "/signals.mcap", true, s.name, error);
-        if (!mcap_) rec_.warnings.push_back("signals.mcap not written: " + error);
+        recorder_ = telemetry::Recorder::create(mcap ? o_.out_dir + "/signals.mcap" : "", o_.live, true, s.name, error);
+        if (!recorder_) rec_.warnings.push_back("signals.mcap not written: " + error);
     }
     rec_.rows.mse_t0_s = s.metrics_window_start_s;
     rec_.rows.mse_t1_s = s.metrics_window_end_s;
@@ -31,15 +32,24 @@ void Report::add_row(const Row& r, const telemetry::PeriodTiming& tm) {
     rec_.rows.add(r);
     checks_.add(r);
     if (csv_) csv_->write(r);
-    if (mcap_) mcap_->period(r, tm);
+    if (recorder_) recorder_->period(r, tm);
 }
 
 void Report::close_telemetry(const std::string& verdict, int exit_code, const std::string& cause,
                              const std::vector<CheckOutcome>& checks, bool complete) {
-    if (!mcap_) return;
-    if (!mcap_->close(rec_.rows.last_t_s, verdict, exit_code, cause, checks, complete)) {
-        rec_.warnings.push_back("signals.mcap: " + mcap_->error());
+    if (!recorder_) return;
+    if (!recorder_->close(rec_.rows.last_t_s, verdict, exit_code, cause, checks, complete)) {
+        rec_.warnings.push_back("signals.mcap: " + recorder_->error());
     }
+    TelemetrySummary t;
+    t.mcap_messages = recorder_->messages();
+    t.mcap_bytes = recorder_->bytes();
+    t.ring_waits = recorder_->ring_waits();
+    if (o_.live != nullptr) {
+        o_.live->stop();  // the verdict out to the clients, then their connections closed
+        t.live = o_.live->summary();
+    }
+    rec_.telemetry = t;
 }
 
 namespace {
@@ -66,6 +76,7 @@ Summary Report::base_summary() const {
     j.warnings = rec_.warnings;
     j.link = rec_.link;
     j.plant_solver = rec_.plant_solver;
+    j.telemetry = rec_.telemetry;
     j.protocol = rec_.protocol;
     return j;
 }

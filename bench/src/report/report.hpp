@@ -27,6 +27,10 @@ struct OutputContext {
     bool files = true;
     bool csv = true;   // signals.csv (with files)
     bool mcap = true;  // signals.mcap (with files)
+    // hilbench run --live: the server, started before the run (a port in
+    // use is refused before anything is written); the report stops it at
+    // the end and keeps its counts.
+    live::Server* live = nullptr;
 };
 
 // What a run came to, without its files.
@@ -42,9 +46,9 @@ public:
     // summary.json "incomplete" (a killed bench leaves that).
     void write_incomplete_summary();
     void add_row(const Row& r, const telemetry::PeriodTiming& tm = {});
-    // signals.mcap's recorder (nullptr without it): the loop adds its frames
-    // and fault edges.
-    [[nodiscard]] telemetry::Recorder* telemetry() { return mcap_.get(); }
+    // The telemetry recorder (signals.mcap, --live; nullptr without both):
+    // the loop adds its frames and fault edges.
+    [[nodiscard]] telemetry::Recorder* telemetry() { return recorder_.get(); }
     // Returns once signals.csv holds every row added (its keeper writes it).
     void sync_signals() {
         if (csv_) csv_->sync();
@@ -69,7 +73,7 @@ private:
     OutputContext o_;
     RunRecord rec_;
     std::unique_ptr<SignalsCsv> csv_;  // none without files
-    std::unique_ptr<telemetry::Recorder> mcap_;  // signals.mcap, none without files
+    std::unique_ptr<telemetry::Recorder> recorder_;  // signals.mcap and --live, none without either
     CheckSet checks_;
 };
 

@@ -202,6 +202,7 @@ struct Summary {
     std::string plots_note;
     std::optional<LinkSummary> link;
     std::optional<PlantSolverSummary> plant_solver;
+    std::optional<TelemetrySummary> telemetry;
     std::optional<ProtocolSummary> protocol;
     std::optional<StatisticsSummary> statistics;  // a statistical run
 
@@ -236,6 +237,8 @@ struct Summary {
         v(Field{"plots_note", "", "why plots are missing, when they are", fields::kOmitEmpty}, s.plots_note);
         v(Field{"link", "", "what carried the run"}, s.link);
         v(Field{"plant_solver", "", "the plant's integrator and what it cost"}, s.plant_solver);
+        v(Field{"telemetry", "", "signals.mcap and the live stream: what they carried, dropped and refused"},
+          s.telemetry);
         v(Field{"protocol", "", "the protocol on the bus and the load it made"}, s.protocol);
         v(Field{"statistics", "", "a statistical run: the seeds flown and each check's decision over them"},
           s.statistics);

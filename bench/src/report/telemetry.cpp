@@ -47,27 +47,34 @@ Value array(const double* a, int n) {
 
 }  // namespace
 
-std::unique_ptr<Recorder> Recorder::create(const std::string& path, bool overwrite, const std::string& scenario,
-                                           std::string& error) {
-    mcap::WriterOptions o;
-    o.library = "hilbench";
-    auto w = mcap::Writer::create(path, overwrite, o, error);
-    if (!w) return nullptr;
+std::unique_ptr<Recorder> Recorder::create(const std::string& mcap_path, live::Server* live, bool overwrite,
+                                           const std::string& scenario, std::string& error) {
     std::unique_ptr<Recorder> r(new Recorder());
-    r->mcap_ = std::move(w);
+    r->live_ = live;
     r->scenario_ = scenario;
-    for (std::size_t i = 0; i < kChannels; ++i) {
-        const ChannelDef& c = channel(i);
-        const std::uint16_t schema = r->mcap_->add_schema(c.schema_name, "jsonschema", json_schema(c));
-        r->channel_ids_[i] = r->mcap_->add_channel(schema, c.topic, "json");
-    }
-    if (!r->mcap_->ok()) {
-        error = r->mcap_->error();
-        return nullptr;
+    if (!mcap_path.empty()) {
+        mcap::WriterOptions o;
+        o.library = "hilbench";
+        r->mcap_ = mcap::Writer::create(mcap_path, overwrite, o, error);
+        if (!r->mcap_) return nullptr;
+        for (std::size_t i = 0; i < kChannels; ++i) {
+            const ChannelDef& c = channel(i);
+            const std::uint16_t schema = r->mcap_->add_schema(c.schema_name, "jsonschema", json_schema(c));
+            r->channel_ids_[i] = r->mcap_->add_channel(schema, c.topic, "json");
+        }
+        if (!r->mcap_->ok()) {
+            error = r->mcap_->error();
+            return nullptr;
+        }
     }
     r->ring_ = std::make_unique<Sample[]>(kRingSlots);
     r->thread_ = std::thread([p = r.get()] { p->run(); });
     return r;
+}
+
+void Recorder::emit(Channel c, std::uint64_t log_ns, std::uint64_t wall_ns, const char* data, std::size_t n) {
+    if (mcap_) mcap_->write_message(channel_ids_[static_cast<std::size_t>(c)], log_ns, wall_ns, data, n);
+    if (live_ != nullptr) live_->publish(c, log_ns, data, n);
 }
 
 Recorder::~Recorder() {
@@ -77,7 +84,10 @@ Recorder::~Recorder() {
 Recorder::Sample& Recorder::claim() {
     const std::uint64_t h = head_.load(std::memory_order_relaxed);
     // Full: wait for the recorder (it never waits for the loop).
-    while (h - tail_.load(std::memory_order_acquire) >= kRingSlots) std::this_thread::yield();
+    if (h - tail_.load(std::memory_order_acquire) >= kRingSlots) {
+        ++ring_waits_;
+        while (h - tail_.load(std::memory_order_acquire) >= kRingSlots) std::this_thread::yield();
+    }
     return ring_[h % kRingSlots];
 }
 
@@ -137,7 +147,7 @@ void Recorder::write(Channel c, double t_s, std::uint64_t wall_ns, const Value* 
         if (error_.empty()) error_ = std::string("a ") + channel(c).topic + " message did not fit its buffer";
         return;
     }
-    mcap_->write_message(channel_ids_[static_cast<std::size_t>(c)], log_ns(t_s), wall_ns, buf_, n);
+    emit(c, log_ns(t_s), wall_ns, buf_, n);
 }
 
 void Recorder::write(const Sample& s) {
@@ -190,7 +200,7 @@ void Recorder::write(const Sample& s) {
     write(Channel::kTiming, t, s.wall_ns, timing);
     // A chunk a simulated second: a killed run's file is readable up to there.
     if (t >= next_flush_s_) {
-        mcap_->flush_chunk();
+        if (mcap_) mcap_->flush_chunk();
         next_flush_s_ = std::floor(t) + 1.0;
     }
 }
@@ -202,6 +212,7 @@ void Recorder::stop_thread() {
 }
 
 std::uint64_t Recorder::messages() const { return mcap_ ? mcap_->messages() : 0; }
+std::uint64_t Recorder::bytes() const { return mcap_ ? mcap_->bytes_written() : 0; }
 
 bool Recorder::close(double t_s, const std::string& verdict, int exit_code, const std::string& cause,
                      const std::vector<CheckOutcome>& checks, bool complete) {
@@ -224,8 +235,8 @@ bool Recorder::close(double t_s, const std::string& verdict, int exit_code, cons
     const Value v[] = {num(t_s), text(verdict), integer(exit_code), text(cause), text(list)};
     std::string msg(kMaxMessage + list.size() + cause.size() * 6, '\0');
     const std::size_t n = format_message(channel(Channel::kVerdict), v, msg.data(), msg.size());
-    mcap_->write_message(channel_ids_[static_cast<std::size_t>(Channel::kVerdict)], log_ns(t_s), wall_now_ns(),
-                         msg.data(), n);
+    emit(Channel::kVerdict, log_ns(t_s), wall_now_ns(), msg.data(), n);
+    if (!mcap_) return error_.empty();
     mcap_->write_metadata("hilbench.run", {{"scenario", scenario_},
                                            {"verdict", verdict},
                                            {"exit_code", std::to_string(exit_code)},

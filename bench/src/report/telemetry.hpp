@@ -3,7 +3,8 @@
 // stores each period's row, each frame bus.log gets and each injected
 // fault's start and end into a ring it shares with one recorder thread; the
 // recorder formats them as JSON messages and writes signals.mcap
-// (common/mcap_writer.hpp). Formatting never runs on the loop's thread: a
+// (common/mcap_writer.hpp) and hands them to the live server (live.hpp),
+// whichever the run has. Formatting never runs on the loop's thread: a
 // sample costs the loop one copy into the ring.
 //
 // Nothing is dropped: signals.mcap holds every period and every frame. A
@@ -26,6 +27,7 @@
 #include "hilbench/common/mcap_writer.hpp"
 #include "report/channels.hpp"
 #include "report/checks.hpp"
+#include "report/live.hpp"
 #include "run_record.hpp"
 
 namespace hilbench::bench::telemetry {
@@ -37,10 +39,11 @@ struct PeriodTiming {
 
 class Recorder {
 public:
-    // Opens path (refusing an existing file unless overwrite) and writes
-    // the schemas and channels; nullptr and a message when it cannot.
-    static std::unique_ptr<Recorder> create(const std::string& path, bool overwrite, const std::string& scenario,
-                                            std::string& error);
+    // Opens mcap_path (empty: no file; an existing one refused unless
+    // overwrite) and writes the schemas and channels; live (or nullptr)
+    // gets every message too. nullptr and a message when it cannot.
+    static std::unique_ptr<Recorder> create(const std::string& mcap_path, live::Server* live, bool overwrite,
+                                            const std::string& scenario, std::string& error);
     ~Recorder();  // close() with the run marked incomplete, if not closed
     Recorder(const Recorder&) = delete;
     Recorder& operator=(const Recorder&) = delete;
@@ -56,7 +59,9 @@ public:
     bool close(double t_s, const std::string& verdict, int exit_code, const std::string& cause,
                const std::vector<CheckOutcome>& checks, bool complete);
 
-    [[nodiscard]] std::uint64_t messages() const;
+    [[nodiscard]] std::uint64_t messages() const;  // in signals.mcap
+    [[nodiscard]] std::uint64_t bytes() const;     // signals.mcap's size
+    [[nodiscard]] std::uint64_t ring_waits() const { return ring_waits_; }
     [[nodiscard]] const std::string& error() const { return error_; }
 
     static constexpr std::size_t kRingSlots = 4096;
@@ -97,9 +102,12 @@ private:
     void run();               // the recorder thread
     void write(const Sample& s);
     void write(Channel c, double t_s, std::uint64_t wall_ns, const Value* values);
+    void emit(Channel c, std::uint64_t log_ns, std::uint64_t wall_ns, const char* data, std::size_t n);
     void stop_thread();
 
-    std::unique_ptr<mcap::Writer> mcap_;
+    std::unique_ptr<mcap::Writer> mcap_;  // none without signals.mcap
+    live::Server* live_ = nullptr;
+    std::uint64_t ring_waits_ = 0;
     std::uint16_t channel_ids_[kChannels] = {};
     std::unique_ptr<Sample[]> ring_;
     std::atomic<std::uint64_t> head_{0};  // samples published (loop)

@@ -2,6 +2,8 @@
 // (run_loop.cpp) period by period, and the outputs (report.cpp).
 #include "run/plain_run.hpp"
 
+#include "report/live.hpp"
+
 #include <sched.h>
 #include <sys/mman.h>
 #include <unistd.h>
@@ -97,7 +99,15 @@ RunResult run_plain(const Scenario& s, const RunOptions& o, const std::atomic<bo
     Inputs in;
     std::string err = load_inputs(s, in);
     if (err.empty()) err = firmware_protocol_problem(s, o);
+    if (err.empty() && o.pace > 0 && s.mode == Scenario::Mode::kRealtime) {
+        err = s.path + ": --pace is for lockstep runs (a realtime run already flies at wall-clock speed)";
+    }
+    if (err.empty() && o.live_wait_s > 0 && o.live.empty()) err = "--live-wait needs --live";
     if (err.empty()) out_dir_free(o.out_dir, err);
+    // --live binds before anything else happens: a port in use is refused
+    // like any other option, with nothing written.
+    std::unique_ptr<live::Server> live_server;
+    if (err.empty() && !o.live.empty()) live_server = live::Server::start(o.live, s.name, err);
     if (!err.empty()) return refused(2, err);
     // The interface is opened (and the node started) before anything is
     // written: a missing interface leaves --out untouched.
@@ -109,6 +119,11 @@ RunResult run_plain(const Scenario& s, const RunOptions& o, const std::atomic<bo
     OutputContext oc{o.out_dir, o.iface, enum_name(kControllerProcessNames, o.controller), o.plots};
     oc.csv = o.log_format != LogFormat::kMcap;
     oc.mcap = o.log_format != LogFormat::kCsv;
+    oc.live = live_server.get();
+    if (live_server && o.progress) {
+        std::fprintf(stderr, "[hilbench] live: ws://%s (Foxglove: open connection, Foxglove WebSocket)\n",
+                     live_server->summary().address.c_str());
+    }
     Report report(s, oc);
     report.record().link = link_start(*host, o);
     report.write_incomplete_summary();
@@ -123,6 +138,10 @@ RunResult run_plain(const Scenario& s, const RunOptions& o, const std::atomic<bo
     if (err = host->wait_ready(o.ready_timeout_s, 0.3, stop); !err.empty()) {
         host->stop();
         return infra(err);
+    }
+    if (live_server && o.live_wait_s > 0 && !live_server->wait_for_subscriber(o.live_wait_s, stop)) {
+        report.record().warnings.push_back("--live-wait: no client subscribed within " + std::to_string(o.live_wait_s) +
+                                           " s; flown without one");
     }
     auto log = can::CandumpWriter::create(o.out_dir + "/bus.log", false, err);
     if (!log) return infra(err);

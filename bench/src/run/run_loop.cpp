@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <thread>
 
 #include "hilbench/common/clock.hpp"
 #include "run/replay.hpp"
@@ -324,6 +325,14 @@ void RunLoop::settle(const StepAnswer& a, double t) {
     }
 }
 
+void RunLoop::pace(double t) {
+    // Sleeps until wall time t / pace since the start: the results do not
+    // change (lockstep), only when they are seen.
+    const double due = t_wall0_ + t / o_.pace;
+    const double wait = due - clock::monotonic_s();
+    if (wait > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wait));
+}
+
 void RunLoop::on_frame(std::int64_t timestamp_us, bool tx, const can::Frame& frame, bool error_frame) {
     telemetry_->frame(t_now_, timestamp_us, tx, frame, error_frame);
 }
@@ -382,6 +391,7 @@ RunLoop::Outcome RunLoop::step(long k) {
     t_now_ = t;
     bus_.set_time(t);
     if (realtime_) realtime_tick();
+    if (o_.pace > 0 && !realtime_) pace(t);  // --pace: lockstep held to X times real time
     note_fault_edges(t);  // scenario faults -> signals.mcap /events
     const plant::Measurement meas = sense(t);
     const References ref = references(t);

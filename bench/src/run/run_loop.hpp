@@ -54,6 +54,7 @@ private:
         double roll = 0, pitch = 0, yaw_rate = 0, roll_rate = 0, pitch_rate = 0, throttle = 0;  // rad, rad/s, ESC
     };
     void realtime_tick();
+    void pace(double t);
     plant::Measurement sense(double t);
     [[nodiscard]] References references(double t) const;
     bool send_sensor_set(StepRequest& req, const plant::Measurement& meas, const References& ref);

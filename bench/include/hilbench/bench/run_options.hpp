@@ -37,6 +37,9 @@ enum class LogFormat { kBoth, kCsv, kMcap };
 inline constexpr EnumName<LogFormat> kLogFormatNames[] = {
     {LogFormat::kBoth, "both"}, {LogFormat::kCsv, "csv"}, {LogFormat::kMcap, "mcap"}};
 
+// hilbench run --live without an address: loopback only (docs/live.md).
+inline constexpr const char* kDefaultLiveAddress = "127.0.0.1:8765";
+
 // The interface name of the in-process bus.
 inline constexpr const char* kVirtualIface = "virtual";
 
@@ -66,6 +69,9 @@ struct RunOptions {
     int jobs = 0;                      // statistical runs on the virtual bus: threads (0: every usable CPU)
     bool plots = true;                 // gnuplot PNGs (when gnuplot is installed)
     LogFormat log_format = LogFormat::kBoth;
+    std::string live;                  // --live ADDR:PORT (report/live.hpp), "" = none
+    double pace = 0;                   // lockstep: fly at this many times real time (0 = as fast as it goes)
+    double live_wait_s = 0;            // --live: wait up to this long for a subscribed client before flying
     // Realtime only; each is reported in summary.json as used or not.
     int rt_priority = 0;               // > 0: SCHED_FIFO at this priority
     bool mlock = false;                // mlockall(MCL_CURRENT | MCL_FUTURE)

@@ -1,0 +1,96 @@
+// Compares a run's telemetry messages, by topic, with the same run's
+// signals.csv and bus.log: message counts per channel, every value, every
+// frame. Shared by the MCAP checker (check_mcap.js) and the live client
+// test (tests/bench/live/).
+'use strict';
+const fs = require('fs');
+
+// signals.csv as numbers (nan -> null, as the JSON writes it).
+function readCsv(path) {
+  const lines = fs.readFileSync(path, 'utf8').split('\n').filter((l) => l.length > 0);
+  const header = lines[0].split(',');
+  const rows = lines.slice(1).map((l) => l.split(',').map((x) => (x === 'nan' || x === '-nan' ? null : Number(x))));
+  return { header, rows };
+}
+
+// bus.log: "(sec.usec) iface ID#DATA" or "ID##<flags>DATA".
+function readBusLog(path) {
+  return fs.readFileSync(path, 'utf8').split('\n').filter((l) => l.length > 0).map((l) => {
+    const m = /^\((\d+)\.(\d{6})\) (\S+) ([0-9A-F]+)(##[0-9A-F]|#)([0-9A-F]*)$/.exec(l);
+    if (!m) return { bad: l };
+    return { wall_us: BigInt(m[1]) * 1000000n + BigInt(m[2]), id: parseInt(m[4], 16), idDigits: m[4].length,
+             fd: m[5].startsWith('##'), data: m[6] };
+  });
+}
+
+const same = (a, b) => (a === null && b === null) || a === b;
+
+function compare(dir, byTopic, complete, fail) {
+  let reported = 0;
+  const failOnce = (d, what) => { if (reported++ < 20) fail(d, what); };
+  const csv = readCsv(`${dir}/signals.csv`);
+  const bus = readBusLog(`${dir}/bus.log`);
+  const col = (name) => {
+    const i = csv.header.indexOf(name);
+    if (i < 0) fail(dir, `signals.csv has no column ${name}`);
+    return i;
+  };
+  const att = byTopic.get('/attitude') || [];
+  const n = complete ? csv.rows.length : att.length;
+  if (complete && att.length !== csv.rows.length) fail(dir, `/attitude has ${att.length} messages, signals.csv ${csv.rows.length} rows`);
+  if (!complete && (att.length === 0 || att.length > csv.rows.length)) {
+    fail(dir, `recovered ${att.length} /attitude messages of signals.csv's ${csv.rows.length} rows`);
+  }
+  for (const topic of ['/rates', '/motors', '/rotors', '/disturbance', '/controller_status', '/timing']) {
+    const got = (byTopic.get(topic) || []).length;
+    if (complete ? got !== n : Math.abs(got - att.length) > 1) fail(dir, `${topic} has ${got} messages, /attitude ${att.length}`);
+  }
+  const checks = {
+    '/attitude': ['t_s', 'roll_ref_deg', 'roll_deg', 'pitch_ref_deg', 'pitch_deg', 'yaw_rate_ref_dps', 'yaw_rate_dps', 'yaw_deg'],
+    '/rates': ['t_s', 'p_dps', 'q_dps', 'r_dps', 'roll_rate_ref_dps', 'pitch_rate_ref_dps', 'yaw_rate_ref_dps'],
+    '/disturbance': ['t_s', 'dist_x_Nm', 'dist_y_Nm', 'dist_z_Nm', 'dhat_x_Nm', 'dhat_y_Nm', 'dhat_z_Nm'],
+  };
+  let values = 0;
+  for (const [topic, fields] of Object.entries(checks)) {
+    const msgs = byTopic.get(topic) || [];
+    const cols = fields.map(col);
+    for (let i = 0; i < Math.min(msgs.length, csv.rows.length); i++) {
+      fields.forEach((f, k) => {
+        if (!same(msgs[i][f], csv.rows[i][cols[k]])) {
+          failOnce(dir, `${topic}[${i}].${f} = ${msgs[i][f]}, signals.csv ${csv.rows[i][cols[k]]}`);
+        }
+        values++;
+      });
+    }
+  }
+  const rotors = csv.header.filter((h) => /^motor\d+_esc$/.test(h)).length;
+  for (const [topic, key, prefix, suffix] of [['/motors', 'esc', 'motor', '_esc'], ['/rotors', 'speed_radps', 'rotor', '_radps']]) {
+    const msgs = byTopic.get(topic) || [];
+    const cols = [...Array(rotors).keys()].map((k) => col(`${prefix}${k + 1}${suffix}`));
+    for (let i = 0; i < Math.min(msgs.length, csv.rows.length); i++) {
+      if (msgs[i][key].length !== rotors) { fail(dir, `${topic}[${i}] has ${msgs[i][key].length} values, ${rotors} rotors`); break; }
+      cols.forEach((c, k) => {
+        if (!same(msgs[i][key][k], csv.rows[i][c])) {
+          failOnce(dir, `${topic}[${i}][${k}] = ${msgs[i][key][k]}, signals.csv ${csv.rows[i][c]}`);
+        }
+        values++;
+      });
+    }
+  }
+  const can = byTopic.get('/can') || [];
+  if (complete && can.length !== bus.length) fail(dir, `/can has ${can.length} messages, bus.log ${bus.length} lines`);
+  if (!complete && (can.length === 0 || can.length > bus.length)) fail(dir, `recovered ${can.length} /can messages of bus.log's ${bus.length}`);
+  for (let i = 0; i < Math.min(can.length, bus.length); i++) {
+    const m = can[i];
+    const b = bus[i];
+    const id = m.error_frame ? (m.id | 0x20000000) >>> 0 : m.id;
+    if (b.bad || BigInt(m.wall_us) !== b.wall_us || id !== b.id || m.fd !== b.fd || m.data !== b.data) {
+      fail(dir, `/can[${i}] ${JSON.stringify(m)} against bus.log ${JSON.stringify(b)}`);
+      break;
+    }
+  }
+  return { rows: n, values, frames: Math.min(can.length, bus.length) };
+}
+
+
+module.exports = { compare, readCsv, readBusLog };
