@@ -310,3 +310,22 @@ add_test(NAME bench_fd_vcan COMMAND bash ${ACCEPT} fd $<TARGET_FILE:hilbench> vc
   ${SC}/fd/attitude_steps_1khz_fd.yaml ${SC}/fd/attitude_steps_fd_rt.yaml ${SC}/fd/attitude_steps_1khz_classic.yaml)
 set_tests_properties(bench_fd_virtual PROPERTIES TIMEOUT 120)
 set_tests_properties(bench_fd_vcan PROPERTIES LABELS vcan TIMEOUT 300 RESOURCE_LOCK vcan0 COST 47)
+
+# hilbench run --live: a Foxglove client from npm (@foxglove/ws-protocol over
+# ws) watches Table 1 paced to 3 s, in process and over vcan0 in the VM (the
+# npm packages installed by the first, natively; the VM has no network), and
+# receives every message, equal to signals.csv and bus.log; hostile clients
+# against a running bench leave its verdict unchanged and are counted; the
+# options refused before anything is written.
+set(LIVE_NPM "LIVE_NPM_DIR=${CMAKE_CURRENT_BINARY_DIR}/npm_live")
+add_test(NAME bench_live_virtual COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live/live_test.sh $<TARGET_FILE:hilbench> virtual
+  ${SC}/paper/table1_proposed.yaml 10 ${CMAKE_CURRENT_BINARY_DIR}/live_virtual)
+add_test(NAME bench_live_vcan0 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live/live_test.sh $<TARGET_FILE:hilbench> vcan0
+  ${SC}/paper/table1_proposed.yaml 10 ${CMAKE_CURRENT_BINARY_DIR}/live_vcan0)
+add_test(NAME bench_live_hostile_virtual COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live/hostile_test.sh $<TARGET_FILE:hilbench>
+  ${SC}/paper/table1_proposed_short.yaml ${CMAKE_CURRENT_BINARY_DIR}/live_hostile)
+add_test(NAME bench_live_options COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live/options_test.sh $<TARGET_FILE:hilbench>
+  ${SC}/paper/table1_proposed_short.yaml ${SC}/realtime/attitude_steps_rt.yaml ${CMAKE_CURRENT_BINARY_DIR}/live_options)
+set_tests_properties(bench_live_virtual bench_live_hostile_virtual PROPERTIES TIMEOUT 180 LABELS npm ENVIRONMENT "${LIVE_NPM}"
+  RESOURCE_LOCK npm_live)
+set_tests_properties(bench_live_vcan0 PROPERTIES TIMEOUT 300 LABELS vcan ENVIRONMENT "${LIVE_NPM}" RESOURCE_LOCK vcan0)

@@ -8,6 +8,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 #include <vector>
 
@@ -55,7 +56,8 @@ struct Server::Impl {
         std::lock_guard<std::mutex> g(summary_mutex);
         ++(s.*field);
     }
-    bool validate(const std::vector<std::string>& subprotocols, std::string& chosen, int& status);
+    std::set<Id> admitted;  // handshakes accepted and not yet closed: what the client limit counts
+    bool validate(Id c, const std::vector<std::string>& subprotocols, std::string& chosen, int& status);
     void open(Id c);
     void on_message(Id c, bool binary, const std::string& payload);
     void subscribe(Id c, Client& client, const nlohmann::json& j);
@@ -103,14 +105,18 @@ std::unique_ptr<Server> Server::start(const std::string& address, const std::str
     Impl& im = *srv->impl_;
     im.scenario = scenario;
     WsTransport::Handlers h;
-    h.validate = [&im](const std::vector<std::string>& p, std::string& chosen, int& st) { return im.validate(p, chosen, st); };
+    h.validate = [&im](Id c, const std::vector<std::string>& p, std::string& chosen, int& st) {
+        return im.validate(c, p, chosen, st);
+    };
     h.open = [&im](Id c) { im.open(c); };
     h.close = [&im](Id c, bool too_big) {
         if (too_big) im.count(&LiveSummary::refused_too_big);
         im.clients.erase(c);
+        im.admitted.erase(c);
         im.client_count.store(im.clients.size());
     };
-    h.failed = [&im](Id, int http_status) {
+    h.failed = [&im](Id c, int http_status) {
+        im.admitted.erase(c);
         if (http_status != kHttpServiceUnavailable) im.count(&LiveSummary::refused_handshake);
     };
     h.message = [&im](Id c, bool binary, const std::string& payload) { im.on_message(c, binary, payload); };
@@ -187,8 +193,8 @@ void Server::stop() {
     im.t.reset();
 }
 
-bool Server::Impl::validate(const std::vector<std::string>& subprotocols, std::string& chosen, int& status) {
-    if (clients.size() >= static_cast<std::size_t>(kMaxClients)) {
+bool Server::Impl::validate(Id c, const std::vector<std::string>& subprotocols, std::string& chosen, int& status) {
+    if (admitted.size() >= static_cast<std::size_t>(kMaxClients)) {
         count(&LiveSummary::refused_too_many_clients);
         status = kHttpServiceUnavailable;
         return false;
@@ -196,6 +202,7 @@ bool Server::Impl::validate(const std::vector<std::string>& subprotocols, std::s
     for (const std::string& p : subprotocols) {
         if (p == kSubprotocol) {
             chosen = p;
+            admitted.insert(c);
             return true;
         }
     }

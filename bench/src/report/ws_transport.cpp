@@ -65,7 +65,7 @@ std::unique_ptr<WsTransport> WsTransport::listen(const std::string& host, unsign
             auto con = im.ws.get_con_from_hdl(hdl);
             std::string chosen;
             int status = 400;
-            if (!im.h.validate(con->get_requested_subprotocols(), chosen, status)) {
+            if (!im.h.validate(im.id_of(hdl), con->get_requested_subprotocols(), chosen, status)) {
                 con->set_status(static_cast<websocketpp::http::status_code::value>(status));
                 return false;
             }

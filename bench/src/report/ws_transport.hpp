@@ -23,7 +23,8 @@ public:
     struct Handlers {
         // The handshake: true and the subprotocol to select, or false and
         // the HTTP status to refuse with.
-        std::function<bool(const std::vector<std::string>& subprotocols, std::string& chosen, int& http_status)>
+        std::function<bool(ConnectionId, const std::vector<std::string>& subprotocols, std::string& chosen,
+                           int& http_status)>
             validate;
         std::function<void(ConnectionId)> open;
         std::function<void(ConnectionId, bool too_big)> close;  // too_big: closed for a message over the limit

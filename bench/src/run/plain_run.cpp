@@ -93,16 +93,41 @@ std::string firmware_protocol_problem(const Scenario& s, const RunOptions& o) {
     return "";
 }
 
+// What the run's options ask that this scenario cannot do; "" when nothing.
+std::string option_problem(const Scenario& s, const RunOptions& o) {
+    if (std::string p = firmware_protocol_problem(s, o); !p.empty()) return p;
+    if (o.pace > 0 && s.mode == Scenario::Mode::kRealtime) {
+        return s.path + ": --pace is for lockstep runs (a realtime run already flies at wall-clock speed)";
+    }
+    if (o.live_wait_s > 0 && o.live.empty()) return "--live-wait needs --live";
+    return "";
+}
+
+OutputContext output_context(const RunOptions& o, live::Server* live) {
+    OutputContext oc{o.out_dir, o.iface, enum_name(kControllerProcessNames, o.controller), o.plots};
+    oc.csv = o.log_format != LogFormat::kMcap;
+    oc.mcap = o.log_format != LogFormat::kCsv;
+    oc.live = live;
+    if (live != nullptr && o.progress) {
+        std::fprintf(stderr, "[hilbench] live: ws://%s (Foxglove: open connection, Foxglove WebSocket)\n",
+                     live->summary().address.c_str());
+    }
+    return oc;
+}
+
+// --live-wait: a client subscribed before the first period, or a warning.
+void wait_for_viewer(live::Server* live, const RunOptions& o, const std::atomic<bool>& stop, RunRecord& rec) {
+    if (live == nullptr || o.live_wait_s <= 0 || live->wait_for_subscriber(o.live_wait_s, stop)) return;
+    rec.warnings.push_back("--live-wait: no client subscribed within " + std::to_string(o.live_wait_s) +
+                           " s; flown without one");
+}
+
 }  // namespace
 
 RunResult run_plain(const Scenario& s, const RunOptions& o, const std::atomic<bool>& stop) {
     Inputs in;
     std::string err = load_inputs(s, in);
-    if (err.empty()) err = firmware_protocol_problem(s, o);
-    if (err.empty() && o.pace > 0 && s.mode == Scenario::Mode::kRealtime) {
-        err = s.path + ": --pace is for lockstep runs (a realtime run already flies at wall-clock speed)";
-    }
-    if (err.empty() && o.live_wait_s > 0 && o.live.empty()) err = "--live-wait needs --live";
+    if (err.empty()) err = option_problem(s, o);
     if (err.empty()) out_dir_free(o.out_dir, err);
     // --live binds before anything else happens: a port in use is refused
     // like any other option, with nothing written.
@@ -116,15 +141,7 @@ RunResult run_plain(const Scenario& s, const RunOptions& o, const std::atomic<bo
     if (!run_dir::create(o.out_dir, err) || !run_dir::create(o.out_dir, err, "plots")) return refused(2, err);
     RunResult res;
     res.wrote_outputs = true;
-    OutputContext oc{o.out_dir, o.iface, enum_name(kControllerProcessNames, o.controller), o.plots};
-    oc.csv = o.log_format != LogFormat::kMcap;
-    oc.mcap = o.log_format != LogFormat::kCsv;
-    oc.live = live_server.get();
-    if (live_server && o.progress) {
-        std::fprintf(stderr, "[hilbench] live: ws://%s (Foxglove: open connection, Foxglove WebSocket)\n",
-                     live_server->summary().address.c_str());
-    }
-    Report report(s, oc);
+    Report report(s, output_context(o, live_server.get()));
     report.record().link = link_start(*host, o);
     report.write_incomplete_summary();
     // Infrastructure failures: exit 3, outputs kept and marked incomplete.
@@ -139,10 +156,7 @@ RunResult run_plain(const Scenario& s, const RunOptions& o, const std::atomic<bo
         host->stop();
         return infra(err);
     }
-    if (live_server && o.live_wait_s > 0 && !live_server->wait_for_subscriber(o.live_wait_s, stop)) {
-        report.record().warnings.push_back("--live-wait: no client subscribed within " + std::to_string(o.live_wait_s) +
-                                           " s; flown without one");
-    }
+    wait_for_viewer(live_server.get(), o, stop, report.record());
     auto log = can::CandumpWriter::create(o.out_dir + "/bus.log", false, err);
     if (!log) return infra(err);
 

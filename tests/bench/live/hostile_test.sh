@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# Hostile clients against a running bench (hostile.js): the run finishes
+# with the verdict and metrics of the same run without them, and
+# summary.json counts every refusal.
+#   hostile_test.sh HILBENCH SCENARIO WORKDIR
+set -uo pipefail
+exe=$1 sc=$2 work=$3
+here=$(cd "$(dirname "$0")" && pwd)
+npm_dir=${LIVE_NPM_DIR:-$work/npm}
+bash "$here/npm_install.sh" "$npm_dir" || exit 1
+rm -rf "$work/quiet" "$work/hostile"
+mkdir -p "$work"
+"$exe" run "$sc" --iface virtual --out "$work/quiet" --no-plots --quiet >/dev/null 2>&1
+"$exe" run "$sc" --iface virtual --out "$work/hostile" --no-plots --live 127.0.0.1:0 --pace 1 \
+    >"$work/bench.out" 2>"$work/bench.err" &
+pid=$!
+url=""
+for _ in $(seq 300); do
+    url=$(grep -o 'ws://[0-9.]*:[0-9]*' "$work/bench.err" | head -1)
+    [[ -n $url ]] && break
+    sleep 0.1
+done
+[[ -n $url ]] || { echo "FAIL no live address"; cat "$work/bench.err"; kill "$pid"; exit 1; }
+fails=0
+NODE_PATH=$npm_dir/node_modules node "$here/hostile.js" "$url" || fails=1
+wait "$pid"
+rc=$?
+/usr/bin/python3 - "$work/quiet/summary.json" "$work/hostile/summary.json" "$rc" <<'PY' || fails=1
+import json, sys
+quiet, hostile = (json.load(open(p)) for p in sys.argv[1:3])
+rc = int(sys.argv[3])
+bad = []
+if rc != quiet["exit_code"] or hostile["verdict"] != quiet["verdict"]:
+    bad.append(f"verdict {hostile['verdict']} (exit {rc}) against {quiet['verdict']} without clients")
+for k in ("mse_deg2", "mse_rate_dps2", "max_motor_cmd", "cycles", "motor_ripple_rms"):
+    if hostile["metrics"][k] != quiet["metrics"][k]:
+        bad.append(f"metrics.{k} {hostile['metrics'][k]} against {quiet['metrics'][k]}")
+live = hostile["telemetry"]["live"]
+want = {"refused_bad_json": 2, "refused_unknown_op": 1, "refused_bad_subscription": 1, "refused_binary": 1,
+        "refused_too_big": 1, "refused_handshake": 1, "refused_too_many_clients": 40 - 16}
+if live["max_clients_at_once"] > 16:
+    bad.append(f"{live['max_clients_at_once']} clients at once, past the limit of 16")
+for k, n in want.items():
+    if live[k] < n:
+        bad.append(f"telemetry.live.{k} = {live[k]}, expected at least {n}")
+if bad:
+    print("FAIL " + "; ".join(bad))
+    sys.exit(1)
+print(f"ok   the run's verdict ({hostile['verdict']}) and metrics equal the quiet run's; refusals counted: " +
+      ", ".join(f"{k} {live[k]}" for k in want))
+PY
+exit $fails
