@@ -561,6 +561,14 @@ int cmd_schema(const std::string& kind) {
     return 0;
 }
 
+CLI::App* add_channels(CLI::App& app, std::string& format) {
+    auto* c = app.add_subcommand("channels", "Print the telemetry channels of signals.mcap and --live (docs/live.md)");
+    c->add_option("--format", format, "markdown (docs/live.md's table) or json (with each channel's JSON Schema)")
+        ->check(CLI::IsMember({"markdown", "json"}))
+        ->capture_default_str();
+    return c;
+}
+
 CLI::App* add_schema(CLI::App& app, std::string& kind) {
     auto* c = app.add_subcommand("schema", "Print the JSON Schema of a file the bench writes (summary: summary.json)");
     c->add_option("kind", kind, "which file")->required()->check(CLI::IsMember(bench::schema_kinds()));
@@ -598,6 +606,8 @@ int main(int argc, char** argv) {
     auto* calibrate = add_calibrate(app, ca);
     std::string schema_kind;
     auto* schema = add_schema(app, schema_kind);
+    std::string channels_format = "markdown";
+    auto* channels = add_channels(app, channels_format);
     // The command as typed, for the written file's comment, without the
     // options that change where or how loudly it ran and not what it fitted.
     for (int i = 0; i < argc; ++i) {
@@ -637,6 +647,10 @@ int main(int argc, char** argv) {
     if (*tune) return cmd_tune(tu);
     if (*calibrate) return cmd_calibrate(ca);
     if (*schema) return cmd_schema(schema_kind);
+    if (*channels) {
+        std::fputs(bench::telemetry_channels(channels_format == "markdown").c_str(), stdout);
+        return 0;
+    }
     if (*peer) return bench::smoke_peer(pe.iface, pe.frames, pe.idle_ms);
     if (*smoke) return cmd_smoke(sm);
     return 2;

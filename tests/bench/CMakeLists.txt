@@ -329,3 +329,10 @@ add_test(NAME bench_live_options COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live/o
 set_tests_properties(bench_live_virtual bench_live_hostile_virtual PROPERTIES TIMEOUT 180 LABELS npm ENVIRONMENT "${LIVE_NPM}"
   RESOURCE_LOCK npm_live)
 set_tests_properties(bench_live_vcan0 PROPERTIES TIMEOUT 300 LABELS vcan ENVIRONMENT "${LIVE_NPM}" RESOURCE_LOCK vcan0)
+# docs/live.md's channel table is what `hilbench channels` prints, and the
+# Foxglove layout plots only advertised fields.
+add_test(NAME bench_live_channels_doc COMMAND bash -c
+  "diff <(sed -n '/<!-- channels:begin -->/,/<!-- channels:end -->/p' \"$1\" | sed '1d;$d') <(\"$0\" channels)"
+  $<TARGET_FILE:hilbench> ${PROJECT_SOURCE_DIR}/docs/live.md)
+add_test(NAME bench_foxglove_layout COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/live/layout_check.py
+  $<TARGET_FILE:hilbench> ${PROJECT_SOURCE_DIR}/bench/foxglove/hilbench_layout.json)

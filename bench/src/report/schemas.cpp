@@ -7,6 +7,7 @@
 #include "hilbench/config/key_table.hpp"
 #include "hilbench/controller_node/gains.hpp"
 #include "hilbench/plant_model/vehicle.hpp"
+#include "report/channels.hpp"
 #include "report/summary.hpp"
 
 namespace hilbench::bench {
@@ -143,6 +144,20 @@ std::optional<std::string> schema_text(std::string_view kind) {
         if (kind == k.name) return k.make().dump(2) + "\n";
     }
     return std::nullopt;
+}
+
+std::string telemetry_channels(bool markdown) {
+    if (markdown) return telemetry::channels_markdown();
+    nlohmann::json out = nlohmann::json::array();
+    for (std::size_t i = 0; i < telemetry::kChannels; ++i) {
+        const telemetry::ChannelDef& c = telemetry::channel(i);
+        out.push_back({{"id", i + 1},
+                       {"topic", c.topic},
+                       {"schema_name", c.schema_name},
+                       {"description", c.description},
+                       {"schema", nlohmann::json::parse(telemetry::json_schema(c))}});
+    }
+    return out.dump(2) + "\n";
 }
 
 }  // namespace hilbench::bench

@@ -36,6 +36,29 @@ void print_statistics(const Summary& sum, const RunResult& r) {
 
 }  // namespace
 
+namespace {
+
+// signals.mcap's size and the live stream's counts, drops and refusals.
+void print_telemetry(const TelemetrySummary& t) {
+    if (t.mcap_messages > 0) {
+        std::printf("  signals.mcap: %llu messages, %.1f MB\n", static_cast<unsigned long long>(t.mcap_messages),
+                    static_cast<double>(t.mcap_bytes) / 1e6);
+    }
+    if (!t.live) return;
+    const LiveSummary& l = *t.live;
+    const std::uint64_t refused = l.refused_bad_json + l.refused_unknown_op + l.refused_bad_subscription +
+                                  l.refused_binary + l.refused_too_big + l.refused_too_many_clients +
+                                  l.refused_handshake;
+    std::printf("  live %s: %llu clients (at most %llu at once), %llu messages sent, %llu dropped (queue full), %llu "
+                "skipped (slow client), %llu client messages or connections refused\n",
+                l.address.c_str(), static_cast<unsigned long long>(l.connections),
+                static_cast<unsigned long long>(l.max_clients_at_once), static_cast<unsigned long long>(l.messages_sent),
+                static_cast<unsigned long long>(l.dropped_queue_full), static_cast<unsigned long long>(l.dropped_slow_client),
+                static_cast<unsigned long long>(refused));
+}
+
+}  // namespace
+
 void print_verdict(const Scenario& s, const std::string& out_dir, const std::string& iface, const RunResult& r) {
     // A refused run wrote nothing: what is in --out (another run's outputs,
     // say) is not this run's and is not shown.
@@ -62,10 +85,12 @@ void print_verdict(const Scenario& s, const std::string& out_dir, const std::str
     if (sum->metrics) {
         for (const char* line : kVerdictMetricLines) std::printf("  %s\n", fields::format_fields(line, *sum->metrics).c_str());
     }
+    if (sum->telemetry) print_telemetry(*sum->telemetry);
     for (const auto& w : sum->warnings) std::printf("  WARNING: %s\n", w.c_str());
     std::printf("  verdict: %s (exit %d)%s%s\n", r.verdict.c_str(), r.exit_code, r.cause.empty() ? "" : " - ",
                 r.cause.c_str());
-    std::printf("  outputs: %s/{summary.json,junit.xml,signals.csv,bus.log,plots/}\n", out_dir.c_str());
+    std::printf("  outputs: %s/{summary.json,junit.xml,signals.csv,%sbus.log,plots/}\n", out_dir.c_str(),
+                sum->telemetry && sum->telemetry->mcap_messages > 0 ? "signals.mcap," : "");
     std::printf("  report: %s/report.html\n", out_dir.c_str());
 }
 

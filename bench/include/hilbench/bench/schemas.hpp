@@ -13,4 +13,9 @@ std::vector<std::string> schema_kinds();
 // The schema as indented JSON text; nullopt for a kind not in schema_kinds().
 std::optional<std::string> schema_text(std::string_view kind);
 
+// The telemetry channels of signals.mcap and --live (report/channels.hpp),
+// as docs/live.md's markdown table or as JSON (id as --live advertises it,
+// topic, schema name, description, JSON Schema): `hilbench channels`.
+std::string telemetry_channels(bool markdown);
+
 }  // namespace hilbench::bench
