@@ -297,7 +297,7 @@ set_tests_properties(bench_sja1000_adapters_vcan PROPERTIES LABELS vcan TIMEOUT 
 # report.html in headless Chromium: DOM and screenshot checks on a
 # run with an injected fault, with and without plots.
 add_test(NAME bench_report_browser_virtual COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_browser_test.sh
-  $<TARGET_FILE:hilbench> ${SC}/faults/corrupt_bits.yaml ${SC}/paper/table3_k1_seeds.yaml)
+  $<TARGET_FILE:hilbench> ${SC}/faults/corrupt_bits.yaml ${SC}/paper/table3_k1_seeds.yaml ${SC}/dronecan/faults.yaml)
 set_tests_properties(bench_report_browser_virtual PROPERTIES TIMEOUT 180)
 
 # protocol: fd: the 1 kHz scenario in CAN FD containers, in

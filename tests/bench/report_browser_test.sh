@@ -8,7 +8,11 @@
 # must hold a row per run, the per-value table of each parameter, and its
 # MSE plot.
 #
-#   report_browser_test.sh HILBENCH SCENARIO SWEEP [SCREENSHOT_COPY]
+# A DroneCAN run's report must show summary.json's dronecan block and head
+# its latency histogram with what DroneCAN measures; at 1280 px the run
+# report (its fault timeline included) must fit the page's width.
+#
+#   report_browser_test.sh HILBENCH SCENARIO SWEEP DRONECAN_SCENARIO [SCREENSHOT_COPY]
 #
 # REPORT_BROWSER_RENDER=0 (./hil test's ASan stage): the same DOM checks on
 # the files themselves, without Chromium and its screenshots. The reports
@@ -16,7 +20,7 @@
 # file's; what that stage is for is the bench's report and plot code under
 # the sanitizers, and the native stage renders the same HTML in Chromium.
 set -uo pipefail
-exe=$1 sc=$2 sweep=$3 copy=${4:-}
+exe=$1 sc=$2 sweep=$3 dc=$4 copy=${5:-}
 py=/usr/bin/python3
 work=$(mktemp -d /tmp/hil-report.XXXXXX)
 trap 'rm -rf "$work"' EXIT
@@ -36,6 +40,7 @@ chrome() { "$browser" --headless=new --no-sandbox --disable-gpu --hide-scrollbar
 "$exe" run "$sc" --iface virtual --out "$work/run" --quiet >"$work/run.txt" 2>&1
 "$exe" run "$sc" --iface virtual --out "$work/noplots" --quiet --no-plots >"$work/noplots.txt" 2>&1
 "$exe" sweep "$sweep" --iface virtual --workers 2 --out "$work/sweep" --quiet >"$work/sweep.txt" 2>&1
+"$exe" run "$dc" --iface virtual --out "$work/dronecan" --quiet --no-plots >"$work/dronecan.txt" 2>&1
 [[ -s $work/sweep/sweep_report.html ]] && ok "sweep: sweep_report.html written" || bad "sweep: no sweep_report.html"
 for d in run noplots; do
     [[ -s $work/$d/report.html ]] && ok "$d: report.html written ($(stat -c %s "$work/$d/report.html") bytes)" \
@@ -53,13 +58,29 @@ if [[ $render == 0 ]]; then
     cp "$work/run/report.html" "$work/dom.html"
     cp "$work/noplots/report.html" "$work/dom_noplots.html"
     cp "$work/sweep/sweep_report.html" "$work/dom_sweep.html"
+    cp "$work/dronecan/report.html" "$work/dom_dronecan.html"
     ok "REPORT_BROWSER_RENDER=0: the DOM checks read the files; no Chromium, no screenshots"
 else
     chrome --dump-dom "file://$work/run/report.html" >"$work/dom.html"
     chrome --dump-dom "file://$work/noplots/report.html" >"$work/dom_noplots.html"
     chrome --window-size=1200,4000 --screenshot="$work/shot.png" "file://$work/run/report.html" >/dev/null
     chrome --dump-dom "file://$work/sweep/sweep_report.html" >"$work/dom_sweep.html"
+    # The report in a 1280 px frame: the page must not be wider than it.
+    # The report has no scripts; this wrapper page measures it.
+    cat >"$work/measure.html" <<HTML
+<html><body style="margin:0"><iframe id="f" src="file://$work/run/report.html" style="width:1280px;height:900px;border:0"></iframe>
+<script>document.getElementById('f').onload = function () {
+  var d = document.getElementById('f').contentDocument, t = d.getElementById('fault-timeline').getBoundingClientRect();
+  document.body.setAttribute('data-widths', d.documentElement.scrollWidth + ' ' + d.documentElement.clientWidth + ' ' + Math.ceil(t.right));
+};</script></body></html>
+HTML
+    chrome --allow-file-access-from-files --virtual-time-budget=5000 --dump-dom "file://$work/measure.html" >"$work/measure.txt"
+    read -r sw cw tr < <(grep -o 'data-widths="[^"]*"' "$work/measure.txt" | grep -o '[0-9 ]*' | tr -s ' ')
+    if [[ -n ${sw:-} && $sw -le $cw && $tr -le $cw ]]; then
+        ok "at 1280 px the report is $sw px wide and its fault timeline ends at $tr px: within the page"
+    else bad "at 1280 px the report is ${sw:-?} px wide (page ${cw:-?} px), the fault timeline ends at ${tr:-?} px"; fi
     chrome --window-size=1100,1400 --screenshot="$work/shot_sweep.png" "file://$work/sweep/sweep_report.html" >/dev/null
+    chrome --dump-dom "file://$work/dronecan/report.html" >"$work/dom_dronecan.html"
 fi
 
 "$py" - "$work" "$render" <<'PY'
@@ -114,6 +135,16 @@ for name, dom_file, plots in (("with plots", "dom.html", True), ("--no-plots", "
             check(src.startswith("data:image/png;base64,") and len(src) > 5000, f"{name}: plot-{p} embedded ({len(src)} characters)")
     else:
         check(not d.imgs and "plots-note" in d.ids, f"{name}: no plot images, and the note says why")
+
+dc = json.load(open(f"{work}/dronecan/summary.json"))["protocol"]["dronecan"]
+d = Dom()
+text = open(f"{work}/dom_dronecan.html").read()
+d.feed(text)
+check(d.rows.get("dronecan", 0) == len(dc), f"DroneCAN run: the dronecan table has a row for each of summary.json's {len(dc)} fields ({d.rows.get('dronecan', 0)})")
+for key in ("imu_transfers_lost", "command_rate_hz", "command_timeouts", "timed_out_s", "frames_refused", "node_health_worst", "node_info_answered"):
+    check(key not in dc or f"({key})" in text, f"DroneCAN run: {key} shown")
+check("RawIMU sent to the esc.RawCommand back" in text and "SYNC sent" not in text,
+      "DroneCAN run: the latency histogram is headed by what DroneCAN measures")
 
 sw = json.load(open(f"{work}/sweep/sweep_summary.json"))
 d = Dom()

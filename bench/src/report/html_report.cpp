@@ -120,8 +120,11 @@ void fault_timeline(std::ostringstream& h, const Summary& s) {
     const int lanes = static_cast<int>(s.injected_faults.size());
     const int w = 1000, lane_h = 22, top = 20;
     const int height = top + std::max(lanes, 1) * lane_h + 24;
-    h << "<svg id=\"fault-timeline\" xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w + 200 << "\" height=\"" << height
-      << "\" role=\"img\" aria-label=\"injected faults on the time axis\">\n"
+    // Drawn in a 1200-unit box and scaled to the page's width: at 1280 px
+    // (and narrower) the axis ends inside the page.
+    h << "<svg id=\"fault-timeline\" xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << w + 200 << " " << height
+      << "\" style=\"width:100%;max-width:" << w + 200 << "px;height:auto\" preserveAspectRatio=\"xMinYMin meet\""
+      << " role=\"img\" aria-label=\"injected faults on the time axis\">\n"
       << "<line x1=\"190\" y1=\"" << height - 20 << "\" x2=\"" << 190 + w << "\" y2=\"" << height - 20
       << "\" stroke=\"#444\"/>\n";
     for (int k = 0; k <= 10; ++k) {
@@ -152,6 +155,24 @@ void fault_timeline(std::ostringstream& h, const Summary& s) {
       << in.dropped << "</td><td class=\"n\">" << in.duplicated << "</td><td class=\"n\">" << in.corrupted
       << "</td><td class=\"n\">" << in.silenced << "</td><td class=\"n\">" << in.delayed << "</td><td class=\"n\">"
       << in.reordered << "</td></tr></table>\n";
+}
+
+// protocol: dronecan: what the vehicle's side of the bus saw, every field
+// of summary.json's dronecan block with its unit and meaning.
+void dronecan_block(std::ostringstream& h, const DroneCanSummary& d) {
+    h << "<h2>DroneCAN</h2>\n<table id=\"dronecan\">\n";
+    DroneCanSummary::fields(d, [&h](const fields::Field& f, const auto& v) {
+        std::ostringstream value;
+        if constexpr (std::is_arithmetic_v<std::remove_cvref_t<decltype(v)>>) {
+            value << num(static_cast<double>(v));
+        } else {
+            value << fields::write(v).dump();
+        }
+        const std::string unit(f.unit);
+        table_row(h, std::string(f.meaning) + " (" + std::string(f.key) + ")",
+                  value.str() + (unit.empty() ? "" : " " + unit));
+    });
+    h << "</table>\n";
 }
 
 void bus_stats(std::ostringstream& h, const Summary& s) {
@@ -186,6 +207,7 @@ void bus_stats(std::ostringstream& h, const Summary& s) {
                       (p.data_bitrate_bps ? " / " + num(*p.data_bitrate_bps / 1e6) + " Mbit/s data" : ""));
     }
     h << "</table>\n";
+    if (s.protocol && s.protocol->dronecan) dronecan_block(h, *s.protocol->dronecan);
     if (s.link) {
         h << "<table id=\"link\">\n";
         const nlohmann::json link = fields::write(*s.link);
@@ -195,7 +217,10 @@ void bus_stats(std::ostringstream& h, const Summary& s) {
 }
 
 void latency_histogram(std::ostringstream& h, const Summary& s) {
-    h << "<h2>Latency (SYNC sent to the last motor frame back)</h2>\n<table id=\"latency-histogram\">\n"
+    const bool dronecan = s.protocol && s.protocol->kind == "dronecan";
+    h << (dronecan ? "<h2>Latency (ahrs.RawIMU sent to the esc.RawCommand back)</h2>\n"
+                   : "<h2>Latency (SYNC sent to the last motor frame back)</h2>\n")
+      << "<table id=\"latency-histogram\">\n"
          "<tr><th>up to</th><th>periods</th><th></th></tr>\n";
     std::uint64_t most = 1;
     for (const auto& b : metrics_of(s).latency_histogram) most = std::max(most, b.count);
