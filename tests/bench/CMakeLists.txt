@@ -329,6 +329,8 @@ add_test(NAME bench_live_options COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live/o
 set_tests_properties(bench_live_virtual bench_live_hostile_virtual PROPERTIES TIMEOUT 180 LABELS npm ENVIRONMENT "${LIVE_NPM}"
   RESOURCE_LOCK npm_live)
 set_tests_properties(bench_live_vcan0 PROPERTIES TIMEOUT 300 LABELS vcan ENVIRONMENT "${LIVE_NPM}" RESOURCE_LOCK vcan0)
+# The recorder ring, the server's thread and its queue under ThreadSanitizer.
+set_property(TEST bench_live_virtual APPEND PROPERTY LABELS threads)
 # docs/live.md's channel table is what `hilbench channels` prints, and the
 # Foxglove layout plots only advertised fields.
 add_test(NAME bench_live_channels_doc COMMAND bash -c

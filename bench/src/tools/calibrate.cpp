@@ -182,6 +182,7 @@ public:
             ro.out_dir = dir + "/seed_" + std::to_string(first + static_cast<std::uint64_t>(k));
             ro.progress = false;
             ro.plots = false;
+            ro.log_format = LogFormat::kCsv;  // its logs are removed below: no signals.mcap to write
             const RunResult r = run_scenario(s, ro, stop_);
             const auto sum = read_summary(ro.out_dir + "/summary.json");
             std::vector<double> y;
