@@ -49,4 +49,38 @@ if bad:
 print(f"ok   the run's verdict ({hostile['verdict']}) and metrics equal the quiet run's; refusals counted: " +
       ", ".join(f"{k} {live[k]}" for k in want))
 PY
+# A client that stops reading, on an unpaced run long enough to fill any
+# socket buffer (two minutes of flight, about 40 MB of messages): the run
+# is not held back by it (the verdict and metrics of a run without it), and
+# what it did not take is counted as skipped.
+sed 's/^duration_s: .*/duration_s: 120/' "$sc" >"$work/long.yaml"
+sed -i "s|\.\./\.\./|$(cd "$(dirname "$sc")/../.." && pwd)/|g" "$work/long.yaml"
+rm -rf "$work/long_quiet" "$work/long_slow"
+"$exe" run "$work/long.yaml" --iface virtual --out "$work/long_quiet" --no-plots --quiet --log-format csv >/dev/null 2>&1
+"$exe" run "$work/long.yaml" --iface virtual --out "$work/long_slow" --no-plots --log-format csv --live 127.0.0.1:0 \
+    --live-wait 30 >"$work/slow.out" 2>"$work/slow.err" &
+pid=$!
+url=""
+for _ in $(seq 300); do
+    url=$(grep -o 'ws://[0-9.]*:[0-9]*' "$work/slow.err" | head -1)
+    [[ -n $url ]] && break
+    sleep 0.1
+done
+NODE_PATH=$npm_dir/node_modules node "$here/slow_client.js" "$url" &
+client=$!
+wait "$pid"
+rc=$?
+wait "$client"
+/usr/bin/python3 - "$work/long_quiet/summary.json" "$work/long_slow/summary.json" "$rc" <<'PY' || fails=1
+import json, sys
+quiet, slow = (json.load(open(p)) for p in sys.argv[1:3])
+live = slow["telemetry"]["live"]
+same = all(slow["metrics"][k] == quiet["metrics"][k] for k in ("mse_deg2", "cycles", "max_motor_cmd"))
+skipped = live["dropped_slow_client"] + live["dropped_queue_full"]
+if int(sys.argv[3]) != quiet["exit_code"] or not same or skipped == 0:
+    print(f"FAIL a client that stops reading: exit {sys.argv[3]}, metrics the same: {same}, skipped {skipped}: {live}")
+    sys.exit(1)
+print(f"ok   a client that stops reading: the run ends as without it (verdict {slow['verdict']}); "
+      f"{live['messages_sent']} messages sent to it, {live['dropped_slow_client']} skipped, {live['dropped_queue_full']} dropped")
+PY
 exit $fails
