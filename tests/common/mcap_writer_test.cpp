@@ -2,36 +2,30 @@
 // (magic, record framing, the footer's offsets); the readers' view of the
 // same files is tested against @mcap/core (tests/bench/mcap/).
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstring>
 #include <fstream>
-#include <iterator>
 #include <string>
 
 #include "hilbench/common/mcap_writer.hpp"
+#include "hilbench/testing/temp_dir.hpp"
 
 namespace {
 
-std::string slurp(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    return {std::istreambuf_iterator<char>(f), {}};
-}
+using hilbench::testing::slurp;
+using hilbench::testing::TempDir;
 
-std::uint64_t u64_at(const std::string& s, std::size_t at) {
+std::uint64_t mcap_u64_at(const std::string& s, std::size_t at) {
     std::uint64_t v = 0;
     std::memcpy(&v, s.data() + at, 8);
     return v;
 }
 
-std::string temp_path(const char* name) {
-    return ::testing::TempDir() + "/" + name + std::to_string(::getpid()) + ".mcap";
-}
-
 }  // namespace
 
 TEST(McapWriter, FramingMagicAndFooterOffsets) {
-    const std::string path = temp_path("framing");
+    const TempDir dir("hil-mcap");
+    const std::string path = dir.path + "/framing.mcap";
     std::string error;
     {
         auto w = hilbench::mcap::Writer::create(path, true, {}, error);
@@ -53,45 +47,45 @@ TEST(McapWriter, FramingMagicAndFooterOffsets) {
     // summary_offset_start, each pointing at a record of the right kind.
     const std::size_t footer = f.size() - 8 - (1 + 8 + 20);
     EXPECT_EQ(static_cast<unsigned char>(f[footer]), 0x02);
-    EXPECT_EQ(u64_at(f, footer + 1), 20u);
-    const std::uint64_t summary_start = u64_at(f, footer + 9);
-    const std::uint64_t offsets_start = u64_at(f, footer + 17);
+    EXPECT_EQ(mcap_u64_at(f, footer + 1), 20u);
+    const std::uint64_t summary_start = mcap_u64_at(f, footer + 9);
+    const std::uint64_t offsets_start = mcap_u64_at(f, footer + 17);
     ASSERT_LT(summary_start, offsets_start);
     ASSERT_LT(offsets_start, footer);
     EXPECT_EQ(static_cast<unsigned char>(f[summary_start]), 0x03);  // Schema, the first summary group
     EXPECT_EQ(static_cast<unsigned char>(f[offsets_start]), 0x0E);  // Summary Offset
     // Just before the summary: the Data End record (opcode 0x0F, 4 bytes).
     EXPECT_EQ(static_cast<unsigned char>(f[summary_start - 13]), 0x0F);
-    EXPECT_EQ(u64_at(f, summary_start - 12), 4u);
-    std::remove(path.c_str());
+    EXPECT_EQ(mcap_u64_at(f, summary_start - 12), 4u);
 }
 
 TEST(McapWriter, RefusesAnExistingFileUnlessAsked) {
-    const std::string path = temp_path("exists");
+    const TempDir dir("hil-mcap");
+    const std::string path = dir.path + "/exists.mcap";
     { std::ofstream(path) << "keep"; }
     std::string error;
     EXPECT_FALSE(hilbench::mcap::Writer::create(path, false, {}, error));
     EXPECT_NE(error.find(path), std::string::npos);
     EXPECT_EQ(slurp(path), "keep");
-    std::remove(path.c_str());
 }
 
 // A message on a channel never added is refused, not written.
 TEST(McapWriter, RefusesAMessageOnAnUnknownChannel) {
-    const std::string path = temp_path("unknown");
+    const TempDir dir("hil-mcap");
+    const std::string path = dir.path + "/unknown.mcap";
     std::string error;
     auto w = hilbench::mcap::Writer::create(path, true, {}, error);
     ASSERT_TRUE(w);
     EXPECT_FALSE(w->write_message(3, 0, 0, "{}", 2));
     EXPECT_FALSE(w->ok());
     EXPECT_EQ(w->messages(), 0u);
-    std::remove(path.c_str());
 }
 
 // Chunks close at their size bound: a killed writer keeps every chunk
 // before the one in progress (the file grows a chunk at a time).
 TEST(McapWriter, WritesAChunkWhenItIsFull) {
-    const std::string path = temp_path("chunks");
+    const TempDir dir("hil-mcap");
+    const std::string path = dir.path + "/chunks.mcap";
     std::string error;
     hilbench::mcap::WriterOptions o;
     o.chunk_bytes = 1000;
@@ -104,5 +98,4 @@ TEST(McapWriter, WritesAChunkWhenItIsFull) {
     while (w->bytes_written() == before) ASSERT_TRUE(w->write_message(ch, ++i, 0, payload.data(), payload.size()));
     EXPECT_EQ(i, 8);  // 8 records of 39 + 100 bytes pass 1000
     EXPECT_EQ(slurp(path).size(), w->bytes_written());
-    std::remove(path.c_str());
 }
