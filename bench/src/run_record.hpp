@@ -134,7 +134,7 @@ struct LiveSummary {
     std::uint64_t refused_binary = 0;        // client binary messages (no client publishing is offered)
     std::uint64_t refused_too_big = 0;       // a client frame over kMaxClientMessage: connection closed
     std::uint64_t refused_too_many_clients = 0;  // handshakes refused past kMaxClients
-    std::uint64_t refused_handshake = 0;     // not a foxglove.websocket.v1 handshake (or not WebSocket at all)
+    std::uint64_t refused_handshake = 0;     // handshakes that did not complete: no foxglove.websocket.v1, not WebSocket, dropped
 
     static constexpr bool kDescribed = true;
     template <class Self, class V>
@@ -160,7 +160,9 @@ struct LiveSummary {
           s.refused_too_big);
         v(Field{"refused_too_many_clients", "connections", "handshakes refused past the client limit"},
           s.refused_too_many_clients);
-        v(Field{"refused_handshake", "connections", "handshakes without the foxglove.websocket.v1 subprotocol"},
+        v(Field{"refused_handshake", "connections",
+                "handshakes that did not complete (no foxglove.websocket.v1 subprotocol, not a WebSocket request, or "
+                "the connection dropped mid-handshake)"},
           s.refused_handshake);
     }
 };

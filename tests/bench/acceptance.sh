@@ -647,9 +647,15 @@ calibrate)
     # relay test cannot see is reported as not identified (the planted case
     # the profile must catch), the written vehicle loads, and bad input is
     # refused before any run.
+    # The relay identification ends at 11 s of the scenario's 30 s (later
+    # for the candidates with the most lag): the calibration's runs fly a
+    # 20 s copy, the same fit (the written vehicle is the 30 s run's, byte
+    # for byte) in two thirds of the time.
+    root_dir=$(cd "$(dirname "$sc")/../.." && pwd)
+    sed "s|^duration_s: .*|duration_s: 20|; s|\.\./\.\./|$root_dir/|g" "$sc" >"$work/relay20.yaml"
     # 1. The lag, which the relay test pins, beside esc_delay_s over a
     #    range too small to move anything.
-    "$exe" calibrate "$sc" --vehicle "$vehicle" --fit attitude_path_lag_s=0:0.15 --fit esc_delay_s=0:0.0001 \
+    "$exe" calibrate "$work/relay20.yaml" --vehicle "$vehicle" --fit attitude_path_lag_s=0:0.15 --fit esc_delay_s=0:0.0001 \
         --grid 3 --scan 3 --seeds 3 --out "$work/v.yaml" --work-dir "$work/cal" --quiet >"$work/cal.txt" 2>&1
     rc=$?
     lag=$(json "$work/cal/calibration.json" '.profile[] | select(.key == "attitude_path_lag_s") | .status' 2>/dev/null)

@@ -70,7 +70,8 @@ NODE_PATH=$npm_dir/node_modules node "$here/slow_client.js" "$url" &
 client=$!
 wait "$pid"
 rc=$?
-wait "$client"
+kill "$client" 2>/dev/null  # a paused socket may never see the close: the client's fate is not the test
+wait "$client" 2>/dev/null
 /usr/bin/python3 - "$work/long_quiet/summary.json" "$work/long_slow/summary.json" "$rc" <<'PY' || fails=1
 import json, sys
 quiet, slow = (json.load(open(p)) for p in sys.argv[1:3])

@@ -2,13 +2,12 @@
 // channel's message count and values against signals.csv and bus.log
 // (../mcap/compare.js), the verdict message against summary.json, and the
 // message timestamps against the simulated time.
-//   node live_compare.js DUMP.json RUN_DIR
+//   node live_compare.js DUMP.json RUN_DIR   (or compareLive(dump, dir) from live_client.js)
 'use strict';
 const fs = require('fs');
 const { compare } = require('../mcap/compare.js');
 
-const [dumpPath, dir] = process.argv.slice(2);
-const dump = JSON.parse(fs.readFileSync(dumpPath, 'utf8'));
+function compareLive(dump, dir) {
 const failures = [];
 const fail = (d, what) => failures.push(`${d}: ${what}`);
 const byTopic = new Map(Object.entries(dump.byTopic));
@@ -24,6 +23,14 @@ const live = summary.telemetry && summary.telemetry.live;
 if (!live || live.connections < 1 || live.dropped_queue_full !== 0 || live.dropped_slow_client !== 0) {
   fail(dir, `summary.json telemetry.live ${JSON.stringify(live)}`);
 }
-if (failures.length) { console.error(failures.slice(0, 20).join('\n')); process.exit(1); }
+if (failures.length) { console.error(failures.slice(0, 20).join('\n')); return false; }
 console.log(`live: ${r.rows} rows and ${r.frames} frames as received equal signals.csv and bus.log (${r.values} values), ` +
             `verdict ${summary.verdict}; server sent ${live.messages_sent} messages, dropped none`);
+return true;
+}
+
+module.exports = { compareLive };
+if (require.main === module) {
+  const [dumpPath, dir] = process.argv.slice(2);
+  process.exit(compareLive(JSON.parse(fs.readFileSync(dumpPath, 'utf8')), dir) ? 0 : 1);
+}

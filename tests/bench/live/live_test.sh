@@ -26,8 +26,9 @@ if [[ -z $url ]]; then
     echo "FAIL the bench did not report its live address"; cat "$work/bench.err"; kill "$pid" 2>/dev/null; exit 1
 fi
 echo "ok   the bench serves $url"
-NODE_PATH=$npm_dir/node_modules node "$here/live_client.js" "$url" "$work/dump.json" 120 || { kill "$pid"; exit 1; }
+NODE_PATH=$npm_dir/node_modules node "$here/live_client.js" "$url" "$work/dump.json" 120 "$work/run"
+crc=$?
 wait "$pid"
 rc=$?
 [[ $rc == 0 ]] || { echo "FAIL the run exited $rc"; cat "$work/bench.out" "$work/bench.err"; exit 1; }
-NODE_PATH=$npm_dir/node_modules node "$here/live_compare.js" "$work/dump.json" "$work/run" || exit 1
+[[ $crc == 0 ]] || { echo "FAIL what the client received differs from the run's outputs (above)"; exit 1; }
