@@ -649,8 +649,8 @@ calibrate)
     # refused before any run.
     # The relay identification ends at 11 s of the scenario's 30 s (later
     # for the candidates with the most lag): the calibration's runs fly a
-    # 20 s copy, the same fit (the written vehicle is the 30 s run's, byte
-    # for byte) in two thirds of the time.
+    # 20 s copy, the same fit (the written vehicle differs from the 30 s
+    # run's only in the scenario it names) in two thirds of the time.
     root_dir=$(cd "$(dirname "$sc")/../.." && pwd)
     sed "s|^duration_s: .*|duration_s: 20|; s|\.\./\.\./|$root_dir/|g" "$sc" >"$work/relay20.yaml"
     # 1. The lag, which the relay test pins, beside esc_delay_s over a
