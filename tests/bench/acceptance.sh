@@ -111,6 +111,10 @@ mcap_check() {
     local mode=$1 out
     shift
     [[ -n ${HILBENCH_MCAP_CHECK:-} ]] || return 0
+    if [[ ${run_args:-} == *"--log-format csv"* ]]; then
+        echo "note: the runs keep no signals.mcap here (ACCEPT_RUN_ARGS=$run_args); the native stage reads every one back"
+        return 0
+    fi
     if out=$(bash $HILBENCH_MCAP_CHECK "$mode" "$@" 2>&1); then
         while read -r line; do ok "$line"; done <<<"$out"
     else

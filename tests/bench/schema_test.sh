@@ -30,11 +30,14 @@ while IFS= read -r -d '' sc; do
     # A statistical scenario's summary has its shape after a few runs
     # (bench_statistical_virtual flies them in full).
     few=(); grep -q '^statistics:' "$sc" && few=(--fixed-runs 5)
-    "$exe" run "$sc" --iface virtual --mode lockstep --out "$work/runs/$n" --quiet --no-plots "${few[@]}" >/dev/null 2>&1
+    # Without signals.mcap: its summary block comes from the interrupted
+    # run below, which keeps one and serves --live.
+    "$exe" run "$sc" --iface virtual --mode lockstep --out "$work/runs/$n" --quiet --no-plots --log-format csv "${few[@]}" \
+        >/dev/null 2>&1
 done < <(find "$root/scenarios" -name '*.yaml' ! -path '*/bad/*' -print0 | sort -z)
 # An interrupted run's summary (verdict incomplete) follows the schema too.
 "$exe" run "$root/scenarios/paper/table1_proposed.yaml" --iface virtual --out "$work/runs/interrupted" --quiet --no-plots \
-    >/dev/null 2>&1 &
+    --live 127.0.0.1:0 --pace 5 >/dev/null 2>&1 &
 pid=$!
 for _ in $(seq 200); do [[ -s $work/runs/interrupted/summary.json ]] && break; sleep 0.01; done
 kill -INT "$pid" 2>/dev/null
@@ -61,6 +64,9 @@ for p in paths:
         bad.append(p)
         print(f"     {p}: {errs[0].json_path}: {errs[0].message}")
 say(not bad, f"every summary validates ({len(paths) - len(bad)} of {len(paths)})")
+tele = json.load(open(sys.argv[2] + "/interrupted/summary.json")).get("telemetry", {})
+say(tele.get("mcap_messages", 0) > 0 and "live" in tele,
+    "the interrupted run's summary has its telemetry block, signals.mcap's and the live server's, and it validates")
 verdicts = {json.load(open(p))["verdict"] for p in paths}
 say({"pass", "fail", "undecided", "incomplete"} <= verdicts, f"the summaries cover every verdict ({sorted(verdicts)})")
 
