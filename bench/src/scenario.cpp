@@ -693,7 +693,52 @@ SeedKey read_seed_key(const YAML::Node& node, const std::string& file, const Sce
     return k;
 }
 
-void read_statistics(const YAML::Node& root, const std::string& path, Scenario& s) {
+// Why a seed key's seed draws nothing in this scenario ("" when it draws
+// something): a statistical run over such a key flies one run many times,
+// and its pass-probability claim would rest on copies of one sample.
+std::string seed_draws_nothing(const SeedKey& k, const Scenario& s, const plant::VehicleParameters& v) {
+    switch (k.kind) {
+        case SeedKey::Kind::kSensors: {
+            const bool noise = s.sensors.angle_noise_std_rad > 0 || s.sensors.rate_noise_std_radps > 0;
+            const bool vibration = v.imu_rate_hz > 0 && (v.vibration_gyro_radps > 0 || v.vibration_ripple_radps_per_cmd > 0);
+            if (noise || vibration) return "";
+            return "the scenario's sensors have no noise (sensors: angle_noise_deg and rate_noise_dps are 0 or absent) "
+                   "and the vehicle's sensor path no rotor vibration, so the seed draws nothing";
+        }
+        case SeedKey::Kind::kDisturbance: {
+            bool from_vehicle = false;
+            for (const std::size_t i : s.vehicle_sigma_disturbances) from_vehicle = from_vehicle || i == k.index;
+            const double sigma = from_vehicle ? v.turbulence_sigma_Nm : s.disturbances[k.index].second.sigma_Nm;
+            if (sigma > 0) return "";
+            return std::string("the dryden disturbance's sigma_Nm is 0") +
+                   (from_vehicle ? " (the vehicle's turbulence_sigma_Nm)" : "") + ", so the seed draws nothing";
+        }
+        case SeedKey::Kind::kCanFault: {
+            const CanFault& f = s.can_faults[k.index];
+            const bool drawn_fraction = f.probability > 0 && f.probability < 1;
+            switch (f.kind) {
+                case CanFault::Kind::kDrop:
+                    if (f.burst_frames == 0 && drawn_fraction) return "";
+                    return f.burst_frames > 0 ? "a drop of a burst of frames draws nothing"
+                                              : "a drop with probability 0 or 1 draws nothing";
+                case CanFault::Kind::kDuplicate:
+                case CanFault::Kind::kReorder:
+                    if (drawn_fraction) return "";
+                    return std::string("a ") + to_string(f.kind) + " with probability 0 or 1 draws nothing";
+                case CanFault::Kind::kCorrupt:
+                    if (f.probability > 0) return "";  // which bits flip is drawn
+                    return "a corruption with probability 0 draws nothing";
+                case CanFault::Kind::kDelay:
+                case CanFault::Kind::kSilence:
+                case CanFault::Kind::kForeignFlood:
+                    return std::string("a ") + to_string(f.kind) + " fault is the same for every seed";
+            }
+        }
+    }
+    return "";
+}
+
+void read_statistics(const YAML::Node& root, const std::string& path, Scenario& s, const plant::VehicleParameters& v) {
     const YAML::Node st = root["statistics"];
     if (!st) return;
     if (!st.IsMap()) throw error_at(st, path, "statistics", "expected a mapping {seeds, require}");
@@ -714,6 +759,12 @@ void read_statistics(const YAML::Node& root, const std::string& path, Scenario& 
     }
     for (const auto& k : keys) {
         out.keys.push_back(read_seed_key(k, path, s));
+        if (const std::string why = seed_draws_nothing(out.keys.back(), s, v); !why.empty()) {
+            throw error_at(k, path, "keys",
+                           out.keys.back().text + " changes nothing in the run: " + why +
+                               " (expected a key whose seed varies the run: sensor noise, a dryden disturbance with "
+                               "sigma_Nm > 0, a CAN fault drawn with a probability)");
+        }
         for (std::size_t j = 0; j + 1 < out.keys.size(); ++j) {
             if (out.keys[j].text == out.keys.back().text) throw error_at(k, path, "keys", out.keys[j].text + " is listed twice");
         }
@@ -931,7 +982,7 @@ Scenario load_scenario(const std::string& path, const std::string& vehicle_path)
         s.metrics_window_start_s = probe.window_start_s;
         s.metrics_window_end_s = probe.window_end_s;
     }
-    read_statistics(root, path, s);
+    read_statistics(root, path, s, vehicle);
     return s;
 }
 
