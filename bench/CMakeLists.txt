@@ -25,8 +25,11 @@ target_link_libraries(hilbench_bench PUBLIC hilbench::can_transport hilbench::pl
   hilbench::common PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3)
 target_include_directories(hilbench_bench SYSTEM PRIVATE ${WEBSOCKETPP_INCLUDE_DIR} ${HILBENCH_ASIO_INCLUDE_DIR})
 # websocketpp 0.8.2's headers are C++17 (C++20 refuses their constructors'
-# template-ids), so its one adapter is compiled as C++17, outside unity batches.
-set_source_files_properties(src/report/ws_transport.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17" SKIP_UNITY_BUILD_INCLUSION ON)
+# template-ids), so its one adapter is compiled as C++17, outside unity batches;
+# at -O1: it waits on sockets, and its headers are the costliest file of the
+# build to optimise (each sanitizer tree compiles it again).
+set_source_files_properties(src/report/ws_transport.cpp PROPERTIES COMPILE_OPTIONS "-std=c++17;-O1"
+  SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(hilbench_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 add_executable(hilbench src/main.cpp)

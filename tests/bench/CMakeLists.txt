@@ -54,13 +54,14 @@ set_tests_properties(bench_calibrate_virtual PROPERTIES TIMEOUT 300)
 # The DroneCAN Table 1 runs (30 s lockstep, 7 s realtime) and the command
 # timeout are flown by bench_dronecan_virtual, which checks more of them.
 # The airframe scenarios that bench_airframes_vcan0 does not fly (it flies
-# Table 1 on each and two rotor failures, the same lockstep results as in
-# process): the relay test on each airframe, the X8's rotor failure, the
-# firmware's octocopter run, its CAN FD twin (two container pages) and the
-# DroneCAN runs on 8 and 4 ESCs; the plots of 4 and 8 rotors are checked on
-# these.
+# Table 1 on each, the same lockstep results as in process): the relay test
+# on each airframe, the rotor failures (the octocopter and the X8 survive
+# theirs, the quad does not), the firmware's octocopter run, its CAN FD twin
+# (two container pages) and the DroneCAN runs on 8 and 4 ESCs; the plots of
+# 4 and 8 rotors are checked on these.
 set(AIRFRAME_SCENARIOS_VIRTUAL ${SC}/airframes/relay_autotune_iris.yaml ${SC}/airframes/relay_autotune_octo_x.yaml
-  ${SC}/airframes/relay_autotune_x8.yaml ${SC}/airframes/rotor_failure_x8.yaml ${SC}/airframes/table1_short_octo_x.yaml
+  ${SC}/airframes/relay_autotune_x8.yaml ${SC}/airframes/rotor_failure_x8.yaml ${SC}/airframes/rotor_failure_octo_x.yaml
+  ${SC}/airframes/rotor_failure_iris.yaml ${SC}/airframes/table1_short_octo_x.yaml
   ${SC}/airframes/table1_short_octo_x_fd.yaml
   ${SC}/airframes/dronecan_table1_short_octo_x.yaml ${SC}/airframes/dronecan_table1_short_iris.yaml)
 set(ACCEPT_SCENARIOS_VIRTUAL ${SC}/paper/relay_autotune_calibrated.yaml ${SC}/dronecan/table1_short.yaml
@@ -89,10 +90,10 @@ set(ACCEPT_SCENARIOS_VCAN1 ${SC}/paper/relay_autotune.yaml ${SC}/paper/rate_step
 add_test(NAME bench_scenarios_vcan0 COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan0 ${ACCEPT_SCENARIOS_VCAN0})
 # Every shipped airframe flies Table 1 over vcan0 with the node as its own
 # process (4, 8 and 8 coaxial rotors: CTRL_MOTORS_A to C through the
-# kernel's filters), and the octocopter survives the rotor failure the quad
-# does not.
+# kernel's filters); their rotor failures fly in process (the fault acts in
+# the plant, not on the bus).
 set(ACCEPT_SCENARIOS_AIRFRAMES_VCAN0 ${SC}/airframes/table1_iris.yaml ${SC}/airframes/table1_octo_x.yaml
-  ${SC}/airframes/table1_x8.yaml ${SC}/airframes/rotor_failure_octo_x.yaml ${SC}/airframes/rotor_failure_iris.yaml)
+  ${SC}/airframes/table1_x8.yaml)
 add_test(NAME bench_airframes_vcan0 COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan0
   ${ACCEPT_SCENARIOS_AIRFRAMES_VCAN0})
 add_test(NAME bench_scenarios_vcan1 COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan1 ${ACCEPT_SCENARIOS_VCAN1})

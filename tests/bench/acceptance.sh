@@ -658,7 +658,14 @@ calibrate)
     root_dir=$(cd "$(dirname "$sc")/../.." && pwd)
     sed "s|^duration_s: .*|duration_s: 20|; s|\.\./\.\./|$root_dir/|g" "$sc" >"$work/relay20.yaml"
     # 1. The lag, which the relay test pins, beside esc_delay_s over a
-    #    range too small to move anything.
+    #    range too small to move anything. ACCEPT_CALIBRATE_PROFILE=0 (the
+    #    ASan stage) leaves out this fit of 171 runs: the native stage made
+    #    it, and the runs of parts 2 and 3 take calibrate's code through
+    #    the same paths under the sanitizers.
+    if [[ ${ACCEPT_CALIBRATE_PROFILE:-1} == 0 ]]; then
+        echo "note: the identification profile's fit is the native stage's (ACCEPT_CALIBRATE_PROFILE=0)"
+        cp "$vehicle" "$work/v.yaml"
+    else
     "$exe" calibrate "$work/relay20.yaml" --vehicle "$vehicle" --fit attitude_path_lag_s=0:0.15 --fit esc_delay_s=0:0.0001 \
         --grid 3 --scan 3 --seeds 3 --out "$work/v.yaml" --work-dir "$work/cal" --quiet >"$work/cal.txt" 2>&1
     rc=$?
@@ -674,6 +681,7 @@ calibrate)
         ok "calibrate: exit 0, $evals candidates of 3 seeds; attitude_path_lag_s $lag, esc_delay_s $esc, with the warning ($(grep '^#   attitude' "$work/v.yaml" | head -c 140))"
     else
         bad "calibrate: exit $rc, complete '$complete', lag '$lag', esc_delay_s '$esc', $evals candidates, $runs runs"; cat "$work/cal.txt"; tail -12 "$work/v.yaml" 2>/dev/null
+    fi
     fi
     # The written vehicle must load: a run of the relay scenario validates it.
     sed "s|^vehicle: .*|vehicle: $work/v.yaml|" "$sc" >"$work/sc.yaml"
