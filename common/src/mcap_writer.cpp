@@ -83,6 +83,7 @@ std::unique_ptr<Writer> Writer::create(const std::string& path, bool overwrite, 
     w->fd_ = fd;
     w->path_ = path;
     w->chunk_bytes_ = o.chunk_bytes;
+    w->chunk_.reserve(o.chunk_bytes + kMaxRecordSlack);  // once: clear() keeps the capacity
     std::string head(kMagic, sizeof kMagic);
     std::string header;
     put_str(header, o.profile);
@@ -166,7 +167,6 @@ bool Writer::write_message(std::uint16_t channel, std::uint64_t log_ns, std::uin
     std::memcpy(h + 11, &seq, 4);
     std::memcpy(h + 15, &log_ns, 8);
     std::memcpy(h + 23, &publish_ns, 8);
-    if (chunk_.capacity() < chunk_bytes_ + kMaxRecordSlack) chunk_.reserve(chunk_bytes_ + kMaxRecordSlack);
     chunk_.append(h, sizeof h);
     chunk_.append(data, n);
     if (!chunk_has_messages_ || log_ns < chunk_start_ns_) chunk_start_ns_ = log_ns;

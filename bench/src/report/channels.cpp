@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <nlohmann/json.hpp>
+
 #include "report/exact_format.hpp"
 
 namespace hilbench::bench::telemetry {
@@ -113,21 +115,6 @@ constexpr bool table_in_order() {
 }
 static_assert(table_in_order(), "kTable is indexed by Channel");
 
-void append_escaped(std::string& s, std::string_view v) {
-    for (const char c : v) {
-        if (c == '"' || c == '\\') {
-            s += '\\';
-            s += c;
-        } else if (static_cast<unsigned char>(c) < 0x20) {
-            char buf[8];
-            std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
-            s += buf;
-        } else {
-            s += c;
-        }
-    }
-}
-
 // A bounded writer into out[0, cap): every put checks the room left.
 struct Out {
     char* p;
@@ -174,19 +161,43 @@ struct Out {
     }
 };
 
-const char* schema_type(Kind k) {
-    switch (k) {
-        case Kind::kNumber: return R"("type":["number","null"])";
-        case Kind::kInteger: return R"("type":"integer")";
-        case Kind::kBool: return R"("type":"boolean")";
-        case Kind::kString: return R"("type":"string")";
-        case Kind::kNumberArray: return R"("type":"array","items":{"type":["number","null"]})";
-        case Kind::kJson:
-            return R"("type":"array","items":{"type":"object","properties":{"name":{"type":"string"},)"
-                   R"("passed":{"type":"boolean"},"value":{"type":["number","null"]},"limit":{"type":["number","null"]},)"
-                   R"("unit":{"type":"string"}}})";
+nlohmann::ordered_json field_schema(const Field& f);
+
+// One entry of /verdict's checks: what Recorder::close writes for each
+// check and what the verdict schema says of it.
+constexpr Field kCheckFields[] = {
+    {"name", Kind::kString, "the check's name"},
+    {"passed", Kind::kBool, "its own condition held"},
+    {"value", Kind::kNumber, "what the run measured"},
+    {"limit", Kind::kNumber, "its limit"},
+    {"unit", Kind::kString, "the unit of value and limit"},
+};
+constexpr ChannelDef kCheckEntry{Channel::kVerdict, "", "hilbench.Check", "one check and its outcome",
+                                 kCheckFields, sizeof kCheckFields / sizeof kCheckFields[0]};
+
+nlohmann::ordered_json object_schema(const ChannelDef& c) {
+    nlohmann::ordered_json props = nlohmann::ordered_json::object();
+    nlohmann::ordered_json required = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < c.field_count; ++i) {
+        props[c.fields[i].name] = field_schema(c.fields[i]);
+        required.push_back(c.fields[i].name);
     }
-    return R"("type":"null")";
+    return {{"type", "object"}, {"properties", props}, {"required", required}, {"additionalProperties", false}};
+}
+
+nlohmann::ordered_json field_schema(const Field& f) {
+    const nlohmann::ordered_json number = nlohmann::ordered_json::array({"number", "null"});
+    nlohmann::ordered_json s;
+    switch (f.kind) {
+        case Kind::kNumber: s["type"] = number; break;
+        case Kind::kInteger: s["type"] = "integer"; break;
+        case Kind::kBool: s["type"] = "boolean"; break;
+        case Kind::kString: s["type"] = "string"; break;
+        case Kind::kNumberArray: s = {{"type", "array"}, {"items", {{"type", number}}}}; break;
+        case Kind::kJson: s = {{"type", "array"}, {"items", object_schema(kCheckEntry)}}; break;
+    }
+    s["description"] = f.description;
+    return s;
 }
 
 }  // namespace
@@ -195,31 +206,14 @@ const ChannelDef& channel(Channel c) { return kTable[static_cast<std::size_t>(c)
 const ChannelDef& channel(std::size_t i) { return kTable[i]; }
 
 std::string json_schema(const ChannelDef& c) {
-    std::string s = R"({"$schema":"https://json-schema.org/draft/2020-12/schema","title":")";
-    append_escaped(s, c.schema_name);
-    s += R"(","description":")";
-    append_escaped(s, c.description);
-    s += R"(","type":"object","properties":{)";
-    for (std::size_t i = 0; i < c.field_count; ++i) {
-        if (i > 0) s += ',';
-        s += '"';
-        s += c.fields[i].name;
-        s += R"(":{)";
-        s += schema_type(c.fields[i].kind);
-        s += R"(,"description":")";
-        append_escaped(s, c.fields[i].description);
-        s += "\"}";
-    }
-    s += R"(},"required":[)";
-    for (std::size_t i = 0; i < c.field_count; ++i) {
-        if (i > 0) s += ',';
-        s += '"';
-        s += c.fields[i].name;
-        s += '"';
-    }
-    s += R"(],"additionalProperties":false})";
-    return s;
+    nlohmann::ordered_json s = {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
+                                {"title", c.schema_name},
+                                {"description", c.description}};
+    s.update(object_schema(c));
+    return s.dump();
 }
+
+const ChannelDef& check_entry() { return kCheckEntry; }
 
 std::size_t format_message(const ChannelDef& c, const Value* values, char* out, std::size_t cap) {
     Out o{out, out + cap};

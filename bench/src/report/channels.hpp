@@ -57,6 +57,8 @@ const ChannelDef& channel(std::size_t i);
 
 // A JSON Schema of the channel's messages.
 std::string json_schema(const ChannelDef& c);
+// The fields of one entry of /verdict's checks (a kJson field's items).
+const ChannelDef& check_entry();
 
 // One field's value, as its Kind reads it.
 struct Value {

@@ -44,6 +44,7 @@ struct Server::Impl {
 
     std::mutex queue_mutex;  // publish() against the server thread
     std::deque<Queued> queue;
+    std::uint64_t published = 0, dropped_full = 0;  // under queue_mutex: publish() takes one lock
 
     std::map<Id, Client> clients;  // the server thread's
     std::atomic<std::size_t> client_count{0};
@@ -141,24 +142,26 @@ Server::~Server() { stop(); }
 unsigned Server::port() const { return impl_->port; }
 
 LiveSummary Server::summary() const {
-    std::lock_guard<std::mutex> g(impl_->summary_mutex);
-    return impl_->s;
+    LiveSummary out;
+    {
+        std::lock_guard<std::mutex> g(impl_->summary_mutex);
+        out = impl_->s;
+    }
+    std::lock_guard<std::mutex> g(impl_->queue_mutex);
+    out.messages_published = impl_->published;
+    out.dropped_queue_full = impl_->dropped_full;
+    return out;
 }
 
 void Server::publish(telemetry::Channel c, std::uint64_t log_ns, const char* data, std::size_t n) {
     Impl& im = *impl_;
-    bool dropped = false;
-    {
-        std::lock_guard<std::mutex> g(im.queue_mutex);
-        if (im.queue.size() >= kQueueMessages) {
-            im.queue.pop_front();  // oldest first: a person watching wants the present
-            dropped = true;
-        }
-        im.queue.push_back({c, log_ns, std::string(data, n)});
+    std::lock_guard<std::mutex> g(im.queue_mutex);
+    if (im.queue.size() >= kQueueMessages) {
+        im.queue.pop_front();  // oldest first: a person watching wants the present
+        ++im.dropped_full;
     }
-    std::lock_guard<std::mutex> g(im.summary_mutex);
-    ++im.s.messages_published;
-    if (dropped) ++im.s.dropped_queue_full;
+    im.queue.push_back({c, log_ns, std::string(data, n)});
+    ++im.published;
 }
 
 bool Server::wait_for_subscriber(double timeout_s, const std::atomic<bool>& stop) {

@@ -223,11 +223,8 @@ bool Recorder::close(double t_s, const std::string& verdict, int exit_code, cons
     std::string list = "[";
     for (const CheckOutcome& c : checks) {
         char b[kMaxMessage];
-        const Field fs[] = {{"name", Kind::kString, ""}, {"passed", Kind::kBool, ""}, {"value", Kind::kNumber, ""},
-                            {"limit", Kind::kNumber, ""}, {"unit", Kind::kString, ""}};
-        const ChannelDef one{Channel::kVerdict, "", "", "", fs, 5};
         const Value v[] = {text(c.name), boolean(c.passed), num(c.value), num(c.limit), text(c.unit)};
-        const std::size_t n = format_message(one, v, b, sizeof b);
+        const std::size_t n = format_message(check_entry(), v, b, sizeof b);
         if (list.size() > 1) list += ',';
         list.append(b, n);
     }

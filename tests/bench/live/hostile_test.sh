@@ -6,6 +6,8 @@
 set -uo pipefail
 exe=$1 sc=$2 work=$3
 here=$(cd "$(dirname "$0")" && pwd)
+# shellcheck source=tests/bench/live/live_lib.sh
+source "$here/live_lib.sh"
 npm_dir=${LIVE_NPM_DIR:-$work/npm}
 bash "$here/npm_install.sh" "$npm_dir" || exit 1
 rm -rf "$work/quiet" "$work/hostile"
@@ -14,12 +16,7 @@ mkdir -p "$work"
 "$exe" run "$sc" --iface virtual --out "$work/hostile" --no-plots --live 127.0.0.1:0 --pace 1 \
     >"$work/bench.out" 2>"$work/bench.err" &
 pid=$!
-url=""
-for _ in $(seq 300); do
-    url=$(grep -o 'ws://[0-9.]*:[0-9]*' "$work/bench.err" | head -1)
-    [[ -n $url ]] && break
-    sleep 0.1
-done
+url=$(live_url "$work/bench.err" "$pid")
 [[ -n $url ]] || { echo "FAIL no live address"; cat "$work/bench.err"; kill "$pid"; exit 1; }
 fails=0
 NODE_PATH=$npm_dir/node_modules node "$here/hostile.js" "$url" || fails=1
@@ -60,12 +57,8 @@ rm -rf "$work/long_quiet" "$work/long_slow"
 "$exe" run "$work/long.yaml" --iface virtual --out "$work/long_slow" --no-plots --log-format csv --live 127.0.0.1:0 \
     --live-wait 30 >"$work/slow.out" 2>"$work/slow.err" &
 pid=$!
-url=""
-for _ in $(seq 300); do
-    url=$(grep -o 'ws://[0-9.]*:[0-9]*' "$work/slow.err" | head -1)
-    [[ -n $url ]] && break
-    sleep 0.1
-done
+url=$(live_url "$work/slow.err" "$pid")
+[[ -n $url ]] || { echo "FAIL no live address"; cat "$work/slow.err"; kill "$pid"; exit 1; }
 NODE_PATH=$npm_dir/node_modules node "$here/slow_client.js" "$url" &
 client=$!
 wait "$pid"

@@ -7,6 +7,8 @@
 set -uo pipefail
 exe=$1 iface=$2 sc=$3 pace=$4 work=$5
 here=$(cd "$(dirname "$0")" && pwd)
+# shellcheck source=tests/bench/live/live_lib.sh
+source "$here/live_lib.sh"
 npm_dir=${LIVE_NPM_DIR:-$work/npm}
 bash "$here/npm_install.sh" "$npm_dir" || exit 1
 rm -rf "$work/run" "$work/bench.err" "$work/dump.json"
@@ -15,13 +17,7 @@ mkdir -p "$work"
 "$exe" run "$sc" --iface "$iface" --out "$work/run" --no-plots --live 127.0.0.1:0 --live-wait 60 --pace "$pace" \
     >"$work/bench.out" 2>"$work/bench.err" &
 pid=$!
-url=""
-for _ in $(seq 600); do
-    url=$(grep -o 'ws://[0-9.]*:[0-9]*' "$work/bench.err" | head -1)
-    [[ -n $url ]] && break
-    kill -0 "$pid" 2>/dev/null || break
-    sleep 0.1
-done
+url=$(live_url "$work/bench.err" "$pid")
 if [[ -z $url ]]; then
     echo "FAIL the bench did not report its live address"; cat "$work/bench.err"; kill "$pid" 2>/dev/null; exit 1
 fi

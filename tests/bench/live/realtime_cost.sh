@@ -9,6 +9,8 @@
 set -uo pipefail
 exe=$1 sc=$2 pairs=$3 work=$4 iface=${5:-virtual}
 here=$(cd "$(dirname "$0")" && pwd)
+# shellcheck source=tests/bench/live/live_lib.sh
+source "$here/live_lib.sh"
 npm_dir=${LIVE_NPM_DIR:-$work/npm}
 bash "$here/npm_install.sh" "$npm_dir" || exit 1
 mkdir -p "$work"
@@ -18,12 +20,7 @@ for i in $(seq "$pairs"); do
     "$exe" run "$sc" --iface "$iface" --out "$work/live_$i" --no-plots --live 127.0.0.1:0 --live-wait 30 \
         >/dev/null 2>"$work/live_$i.err" &
     pid=$!
-    url=""
-    for _ in $(seq 300); do
-        url=$(grep -o 'ws://[0-9.]*:[0-9]*' "$work/live_$i.err" | head -1)
-        [[ -n $url ]] && break
-        sleep 0.1
-    done
+    url=$(live_url "$work/live_$i.err" "$pid")
     NODE_PATH=$npm_dir/node_modules node "$here/live_client.js" "$url" "$work/live_$i.dump.json" 300 >/dev/null
     wait "$pid"
 done
