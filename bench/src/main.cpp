@@ -492,6 +492,11 @@ CLI::App* add_perf(CLI::App& app, PerfArgs& a) {
                      "medians; a smoke test needs one")
         ->check(CLI::Range(1, 99))
         ->capture_default_str();
+    perf->add_option("--telemetry-runs", a.po.telemetry_runs,
+                     "in process: runs of scenarios/paper/table1_proposed.yaml with signals.csv only and with "
+                     "signals.mcap too, interleaved (medians; 0 leaves the section out)")
+        ->check(CLI::Range(0, 99))
+        ->capture_default_str();
     perf->add_option("--rt-priority", a.po.rt_priority, "realtime runs under SCHED_FIFO at this priority")->check(CLI::Range(1, 99));
     perf->add_flag("--mlockall", a.po.mlock, "realtime runs with mlockall");
     perf->add_option("--cpu", a.po.cpu, "realtime runs pinned to this CPU")->check(CLI::Range(0, 1023));

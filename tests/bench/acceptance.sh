@@ -849,7 +849,7 @@ perf)
     # to check that every section is measured (CI time; in the VM
     # the scenarios' 2000 periods took a minute).
     "$exe" perf --iface "$iface" --out "$work/perf" --realtime-s 1 --floor-periods 200 --lockstep-periods 250 --sweep-rounds 1 \
-        "${extra[@]}" >"$work/perf.txt" 2>&1
+        --telemetry-runs 2 "${extra[@]}" >"$work/perf.txt" 2>&1
     rc=$?
     if [[ $rc == 0 ]] && "$py" - "$work/perf/perf.json" "$iface" <<'PY'
 import json, sys
@@ -871,6 +871,16 @@ for r in d["realtime"]:
     assert r["cycles"] > 0 and "p999" in r["latency_us"] and r["latency_histogram"], r
     assert set(r["realtime_options"]) == {"sched_fifo", "mlockall", "cpu_affinity"}, r
 assert len(d["bus_load"]["rows"]) == 8 and d["bus_load"]["can_fd"]["frames_per_period"] == 2
+if iface == "virtual":
+    # signals.mcap's cost: the runs with and without it, and the files' sizes.
+    t = d["telemetry"]
+    assert t["runs"] == 2 and "error" not in t, t
+    for k in ("realtime_factor_csv", "realtime_factor_both"):
+        assert 0 < t[k]["min"] <= t[k]["median"] <= t[k]["max"], (k, t)
+    assert t["bytes"]["signals.mcap"] > t["bytes"]["signals.csv"] > 0 and t["bytes"]["bus.log"] > 0, t
+    assert "signals.mcap's cost" in open(sys.argv[1].replace("perf.json", "perf.md")).read()
+else:
+    assert "telemetry" not in d, "the telemetry section is in process only"
 if iface == "virtual":
     sw = d["sweep_scaling"]
     for k in ("speedup", "speedup_runs_phase", "speedup_process_per_run", "pool_over_process_per_run_1_worker",

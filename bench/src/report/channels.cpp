@@ -1,5 +1,7 @@
 #include "report/channels.hpp"
 
+#include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -33,6 +35,15 @@ constexpr Field kRatesFields[] = {
     {"pitch_rate_ref_dps", Kind::kNumber, "pitch-rate reference q* (control: rate), deg/s"},
     {"yaw_rate_ref_dps", Kind::kNumber, "yaw-rate reference, deg/s"},
 };
+constexpr Field kSensorsFields[] = {
+    {"t_s", Kind::kNumber, "simulated time the measurement was taken at, s (the period's start: /attitude's t_s - dt)"},
+    {"roll_deg", Kind::kNumber, "roll angle as sent to the controller (sensor path, noise, bias, faults), deg"},
+    {"pitch_deg", Kind::kNumber, "pitch angle as sent, deg"},
+    {"yaw_deg", Kind::kNumber, "yaw angle as sent, deg"},
+    {"p_dps", Kind::kNumber, "body roll rate p as sent, deg/s"},
+    {"q_dps", Kind::kNumber, "body pitch rate q as sent, deg/s"},
+    {"r_dps", Kind::kNumber, "body yaw rate r as sent, deg/s"},
+};
 constexpr Field kMotorsFields[] = {
     {"t_s", Kind::kNumber, kTime},
     {"esc", Kind::kNumberArray, "motor command per rotor as applied, ESC units 0..1 (signals.csv motorN_esc)"},
@@ -59,6 +70,9 @@ constexpr Field kTimingFields[] = {
     {"t_s", Kind::kNumber, kTime},
     {"answer_latency_us", Kind::kNumber, "sensor set sent to the last answer frame back, us; null when unanswered"},
     {"lateness_us", Kind::kNumber, "realtime: how late the period started against its schedule, us; null in lockstep"},
+    {"deadline_missed", Kind::kBool,
+     "this period counted a deadline miss (lockstep: unanswered; realtime: the bench started it after its end)"},
+    {"deadline_misses", Kind::kInteger, "deadline misses so far, periods (summary.json deadline_misses at the end)"},
 };
 constexpr Field kCanFields[] = {
     {"t_s", Kind::kNumber, "simulated time of the period the frame belongs to, s"},
@@ -76,6 +90,12 @@ constexpr Field kEventsFields[] = {
     {"phase", Kind::kString, "start or end"},
     {"detail", Kind::kString, "direction or target, as summary.json's injected_faults"},
 };
+constexpr Field kChecksFields[] = {
+    {"t_s", Kind::kNumber, "simulated time the values are taken at, s"},
+    {"checks", Kind::kJson,
+     "each check as it stands so far: name, passed, value, limit, unit; value null for a check known only at the "
+     "end (bus_load, the DroneCAN checks)"},
+};
 constexpr Field kVerdictFields[] = {
     {"t_s", Kind::kNumber, "simulated time at the end of the run, s"},
     {"verdict", Kind::kString, "pass, fail or incomplete, as summary.json"},
@@ -84,12 +104,17 @@ constexpr Field kVerdictFields[] = {
     {"checks", Kind::kJson, "each check: name, passed, value, limit, unit"},
 };
 
+static_assert(kChecksInterval_s == 0.1, "/checks' description names its interval");
 #define HILBENCH_FIELDS(a) a, sizeof(a) / sizeof((a)[0])
 constexpr ChannelDef kTable[kChannels] = {
     {Channel::kAttitude, "/attitude", "hilbench.Attitude", "roll, pitch, yaw and their references, once a period",
      HILBENCH_FIELDS(kAttitudeFields)},
     {Channel::kRates, "/rates", "hilbench.BodyRates", "body rates and their references, once a period",
      HILBENCH_FIELDS(kRatesFields)},
+    {Channel::kSensors, "/sensors", "hilbench.Sensors",
+     "the measurement sent to the controller, once a period, in runs whose sensor path, sensor noise, bias, "
+     "quantisation or sensor faults make it differ from the plant's state",
+     HILBENCH_FIELDS(kSensorsFields)},
     {Channel::kMotors, "/motors", "hilbench.Motors", "the motor commands the plant applied, once a period",
      HILBENCH_FIELDS(kMotorsFields)},
     {Channel::kRotors, "/rotors", "hilbench.Rotors", "rotor speeds, once a period", HILBENCH_FIELDS(kRotorsFields)},
@@ -102,6 +127,8 @@ constexpr ChannelDef kTable[kChannels] = {
     {Channel::kCan, "/can", "hilbench.CanFrame", "every frame bus.log holds, in its order", HILBENCH_FIELDS(kCanFields)},
     {Channel::kEvents, "/events", "hilbench.Event", "injected faults as they start and end",
      HILBENCH_FIELDS(kEventsFields)},
+    {Channel::kChecks, "/checks", "hilbench.RunningChecks",
+     "the checks' running values, every 0.1 s of simulated time", HILBENCH_FIELDS(kChecksFields)},
     {Channel::kVerdict, "/verdict", "hilbench.Verdict", "the checks and the verdict, once at the end",
      HILBENCH_FIELDS(kVerdictFields)},
 };
@@ -114,6 +141,15 @@ constexpr bool table_in_order() {
     return true;
 }
 static_assert(table_in_order(), "kTable is indexed by Channel");
+
+constexpr std::size_t kMaxFields = 16;
+constexpr bool fields_bounded() {
+    for (const ChannelDef& c : kTable) {
+        if (c.field_count > kMaxFields) return false;
+    }
+    return true;
+}
+static_assert(fields_bounded(), "a channel has more fields than FieldKeys holds");
 
 // A bounded writer into out[0, cap): every put checks the room left.
 struct Out {
@@ -145,6 +181,15 @@ struct Out {
     }
     void text(std::string_view v) {
         put("\"");
+        // Most text (hex payloads, tx/rx, kinds) needs no escape: one copy.
+        const bool plain = std::none_of(v.begin(), v.end(), [](char c) {
+            return c == '"' || c == '\\' || static_cast<unsigned char>(c) < 0x20;
+        });
+        if (plain) {
+            put(v);
+            put("\"");
+            return;
+        }
         for (const char c : v) {
             if (c == '"' || c == '\\') {
                 const char e[2] = {'\\', c};
@@ -174,6 +219,7 @@ constexpr Field kCheckFields[] = {
 };
 constexpr ChannelDef kCheckEntry{Channel::kVerdict, "", "hilbench.Check", "one check and its outcome",
                                  kCheckFields, sizeof kCheckFields / sizeof kCheckFields[0]};
+static_assert(sizeof kCheckFields / sizeof kCheckFields[0] <= kMaxFields);
 
 nlohmann::ordered_json object_schema(const ChannelDef& c) {
     nlohmann::ordered_json props = nlohmann::ordered_json::object();
@@ -215,16 +261,37 @@ std::string json_schema(const ChannelDef& c) {
 
 const ChannelDef& check_entry() { return kCheckEntry; }
 
+namespace {
+
+// Each field's key as a message spells it, with what precedes it ("{" or
+// ","): one copy per field instead of four, worked out once per table.
+struct FieldKeys {
+    std::string key[kMaxFields];
+};
+constexpr std::size_t kTableKeys = kChannels + 1;  // the channels, then the check entry
+const FieldKeys& keys_of(const ChannelDef& c) {
+    static const auto table = [] {
+        std::array<FieldKeys, kTableKeys> t;
+        for (std::size_t i = 0; i < kTableKeys; ++i) {
+            const ChannelDef& d = i < kChannels ? kTable[i] : kCheckEntry;
+            for (std::size_t f = 0; f < d.field_count; ++f) {
+                t[i].key[f] = std::string(f == 0 ? "{\"" : ",\"") + d.fields[f].name + "\":";
+            }
+        }
+        return t;
+    }();
+    return table[&c == &kCheckEntry ? kChannels : static_cast<std::size_t>(c.id)];
+}
+
+}  // namespace
+
 std::size_t format_message(const ChannelDef& c, const Value* values, char* out, std::size_t cap) {
     Out o{out, out + cap};
-    o.put("{");
+    const FieldKeys& keys = keys_of(c);
     for (std::size_t i = 0; i < c.field_count; ++i) {
         const Field& f = c.fields[i];
         const Value& v = values[i];
-        if (i > 0) o.put(",");
-        o.put("\"");
-        o.put(f.name);
-        o.put("\":");
+        o.put(keys.key[i]);
         switch (f.kind) {
             case Kind::kNumber: o.number(v.number); break;
             case Kind::kInteger: o.integer(v.integer); break;
@@ -241,6 +308,7 @@ std::size_t format_message(const ChannelDef& c, const Value* values, char* out, 
                 break;
         }
     }
+    if (c.field_count == 0) o.put("{");
     o.put("}");
     return o.ok ? static_cast<std::size_t>(o.p - out) : 0;
 }

@@ -31,6 +31,7 @@ struct Field {
 enum class Channel : std::uint8_t {
     kAttitude,
     kRates,
+    kSensors,
     kMotors,
     kRotors,
     kDisturbance,
@@ -38,9 +39,13 @@ enum class Channel : std::uint8_t {
     kTiming,
     kCan,
     kEvents,
+    kChecks,
     kVerdict,
 };
-inline constexpr std::size_t kChannels = 10;
+inline constexpr std::size_t kChannels = 12;
+
+// /checks: the checks' running values, every this much simulated time.
+inline constexpr double kChecksInterval_s = 0.1;
 
 struct ChannelDef {
     Channel id;
@@ -70,7 +75,8 @@ struct Value {
     int array_n = 0;
 };
 
-// Formats a message: values[i] for c.fields[i]. Returns the length written
+// Formats a message: values[i] for c.fields[i]; c is channel(...) or
+// check_entry() (their keys are worked out once). Returns the length written
 // into out, or 0 when cap is too small (kMaxMessage always suffices for the
 // numeric channels; text is bounded by its caller).
 std::size_t format_message(const ChannelDef& c, const Value* values, char* out, std::size_t cap);

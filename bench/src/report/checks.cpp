@@ -288,6 +288,21 @@ std::vector<CheckOutcome> CheckSet::finish(const RunRecord& r) const {
     return out;
 }
 
+bool known_only_at_end(Check::Kind k) {
+    return k == Check::Kind::kBusLoad || k == Check::Kind::kEscCommandRate || k == Check::Kind::kCommandTimeouts ||
+           k == Check::Kind::kNodeHealth;
+}
+
+std::vector<CheckOutcome> CheckSet::running(const RunRecord& r) const {
+    std::vector<CheckOutcome> out = finish(r);
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        if (!known_only_at_end(s_.checks[i].kind)) continue;
+        out[i].value = std::nan("");
+        out[i].passed = false;
+    }
+    return out;
+}
+
 std::vector<CheckOutcome> evaluate(const Scenario& s, const std::vector<Row>& rows, const RunRecord& r) {
     CheckSet set(s);
     for (const auto& row : rows) set.add(row);

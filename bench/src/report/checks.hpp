@@ -59,11 +59,18 @@ public:
     explicit CheckSet(const Scenario& s);
     void add(const Row& r);
     [[nodiscard]] std::vector<CheckOutcome> finish(const RunRecord& r) const;
+    // The checks as they stand so far (signals.mcap's /checks): finish() on
+    // the rows and counters up to now, with value NaN and passed false for
+    // the checks whose value only the run's end gives (known_only_at_end).
+    [[nodiscard]] std::vector<CheckOutcome> running(const RunRecord& r) const;
 
 private:
     const Scenario& s_;
     std::vector<CheckState> st_;
 };
+
+// The bus load and the DroneCAN figures are settled when the run ends.
+bool known_only_at_end(Check::Kind k);
 
 // All rows at once (tests, and anything that holds rows anyway).
 std::vector<CheckOutcome> evaluate(const Scenario& s, const std::vector<Row>& rows, const RunRecord& r);

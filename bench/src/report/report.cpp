@@ -3,6 +3,7 @@
 #include <sys/resource.h>
 
 #include <nlohmann/json.hpp>
+#include <cmath>
 #include <cstdio>
 #include <numbers>
 
@@ -19,7 +20,11 @@ Report::Report(const Scenario& s, OutputContext o)
     const bool mcap = o_.files && o_.mcap;
     if (mcap || o_.live != nullptr) {
         std::string error;
-        recorder_ = telemetry::Recorder::create(mcap ? o_.out_dir + "/signals.mcap" : "", o_.live, true, s.name, error);
+        // The checks' names and units, as finish() gives them before any row.
+        std::vector<telemetry::CheckLabel> labels;
+        for (const CheckOutcome& c : checks_.finish(rec_)) labels.push_back({c.name, c.unit});
+        recorder_ = telemetry::Recorder::create(mcap ? o_.out_dir + "/signals.mcap" : "", o_.live, true, s.name,
+                                                std::move(labels), error);
         if (!recorder_) rec_.warnings.push_back("signals.mcap not written: " + error);
     }
     rec_.rows.mse_t0_s = s.metrics_window_start_s;
@@ -28,11 +33,19 @@ Report::Report(const Scenario& s, OutputContext o)
 
 // The row is written and folded into the checks and the whole-run figures;
 // it is not kept (memory does not grow with the run's length).
-void Report::add_row(const Row& r, const telemetry::PeriodTiming& tm) {
+void Report::add_row(const Row& r, const telemetry::PeriodTelemetry& tm) {
     rec_.rows.add(r);
     checks_.add(r);
     if (csv_) csv_->write(r);
-    if (recorder_) recorder_->period(r, tm);
+    if (!recorder_) return;
+    recorder_->period(r, tm);
+    // /checks on the simulated-time grid k * kChecksInterval_s (rows fall on
+    // it up to rounding: t = k * dt).
+    constexpr double kSlack_s = 1e-9;
+    if (r.t_s + kSlack_s >= static_cast<double>(next_checks_k_) * telemetry::kChecksInterval_s) {
+        recorder_->checks(r.t_s, checks_.running(rec_));
+        next_checks_k_ = static_cast<long>(std::floor((r.t_s + kSlack_s) / telemetry::kChecksInterval_s)) + 1;
+    }
 }
 
 void Report::close_telemetry(const std::string& verdict, int exit_code, const std::string& cause,

@@ -45,7 +45,7 @@ public:
     Report(const Scenario& s, OutputContext o);
     // summary.json "incomplete" (a killed bench leaves that).
     void write_incomplete_summary();
-    void add_row(const Row& r, const telemetry::PeriodTiming& tm = {});
+    void add_row(const Row& r, const telemetry::PeriodTelemetry& tm = {});
     // The telemetry recorder (signals.mcap, --live; nullptr without both):
     // the loop adds its frames and fault edges.
     [[nodiscard]] telemetry::Recorder* telemetry() { return recorder_.get(); }
@@ -75,6 +75,7 @@ private:
     std::unique_ptr<SignalsCsv> csv_;  // none without files
     std::unique_ptr<telemetry::Recorder> recorder_;  // signals.mcap and --live, none without either
     CheckSet checks_;
+    long next_checks_k_ = 1;  // the next /checks instant, in kChecksInterval_s
 };
 
 }  // namespace hilbench::bench

@@ -1,5 +1,6 @@
 #include "report/telemetry.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -48,10 +49,12 @@ Value array(const double* a, int n) {
 }  // namespace
 
 std::unique_ptr<Recorder> Recorder::create(const std::string& mcap_path, live::Server* live, bool overwrite,
-                                           const std::string& scenario, std::string& error) {
+                                           const std::string& scenario, std::vector<CheckLabel> checks,
+                                           std::string& error) {
     std::unique_ptr<Recorder> r(new Recorder());
     r->live_ = live;
     r->scenario_ = scenario;
+    r->checks_ = std::move(checks);
     if (!mcap_path.empty()) {
         mcap::WriterOptions o;
         o.library = "hilbench";
@@ -83,17 +86,23 @@ Recorder::~Recorder() {
 
 Recorder::Sample& Recorder::claim() {
     const std::uint64_t h = head_.load(std::memory_order_relaxed);
-    // Full: wait for the recorder (it never waits for the loop).
-    if (h - tail_.load(std::memory_order_acquire) >= kRingSlots) {
-        ++ring_waits_;
-        while (h - tail_.load(std::memory_order_acquire) >= kRingSlots) std::this_thread::yield();
+    if (h - tail_seen_ >= kRingSlots) {
+        tail_seen_ = tail_.load(std::memory_order_acquire);
+        // Full: wait for the recorder (it never waits for the loop).
+        if (h - tail_seen_ >= kRingSlots) {
+            ++ring_waits_;
+            while (h - tail_seen_ >= kRingSlots) {
+                std::this_thread::yield();
+                tail_seen_ = tail_.load(std::memory_order_acquire);
+            }
+        }
     }
     return ring_[h % kRingSlots];
 }
 
 void Recorder::publish() { head_.store(head_.load(std::memory_order_relaxed) + 1, std::memory_order_release); }
 
-void Recorder::period(const Row& r, const PeriodTiming& tm) {
+void Recorder::period(const Row& r, const PeriodTelemetry& tm) {
     Sample& s = claim();
     s.kind = SampleKind::kPeriod;
     s.wall_ns = wall_now_ns();
@@ -128,13 +137,42 @@ void Recorder::event(double t_s, const std::string& kind, bool start, const std:
     publish();
 }
 
+void Recorder::sensed(double t_s, const double euler_deg[3], const double rate_dps[3]) {
+    Sample& s = claim();
+    s.kind = SampleKind::kSensed;
+    s.wall_ns = wall_now_ns();
+    s.sensed.t_s = t_s;
+    std::copy(euler_deg, euler_deg + 3, s.sensed.euler_deg);
+    std::copy(rate_dps, rate_dps + 3, s.sensed.rate_dps);
+    publish();
+}
+
+void Recorder::checks(double t_s, const std::vector<CheckOutcome>& running) {
+    const std::size_t n = std::min(running.size(), checks_.size());
+    if (n == 0) return;
+    for (std::size_t i = 0; i < n; ++i) {
+        Sample& s = claim();
+        s.kind = SampleKind::kCheck;
+        s.wall_ns = wall_now_ns();
+        s.check = CheckSample{t_s, running[i].value, running[i].limit, static_cast<std::uint32_t>(i), running[i].passed};
+        publish();
+    }
+}
+
 void Recorder::run() {
     for (;;) {
         const std::uint64_t t = tail_.load(std::memory_order_relaxed);
-        if (t == head_.load(std::memory_order_acquire)) {
-            if (stop_.load(std::memory_order_acquire) && t == head_.load(std::memory_order_acquire)) return;
-            std::this_thread::sleep_for(std::chrono::microseconds(200));
-            continue;
+        if (t == head_seen_) {
+            head_seen_ = head_.load(std::memory_order_acquire);
+            if (t == head_seen_) {
+                if (stop_.load(std::memory_order_acquire)) {
+                    head_seen_ = head_.load(std::memory_order_acquire);
+                    if (t == head_seen_) return;
+                    continue;
+                }
+                std::this_thread::sleep_for(std::chrono::microseconds(200));
+                continue;
+            }
         }
         write(ring_[t % kRingSlots]);
         tail_.store(t + 1, std::memory_order_release);
@@ -179,30 +217,61 @@ void Recorder::write(const Sample& s) {
         write(Channel::kEvents, e.t_s, s.wall_ns, v);
         return;
     }
-    const Row& r = s.period.row;
+    if (s.kind == SampleKind::kCheck) return write_check(s.check, s.wall_ns);
+    if (s.kind == SampleKind::kSensed) {
+        const SensedSample& m = s.sensed;
+        const Value v[] = {num(m.t_s),         num(m.euler_deg[0]), num(m.euler_deg[1]), num(m.euler_deg[2]),
+                           num(m.rate_dps[0]), num(m.rate_dps[1]),  num(m.rate_dps[2])};
+        return write(Channel::kSensors, m.t_s, s.wall_ns, v);
+    }
+    write_period(s.period, s.wall_ns);
+}
+
+void Recorder::write_period(const PeriodSample& p, std::uint64_t wall_ns) {
+    const Row& r = p.row;
     const double t = r.t_s;
     const Value att[] = {num(t), num(r.ref_deg[0]), num(r.euler_deg[0]), num(r.ref_deg[1]), num(r.euler_deg[1]),
                          num(r.ref_deg[2]), num(r.rate_dps[2]), num(r.euler_deg[2])};
-    write(Channel::kAttitude, t, s.wall_ns, att);
+    write(Channel::kAttitude, t, wall_ns, att);
     const Value rates[] = {num(t), num(r.rate_dps[0]), num(r.rate_dps[1]), num(r.rate_dps[2]),
                            num(r.rate_ref_dps[0]), num(r.rate_ref_dps[1]), num(r.ref_deg[2])};
-    write(Channel::kRates, t, s.wall_ns, rates);
+    write(Channel::kRates, t, wall_ns, rates);
     const Value motors[] = {num(t), array(r.motor, r.rotors)};
-    write(Channel::kMotors, t, s.wall_ns, motors);
+    write(Channel::kMotors, t, wall_ns, motors);
     const Value rotors[] = {num(t), array(r.rotor_radps, r.rotors)};
-    write(Channel::kRotors, t, s.wall_ns, rotors);
+    write(Channel::kRotors, t, wall_ns, rotors);
     const Value dist[] = {num(t), num(r.dist_Nm[0]), num(r.dist_Nm[1]), num(r.dist_Nm[2]),
                           num(r.dhat_Nm[0]), num(r.dhat_Nm[1]), num(r.dhat_Nm[2])};
-    write(Channel::kDisturbance, t, s.wall_ns, dist);
+    write(Channel::kDisturbance, t, wall_ns, dist);
     const Value status[] = {num(t), boolean(r.answered), integer(r.faults)};
-    write(Channel::kStatus, t, s.wall_ns, status);
-    const Value timing[] = {num(t), num(s.period.timing.answer_latency_us), num(s.period.timing.lateness_us)};
-    write(Channel::kTiming, t, s.wall_ns, timing);
+    write(Channel::kStatus, t, wall_ns, status);
+    const Value timing[] = {num(t), num(p.timing.answer_latency_us), num(p.timing.lateness_us),
+                            boolean(p.timing.deadline_missed),
+                            integer(static_cast<std::int64_t>(p.timing.deadline_misses))};
+    write(Channel::kTiming, t, wall_ns, timing);
     // A chunk a simulated second: a killed run's file is readable up to there.
     if (t >= next_flush_s_) {
         if (mcap_) mcap_->flush_chunk();
         next_flush_s_ = std::floor(t) + 1.0;
     }
+}
+
+// One check's running value; the last of the set completes the message.
+void Recorder::write_check(const CheckSample& c, std::uint64_t wall_ns) {
+    if (c.index >= checks_.size()) return;
+    const CheckLabel& l = checks_[c.index];
+    const Value v[] = {text(l.name), boolean(c.passed), num(c.value), num(c.limit), text(l.unit)};
+    const std::size_t n = format_message(check_entry(), v, buf_, sizeof buf_);
+    if (n == 0 && error_.empty()) error_ = "the check " + l.name + " did not fit a /checks entry";
+    if (c.index == 0) checks_list_ = "[";
+    if (checks_list_.size() > 1) checks_list_ += ',';
+    checks_list_.append(buf_, n);
+    if (c.index + 1 < checks_.size()) return;
+    checks_list_ += ']';
+    const Value m[] = {num(c.t_s), text(checks_list_)};
+    std::string msg(kMaxMessage + checks_list_.size(), '\0');
+    const std::size_t len = format_message(channel(Channel::kChecks), m, msg.data(), msg.size());
+    emit(Channel::kChecks, log_ns(c.t_s), wall_ns, msg.data(), len);
 }
 
 void Recorder::stop_thread() {

@@ -43,6 +43,21 @@ plant::SolverOptions solver_options(const RunOptions& o) {
     return so;
 }
 
+// /sensors is published when what the controller is sent can differ from
+// the plant's state: a sensor path, noise, bias or quantisation, or a
+// sensor fault.
+bool measurement_can_differ(const Scenario& s, const plant::SensorPath& path) {
+    const plant::SensorParameters& p = s.sensors;
+    bool differs = path.enabled() || p.angle_noise_std_rad > 0 || p.rate_noise_std_radps > 0 ||
+                   !p.angle_bias_rad.isZero() || !p.rate_bias_radps.isZero() || p.angle_lsb_rad > 0 ||
+                   p.rate_lsb_radps > 0;
+    for (const PlantFault& f : s.plant_faults) {
+        differs = differs || f.kind == PlantFault::Kind::kSensorBias || f.kind == PlantFault::Kind::kSensorNan ||
+                  f.kind == PlantFault::Kind::kSensorFreeze;
+    }
+    return differs;
+}
+
 }  // namespace
 
 double wrap_pi(double a) { return std::remainder(a, 2 * std::numbers::pi); }
@@ -67,6 +82,7 @@ RunLoop::RunLoop(const Scenario& s, const plant::VehicleParameters& vp, const no
       sensor_faults_(s.plant_faults) {
     telemetry_ = report.telemetry();
     if (telemetry_ != nullptr) logged_.set_observer(this);
+    sensed_channel_ = measurement_can_differ(s, path_);
     const plant::State x0 = plant::hover_state(vp);
     plant_.reset(x0);
     path_.reset(x0, 0.0);
@@ -355,7 +371,7 @@ void RunLoop::note_fault_edges(double t) {
 }
 
 void RunLoop::record(double t, const References& ref, const plant::StepResult& r, const StepAnswer& a,
-                     const StepRequest& req) {
+                     const StepRequest& req, const plant::Measurement& meas) {
     const bool answered = a.answered();
     Row row;
     row.t_s = t + s_.dt_s;
@@ -379,9 +395,19 @@ void RunLoop::record(double t, const References& ref, const plant::StepResult& r
     row.faults = last_faults_;
     row.band_lo = std::clamp(ref.throttle - band_half_, esc_lo_, esc_hi_);
     row.band_hi = std::clamp(ref.throttle + band_half_, esc_lo_, esc_hi_);
-    telemetry::PeriodTiming tm;
+    telemetry::PeriodTelemetry tm;
     tm.answer_latency_us = answered ? static_cast<double>(a.t_answer_ns - req.t_send_ns) / 1e3 : std::nan("");
     tm.lateness_us = realtime_ ? last_lateness_us_ : std::nan("");
+    tm.deadline_misses = rec_.deadline_misses;
+    tm.deadline_missed = rec_.deadline_misses != misses_before_;
+    if (telemetry_ != nullptr && sensed_channel_) {
+        double euler_deg[3], rate_dps[3];
+        for (int i = 0; i < 3; ++i) {
+            euler_deg[i] = meas.euler_rad(i) * kRad2Deg;
+            rate_dps[i] = meas.omega_B_radps(i) * kRad2Deg;
+        }
+        telemetry_->sensed(t, euler_deg, rate_dps);
+    }
     report_.add_row(row, tm);
     if (log_ != nullptr) log_->flush();  // a killed bench loses at most this period
 }
@@ -389,6 +415,7 @@ void RunLoop::record(double t, const References& ref, const plant::StepResult& r
 RunLoop::Outcome RunLoop::step(long k) {
     const double t = static_cast<double>(k) * s_.dt_s;
     t_now_ = t;
+    misses_before_ = rec_.deadline_misses;
     bus_.set_time(t);
     if (realtime_) realtime_tick();
     if (o_.pace > 0 && !realtime_) pace(t);  // --pace: lockstep held to X times real time
@@ -421,7 +448,7 @@ RunLoop::Outcome RunLoop::step(long k) {
     ++periods_stepped_;
     // The row holds the response at t + dt; its reference is taken at the
     // same instant, so that an error compares samples of one time.
-    record(t, references(t + s_.dt_s), r, a, req);
+    record(t, references(t + s_.dt_s), r, a, req, meas);
     if (r.status == plant::StepStatus::kSingularityApproach) {
         cause_ = "the plant reached the pitch singularity bound at t = " + std::to_string(r.t_s) + " s";
     }

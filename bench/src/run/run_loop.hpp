@@ -65,7 +65,7 @@ private:
     bool replay_to_restarted(const StepRequest& req, StepAnswer& a);
     void settle(const StepAnswer& a, double t);
     void record(double t, const References& ref, const plant::StepResult& r, const StepAnswer& a,
-                const StepRequest& req);
+                const StepRequest& req, const plant::Measurement& meas);
     // signals.mcap's /events: the injected faults that start or end in [t, t + dt).
     void note_fault_edges(double t);
     // can::FrameObserver: a frame bus.log got, to signals.mcap's /can.
@@ -114,6 +114,8 @@ private:
     telemetry::Recorder* telemetry_ = nullptr;  // signals.mcap, or none
     double t_now_ = 0;                          // the period in progress, simulated s
     double last_lateness_us_ = 0;               // realtime: this period's start against its schedule
+    std::uint64_t misses_before_ = 0;           // rec_.deadline_misses when the period began
+    bool sensed_channel_ = false;               // /sensors: the measurement can differ from the plant's state
 };
 
 // Wraps a signed angle into [-pi, pi] for the ATTITUDE frame's yaw.

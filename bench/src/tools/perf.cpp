@@ -132,7 +132,8 @@ enum class Path : std::uint8_t {
 };
 
 PerfRun run_one(const PerfOptions& o, const std::string& file, const std::string& iface, const std::string& out,
-                double duration_override_s, const std::atomic<bool>& stop, Path path = Path::kNow) {
+                double duration_override_s, const std::atomic<bool>& stop, Path path = Path::kNow,
+                LogFormat log_format = LogFormat::kBoth) {
     PerfRun pr;
     Scenario s;
     try {
@@ -152,6 +153,7 @@ PerfRun run_one(const PerfOptions& o, const std::string& file, const std::string
     ro.mlock = o.mlock;
     ro.cpu = o.cpu;
     ro.inproc_threaded = path == Path::kThreaded || path == Path::kRestart;
+    ro.log_format = log_format;
     mapped_log::Io log_io = mapped_log::Io::kKeeper;
     if (path == Path::kRateSplit) {
         ro.plant_integration = PlantIntegration::kContinuousRate;
@@ -267,6 +269,61 @@ json measure_realtime(const PerfOptions& o, const Rate& rate, int& rc, const std
         rc = 3;
     }
     return row;
+}
+
+// signals.mcap's cost: the paper's Table 1 run in process, with
+// signals.csv only and with signals.mcap too, runs interleaved so that a
+// slow spell of the machine falls on both; medians, and the files' sizes.
+json measure_telemetry(const PerfOptions& o, int& rc, const std::atomic<bool>& stop) {
+    const std::string sc = o.source_dir + "/scenarios/paper/table1_proposed.yaml";
+    std::fprintf(stderr, "[perf] signals.mcap's cost: %d runs of table1_proposed with and without it, in process\n",
+                 o.telemetry_runs);
+    std::vector<double> csv, both;
+    json out = {{"scenario", "scenarios/paper/table1_proposed.yaml"}, {"runs", o.telemetry_runs},
+                {"target_realtime_factor_both", 1000}};
+    std::string last;
+    for (int i = 0; i < o.telemetry_runs && !stop.load(); ++i) {
+        for (const LogFormat f : {LogFormat::kCsv, LogFormat::kBoth}) {
+            const std::string dir = o.out_dir + "/telemetry_" + std::string(enum_name(kLogFormatNames, f)) + "_" + std::to_string(i);
+            const PerfRun r = run_one(o, sc, kVirtualIface, dir, 0.0, stop, Path::kNow, f);
+            if (!r.error.empty() || !r.has_metrics()) {
+                out["error"] = r.error.empty() ? "no metrics in " + dir + "/summary.json" : r.error;
+                rc = 3;
+                return out;
+            }
+            (f == LogFormat::kCsv ? csv : both).push_back(r.realtime_factor());
+            if (f == LogFormat::kBoth) last = dir;
+        }
+    }
+    auto figures = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return v.empty() ? json() : json{{"median", stats::percentile(v, 0.5)}, {"min", v.front()}, {"max", v.back()}};
+    };
+    out["realtime_factor_csv"] = figures(csv);
+    out["realtime_factor_both"] = figures(both);
+    std::error_code ec;
+    json bytes = json::object();
+    for (const char* f : {"signals.mcap", "signals.csv", "bus.log"}) {
+        const auto n = last.empty() ? 0 : fs::file_size(fs::path(last) / f, ec);
+        bytes[f] = ec ? json() : json(n);
+    }
+    out["bytes"] = bytes;
+    return out;
+}
+
+std::string telemetry_md(const json& t) {
+    if (t.is_null()) return "";
+    if (t.contains("error")) return "\nsignals.mcap's cost: not measured (" + t["error"].get<std::string>() + ")\n";
+    const auto& b = t["realtime_factor_both"];
+    const auto& c = t["realtime_factor_csv"];
+    if (b.is_null() || c.is_null()) return "";
+    auto mb = [&](const char* f) { return fmt(t["bytes"][f].is_number() ? t["bytes"][f].get<double>() / 1e6 : 0.0, 2); };
+    return "\nsignals.mcap's cost (" + t["scenario"].get<std::string>() + " in process, " + fmt(t["runs"], 0) +
+           " interleaved runs each): realtime factor median " + fmt(b["median"], 0) + "x (" + fmt(b["min"], 0) + "-" +
+           fmt(b["max"], 0) + ") with signals.mcap and signals.csv (target >= " +
+           fmt(t["target_realtime_factor_both"], 0) + "x), " + fmt(c["median"], 0) + "x (" + fmt(c["min"], 0) + "-" +
+           fmt(c["max"], 0) + ") with signals.csv only; one run writes signals.mcap " + mb("signals.mcap") +
+           " MB, signals.csv " + mb("signals.csv") + " MB, bus.log " + mb("bus.log") + " MB.\n";
 }
 
 json bus_load_json() {
@@ -546,7 +603,8 @@ std::string perf_markdown(const json& res, const std::string& iface) {
         md += "Lockstep runs shortened to " + std::to_string(loops[0]["lockstep_periods"].get<int>()) +
               " periods each (--lockstep-periods; the figures in docs/performance.md use the scenarios' 2000).\n\n";
     }
-    md += loops_md(loops, iface) + realtime_md(res["realtime"]) + bus_load_md(res["bus_load"]);
+    md += loops_md(loops, iface) + realtime_md(res["realtime"]) + bus_load_md(res["bus_load"]) +
+          telemetry_md(res.value("telemetry", json()));
     if (res.contains("sweep_scaling") && res["sweep_scaling"].contains("wall_s_1_workers")) {
         const auto& s = res["sweep_scaling"];
         md += "\nSweep of 20 runs (scenarios/sweeps/gust_seeds_20.yaml, in process, medians of " + fmt(s["rounds"], 0) +
@@ -625,6 +683,7 @@ int run_perf(const PerfOptions& o, const std::atomic<bool>& stop) {
     res["realtime"] = rts;
     res["bus_load"] = bus_load_json();
     if (o.sweeps && !stop.load()) res["sweep_scaling"] = measure_sweeps(o, rc, stop);
+    if (o.iface == kVirtualIface && o.telemetry_runs > 0 && !stop.load()) res["telemetry"] = measure_telemetry(o, rc, stop);
     std::ofstream(o.out_dir + "/perf.json") << res.dump(2) << "\n";
     const std::string md = perf_markdown(res, o.iface);
     std::ofstream(o.out_dir + "/perf.md") << md;

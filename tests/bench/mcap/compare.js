@@ -77,6 +77,7 @@ function compare(dir, byTopic, complete, fail) {
       });
     }
   }
+  values += compareDerived(dir, byTopic, att, complete, failOnce);
   const can = byTopic.get('/can') || [];
   if (complete && can.length !== bus.length) fail(dir, `/can has ${can.length} messages, bus.log ${bus.length} lines`);
   if (!complete && (can.length === 0 || can.length > bus.length)) fail(dir, `recovered ${can.length} /can messages of bus.log's ${bus.length}`);
@@ -92,5 +93,68 @@ function compare(dir, byTopic, complete, fail) {
   return { rows: n, values, frames: Math.min(can.length, bus.length) };
 }
 
+
+// The channels signals.csv does not hold: /timing's deadline flags against
+// summary.json's count, /sensors aligned with the periods, and /checks on
+// its 0.1 s grid ending in summary.json's check values.
+function compareDerived(dir, byTopic, att, complete, fail) {
+  const summaryPath = `${dir}/summary.json`;
+  if (!complete || !fs.existsSync(summaryPath)) return 0;
+  const summary = JSON.parse(fs.readFileSync(summaryPath, 'utf8'));
+  // An interrupted run's summary.json holds neither checks nor final counts.
+  const finished = summary.verdict !== 'incomplete';
+  let values = 0;
+  const timing = byTopic.get('/timing') || [];
+  let flagged = 0;
+  timing.forEach((m, i) => {
+    if (m.deadline_missed) flagged++;
+    if (m.deadline_misses !== flagged) fail(dir, `/timing[${i}].deadline_misses ${m.deadline_misses}, ${flagged} flagged so far`);
+    values += 2;
+  });
+  const misses = summary.metrics ? summary.metrics.deadline_misses : undefined;
+  // A run that ended early may count a miss in the period it stopped in,
+  // which has no row.
+  const counted = timing.length > 0 ? timing[timing.length - 1].deadline_misses : 0;
+  if (finished && (summary.cause ? counted > misses : counted !== misses)) {
+    fail(dir, `/timing counts ${counted} deadline misses, summary.json ${misses}`);
+  }
+  const sensors = byTopic.get('/sensors') || [];
+  if (sensors.length > 0) {
+    if (sensors.length !== att.length) fail(dir, `/sensors has ${sensors.length} messages, /attitude ${att.length}`);
+    const dt = att.length > 1 ? att[1].t_s - att[0].t_s : 0;
+    for (let i = 0; i < Math.min(sensors.length, att.length); i++) {
+      if (Math.abs(sensors[i].t_s + dt - att[i].t_s) > 1e-9) { fail(dir, `/sensors[${i}].t_s ${sensors[i].t_s}, /attitude ${att[i].t_s}`); break; }
+      values++;
+    }
+  }
+  const checks = byTopic.get('/checks') || [];
+  const dtRows = att.length > 1 ? att[1].t_s - att[0].t_s : 0.1;
+  const names = finished ? (summary.checks || []).map((c) => c.name) : checks.length > 0 ? checks[0].checks.map((c) => c.name) : [];
+  const lastT = att.length > 0 ? att[att.length - 1].t_s : 0;
+  const grid = names.length === 0 ? 0 : Math.floor(lastT / 0.1 + 1e-6);
+  if (checks.length !== grid) fail(dir, `/checks has ${checks.length} messages, ${grid} instants of 0.1 s up to t = ${lastT} s`);
+  for (let i = 0; i < checks.length; i++) {
+    if (JSON.stringify(checks[i].checks.map((c) => c.name)) !== JSON.stringify(names)) { fail(dir, `/checks[${i}] names differ from summary.json's checks`); break; }
+    // The first period at or after each 0.1 s instant.
+    const due = 0.1 * (i + 1);
+    if (checks[i].t_s < due - 1e-6 || checks[i].t_s >= due + dtRows - 1e-6) { fail(dir, `/checks[${i}] at t = ${checks[i].t_s} s, not the first period after ${due} s`); break; }
+  }
+  const last = checks[checks.length - 1];
+  // Known at the last period: the values summary.json ends with, unless the
+  // end settled them (null: bus load, DroneCAN figures) or the last period
+  // is off the grid.
+  if (finished && last && Math.abs(last.t_s - lastT) < 1e-9) {
+    last.checks.forEach((c, k) => {
+      const want = summary.checks[k];
+      if (c.value === null) return;
+      const tol = 1e-8 * Math.max(1, Math.abs(want.value));
+      if (Math.abs(c.value - want.value) > tol || c.passed !== want.passed) {
+        fail(dir, `/checks at t = ${last.t_s}: ${c.name} = ${c.value} (${c.passed}), summary.json ${want.value} (${want.passed})`);
+      }
+      values++;
+    });
+  }
+  return values;
+}
 
 module.exports = { compare, readCsv, readBusLog };

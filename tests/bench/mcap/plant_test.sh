@@ -28,5 +28,10 @@ plant "a signals.csv value changed" full "sed -i '100s/^\\([^,]*\\),[^,]*,/\\1,1
 plant "a bus.log line missing" full "sed -i '50d' bus.log"
 plant "a file cut short (no footer) read as complete" full "truncate -s $((size * 2 / 3)) signals.mcap"
 plant "a verdict that summary.json does not give" full "sed -i 's/\"verdict\": \"pass\"/\"verdict\": \"fail\"/' summary.json"
+# The channels signals.csv does not hold, against summary.json.
+plant "a deadline miss that /timing does not flag" full \
+    "python3 -c 'import json; s = json.load(open(\"summary.json\")); s[\"metrics\"][\"deadline_misses\"] += 1; json.dump(s, open(\"summary.json\", \"w\"))'"
+plant "a final check value that /checks does not end with" full \
+    "python3 -c 'import json; s = json.load(open(\"summary.json\")); s[\"checks\"][0][\"value\"] += 0.01; json.dump(s, open(\"summary.json\", \"w\"))'"
 plant "a complete file passed off as a killed run's" partial ":"
 exit $fails

@@ -29,6 +29,10 @@ struct PerfOptions {
     // Interleaved rounds of the sweep measurement (each: pooled and a
     // process per run, 1 and 2 workers); the figures are their medians.
     int sweep_rounds = 3;
+    // In process: pairs of the paper's Table 1 run with signals.csv only and
+    // with signals.csv and signals.mcap, interleaved; the figures are the
+    // medians (0: the section is left out).
+    int telemetry_runs = 10;
     int rt_priority = 0;
     bool mlock = false;
     int cpu = -1;
