@@ -17,7 +17,7 @@ option(HILBENCH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 # its sanitizer trees so: they run only the tests that are not vcan.
 option(HILBENCH_BUILD_VCAN_TESTS "Build the googletest binaries of the vcan tests by default" ON)
 set(HILBENCH_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list, e.g. address,undefined")
-option(HILBENCH_FUZZ "Build the libFuzzer harnesses (clang only; instruments every target for coverage)" OFF)
+option(HILBENCH_FUZZ "Build the libFuzzer harnesses (clang only; coverage feedback in the sources they fuzz: hilbench_fuzz_coverage)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(HilbenchTargets)

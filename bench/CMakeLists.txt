@@ -32,8 +32,8 @@ set_source_files_properties(src/report/ws_transport.cpp PROPERTIES COMPILE_OPTIO
   SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(hilbench_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
+hilbench_fuzz_coverage(src/scenario.cpp)
 add_executable(hilbench src/main.cpp)
-hilbench_not_fuzzed(hilbench)
 target_link_libraries(hilbench PRIVATE hilbench::bench hilbench::plant_model hilbench::controller_under_test
   CLI11::CLI11 nlohmann_json::nlohmann_json hilbench::common hilbench_warnings)
 target_compile_definitions(hilbench PRIVATE HILBENCH_VERSION="${PROJECT_VERSION}"

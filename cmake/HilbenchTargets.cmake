@@ -11,9 +11,20 @@ if(HILBENCH_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "HILBENCH_FUZZ needs clang (libFuzzer); use the 'asan' preset, which sets clang-14")
   endif()
-  # Coverage feedback for libFuzzer inside the libraries under test.
-  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
+
+# hilbench_fuzz_coverage(SOURCES...): libFuzzer's coverage feedback
+# (HILBENCH_FUZZ) in the sources the harnesses of tests/fuzz exercise (the
+# codecs, the loaders and what they parse with), and only there. The rest
+# of the tree runs its ASan tests without the coverage callbacks, which cost
+# about a third of an ASan run's time when every source had them. Each such
+# source compiles on its own, outside the unity batches.
+function(hilbench_fuzz_coverage)
+  if(HILBENCH_FUZZ)
+    set_source_files_properties(${ARGN} PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link
+                                SKIP_UNITY_BUILD_INCLUSION ON)
+  endif()
+endfunction()
 
 if(HILBENCH_SANITIZE)
   add_compile_options(-fsanitize=${HILBENCH_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -45,17 +56,6 @@ function(hilbench_portable_core target)
     VERBATIM)
 endfunction()
 
-# hilbench_not_fuzzed(target): libFuzzer's coverage feedback is needed in
-# the code under fuzzing (the libraries and the harnesses), not in a test's
-# own sources or a program's main, where it cost a fifth to a third of each
-# compile (docs/ci.md). The sanitizer runtime linked in still carries the
-# hooks the libraries call.
-function(hilbench_not_fuzzed target)
-  if(HILBENCH_FUZZ)
-    target_compile_options(${target} PRIVATE -fno-sanitize=fuzzer-no-link)
-  endif()
-endfunction()
-
 # hilbench_gtest(NAME src... LIBS ... [LABELS ...]) : one googletest binary,
 # registered with ctest. A test that calls GTEST_SKIP is reported by ctest as
 # skipped (not as passed), so CI can refuse skipped vcan tests.
@@ -66,7 +66,6 @@ function(hilbench_gtest name)
   if(NOT HILBENCH_BUILD_VCAN_TESTS AND "vcan" IN_LIST ARG_LABELS)
     set_target_properties(${name} PROPERTIES EXCLUDE_FROM_ALL TRUE)
   endif()
-  hilbench_not_fuzzed(${name})
   add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
   set_tests_properties(${name} PROPERTIES
     SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"

@@ -7,6 +7,7 @@
 #                     MCAP writer
 #                     (header-light, no YAML)
 hilbench_library(config SOURCES src/config_error.cpp src/key_table.cpp src/airframe_keys.cpp)
+hilbench_fuzz_coverage(src/config_error.cpp src/key_table.cpp src/airframe_keys.cpp src/airframe.cpp)
 # The airframe's keys (airframe_keys.hpp) check what common/airframe.hpp describes.
 target_link_libraries(hilbench_config PUBLIC yaml-cpp hilbench_common)
 

@@ -11,6 +11,7 @@ hilbench_portable_core(hilbench_controller_core)
 # The protocol binding (frame handling, E2E, modes, failsafe, replies) and the
 # parameter image: portable, used unchanged by the Linux node and the firmware.
 add_library(hilbench_controller_binding binding/src/binding.cpp binding/src/dronecan_binding.cpp binding/src/params.cpp)
+hilbench_fuzz_coverage(binding/src/binding.cpp binding/src/dronecan_binding.cpp binding/src/params.cpp node/src/gains.cpp)
 add_library(hilbench::controller_binding ALIAS hilbench_controller_binding)
 target_include_directories(hilbench_controller_binding PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/binding/include)
 target_link_libraries(hilbench_controller_binding PUBLIC hilbench::controller_under_test hilbench::can_protocol
@@ -27,7 +28,6 @@ target_compile_definitions(hilbench_controller_node_lib PUBLIC
   HILBENCH_GAINS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/gains")
 
 add_executable(hilbench_controller_node node/src/main.cpp)
-hilbench_not_fuzzed(hilbench_controller_node)
 target_link_libraries(hilbench_controller_node PRIVATE hilbench::controller_node hilbench::can_transport
   CLI11::CLI11 hilbench_warnings)
 

@@ -69,7 +69,12 @@ set(ACCEPT_SCENARIOS_VIRTUAL ${SC}/paper/relay_autotune_calibrated.yaml ${SC}/dr
 add_test(NAME bench_scenarios_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> virtual
   ${ACCEPT_SCENARIOS_A} ${ACCEPT_SCENARIOS_B} ${ACCEPT_SCENARIOS_VIRTUAL})
 add_test(NAME bench_statistical_virtual COMMAND bash ${ACCEPT} statistical $<TARGET_FILE:hilbench> virtual
-  ${SC}/paper/table1_proposed_statistical.yaml ${SC}/statistics/statistical_near_limit.yaml)
+  ${SC}/paper/table1_proposed_statistical.yaml ${SC}/statistics/statistical_near_limit.yaml
+  ${SC}/statistics/statistical_noise_below_resolution.yaml)
+# Label repeats: hundreds of flights of the same statistical code. ./hil
+# test runs it natively only; under ASan, bench_summary_schema flies every
+# statistical scenario (five runs each) through the same campaign code.
+set_tests_properties(bench_statistical_virtual PROPERTIES LABELS repeats)
 add_test(NAME bench_bad_scenarios COMMAND bash ${ACCEPT} bad $<TARGET_FILE:hilbench> ${BAD_SCENARIOS})
 add_test(NAME bench_rerun_identical_virtual COMMAND bash ${ACCEPT} rerun $<TARGET_FILE:hilbench> virtual ${SC}/paper/attitude_steps.yaml)
 # Over CAN (CI time), the scenarios where the kernel path adds to
@@ -156,7 +161,7 @@ set_tests_properties(bench_scenarios_virtual bench_sigint_virtual bench_sigkill_
 # The checker itself: a clean run passes, six planted defects fail it.
 add_test(NAME bench_mcap_checker_plants COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mcap/plant_test.sh
   $<TARGET_FILE:hilbench> ${SC}/paper/table1_proposed_short.yaml ${CMAKE_CURRENT_BINARY_DIR}/mcap_plants)
-set_tests_properties(bench_mcap_checker_plants PROPERTIES TIMEOUT 120 LABELS npm
+set_tests_properties(bench_mcap_checker_plants PROPERTIES TIMEOUT 120 LABELS "npm;checkers"
   ENVIRONMENT "MCAP_NPM_DIR=${CMAKE_CURRENT_BINARY_DIR}/npm_mcap")
 set_tests_properties(bench_sigterm_vcan bench_sigkill_bench_vcan PROPERTIES LABELS vcan TIMEOUT 300)
 set_tests_properties(bench_sigterm_vcan PROPERTIES RESOURCE_LOCK vcan0)
@@ -244,7 +249,13 @@ set_tests_properties(bench_unprivileged_vcan PROPERTIES LABELS vcan TIMEOUT 300 
 # ./hil perf, docs/performance.md).
 add_test(NAME bench_perf_smoke_virtual COMMAND bash ${ACCEPT} perf $<TARGET_FILE:hilbench> virtual)
 add_test(NAME bench_perf_smoke_vcan COMMAND bash ${ACCEPT} perf $<TARGET_FILE:hilbench> vcan0)
-set_tests_properties(bench_perf_smoke_virtual PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)
+# Alone natively, where the sweep-scaling figures mean something; beside
+# other tests in the sanitizer trees, where the smoke test checks only that
+# every section is measured.
+set_tests_properties(bench_perf_smoke_virtual PROPERTIES TIMEOUT 300)
+if(NOT HILBENCH_SANITIZE)
+  set_tests_properties(bench_perf_smoke_virtual PROPERTIES RUN_SERIAL TRUE)
+endif()
 set_tests_properties(bench_perf_smoke_vcan PROPERTIES LABELS vcan TIMEOUT 600 RESOURCE_LOCK "vcan0;vcan1" COST 37)
 
 # summary.json's published schema: generated from the field tables, accepted
@@ -258,11 +269,15 @@ set_tests_properties(bench_summary_schema PROPERTIES TIMEOUT 300)
 # refusing what scenarios/bad/ and planted files hold where a schema can say it.
 add_test(NAME bench_input_schemas COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/input_schema_test.sh $<TARGET_FILE:hilbench>
   ${PROJECT_SOURCE_DIR})
-set_tests_properties(bench_input_schemas PROPERTIES TIMEOUT 180)
+# Label checkers: these tests' subject is an independent reader's verdict on
+# files hilbench writes (jsonschema, yaml-language-server, @mcap/core with
+# planted defects); ./hil test runs them natively only, as an ASan run of
+# them would exercise no code that the other ASan tests do not.
+set_tests_properties(bench_input_schemas PROPERTIES TIMEOUT 180 LABELS checkers)
 # And what an editor shows with it: yaml-language-server (npm), as VS Code runs it.
 add_test(NAME bench_scenario_schema_editor COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/editor/run.sh ${PROJECT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/editor)
-set_tests_properties(bench_scenario_schema_editor PROPERTIES LABELS npm TIMEOUT 300)
+set_tests_properties(bench_scenario_schema_editor PROPERTIES LABELS "npm;checkers" TIMEOUT 300)
 
 # The README's example verdict table is a real run's (compared by shape where
 # it measures the machine).

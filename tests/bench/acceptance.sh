@@ -1300,8 +1300,8 @@ statistical)
     # Clopper-Pearson bound by bisection on the binomial tail, in Python,
     # independent of the bench's), the early stop, the undecided outcome, the
     # outputs kept, and the same decisions whatever the number of threads.
-    #   statistical EXE IFACE SHOWN.yaml NEAR_LIMIT.yaml
-    exe=$1 iface=$2 shown=$3 near=$4
+    #   statistical EXE IFACE SHOWN.yaml NEAR_LIMIT.yaml [IDENTICAL.yaml]
+    exe=$1 iface=$2 shown=$3 near=$4 identical=${5:-}
     check_block() {  # summary.json label: each check's bounds recomputed
         "$py" - "$1" <<'PY'
 import json, math, sys
@@ -1424,6 +1424,30 @@ PY
     rc=$?
     if [[ $rc == 2 ]] && grep -q 'already holds a run' "$work/stat-again.txt"; then ok "an existing output is refused (exit 2)"
     else bad "an existing output: exit $rc"; fi
+    # Seeds that vary nothing: every run identical, every claim withheld.
+    # The runs' check values are compared here from runs.csv, independently
+    # of the bench's own comparison; near_limit's runs are not identical.
+    if [[ -n $identical ]]; then
+        out=$work/stat-identical
+        "$exe" run "$identical" --iface "$iface" --out "$out" --quiet --no-plots >"$work/stat-identical.txt" 2>&1
+        rc=$?
+        if [[ $rc == 1 ]] && "$py" - "$out" "$work/stat-near/summary.json" <<'PY'
+import csv, json, sys
+d = json.load(open(sys.argv[1] + "/summary.json"))
+st = d["statistics"]
+rows = list(csv.DictReader(open(sys.argv[1] + "/runs.csv")))
+cols = [c for c in rows[0] if c.endswith("_value")] + ["mse_attitude_deg2", "max_motor_cmd", "cycles"]
+assert len(rows) == st["runs"] >= 2 and all(r[c] == rows[0][c] for r in rows for c in cols), "runs.csv rows differ"
+assert st["identical_runs"] is True and d["verdict"] == "undecided", (st["identical_runs"], d["verdict"])
+assert all(c["decision"] == "withheld" and "withheld" in c["claim"] for c in st["checks"]), st["checks"]
+assert "identical" in d["cause"], d["cause"]
+near = json.load(open(sys.argv[2]))
+assert near["statistics"]["identical_runs"] is False, "near_limit's varied runs reported identical"
+print(f"     {st['runs']} runs, every one the same: {d['cause'][:90]}...")
+PY
+        then ok "$(basename "$identical"): exit 1, the runs identical and every claim withheld"
+        else bad "$(basename "$identical"): exit $rc"; sed 's/^/     /' "$work/stat-identical.txt" | head -20; fi
+    fi
     fi
     ;;
 *) echo "unknown subcommand $cmd"; exit 2 ;;

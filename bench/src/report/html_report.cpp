@@ -390,7 +390,7 @@ void statistics_section(std::ostringstream& h, const StatisticsSummary& st) {
       << "). Every run's values: <a href=\"runs.csv\">runs.csv</a>.</p>\n<table id=\"statistics-table\">\n<tr><th>check</th>"
          "<th>decision</th><th>runs</th><th>passes</th><th>lower</th><th>upper</th><th>decided at</th><th>claim</th></tr>\n";
     for (const auto& c : st.checks) {
-        h << "<tr class=\"" << (c.decision == "undecided" ? "undecided" : c.as_expected ? "pass" : "fail") << "\"><td>"
+        h << "<tr class=\"" << (c.decision == "undecided" || c.decision == "withheld" ? "undecided" : c.as_expected ? "pass" : "fail") << "\"><td>"
           << html_escape(c.name) << "</td><td>" << html_escape(c.decision) << "</td><td class=\"n\">" << c.runs
           << "</td><td class=\"n\">" << c.passes << "</td><td class=\"n\">" << num(c.lower_bound) << "</td><td class=\"n\">"
           << num(c.upper_bound) << "</td><td class=\"n\">" << (c.decided_at_run < 0 ? "-" : std::to_string(c.decided_at_run))

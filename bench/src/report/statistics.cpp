@@ -19,6 +19,11 @@ std::string claim_text(const CheckStatistics& c, const StatisticsSummary& s) {
     const std::string cond = c.name + (c.min_limit ? " >= " : " <= ") + g(c.limit) + (c.unit.empty() ? "" : " " + c.unit);
     std::string t = cond + " with probability >= " + g(s.pass_probability) + ", at " + percent(s.confidence) + " confidence: ";
     const std::string counts = std::to_string(c.passes) + " of " + std::to_string(c.runs) + " runs passed";
+    if (c.decision == "withheld") {
+        return cond + ": withheld; all " + std::to_string(s.runs) +
+               " runs came out identical in every check value and metric, so they are one sample, not " +
+               std::to_string(s.runs) + " (the seed keys vary nothing this outcome depends on)";
+    }
     if (c.decision == "pass") {
         t += "shown; " + counts + ", lower bound " + g(c.lower_bound) + " >= " + g(s.pass_probability);
     } else if (c.decision == "fail") {

@@ -15,7 +15,7 @@ namespace hilbench::bench {
 
 struct CheckStatistics {
     std::string name;
-    std::string decision = "undecided";  // pass | fail | undecided
+    std::string decision = "undecided";  // pass | fail | undecided | withheld (every run identical)
     bool as_expected = false;
     bool expect_pass = true;
     std::int64_t runs = 0, passes = 0;       // at the decision (every run flown when undecided)
@@ -41,7 +41,7 @@ struct CheckStatistics {
     static void fields(Self& s, V&& v) {
         using fields::Field;
         v(Field{"name", "", "the check's name in the scenario"}, s.name);
-        v(Field{"decision", "", "pass, fail or undecided"}, s.decision);
+        v(Field{"decision", "", "pass, fail, undecided, or withheld (every run came out identical: one sample)"}, s.decision);
         v(Field{"as_expected", "", "the decision is the one the check's expect: asks for"}, s.as_expected);
         v(Field{"expect_pass", "", "the check is expected to pass (expect: pass)"}, s.expect_pass);
         v(Field{"runs", "runs", "runs the decision rests on (every run flown when undecided)"}, s.runs);
@@ -79,6 +79,7 @@ struct StatisticsSummary {
     std::int64_t failing_runs = 0, failing_runs_not_kept = 0;
     double run_realtime_factor_p50 = 0;  // the runs' own simulated over wall time, median
     double wall_s = 0;
+    bool identical_runs = false;  // every run came out the same: the claims are withheld
     std::vector<CheckStatistics> checks;
 
     static constexpr bool kDescribed = true;
@@ -102,6 +103,10 @@ struct StatisticsSummary {
         v(Field{"run_realtime_factor_p50", "1", "median over the runs of simulated over wall time", fields::kMachine},
           s.run_realtime_factor_p50);
         v(Field{"wall_s", "s", "wall time of all the runs", fields::kMachine}, s.wall_s);
+        v(Field{"identical_runs", "",
+                "every run came out identical in every check value and metric: the runs are one sample, and each "
+                "check's decision is withheld"},
+          s.identical_runs);
         v(Field{"checks", "", "each check's decision"}, s.checks);
     }
 };

@@ -20,7 +20,7 @@ void print_statistics(const Summary& sum, const RunResult& r) {
     std::printf("  %-28s %-10s %7s %7s %9s %9s %14s  %s\n", "check", "decision", "runs", "passes", "lower", "upper",
                 "quantile bound", "unit");
     for (const auto& c : st.checks) {
-        const std::string decision = c.as_expected ? c.decision : c.decision == "undecided" ? "UNDECIDED" : c.decision + "!";
+        const std::string decision = c.as_expected ? c.decision : c.decision == "undecided" ? "UNDECIDED" : c.decision == "withheld" ? "WITHHELD" : c.decision + "!";
         std::printf("  %-28s %-10s %7ld %7ld %9.4f %9.4f %14.4g  %s\n", c.name.c_str(), decision.c_str(),
                     static_cast<long>(c.runs), static_cast<long>(c.passes), c.lower_bound, c.upper_bound,
                     c.quantile_bound.value_or(std::nan("")), c.unit.c_str());

@@ -112,6 +112,35 @@ SeedRun fly_full(const Scenario& s, const RunOptions& o, const std::string& dir,
     return r;
 }
 
+// What a run came to, as numbers: its check values and every metric that
+// describes the run rather than the machine.
+std::vector<double> outcome_figures(const SeedRun& r) {
+    std::vector<double> v;
+    for (const CheckOutcome& c : r.checks) v.push_back(c.value);
+    if (r.metrics) {
+        Metrics::fields(*r.metrics, [&v](const fields::Field& f, const auto& x) {
+            if constexpr (std::is_arithmetic_v<std::remove_cvref_t<decltype(x)>>) {
+                if ((f.flags & fields::kMachine) == 0) v.push_back(static_cast<double>(x));
+            }
+        });
+    }
+    return v;
+}
+
+// Two or more runs, every one the same as run 0 (a NaN equals a NaN): the
+// seeds varied nothing the outcome depends on, and the runs are one sample.
+bool all_runs_identical(const std::vector<SeedRun>& runs) {
+    if (runs.size() < 2) return false;
+    const std::vector<double> first = outcome_figures(runs[0]);
+    auto same = [](double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); };
+    for (std::size_t i = 1; i < runs.size(); ++i) {
+        if (runs[i].early_stop != runs[0].early_stop) return false;
+        const std::vector<double> v = outcome_figures(runs[i]);
+        if (!std::equal(v.begin(), v.end(), first.begin(), first.end(), same)) return false;
+    }
+    return true;
+}
+
 class Campaign {
 public:
     Campaign(const Scenario& s, const RunOptions& o, const std::atomic<bool>& stop)
@@ -152,6 +181,7 @@ private:
     std::vector<std::string> warnings_;
     std::string infra_, stopped_;
     bool interrupted_ = false;
+    bool identical_ = false;  // every run came out the same: the claims are withheld
     double t0_ = 0, wall_s_ = 0;
 };
 
@@ -341,6 +371,7 @@ StatisticsSummary Campaign::summary_block() const {
     }
     b.run_realtime_factor_p50 = rtf.empty() ? 0.0 : stats::percentile(rtf, 0.5);
     b.wall_s = wall_s_;
+    b.identical_runs = identical_;
     b.checks = checks_;
     for (auto& c : b.checks) c.claim = claim_text(c, b);
     return b;
@@ -396,6 +427,13 @@ RunResult Campaign::finish() {
         }
         cs.as_expected = cs.decision == (cs.expect_pass ? "pass" : "fail");
     }
+    // N copies of one run are one sample: no claim rests on them.
+    identical_ = infra_.empty() && !interrupted_ && all_runs_identical(runs_);
+    for (CheckStatistics& cs : checks_) {
+        if (!identical_) break;
+        cs.decision = "withheld";
+        cs.as_expected = false;
+    }
     if (infra_.empty() && !interrupted_) keep_outputs();
     write_runs_csv();
     RunResult res;
@@ -412,6 +450,12 @@ RunResult Campaign::finish() {
         res.exit_code = infra_.empty() ? 1 : 3;
         res.verdict = "incomplete";
         res.cause = infra_.empty() ? stopped_ : infra_;
+    } else if (identical_) {
+        res.verdict = "undecided";
+        res.exit_code = 1;
+        res.cause = "all " + std::to_string(runs_.size()) +
+                    " runs came out identical in every check value and metric: the seed keys vary nothing the "
+                    "outcome depends on, so the runs are one sample and every claim is withheld";
     } else {
         const auto bad = std::find_if(checks_.begin(), checks_.end(),
                                       [](const CheckStatistics& c) { return !c.as_expected && c.decided_at_run >= 0; });
