@@ -249,13 +249,10 @@ set_tests_properties(bench_unprivileged_vcan PROPERTIES LABELS vcan TIMEOUT 300 
 # ./hil perf, docs/performance.md).
 add_test(NAME bench_perf_smoke_virtual COMMAND bash ${ACCEPT} perf $<TARGET_FILE:hilbench> virtual)
 add_test(NAME bench_perf_smoke_vcan COMMAND bash ${ACCEPT} perf $<TARGET_FILE:hilbench> vcan0)
-# Alone natively, where the sweep-scaling figures mean something; beside
-# other tests in the sanitizer trees, where the smoke test checks only that
-# every section is measured.
+# Beside other tests: the smoke test checks that every section is
+# measured, not what the figures are (those are ./hil perf's, on a quiet
+# machine).
 set_tests_properties(bench_perf_smoke_virtual PROPERTIES TIMEOUT 300)
-if(NOT HILBENCH_SANITIZE)
-  set_tests_properties(bench_perf_smoke_virtual PROPERTIES RUN_SERIAL TRUE)
-endif()
 set_tests_properties(bench_perf_smoke_vcan PROPERTIES LABELS vcan TIMEOUT 600 RESOURCE_LOCK "vcan0;vcan1" COST 37)
 
 # summary.json's published schema: generated from the field tables, accepted
