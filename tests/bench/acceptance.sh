@@ -843,18 +843,23 @@ unprivileged)
     ;;
 perf)
     exe=$1 iface=$2
+    # In process the sweep-scaling section too, unless ACCEPT_PERF_SWEEPS=0
+    # (the ASan stage: its pool is bench_sweep_pool_virtual's there).
+    sweeps=0
+    [[ $iface == virtual && ${ACCEPT_PERF_SWEEPS:-1} == 1 ]] && sweeps=1
     extra=(--no-sweeps)
-    [[ $iface == virtual ]] && extra=()
+    ((sweeps)) && extra=()
     # A smoke test of the mechanism: 250 periods per lockstep run are enough
     # to check that every section is measured (CI time; in the VM
     # the scenarios' 2000 periods took a minute).
     "$exe" perf --iface "$iface" --out "$work/perf" --realtime-s 1 --floor-periods 200 --lockstep-periods 250 --sweep-rounds 1 \
         --telemetry-runs 2 "${extra[@]}" >"$work/perf.txt" 2>&1
     rc=$?
-    if [[ $rc == 0 ]] && "$py" - "$work/perf/perf.json" "$iface" <<'PY'
+    if [[ $rc == 0 ]] && "$py" - "$work/perf/perf.json" "$iface" "$sweeps" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
 iface = sys.argv[2]
+sweeps = sys.argv[3] == "1"
 loops = d["floor_vs_loop"]
 assert [r["rate"] for r in loops] == ["125 Hz", "1 kHz"], loops
 for r in loops:
@@ -881,7 +886,8 @@ if iface == "virtual":
     assert "signals.mcap's cost" in open(sys.argv[1].replace("perf.json", "perf.md")).read()
 else:
     assert "telemetry" not in d, "the telemetry section is in process only"
-if iface == "virtual":
+assert ("sweep_scaling" in d) == sweeps, "the sweep section measured where --no-sweeps was given, or missing"
+if sweeps:
     sw = d["sweep_scaling"]
     for k in ("speedup", "speedup_runs_phase", "speedup_process_per_run", "pool_over_process_per_run_1_worker",
               "pool_over_process_per_run_2_workers", "speedup_per_cpu", "speedup_per_cpu_runs_phase"):
