@@ -68,12 +68,16 @@ set(ACCEPT_SCENARIOS_VIRTUAL ${SC}/paper/relay_autotune_calibrated.yaml ${SC}/dr
   ${SC}/dronecan/faults.yaml ${AIRFRAME_SCENARIOS_VIRTUAL})
 add_test(NAME bench_scenarios_virtual COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> virtual
   ${ACCEPT_SCENARIOS_A} ${ACCEPT_SCENARIOS_B} ${ACCEPT_SCENARIOS_VIRTUAL})
+# Label repeats (natively only, see bench_statistical_virtual): under ASan
+# bench_summary_schema flies every shipped scenario, these among them.
+set_tests_properties(bench_scenarios_virtual PROPERTIES LABELS repeats)
 add_test(NAME bench_statistical_virtual COMMAND bash ${ACCEPT} statistical $<TARGET_FILE:hilbench> virtual
   ${SC}/paper/table1_proposed_statistical.yaml ${SC}/statistics/statistical_near_limit.yaml
   ${SC}/statistics/statistical_noise_below_resolution.yaml)
-# Label repeats: hundreds of flights of the same statistical code. ./hil
-# test runs it natively only; under ASan, bench_summary_schema flies every
-# statistical scenario (five runs each) through the same campaign code.
+# Label repeats: flights that another ASan test flies too. ./hil test runs
+# these natively only. Here, hundreds of flights of the same statistical
+# code: under ASan, bench_summary_schema flies every statistical scenario
+# (five runs each) through the same campaign code.
 set_tests_properties(bench_statistical_virtual PROPERTIES LABELS repeats)
 add_test(NAME bench_bad_scenarios COMMAND bash ${ACCEPT} bad $<TARGET_FILE:hilbench> ${BAD_SCENARIOS})
 add_test(NAME bench_rerun_identical_virtual COMMAND bash ${ACCEPT} rerun $<TARGET_FILE:hilbench> virtual ${SC}/paper/attitude_steps.yaml)

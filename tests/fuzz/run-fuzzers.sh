@@ -26,9 +26,10 @@ here=$(cd "$(dirname "$0")" && pwd)
 harnesses=(${HIL_FUZZ_ONLY:-frame_decoder dronecan board_input candump_reader vehicle_loader gains_loader scenario_loader})
 mkdir -p "$report"
 
-# Executions per harness for the reproducible campaign: about 20-40 s each
-# under ASan on a 2-core machine (docs/reliability.md).
-declare -A ci_runs=([frame_decoder]=400000 [dronecan]=300000 [board_input]=200000 [candump_reader]=60000 [vehicle_loader]=40000 [gains_loader]=40000
+# Executions per harness for the reproducible campaign: 2-10 s each under
+# ASan on a 2-core machine, the campaign about 30 s two at a time
+# (docs/reliability.md); depth is ./hil fuzz's.
+declare -A ci_runs=([frame_decoder]=400000 [dronecan]=300000 [board_input]=100000 [candump_reader]=30000 [vehicle_loader]=40000 [gains_loader]=40000
                     [scenario_loader]=15000)
 if [[ $budget == seed:* ]]; then
     seed=${budget#seed:}

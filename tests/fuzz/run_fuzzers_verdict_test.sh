@@ -23,7 +23,7 @@ fake() {
 if [[ -d \$1 ]]; then
     prefix=; for a in "\$@"; do [[ \$a == -artifact_prefix=* ]] && prefix=\${a#-artifact_prefix=}; done
     n=\$(cat "$tmp/$1.count" 2>/dev/null || echo 0); echo \$((n + 1)) >"$tmp/$1.count"
-    echo "stat::number_of_executed_units: 60000"
+    echo "stat::number_of_executed_units: 30000"
     case $1 in
         slow) echo x >"\${prefix}slow-unit-1"; exit 0 ;;
         timeout) if ((n == 0)); then echo x >"\${prefix}timeout-1"; exit 70; fi; exit 0 ;;
