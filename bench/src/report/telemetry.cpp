@@ -46,6 +46,19 @@ Value array(const double* a, int n) {
     return x;
 }
 
+// One entry of a checks list (/checks, /verdict), after a comma unless it is
+// the first; false when it did not fit (nothing appended).
+bool append_check_entry(std::string& list, const std::string& name, bool passed, double value, double limit,
+                        const std::string& unit) {
+    char b[kMaxMessage];
+    const Value v[] = {text(name), boolean(passed), num(value), num(limit), text(unit)};
+    const std::size_t n = format_message(check_entry(), v, b, sizeof b);
+    if (n == 0) return false;
+    if (list.size() > 1) list += ',';
+    list.append(b, n);
+    return true;
+}
+
 }  // namespace
 
 std::unique_ptr<Recorder> Recorder::create(const std::string& mcap_path, live::Server* live, bool overwrite,
@@ -260,12 +273,10 @@ void Recorder::write_period(const PeriodSample& p, std::uint64_t wall_ns) {
 void Recorder::write_check(const CheckSample& c, std::uint64_t wall_ns) {
     if (c.index >= checks_.size()) return;
     const CheckLabel& l = checks_[c.index];
-    const Value v[] = {text(l.name), boolean(c.passed), num(c.value), num(c.limit), text(l.unit)};
-    const std::size_t n = format_message(check_entry(), v, buf_, sizeof buf_);
-    if (n == 0 && error_.empty()) error_ = "the check " + l.name + " did not fit a /checks entry";
     if (c.index == 0) checks_list_ = "[";
-    if (checks_list_.size() > 1) checks_list_ += ',';
-    checks_list_.append(buf_, n);
+    if (!append_check_entry(checks_list_, l.name, c.passed, c.value, c.limit, l.unit) && error_.empty()) {
+        error_ = "the check " + l.name + " did not fit a /checks entry";
+    }
     if (c.index + 1 < checks_.size()) return;
     checks_list_ += ']';
     const Value m[] = {num(c.t_s), text(checks_list_)};
@@ -290,13 +301,7 @@ bool Recorder::close(double t_s, const std::string& verdict, int exit_code, cons
     stop_thread();
     // The verdict and the checks, formatted here (once) on the caller's thread.
     std::string list = "[";
-    for (const CheckOutcome& c : checks) {
-        char b[kMaxMessage];
-        const Value v[] = {text(c.name), boolean(c.passed), num(c.value), num(c.limit), text(c.unit)};
-        const std::size_t n = format_message(check_entry(), v, b, sizeof b);
-        if (list.size() > 1) list += ',';
-        list.append(b, n);
-    }
+    for (const CheckOutcome& c : checks) append_check_entry(list, c.name, c.passed, c.value, c.limit, c.unit);
     list += ']';
     const Value v[] = {num(t_s), text(verdict), integer(exit_code), text(cause), text(list)};
     std::string msg(kMaxMessage + list.size() + cause.size() * 6, '\0');
