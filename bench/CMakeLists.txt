@@ -13,7 +13,7 @@ hilbench_library(bench SOURCES src/scenario.cpp
   src/report/checks.cpp src/report/report.cpp src/report/signals_csv.cpp src/report/exact_format.cpp
   src/report/summary.cpp src/report/junit.cpp src/report/plots.cpp src/report/verdict_table.cpp
   src/report/html_report.cpp src/report/schemas.cpp src/report/channels.cpp src/report/telemetry.cpp src/report/live.cpp src/report/ws_transport.cpp
-  src/sweep/sweep_file.cpp src/sweep/sweep_plan.cpp src/sweep/sweep.cpp src/sweep/worker.cpp src/sweep/slurm.cpp src/sweep/results_db.cpp
+  src/sweep/sweep_file.cpp src/sweep/sweep_plan.cpp src/sweep/sweep.cpp src/sweep/pool.cpp src/sweep/worker.cpp src/sweep/slurm.cpp src/sweep/results_db.cpp
   src/tools/smoke.cpp src/tools/perf.cpp src/tools/calibrate.cpp)
 # results.db of a campaign (sweep/results_db.cpp): Debian's libsqlite3-dev.
 find_package(SQLite3 REQUIRED)

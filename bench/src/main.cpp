@@ -438,7 +438,7 @@ CLI::App* add_sweep(CLI::App& app, SweepArgs& a) {
     add_enum_option(sweep, "--engine", a.so.engine, bench::kSweepEngineNames,
                     "local: this machine's worker pool; slurm: a campaign of Slurm array tasks (docs/campaigns.md)");
     auto& so = a.so.slurm;
-    a.chunk = sweep->add_option("--chunk-size", so.chunk_size, "slurm: runs per array task (default: at least 10, within MaxArraySize)")
+    a.chunk = sweep->add_option("--chunk-size", so.chunk_size, "runs per chunk (a Slurm array task; default: at least 10, at most 1001 chunks, within MaxArraySize)")
         ->check(CLI::Range(1L, 100000000L));
     a.partition = sweep->add_option("--partition", so.partition, "slurm: the partition (default: the cluster's)");
     a.time = sweep->add_option("--time", so.time_limit, "slurm: each chunk's time limit, as sbatch --time takes it");
@@ -447,21 +447,21 @@ CLI::App* add_sweep(CLI::App& app, SweepArgs& a) {
     a.licenses = sweep->add_option("--licenses", so.licenses, "slurm: licenses each chunk holds, e.g. board:1 for runs on the one board");
     a.sbatch = sweep->add_option("--sbatch-arg", so.sbatch_args, "slurm: another sbatch option, as sbatch takes it (repeatable)");
     sweep->add_flag_callback("--no-wait", [&so] { so.wait = false; }, "slurm: submit, print the job ids and return");
-    sweep->add_flag("--keep-all", a.so.keep_all, "slurm: every run keeps its full outputs (default: failing runs and each chunk's worst)");
+    sweep->add_flag("--keep-all", a.so.keep_all, "every run keeps its full outputs (default: failing runs and the 10 worst passing ones)");
     return sweep;
 }
 
 void add_campaign(CLI::App& app, CampaignArgs& a, CLI::App** plan, CLI::App** chunk, CLI::App** aggregate) {
     *plan = app.add_subcommand("sweep-plan",
-        "Plan a sweep as a campaign (docs/campaigns.md) without running it: every run's inputs and campaign.json");
+        "Plan a sweep as a campaign (docs/campaigns.md) without running it: every grid point checked, campaign.json and plan.csv");
     (*plan)->add_option("sweep", a.file, "sweep YAML file")->required();
     (*plan)->add_option("--out", a.dir, "the campaign's folder (must not hold a sweep)")->required();
     (*plan)->add_option("--chunk-size", a.chunk_size, "runs per chunk (default: at least 10, at most 1001 chunks)")
         ->check(CLI::Range(1L, 100000000L));
     *chunk = app.add_subcommand("sweep-run-chunk",
-        "Run one chunk of a campaign (a sweep planned by --engine slurm): its runs without a result, on the local pool");
+        "Run a chunk of a campaign (docs/campaigns.md): its runs without a result, on the local pool; without --chunk, every chunk's");
     (*chunk)->add_option("dir", a.dir, "the campaign's folder (holds campaign.json)")->required();
-    (*chunk)->add_option("--chunk", a.chunk, "the chunk, 0-based (a Slurm array task's SLURM_ARRAY_TASK_ID)")->required()
+    (*chunk)->add_option("--chunk", a.chunk, "the chunk, 0-based (a Slurm array task's SLURM_ARRAY_TASK_ID); default: every chunk, in turn")
         ->check(CLI::Range(0L, 100000000L));
     (*chunk)->add_option("--workers", a.so.workers, "parallel runs")->check(CLI::Range(1, 256))->capture_default_str();
     (*chunk)->add_flag("--keep-all", a.so.keep_all, "every run keeps its full outputs");

@@ -330,26 +330,41 @@ sweep)
     cat "$work/sweep.txt"
     [[ $rc == 0 ]] && ok "sweep exit 0" || bad "sweep exit $rc"
     if "$py" - "$out" "$runs" "$workers" "$ifaces" <<'PY'
-import sys, csv, json
+import sys, csv, json, os
 out, runs, workers, ifaces = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
 rows = list(csv.DictReader(open(out + "/sweep.csv")))
 assert len(rows) == runs, f"{len(rows)} rows, want {runs}"
 s = json.load(open(out + "/sweep_summary.json"))
 assert s["runs"] == runs and s["passed"] + s["failed"] == runs, s
+assert s["engine"] == "local" and s["missing_runs"] == [], s
 assert abs(s["pass_rate"] - s["passed"] / runs) < 1e-12
 worst = max(rows, key=lambda r: float(r["mse_attitude_deg2"]))
 assert int(worst["run"]) == s["worst"]["run"], (worst["run"], s["worst"])
+# Every run has its result; the runs' folders hold every failing run and,
+# of the passing ones, only some of the ten worst (each chunk keeps its
+# worst, the aggregate the campaign's ten worst of those): the worst at
+# least. Each kept run has its own summary and logs.
 for r in rows:
-    d = json.load(open(f"{out}/runs/{int(r['run']):04d}/summary.json"))
-    assert d["verdict"] == r["verdict"], (r["run"], d["verdict"], r["verdict"])
+    d = json.load(open(f"{out}/results/{int(r['run']):04d}.json"))
+    assert d["verdict"] == r["verdict"] and d["iface"] == r["iface"], (r["run"], d["verdict"], r["verdict"])
+    assert abs(d["metrics"]["mse_attitude_deg2"] - float(r["mse_attitude_deg2"])) < 1e-6 * (1 + abs(d["metrics"]["mse_attitude_deg2"]))
+kept = sorted(int(n) for n in os.listdir(out + "/runs"))
+passing = sorted((r for r in rows if r["verdict"] == "pass"), key=lambda r: (-float(r["mse_attitude_deg2"]), int(r["run"])))
+failing = {int(r["run"]) for r in rows if r["verdict"] != "pass"}
+assert failing <= set(kept) <= failing | {int(r["run"]) for r in passing[:10]}, (kept, failing)
+assert s["worst"]["run"] in kept, (s["worst"], kept)
+for n in kept:
+    d = json.load(open(f"{out}/runs/{n:04d}/summary.json"))
+    r = rows[[int(x["run"]) for x in rows].index(n)]
+    assert d["verdict"] == r["verdict"] and d["interface"] == r["iface"], (n, d["verdict"], r)
     assert abs(d["metrics"]["mse_deg2"]["attitude"] - float(r["mse_attitude_deg2"])) < 1e-6 * (1 + abs(d["metrics"]["mse_deg2"]["attitude"]))
-    assert d["interface"] == r["iface"], (d["interface"], r["iface"])
+    assert os.path.exists(f"{out}/runs/{n:04d}/signals.csv"), n
 if ifaces != "virtual":
     used = {r["iface"] for r in rows}
     assert used == set(ifaces.split(",")[:workers]), f"interfaces used: {used}"
 for name, per in s["per_parameter"].items():
     assert sum(p["runs"] for p in per) == runs, (name, per)
-print(f"{runs} rows agree with their runs' summaries; worst run {s['worst']['run']}")
+print(f"{runs} rows agree with their results; {len(kept)} runs kept in full, worst run {s['worst']['run']}")
 PY
     then ok "sweep.csv, sweep_summary.json and the runs agree"
     else bad "sweep outputs disagree"; fi
@@ -357,9 +372,10 @@ PY
     ;;
 sweep-pool)
     exe=$1 sw=$2
-    "$exe" sweep "$sw" --workers 2 --out "$work/pool" --quiet >"$work/pool.txt" 2>&1
+    # --keep-all: every run's logs, to compare.
+    "$exe" sweep "$sw" --workers 2 --out "$work/pool" --quiet --keep-all >"$work/pool.txt" 2>&1
     rc1=$?
-    "$exe" sweep "$sw" --workers 2 --out "$work/exec" --quiet --process-per-run >"$work/exec.txt" 2>&1
+    "$exe" sweep "$sw" --workers 2 --out "$work/exec" --quiet --process-per-run --keep-all >"$work/exec.txt" 2>&1
     rc2=$?
     [[ $rc1 == 0 && $rc2 == 0 ]] && ok "both sweeps exit 0" || { bad "sweep exits $rc1 (pool) and $rc2 (process per run)"; cat "$work/pool.txt" "$work/exec.txt"; }
     if [[ $(json "$work/pool/sweep_summary.json" .workers_kind) == pool && \
@@ -428,23 +444,38 @@ sweep-signal)
     # warnings about empty data or ranges on the user's terminal.
     if grep -Eq '^Warning:|\.gp" line [0-9]+' "$work/sig.txt"; then bad "gnuplot warned while the report was written"
     else ok "the stopped sweep's report was written without gnuplot warnings"; fi
+    # The runs in flight end incomplete, with their folders but without a
+    # result; none started after the signal; every finished run has one.
     if "$py" - "$out" <<'PY'
-import sys, csv, json, glob
+import sys, csv, json, glob, os
 out = sys.argv[1]
 s = json.load(open(out + "/sweep_summary.json"))
 assert s["verdict"] == "incomplete" and s["cause"] == "interrupted", s
 rows = list(csv.DictReader(open(out + "/sweep.csv")))
 assert len(rows) + s["not_run"] == s["runs"] and s["not_run"] >= 1, (len(rows), s)
-inflight = [r for r in rows if r["verdict"] == "incomplete"]
+assert sorted(s["missing_runs"]) == sorted(set(range(s["runs"])) - {int(r["run"]) for r in rows}), s["missing_runs"]
+started = {int(os.path.basename(os.path.dirname(p))) for p in glob.glob(out + "/runs/*/console.txt")}
+inflight = [i for i in started if not os.path.exists(f"{out}/results/{i:04d}.json")]
 assert inflight, "no run was in flight"
-for r in inflight:
-    d = json.load(open(f"{out}/runs/{int(r['run']):04d}/summary.json"))
-    assert r["exit_code"] == "1" and d["verdict"] == "incomplete" and d["cause"].startswith("interrupted"), (r, d["cause"])
-started = len(glob.glob(out + "/runs/*/console.txt"))
-assert started == len(rows), f"{started} runs started, {len(rows)} recorded"
-print(f"{len(inflight)} runs in flight marked incomplete, {s['not_run']} not started")
+for i in inflight:
+    d = json.load(open(f"{out}/runs/{i:04d}/summary.json"))
+    assert d["verdict"] == "incomplete" and d["cause"].startswith("interrupted") and i in s["missing_runs"], (i, d["cause"])
+assert len(rows) <= len(started), (len(rows), started)
+print(f"{len(inflight)} runs in flight ended incomplete without a result, {s['not_run']} without a result in all")
 PY
-    then ok "runs in flight ended incomplete and recorded; none started after the signal"; else bad "interrupted sweep outputs"; fi
+    then ok "runs in flight ended incomplete without a result; none started after the signal"; else bad "interrupted sweep outputs"; fi
+    # Resumed as any campaign is: every chunk's missing runs, then the aggregate.
+    before=$(cd "$out/results" && stat -c '%n %Y %i' 0*.json 2>/dev/null | sort)
+    "$exe" sweep-run-chunk "$out" --workers 2 >"$work/resume.txt" 2>&1
+    rc=$?
+    "$exe" sweep-aggregate "$out" >"$work/agg.txt" 2>&1
+    rc2=$?
+    after=$(cd "$out/results" && stat -c '%n %Y %i' 0*.json | sort)
+    kept=$(comm -12 <(echo "$before") <(echo "$after") | grep -c . ) had=$(echo "$before" | grep -c .)
+    if [[ $rc == 0 && $rc2 == 0 && $(json "$out/sweep_summary.json" .verdict) == pass && $kept == "$had" ]] &&
+       [[ $(($(wc -l <"$out/sweep.csv") - 1)) == $(json "$out/sweep_summary.json" .runs) ]]; then
+        ok "resumed: sweep-run-chunk flew the missing runs, the aggregate passes, the $had earlier results untouched"
+    else bad "resume: exits $rc and $rc2, $kept of $had results untouched"; cat "$work/resume.txt" "$work/agg.txt"; fi
     sleep 0.2
     left=$(pgrep -f "sweep-worker --for $out" | wc -l)
     [[ $left == 0 ]] && ok "no worker left running" || bad "$left workers left running"

@@ -480,43 +480,24 @@ std::string sweep_plot(const std::string& dir, const std::string& name, const nl
     return slurp(png);
 }
 
-// The sweep report's table of runs.
+// The sweep report's table of runs: those the caller chose (a sweep past a
+// thousand runs lists those that did not pass and the worst by attitude
+// MSE; every run is in sweep.csv and results.db).
 void runs_table(std::ostringstream& h, const std::string& dir, const std::vector<std::string>& names,
-                const std::vector<SweepRunRow>& runs) {
-    // A page a browser opens: up to kAllRuns runs listed; past that, the
-    // runs that did not pass and the worst by attitude MSE (every run is in
-    // sweep.csv and, for a campaign, results.db).
-    constexpr std::size_t kAllRuns = 1000, kWorst = 100;
-    std::vector<const SweepRunRow*> shown;
-    for (const auto& r : runs) shown.push_back(&r);
-    if (runs.size() > kAllRuns) {
-        const auto mse = [](const SweepRunRow* r) {
-            return r->summary && r->summary->metrics ? r->summary->metrics->mse_attitude_deg2 : -1.0;
-        };
-        std::vector<const SweepRunRow*> by_mse = shown;
-        std::sort(by_mse.begin(), by_mse.end(), [&](const SweepRunRow* a, const SweepRunRow* b) { return mse(a) > mse(b); });
-        shown.clear();
-        for (const auto& r : runs) {
-            if (!r.summary || r.summary->verdict != "pass") shown.push_back(&r);
-        }
-        for (std::size_t k = 0; k < by_mse.size() && k < kWorst; ++k) {
-            if (by_mse[k]->summary && by_mse[k]->summary->verdict == "pass") shown.push_back(by_mse[k]);
-        }
-        std::sort(shown.begin(), shown.end(), [](const SweepRunRow* a, const SweepRunRow* b) { return a->index < b->index; });
-    }
+                const std::vector<SweepRunRow>& shown, long total) {
     h << "<h2>Runs</h2>\n";
-    if (shown.size() < runs.size()) {
-        h << "<p class=\"meta\">" << shown.size() << " of " << runs.size() << " runs: those that did not pass and the " << kWorst
-          << " passing ones with the largest attitude MSE; every run is in sweep.csv</p>\n";
+    if (static_cast<long>(shown.size()) < total) {
+        h << "<p class=\"meta\">" << shown.size() << " of " << total
+          << " runs: those that did not pass and the passing ones with the largest attitude MSE; every run is in sweep.csv "
+             "and results.db</p>\n";
     }
     h << "<table id=\"runs-table\"><tr><th>run</th>";
     for (const auto& n : names) h << "<th>" << html_escape(n) << "</th>";
     h << "<th>seed</th><th>interface</th><th>verdict</th><th>attitude MSE</th><th>max motor</th><th>lost frames</th>"
          "<th>cause</th></tr>\n";
-    for (const SweepRunRow* rp : shown) {
-        const SweepRunRow& r = *rp;
-        const std::string v = r.summary ? r.summary->verdict : "not run";
-        // A campaign keeps a passing run's summary only: no page to link.
+    for (const SweepRunRow& r : shown) {
+        const std::string& v = r.verdict;
+        // A passing run keeps only its result: no page to link.
         const bool page = ::access((dir + "/" + r.dir + "/report.html").c_str(), R_OK) == 0;
         h << "<tr class=\"" << (v == "pass" ? "pass" : v == "fail" ? "fail" : "incomplete") << "\"><td>";
         if (page) {
@@ -527,14 +508,13 @@ void runs_table(std::ostringstream& h, const std::string& dir, const std::vector
         for (const double x : r.values) h << "<td class=\"n\">" << num(x) << "</td>";
         h << "<td class=\"n\">" << (r.seed >= 0 ? std::to_string(r.seed) : std::string("-")) << "</td><td>"
           << html_escape(r.iface) << "</td><td>" << html_escape(v) << "</td>";
-        if (r.summary && r.summary->metrics) {
-            const auto& m = *r.summary->metrics;
-            h << "<td class=\"n\">" << num(m.mse_attitude_deg2) << "</td><td class=\"n\">" << num(m.max_motor_cmd)
-              << "</td><td class=\"n\">" << m.lost_frames << "</td>";
+        if (r.has_metrics) {
+            h << "<td class=\"n\">" << num(r.mse_attitude_deg2) << "</td><td class=\"n\">" << num(r.max_motor_cmd)
+              << "</td><td class=\"n\">" << static_cast<long long>(r.lost_frames) << "</td>";
         } else {
             h << "<td></td><td></td><td></td>";
         }
-        h << "<td>" << html_escape(r.summary ? r.summary->cause : std::string()) << "</td></tr>\n";
+        h << "<td>" << html_escape(r.cause) << "</td></tr>\n";
     }
     h << "</table>\n";
 }
@@ -587,7 +567,7 @@ bool write_sweep_report(const std::string& dir, const nlohmann::json& j, const s
               << "</p>\n";
         }
     }
-    runs_table(h, dir, names, runs);
+    runs_table(h, dir, names, runs, j.value("runs", static_cast<long>(runs.size())));
     h << "</body></html>\n";
     if (!write_file_atomic(dir + "/sweep_report.html", h.str())) {
         error = "cannot write " + dir + "/sweep_report.html";

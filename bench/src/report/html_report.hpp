@@ -30,14 +30,19 @@ bool write_run_report(const std::string& out_dir, const Summary& s, std::string&
 
 // One run of a sweep, as its report lists it.
 struct SweepRunRow {
-    int index = 0;
+    long index = 0;
     std::vector<double> values;  // one per parameter
     long long seed = -1;         // -1: no Monte Carlo seed
     std::string iface, dir;      // dir relative to the sweep's output directory
-    const Summary* summary = nullptr;  // nullptr: not run
+    std::string verdict = "not run";  // pass | fail | incomplete | not run (no result)
+    bool has_metrics = false;
+    double mse_attitude_deg2 = 0, max_motor_cmd = 0, lost_frames = 0;
+    std::string cause;
 };
 
-// Writes out_dir/sweep_report.html: the sweep's verdict, its result table,
+// Writes out_dir/sweep_report.html: the sweep's verdict, its result table
+// (the runs given: every run of a small sweep, else those that did not pass
+// and the worst; the page says which when fewer than sweep_summary's runs),
 // and per parameter the attitude MSE against the value (mean +- sigma where
 // several runs share it, their min and max), drawn by gnuplot when it is
 // installed and `plots` (plots/sweep_NAME.png, embedded); `sweep_summary` is

@@ -163,7 +163,7 @@ int run_sweep_slurm(const Sweep& sw, const SweepOptions& o, const std::atomic<bo
     const long n_runs = static_cast<long>(sweep_runs(sw));
     const long chunk = o.slurm.chunk_size > 0 ? o.slurm.chunk_size : default_chunk_size(n_runs, max_array_size(scratch));
     std::string err;
-    if (const int rc = plan_campaign(sw, dir, chunk, err); rc != 0) {
+    if (const int rc = plan_campaign(sw, dir, chunk, err, o.keep_all); rc != 0) {
         std::fprintf(stderr, "hilbench sweep: %s\n", err.c_str());
         return rc;
     }

@@ -42,39 +42,50 @@ std::string sweep_number(double v) {
     return b;
 }
 
-std::vector<PlannedRun> plan_runs(const Sweep& sw, const YAML::Node& base_sc, const YAML::Node& base_gains) {
-    std::vector<PlannedRun> runs;
-    std::size_t grid = 1;
-    for (const auto& p : sw.parameters) grid *= p.values.size();
-    const int mc = std::max(sw.mc_runs, 1);
-    for (std::size_t g = 0; g < grid; ++g) {
-        for (int m = 0; m < mc; ++m) {
-            PlannedRun r;
-            r.index = static_cast<int>(runs.size());
-            r.scenario = YAML::Clone(base_sc);
-            r.gains = YAML::Clone(base_gains);
-            std::size_t rest = g;
-            for (const auto& p : sw.parameters) {
-                const double v = p.values[rest % p.values.size()];
-                rest /= p.values.size();
-                r.values.push_back(v);
-                for (const auto& t : p.set) {
-                    YAML::Node n;
-                    walk(t.in_gains ? r.gains : r.scenario, t.path, n);
-                    n = sweep_number(v);  // as written, not at 17 digits
-                }
-            }
-            if (sw.mc_runs > 0) {
-                r.seed = sw.mc_first_seed + m;
-                for (std::size_t j = 0; j < sw.mc_seeds.size(); ++j) {
-                    YAML::Node n;
-                    walk(sw.mc_seeds[j].in_gains ? r.gains : r.scenario, sw.mc_seeds[j].path, n);
-                    n = r.seed + static_cast<long long>(kSeedKeyStride) * static_cast<long long>(j);
-                }
-            }
-            runs.push_back(std::move(r));
+long long planned_runs(const Sweep& sw) {
+    long long n = 1;
+    for (const auto& p : sw.parameters) n *= static_cast<long long>(p.values.size());
+    return n * std::max(sw.mc_runs, 1);
+}
+
+void plan_point(const Sweep& sw, long long index, std::vector<double>& values, long long& seed) {
+    const long long mc = std::max(sw.mc_runs, 1);
+    auto rest = static_cast<std::size_t>(index / mc);
+    values.clear();
+    for (const auto& p : sw.parameters) {
+        values.push_back(p.values[rest % p.values.size()]);
+        rest /= p.values.size();
+    }
+    seed = sw.mc_runs > 0 ? sw.mc_first_seed + index % mc : -1;
+}
+
+PlannedRun plan_run(const Sweep& sw, const YAML::Node& base_sc, const YAML::Node& base_gains, long long index) {
+    PlannedRun r;
+    r.index = static_cast<int>(index);
+    plan_point(sw, index, r.values, r.seed);
+    r.scenario = YAML::Clone(base_sc);
+    r.gains = YAML::Clone(base_gains);
+    for (std::size_t i = 0; i < sw.parameters.size(); ++i) {
+        for (const auto& t : sw.parameters[i].set) {
+            YAML::Node n;
+            walk(t.in_gains ? r.gains : r.scenario, t.path, n);
+            n = sweep_number(r.values[i]);  // as written, not at 17 digits
         }
     }
+    if (r.seed >= 0) {
+        for (std::size_t j = 0; j < sw.mc_seeds.size(); ++j) {
+            YAML::Node n;
+            walk(sw.mc_seeds[j].in_gains ? r.gains : r.scenario, sw.mc_seeds[j].path, n);
+            n = r.seed + static_cast<long long>(kSeedKeyStride) * static_cast<long long>(j);
+        }
+    }
+    return r;
+}
+
+std::vector<PlannedRun> plan_runs(const Sweep& sw, const YAML::Node& base_sc, const YAML::Node& base_gains) {
+    std::vector<PlannedRun> runs;
+    const long long n = planned_runs(sw);
+    for (long long i = 0; i < n; ++i) runs.push_back(plan_run(sw, base_sc, base_gains, i));
     return runs;
 }
 

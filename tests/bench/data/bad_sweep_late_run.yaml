@@ -1,11 +1,9 @@
 # Run 150 is the first that is not a valid scenario; the 150 before it are
-# 600 s flights. The pooled workers start on the first runs while the later
-# ones are written and checked, so when run 150 is found bad, runs are in
-# flight: they must be stopped and everything removed, as for a sweep whose
-# first run is bad (tests/bench/acceptance.sh sweep-bad: exit 2, nothing
-# written, the message names this run).
+# 600 s flights. The plan checks every grid point with the scenario loader
+# before any run flies, so the sweep is refused as one whose first run is
+# bad (tests/bench/acceptance.sh sweep-bad: exit 2, nothing written, the
+# message names this run), and no run was handed to a worker.
 # expect: run 150 (length = 0.001, seed 100)
-# expect-match: [1-9][0-9]* runs? had been handed to the workers before that; stopped
 sweep: bad_late_run
 scenario: ../../../scenarios/gusts/dryden_strong.yaml
 parameters:

@@ -43,25 +43,26 @@ struct SweepOptions {
     bool progress = true;
 };
 
-// Exit code: 0 every run as expected, 1 a run failed, 2 bad input, 3 infrastructure.
-int run_sweep(const Sweep& sw, const SweepOptions& o, const std::atomic<bool>& stop);
-
-// A campaign, the engine-neutral layout of a sweep (docs/campaigns.md):
-//   DIR/campaign.json          the manifest: the sweep, every run's index,
-//                              values and seed, the chunk size
-//   DIR/runs/NNNN/             each run's inputs, and its outputs: all of them
-//                              for a failing run, summary.json for the others
-//   DIR/results/NNNN.json      each finished run's result, all or nothing
-//   DIR/results/chunk-K.csv    each chunk's rows, as sweep.csv has them
+// A campaign: the one layout of a sweep, whatever its engine
+// (docs/campaigns.md):
+//   DIR/campaign.json, plan.csv  the manifest: the sweep file and its hash,
+//                                the chunk size; each run's index, values
+//                                and seed (no run's inputs are copied)
+//   DIR/results/NNNN.json        each finished run's result, all or nothing
+//   DIR/attempts/chunk-K.*.json  each attempt at a chunk: node, start, end, runs
+//   DIR/runs/NNNN/               the outputs of failing runs and of the worst
 //   DIR/sweep.csv, sweep_summary.json, results.db, sweep_report.html: the aggregate
-// plan_campaign writes the manifest and every run's inputs (checked by the
-// scenario loader); run_campaign_chunk flies chunk K's runs that have no
-// result yet, on the local pool; aggregate_campaign merges whatever has
-// finished and names what has not (exit 1 when a run is missing). Exit
-// codes otherwise as run_sweep's.
+// plan_campaign checks every grid point with the scenario loader and writes
+// the manifest; run_campaign_chunk flies chunk K's runs that have no result
+// yet (every chunk when K < 0) on the local pool, each run's inputs rebuilt
+// from the campaign's files; aggregate_campaign merges whatever has finished
+// and names what has not (exit 1 when a run is missing). run_sweep is the
+// three in one process. Exit codes: 0 every run as expected, 1 a run failed
+// or is missing, 2 bad input, 3 infrastructure.
+int run_sweep(const Sweep& sw, const SweepOptions& o, const std::atomic<bool>& stop);
 // The runs a sweep file makes: its grid's points times max(1, monte_carlo runs).
 long sweep_runs(const Sweep& sw);
-int plan_campaign(const Sweep& sw, const std::string& dir, long chunk_size, std::string& error);
+int plan_campaign(const Sweep& sw, const std::string& dir, long chunk_size, std::string& error, bool keep_all = false);
 int run_campaign_chunk(const std::string& dir, long chunk, const SweepOptions& o, const std::atomic<bool>& stop);
 int aggregate_campaign(const std::string& dir, const SweepOptions& o);
 
@@ -72,9 +73,9 @@ int run_sweep_slurm(const Sweep& sw, const SweepOptions& o, const std::atomic<bo
 // Runs per array task: at least 10, and the array within max_array tasks.
 long default_chunk_size(long runs, long max_array);
 
-// The sweep's own preparation of every run into a scratch folder: each
-// run's scenario and gains are written and loaded by the scenario loader;
-// nothing is written anywhere else. Throws
+// The plan's check of every grid point (its first and last Monte Carlo run)
+// in a scratch folder: each run's scenario and gains are written and loaded
+// by the scenario loader; nothing is written anywhere else. Throws
 // config::ConfigError located in the sweep file (the value or the
 // monte_carlo entry that made the run), quoting the run's own error.
 void validate_sweep_runs(const Sweep& sw);

@@ -7,6 +7,8 @@
 // CLOCK_REALTIME, and candump -L logs use it too, so latency and bus.log
 // stamps must come from the same clock. Lockstep results never depend on
 // either: time only decides when to give up waiting.
+// A campaign's attempt records (when a chunk ran, on which node) use
+// CLOCK_REALTIME too: they are compared between machines.
 #include <time.h>
 
 #include <cstdint>
@@ -27,5 +29,9 @@ inline std::int64_t realtime_ns() noexcept {
     clock_gettime(CLOCK_REALTIME, &t);
     return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000LL + t.tv_nsec;
 }
+
+// Seconds since the epoch: when a campaign's chunk started and ended on a
+// node, comparable between the nodes of a cluster.
+inline double realtime_s() noexcept { return static_cast<double>(realtime_ns()) * 1e-9; }
 
 }  // namespace hilbench::clock
