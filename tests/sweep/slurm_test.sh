@@ -1,12 +1,17 @@
 #!/usr/bin/env bash
-# Sweeps on a real single-node Slurm cluster (slurm_cluster.sh): the same
-# sweep through --engine slurm and through the local pool gives the same
-# runs and the same summary (timing fields apart); Slurm's own records show
-# the array tasks that ran it; results.db holds every run as sweep.csv does;
-# a chunk cancelled mid-run loses only its unfinished runs, the aggregate
-# names them and how to resubmit them (exit 1), and the resubmission
-# completes the campaign without flying the finished runs again. Every
-# daemon is stopped by its PID, and no process or cgroup folder is left.
+# Sweeps on a real two-node Slurm cluster on this machine (slurm_cluster.sh:
+# munged, slurmctld, two slurmd). Placement does not matter: the same sweep
+# on the local pool, as a campaign pinned to one node and as one spread over
+# both gives the same sweep.csv rows and the same results.db (machine fields
+# apart), and Slurm's own records show both nodes ran array tasks. A chunk
+# cancelled mid-run loses only its unfinished runs, the aggregate names them
+# and how to resubmit them (exit 1), and the resubmission completes the
+# campaign without flying the finished runs again. A node killed mid-chunk
+# (SIGKILL to its slurmd and every process of its jobs) under --requeue: the
+# campaign completes on the other node by itself, no run lost or counted
+# twice, the results finished before the kill untouched, and the aggregate
+# names the chunk cut short and where it flew again. Every daemon is stopped
+# by its PID, and no process or cgroup folder is left.
 #   slurm_test.sh HILBENCH SWEEP_FILE
 set -uo pipefail
 exe=$1 sweep=$2
@@ -19,7 +24,7 @@ bad() { echo "FAIL $*"; fails=$((fails + 1)); }
 if [[ $(id -u) != 0 ]]; then
     # munged runs as user munge and the daemons as root.
     [[ ${CI:-} == true ]] && { echo "FAIL the Slurm test needs root (CI runs as root)"; exit 1; }
-    echo "skip: the single-node cluster needs root"; exit 77
+    echo "skip: the cluster needs root"; exit 77
 fi
 work=$(mktemp -d /tmp/hil-slurm.XXXXXX)
 chmod 0755 "$work"  # munged, as user munge, must reach its socket under it
@@ -28,8 +33,8 @@ cgroups_before=$(find /sys/fs/cgroup -maxdepth 3 -name '*slurm*' 2>/dev/null | s
 finish() {
     bash "$here/slurm_cluster.sh" stop "$cluster" || bad "a daemon did not stop"
     local left
-    left=$(pgrep -af "slurmctld|slurmd|slurmstepd|munged" | grep -F "$work" || true)
-    [[ -z $left ]] && ok "no slurm or munge process left" || bad "processes left: $left"
+    left=$(pgrep -af "slurmctld|slurmd|slurmstepd|munged|sweep-run-chunk|sweep-worker" | grep -F "$work" || true)
+    [[ -z $left ]] && ok "no slurm, munge or hilbench process left" || bad "processes left: $left"
     local cg
     cg=$(find /sys/fs/cgroup -maxdepth 3 -name '*slurm*' 2>/dev/null | sort)
     [[ $cg == "$cgroups_before" ]] && ok "no cgroup folder left" || bad "cgroup folders left: $cg"
@@ -39,59 +44,71 @@ finish() {
     exit $?
 }
 trap finish EXIT
-start=$(bash "$here/slurm_cluster.sh" start "$cluster") || { bad "the cluster did not come up"; exit 1; }
+start=$(bash "$here/slurm_cluster.sh" start "$cluster" 2) || { bad "the cluster did not come up"; exit 1; }
 eval "$start"
-ok "single-node cluster up ($SLURM_CONF): $(sinfo -h -N -o '%N %t %c CPUs')"
+ok "two-node cluster up ($SLURM_CONF): $(sinfo -h -N -o '%N %t %c CPUs' | tr '\n' ';')"
 
-wait_jobs() {  # job ids, comma-separated: until none is in the queue (120 s at most)
-    for _ in $(seq 1200); do [[ -z $(squeue -h -j "$1" -o %i 2>/dev/null) ]] && return 0; sleep 0.1; done
+wait_jobs() {  # job ids, comma-separated: until none is in the queue (180 s at most)
+    for _ in $(seq 1800); do [[ -z $(squeue -h -j "$1" -o %i 2>/dev/null) ]] && return 0; sleep 0.1; done
     return 1
 }
 
-# 1. The same sweep on the local pool and as a Slurm campaign.
+# 1. The same sweep on the local pool, on one node, and over both nodes.
 "$exe" sweep "$sweep" --workers 2 --out "$work/local" --quiet >"$work/local.txt" 2>&1
 rc=$?
 ((rc == 0)) && ok "local pool: exit 0" || { bad "local pool: exit $rc"; sed 's/^/     /' "$work/local.txt"; }
-"$exe" sweep "$sweep" --engine slurm --chunk-size 5 --cpus-per-task 1 --out "$work/slurm" --quiet >"$work/slurm.txt" 2>&1
+"$exe" sweep "$sweep" --engine slurm --chunk-size 5 --cpus-per-task 1 --sbatch-arg=--nodelist=n1 --out "$work/one" --quiet \
+    >"$work/one.txt" 2>&1
 rc=$?
-((rc == 0)) && ok "--engine slurm: exit 0 ($(head -n 1 "$work/slurm.txt"))" || { bad "--engine slurm: exit $rc"; sed 's/^/     /' "$work/slurm.txt"; }
-array_job=$(jq -r .array_job "$work/slurm/slurm/jobs.json" 2>/dev/null)
-"$py" - "$work/local" "$work/slurm" "$cluster/log/jobcomp.txt" "$array_job" <<'PY'
+((rc == 0)) && ok "--engine slurm on node n1: exit 0" || { bad "--engine slurm on n1: exit $rc"; sed 's/^/     /' "$work/one.txt"; }
+"$exe" sweep "$sweep" --engine slurm --chunk-size 5 --cpus-per-task 1 --out "$work/two" --quiet >"$work/two.txt" 2>&1
+rc=$?
+((rc == 0)) && ok "--engine slurm over both nodes: exit 0 ($(head -n 1 "$work/two.txt"))" || { bad "--engine slurm: exit $rc"; sed 's/^/     /' "$work/two.txt"; }
+"$py" - "$work" "$cluster/log/jobcomp.txt" "$(jq -r .array_job "$work/one/slurm/jobs.json")" "$(jq -r .array_job "$work/two/slurm/jobs.json")" <<'PY'
 import csv, json, re, sqlite3, sys
-local, slurm, jobcomp, array_job = sys.argv[1:5]
-rows = lambda d: {int(r["run"]): r for r in csv.DictReader(open(d + "/sweep.csv"))}
-a, b = rows(local), rows(slurm)
-assert len(a) >= 20 and sorted(a) == sorted(b), (len(a), len(b))
-for i in a:
-    for k in ("mse_attitude_deg2", "max_motor_cmd", "cycles", "verdict", "exit_code", "seed"):
-        assert a[i][k] == b[i][k], (i, k, a[i][k], b[i][k])
-print(f"ok   every one of {len(a)} runs has the same attitude MSE, motor maximum, cycles, seed and verdict")
+work, jobcomp, job_one, job_two = sys.argv[1:5]
+dirs = {k: f"{work}/{k}" for k in ("local", "one", "two")}
+machine = {"wall_s"}  # the machine's, not the run's
+def rows(d):
+    return {int(r["run"]): {k: v for k, v in r.items() if k not in machine} for r in csv.DictReader(open(d + "/sweep.csv"))}
+r = {k: rows(d) for k, d in dirs.items()}
+assert len(r["local"]) >= 20 and r["local"] == r["one"] == r["two"], {k: len(v) for k, v in r.items()}
+print(f"ok   sweep.csv: the same {len(r['local'])} rows, every column but wall_s, on the local pool, one node and two")
+def db(d):
+    con = sqlite3.connect(d + "/results.db")
+    cols = [c[1] for c in con.execute("pragma table_info(runs)") if c[1] not in machine]
+    runs = con.execute(f"select {','.join(cols)} from runs order by run").fetchall()
+    checks = con.execute("select * from checks order by run, name").fetchall()
+    return cols, runs, checks
+b = {k: db(d) for k, d in dirs.items()}
+assert b["local"] == b["one"] == b["two"], "results.db differs"
+print(f"ok   results.db: the same {len(b['local'][1])} runs and {len(b['local'][2])} check rows in all three")
 timing = {"wall_s", "phases", "workers", "workers_kind", "keeper_pace", "cpus", "interfaces", "engine", "chunk_size",
-          "chunks", "missing_runs", "missing_chunks", "results_db"}
-sa, sb = (json.load(open(d + "/sweep_summary.json")) for d in (local, slurm))
-da = {k: v for k, v in sa.items() if k not in timing}
-db = {k: v for k, v in sb.items() if k not in timing}
-assert da == db, [k for k in set(da) | set(db) if da.get(k) != db.get(k)]
-print(f"ok   sweep_summary.json is the local engine's but for its timing fields ({sorted(da)})")
-tasks = [l for l in open(jobcomp) if f"ArrayJobId={array_job} " in l]
-states = {re.search(r"JobState=(\S+)", l).group(1) for l in tasks}
-ids = sorted(int(re.search(r"ArrayTaskId=(\d+)", l).group(1)) for l in tasks)
-assert ids == list(range(sb["chunks"])) and states == {"COMPLETED"}, (ids, states)
-print(f"ok   Slurm's job records: array job {array_job} ran tasks {ids}, all COMPLETED")
-con = sqlite3.connect(slurm + "/results.db")
-n = con.execute("select count(*) from runs").fetchone()[0]
-assert n == len(b), n
-for run, mse, verdict in con.execute("select run, mse_attitude_deg2, verdict from runs"):
-    assert float(b[run]["mse_attitude_deg2"]) == float(f"{mse:.10g}") and b[run]["verdict"] == verdict, (run, mse)
-checks = con.execute("select count(*), count(distinct run) from checks").fetchone()
-assert checks[1] == n and checks[0] >= n, checks
-worst = con.execute("select run, mse_attitude_deg2 from runs order by mse_attitude_deg2 desc limit 1").fetchone()
-print(f"ok   results.db: {n} runs and {checks[0]} check rows, the values of sweep.csv; worst run {worst[0]} at {worst[1]:.3f} deg^2")
+          "chunks", "missing_runs", "missing_chunks", "results_db", "attempts"}
+s = {k: {x: y for x, y in json.load(open(d + "/sweep_summary.json")).items() if x not in timing} for k, d in dirs.items()}
+assert s["local"] == s["one"] == s["two"], [x for x in s["local"] if s["local"][x] != s["two"].get(x)]
+print(f"ok   sweep_summary.json: the same but for its timing fields ({sorted(s['local'])})")
+recs = [l for l in open(jobcomp)]
+def tasks(job):
+    t = [l for l in recs if f"ArrayJobId={job} " in l]
+    return {int(re.search(r"ArrayTaskId=(\d+)", l).group(1)): (re.search(r"JobState=(\S+)", l).group(1),
+            re.search(r"NodeList=(\S+)", l).group(1)) for l in t}
+one, two = tasks(job_one), tasks(job_two)
+chunks = json.load(open(dirs["two"] + "/campaign.json"))["chunks"]
+assert sorted(one) == sorted(two) == list(range(chunks)), (one, two)
+assert {s for s, _ in one.values()} == {s for s, _ in two.values()} == {"COMPLETED"}, (one, two)
+assert {n for _, n in one.values()} == {"n1"}, one
+nodes = sorted({n for _, n in two.values()})
+assert nodes == ["n1", "n2"], two
+per = {n: sorted(k for k, (_, m) in two.items() if m == n) for n in nodes}
+print(f"ok   Slurm's job records: job {job_one} ran tasks 0-{chunks - 1} on n1 alone; job {job_two} on both nodes {per}")
+att = json.load(open(dirs["two"] + "/sweep_summary.json"))["attempts"]
+assert len(att["tasks"]) == chunks and {t["node"] for t in att["tasks"]} == {"n1", "n2"}, att["tasks"]
+assert all(t["end_unix_s"] and t["flown"] == 5 for t in att["tasks"]) and att["cut_short"] == [], att
+assert 0 < att["node_time_fraction"] <= 1, att
+print(f"ok   the attempts' records: each chunk once, on the node Slurm names; {att['node_time_fraction']:.2f} of the tasks' worker time flying runs")
 PY
-(($? == 0)) || bad "the Slurm campaign differs from the local sweep (above)"
-kept=$(du -sb "$work/slurm/runs" | cut -f1) full=$(du -sb "$work/local/runs" | cut -f1)
-n=$(($(wc -l <"$work/slurm/sweep.csv") - 1))
-ok "bytes kept: $((kept / n)) per run on average in the campaign (failing runs and each chunk's worst in full), $((full / n)) per run with every output"
+(($? == 0)) || bad "placement changed the campaign's results (above)"
 
 # 2. A chunk cancelled mid-run, the aggregate's account of it, the resubmission.
 dur=$work/slow.yaml
@@ -136,3 +153,66 @@ if ((rc == 0)) && [[ $(jq '.missing_runs | length' "$out/sweep_summary.json") ==
     ok "after the resubmission the aggregate is complete (exit 0, 20 runs)"
 else bad "after the resubmission: exit $rc"; sed 's/^/     /' "$work/agg2.txt"; fi
 ((untouched == had)) && ok "the $had runs finished before the cancel kept their results untouched" || bad "$((had - untouched)) finished runs were flown again"
+
+# 3. A node lost mid-chunk, under --requeue: SIGKILL to n2's slurmd and every
+# process of its jobs while n2 flies a chunk.
+lost=$work/lost.yaml
+sed -e 's/^sweep: slurm_cancel/sweep: slurm_lost_node/' -e 's/values: \[400\]/values: [200]/' -e 's/first_seed: 500/first_seed: 900/' "$dur" >"$lost"
+out=$work/lost
+"$exe" sweep "$lost" --engine slurm --no-wait --sbatch-arg=--requeue --out "$out" --quiet >"$work/lost.txt" 2>&1 \
+    || { bad "submitting the node-loss campaign: $(cat "$work/lost.txt")"; exit 1; }
+array_job=$(jq -r .array_job "$out/slurm/jobs.json") agg_job=$(jq -r .aggregate_job "$out/slurm/jobs.json")
+killed="" chunk="" before=""
+for _ in $(seq 1200); do
+    while read -r task node state; do
+        [[ $node == n2 && $state == R && $task =~ ^[0-9]+$ ]] || continue
+        have=0
+        for i in $(seq $((task * 5)) $((task * 5 + 4))); do [[ -e $(printf '%s/results/%04d.json' "$out" "$i") ]] && have=$((have + 1)); done
+        if ((have >= 1 && have < 5)); then
+            before=$(cd "$out/results" && stat -c '%n %Y %i' 0*.json | sort)
+            bash "$here/slurm_cluster.sh" kill-node "$cluster" n2 >/dev/null && killed=$have chunk=$task
+            break 2
+        fi
+    done < <(squeue -h -j "$array_job" -o '%K %N %t' 2>/dev/null)
+    sleep 0.05
+done
+[[ -n $killed ]] && ok "node n2 killed (slurmd and its jobs, SIGKILL) while flying chunk $chunk, after $killed of its 5 runs" \
+    || bad "could not catch a chunk mid-flight on n2"
+"$exe" sweep "$lost" --workers 2 --out "$work/lost_local" --quiet >"$work/lost_local.txt" 2>&1 || bad "the undisturbed campaign (local pool) did not pass"
+wait_jobs "$array_job,$agg_job" || bad "the jobs did not end after the node was lost"
+after=$(cd "$out/results" && stat -c '%n %Y %i' 0*.json | sort)
+untouched=$(comm -12 <(echo "$before") <(echo "$after") | grep -c .) had=$(echo "$before" | grep -c .)
+((untouched == had)) && ok "the $had results finished before the kill kept their inode and mtime" \
+    || bad "$((had - untouched)) of the $had results finished before the kill were rewritten"
+[[ $(sinfo -h -n n2 -o %t) == down* ]] && ok "Slurm marked n2 down ($(sinfo -h -n n2 -o %t))" || bad "n2 is $(sinfo -h -n n2 -o %t), not down"
+"$py" - "$out" "$work/lost_local" "${chunk:--1}" "${killed:-0}" "$cluster/log/jobcomp.txt" "$array_job" <<'PY'
+import csv, glob, json, os, re, sys
+out, ref, chunk, killed, jobcomp, job = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), sys.argv[5], sys.argv[6]
+s = json.load(open(out + "/sweep_summary.json"))
+assert s["exit_code"] == 0 and s["runs"] == 20 and s["missing_runs"] == [] and s["passed"] == 20, s
+files = sorted(os.listdir(out + "/results"))
+assert files == [f"{i:04d}.json" for i in range(20)], files  # one result each, no temporary left
+machine = {"wall_s"}
+rows = lambda d: {int(r["run"]): {k: v for k, v in r.items() if k not in machine} for r in csv.DictReader(open(d + "/sweep.csv"))}
+assert rows(out) == rows(ref), "the campaign's rows differ from the undisturbed campaign's"
+print(f"ok   the campaign completed by itself: 20 runs, one result each, rows equal to the undisturbed campaign's")
+recs = [json.load(open(p)) for p in glob.glob(out + f"/attempts/chunk-{chunk}.*.json")]
+recs.sort(key=lambda a: a["start_unix_s"])
+assert len(recs) == 2, recs
+cut, again = recs
+assert cut["node"] == "n2" and cut["end_unix_s"] is None, cut
+assert again["node"] == "n1" and again["restart"] >= 1 and again["complete"] and again["to_fly"] == 5 - killed, again
+assert again["flown"] == 5 - killed, again
+print(f"ok   chunk {chunk}: its attempt on n2 has no end; the requeued one (restart {again['restart']}) on n1 flew "
+      f"only the {again['to_fly']} runs without a result")
+cs = s["attempts"]["cut_short"]
+assert [(c["chunk"], c["node"], c.get("then_on")) for c in cs] == [(chunk, "n2", "n1")], cs
+agg = open(out + "/slurm/aggregate.out").read()
+line = f"chunk {chunk}: an attempt on n2 was cut short, then flown on n1"
+assert line in agg, agg
+recs = [l for l in open(jobcomp) if f"JobId={job}_{chunk} " in l or (f"ArrayJobId={job} " in l and f"ArrayTaskId={chunk} " in l)]
+states = [re.search(r"JobState=(\S+)", l).group(1) for l in recs]
+assert "NODE_FAIL" in states and states[-1] == "COMPLETED", states
+print(f"ok   the aggregate names it (\"{line}\"); Slurm's records for task {chunk}: {states}")
+PY
+(($? == 0)) || bad "the node-loss campaign (above)"

@@ -344,6 +344,8 @@ ChunkEnd fly_chunk(const Manifest& m, const std::string& dir, long k, const Swee
             end.failed += c.exit_code != 0;
             continue;
         }
+        std::error_code ec;
+        fs::remove(result_path(dir, r.index) + ".tmp", ec);  // a result an attempt was killed writing
         todo.push_back(std::move(r));
     }
     if (todo.empty()) return end;
