@@ -103,10 +103,13 @@ assert nodes == ["n1", "n2"], two
 per = {n: sorted(k for k, (_, m) in two.items() if m == n) for n in nodes}
 print(f"ok   Slurm's job records: job {job_one} ran tasks 0-{chunks - 1} on n1 alone; job {job_two} on both nodes {per}")
 att = json.load(open(dirs["two"] + "/sweep_summary.json"))["attempts"]
-assert len(att["tasks"]) == chunks and {t["node"] for t in att["tasks"]} == {"n1", "n2"}, att["tasks"]
-assert all(t["end_unix_s"] and t["flown"] == 5 for t in att["tasks"]) and att["cut_short"] == [], att
-assert 0 < att["node_time_fraction"] <= 1, att
-print(f"ok   the attempts' records: each chunk once, on the node Slurm names; {att['node_time_fraction']:.2f} of the tasks' worker time flying runs")
+log = list(csv.DictReader(open(dirs["two"] + "/tasks.csv")))
+assert sorted(int(t["chunk"]) for t in log) == list(range(chunks)), log
+assert {int(t["chunk"]): t["node"] for t in log} == {k: n for k, (_, n) in two.items()}, (log, two)
+assert all(t["end_unix_s"] and t["flown"] == "5" and float(t["end_unix_s"]) > float(t["start_unix_s"]) for t in log), log
+assert att["cut_short"] == [] and att["attempts"] == chunks and 0 < att["node_time_fraction"] <= 1, att
+print(f"ok   tasks.csv: each chunk once, on the node Slurm's records name, with its start, end and runs; "
+      f"{att['node_time_fraction']:.2f} of the tasks' worker time flying runs")
 PY
 (($? == 0)) || bad "placement changed the campaign's results (above)"
 

@@ -180,8 +180,7 @@ void check_run(const Sweep& sw, const PlannedRun& p, const std::string& dir) {
     }
 }
 
-RunSource::RunSource(const Sweep& sw, std::vector<RunSpec> todo) : sw_(sw), todo_(std::move(todo)) {
-    if (todo_.empty()) return;
+RunSource::RunSource(const Sweep& sw) : sw_(sw) {
     try {
         base_ = load_scenario(sw.scenario_path);
         base_scenario_ = config::load_yaml_file(sw.scenario_path);

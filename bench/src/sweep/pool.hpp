@@ -18,7 +18,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include "hilbench/bench/scenario.hpp"
-#include "hilbench/bench/sweep.hpp"
+#include "hilbench/bench/sweep_options.hpp"
+#include "hilbench/bench/sweep_spec.hpp"
 #include "hilbench/common/process.hpp"
 #include "report/summary.hpp"
 #include "sweep/sweep_plan.hpp"
@@ -49,7 +50,12 @@ using RunSink = std::function<void(RunSpec&)>;
 // and seed (plan_run) and written into its folder when next() hands it out.
 class RunSource {
 public:
-    RunSource(const Sweep& sw, std::vector<RunSpec> todo);
+    // Loads the campaign's files once; set() gives it each chunk's runs.
+    explicit RunSource(const Sweep& sw);
+    void set(std::vector<RunSpec> todo) {
+        todo_ = std::move(todo);
+        next_ = 0;
+    }
     [[nodiscard]] const std::string& error() const { return error_; }
     [[nodiscard]] std::size_t total() const { return todo_.size(); }
     [[nodiscard]] bool done() const { return next_ == todo_.size(); }

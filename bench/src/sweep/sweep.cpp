@@ -272,7 +272,31 @@ std::string env_or(const char* name, const std::string& fallback) {
     return v != nullptr && *v != '\0' ? v : fallback;
 }
 
-Attempt start_attempt(const std::string& dir, long chunk, long first, long last, std::size_t todo, int workers) {
+// When this process started (s since the epoch), from /proc/self/stat's
+// starttime: a Slurm task's node time begins there, with the exec and the
+// dynamic linking, not when the chunk's code starts. Now, if unreadable.
+double process_start_unix_s() {
+    std::ifstream st("/proc/self/stat"), up("/proc/uptime");
+    std::string text;
+    std::getline(st, text);
+    double uptime_s = 0;
+    up >> uptime_s;
+    const auto paren = text.rfind(')');
+    std::istringstream rest(paren == std::string::npos ? "" : text.substr(paren + 2));
+    std::string field;
+    // Field 22 (starttime, clock ticks after boot) is the 20th after ')'.
+    for (int i = 0; i < 20 && rest >> field; ++i) {
+    }
+    const double ticks = std::strtod(field.c_str(), nullptr);
+    const long hz = ::sysconf(_SC_CLK_TCK);
+    if (!rest || ticks <= 0 || hz <= 0 || uptime_s <= 0) return clock::realtime_s();
+    return clock::realtime_s() - (uptime_s - ticks / static_cast<double>(hz));
+}
+
+// started_unix_s: when the attempt began (the process's start for a
+// process's first chunk).
+Attempt start_attempt(const std::string& dir, long chunk, long first, long last, std::size_t todo, int workers,
+                      double started_unix_s) {
     char host[256] = "";
     ::gethostname(host, sizeof host - 1);
     const std::string node = env_or("SLURMD_NODENAME", host);
@@ -281,7 +305,7 @@ Attempt start_attempt(const std::string& dir, long chunk, long first, long last,
     a.j = {{"chunk", chunk}, {"node", node}, {"host", host}, {"pid", ::getpid()},
            {"slurm_job", env_or("SLURM_JOB_ID", "")}, {"array_job", env_or("SLURM_ARRAY_JOB_ID", "")},
            {"array_task", env_or("SLURM_ARRAY_TASK_ID", "")}, {"restart", std::atoi(env_or("SLURM_RESTART_COUNT", "0").c_str())},
-           {"runs", {first, last - 1}}, {"to_fly", todo}, {"workers", workers}, {"start_unix_s", clock::realtime_s()},
+           {"runs", {first, last - 1}}, {"to_fly", todo}, {"workers", workers}, {"start_unix_s", started_unix_s},
            {"end_unix_s", nullptr}};
     write_file_atomic(a.path, a.j.dump() + "\n");
     return a;
@@ -327,7 +351,8 @@ void prune_runs(const std::vector<RunSpec>& done, bool keep_all) {
 // process per run; writes each finished run's result as it ends, and the
 // attempt's record.
 ChunkEnd fly_chunk(const Manifest& m, const std::string& dir, long k, const SweepOptions& o, const std::atomic<bool>& stop,
-                   std::vector<pool::Worker>& ws, bool keep_workers, double t0, std::size_t& done_so_far) {
+                   std::vector<pool::Worker>& ws, pool::RunSource& src, bool keep_workers, double t0, std::size_t& done_so_far,
+                   bool first_in_process) {
     ChunkEnd end;
     std::vector<RunSpec> planned;
     if (const std::string err = chunk_plan(m, dir, k, planned); !err.empty()) {
@@ -350,13 +375,9 @@ ChunkEnd fly_chunk(const Manifest& m, const std::string& dir, long k, const Swee
     }
     if (todo.empty()) return end;
     const std::size_t to_fly = todo.size();
-    pool::RunSource src(m.sw, std::move(todo));
-    if (!src.error().empty()) {
-        end.write_error = src.error();
-        end.complete = false;
-        return end;
-    }
-    Attempt att = start_attempt(dir, k, planned.front().index, planned.back().index + 1, to_fly, std::max(1, o.workers));
+    Attempt att = start_attempt(dir, k, planned.front().index, planned.back().index + 1, to_fly, std::max(1, o.workers),
+                                first_in_process ? process_start_unix_s() : clock::realtime_s());
+    src.set(std::move(todo));
     src.shown_done = done_so_far;
     src.shown_total = static_cast<std::size_t>(m.runs);
     std::vector<RunSpec> runs;
@@ -499,8 +520,9 @@ std::vector<SweepRunRow> report_rows(const Manifest& m, const ResultsDb& db, con
     return rows;
 }
 
-// What the attempts' records say: each chunk's attempts, those cut short
-// (and where the chunk then finished), and the fraction of the finished
+// What the attempts' records say: tasks.csv, the campaign's log (a line per
+// attempt at a chunk: its node, start, end and runs); the attempts cut
+// short (and where the chunk then flew); and the fraction of the finished
 // attempts' worker time spent flying runs.
 json attempts_summary(const std::string& dir) {
     std::map<long, std::vector<json>> by_chunk;
@@ -514,19 +536,31 @@ json attempts_summary(const std::string& dir) {
             continue;  // written whole (renamed into place): not a record
         }
     }
+    std::FILE* log = std::fopen((dir + "/tasks.csv.part").c_str(), "w");
+    if (log != nullptr) {
+        std::fputs("chunk,attempt,node,array_job,array_task,restart,start_unix_s,end_unix_s,first_run,last_run,to_fly,flown,"
+                   "workers,flight_s\n", log);
+    }
     double node_s = 0, flight_s = 0;
     long attempts = 0;
-    json cut = json::array(), tasks = json::array();
+    json cut = json::array();
     for (auto& [chunk, as] : by_chunk) {
         std::sort(as.begin(), as.end(), [](const json& a, const json& b) { return a.at("start_unix_s") < b.at("start_unix_s"); });
         for (std::size_t i = 0; i < as.size(); ++i) {
             const json& a = as[i];
             ++attempts;
-            json t = {{"chunk", chunk}, {"node", a.at("node")}, {"array_task", a.at("array_task")}, {"restart", a.at("restart")},
-                      {"start_unix_s", a.at("start_unix_s")}, {"end_unix_s", a.at("end_unix_s")},
-                      {"runs", a.at("runs")}, {"flown", a.value("flown", 0)}};
-            tasks.push_back(t);
-            if (a.at("end_unix_s").is_null()) {
+            const bool ended = !a.at("end_unix_s").is_null();
+            char end_s[32] = "";
+            if (ended) std::snprintf(end_s, sizeof end_s, "%.3f", a.at("end_unix_s").get<double>());
+            if (log != nullptr) {
+                std::fprintf(log, "%ld,%zu,%s,%s,%s,%d,%.3f,%s,%ld,%ld,%ld,%ld,%d,%.3f\n", chunk, i, a.value("node", "").c_str(),
+                             a.value("array_job", "").c_str(), a.value("array_task", "").c_str(), a.value("restart", 0),
+                             a.at("start_unix_s").get<double>(),
+                             end_s,
+                             a.at("runs").at(0).get<long>(), a.at("runs").at(1).get<long>(), a.value("to_fly", 0L),
+                             a.value("flown", 0L), a.value("workers", 1), a.value("flight_s", 0.0));
+            }
+            if (!ended) {
                 json c = {{"chunk", chunk}, {"node", a.at("node")}, {"start_unix_s", a.at("start_unix_s")}};
                 if (i + 1 < as.size()) {
                     c["then_on"] = as[i + 1].at("node");
@@ -539,8 +573,12 @@ json attempts_summary(const std::string& dir) {
             flight_s += a.value("flight_s", 0.0);
         }
     }
+    if (log != nullptr) {
+        std::fclose(log);
+        fs::rename(dir + "/tasks.csv.part", dir + "/tasks.csv", ec);
+    }
     return {{"attempts", attempts}, {"cut_short", cut}, {"node_time_s", node_s}, {"flight_s", flight_s},
-            {"node_time_fraction", node_s > 0 ? json(flight_s / node_s) : json()}, {"tasks", tasks}};
+            {"node_time_fraction", node_s > 0 ? json(flight_s / node_s) : json()}, {"log", "tasks.csv"}};
 }
 
 // Keeps the kKeepWorst passing runs with the largest attitude MSE in full
@@ -776,11 +814,16 @@ int run_campaign_chunk(const std::string& dir, long chunk, const SweepOptions& o
     }
     const long from = chunk < 0 ? 0 : chunk, to = chunk < 0 ? m.chunks : chunk + 1;
     std::vector<pool::Worker> ws(o.pool ? static_cast<std::size_t>(std::max(1, o.workers)) : 0);
+    pool::RunSource src(m.sw);
+    if (!src.error().empty()) {
+        std::fprintf(stderr, "hilbench sweep-run-chunk: %s\n", src.error().c_str());
+        return 2;
+    }
     int rc = 0;
     std::size_t done = 0;
     for (long k = from; k < to && !stop.load(); ++k) {
         const double t0 = clock::monotonic_s();
-        const ChunkEnd e = fly_chunk(m, out, k, o, stop, ws, k + 1 < to, t0, done);
+        const ChunkEnd e = fly_chunk(m, out, k, o, stop, ws, src, k + 1 < to, t0, done, k == from);
         if (!e.write_error.empty()) std::fprintf(stderr, "hilbench sweep-run-chunk: chunk %ld: %s\n", k, e.write_error.c_str());
         const long first = k * m.chunk_size;
         std::printf("chunk %ld: runs %ld-%ld, %zu of %zu finished (%s), %.1f s\n", k, first, first + static_cast<long>(e.runs) - 1,
@@ -855,8 +898,13 @@ int run_sweep(const Sweep& sw, const SweepOptions& o, const std::atomic<bool>& s
     write_file_atomic(out + "/sweep_summary.json", running.dump(2) + "\n");
     std::size_t done = 0;
     double t_first = 0;
+    pool::RunSource src(m.sw);
+    if (!src.error().empty()) {
+        std::fprintf(stderr, "hilbench sweep: %s\n", src.error().c_str());
+        return 2;
+    }
     for (long k = 0; k < m.chunks && !stop.load(); ++k) {
-        const ChunkEnd e = fly_chunk(m, out, k, o, stop, ws, k + 1 < m.chunks, ef.t0, done);
+        const ChunkEnd e = fly_chunk(m, out, k, o, stop, ws, src, k + 1 < m.chunks, ef.t0, done, k == 0);
         if (t_first == 0) t_first = e.t_first_s;
         if (!e.write_error.empty()) {
             std::fprintf(stderr, "hilbench sweep: %s\n", e.write_error.c_str());

@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# A campaign's bookkeeping at scale (docs/campaigns.md, "What it costs"):
+# a Monte Carlo campaign of RUNS runs of a 1 s scenario, planned, flown on
+# the local pool, aggregated again on its own, and flown as a Slurm campaign
+# on a two-node cluster on this machine (slurm_cluster.sh; root). Prints one
+# table row per step: wall time, peak RSS (GNU time's, the process and its
+# workers), and the disk the campaign takes; and writes the figures to
+# OUT/scale.json.
+#   scale.sh HILBENCH RUNS OUT [CHUNK_SIZE]    (CHUNK_SIZE: the default when absent)
+set -uo pipefail
+exe=$(readlink -f "$1") runs=$2 out=$3 chunk=${4:-}
+here=$(cd "$(dirname "$(readlink -f "$0")")" && pwd)
+src=$(cd "$here/../.." && pwd)
+[[ -x $exe && $runs =~ ^[1-9][0-9]*$ && -n $out ]] || { echo "usage: $0 HILBENCH RUNS OUT [CHUNK_SIZE]" >&2; exit 2; }
+[[ -e $out ]] && { echo "scale: $out exists; choose another OUT" >&2; exit 2; }
+[[ -x /usr/bin/time ]] || { echo "scale: /usr/bin/time not found (apt-get install time)" >&2; exit 2; }
+mkdir -p "$out" && out=$(cd "$out" && pwd)
+cat >"$out/scale.yaml" <<EOF
+sweep: scale_$runs
+description: $runs Monte Carlo runs of a 1 s flight in Dryden gusts
+scenario: $src/scenarios/gusts/dryden_strong.yaml
+parameters:
+  - {name: duration, set: [scenario:duration_s], values: [1]}
+monte_carlo: {runs: $runs, first_seed: 1, seeds: [scenario:disturbances.0.seed]}
+EOF
+cs=()
+[[ -n $chunk ]] && cs=(--chunk-size "$chunk")
+rows=()
+# measure NAME CMD...: wall s and peak kB of CMD (its output in OUT/NAME.txt)
+measure() {
+    local name=$1
+    shift
+    /usr/bin/time -f "%e %M" -o "$out/$name.time" "$@" >"$out/$name.txt" 2>&1
+    local rc=$?
+    read -r wall kb <"$out/$name.time"
+    ((rc == 0)) || { echo "scale: $name: exit $rc (see $out/$name.txt)" >&2; tail -n 5 "$out/$name.txt" >&2; }
+    rows+=("$name $wall $kb $rc")
+}
+disk() { du -s --block-size=1 "$1" | cut -f1; }
+
+measure plan "$exe" sweep-plan "$out/scale.yaml" --out "$out/plan" "${cs[@]}"
+measure local_pool "$exe" sweep "$out/scale.yaml" --workers 2 --quiet --out "$out/local" "${cs[@]}"
+measure aggregate "$exe" sweep-aggregate "$out/local"
+slurm=0
+if [[ $(id -u) == 0 ]] && command -v slurmctld >/dev/null; then
+    slurm=1
+    cluster=$(mktemp -d /tmp/hil-scale.XXXXXX)
+    chmod 0755 "$cluster"
+    trap 'bash "$here/slurm_cluster.sh" stop "$cluster/c"; rm -rf "$cluster"' EXIT
+    eval "$(bash "$here/slurm_cluster.sh" start "$cluster/c" 2)" || { echo "scale: the cluster did not come up" >&2; exit 1; }
+    measure slurm_two_nodes "$exe" sweep "$out/scale.yaml" --engine slurm --cpus-per-task 1 --quiet --out "$out/slurm" "${cs[@]}"
+fi
+/usr/bin/python3 - "$out" "$runs" "$slurm" "$(disk "$out/local")" "$(disk "$out/plan")" "${rows[@]}" <<'PY'
+import json, sys
+out, runs, slurm, local_disk, plan_disk = sys.argv[1], int(sys.argv[2]), sys.argv[3] == "1", int(sys.argv[4]), int(sys.argv[5])
+steps = {}
+for r in sys.argv[6:]:
+    name, wall, kb, rc = r.split()
+    steps[name] = {"wall_s": float(wall), "peak_rss_MB": int(kb) / 1024, "exit": int(rc)}
+s = json.load(open(out + "/local/sweep_summary.json"))
+res = {"runs": runs, "chunk_size": s["chunk_size"], "chunks": s["chunks"], "steps": steps,
+       "disk_per_run_B": local_disk / runs, "plan_disk_B": plan_disk,
+       "results_db_B": __import__("os").path.getsize(out + "/local/results.db"),
+       "local_node_time_fraction": s["attempts"]["node_time_fraction"], "passed": s["passed"]}
+if slurm:
+    t = json.load(open(out + "/slurm/sweep_summary.json"))
+    res["slurm_node_time_fraction"] = t["attempts"]["node_time_fraction"]
+    res["slurm_passed"] = t["passed"]
+json.dump(res, open(out + "/scale.json", "w"), indent=2)
+print(f"runs {runs}, chunks of {res['chunk_size']} ({res['chunks']}), {res['passed']} passed")
+print("| step | wall s | peak RSS MB |")
+print("|---|---|---|")
+for n, v in steps.items():
+    print(f"| {n} | {v['wall_s']:.2f} | {v['peak_rss_MB']:.0f} |" + ("" if v["exit"] == 0 else f" exit {v['exit']}"))
+print(f"disk: {res['disk_per_run_B'] / 1e3:.2f} kB a run (the local pool's campaign folder), results.db {res['results_db_B'] / 1e6:.1f} MB, "
+      f"plan {plan_disk / 1e3:.0f} kB")
+print(f"node-time fraction flying runs: local pool {res['local_node_time_fraction']:.3f}"
+      + (f", Slurm two nodes {res['slurm_node_time_fraction']:.3f}" if slurm else ""))
+PY
