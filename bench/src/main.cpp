@@ -438,7 +438,7 @@ CLI::App* add_sweep(CLI::App& app, SweepArgs& a) {
     add_enum_option(sweep, "--engine", a.so.engine, bench::kSweepEngineNames,
                     "local: this machine's worker pool; slurm: a campaign of Slurm array tasks (docs/campaigns.md)");
     auto& so = a.so.slurm;
-    a.chunk = sweep->add_option("--chunk-size", so.chunk_size, "runs per chunk (a Slurm array task; default: at least 10, at most 1001 chunks, within MaxArraySize)")
+    a.chunk = sweep->add_option("--chunk-size", so.chunk_size, "runs per chunk (a Slurm array task; default: at least 1000, at most 1001 chunks, within MaxArraySize)")
         ->check(CLI::Range(1L, 100000000L));
     a.partition = sweep->add_option("--partition", so.partition, "slurm: the partition (default: the cluster's)");
     a.time = sweep->add_option("--time", so.time_limit, "slurm: each chunk's time limit, as sbatch --time takes it");
@@ -456,7 +456,7 @@ void add_campaign(CLI::App& app, CampaignArgs& a, CLI::App** plan, CLI::App** ch
         "Plan a sweep as a campaign (docs/campaigns.md) without running it: every grid point checked, campaign.json and plan.csv");
     (*plan)->add_option("sweep", a.file, "sweep YAML file")->required();
     (*plan)->add_option("--out", a.dir, "the campaign's folder (must not hold a sweep)")->required();
-    (*plan)->add_option("--chunk-size", a.chunk_size, "runs per chunk (default: at least 10, at most 1001 chunks)")
+    (*plan)->add_option("--chunk-size", a.chunk_size, "runs per chunk (default: at least 1000, at most 1001 chunks)")
         ->check(CLI::Range(1L, 100000000L));
     *chunk = app.add_subcommand("sweep-run-chunk",
         "Run a chunk of a campaign (docs/campaigns.md): its runs without a result, on the local pool; without --chunk, every chunk's");

@@ -39,8 +39,10 @@ measure() {
 disk() { du -s --block-size=1 "$1" | cut -f1; }
 
 measure plan "$exe" sweep-plan "$out/scale.yaml" --out "$out/plan" "${cs[@]}"
-measure local_pool "$exe" sweep "$out/scale.yaml" --workers 2 --quiet --out "$out/local" "${cs[@]}"
-measure aggregate "$exe" sweep-aggregate "$out/local"
+if [[ -z ${SCALE_SLURM_ONLY:-} ]]; then
+    measure local_pool "$exe" sweep "$out/scale.yaml" --workers 2 --quiet --out "$out/local" "${cs[@]}"
+    measure aggregate "$exe" sweep-aggregate "$out/local"
+fi
 slurm=0
 if [[ $(id -u) == 0 ]] && command -v slurmctld >/dev/null; then
     slurm=1
@@ -50,30 +52,44 @@ if [[ $(id -u) == 0 ]] && command -v slurmctld >/dev/null; then
     eval "$(bash "$here/slurm_cluster.sh" start "$cluster/c" 2)" || { echo "scale: the cluster did not come up" >&2; exit 1; }
     measure slurm_two_nodes "$exe" sweep "$out/scale.yaml" --engine slurm --cpus-per-task 1 --quiet --out "$out/slurm" "${cs[@]}"
 fi
+[[ -d $out/local ]] || mkdir "$out/local"
 /usr/bin/python3 - "$out" "$runs" "$slurm" "$(disk "$out/local")" "$(disk "$out/plan")" "${rows[@]}" <<'PY'
-import json, sys
+import csv, json, os, sys
 out, runs, slurm, local_disk, plan_disk = sys.argv[1], int(sys.argv[2]), sys.argv[3] == "1", int(sys.argv[4]), int(sys.argv[5])
+def span_fraction(d, cpus):
+    # The cluster's CPU time from the first task's start to the last one's
+    # end, and the share of it spent flying runs (scheduling gaps count).
+    t = list(csv.DictReader(open(d + "/tasks.csv")))
+    span = max(float(r["end_unix_s"]) for r in t) - min(float(r["start_unix_s"]) for r in t)
+    return span, sum(float(r["flight_s"]) for r in t) / (span * cpus), len(t)
 steps = {}
 for r in sys.argv[6:]:
     name, wall, kb, rc = r.split()
     steps[name] = {"wall_s": float(wall), "peak_rss_MB": int(kb) / 1024, "exit": int(rc)}
-s = json.load(open(out + "/local/sweep_summary.json"))
-res = {"runs": runs, "chunk_size": s["chunk_size"], "chunks": s["chunks"], "steps": steps,
-       "disk_per_run_B": local_disk / runs, "plan_disk_B": plan_disk,
-       "results_db_B": __import__("os").path.getsize(out + "/local/results.db"),
-       "local_node_time_fraction": s["attempts"]["node_time_fraction"], "passed": s["passed"]}
+plan = json.load(open(out + "/plan/campaign.json"))
+res = {"runs": runs, "chunk_size": plan["chunk_size"], "chunks": plan["chunks"], "steps": steps, "plan_disk_B": plan_disk}
+if os.path.exists(out + "/local/sweep_summary.json"):
+    s = json.load(open(out + "/local/sweep_summary.json"))
+    res.update({"disk_per_run_B": local_disk / runs, "results_db_B": os.path.getsize(out + "/local/results.db"),
+                "local_node_time_fraction": s["attempts"]["node_time_fraction"], "passed": s["passed"]})
 if slurm:
     t = json.load(open(out + "/slurm/sweep_summary.json"))
-    res["slurm_node_time_fraction"] = t["attempts"]["node_time_fraction"]
-    res["slurm_passed"] = t["passed"]
+    span, frac, tasks = span_fraction(out + "/slurm", 2)
+    res.update({"slurm_task_time_fraction": t["attempts"]["node_time_fraction"], "slurm_passed": t["passed"],
+                "slurm_span_s": span, "slurm_cluster_fraction": frac, "slurm_tasks": tasks})
 json.dump(res, open(out + "/scale.json", "w"), indent=2)
-print(f"runs {runs}, chunks of {res['chunk_size']} ({res['chunks']}), {res['passed']} passed")
+print(f"runs {runs}, chunks of {res['chunk_size']} ({res['chunks']}), passed: local {res.get('passed', '-')}, "
+      f"Slurm {res.get('slurm_passed', '-')}")
 print("| step | wall s | peak RSS MB |")
 print("|---|---|---|")
 for n, v in steps.items():
     print(f"| {n} | {v['wall_s']:.2f} | {v['peak_rss_MB']:.0f} |" + ("" if v["exit"] == 0 else f" exit {v['exit']}"))
-print(f"disk: {res['disk_per_run_B'] / 1e3:.2f} kB a run (the local pool's campaign folder), results.db {res['results_db_B'] / 1e6:.1f} MB, "
-      f"plan {plan_disk / 1e3:.0f} kB")
-print(f"node-time fraction flying runs: local pool {res['local_node_time_fraction']:.3f}"
-      + (f", Slurm two nodes {res['slurm_node_time_fraction']:.3f}" if slurm else ""))
+if "disk_per_run_B" in res:
+    print(f"disk: {res['disk_per_run_B'] / 1e3:.2f} kB a run (the local pool's campaign folder), "
+          f"results.db {res['results_db_B'] / 1e6:.1f} MB, plan {plan_disk / 1e3:.0f} kB")
+    print(f"local pool: {res['local_node_time_fraction']:.3f} of its chunks' worker time flying runs")
+if slurm:
+    print(f"Slurm, two nodes of one CPU: {res['slurm_tasks']} tasks over {res['slurm_span_s']:.1f} s; "
+          f"{res['slurm_task_time_fraction']:.3f} of the tasks' time and {res['slurm_cluster_fraction']:.3f} of the "
+          f"cluster's CPU time over that span flying runs")
 PY

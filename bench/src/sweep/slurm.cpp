@@ -143,9 +143,13 @@ bool wait_for_jobs(const std::string& array_job, const std::string& agg_job, con
 }  // namespace
 
 long default_chunk_size(long runs, long max_array) {
-    // At least 10 runs a task (a task costs the scheduler about 0.25 s), and
-    // the array within MaxArraySize (its indices run 0 .. MaxArraySize - 1).
-    const long tasks = std::clamp((runs + 9) / 10, 1L, std::max(1L, max_array));
+    // At least 1000 runs a task: on the two-node test cluster a task cost
+    // the scheduler and its start about 0.3 s besides its runs, and with
+    // 1 s runs (2.4 ms each) chunks of 100 kept the cluster flying half of
+    // the time, chunks of 1000 most of it (docs/campaigns.md). And the
+    // array within MaxArraySize (its indices run 0 .. MaxArraySize - 1).
+    constexpr long kMinRunsPerTask = 1000;
+    const long tasks = std::clamp((runs + kMinRunsPerTask - 1) / kMinRunsPerTask, 1L, std::max(1L, max_array));
     return (runs + tasks - 1) / tasks;
 }
 

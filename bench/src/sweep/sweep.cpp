@@ -328,24 +328,31 @@ struct ChunkEnd {
     std::string write_error;
 };
 
-// After an attempt: a passing run keeps only its result, but the attempt's
-// worst (by attitude MSE), which keeps everything until the aggregate
-// prunes to the campaign's worst; failing and broken runs keep everything.
-void prune_runs(const std::vector<RunSpec>& done, bool keep_all) {
-    if (keep_all) return;
-    const RunSpec* worst = nullptr;
-    for (const auto& r : done) {
-        if (r.exit_code == 0 && r.verdict == "pass" && std::isfinite(r.mse_attitude_deg2) &&
-            (worst == nullptr || r.mse_attitude_deg2 > worst->mse_attitude_deg2)) {
-            worst = &r;
-        }
-    }
-    for (const auto& r : done) {
-        if (r.exit_code != 0 || r.verdict != "pass" || &r == worst) continue;
+// As an attempt's runs end: a passing run keeps only its result, but the
+// attempt's worst so far (by attitude MSE), which keeps everything until a
+// worse one comes or the aggregate prunes to the campaign's worst; failing
+// and broken runs keep everything. Removing as the runs end spreads the
+// unlinking over the flight (at the end it was a tenth of a 1000-run chunk).
+class Pruner {
+public:
+    explicit Pruner(bool keep_all) : keep_all_(keep_all) {}
+    void ended(const RunSpec& r) {
+        if (keep_all_ || r.exit_code != 0 || r.verdict != "pass") return;
         std::error_code ec;
+        if (std::isfinite(r.mse_attitude_deg2) && (worst_dir_.empty() || r.mse_attitude_deg2 > worst_mse_)) {
+            if (!worst_dir_.empty()) fs::remove_all(worst_dir_, ec);
+            worst_dir_ = r.dir;
+            worst_mse_ = r.mse_attitude_deg2;
+            return;
+        }
         fs::remove_all(r.dir, ec);
     }
-}
+
+private:
+    bool keep_all_;
+    std::string worst_dir_;
+    double worst_mse_ = 0;
+};
 
 // Flies chunk k's runs that have no result yet on ws (the pool), or a
 // process per run; writes each finished run's result as it ends, and the
@@ -384,9 +391,11 @@ ChunkEnd fly_chunk(const Manifest& m, const std::string& dir, long k, const Swee
     runs.reserve(src.total());
     std::size_t flown = 0;
     double flight_s = 0;
+    Pruner pruner(o.keep_all || m.keep_all);
     const pool::RunSink sink = [&](RunSpec& r) {
         if (!has_outcome(r, stop.load())) return;
         write_file_atomic(result_path(dir, r.index), result_of(r).dump() + "\n");
+        pruner.ended(r);
         ++flown;
         flight_s += r.flight_s;
         if (r.exit_code == 0 || r.exit_code == 1) ++end.finished;
@@ -398,7 +407,6 @@ ChunkEnd fly_chunk(const Manifest& m, const std::string& dir, long k, const Swee
     end.complete = pe.complete && pe.write_error.empty();
     end.write_error = pe.write_error;
     end.t_first_s = pe.t_first_s;
-    prune_runs(runs, o.keep_all || m.keep_all);
     end_attempt(att, flown, flight_s, end.complete);
     return end;
 }
