@@ -3,7 +3,8 @@
 # munged, slurmctld, two slurmd). Placement does not matter: the same sweep
 # on the local pool, as a campaign pinned to one node and as one spread over
 # both gives the same sweep.csv rows and the same results.db (machine fields
-# apart), and Slurm's own records show both nodes ran array tasks. A chunk
+# apart), and Slurm's own records show both nodes ran array tasks. With
+--licenses board:1 no two tasks run at once, though two nodes are free. A chunk
 # cancelled mid-run loses only its unfinished runs, the aggregate names them
 # and how to resubmit them (exit 1), and the resubmission completes the
 # campaign without flying the finished runs again. A node killed mid-chunk
@@ -112,6 +113,20 @@ print(f"ok   tasks.csv: each chunk once, on the node Slurm's records name, with 
       f"{att['node_time_fraction']:.2f} of the tasks' worker time flying runs")
 PY
 (($? == 0)) || bad "placement changed the campaign's results (above)"
+
+# 1b. A license (the one bench board): two nodes, but never two tasks at once.
+"$exe" sweep "$sweep" --engine slurm --chunk-size 5 --cpus-per-task 1 --licenses board:1 --out "$work/board" --quiet \
+    >"$work/board.txt" 2>&1
+rc=$?
+if ((rc == 0)) && "$py" - "$work/board/tasks.csv" <<'PY'
+import csv, sys
+t = sorted(csv.DictReader(open(sys.argv[1])), key=lambda r: float(r["start_unix_s"]))
+assert len(t) == 4, t
+gaps = [float(b["start_unix_s"]) - float(a["end_unix_s"]) for a, b in zip(t, t[1:])]
+assert min(gaps) >= 0, gaps
+print(f"ok   --licenses board:1: the 4 tasks ran one at a time (on {sorted({r['node'] for r in t})}), gaps {[round(g, 2) for g in gaps]} s")
+PY
+then :; else bad "--licenses board:1: exit $rc, or tasks overlapped"; sed 's/^/     /' "$work/board.txt"; fi
 
 # 2. A chunk cancelled mid-run, the aggregate's account of it, the resubmission.
 dur=$work/slow.yaml

@@ -48,14 +48,11 @@ plant::SolverOptions solver_options(const RunOptions& o) {
 // sensor fault.
 bool measurement_can_differ(const Scenario& s, const plant::SensorPath& path) {
     const plant::SensorParameters& p = s.sensors;
-    bool differs = path.enabled() || p.angle_noise_std_rad > 0 || p.rate_noise_std_radps > 0 ||
+    const bool differs = path.enabled() || p.angle_noise_std_rad > 0 || p.rate_noise_std_radps > 0 ||
                    !p.angle_bias_rad.isZero() || !p.rate_bias_radps.isZero() || p.angle_lsb_rad > 0 ||
                    p.rate_lsb_radps > 0;
-    for (const PlantFault& f : s.plant_faults) {
-        differs = differs || f.kind == PlantFault::Kind::kSensorBias || f.kind == PlantFault::Kind::kSensorNan ||
-                  f.kind == PlantFault::Kind::kSensorFreeze;
-    }
-    return differs;
+    return differs || std::any_of(s.plant_faults.begin(), s.plant_faults.end(),
+                                  [](const PlantFault& f) { return f.touches_sensors(); });
 }
 
 }  // namespace

@@ -76,3 +76,34 @@ TEST(SweepPlan, WalkFindsScalarsOnlyAndIndexesLists) {
     EXPECT_EQ(target_text(target(true, {"smc", "roll", "K1"})), "gains:smc.roll.K1");
     EXPECT_EQ(sweep_number(0.1 + 0.2), "0.3");
 }
+
+// A chunk builds its runs one index at a time: each from its index alone,
+// with the values and seed the grid's order gives it (worked out by hand).
+TEST(SweepPlan, ARunIsBuiltFromItsIndexAlone) {
+    Sweep sw;
+    sw.parameters = {{"K1", {target(true, {"smc", "roll", "K1"})}, {0.2, 0.4, 0.8}, {}},
+                     {"Kc", {target(true, {"pid", "roll", "Kc"})}, {1.5, 3}, {}}};
+    sw.mc_runs = 2;
+    sw.mc_first_seed = 100;
+    sw.mc_seeds = {target(false, {"sensors", "seed"})};
+    EXPECT_EQ(planned_runs(sw), 12);
+    std::vector<double> values;
+    long long seed = 0;
+    plan_point(sw, 11, values, seed);
+    EXPECT_EQ(values, (std::vector<double>{0.8, 3.0}));
+    EXPECT_EQ(seed, 101);
+    plan_point(sw, 7, values, seed);  // grid point 3 (K1 0.2, Kc 3), its second seed
+    EXPECT_EQ(values, (std::vector<double>{0.2, 3.0}));
+    EXPECT_EQ(seed, 101);
+    const PlannedRun r = plan_run(sw, YAML::Load(kScenario), YAML::Load(kGains), 7);
+    EXPECT_EQ(r.index, 7);
+    EXPECT_EQ(r.gains["smc"]["roll"]["K1"].as<std::string>(), "0.2");
+    EXPECT_EQ(r.gains["pid"]["roll"]["Kc"].as<std::string>(), "3");
+    EXPECT_EQ(r.scenario["sensors"]["seed"].as<long long>(), 101);
+    Sweep grid_only = sw;
+    grid_only.mc_runs = 0;
+    EXPECT_EQ(planned_runs(grid_only), 6);
+    plan_point(grid_only, 5, values, seed);
+    EXPECT_EQ(values, (std::vector<double>{0.8, 3.0}));
+    EXPECT_EQ(seed, -1);
+}

@@ -34,6 +34,19 @@ struct PlantFault {
     plant::Vec3 offset_m = plant::Vec3::Zero();
     plant::Vec3 angle_bias_rad = plant::Vec3::Zero();
     plant::Vec3 rate_bias_radps = plant::Vec3::Zero();
+    // True for the kinds that act on the measurement the controller is sent
+    // rather than on the plant (a new kind must say which: no default).
+    [[nodiscard]] constexpr bool touches_sensors() const {
+        switch (kind) {
+            case Kind::kSensorBias:
+            case Kind::kSensorNan:
+            case Kind::kSensorFreeze: return true;
+            case Kind::kRotorEfficiency:
+            case Kind::kRotorFailure:
+            case Kind::kPayload: return false;
+        }
+        return false;
+    }
 };
 
 struct CanFault {
