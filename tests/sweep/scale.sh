@@ -1,20 +1,51 @@
 #!/usr/bin/env bash
 # A campaign's bookkeeping at scale (docs/campaigns.md, "What it costs"):
-# a Monte Carlo campaign of RUNS runs of a 1 s scenario, planned, flown on
-# the local pool, aggregated again on its own, and flown as a Slurm campaign
-# on a two-node cluster on this machine (slurm_cluster.sh; root). Prints one
-# table row per step: wall time, peak RSS (GNU time's, the process and its
-# workers), and the disk the campaign takes; and writes the figures to
-# OUT/scale.json.
-#   scale.sh HILBENCH RUNS OUT [CHUNK_SIZE]    (CHUNK_SIZE: the default when absent)
+# for each RUNS, a Monte Carlo campaign of RUNS runs of a 1 s scenario,
+# planned, flown on the local pool, aggregated again on its own, and flown
+# as a Slurm campaign on a two-node cluster on this machine
+# (slurm_cluster.sh; root). Prints a table row per step: wall time, peak
+# RSS (GNU time's, the process and the workers it waits for), and the disk
+# the campaign takes; writes the figures to OUT/RUNS/scale.json; and, given
+# two RUNS, extrapolates to 10^6 runs from them (a line through the two).
+#   scale.sh HILBENCH OUT RUNS...     e.g. scale.sh build/default/bench/hilbench /tmp/scale 10000 100000
+# SCALE_CHUNK=N: the chunk size (default: hilbench's); SCALE_SLURM_ONLY=1:
+# the plan and the Slurm campaign only.
 set -uo pipefail
-exe=$(readlink -f "$1") runs=$2 out=$3 chunk=${4:-}
+[[ $# -ge 3 ]] || { echo "usage: $0 HILBENCH OUT RUNS..." >&2; exit 2; }
+exe=$(readlink -f "$1") top=$2
+shift 2
 here=$(cd "$(dirname "$(readlink -f "$0")")" && pwd)
-src=$(cd "$here/../.." && pwd)
-[[ -x $exe && $runs =~ ^[1-9][0-9]*$ && -n $out ]] || { echo "usage: $0 HILBENCH RUNS OUT [CHUNK_SIZE]" >&2; exit 2; }
-[[ -e $out ]] && { echo "scale: $out exists; choose another OUT" >&2; exit 2; }
+[[ -x $exe ]] || { echo "scale: $exe is not an executable" >&2; exit 2; }
+for r in "$@"; do [[ $r =~ ^[1-9][0-9]*$ ]] || { echo "scale: RUNS must be positive integers, got '$r'" >&2; exit 2; }; done
+[[ -e $top ]] && { echo "scale: $top exists; choose another OUT" >&2; exit 2; }
 [[ -x /usr/bin/time ]] || { echo "scale: /usr/bin/time not found (apt-get install time)" >&2; exit 2; }
-mkdir -p "$out" && out=$(cd "$out" && pwd)
+mkdir -p "$top" && top=$(cd "$top" && pwd)
+if (($# > 1)); then
+    for r in "$@"; do bash "$0" "$exe" "$top/$r" "$r" || exit 1; done
+    /usr/bin/python3 - "$top" "$@" <<'PY'
+import json, sys
+top, runs = sys.argv[1], [int(r) for r in sys.argv[2:]]
+d = [json.load(open(f"{top}/{r}/scale.json")) for r in runs]
+a, b = d[0], d[-1]
+def line(get):
+    x0, x1, y0, y1 = a["runs"], b["runs"], get(a), get(b)
+    k = (y1 - y0) / (x1 - x0)
+    return y0 + k * (10**6 - x0), k
+print(f"\n10^6 runs, extrapolated along the line through {a['runs']} and {b['runs']} runs (not measured):")
+for step in ("plan", "local_pool", "aggregate", "slurm_two_nodes"):
+    if step in a["steps"] and step in b["steps"]:
+        w, k = line(lambda x: x["steps"][step]["wall_s"])
+        m, _ = line(lambda x: x["steps"][step]["peak_rss_MB"])
+        print(f"  {step}: {w:.0f} s ({k * 1e3:.3f} ms a run), peak RSS {m:.0f} MB")
+if "disk_per_run_B" in a and "disk_per_run_B" in b:
+    disk, _ = line(lambda x: x["disk_per_run_B"] * x["runs"])
+    db, _ = line(lambda x: x["results_db_B"])
+    print(f"  disk: {disk / 1e9:.1f} GB ({disk / 1e6 / 1e3:.2f} kB a run), results.db {db / 1e6:.0f} MB")
+PY
+    exit 0
+fi
+runs=$1 out=$top chunk=${SCALE_CHUNK:-}
+src=$(cd "$here/../.." && pwd)
 cat >"$out/scale.yaml" <<EOF
 sweep: scale_$runs
 description: $runs Monte Carlo runs of a 1 s flight in Dryden gusts

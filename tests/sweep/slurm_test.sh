@@ -181,21 +181,28 @@ out=$work/lost
     || { bad "submitting the node-loss campaign: $(cat "$work/lost.txt")"; exit 1; }
 array_job=$(jq -r .array_job "$out/slurm/jobs.json") agg_job=$(jq -r .aggregate_job "$out/slurm/jobs.json")
 killed="" chunk="" before=""
+chunk_results() {  # chunk: how many of its 5 runs have a result
+    local i n=0
+    for i in $(seq $(($1 * 5)) $(($1 * 5 + 4))); do [[ -e $(printf '%s/results/%04d.json' "$out" "$i") ]] && n=$((n + 1)); done
+    echo "$n"
+}
 for _ in $(seq 1200); do
     while read -r task node state; do
         [[ $node == n2 && $state == R && $task =~ ^[0-9]+$ ]] || continue
-        have=0
-        for i in $(seq $((task * 5)) $((task * 5 + 4))); do [[ -e $(printf '%s/results/%04d.json' "$out" "$i") ]] && have=$((have + 1)); done
-        if ((have >= 1 && have < 5)); then
+        # At least one of its runs finished and at least two to go (one may
+        # finish before the kill lands); counted again once the node is dead.
+        if (($(chunk_results "$task") >= 1 && $(chunk_results "$task") <= 3)); then
+            bash "$here/slurm_cluster.sh" kill-node "$cluster" n2 >/dev/null || break 2
+            sleep 0.2
+            killed=$(chunk_results "$task") chunk=$task
             before=$(cd "$out/results" && stat -c '%n %Y %i' 0*.json | sort)
-            bash "$here/slurm_cluster.sh" kill-node "$cluster" n2 >/dev/null && killed=$have chunk=$task
             break 2
         fi
     done < <(squeue -h -j "$array_job" -o '%K %N %t' 2>/dev/null)
     sleep 0.05
 done
-[[ -n $killed ]] && ok "node n2 killed (slurmd and its jobs, SIGKILL) while flying chunk $chunk, after $killed of its 5 runs" \
-    || bad "could not catch a chunk mid-flight on n2"
+[[ -n $killed ]] && ((killed < 5)) && ok "node n2 killed (slurmd and its jobs, SIGKILL) while flying chunk $chunk, after $killed of its 5 runs" \
+    || bad "could not catch a chunk mid-flight on n2 (${killed:-no} runs of chunk ${chunk:-none} done)"
 "$exe" sweep "$lost" --workers 2 --out "$work/lost_local" --quiet >"$work/lost_local.txt" 2>&1 || bad "the undisturbed campaign (local pool) did not pass"
 wait_jobs "$array_job,$agg_job" || bad "the jobs did not end after the node was lost"
 after=$(cd "$out/results" && stat -c '%n %Y %i' 0*.json | sort)
