@@ -129,15 +129,26 @@ PY
 then :; else bad "--licenses board:1: exit $rc, or tasks overlapped"; sed 's/^/     /' "$work/board.txt"; fi
 
 # 2. A chunk cancelled mid-run, the aggregate's account of it, the resubmission.
+# The slower campaign of this and of 3, flown undisturbed on the local pool
+# first: both must end with its rows.
 dur=$work/slow.yaml
 cat >"$dur" <<EOF
-sweep: slurm_cancel
+sweep: slurm_slow
 scenario: $(sed -n 's/^scenario: *//p' "$sweep" | sed "s|^\.\.|$(dirname "$(readlink -f "$sweep")")/..|")
 parameters:
-  - {name: duration, set: [scenario:duration_s], values: [400]}
+  - {name: duration, set: [scenario:duration_s], values: [200]}
 monte_carlo: {runs: 20, first_seed: 500, seeds: [scenario:disturbances.0.seed]}
 slurm: {chunk_size: 5, cpus_per_task: 1}
 EOF
+"$exe" sweep "$dur" --workers 2 --out "$work/slow_local" --quiet >"$work/slow_local.txt" 2>&1 || bad "the undisturbed slow campaign (local pool) did not pass"
+same_rows() {  # DIR: its sweep.csv has the undisturbed campaign's rows (wall_s apart)
+    "$py" - "$1" "$work/slow_local" <<'PY'
+import csv, sys
+rows = lambda d: {int(r["run"]): {k: v for k, v in r.items() if k != "wall_s"} for r in csv.DictReader(open(d + "/sweep.csv"))}
+a, b = rows(sys.argv[1]), rows(sys.argv[2])
+assert len(a) == 20 and a == b, (len(a), len(b), [i for i in a if a[i] != b.get(i)][:3])
+PY
+}
 out=$work/cancel
 # The chunk size and CPUs from the sweep file's slurm: block.
 "$exe" sweep "$dur" --engine slurm --no-wait --out "$out" --quiet >"$work/cancel.txt" 2>&1 \
@@ -170,14 +181,13 @@ untouched=$(comm -12 <(echo "$before") <(echo "$after") | wc -l) had=$(echo "$be
 if ((rc == 0)) && [[ $(jq '.missing_runs | length' "$out/sweep_summary.json") == 0 && $(jq .runs "$out/sweep_summary.json") == 20 ]]; then
     ok "after the resubmission the aggregate is complete (exit 0, 20 runs)"
 else bad "after the resubmission: exit $rc"; sed 's/^/     /' "$work/agg2.txt"; fi
+same_rows "$out" && ok "the resubmitted campaign's rows are the undisturbed campaign's" || bad "the resubmitted campaign's rows differ"
 ((untouched == had)) && ok "the $had runs finished before the cancel kept their results untouched" || bad "$((had - untouched)) finished runs were flown again"
 
 # 3. A node lost mid-chunk, under --requeue: SIGKILL to n2's slurmd and every
 # process of its jobs while n2 flies a chunk.
-lost=$work/lost.yaml
-sed -e 's/^sweep: slurm_cancel/sweep: slurm_lost_node/' -e 's/values: \[400\]/values: [200]/' -e 's/first_seed: 500/first_seed: 900/' "$dur" >"$lost"
 out=$work/lost
-"$exe" sweep "$lost" --engine slurm --no-wait --sbatch-arg=--requeue --out "$out" --quiet >"$work/lost.txt" 2>&1 \
+"$exe" sweep "$dur" --engine slurm --no-wait --sbatch-arg=--requeue --out "$out" --quiet >"$work/lost.txt" 2>&1 \
     || { bad "submitting the node-loss campaign: $(cat "$work/lost.txt")"; exit 1; }
 array_job=$(jq -r .array_job "$out/slurm/jobs.json") agg_job=$(jq -r .aggregate_job "$out/slurm/jobs.json")
 killed="" chunk="" before=""
@@ -203,14 +213,13 @@ for _ in $(seq 1200); do
 done
 [[ -n $killed ]] && ((killed < 5)) && ok "node n2 killed (slurmd and its jobs, SIGKILL) while flying chunk $chunk, after $killed of its 5 runs" \
     || bad "could not catch a chunk mid-flight on n2 (${killed:-no} runs of chunk ${chunk:-none} done)"
-"$exe" sweep "$lost" --workers 2 --out "$work/lost_local" --quiet >"$work/lost_local.txt" 2>&1 || bad "the undisturbed campaign (local pool) did not pass"
 wait_jobs "$array_job,$agg_job" || bad "the jobs did not end after the node was lost"
 after=$(cd "$out/results" && stat -c '%n %Y %i' 0*.json | sort)
 untouched=$(comm -12 <(echo "$before") <(echo "$after") | grep -c .) had=$(echo "$before" | grep -c .)
 ((untouched == had)) && ok "the $had results finished before the kill kept their inode and mtime" \
     || bad "$((had - untouched)) of the $had results finished before the kill were rewritten"
 [[ $(sinfo -h -n n2 -o %t) == down* ]] && ok "Slurm marked n2 down ($(sinfo -h -n n2 -o %t))" || bad "n2 is $(sinfo -h -n n2 -o %t), not down"
-"$py" - "$out" "$work/lost_local" "${chunk:--1}" "${killed:-0}" "$cluster/log/jobcomp.txt" "$array_job" <<'PY'
+"$py" - "$out" "$work/slow_local" "${chunk:--1}" "${killed:-0}" "$cluster/log/jobcomp.txt" "$array_job" <<'PY'
 import csv, glob, json, os, re, sys
 out, ref, chunk, killed, jobcomp, job = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), sys.argv[5], sys.argv[6]
 s = json.load(open(out + "/sweep_summary.json"))

@@ -832,11 +832,16 @@ int run_campaign_chunk(const std::string& dir, long chunk, const SweepOptions& o
     for (long k = from; k < to && !stop.load(); ++k) {
         const double t0 = clock::monotonic_s();
         const ChunkEnd e = fly_chunk(m, out, k, o, stop, ws, src, k + 1 < to, t0, done, k == from);
-        if (!e.write_error.empty()) std::fprintf(stderr, "hilbench sweep-run-chunk: chunk %ld: %s\n", k, e.write_error.c_str());
+        if (!e.write_error.empty()) {
+            // A manifest that does not match its sweep, or inputs that cannot be written.
+            std::fprintf(stderr, "hilbench sweep-run-chunk: chunk %ld: %s\n", k, e.write_error.c_str());
+            rc = 2;
+            continue;
+        }
         const long first = k * m.chunk_size;
         std::printf("chunk %ld: runs %ld-%ld, %zu of %zu finished (%s), %.1f s\n", k, first, first + static_cast<long>(e.runs) - 1,
                     e.finished, e.runs, e.failed ? "some failed" : "all passed", clock::monotonic_s() - t0);
-        if (!e.complete || e.finished < e.runs || e.failed) rc = 1;
+        if (!e.complete || e.finished < e.runs || e.failed) rc = std::max(rc, 1);
     }
     for (auto& w : ws) {
         if (w.c.pid > 0) (void)w.reap();
