@@ -364,6 +364,12 @@ if ifaces != "virtual":
     assert used == set(ifaces.split(",")[:workers]), f"interfaces used: {used}"
 for name, per in s["per_parameter"].items():
     assert sum(p["runs"] for p in per) == runs, (name, per)
+# The campaign's manifest: a plan.csv line per run; the log: a line per chunk.
+plan = list(csv.DictReader(open(out + "/plan.csv")))
+assert [int(p["run"]) for p in plan] == list(range(runs)), len(plan)
+assert [p["seed"] for p in plan] == [r["seed"] for r in sorted(rows, key=lambda r: int(r["run"]))], "plan.csv seeds"
+tasks = list(csv.DictReader(open(out + "/tasks.csv")))
+assert sorted(int(t["chunk"]) for t in tasks) == list(range(s["chunks"])) and s["attempts"]["cut_short"] == [], tasks
 print(f"{runs} rows agree with their results; {len(kept)} runs kept in full, worst run {s['worst']['run']}")
 PY
     then ok "sweep.csv, sweep_summary.json and the runs agree"
