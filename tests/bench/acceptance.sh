@@ -412,7 +412,9 @@ PY
     ;;
 sweep-crash)
     exe=$1 sw=$2
-    HILBENCH_TEST_SWEEP_WORKER_CRASH=/runs/0002/ "$exe" sweep "$sw" --workers 2 --out "$work/crash" --quiet >"$work/crash.txt" 2>&1
+    # Chunks of 2: the pool's workers carry on from chunk to chunk.
+    HILBENCH_TEST_SWEEP_WORKER_CRASH=/runs/0002/ "$exe" sweep "$sw" --workers 2 --chunk-size 2 --out "$work/crash" --quiet \
+        >"$work/crash.txt" 2>&1
     rc=$?
     [[ $rc == 3 ]] && ok "sweep exit 3 (an infrastructure error)" || { bad "sweep exit $rc, want 3"; cat "$work/crash.txt"; }
     grep -q "ended without an answer" "$work/crash.txt" && ok "the sweep names the lost worker: $(grep -m1 'ended without' "$work/crash.txt")" \
@@ -430,6 +432,18 @@ assert s["infrastructure_errors"] == 1 and s["passed"] == s["runs"] - 1, s
 print(f"run 2: exit 3, incomplete; the other {len(others)} passed")
 PY
     then ok "the crashed run is an infrastructure error, every other run ran and passed"; else bad "crash outcome"; fi
+    # A broken run (exit 3) is flown again by the next attempt at its chunk;
+    # the finished ones are not.
+    before=$(cd "$work/crash/results" && stat -c '%n %Y %i' 0*.json | grep -v '^0002' | sort)
+    "$exe" sweep-run-chunk "$work/crash" --workers 2 >"$work/crash-resume.txt" 2>&1
+    rc=$?
+    "$exe" sweep-aggregate "$work/crash" >"$work/crash-agg.txt" 2>&1
+    rc2=$?
+    after=$(cd "$work/crash/results" && stat -c '%n %Y %i' 0*.json | grep -v '^0002' | sort)
+    if [[ $rc == 0 && $rc2 == 0 && $before == "$after" && $(json "$work/crash/results/0002.json" .verdict) == pass &&
+          $(json "$work/crash/sweep_summary.json" .passed) == $(json "$work/crash/sweep_summary.json" .runs) ]]; then
+        ok "resumed: sweep-run-chunk flew run 2 again (now pass), the other results untouched; the aggregate passes"
+    else bad "crash resume: exits $rc and $rc2"; cat "$work/crash-resume.txt" "$work/crash-agg.txt"; fi
     ;;
 sweep-signal)
     exe=$1 sw=$2
@@ -470,18 +484,22 @@ assert len(rows) <= len(started), (len(rows), started)
 print(f"{len(inflight)} runs in flight ended incomplete without a result, {s['not_run']} without a result in all")
 PY
     then ok "runs in flight ended incomplete without a result; none started after the signal"; else bad "interrupted sweep outputs"; fi
-    # Resumed as any campaign is: every chunk's missing runs, then the aggregate.
-    before=$(cd "$out/results" && stat -c '%n %Y %i' 0*.json 2>/dev/null | sort)
-    "$exe" sweep-run-chunk "$out" --workers 2 >"$work/resume.txt" 2>&1
-    rc=$?
-    "$exe" sweep-aggregate "$out" >"$work/agg.txt" 2>&1
-    rc2=$?
-    after=$(cd "$out/results" && stat -c '%n %Y %i' 0*.json | sort)
-    kept=$(comm -12 <(echo "$before") <(echo "$after") | grep -c . ) had=$(echo "$before" | grep -c .)
-    if [[ $rc == 0 && $rc2 == 0 && $(json "$out/sweep_summary.json" .verdict) == pass && $kept == "$had" ]] &&
-       [[ $(($(wc -l <"$out/sweep.csv") - 1)) == $(json "$out/sweep_summary.json" .runs) ]]; then
-        ok "resumed: sweep-run-chunk flew the missing runs, the aggregate passes, the $had earlier results untouched"
-    else bad "resume: exits $rc and $rc2, $kept of $had results untouched"; cat "$work/resume.txt" "$work/agg.txt"; fi
+    # Resumed as any campaign is: every chunk's missing runs, then the
+    # aggregate. Not under ASan (ACCEPT_SWEEP_RESUME=0: these runs' rest is
+    # seconds there); the crash test resumes a sweep there too.
+    if [[ ${ACCEPT_SWEEP_RESUME:-1} == 1 ]]; then
+        before=$(cd "$out/results" && stat -c '%n %Y %i' 0*.json 2>/dev/null | sort)
+        "$exe" sweep-run-chunk "$out" --workers 2 >"$work/resume.txt" 2>&1
+        rc=$?
+        "$exe" sweep-aggregate "$out" >"$work/agg.txt" 2>&1
+        rc2=$?
+        after=$(cd "$out/results" && stat -c '%n %Y %i' 0*.json | sort)
+        kept=$(comm -12 <(echo "$before") <(echo "$after") | grep -c . ) had=$(echo "$before" | grep -c .)
+        if [[ $rc == 0 && $rc2 == 0 && $(json "$out/sweep_summary.json" .verdict) == pass && $kept == "$had" ]] &&
+           [[ $(($(wc -l <"$out/sweep.csv") - 1)) == $(json "$out/sweep_summary.json" .runs) ]]; then
+            ok "resumed: sweep-run-chunk flew the missing runs, the aggregate passes, the $had earlier results untouched"
+        else bad "resume: exits $rc and $rc2, $kept of $had results untouched"; cat "$work/resume.txt" "$work/agg.txt"; fi
+    fi
     sleep 0.2
     left=$(pgrep -f "sweep-worker --for $out" | wc -l)
     [[ $left == 0 ]] && ok "no worker left running" || bad "$left workers left running"
