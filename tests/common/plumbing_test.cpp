@@ -49,7 +49,10 @@ TEST(Process, SpawnExitStatusAndOutputFile) {
 }
 
 TEST(Process, StopEndsAChildThatIgnoresSigterm) {
-    const auto r = process::spawn({"/bin/sh", "-c", "trap '' TERM; sleep 30"});
+    // exec: the shell becomes the sleep (an ignored signal stays ignored
+    // across exec), so SIGKILL ends it. A sleep forked by the shell would
+    // outlive it holding ctest's output pipe, and ctest waited its 30 s.
+    const auto r = process::spawn({"/bin/sh", "-c", "trap '' TERM; exec sleep 30"});
     ASSERT_GT(r.pid, 0);
     process::stop(r.pid, 0.2);  // SIGTERM ignored: SIGKILL after the grace time, and reaped
     int st = 0;
