@@ -182,7 +182,7 @@ int cmd_sweep_plan(CampaignArgs& a) {
         return 2;
     }
     const long n = bench::sweep_runs(sw);
-    const long chunk = a.chunk_size > 0 ? a.chunk_size : bench::default_chunk_size(n, 1001);
+    const long chunk = a.chunk_size > 0 ? a.chunk_size : bench::default_chunk_size(n, bench::kSlurmDefaultMaxArraySize);
     std::string err;
     if (const int rc = bench::plan_campaign(sw, a.dir, chunk, err); rc != 0) {
         std::fprintf(stderr, "hilbench sweep-plan: %s\n", err.c_str());

@@ -265,7 +265,6 @@ PoolEnd dispatch_pool(std::vector<Worker>& ws, RunSource& src, std::vector<RunSp
             RunSpec& r = runs[static_cast<std::size_t>(i)];
             r.iface = o.ifaces[slot % o.ifaces.size()];
             if (end.t_first_s == 0) end.t_first_s = clock::monotonic_s();
-            ++end.handed_out;
             if (!give(w, r, i, o, out_abs)) {
                 std::fprintf(stderr, "hilbench sweep: cannot start %s sweep-worker\n", o.hilbench_exe.c_str());
                 finish(r, 3 << 8, sink, done);
@@ -333,7 +332,6 @@ PoolEnd dispatch_spawn(RunSource& src, std::vector<RunSpec>& runs, const SweepOp
             args.insert(args.begin(), o.hilbench_exe);
             const auto child = process::spawn(args, r.dir + "/console.txt");
             r.pid = child.pid;
-            ++end.handed_out;
             if (child.pid <= 0) {
                 std::fprintf(stderr, "hilbench sweep: cannot start %s\n", o.hilbench_exe.c_str());
                 finish(r, 3 << 8, sink, done);

@@ -96,7 +96,6 @@ struct PoolEnd {
     bool complete = false;       // every run answered, and no stop
     std::string write_error;     // a run's inputs could not be written
     double t_first_s = 0;        // when the first run was handed out (clock::monotonic_s)
-    std::size_t handed_out = 0;  // runs given to a worker
 };
 
 // Flies src's runs on the pooled workers ws (started here when they have

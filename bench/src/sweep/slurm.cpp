@@ -60,11 +60,11 @@ int capture(std::vector<std::string> args, const std::string& dir, std::string& 
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-// The cluster's MaxArraySize (scontrol show config), 1001 (Slurm's default)
+// The cluster's MaxArraySize (scontrol show config), kSlurmDefaultMaxArraySize (Slurm's default)
 // when it cannot be read.
 long max_array_size(const std::string& dir) {
     std::string out;
-    if (capture({"scontrol", "show", "config"}, dir, out) != 0) return 1001;
+    if (capture({"scontrol", "show", "config"}, dir, out) != 0) return kSlurmDefaultMaxArraySize;
     std::istringstream in(out);
     for (std::string line; std::getline(in, line);) {
         if (line.rfind("MaxArraySize", 0) == 0) {
@@ -72,7 +72,7 @@ long max_array_size(const std::string& dir) {
             if (eq != std::string::npos) return std::max(1L, std::atol(line.c_str() + eq + 1));
         }
     }
-    return 1001;
+    return kSlurmDefaultMaxArraySize;
 }
 
 // A path as a POSIX shell reads it, in single quotes.

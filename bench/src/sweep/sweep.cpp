@@ -8,7 +8,6 @@
 // one process, with one pool of workers across the chunks.
 #include "hilbench/bench/sweep.hpp"
 
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -332,7 +331,8 @@ struct ChunkEnd {
 // attempt's worst so far (by attitude MSE), which keeps everything until a
 // worse one comes or the aggregate prunes to the campaign's worst; failing
 // and broken runs keep everything. Removing as the runs end spreads the
-// unlinking over the flight (at the end it was a tenth of a 1000-run chunk).
+// unlinking over the flight (all at a chunk's end, it took a tenth of a
+// 1000-run chunk's time).
 class Pruner {
 public:
     explicit Pruner(bool keep_all) : keep_all_(keep_all) {}
@@ -896,7 +896,7 @@ int run_sweep(const Sweep& sw, const SweepOptions& o, const std::atomic<bool>& s
         }
     } reap_workers{ws};
     const long n = sweep_runs(sw);
-    const long chunk = o.slurm.chunk_size > 0 ? o.slurm.chunk_size : default_chunk_size(n, 1001);
+    const long chunk = o.slurm.chunk_size > 0 ? o.slurm.chunk_size : default_chunk_size(n, kSlurmDefaultMaxArraySize);
     std::string err;
     if (const int rc = plan_campaign(sw, out, chunk, err, o.keep_all); rc != 0) {
         std::fprintf(stderr, "hilbench sweep: %s\n", err.c_str());

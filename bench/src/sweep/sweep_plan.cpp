@@ -82,11 +82,5 @@ PlannedRun plan_run(const Sweep& sw, const YAML::Node& base_sc, const YAML::Node
     return r;
 }
 
-std::vector<PlannedRun> plan_runs(const Sweep& sw, const YAML::Node& base_sc, const YAML::Node& base_gains) {
-    std::vector<PlannedRun> runs;
-    const long long n = planned_runs(sw);
-    for (long long i = 0; i < n; ++i) runs.push_back(plan_run(sw, base_sc, base_gains, i));
-    return runs;
-}
 
 }  // namespace hilbench::bench

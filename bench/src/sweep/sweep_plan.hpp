@@ -28,14 +28,14 @@ struct PlannedRun {
 
 // The number of runs: the grid's points times max(1, Monte Carlo runs).
 long long planned_runs(const Sweep& sw);
-// Run index's parameter values and Monte Carlo base seed (-1 without), as
-// plan_runs gives them, without building its inputs.
-void plan_point(const Sweep& sw, long long index, std::vector<double>& values, long long& seed);
-// Run index alone, inputs and all: a campaign's chunk builds only its own.
-PlannedRun plan_run(const Sweep& sw, const YAML::Node& base_scenario, const YAML::Node& base_gains, long long index);
 // Grid points vary the first parameter fastest; each grid point runs
 // max(1, mc_runs) times with seeds first_seed, first_seed + 1, ... Target j
 // of the seeds gets seed + 1000003 j (distinct streams).
-std::vector<PlannedRun> plan_runs(const Sweep& sw, const YAML::Node& base_scenario, const YAML::Node& base_gains);
+// Run index's parameter values and Monte Carlo base seed (-1 without),
+// without building its inputs.
+void plan_point(const Sweep& sw, long long index, std::vector<double>& values, long long& seed);
+// Run index alone, inputs and all (a chunk builds only its own runs; no
+// list of every run is ever held).
+PlannedRun plan_run(const Sweep& sw, const YAML::Node& base_scenario, const YAML::Node& base_gains, long long index);
 
 }  // namespace hilbench::bench

@@ -11,6 +11,13 @@ namespace {
 
 SweepTarget target(bool gains, std::vector<std::string> path) { return SweepTarget{gains, std::move(path)}; }
 
+// Every run of the sweep, each built from its index alone, as chunks build them.
+std::vector<PlannedRun> plan_runs(const Sweep& sw, const YAML::Node& base_sc, const YAML::Node& base_gains) {
+    std::vector<PlannedRun> runs;
+    for (long long i = 0; i < planned_runs(sw); ++i) runs.push_back(plan_run(sw, base_sc, base_gains, i));
+    return runs;
+}
+
 const char* kScenario = R"(
 name: base
 disturbances:

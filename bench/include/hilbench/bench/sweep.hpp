@@ -41,7 +41,10 @@ int aggregate_campaign(const std::string& dir, const SweepOptions& o);
 // its chunks as one job array and the aggregation after it (afterany), and
 // waits for both, or returns with the job ids (SlurmOptions::wait).
 int run_sweep_slurm(const Sweep& sw, const SweepOptions& o, const std::atomic<bool>& stop);
-// Runs per array task: at least 10, and the array within max_array tasks.
+// Slurm's default MaxArraySize: the most chunks a campaign gets where no
+// cluster says otherwise.
+inline constexpr long kSlurmDefaultMaxArraySize = 1001;
+// Runs per array task: at least 1000, and the array within max_array tasks.
 long default_chunk_size(long runs, long max_array);
 
 // The plan's check of every grid point (its first and last Monte Carlo run)
