@@ -87,15 +87,25 @@ bool omitted(const T& v, unsigned flags) {
 }
 
 template <class T>
-nlohmann::json write(const T& v, unsigned flags = 0) {
+nlohmann::json write(const T& v, unsigned flags = 0);
+
+// One member into its object. Out of line (one copy per member type, not
+// per field) for every visitor below: a record's fields() is then a list of
+// calls; with each field's JSON code inlined into it, the optimiser took
+// some 25 s over summary.cpp alone.
+template <class X>
+[[gnu::noinline]] void write_member(nlohmann::json& j, const Field& f, const X& x) {
+    if (!omitted(x, f.flags)) j[pointer(f.key)] = write(x, f.flags);
+}
+
+template <class T>
+nlohmann::json write(const T& v, unsigned flags) {
     using nlohmann::json;
     if constexpr (IsOptional<T>::value) {
         return write(*v, flags);
     } else if constexpr (Described<T>) {
         json j = json::object();
-        T::fields(v, [&j](const Field& f, const auto& x) {
-            if (!omitted(x, f.flags)) j[pointer(f.key)] = write(x, f.flags);
-        });
+        T::fields(v, [&j](const Field& f, const auto& x) { write_member(j, f, x); });
         return j;
     } else if constexpr (std::is_same_v<T, StringPairs>) {
         json o = json::object();
@@ -119,17 +129,23 @@ nlohmann::json write(const T& v, unsigned flags = 0) {
 // ReadError (or nlohmann's type_error) naming nothing less than the file.
 
 template <class T>
-void read(const nlohmann::json& j, T& v, unsigned flags = 0) {
+void read(const nlohmann::json& j, T& v, unsigned flags = 0);
+
+template <class X>
+[[gnu::noinline]] void read_member(const nlohmann::json& j, const Field& f, X& x) {
+    const auto p = pointer(f.key);
+    if (j.contains(p)) read(j.at(p), x, f.flags);
+}
+
+template <class T>
+void read(const nlohmann::json& j, T& v, unsigned flags) {
     if constexpr (IsOptional<T>::value) {
         typename T::value_type x{};
         read(j, x, flags);
         v = std::move(x);
     } else if constexpr (Described<T>) {
         if (!j.is_object()) throw ReadError("expected an object");
-        T::fields(v, [&j](const Field& f, auto& x) {
-            const auto p = pointer(f.key);
-            if (j.contains(p)) read(j.at(p), x, f.flags);
-        });
+        T::fields(v, [&j](const Field& f, auto& x) { read_member(j, f, x); });
     } else if constexpr (std::is_same_v<T, StringPairs>) {
         if (!j.is_object()) throw ReadError("expected an object of strings");
         v.clear();
@@ -163,36 +179,45 @@ void read(const nlohmann::json& j, T& v, unsigned flags = 0) {
 template <class T>
 nlohmann::json schema(unsigned flags = 0);
 
-// The object schema a described type's fields make ('/' keys nested).
+// Puts a member's schema prop at f.key in the object schema s, making the
+// objects a '/' key nests in on the way.
+inline void place_member_schema(nlohmann::json& s, const Field& f, nlohmann::json prop, bool required) {
+    using nlohmann::json;
+    std::string d(f.meaning);
+    if (!f.unit.empty()) d += " [" + std::string(f.unit) + "]";
+    prop["description"] = d;
+    // An annotation (validators ignore it): comparisons of two runs leave
+    // such a field out (tests/bench/golden.sh).
+    if ((f.flags & kMachine) != 0) prop["x-measures-machine"] = true;
+    json* obj = &s;
+    std::string_view rest = f.key;
+    for (std::size_t slash; (slash = rest.find('/')) != std::string_view::npos; rest.remove_prefix(slash + 1)) {
+        const std::string part(rest.substr(0, slash));
+        json& sub = (*obj)["properties"][part];
+        if (sub.is_null()) {
+            sub = {{"type", "object"}, {"properties", json::object()}, {"additionalProperties", false}};
+            (*obj)["required"].push_back(part);
+        }
+        obj = &sub;
+    }
+    (*obj)["properties"][std::string(rest)] = std::move(prop);
+    if (required) (*obj)["required"].push_back(std::string(rest));
+}
+
+template <class X>
+[[gnu::noinline]] void schema_member(nlohmann::json& s, const Field& f) {
+    const bool required = !IsOptional<X>::value && !((f.flags & kOmitEmpty) != 0 &&
+                                                     (std::is_same_v<X, std::string> || IsVector<X>::value));
+    place_member_schema(s, f, schema<X>(f.flags), required);
+}
+
+// The object schema a described type's fields make.
 template <class T>
 nlohmann::json object_schema() {
     using nlohmann::json;
     json s = {{"type", "object"}, {"properties", json::object()}, {"additionalProperties", false}};
     T::fields(static_cast<const T&>(T{}), [&s](const Field& f, const auto& x) {
-        using X = std::remove_cvref_t<decltype(x)>;
-        json prop = schema<X>(f.flags);
-        std::string d(f.meaning);
-        if (!f.unit.empty()) d += " [" + std::string(f.unit) + "]";
-        prop["description"] = d;
-        // An annotation (validators ignore it): comparisons of two runs leave
-        // such a field out (tests/bench/golden.sh).
-        if ((f.flags & kMachine) != 0) prop["x-measures-machine"] = true;
-        const bool required = !IsOptional<X>::value && !((f.flags & kOmitEmpty) != 0 &&
-                                                         (std::is_same_v<X, std::string> || IsVector<X>::value));
-        // Walk down the key's parts, making the objects on the way.
-        json* obj = &s;
-        std::string_view rest = f.key;
-        for (std::size_t slash; (slash = rest.find('/')) != std::string_view::npos; rest.remove_prefix(slash + 1)) {
-            const std::string part(rest.substr(0, slash));
-            json& sub = (*obj)["properties"][part];
-            if (sub.is_null()) {
-                sub = {{"type", "object"}, {"properties", json::object()}, {"additionalProperties", false}};
-                (*obj)["required"].push_back(part);
-            }
-            obj = &sub;
-        }
-        (*obj)["properties"][std::string(rest)] = prop;
-        if (required) (*obj)["required"].push_back(std::string(rest));
+        schema_member<std::remove_cvref_t<decltype(x)>>(s, f);
     });
     return s;
 }
