@@ -53,13 +53,15 @@ set_tests_properties(bench_calibrate_virtual PROPERTIES TIMEOUT 300)
 # calibrated relay test's fit to the paper's Kp and d).
 # The DroneCAN Table 1 runs (30 s lockstep, 7 s realtime) and the command
 # timeout are flown by bench_dronecan_virtual, which checks more of them.
-# The airframe scenarios that bench_airframes_vcan0 does not fly (it flies
-# Table 1 on each, the same lockstep results as in process): the relay test
+# The airframe scenarios in process: Table 1's 30 s profile on each airframe
+# (bench_airframes_vcan0 flies its 7 s version over vcan0), the relay test
 # on each airframe, the rotor failures (the octocopter and the X8 survive
 # theirs, the quad does not), the firmware's octocopter run, its CAN FD twin
 # (two container pages) and the DroneCAN runs on 8 and 4 ESCs; the plots of
 # 4 and 8 rotors are checked on these.
-set(AIRFRAME_SCENARIOS_VIRTUAL ${SC}/airframes/relay_autotune_iris.yaml ${SC}/airframes/relay_autotune_octo_x.yaml
+set(AIRFRAME_SCENARIOS_VIRTUAL ${SC}/airframes/table1_iris.yaml ${SC}/airframes/table1_octo_x.yaml
+  ${SC}/airframes/table1_x8.yaml
+  ${SC}/airframes/relay_autotune_iris.yaml ${SC}/airframes/relay_autotune_octo_x.yaml
   ${SC}/airframes/relay_autotune_x8.yaml ${SC}/airframes/rotor_failure_x8.yaml ${SC}/airframes/rotor_failure_octo_x.yaml
   ${SC}/airframes/rotor_failure_iris.yaml ${SC}/airframes/table1_short_octo_x.yaml
   ${SC}/airframes/table1_short_octo_x_fd.yaml
@@ -97,12 +99,14 @@ set(ACCEPT_SCENARIOS_VCAN0 ${SC}/paper/table1_proposed_short.yaml ${SC}/faults/c
 set(ACCEPT_SCENARIOS_VCAN1 ${SC}/paper/relay_autotune.yaml ${SC}/paper/rate_steps.yaml
   ${SC}/faults/foreign_flood_full_rate.yaml ${SC}/faults/duplicate.yaml ${SC}/dronecan/faults.yaml)
 add_test(NAME bench_scenarios_vcan0 COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan0 ${ACCEPT_SCENARIOS_VCAN0})
-# Every shipped airframe flies Table 1 over vcan0 with the node as its own
-# process (4, 8 and 8 coaxial rotors: CTRL_MOTORS_A to C through the
-# kernel's filters); their rotor failures fly in process (the fault acts in
-# the plant, not on the bus).
-set(ACCEPT_SCENARIOS_AIRFRAMES_VCAN0 ${SC}/airframes/table1_iris.yaml ${SC}/airframes/table1_octo_x.yaml
-  ${SC}/airframes/table1_x8.yaml)
+# Every shipped airframe flies Table 1's 7 s version over vcan0 with the
+# node as its own process (4, 8 and 8 coaxial rotors: CTRL_MOTORS_A to C
+# through the kernel's filters), as the hexacopter does in
+# bench_scenarios_vcan0; the 30 s profiles and the rotor failures fly in
+# process (the same lockstep results; a rotor fault acts in the plant, not
+# on the bus).
+set(ACCEPT_SCENARIOS_AIRFRAMES_VCAN0 ${SC}/airframes/table1_short_iris.yaml ${SC}/airframes/table1_short_octo_x.yaml
+  ${SC}/airframes/table1_short_x8.yaml)
 add_test(NAME bench_airframes_vcan0 COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan0
   ${ACCEPT_SCENARIOS_AIRFRAMES_VCAN0})
 add_test(NAME bench_scenarios_vcan1 COMMAND bash ${ACCEPT} scenarios $<TARGET_FILE:hilbench> vcan1 ${ACCEPT_SCENARIOS_VCAN1})
@@ -329,8 +333,10 @@ set_tests_properties(bench_fd_virtual PROPERTIES TIMEOUT 120)
 set_tests_properties(bench_fd_vcan PROPERTIES LABELS vcan TIMEOUT 300 RESOURCE_LOCK vcan0 COST 47)
 
 # hilbench run --live: a Foxglove client from npm (@foxglove/ws-protocol over
-# ws) watches Table 1 paced to 3 s, in process and over vcan0 in the VM (the
-# npm packages installed by the first, natively; the VM has no network), and
+# ws) watches Table 1 paced to 3 s in process, and its 7 s version paced to
+# 2.3 s over vcan0 in the VM (where the client's comparison of every message
+# is what costs; the npm packages installed by the first, natively; the VM
+# has no network), and
 # receives every message, equal to signals.csv and bus.log; hostile clients
 # against a running bench leave its verdict unchanged and are counted; the
 # options refused before anything is written.
@@ -338,7 +344,7 @@ set(LIVE_NPM "LIVE_NPM_DIR=${CMAKE_CURRENT_BINARY_DIR}/npm_live")
 add_test(NAME bench_live_virtual COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live/live_test.sh $<TARGET_FILE:hilbench> virtual
   ${SC}/paper/table1_proposed.yaml 10 ${CMAKE_CURRENT_BINARY_DIR}/live_virtual)
 add_test(NAME bench_live_vcan0 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live/live_test.sh $<TARGET_FILE:hilbench> vcan0
-  ${SC}/paper/table1_proposed.yaml 10 ${CMAKE_CURRENT_BINARY_DIR}/live_vcan0)
+  ${SC}/paper/table1_proposed_short.yaml 3 ${CMAKE_CURRENT_BINARY_DIR}/live_vcan0)
 add_test(NAME bench_live_hostile_virtual COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live/hostile_test.sh $<TARGET_FILE:hilbench>
   ${SC}/paper/table1_proposed_short.yaml ${CMAKE_CURRENT_BINARY_DIR}/live_hostile)
 add_test(NAME bench_live_options COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/live/options_test.sh $<TARGET_FILE:hilbench>
