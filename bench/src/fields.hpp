@@ -90,9 +90,9 @@ template <class T>
 nlohmann::json write(const T& v, unsigned flags = 0);
 
 // One member into its object. Out of line (one copy per member type, not
-// per field) for every visitor below: a record's fields() is then a list of
-// calls; with each field's JSON code inlined into it, the optimiser took
-// some 25 s over summary.cpp alone.
+// per field), as in every visitor below, so that a record's fields()
+// compiles as a list of calls: inlining each field's JSON code there made
+// summary.cpp take 28 s to compile with g++ -O2 rather than 18 s.
 template <class X>
 [[gnu::noinline]] void write_member(nlohmann::json& j, const Field& f, const X& x) {
     if (!omitted(x, f.flags)) j[pointer(f.key)] = write(x, f.flags);
